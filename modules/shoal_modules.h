@@ -1,0 +1,155 @@
+/* shoal_modules.h — the face of modules/: module kinds, their geometry and their essential data.
+ *
+ * Conventions (MODEL.md §0): SI units, radians. Module-local coordinate ξ is measured aft from
+ * the module's front face (m). y starboard, z down, as the body's. A module's essential data
+ * (MODEL.md §2) are computed once from geometry with adaptive Gauss–Kronrod quadrature (GSL's
+ * qag, 1e-9 relative) or loaded from a module file written earlier by shoal, so a known module is
+ * never recomputed.
+ */
+#ifndef SHOAL_MODULES_H
+#define SHOAL_MODULES_H
+
+#include <stddef.h>
+
+#include "shoal_doc.h"
+#include "shoal_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SHOAL_NAME_MAX 64
+#define SHOAL_POLY_MAX 8
+
+typedef enum shoal_module_kind {
+    SHOAL_MODULE_NOSE = 1,      /* Myring nose (4.1) */
+    SHOAL_MODULE_MIDDLE = 2,    /* cylinder of the vehicle diameter */
+    SHOAL_MODULE_TAIL = 3,      /* Myring tail (4.2) carrying a fin set */
+    SHOAL_MODULE_PROPELLER = 4  /* propeller behind the tail; no hull of its own */
+} shoal_module_kind;
+
+const char *shoal_module_kind_name(shoal_module_kind k); /* "nose", "middle", ... */
+
+/* Myring profile parameters (MODEL.md §1). Lengths in m, n dimensionless, theta_t in rad.
+ * A nose uses a, a_off, n, d; a middle uses b, d; a tail uses c, c_off, theta_t, d. */
+typedef struct shoal_profile {
+    double a_m, a_off_m; /* nose length incl. offset, nose offset */
+    double b_m;          /* middle (cylinder) length */
+    double c_m, c_off_m; /* tail length incl. offset, tail offset */
+    double n;            /* nose exponent */
+    double theta_t_rad;  /* tail half-angle */
+    double d_m;          /* diameter */
+} shoal_profile;
+
+/* A set of identical fins in a cruciform on the tail (MODEL.md §2, Table 4.1). Positions are
+ * module-local ξ of the tail that carries them. */
+typedef struct shoal_fin_set {
+    char name[SHOAL_NAME_MAX];
+    int count;                /* fins in the set: 4 = two rudders + two stern planes */
+    double area_m2;           /* S_fin, planform area of ONE fin */
+    double span_m;            /* b_fin */
+    double taper;             /* t, tip chord / root chord */
+    double chord_mean_m;      /* c̄ */
+    double a_fin_m;           /* max fin height above the centreline (tip radius) */
+    double r_mean_m;          /* mean fin height above the centreline */
+    double xi_post_m;         /* fin post, module-local ξ */
+    double xi_f1_m, xi_f2_m;  /* finned span of the hull, module-local ξ, xi_f1 < xi_f2 */
+    double aspect_eff;        /* effective aspect ratio AR_e */
+    double cl_alpha_per_rad;  /* C_Lα, given or from Hoerner (filled by shoal_fin_set_derive) */
+    double cdf;               /* fin crossflow drag coefficient c_df = 0.1 + 0.7 t unless given */
+    double delta_max_rad;     /* deflection limit */
+    double rate_max_rad_s;    /* slew-rate limit */
+    int cl_alpha_given, cdf_given;
+} shoal_fin_set;
+
+/* Propeller (MODEL.md §8). Either K_T(J), K_Q(J) polynomials (coefficients of J^0..J^k) or
+ * Prestero's rated form (X_prop, K_prop at rated_rpm, scaled by (n/n_r)|n/n_r|). */
+typedef struct shoal_propeller {
+    double diameter_m;
+    double wake_fraction;      /* w_t */
+    int nkt, nkq;              /* number of polynomial coefficients (0 when rated form) */
+    double kt[SHOAL_POLY_MAX]; /* K_T(J) = Σ kt[i] J^i */
+    double kq[SHOAL_POLY_MAX]; /* K_Q(J) = Σ kq[i] J^i */
+    int rated;                 /* 1: use x_prop_N, k_prop_Nm at rated_rpm */
+    double x_prop_N, k_prop_Nm, rated_rpm;
+    double max_rpm;            /* |n| limit, rev/min */
+    double tau_s;              /* first-order time constant of the rate */
+    int handedness;            /* +1 right-handed (roll reaction K = -Q), -1 left-handed */
+    double xi_m;               /* disc position, module-local ξ (0 = the module's front face) */
+} shoal_propeller;
+
+/* One module and its essential data (MODEL.md §2), in module-local coordinates. */
+typedef struct shoal_module {
+    char name[SHOAL_NAME_MAX];
+    shoal_module_kind kind;
+    char description[160];
+    shoal_profile profile;
+    double rho_kg_m3;        /* water density S5..S7 and m_af were computed for */
+
+    double mass_kg;          /* m_i, given */
+    double volume_m3;        /* V_i = ∫πR² dξ */
+    double length_m;         /* l_i */
+    double diameter_m;       /* d_i (max) */
+    double ap_m2;            /* A_p,i = ∫2R dξ, top-view projected area */
+    double af_m2;            /* A_f,i = π(d_i/2)², front-view projected area */
+    double cg_m[3];          /* r_G,i = (ξ_G, y_G, z_G) */
+    double xi_b_m;           /* ξ_B = ∫ξπR²dξ / V_i */
+    double inertia_kgm2[9];  /* about the module's own CG, row-major 3×3 */
+    double S[7];             /* S1..S4 (m², m³, m⁴, m⁵), S5..S7 (kg, kg·m, kg·m²) — S[0] is S1 */
+    int cg_given, inertia_given, volume_given;
+
+    int has_fins;
+    shoal_fin_set fins;
+    int has_prop;
+    shoal_propeller prop;
+} shoal_module;
+
+/* Hull radius R(ξ) of the module's profile, m (0 for a propeller). */
+double shoal_module_radius(const shoal_module *m, double xi_m);
+/* Strip added mass per unit length at ξ, kg/m: πρR² or, over the finned span, πρ(a² − R² + R⁴/a²). */
+double shoal_module_added_mass_density(const shoal_module *m, double xi_m);
+
+/* Fill Hoerner's C_Lα (unless given) and c_df (unless given) for a fin set. */
+void shoal_fin_set_derive(shoal_fin_set *f);
+
+/* Compute every essential datum that was not given (volume, areas, ξ_B, S1..S7, default CG
+ * (volume centroid) and inertia (uniform solid of revolution of mass m)) from the profile.
+ * Quadrature to 1e-9 relative. */
+shoal_status shoal_module_compute(shoal_module *m, shoal_error *err);
+
+/* ∫ f(ξ) over [xi0, xi1] of the module, with f = x^k |x| R(ξ) or x^k R(ξ), x = x0 − ξ: used by the
+ * vehicle for modules the body origin cuts (MODEL.md §5). k = power of x multiplying R; absx = 1
+ * multiplies by |x| as well. */
+shoal_status shoal_module_integrate_x(const shoal_module *m, double x0_m, int k, int absx,
+                                      double *out, shoal_error *err);
+
+/* A catalogue: the modules of one or more files, looked up by name. */
+typedef struct shoal_catalogue {
+    size_t count, cap;
+    shoal_module *mods;
+    shoal_fin_set *fins;      /* named fin sets */
+    size_t nfins, capfins;
+} shoal_catalogue;
+
+void shoal_catalogue_init(shoal_catalogue *c);
+void shoal_catalogue_free(shoal_catalogue *c);
+/* Load a catalogue YAML file and add its modules (computing their essential data). */
+shoal_status shoal_catalogue_load(shoal_catalogue *c, const char *path, shoal_error *err);
+const shoal_module *shoal_catalogue_find(const shoal_catalogue *c, const char *name);
+
+/* One module from a YAML map node (a catalogue entry, an inline module in a vehicle file, or a
+ * saved module file). Computes what is not given. */
+shoal_status shoal_module_from_node(const shoal_doc *doc, const shoal_node *map,
+                                    const shoal_catalogue *cat, shoal_module *out,
+                                    shoal_error *err);
+
+/* Write a module with all its essential data as YAML; loading it back gives the same numbers
+ * (%.17g). Written atomically. */
+shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_error *err);
+/* Load a module file written by shoal_module_save (or any single-module YAML). */
+shoal_status shoal_module_load(const char *path, shoal_module *out, shoal_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

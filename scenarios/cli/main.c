@@ -1,0 +1,43 @@
+/* main.c — the `shoal` command: one program, one subcommand per job. */
+#include <stdio.h>
+#include <string.h>
+
+#include "shoal_cli.h"
+
+typedef struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *help;
+} shoal_command;
+
+static const shoal_command commands[] = {
+    {"model", shoal_cmd_model, "VEHICLE.yaml [--json] [--save-modules DIR]  print the assembled model"},
+};
+
+static void usage(FILE *f) {
+    fprintf(f, "usage: shoal COMMAND [ARGS...]\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].help);
+    fprintf(f, "\n`shoal COMMAND --help` describes one command.\n");
+}
+
+void shoal_cli_error(const shoal_error *err) {
+    char buf[1024];
+    fprintf(stderr, "shoal: %s\n", shoal_error_format(err, buf, sizeof buf));
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "shoal: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

@@ -1,0 +1,13 @@
+/* shoal_cli.h — subcommands of the `shoal` program. Each returns the process exit code:
+ * 0 ok, 1 a run that failed (bad input file, numerical failure), 2 bad command-line use. */
+#ifndef SHOAL_CLI_H
+#define SHOAL_CLI_H
+
+#include "../../modules/shoal_status.h"
+
+int shoal_cmd_model(int argc, char **argv);
+
+/* Print an error record to stderr as "shoal: file:line:col: msg". */
+void shoal_cli_error(const shoal_error *err);
+
+#endif

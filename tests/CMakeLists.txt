@@ -1,0 +1,15 @@
+# One executable per test file, tests/<part>/test_*.c, each registered with ctest as <part>_<name>.
+# Tests run from the source tree root so data paths (modules/, vehicle/, scenarios/) resolve.
+foreach(part modules vehicle control fleet world dds scenarios)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/test_*.c)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    set(exe ${part}_${name})
+    add_executable(${exe} ${src})
+    target_compile_options(${exe} PRIVATE ${SHOAL_C_FLAGS})
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${exe} PRIVATE shoal)
+    add_test(NAME ${exe} COMMAND ${exe} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${exe} PROPERTIES ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>" TIMEOUT 300)
+  endforeach()
+endforeach()
