@@ -216,6 +216,13 @@ static void test_refusals(void) {
     for (int i = 0; i < 66; i++) deep[k++] = ']';
     deep[k] = '\0';
     parse_fails(deep, SHOAL_ERR_PARSE, "doc.yaml:1:66: nesting deeper than 64 levels");
+    /* 65 lists: the number itself (column 66) is at depth 65. */
+    k = 0;
+    for (int i = 0; i < 65; i++) deep[k++] = '[';
+    deep[k++] = '1';
+    for (int i = 0; i < 65; i++) deep[k++] = ']';
+    deep[k] = '\0';
+    parse_fails(deep, SHOAL_ERR_PARSE, "doc.yaml:1:66: nesting deeper than 64 levels");
     k = 0;
     for (int i = 0; i < 64; i++) deep[k++] = '[';
     deep[k++] = '1';
