@@ -1,0 +1,40 @@
+/* added_mass.h — added-mass velocity products, −C_A(ν_r)ν_r (MODEL.md §6, (5.44, 5.45)).
+ *
+ *   X = X_wq wq + X_qq qq + X_vr vr + X_rr rr
+ *   Y = Y_ura ur + Y_wp wp + Y_pq pq
+ *   Z = Z_uqa uq + Z_vp vp + Z_rp rp
+ *   K = 0
+ *   M = M_uwa uw + M_uqa uq + M_vp vp + M_rp rp
+ *   N = N_uva uv + N_ura ur + N_wp wp + N_pq pq
+ *
+ * The coupling coefficients follow from the acceleration coefficients (X_wq = Z_ẇ, ...,
+ * N_pq = −(K_ṗ − M_q̇)); for a vehicle symmetric port/starboard and top/bottom this is exactly
+ * Fossen's −C_A(ν)ν with the K row zero, so νᵀ·τ = 0: these terms do no work.
+ *
+ * The six u-products (Y_ura, Z_uqa, M_uwa, M_uqa, N_uva, N_ura) are the added-mass parts of the
+ * combined coefficients Y_ur, Z_uq, M_uw, M_uq, N_uv, N_ur (MODEL.md §9). The caller passes them
+ * through shoal_uprod (see shoal_terms.h: with lift also on, the combined value goes to the lift
+ * term and these are zero, so the printed combined coefficient is used exactly once).
+ */
+#ifndef SHOAL_TERM_ADDED_MASS_H
+#define SHOAL_TERM_ADDED_MASS_H
+
+#include "uprod.h"
+
+/* c: coupling coefficients (shoal_coeffs fields of the same names); ua: the added-mass parts of
+ * the u-products; nu_r relative to the water. */
+static inline void shoal_term_added_mass(double Xwq, double Xqq, double Xvr, double Xrr,
+                                         double Ywp, double Ypq, double Zvp, double Zrp,
+                                         double Mvp, double Mrp, double Nwp, double Npq,
+                                         const shoal_uprod *ua, const double nu_r[6],
+                                         double tau[6]) {
+    const double u = nu_r[0], v = nu_r[1], w = nu_r[2], p = nu_r[3], q = nu_r[4], r = nu_r[5];
+    tau[0] = Xwq * w * q + Xqq * q * q + Xvr * v * r + Xrr * r * r;
+    tau[1] = ua->Yuv * u * v + ua->Yur * u * r + Ywp * w * p + Ypq * p * q;
+    tau[2] = ua->Zuw * u * w + ua->Zuq * u * q + Zvp * v * p + Zrp * r * p;
+    tau[3] = 0.0;
+    tau[4] = ua->Muw * u * w + ua->Muq * u * q + Mvp * v * p + Mrp * r * p;
+    tau[5] = ua->Nuv * u * v + ua->Nur * u * r + Nwp * w * p + Npq * p * q;
+}
+
+#endif
