@@ -1,0 +1,233 @@
+/* shoal_ctrl.h — the face of vehicle/control/: speed, depth and heading control of one assembled
+ * vehicle (MODEL.md §10, the published method's ch. 6).
+ *
+ *   linear.c    the simplified subsystems at an operating speed U (6.1–6.3, 6.8, 6.14b, 6.21,
+ *               6.22) and their controllability / observability ranks (SVD rank, LAPACKE)
+ *   jacobian.c  the numerical Jacobian of the full nonlinear model about the same trim, for
+ *               checking the simplification
+ *   lqr.c       the continuous algebraic Riccati equation (SLICOT SB02MD, Laub's Schur method)
+ *               and the LQR gains of the three loops
+ *   pid.c       PI(D) with anti-windup and derivative on measurement; the published loops
+ *   thrust.c    thrust demand → propeller rate through the vehicle's propeller model
+ *
+ * Conventions (STYLE.md §5, MODEL.md §0): SI units, radians, NED earth frame, body x forward /
+ * y starboard / z down, ν = [u v w p q r]. Matrices are row-major double arrays.
+ * δs > 0 is trailing edge down (nose down), δr > 0 trailing edge to port (nose to port).
+ * The speed loop's control is a thrust demand (N); thrust.c turns it into a propeller rate.
+ *
+ * Model / state (STYLE.md §2): designs (linearisations, gains) are computed once per vehicle and
+ * operating speed and are const afterwards; controller states are small structs advanced by pure
+ * update functions that neither allocate nor fail.
+ */
+#ifndef SHOAL_CTRL_H
+#define SHOAL_CTRL_H
+
+#include "../shoal_vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Largest state dimension any routine here handles (the full 12-state Euler model). */
+#define SHOAL_CTRL_NMAX 12
+
+/* ---- linearisation (linear.c) ---- */
+
+/* The three simplified subsystems of MODEL.md §10 at u = U, all other states zero.
+ *   speed   (m − X_u̇) δu̇ = X_ul δu + X_d δT,  X_ul = 2 X_u|u| U, X_d = 1 (input = thrust, N)
+ *   depth   x = [q z θ], A = [[M_q/J, 0, M_θ/J], [0, 0, −U], [1, 0, 0]], B = [M_δs/J, 0, 0]ᵀ,
+ *           C = [0 1 0], J = I_yy − M_q̇, M_q = M_uq U, M_θ = −z_G W, M_δs = M_uuδs U²
+ *   heading x = [r ψ], A = [[N_r/J, 0], [1, 0]], B = [N_δr/J, 0]ᵀ, C = [0 1],
+ *           J = I_zz − N_ṙ, N_r = N_ur U, N_δr = N_uuδr U²
+ * I_yy, I_zz are the diagonal of the vehicle's inertia about the body origin (the CB). */
+typedef struct shoal_ctrl_linear {
+    double U_m_s;            /* operating speed */
+    /* speed */
+    double mass_surge_kg;    /* m − X_u̇ */
+    double X_ul_kg_s;        /* 2 X_u|u| U */
+    double speed_A;          /* X_ul / (m − X_u̇), 1/s */
+    double speed_B;          /* X_d / (m − X_u̇), 1/kg */
+    double T_trim_N;         /* −X_u|u| U|U|: the thrust that holds U */
+    /* depth */
+    double J_pitch_kgm2;     /* I_yy − M_q̇ */
+    double M_q, M_theta, M_ds; /* N·m·s, N·m/rad, N·m/rad */
+    double depth_A[9], depth_B[3], depth_C[3];
+    int depth_rank_ctrb, depth_rank_obsv;
+    /* heading */
+    double J_yaw_kgm2;       /* I_zz − N_ṙ */
+    double N_r, N_dr;        /* N·m·s, N·m/rad */
+    double heading_A[4], heading_B[2], heading_C[2];
+    int heading_rank_ctrb, heading_rank_obsv;
+} shoal_ctrl_linear;
+
+/* Build the subsystems from v's coefficients at U_m_s (> 0). out is untouched on failure. */
+shoal_status shoal_ctrl_linearise(const shoal_vehicle *v, double U_m_s, shoal_ctrl_linear *out,
+                                  shoal_error *err);
+
+/* Numerical rank of the rows×cols matrix M (row-major): the number of singular values above
+ * max(rows, cols)·σ_max·ε (LAPACKE_dgesvd). Returns −1 if the SVD fails. rows, cols ≤ 12·12. */
+int shoal_ctrl_rank(int rows, int cols, const double *M);
+/* Rank of [B AB … Aⁿ⁻¹B] (n states, m inputs) and of [C; CA; …; CAⁿ⁻¹] (p outputs). */
+int shoal_ctrl_rank_ctrb(int n, int m, const double *A, const double *B);
+int shoal_ctrl_rank_obsv(int n, int p, const double *A, const double *C);
+
+/* Eigenvalues of the n×n matrix A − B K (B n×m, K m×n; K may be NULL for A alone), by
+ * LAPACKE_dgeev, sorted by real part then imaginary part. */
+shoal_status shoal_ctrl_closed_loop_poles(int n, int m, const double *A, const double *B,
+                                          const double *K, double *re, double *im,
+                                          shoal_error *err);
+
+/* ---- numerical Jacobian of the full model (jacobian.c) ---- */
+
+/* The 12-state Euler form of the full model: x = [x y z φ θ ψ u v w p q r] (SHOAL_CTRL_J_*),
+ * inputs u = [δr δs n] (rad, rad, rev/s). ẋ = [J₁ν, T(φ,θ)ν₂, ν̇] with ν̇ from
+ * shoal_vehicle_deriv (every term on, no current). */
+enum {
+    SHOAL_CTRL_J_X = 0, SHOAL_CTRL_J_Y, SHOAL_CTRL_J_Z, SHOAL_CTRL_J_PHI, SHOAL_CTRL_J_THETA,
+    SHOAL_CTRL_J_PSI, SHOAL_CTRL_J_U, SHOAL_CTRL_J_V, SHOAL_CTRL_J_W, SHOAL_CTRL_J_P,
+    SHOAL_CTRL_J_Q, SHOAL_CTRL_J_R, SHOAL_CTRL_NJ
+};
+enum { SHOAL_CTRL_IN_DR = 0, SHOAL_CTRL_IN_DS, SHOAL_CTRL_IN_N, SHOAL_CTRL_NIN };
+
+typedef struct shoal_ctrl_jacobian {
+    double U_m_s;
+    double n_trim_rps;   /* propeller rate at which thrust balances drag at U (0 if no propeller) */
+    /* ∂ẋ/∂x and ∂ẋ/∂u of the full model, mass matrix fully coupled (ν̇ = M⁻¹τ). */
+    double A[SHOAL_CTRL_NJ * SHOAL_CTRL_NJ], B[SHOAL_CTRL_NJ * SHOAL_CTRL_NIN];
+    /* The same with the mass-matrix couplings dropped: the ν rows are diag(M)⁻¹ ∂τ/∂x, i.e. each
+     * acceleration divided by its own diagonal mass (I_yy − M_q̇ for q, as MODEL.md §10). */
+    double A_diag[SHOAL_CTRL_NJ * SHOAL_CTRL_NJ], B_diag[SHOAL_CTRL_NJ * SHOAL_CTRL_NIN];
+} shoal_ctrl_jacobian;
+
+/* Central differences (step h and 2h, Richardson-combined; see jacobian.c) of the full model
+ * about u = U, all else zero, fins at zero, propeller at the trim rate. */
+shoal_status shoal_ctrl_jacobian_at(const shoal_vehicle *v, double U_m_s, shoal_ctrl_jacobian *out,
+                                    shoal_error *err);
+
+/* Restrict a Jacobian to the depth states [q z θ] / input δs, or the heading states [r ψ] /
+ * input δr. mass_coupled = 0 takes A_diag/B_diag (what the simplified model should equal),
+ * 1 takes A/B. */
+void shoal_ctrl_jacobian_depth(const shoal_ctrl_jacobian *j, int mass_coupled, double A[9],
+                               double B[3]);
+void shoal_ctrl_jacobian_heading(const shoal_ctrl_jacobian *j, int mass_coupled, double A[4],
+                                 double B[2]);
+
+/* ---- LQR (lqr.c) ---- */
+
+/* Solve AᵀP + PA + Q − P B R⁻¹ Bᵀ P = 0 for the stabilising P (SLICOT SB02MD, Schur method on
+ * the Hamiltonian), then K = R⁻¹ Bᵀ P (m×n). n ≤ 12, m ≤ n; Q symmetric ≥ 0, R symmetric > 0.
+ * poles_re/im (n, may be NULL): eigenvalues of A − BK. residual_rel (may be NULL):
+ * ‖AᵀP + PA + Q − PGP‖_F / (2‖PA‖_F + ‖Q‖_F + ‖PGP‖_F), G = BR⁻¹Bᵀ. P may be NULL. */
+shoal_status shoal_ctrl_care(int n, int m, const double *A, const double *B, const double *Q,
+                             const double *R, double *P, double *K, double *poles_re,
+                             double *poles_im, double *residual_rel, shoal_error *err);
+
+/* Weights of the three loops. Defaults (shoal_ctrl_lqr_weights_default) are the published ones:
+ * speed Q = 10, R = 1; depth Q = I₃, R = 1; heading Q = I₂, R = 1. */
+typedef struct shoal_ctrl_lqr_weights {
+    double speed_Q, speed_R;
+    double depth_Q[9], depth_R;
+    double heading_Q[4], heading_R;
+} shoal_ctrl_lqr_weights;
+void shoal_ctrl_lqr_weights_default(shoal_ctrl_lqr_weights *w);
+
+/* Gains of the three loops, for the tracking laws
+ *   T  = T_trim(U_d) − K_speed (u − U_d)                      (thrust, N)
+ *   δs = −K_depth · ([q z θ] − [0 z_d 0])
+ *   δr = −K_heading · ([r ψ] − [0 ψ_d])   (ψ − ψ_d wrapped to ±π)
+ * with the closed-loop poles of each simplified loop and the CARE residuals. */
+typedef struct shoal_ctrl_lqr_gains {
+    double U_m_s;
+    double K_speed, K_depth[3], K_heading[2];
+    double poles_speed;
+    double poles_depth_re[3], poles_depth_im[3];
+    double poles_heading_re[2], poles_heading_im[2];
+    double residual_speed, residual_depth, residual_heading;
+} shoal_ctrl_lqr_gains;
+
+/* Design all three loops on lin. out is untouched on failure. */
+shoal_status shoal_ctrl_lqr_design(const shoal_ctrl_linear *lin, const shoal_ctrl_lqr_weights *w,
+                                   shoal_ctrl_lqr_gains *out, shoal_error *err);
+
+/* ---- PID (pid.c) ---- */
+
+enum {
+    SHOAL_CTRL_AW_NONE = 0,        /* integrate always */
+    SHOAL_CTRL_AW_CONDITIONAL = 1, /* freeze the integral while saturated and the error pushes
+                                      further into the limit (default) */
+    SHOAL_CTRL_AW_BACKCALC = 2     /* feed (u_sat − u) / (k_i T_t) back into the integral */
+};
+
+/* One PI(D) term: u = k_p e + k_i ∫e dt + k_d ė, clamped to [u_min, u_max]. ė is passed in by the
+ * caller from the measured rate (derivative on measurement: ė = −ẏ for a held setpoint), so a
+ * setpoint step never kicks the output. */
+typedef struct shoal_ctrl_pid {
+    double kp, ki, kd;
+    double u_min, u_max;   /* output limits (unit of the output) */
+    int antiwindup;        /* SHOAL_CTRL_AW_* */
+    double t_track_s;      /* back-calculation tracking time T_t (> 0), s */
+} shoal_ctrl_pid;
+
+typedef struct shoal_ctrl_pid_state {
+    double integ;          /* ∫e dt (unit of e × s) */
+    int saturated;         /* 1 if the last output was clamped */
+    unsigned long n_saturated; /* steps with a clamped output */
+} shoal_ctrl_pid_state;
+
+/* The output for error e and error rate de_dt over a step dt_s; advances the integral. */
+double shoal_ctrl_pid_update(const shoal_ctrl_pid *p, shoal_ctrl_pid_state *s, double e,
+                             double de_dt, double dt_s);
+
+/* The published loops' gains (defaults, shoal_ctrl_pid_gains_default): speed P K_p = 50 (N per
+ * m/s, K_i = 0); depth outer P K_p1 = −0.1 (rad/m), inner PI K_p2 = 1, K_i2 = 2 (rad/rad, 1/s);
+ * heading PI K_p = 1, K_i = 20. */
+typedef struct shoal_ctrl_pid_gains {
+    double speed_kp, speed_ki;              /* N·s/m, N/m */
+    double depth_kp1;                       /* θ_d = K_p1 (z_d − z), rad/m */
+    double depth_kp2, depth_ki2, depth_kd2; /* on θ, rad/rad, 1/s, s */
+    double theta_max_rad;                   /* |θ_d| limit of the outer loop */
+    double heading_kp, heading_ki, heading_kd;
+} shoal_ctrl_pid_gains;
+void shoal_ctrl_pid_gains_default(shoal_ctrl_pid_gains *g);
+
+/* State of the three PID loops. */
+typedef struct shoal_ctrl_pid_loops {
+    shoal_ctrl_pid speed, depth_inner, heading; /* configured by shoal_ctrl_pid_loops_init */
+    double depth_kp1, theta_max_rad;
+    shoal_ctrl_pid_state s_speed, s_depth, s_heading;
+} shoal_ctrl_pid_loops;
+
+/* Configure the loops from gains and the vehicle's actuator limits (δ_max; thrust limit
+ * thrust_max_N ≥ 0, 0 = unlimited) and zero their states. */
+void shoal_ctrl_pid_loops_init(shoal_ctrl_pid_loops *L, const shoal_ctrl_pid_gains *g,
+                               double delta_max_rad, double thrust_max_N);
+
+/* The loops' laws (sign conventions of this file's header; with δs > 0 nose down and
+ * M_uuδs < 0, N_uuδr < 0, positive published gains are stabilising):
+ *   speed    T  = K_p (U_d − u) + K_i ∫(U_d − u)
+ *   depth    θ_d = clamp(K_p1 (z_d − z), ±θ_max);  δs = K_p2 e + K_i2 ∫e + K_d2 ė, e = θ − θ_d
+ *   heading  δr = K_p e + K_i ∫e + K_d ė,  e = wrap(ψ − ψ_d) to ±π, ė = r
+ * Each returns the (clamped) command. */
+double shoal_ctrl_pid_speed(shoal_ctrl_pid_loops *L, double u_m_s, double u_d_m_s, double dt_s);
+double shoal_ctrl_pid_depth(shoal_ctrl_pid_loops *L, double z_m, double theta_rad, double q_rad_s,
+                            double z_d_m, double dt_s);
+double shoal_ctrl_pid_heading(shoal_ctrl_pid_loops *L, double psi_rad, double r_rad_s,
+                              double psi_d_rad, double dt_s);
+
+/* An angle wrapped to [−π, π). */
+double shoal_ctrl_wrap_pi(double a_rad);
+
+/* ---- thrust → propeller rate (thrust.c) ---- */
+
+/* The propeller rate n ∈ [0, n_max] (rev/s, every propeller at the same rate, n_max the smallest
+ * max_rpm/60) whose total thrust at surge u equals T_N, through shoal_propeller_force
+ * (MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Bisection, 60 halvings
+ * (n to 2⁻⁶⁰ n_max; no allocation, cannot fail: usable in a step). Returns 1 if T_N was outside
+ * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
+ * has no propeller (n = 0). */
+int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
