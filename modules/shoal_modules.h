@@ -136,6 +136,8 @@ void shoal_catalogue_free(shoal_catalogue *c);
 /* Load a catalogue YAML file and add its modules (computing their essential data). */
 shoal_status shoal_catalogue_load(shoal_catalogue *c, const char *path, shoal_error *err);
 const shoal_module *shoal_catalogue_find(const shoal_catalogue *c, const char *name);
+/* A named fin set of the catalogue (fin_sets: in a catalogue file), NULL if absent. */
+const shoal_fin_set *shoal_catalogue_find_fins(const shoal_catalogue *c, const char *name);
 
 /* One module from a YAML map node (a catalogue entry, an inline module in a vehicle file, or a
  * saved module file). Computes what is not given. */

@@ -1,0 +1,134 @@
+# A StarFish-style modular AUV catalogue (after the NUS StarFish: a 0.2 m diameter torpedo whose
+# nose, payload/battery/navigation sections and tail are swapped in the field). The numbers are
+# NOT published data of that vehicle: they are a plausible, self-consistent design worked out
+# below, so that any nose + 3-4 middles + tail + propeller floats level and slightly positive.
+# Lengths in m, masses in kg, angles in degrees, z down (z_G > 0: CG below the axis).
+#
+# Buoyancy budget (rho = 1030 kg/m^3, d = 0.2 m, R = 0.1 m):
+#   a cylinder displaces rho*pi*R^2 = 32.36 kg per metre. Each middle section is trimmed
+#   (syntactic foam or lead, as the real vehicle's sections are) to about 1 % below rho*V, so a
+#   stack of sections is slightly positive; the nose and tail are ~1.5 % and ~3.4 % light; the
+#   propeller (0.45 kg in 0.2 L) is the one negative item. nose_plain + nav_dvl + battery +
+#   ctd_payload + tail_finned + prop_starfish: m = 42.19 kg, rho*V = 42.51 kg -> B - W = +0.75 %
+#   of W (the fins' own small volume, ~0.1 L, adds a little more).
+#   Each module's CG is 2-10 mm below the axis (dense parts - batteries, electronics - mount low),
+#   so the assembled CG is below the CB and the vehicle is statically stable in roll and pitch.
+#   Inertias are left to shoal's default (uniform solid of revolution of the module's mass).
+catalogue: starfish
+source: "shoal StarFish-style design catalogue: plausible values, reasoning in the comments"
+water_density: 1030
+
+fin_sets:
+  - name: starfish_fins
+    count: 4               # cruciform, NACA 0012
+    span: 0.08             # m
+    chord_mean: 0.07       # m
+    area: 0.0056           # = span * chord_mean, one fin, m^2
+    taper: 0.65            # like REMUS (0.654); c_df = 0.1 + 0.7 t = 0.555
+    # geometric AR = span^2 / area = 1.14; the hull acts as a reflection plane and roughly doubles
+    # it (REMUS: geometric 1.10, effective 2.21 per Prestero), so AR_e = 2.29 -> Hoerner C_La 3.17/rad
+    aspect_eff: 2.29
+    # the fins sit on the tail where R(0.315 m) = 0.0457 m:
+    a_fin: 0.1257          # tip: 0.0457 + 0.08
+    r_mean: 0.0828         # root + span centroid of a trapezoid, (1 + 2t)/(3(1 + t)) * span
+    post: 0.315            # xi in the tail, mid-chord of the finned span
+    span_start: 0.28
+    span_end: 0.35
+    delta_max_deg: 13.6    # as REMUS; the controllers are tuned for 12-13.6 deg
+    rate_max_deg_s: 20     # a small sealed servo through a shaft seal: 20 deg/s is conservative
+
+modules:
+  # --- noses: Myring n = 2 (half prolate spheroid, a_off = 0). V = (2/3) pi R^2 a.
+  - name: nose_plain
+    kind: nose
+    description: "plain nose cone with altimeter; V = 4.189 L, rho*V = 4.314 kg"
+    mass: 4.25             # 1.5 % light
+    a: 0.2
+    a_off: 0
+    n: 2
+    d: 0.2
+    cg: [0.12, 0, 0.003]   # volume centroid 5a/8 = 0.125 m, slightly forward and low
+
+  - name: nose_sonar
+    kind: nose
+    description: "longer nose with a forward-looking sonar; V = 6.283 L, rho*V = 6.472 kg"
+    mass: 6.40             # 1.1 % light
+    a: 0.3
+    a_off: 0
+    n: 2
+    d: 0.2
+    cg: [0.17, 0, 0.004]   # centroid 0.1875 m; the transducer head pulls the CG forward
+
+  # --- middles: cylinders, rho*V = 32.36 kg/m * length.
+  - name: nav_dvl
+    kind: middle
+    description: "navigation section: DVL, IMU, GPS/Wi-Fi mast; rho*V = 9.708 kg"
+    mass: 9.62             # 0.9 % light
+    length: 0.30
+    d: 0.2
+    cg: [0.15, 0, 0.004]
+
+  - name: battery
+    kind: middle
+    description: "Li-ion battery section, ~1 kWh; rho*V = 12.943 kg"
+    mass: 12.85            # 0.7 % light
+    length: 0.40
+    d: 0.2
+    cg: [0.20, 0, 0.008]   # cells packed low: the main righting moment of the vehicle
+
+  - name: ctd_payload
+    kind: middle
+    description: "CTD and water-quality payload; rho*V = 8.090 kg"
+    mass: 8.02             # 0.9 % light
+    length: 0.25
+    d: 0.2
+    cg: [0.125, 0, 0.005]
+
+  - name: sidescan_payload
+    kind: middle
+    description: "side-scan sonar payload; rho*V = 11.325 kg"
+    mass: 11.20            # 1.1 % light
+    length: 0.35
+    d: 0.2
+    cg: [0.175, 0, 0.006]
+
+  - name: acoustic_modem
+    kind: middle
+    description: "acoustic modem and USBL section; rho*V = 6.472 kg"
+    mass: 6.40             # 1.1 % light
+    length: 0.20
+    d: 0.2
+    cg: [0.10, 0, 0.004]
+
+  # --- tail: Myring tail c = 0.45 m cut at c_off = 0.045 m (length 0.405 m, end radius 16 mm for
+  # the propeller shaft), 20 deg half-angle. V = 7.033 L, rho*V = 7.244 kg, centroid xi 0.134 m.
+  - name: tail_finned
+    kind: tail
+    description: "tail cone with four fin servos and the thruster motor"
+    mass: 7.00             # 3.4 % light (free-flooding fairing around a dry motor can)
+    c: 0.45
+    c_off: 0.045
+    theta_t_deg: 20
+    d: 0.2
+    fins: starfish_fins
+    cg: [0.14, 0, 0.002]
+
+  # --- propeller: open-water curve of a small 3-blade AUV propeller, K_T = 0.4 - 0.3 J - 0.1 J^2
+  # (zero thrust at J = 1), K_Q = 0.06 - 0.04 J - 0.01 J^2; efficiency J K_T / (2 pi K_Q) = 0.48
+  # at J = 0.5. D = 0.15 m (75 % of the hull), w_t = 0.2 (behind a slender tail). At 1.5 m/s the
+  # hull's drag (~9 N with c_d ~ 0.25 on A_f = 0.0314 m^2) is met near J = 0.71, about 680 rpm,
+  # so max_rpm = 1500 leaves margin for acceleration and current; tau = 0.2 s for a small
+  # brushless motor and propeller inertia.
+  - name: prop_starfish
+    kind: propeller
+    description: "0.15 m three-blade propeller on a brushless DC motor"
+    mass: 0.45
+    volume: 0.0002         # hub and blades, m^3
+    diameter: 0.15
+    wake_fraction: 0.2
+    kt: [0.4, -0.3, -0.1]
+    kq: [0.06, -0.04, -0.01]
+    max_rpm: 1500
+    tau: 0.2
+    handedness: 1
+    position: 0.02         # disc 2 cm behind the tail's end face

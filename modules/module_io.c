@@ -1,0 +1,682 @@
+/* module_io.c — modules from YAML, catalogues, and module files that keep the essential data.
+ *
+ * One map per module:
+ *   name, kind (nose|middle|tail|propeller), description (opt), mass (kg, > 0)
+ *   nose:      a, a_off (default 0), n, d                    (m; MODEL.md §1)
+ *   middle:    length (= b), d
+ *   tail:      c, c_off (default 0), theta_t_deg, d, fins (inline map or a fin-set name)
+ *   propeller: diameter, wake_fraction, kt: [..], kq: [..]  (K_T, K_Q polynomials in J), or
+ *              x_prop (N), k_prop (N·m), rated_rpm; max_rpm, tau (s), handedness (±1),
+ *              position (ξ, default 0), length (default 0)
+ *   any:       cg: [xi, y, z], inertia: [Ixx, Iyy, Izz] or 9 numbers (kg·m², about the CG),
+ *              volume (m³)
+ *   saved:     essential: {rho, volume, length, diameter, ap, af, xi_b, S: [7], cg: [3],
+ *              inertia: [9], theta_t_rad, fin_*}: the computed data, taken as they are.
+ * A catalogue file: catalogue: NAME, source: text, water_density: kg/m³, fin_sets: [..],
+ * modules: [..].
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "shoal_modules.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define DEG_TO_RAD (M_PI / 180.0)
+#define RHO_DEFAULT 1030.0 /* kg/m³, sea water (Prestero 2001) */
+
+/* ---- catalogue --------------------------------------------------------------------------- */
+
+void shoal_catalogue_init(shoal_catalogue *c) { memset(c, 0, sizeof *c); }
+
+void shoal_catalogue_free(shoal_catalogue *c) {
+    if (!c) return;
+    free(c->mods);
+    free(c->fins);
+    shoal_catalogue_init(c);
+}
+
+const shoal_module *shoal_catalogue_find(const shoal_catalogue *c, const char *name) {
+    if (!c || !name) return NULL;
+    for (size_t i = 0; i < c->count; i++)
+        if (strcmp(c->mods[i].name, name) == 0) return &c->mods[i];
+    return NULL;
+}
+
+const shoal_fin_set *shoal_catalogue_find_fins(const shoal_catalogue *c, const char *name) {
+    if (!c || !name) return NULL;
+    for (size_t i = 0; i < c->nfins; i++)
+        if (strcmp(c->fins[i].name, name) == 0) return &c->fins[i];
+    return NULL;
+}
+
+/* ---- small parse helpers ----------------------------------------------------------------- */
+
+/* map[key] as a whole number in [lo, hi]. */
+static shoal_status get_int(const shoal_doc *doc, const shoal_node *map, const char *key,
+                            int required, int def, int lo, int hi, int *out, shoal_error *err) {
+    double v = 0;
+    int present = 0;
+    shoal_status st = shoal_doc_num(doc, map, key, required, def, SHOAL_INTERVAL, lo, hi, &v,
+                                    &present, err);
+    if (st) return st;
+    if (v != floor(v))
+        return shoal_doc_error(doc, shoal_node_get(map, key), err, SHOAL_ERR_RANGE,
+                               "field '%s': must be a whole number (got %g)", key, v);
+    *out = (int)v;
+    return SHOAL_OK;
+}
+
+/* ---- fin sets ---------------------------------------------------------------------------- */
+
+static shoal_status fins_from_node(const shoal_doc *doc, const shoal_node *map, shoal_fin_set *out,
+                                   shoal_error *err) {
+    static const char *const keys[] = {"name",       "count",         "area",      "span",
+                                       "taper",      "chord_mean",    "a_fin",     "r_mean",
+                                       "post",       "span_start",    "span_end",  "aspect_eff",
+                                       "cl_alpha",   "cdf",           "delta_max_deg",
+                                       "rate_max_deg_s", NULL};
+    shoal_fin_set f;
+    memset(&f, 0, sizeof f);
+    shoal_status st = shoal_doc_expect(doc, map, SHOAL_NODE_MAP, "fins", err);
+    if (!st) st = shoal_doc_check_keys(doc, map, keys, err);
+    char name[256] = {0};
+    if (!st) st = shoal_doc_str(doc, map, "name", 0, "", name, sizeof name, err);
+    if (st) return st;
+    if (strlen(name) >= SHOAL_NAME_MAX)
+        return shoal_doc_error(doc, shoal_node_get(map, "name"), err, SHOAL_ERR_RANGE,
+                               "field 'name': at most %d characters (got %zu)",
+                               SHOAL_NAME_MAX - 1, strlen(name));
+    memcpy(f.name, name, strlen(name));
+    double dmax_deg = 0, rate_deg = 0;
+    if (!st) st = get_int(doc, map, "count", 0, 4, 1, 8, &f.count, err);
+    if (!st) st = shoal_doc_num(doc, map, "area", 1, 0, SHOAL_POSITIVE, 0, 0, &f.area_m2, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "span", 1, 0, SHOAL_POSITIVE, 0, 0, &f.span_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "cdf", 0, 0, SHOAL_POSITIVE, 0, 0, &f.cdf, &f.cdf_given, err);
+    /* the taper is needed only for c_df = 0.1 + 0.7 t */
+    if (!st) st = shoal_doc_num(doc, map, "taper", !f.cdf_given, 0, SHOAL_INTERVAL, 0, 1, &f.taper, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "chord_mean", 0, 0, SHOAL_POSITIVE, 0, 0, &f.chord_mean_m, NULL, err);
+    if (!st && !(f.chord_mean_m > 0)) f.chord_mean_m = f.area_m2 / f.span_m;
+    if (!st) st = shoal_doc_num(doc, map, "a_fin", 1, 0, SHOAL_POSITIVE, 0, 0, &f.a_fin_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "r_mean", 1, 0, SHOAL_POSITIVE, 0, 0, &f.r_mean_m, NULL, err);
+    if (!st && !(f.r_mean_m < f.a_fin_m))
+        st = shoal_doc_error(doc, shoal_node_get(map, "r_mean"), err, SHOAL_ERR_RANGE,
+                             "field 'r_mean': must be below the fin tip a_fin = %g m (got %g m)",
+                             f.a_fin_m, f.r_mean_m);
+    if (!st) st = shoal_doc_num(doc, map, "post", 1, 0, SHOAL_NONNEG, 0, 0, &f.xi_post_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "span_start", 1, 0, SHOAL_NONNEG, 0, 0, &f.xi_f1_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "span_end", 1, 0, SHOAL_POSITIVE, 0, 0, &f.xi_f2_m, NULL, err);
+    if (!st && !(f.xi_f2_m > f.xi_f1_m))
+        st = shoal_doc_error(doc, shoal_node_get(map, "span_end"), err, SHOAL_ERR_RANGE,
+                             "field 'span_end': must be aft of span_start = %g m (got %g m)",
+                             f.xi_f1_m, f.xi_f2_m);
+    if (!st) st = shoal_doc_num(doc, map, "cl_alpha", 0, 0, SHOAL_POSITIVE, 0, 0, &f.cl_alpha_per_rad, &f.cl_alpha_given, err);
+    /* AR_e is needed only for Hoerner's C_Lα */
+    if (!st) st = shoal_doc_num(doc, map, "aspect_eff", !f.cl_alpha_given, 0, SHOAL_POSITIVE, 0, 0, &f.aspect_eff, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "delta_max_deg", 1, 0, SHOAL_INTERVAL, 0, 90, &dmax_deg, NULL, err);
+    if (!st && !(dmax_deg > 0))
+        st = shoal_doc_error(doc, shoal_node_get(map, "delta_max_deg"), err, SHOAL_ERR_RANGE,
+                             "field 'delta_max_deg': must be > 0 deg (got %g)", dmax_deg);
+    if (!st) st = shoal_doc_num(doc, map, "rate_max_deg_s", 1, 0, SHOAL_POSITIVE, 0, 0, &rate_deg, NULL, err);
+    if (st) return st;
+    f.delta_max_rad = dmax_deg * DEG_TO_RAD;
+    f.rate_max_rad_s = rate_deg * DEG_TO_RAD;
+    shoal_fin_set_derive(&f);
+    *out = f;
+    return SHOAL_OK;
+}
+
+/* ---- modules ----------------------------------------------------------------------------- */
+
+static const char *const nose_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
+                                        "volume", "essential", "a", "a_off", "n", "d", NULL};
+static const char *const middle_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
+                                          "volume", "essential", "length", "d", NULL};
+static const char *const tail_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
+                                        "volume", "essential", "c", "c_off", "theta_t_deg", "d",
+                                        "fins", NULL};
+static const char *const prop_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
+                                        "volume", "essential", "length", "diameter",
+                                        "wake_fraction", "kt", "kq", "x_prop", "k_prop",
+                                        "rated_rpm", "max_rpm", "tau", "handedness", "position",
+                                        NULL};
+
+static shoal_status parse_kind(const shoal_doc *doc, const shoal_node *map, shoal_module_kind *k,
+                               shoal_error *err) {
+    char buf[64] = {0};
+    shoal_status st = shoal_doc_str(doc, map, "kind", 1, "", buf, sizeof buf, err);
+    if (st) return st;
+    static const shoal_module_kind all[] = {SHOAL_MODULE_NOSE, SHOAL_MODULE_MIDDLE,
+                                            SHOAL_MODULE_TAIL, SHOAL_MODULE_PROPELLER};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+        if (strcmp(buf, shoal_module_kind_name(all[i])) == 0) {
+            *k = all[i];
+            return SHOAL_OK;
+        }
+    return shoal_doc_error(doc, shoal_node_get(map, "kind"), err, SHOAL_ERR_UNKNOWN,
+                           "field 'kind': unknown module kind '%s' (nose, middle, tail or "
+                           "propeller)", buf);
+}
+
+static shoal_status parse_nose(const shoal_doc *doc, const shoal_node *map, shoal_profile *p,
+                               shoal_error *err) {
+    shoal_status st = shoal_doc_num(doc, map, "a", 1, 0, SHOAL_POSITIVE, 0, 0, &p->a_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "a_off", 0, 0, SHOAL_NONNEG, 0, 0, &p->a_off_m, NULL, err);
+    if (!st && !(p->a_off_m < p->a_m))
+        st = shoal_doc_error(doc, shoal_node_get(map, "a_off"), err, SHOAL_ERR_RANGE,
+                             "field 'a_off': must be shorter than a = %g m (got %g m)", p->a_m,
+                             p->a_off_m);
+    if (!st) st = shoal_doc_num(doc, map, "n", 1, 0, SHOAL_POSITIVE, 0, 0, &p->n, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "d", 1, 0, SHOAL_POSITIVE, 0, 0, &p->d_m, NULL, err);
+    return st;
+}
+
+static shoal_status parse_tail(const shoal_doc *doc, const shoal_node *map,
+                               const shoal_catalogue *cat, shoal_module *m, shoal_error *err) {
+    shoal_profile *p = &m->profile;
+    double th_deg = 0;
+    shoal_status st = shoal_doc_num(doc, map, "c", 1, 0, SHOAL_POSITIVE, 0, 0, &p->c_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "c_off", 0, 0, SHOAL_NONNEG, 0, 0, &p->c_off_m, NULL, err);
+    if (!st && !(p->c_off_m < p->c_m))
+        st = shoal_doc_error(doc, shoal_node_get(map, "c_off"), err, SHOAL_ERR_RANGE,
+                             "field 'c_off': must be shorter than c = %g m (got %g m)", p->c_m,
+                             p->c_off_m);
+    if (!st) st = shoal_doc_num(doc, map, "theta_t_deg", 1, 0, SHOAL_INTERVAL, 0, 89, &th_deg, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "d", 1, 0, SHOAL_POSITIVE, 0, 0, &p->d_m, NULL, err);
+    if (st) return st;
+    p->theta_t_rad = th_deg * DEG_TO_RAD;
+
+    /* The cubic (4.2) is R = d/2·(1 − u)²(1 + 2u) + tanθ_t·ξ²(c − ξ)/c², u = ξ/c: never negative
+     * for θ_t ≥ 0, but for tanθ_t > 3d/(2c) it bulges beyond the hull radius behind the tail's
+     * front face (R'' > 0 at ξ = 0), which is no tail. Sample it (a cubic, two turning points). */
+    const double c = p->c_m, d = p->d_m, t = tan(p->theta_t_rad), L = c - p->c_off_m;
+    for (int i = 1; i <= 200; i++) {
+        double xi = L * i / 200.0;
+        double r = 0.5 * d - (3 * d / (2 * c * c) - t / c) * xi * xi +
+                   (d / (c * c * c) - t / (c * c)) * xi * xi * xi;
+        if (r > 0.5 * d * (1 + 1e-12))
+            return shoal_doc_error(doc, shoal_node_get(map, "theta_t_deg"), err, SHOAL_ERR_RANGE,
+                                   "field 'theta_t_deg': the tail bulges beyond d/2 (R = %.4g m at "
+                                   "xi = %.4g m); tan(theta_t) must be <= 3d/(2c) = %.4g "
+                                   "(got %g deg)", r, xi, 1.5 * d / c, th_deg);
+    }
+
+    const shoal_node *fn = shoal_node_get(map, "fins");
+    if (!fn)
+        return shoal_doc_error(doc, map, err, SHOAL_ERR_INVALID,
+                               "field 'fins': tail '%s' has no fins (an inline fin map or the "
+                               "name of a fin set is required)", m->name);
+    if (shoal_node_kind(fn) == SHOAL_NODE_SCALAR) {
+        const shoal_fin_set *fs = shoal_catalogue_find_fins(cat, shoal_node_text(fn));
+        if (!fs)
+            return shoal_doc_error(doc, fn, err, SHOAL_ERR_UNKNOWN,
+                                   "field 'fins': unknown fin set '%s'%s", shoal_node_text(fn),
+                                   cat ? "" : " (no catalogue)");
+        m->fins = *fs;
+    } else {
+        st = fins_from_node(doc, fn, &m->fins, err);
+        if (st) return st;
+    }
+    m->has_fins = 1;
+    const shoal_fin_set *f = &m->fins;
+    if (f->xi_post_m > L || f->xi_f2_m > L)
+        return shoal_doc_error(doc, fn, err, SHOAL_ERR_RANGE,
+                               "field 'fins': post %g m and span end %g m must lie within the "
+                               "tail, xi 0..%g m", f->xi_post_m, f->xi_f2_m, L);
+    return SHOAL_OK;
+}
+
+static shoal_status parse_prop(const shoal_doc *doc, const shoal_node *map, shoal_module *m,
+                               shoal_error *err) {
+    shoal_propeller *p = &m->prop;
+    const int poly = shoal_node_get(map, "kt") || shoal_node_get(map, "kq");
+    const int rated = shoal_node_get(map, "x_prop") || shoal_node_get(map, "k_prop") ||
+                      shoal_node_get(map, "rated_rpm");
+    if (poly == rated)
+        return shoal_doc_error(doc, map, err, SHOAL_ERR_INVALID,
+                               "propeller '%s': give either kt and kq (K_T(J), K_Q(J)) or x_prop, "
+                               "k_prop and rated_rpm, %s", m->name,
+                               poly ? "not both" : "none is given");
+    size_t nkt = 0, nkq = 0;
+    shoal_status st = SHOAL_OK;
+    /* the diameter enters J and K_T/K_Q scaling; Prestero's rated form does not need it */
+    st = shoal_doc_num(doc, map, "diameter", poly, 0, SHOAL_POSITIVE, 0, 0, &p->diameter_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "wake_fraction", poly, 0, SHOAL_INTERVAL, 0, 0.9, &p->wake_fraction, NULL, err);
+    if (poly) {
+        if (!st) st = shoal_doc_num_list(doc, map, "kt", 1, 0, SHOAL_POLY_MAX, p->kt, &nkt, err);
+        if (!st) st = shoal_doc_num_list(doc, map, "kq", 1, 0, SHOAL_POLY_MAX, p->kq, &nkq, err);
+        p->nkt = (int)nkt;
+        p->nkq = (int)nkq;
+    } else {
+        p->rated = 1;
+        if (!st) st = shoal_doc_num(doc, map, "x_prop", 1, 0, SHOAL_ANY, 0, 0, &p->x_prop_N, NULL, err);
+        if (!st) st = shoal_doc_num(doc, map, "k_prop", 1, 0, SHOAL_ANY, 0, 0, &p->k_prop_Nm, NULL, err);
+        if (!st) st = shoal_doc_num(doc, map, "rated_rpm", 1, 0, SHOAL_POSITIVE, 0, 0, &p->rated_rpm, NULL, err);
+    }
+    if (!st) st = shoal_doc_num(doc, map, "max_rpm", 1, 0, SHOAL_POSITIVE, 0, 0, &p->max_rpm, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "tau", 1, 0, SHOAL_NONNEG, 0, 0, &p->tau_s, NULL, err);
+    if (!st) st = get_int(doc, map, "handedness", 0, 1, -1, 1, &p->handedness, err);
+    if (!st && p->handedness == 0)
+        st = shoal_doc_error(doc, shoal_node_get(map, "handedness"), err, SHOAL_ERR_RANGE,
+                             "field 'handedness': +1 (right-handed) or -1 (got 0)");
+    if (!st) st = shoal_doc_num(doc, map, "position", 0, 0, SHOAL_NONNEG, 0, 0, &p->xi_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, map, "length", 0, 0, SHOAL_NONNEG, 0, 0, &m->length_m, NULL, err);
+    if (st) return st;
+    m->has_prop = 1;
+    return SHOAL_OK;
+}
+
+/* cg: [xi, y, z]; inertia: 3 (diagonal) or 9 (row-major, symmetric) numbers; volume. */
+static shoal_status parse_given(const shoal_doc *doc, const shoal_node *map, shoal_module *m,
+                                shoal_error *err) {
+    shoal_status st = SHOAL_OK;
+    if (shoal_node_get(map, "cg")) {
+        st = shoal_doc_num_list(doc, map, "cg", 1, 3, 3, m->cg_m, NULL, err);
+        if (st) return st;
+        m->cg_given = 1;
+    }
+    const shoal_node *in = shoal_node_get(map, "inertia");
+    if (in) {
+        double v[9] = {0};
+        size_t got = 0;
+        st = shoal_doc_num_list(doc, map, "inertia", 1, 0, 9, v, &got, err);
+        if (st) return st;
+        if (got != 3 && got != 9)
+            return shoal_doc_error(doc, in, err, SHOAL_ERR_RANGE,
+                                   "field 'inertia': 3 numbers (Ixx, Iyy, Izz) or 9 (the 3x3 "
+                                   "tensor) (got %zu)", got);
+        double I[9] = {0};
+        if (got == 3) {
+            I[0] = v[0];
+            I[4] = v[1];
+            I[8] = v[2];
+        } else {
+            memcpy(I, v, sizeof I);
+        }
+        double scale = fmax(fabs(I[0]), fmax(fabs(I[4]), fabs(I[8])));
+        for (int i = 0; i < 3; i++) {
+            if (!(I[4 * i] > 0))
+                return shoal_doc_error(doc, in, err, SHOAL_ERR_RANGE,
+                                       "field 'inertia': diagonal entries must be > 0 kg*m^2 "
+                                       "(got %g)", I[4 * i]);
+            for (int j = i + 1; j < 3; j++)
+                if (fabs(I[3 * i + j] - I[3 * j + i]) > 1e-12 * scale)
+                    return shoal_doc_error(doc, in, err, SHOAL_ERR_RANGE,
+                                           "field 'inertia': the tensor must be symmetric "
+                                           "(got I%d%d = %g, I%d%d = %g)", i + 1, j + 1,
+                                           I[3 * i + j], j + 1, i + 1, I[3 * j + i]);
+        }
+        memcpy(m->inertia_kgm2, I, sizeof I);
+        m->inertia_given = 1;
+    }
+    if (shoal_node_get(map, "volume")) {
+        st = shoal_doc_num(doc, map, "volume", 1, 0,
+                           m->kind == SHOAL_MODULE_PROPELLER ? SHOAL_NONNEG : SHOAL_POSITIVE, 0, 0,
+                           &m->volume_m3, NULL, err);
+        if (st) return st;
+        m->volume_given = 1;
+    }
+    return SHOAL_OK;
+}
+
+/* essential: the data shoal_module_save wrote, taken as they are (no recomputation). */
+static shoal_status parse_essential(const shoal_doc *doc, const shoal_node *es, shoal_module *m,
+                                    shoal_error *err) {
+    static const char *const keys[] = {"rho", "volume", "length", "diameter", "ap", "af", "xi_b",
+                                       "S", "cg", "inertia", "theta_t_rad", "fin_delta_max_rad",
+                                       "fin_rate_max_rad_s", "fin_cl_alpha", "fin_cdf", NULL};
+    shoal_status st = shoal_doc_expect(doc, es, SHOAL_NODE_MAP, "essential", err);
+    if (!st) st = shoal_doc_check_keys(doc, es, keys, err);
+    if (!st) st = shoal_doc_num(doc, es, "rho", 1, 0, SHOAL_POSITIVE, 0, 0, &m->rho_kg_m3, NULL, err);
+    if (!st) st = shoal_doc_num(doc, es, "volume", 1, 0, SHOAL_NONNEG, 0, 0, &m->volume_m3, NULL, err);
+    if (!st) st = shoal_doc_num(doc, es, "length", 1, 0, SHOAL_NONNEG, 0, 0, &m->length_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, es, "diameter", 1, 0, SHOAL_NONNEG, 0, 0, &m->diameter_m, NULL, err);
+    if (!st) st = shoal_doc_num(doc, es, "ap", 1, 0, SHOAL_NONNEG, 0, 0, &m->ap_m2, NULL, err);
+    if (!st) st = shoal_doc_num(doc, es, "af", 1, 0, SHOAL_NONNEG, 0, 0, &m->af_m2, NULL, err);
+    if (!st) st = shoal_doc_num(doc, es, "xi_b", 1, 0, SHOAL_ANY, 0, 0, &m->xi_b_m, NULL, err);
+    if (!st) st = shoal_doc_num_list(doc, es, "S", 1, 7, 7, m->S, NULL, err);
+    if (!st) st = shoal_doc_num_list(doc, es, "cg", 1, 3, 3, m->cg_m, NULL, err);
+    if (!st) st = shoal_doc_num_list(doc, es, "inertia", 1, 9, 9, m->inertia_kgm2, NULL, err);
+    if (!st && m->kind == SHOAL_MODULE_TAIL)
+        st = shoal_doc_num(doc, es, "theta_t_rad", 1, 0, SHOAL_NONNEG, 0, 0, &m->profile.theta_t_rad, NULL, err);
+    if (!st && m->has_fins) {
+        shoal_fin_set *f = &m->fins;
+        st = shoal_doc_num(doc, es, "fin_delta_max_rad", 1, 0, SHOAL_POSITIVE, 0, 0, &f->delta_max_rad, NULL, err);
+        if (!st) st = shoal_doc_num(doc, es, "fin_rate_max_rad_s", 1, 0, SHOAL_POSITIVE, 0, 0, &f->rate_max_rad_s, NULL, err);
+        if (!st) st = shoal_doc_num(doc, es, "fin_cl_alpha", 1, 0, SHOAL_NONNEG, 0, 0, &f->cl_alpha_per_rad, NULL, err);
+        if (!st) st = shoal_doc_num(doc, es, "fin_cdf", 1, 0, SHOAL_NONNEG, 0, 0, &f->cdf, NULL, err);
+    }
+    return st;
+}
+
+static shoal_status module_parse(const shoal_doc *doc, const shoal_node *map,
+                                 const shoal_catalogue *cat, double rho, shoal_module *out,
+                                 shoal_error *err) {
+    shoal_module m;
+    memset(&m, 0, sizeof m);
+    shoal_status st = shoal_doc_expect(doc, map, SHOAL_NODE_MAP, "module", err);
+    if (!st) st = parse_kind(doc, map, &m.kind, err);
+    if (st) return st;
+    const char *const *keys = m.kind == SHOAL_MODULE_NOSE     ? nose_keys
+                              : m.kind == SHOAL_MODULE_MIDDLE ? middle_keys
+                              : m.kind == SHOAL_MODULE_TAIL   ? tail_keys
+                                                              : prop_keys;
+    st = shoal_doc_check_keys(doc, map, keys, err);
+    char name[256] = {0};
+    if (!st) st = shoal_doc_str(doc, map, "name", 1, "", name, sizeof name, err);
+    if (st) return st;
+    if (!name[0] || strlen(name) >= SHOAL_NAME_MAX)
+        return shoal_doc_error(doc, shoal_node_get(map, "name"), err, SHOAL_ERR_RANGE,
+                               "field 'name': 1 to %d characters (got %zu)", SHOAL_NAME_MAX - 1,
+                               strlen(name));
+    memcpy(m.name, name, strlen(name));
+    char desc[sizeof m.description] = {0};
+    st = shoal_doc_str(doc, map, "description", 0, "", desc, sizeof desc, err);
+    if (st) return st;
+    memcpy(m.description, desc, sizeof desc);
+    m.description[sizeof m.description - 1] = 0;
+    st = shoal_doc_num(doc, map, "mass", 1, 0, SHOAL_POSITIVE, 0, 0, &m.mass_kg, NULL, err);
+    if (st) return st;
+
+    switch (m.kind) {
+    case SHOAL_MODULE_NOSE: st = parse_nose(doc, map, &m.profile, err); break;
+    case SHOAL_MODULE_MIDDLE:
+        st = shoal_doc_num(doc, map, "length", 1, 0, SHOAL_POSITIVE, 0, 0, &m.profile.b_m, NULL, err);
+        if (!st) st = shoal_doc_num(doc, map, "d", 1, 0, SHOAL_POSITIVE, 0, 0, &m.profile.d_m, NULL, err);
+        break;
+    case SHOAL_MODULE_TAIL: st = parse_tail(doc, map, cat, &m, err); break;
+    case SHOAL_MODULE_PROPELLER: st = parse_prop(doc, map, &m, err); break;
+    }
+    if (!st) st = parse_given(doc, map, &m, err);
+    if (st) return st;
+
+    const shoal_node *es = shoal_node_get(map, "essential");
+    if (es) {
+        st = parse_essential(doc, es, &m, err);
+        if (st) return st;
+    } else {
+        m.rho_kg_m3 = rho;
+        shoal_error e2;
+        memset(&e2, 0, sizeof e2);
+        st = shoal_module_compute(&m, &e2);
+        if (st) return shoal_doc_error(doc, map, err, st, "%s", e2.msg);
+    }
+    *out = m;
+    return SHOAL_OK;
+}
+
+shoal_status shoal_module_from_node(const shoal_doc *doc, const shoal_node *map,
+                                    const shoal_catalogue *cat, shoal_module *out,
+                                    shoal_error *err) {
+    return module_parse(doc, map, cat, RHO_DEFAULT, out, err);
+}
+
+/* ---- catalogue files --------------------------------------------------------------------- */
+
+static int grow(void **p, size_t *cap, size_t need, size_t elem) {
+    if (need <= *cap) return 0;
+    size_t n = *cap ? *cap * 2 : 8;
+    while (n < need) n *= 2;
+    void *q = realloc(*p, n * elem);
+    if (!q) return -1;
+    *p = q;
+    *cap = n;
+    return 0;
+}
+
+static shoal_status catalogue_add(shoal_catalogue *c, const shoal_doc *doc,
+                                  const shoal_node *root, shoal_error *err) {
+    static const char *const keys[] = {"catalogue", "source", "water_density", "fin_sets",
+                                       "modules", NULL};
+    char name[256] = {0}, source[2048] = {0};
+    double rho = RHO_DEFAULT;
+    shoal_status st = shoal_doc_expect(doc, root, SHOAL_NODE_MAP, "catalogue file", err);
+    if (!st) st = shoal_doc_check_keys(doc, root, keys, err);
+    if (!st) st = shoal_doc_str(doc, root, "catalogue", 1, "", name, sizeof name, err);
+    if (!st) st = shoal_doc_str(doc, root, "source", 0, "", source, sizeof source, err);
+    if (!st) st = shoal_doc_num(doc, root, "water_density", 0, RHO_DEFAULT, SHOAL_INTERVAL, 950, 1100, &rho, NULL, err);
+    if (st) return st;
+
+    const shoal_node *fs = shoal_node_get(root, "fin_sets");
+    if (fs) {
+        st = shoal_doc_expect(doc, fs, SHOAL_NODE_SEQ, "fin_sets", err);
+        if (st) return st;
+        for (size_t i = 0; i < shoal_node_size(fs); i++) {
+            const shoal_node *it = shoal_node_at(fs, i);
+            shoal_fin_set f;
+            st = fins_from_node(doc, it, &f, err);
+            if (st) return st;
+            if (!f.name[0])
+                return shoal_doc_error(doc, it, err, SHOAL_ERR_MISSING,
+                                       "field 'name': a fin set in fin_sets needs a name");
+            if (shoal_catalogue_find_fins(c, f.name))
+                return shoal_doc_error(doc, shoal_node_get(it, "name"), err, SHOAL_ERR_INVALID,
+                                       "field 'name': fin set '%s' is defined twice", f.name);
+            if (grow((void **)&c->fins, &c->capfins, c->nfins + 1, sizeof *c->fins))
+                return shoal_error_set(err, SHOAL_ERR_NOMEM, shoal_doc_name(doc), 0, 0,
+                                       "out of memory");
+            c->fins[c->nfins++] = f;
+        }
+    }
+
+    const shoal_node *mods = shoal_node_get(root, "modules");
+    if (!mods)
+        return shoal_doc_error(doc, root, err, SHOAL_ERR_MISSING,
+                               "field 'modules': a catalogue needs a list of modules");
+    st = shoal_doc_expect(doc, mods, SHOAL_NODE_SEQ, "modules", err);
+    if (st) return st;
+    for (size_t i = 0; i < shoal_node_size(mods); i++) {
+        const shoal_node *it = shoal_node_at(mods, i);
+        shoal_module m;
+        st = module_parse(doc, it, c, rho, &m, err);
+        if (st) return st;
+        if (shoal_catalogue_find(c, m.name))
+            return shoal_doc_error(doc, shoal_node_get(it, "name"), err, SHOAL_ERR_INVALID,
+                                   "field 'name': module '%s' is defined twice", m.name);
+        if (grow((void **)&c->mods, &c->cap, c->count + 1, sizeof *c->mods))
+            return shoal_error_set(err, SHOAL_ERR_NOMEM, shoal_doc_name(doc), 0, 0,
+                                   "out of memory");
+        c->mods[c->count++] = m;
+    }
+    return SHOAL_OK;
+}
+
+shoal_status shoal_catalogue_load(shoal_catalogue *c, const char *path, shoal_error *err) {
+    shoal_doc *doc = NULL;
+    shoal_status st = shoal_doc_load(path, &doc, err);
+    if (st) return st;
+    /* On failure drop what this file added: the catalogue is as it was (STYLE.md §6). */
+    size_t count0 = c->count, nfins0 = c->nfins;
+    st = catalogue_add(c, doc, shoal_doc_root(doc), err);
+    if (st) {
+        c->count = count0;
+        c->nfins = nfins0;
+    }
+    shoal_doc_free(doc);
+    return st;
+}
+
+/* ---- module files ------------------------------------------------------------------------ */
+
+typedef struct sbuf {
+    char *p;
+    size_t len, cap;
+    int failed;
+} sbuf;
+
+static void sb_printf(sbuf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void sb_printf(sbuf *b, const char *fmt, ...) {
+    if (b->failed) return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->failed = 1;
+            return;
+        }
+        if (b->p && b->len + (size_t)n < b->cap) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t ncap = b->cap ? b->cap : 4096;
+        while (ncap <= b->len + (size_t)n) ncap *= 2;
+        char *q = realloc(b->p, ncap);
+        if (!q) {
+            b->failed = 1;
+            return;
+        }
+        b->p = q;
+        b->cap = ncap;
+    }
+}
+
+/* %.17g round-trips every double; the decimal point is forced to '.' whatever the locale. */
+static const char *num(char *buf, size_t n, double v) {
+    snprintf(buf, n, "%.17g", v);
+    for (char *s = buf; *s; s++)
+        if (*s == ',') *s = '.';
+    return buf;
+}
+
+static void sb_key_num(sbuf *b, const char *indent, const char *key, double v) {
+    char t[40];
+    sb_printf(b, "%s%s: %s\n", indent, key, num(t, sizeof t, v));
+}
+
+static void sb_key_list(sbuf *b, const char *indent, const char *key, const double *v, int n) {
+    char t[40];
+    sb_printf(b, "%s%s: [", indent, key);
+    for (int i = 0; i < n; i++) sb_printf(b, "%s%s", i ? ", " : "", num(t, sizeof t, v[i]));
+    sb_printf(b, "]\n");
+}
+
+/* A double-quoted YAML scalar: backslash and quote escaped, control characters dropped. */
+static void sb_key_str(sbuf *b, const char *indent, const char *key, const char *s) {
+    sb_printf(b, "%s%s: \"", indent, key);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\')
+            sb_printf(b, "\\%c", ch);
+        else if (ch >= 0x20)
+            sb_printf(b, "%c", ch);
+    }
+    sb_printf(b, "\"\n");
+}
+
+shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_error *err) {
+    sbuf b = {0};
+    const shoal_profile *p = &m->profile;
+    sb_printf(&b, "# shoal module file. 'essential' holds the data shoal computed from the "
+                  "geometry;\n# loading this file takes them as they are (MODEL.md 2).\n");
+    sb_key_str(&b, "", "name", m->name);
+    sb_printf(&b, "kind: %s\n", shoal_module_kind_name(m->kind));
+    if (m->description[0]) sb_key_str(&b, "", "description", m->description);
+    sb_key_num(&b, "", "mass", m->mass_kg);
+    switch (m->kind) {
+    case SHOAL_MODULE_NOSE:
+        sb_key_num(&b, "", "a", p->a_m);
+        sb_key_num(&b, "", "a_off", p->a_off_m);
+        sb_key_num(&b, "", "n", p->n);
+        sb_key_num(&b, "", "d", p->d_m);
+        break;
+    case SHOAL_MODULE_MIDDLE:
+        sb_key_num(&b, "", "length", p->b_m);
+        sb_key_num(&b, "", "d", p->d_m);
+        break;
+    case SHOAL_MODULE_TAIL:
+        sb_key_num(&b, "", "c", p->c_m);
+        sb_key_num(&b, "", "c_off", p->c_off_m);
+        sb_key_num(&b, "", "theta_t_deg", p->theta_t_rad / DEG_TO_RAD);
+        sb_key_num(&b, "", "d", p->d_m);
+        break;
+    case SHOAL_MODULE_PROPELLER: {
+        const shoal_propeller *q = &m->prop;
+        sb_key_num(&b, "", "length", m->length_m);
+        if (q->diameter_m > 0) sb_key_num(&b, "", "diameter", q->diameter_m);
+        sb_key_num(&b, "", "wake_fraction", q->wake_fraction);
+        if (q->rated) {
+            sb_key_num(&b, "", "x_prop", q->x_prop_N);
+            sb_key_num(&b, "", "k_prop", q->k_prop_Nm);
+            sb_key_num(&b, "", "rated_rpm", q->rated_rpm);
+        } else {
+            sb_key_list(&b, "", "kt", q->kt, q->nkt);
+            sb_key_list(&b, "", "kq", q->kq, q->nkq);
+        }
+        sb_key_num(&b, "", "max_rpm", q->max_rpm);
+        sb_key_num(&b, "", "tau", q->tau_s);
+        sb_printf(&b, "handedness: %d\n", q->handedness);
+        sb_key_num(&b, "", "position", q->xi_m);
+        break;
+    }
+    }
+    if (m->has_fins) {
+        const shoal_fin_set *f = &m->fins;
+        sb_printf(&b, "fins:\n");
+        if (f->name[0]) sb_key_str(&b, "  ", "name", f->name);
+        sb_printf(&b, "  count: %d\n", f->count);
+        sb_key_num(&b, "  ", "area", f->area_m2);
+        sb_key_num(&b, "  ", "span", f->span_m);
+        sb_key_num(&b, "  ", "taper", f->taper);
+        sb_key_num(&b, "  ", "chord_mean", f->chord_mean_m);
+        sb_key_num(&b, "  ", "a_fin", f->a_fin_m);
+        sb_key_num(&b, "  ", "r_mean", f->r_mean_m);
+        sb_key_num(&b, "  ", "post", f->xi_post_m);
+        sb_key_num(&b, "  ", "span_start", f->xi_f1_m);
+        sb_key_num(&b, "  ", "span_end", f->xi_f2_m);
+        sb_key_num(&b, "  ", "aspect_eff", f->aspect_eff);
+        if (f->cl_alpha_given) sb_key_num(&b, "  ", "cl_alpha", f->cl_alpha_per_rad);
+        if (f->cdf_given) sb_key_num(&b, "  ", "cdf", f->cdf);
+        sb_key_num(&b, "  ", "delta_max_deg", f->delta_max_rad / DEG_TO_RAD);
+        sb_key_num(&b, "  ", "rate_max_deg_s", f->rate_max_rad_s / DEG_TO_RAD);
+    }
+    if (m->cg_given) sb_key_list(&b, "", "cg", m->cg_m, 3);
+    if (m->inertia_given) sb_key_list(&b, "", "inertia", m->inertia_kgm2, 9);
+    if (m->volume_given) sb_key_num(&b, "", "volume", m->volume_m3);
+    sb_printf(&b, "essential:\n");
+    sb_key_num(&b, "  ", "rho", m->rho_kg_m3);
+    sb_key_num(&b, "  ", "volume", m->volume_m3);
+    sb_key_num(&b, "  ", "length", m->length_m);
+    sb_key_num(&b, "  ", "diameter", m->diameter_m);
+    sb_key_num(&b, "  ", "ap", m->ap_m2);
+    sb_key_num(&b, "  ", "af", m->af_m2);
+    sb_key_num(&b, "  ", "xi_b", m->xi_b_m);
+    sb_key_list(&b, "  ", "S", m->S, 7);
+    sb_key_list(&b, "  ", "cg", m->cg_m, 3);
+    sb_key_list(&b, "  ", "inertia", m->inertia_kgm2, 9);
+    /* angles exactly as held (the degree fields above round-trip only to the last bit) */
+    if (m->kind == SHOAL_MODULE_TAIL) sb_key_num(&b, "  ", "theta_t_rad", p->theta_t_rad);
+    if (m->has_fins) {
+        sb_key_num(&b, "  ", "fin_delta_max_rad", m->fins.delta_max_rad);
+        sb_key_num(&b, "  ", "fin_rate_max_rad_s", m->fins.rate_max_rad_s);
+        sb_key_num(&b, "  ", "fin_cl_alpha", m->fins.cl_alpha_per_rad);
+        sb_key_num(&b, "  ", "fin_cdf", m->fins.cdf);
+    }
+    shoal_status st;
+    if (b.failed)
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory writing module '%s'",
+                             m->name);
+    else
+        st = shoal_write_file_atomic(path, b.p, b.len, err);
+    free(b.p);
+    return st;
+}
+
+shoal_status shoal_module_load(const char *path, shoal_module *out, shoal_error *err) {
+    shoal_doc *doc = NULL;
+    shoal_status st = shoal_doc_load(path, &doc, err);
+    if (st) return st;
+    st = module_parse(doc, shoal_doc_root(doc), NULL, RHO_DEFAULT, out, err);
+    shoal_doc_free(doc);
+    return st;
+}
