@@ -40,6 +40,23 @@ static inline void ctrl_remus(shoal_vehicle *v) {
     v->has_fins = 1;
     v->x_fin_m = -0.638;
     v->delta_max_rad = 13.6 * 3.14159265358979323846 / 180.0;
+    /* Propeller in Prestero's rated form (sec. 4.6): X_prop = 3.86 N, K_prop = −0.543 N·m at
+     * 1500 rpm. max_rpm is not published; 3000 rpm (4× the rated thrust) is this test's choice. */
+    v->nprop = 1;
+    v->prop[0].rated = 1;
+    v->prop[0].x_prop_N = 3.86;
+    v->prop[0].k_prop_Nm = -0.543;
+    v->prop[0].rated_rpm = 1500.0;
+    v->prop[0].max_rpm = 3000.0;
+    v->prop[0].handedness = 1;
+    v->x_prop_m[0] = -0.721;
+}
+
+/* The mass matrix M_RB + M_A and its inverse, from the fields above (after any variant has
+ * changed them): the dynamics needs them, the simplified subsystems do not. */
+static inline int ctrl_finish(shoal_vehicle *v) {
+    shoal_error err;
+    return shoal_vehicle_mass_matrix(v, &err) == SHOAL_OK;
 }
 
 /* Variants that stress the LQR property |K| = 1 on z and ψ "for any vehicle": numbers invented
