@@ -4,7 +4,9 @@
  *   vehicle: remus100                      # name
  *   description: text                      # optional
  *   catalogue: ../modules/catalogue/x.yaml # or a list; relative to this file
- *   modules: [nose_a, {name: ..., kind: middle, ...}, tail_b, prop_c]   # nose to tail
+ *   modules: [nose_a, {name: ..., kind: middle, ...}, {file: saved/tail_b.yaml}, prop_c]
+ *                                          # nose to tail: a catalogue name, an inline module,
+ *                                          # or a module file written by --save-modules
  *   water_density: 1030                    # kg/m³
  *   gravity: 9.81                          # m/s²
  *   k_cf: 10                               # crossflow calibration (MODEL.md §5)
@@ -180,6 +182,16 @@ shoal_status shoal_vehicle_def_from_node(const shoal_doc *doc, const shoal_node 
                 goto fail;
             }
             *m = *found;
+        } else if (shoal_node_kind(it) == SHOAL_NODE_MAP && shoal_node_get(it, "file")) {
+            /* A saved module: its essential data are loaded, not recomputed. */
+            static const char *const fkeys[] = {"file", NULL};
+            char rel[512], path[1024];
+            st = shoal_doc_check_keys(doc, it, fkeys, err);
+            if (!st) st = shoal_doc_str(doc, it, "file", 1, NULL, rel, sizeof rel, err);
+            if (st) goto fail;
+            join_path(path, sizeof path, base_dir, rel);
+            st = shoal_module_load(path, m, err);
+            if (st) goto fail;
         } else if (shoal_node_kind(it) == SHOAL_NODE_MAP) {
             st = shoal_module_from_node(doc, it, &cat, m, err);
             if (st) goto fail;
