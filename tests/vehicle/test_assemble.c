@@ -214,6 +214,26 @@ static void test_invalid_order(void) {
     CHECK(strstr(err.msg, "fins") != NULL, "message names the fins");
 }
 
+/* Hydrostatics at φ = 30° (5.21), hand-derived: with x_G = y_G = 0, K = −z_G W sin φ cos θ
+ * = −0.0196 · 299 · 0.5 = −2.9302 N·m, and Y = (W − B) cos θ sin φ = −7 · 0.5 = −3.5 N. The
+ * assembled vehicle's derivative at rest, multiplied back by its mass matrix, gives τ. */
+static void test_hydrostatics_heeled(void) {
+    double x[SHOAL_NSTATE] = {0}, xdot[SHOAL_NSTATE], e[3] = {30.0 * 3.14159265358979323846 / 180.0, 0, 0};
+    shoal_euler_to_quat(e, x + 3);
+    shoal_actuators a = {0};
+    shoal_vehicle_deriv(&v, x, &a, NULL, SHOAL_TERM_RESTORING, xdot);
+    double tau[6];
+    for (int i = 0; i < 6; i++) {
+        tau[i] = 0;
+        for (int k = 0; k < 6; k++) tau[i] += v.mass_matrix[6 * i + k] * xdot[7 + k];
+    }
+    CHECK_ABS(tau[3], -0.0196 * 299.0 * 0.5, 1e-9, "K = -z_G W sin(30 deg)");
+    CHECK_ABS(tau[1], (299.0 - 306.0) * 0.5, 1e-9, "Y = (W - B) sin(30 deg)");
+    CHECK_ABS(tau[2], (299.0 - 306.0) * cos(30.0 * 3.14159265358979323846 / 180.0), 1e-9,
+              "Z = (W - B) cos(30 deg)");
+    CHECK_ABS(tau[4], 0.0, 1e-9, "M = 0 with x_G = 0, theta = 0");
+}
+
 int main(void) {
     test_remus_from_geometry();
     test_coupling_identities();
@@ -221,5 +241,7 @@ int main(void) {
     test_parallel_axis();
     test_reconfiguration();
     test_invalid_order();
+    load("vehicle/remus100.yaml", &def, &v);
+    test_hydrostatics_heeled();
     return shoal_test_finish("vehicle_assemble");
 }
