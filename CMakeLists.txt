@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
-project(shoal VERSION 0.1.0 LANGUAGES C)
+project(shoal VERSION 0.1.0 LANGUAGES C CXX)
 
 # C11 everywhere. A C++ compiler is enabled only where a C++ library forces it (world/'s OctoMap
-# shim, later).
+# shim).
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
@@ -24,6 +24,9 @@ find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(LAPACK REQUIRED)
 find_library(LAPACKE_LIB lapacke REQUIRED)
 find_library(SLICOT_LIB slicot REQUIRED)
+# world/: the seabed lives in an OctoMap (C++; the shim world/octomap_shim.cpp is the only C++ file).
+# Its config defines the non-namespaced targets octomap, octomath (and OCTOMAP_INCLUDE_DIRS/LIBRARIES).
+find_package(octomap REQUIRED)
 
 # Determinism (STYLE.md §9): no FMA contraction, so results do not depend on the instruction set.
 set(SHOAL_C_FLAGS -Wall -Wextra -ffp-contract=off)
@@ -41,6 +44,8 @@ file(GLOB SHOAL_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/vehicle/*.c
   ${PROJECT_SOURCE_DIR}/vehicle/control/*.c
   ${PROJECT_SOURCE_DIR}/fleet/*.c
+  ${PROJECT_SOURCE_DIR}/world/*.c
+  ${PROJECT_SOURCE_DIR}/world/*.cpp
   ${PROJECT_SOURCE_DIR}/scenarios/*.c)
 add_library(shoal STATIC ${SHOAL_SOURCES})
 target_compile_options(shoal PRIVATE ${SHOAL_C_FLAGS})
@@ -49,6 +54,7 @@ target_include_directories(shoal PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/shoal>)
 target_link_libraries(shoal PUBLIC PkgConfig::YAML PkgConfig::JANSSON GSL::gsl OpenMP::OpenMP_C
   ${SLICOT_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} m)
+target_link_libraries(shoal PRIVATE octomap octomath)
 # Where the shipped data (module catalogue, vehicle files, scenarios) live, for default paths.
 target_compile_definitions(shoal PUBLIC
   $<BUILD_INTERFACE:SHOAL_DATA_DIR="${PROJECT_SOURCE_DIR}">

@@ -9,6 +9,8 @@ pkgs=(
   libgsl-dev                         # adaptive quadrature for module integrals
   liblapacke-dev liblapack-dev libblas-dev libslicot-dev  # linearisation, Riccati (LQR)
   gnuplot-nox                        # PNG plots (pngcairo)
+  liboctomap-dev g++                 # world/: the seabed OctoMap and its C++ shim
+  octomap-tools                      # optional: OctoMap's own tools read our .bt in tests
 )
 missing=()
 for p in "${pkgs[@]}"; do
