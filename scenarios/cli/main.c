@@ -12,6 +12,7 @@ typedef struct {
 
 static const shoal_command commands[] = {
     {"model", shoal_cmd_model, "VEHICLE.yaml [--json] [--save-modules DIR]  print the assembled model"},
+    {"maneuver", shoal_cmd_maneuver, "MANEUVER.yaml [-o run.csv] [--plot tracks.png]  run open-loop inputs"},
 };
 
 static void usage(FILE *f) {

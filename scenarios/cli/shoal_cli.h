@@ -6,6 +6,7 @@
 #include "../../modules/shoal_status.h"
 
 int shoal_cmd_model(int argc, char **argv);
+int shoal_cmd_maneuver(int argc, char **argv);
 
 /* Print an error record to stderr as "shoal: file:line:col: msg". */
 void shoal_cli_error(const shoal_error *err);

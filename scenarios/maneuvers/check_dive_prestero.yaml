@@ -1,0 +1,18 @@
+# (b) The published model check, vertical half (thesis_results.md, sec. 5.7): start at
+# nu = [1.5 0 0 0 0 0], neutral buoyancy, constant thrust (propeller trimmed to hold 1.5 m/s),
+# stern plane -4 deg from 5 s to 7 s, then +4 deg from 15 s to 17 s, 30 s in all. The published
+# method reports a diving depth of 4.45 m for both models.
+# Vehicle: Prestero's printed REMUS.
+maneuver: check_dive_prestero
+description: "sec. 5.7 check: stern -4 deg 5-7 s, +4 deg 15-17 s at 1.5 m/s"
+vehicle: ../../vehicle/remus100_prestero.yaml
+neutral_buoyancy: true
+initial: {u: 1.5, rpm: trim}
+inputs:
+  - {t: 5, delta_s: -4}
+  - {t: 7, delta_s: 0}
+  - {t: 15, delta_s: 4}
+  - {t: 17, delta_s: 0}
+duration: 30
+dt: 0.01
+output_interval: 0.1

@@ -1,0 +1,19 @@
+# Same as check_turn_modular.yaml with k_cf = 1, to show what the crossflow calibration does.
+# (b) The published model check, horizontal half (thesis_results.md, sec. 5.7): start at
+# nu = [1.5 0 0 0 0 0], neutral buoyancy, constant thrust (propeller trimmed to hold 1.5 m/s
+# against axial drag), rudder -8 deg from 5 s to 25 s, 30 s in all. The published method reports
+# a 15 m turning diameter for both its model and Prestero's.
+# Vehicle: the modular REMUS
+# (coefficients from geometry), here with k_cf = 1.
+maneuver: check_turn_modular_kcf1
+description: "sec. 5.7 check: rudder -8 deg from 5 s to 25 s at 1.5 m/s"
+vehicle: ../../vehicle/remus100.yaml
+k_cf: 1                  # the published crossflow drag unchanged (MODEL.md 5): no calibration
+neutral_buoyancy: true
+initial: {u: 1.5, rpm: trim}
+inputs:
+  - {t: 5, delta_r: -8}
+  - {t: 25, delta_r: 0}
+duration: 30
+dt: 0.01
+output_interval: 0.1

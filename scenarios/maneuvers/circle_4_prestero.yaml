@@ -1,0 +1,14 @@
+# (c) Turning circle: 4 deg rudder from t = 5 s on Prestero's printed REMUS, u0 = 1.54 m/s, 1500 rpm, neutral
+# buoyancy, 70 s (more than a full turn after the transient, so the diameter is fitted over the
+# last 360 deg of heading). Prestero's printed model: about 17 m at 4 deg, 14 m at 8 deg
+# (MODEL.md 5).
+maneuver: circle_4_prestero
+description: "turning circle, 4 deg rudder"
+vehicle: ../../vehicle/remus100_prestero.yaml
+neutral_buoyancy: true
+initial: {u: 1.54, rpm: 1500}
+inputs:
+  - {t: 5, delta_r: 4}
+duration: 70
+dt: 0.01
+output_interval: 0.1
