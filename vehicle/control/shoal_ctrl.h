@@ -9,6 +9,10 @@
  *               and the LQR gains of the three loops
  *   pid.c       PI(D) with anti-windup and derivative on measurement; the published loops
  *   thrust.c    thrust demand → propeller rate through the vehicle's propeller model
+ *   fl.c        feedback linearisation of the three loops on the vehicle's own model
+ *   ctrl.c      one controller for one vehicle: a scheme per loop, designed from the vehicle
+ *   guidance.c  line-of-sight waypoint following, acceptance radius, mission status
+ *   run.c       a closed-loop run on the full nonlinear model, and step-response metrics
  *
  * Conventions (STYLE.md §5, MODEL.md §0): SI units, radians, NED earth frame, body x forward /
  * y starboard / z down, ν = [u v w p q r]. Matrices are row-major double arrays.
@@ -226,6 +230,159 @@ double shoal_ctrl_wrap_pi(double a_rad);
  * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
  * has no propeller (n = 0). */
 int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps);
+
+
+/* ---- feedback linearisation (fl.c) ---- */
+
+/* Published error dynamics (MODEL.md §10): speed ė + λ₁e = 0 (λ₁ = 0.15 1/s); depth
+ * e⃛ + λ₂₁ë + λ₂₂ė + λ₂₃e = 0 (8, 4, 0.6); heading ë + λ₃₁ė + λ₃₂e = 0 (1.2, 0.36). */
+typedef struct shoal_ctrl_fl_gains {
+    double lambda1;
+    double lambda21, lambda22, lambda23;
+    double lambda31, lambda32;
+} shoal_ctrl_fl_gains;
+void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g);
+
+/* Each law returns the command the linearisation asks for, unclamped (the caller saturates and
+ * reports); ν̇'s dependence on the input is taken from shoal_vehicle_deriv at the state x
+ * (13-state) with the actuators act, so h and the mass terms are the vehicle's own.
+ *   speed    u̇ = a_u + b_u T (a_u: thrust off, b_u = (M⁻¹)₁₁):  T = (−λ₁(u − u_d) − a_u)/b_u
+ *   depth    z chain ż ≈ −u sθ, z̈ ≈ −u cθ q, z⃛ ≈ −u cθ q̇ + u sθ q² (w and u̇ neglected),
+ *            z⃛_d = −λ₂₁ z̈ − λ₂₂ ż − λ₂₃ (z − z_d) with ż measured;
+ *            q̇_d = (u sθ q² − z⃛_d)/(u cθ);  q̇ = a_q + b_q δs  →  δs = (q̇_d − a_q)/b_q
+ *   heading  ψ̈ ≈ ṙ cφ/cθ; ψ̈_d = −λ₃₁ ψ̇ − λ₃₂ wrap(ψ − ψ_d);  ṙ = a_r + b_r δr
+ * A law whose input has no authority (|b| ≈ 0, e.g. at rest) returns 0 and sets *no_authority. */
+double shoal_ctrl_fl_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
+                           int *no_authority);
+double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
+                           int *no_authority);
+double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                             const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
+                             double psi_d, int *no_authority);
+
+/* ---- one controller (ctrl.c) ---- */
+
+typedef enum shoal_ctrl_scheme {
+    SHOAL_CTRL_OFF = 0,  /* hold the actuator at zero (fins) or at the trim rate (propeller) */
+    SHOAL_CTRL_PID = 1,
+    SHOAL_CTRL_LQR = 2,
+    SHOAL_CTRL_FL = 3
+} shoal_ctrl_scheme;
+const char *shoal_ctrl_scheme_name(shoal_ctrl_scheme s); /* "off", "pid", "lqr", "fl" */
+int shoal_ctrl_scheme_parse(const char *name);            /* −1 if unknown */
+
+enum { SHOAL_CTRL_SPEED = 0, SHOAL_CTRL_DEPTH = 1, SHOAL_CTRL_HEADING = 2, SHOAL_CTRL_NLOOP = 3 };
+const char *shoal_ctrl_loop_name(int loop); /* "speed", "depth", "heading" */
+
+typedef struct shoal_ctrl_config {
+    shoal_ctrl_scheme scheme[SHOAL_CTRL_NLOOP];
+    double U_op_m_s;             /* operating speed of the linearisation, default 1.5 */
+    shoal_ctrl_pid_gains pid;
+    shoal_ctrl_lqr_weights lqr;
+    shoal_ctrl_fl_gains fl;
+} shoal_ctrl_config;
+void shoal_ctrl_config_default(shoal_ctrl_config *c); /* LQR on every loop, published gains */
+
+/* What a controller is designed from one vehicle: const while it runs. Re-make it after a
+ * reassembly or a change of operating speed (the LQR gains depend on both). */
+typedef struct shoal_ctrl_design {
+    shoal_ctrl_config cfg;
+    shoal_ctrl_linear lin;
+    shoal_ctrl_lqr_gains lqr;
+    double delta_max_rad;        /* fin limit the loops saturate at */
+    double thrust_max_N;         /* thrust at the propeller's max rate at U_op */
+} shoal_ctrl_design;
+shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_config *cfg,
+                                    shoal_ctrl_design *out, shoal_error *err);
+
+typedef struct shoal_ctrl_setpoint {
+    double u_m_s;    /* surge speed */
+    double z_m;      /* depth (NED, positive down) */
+    double psi_rad;  /* heading */
+} shoal_ctrl_setpoint;
+
+/* What one controller keeps between steps, and its saturation report. */
+typedef struct shoal_ctrl_state {
+    shoal_ctrl_pid_loops pid;
+    double t_s;                                 /* time since reset */
+    int saturated[SHOAL_CTRL_NLOOP];            /* the last command exceeded its limit */
+    unsigned long sat_steps[SHOAL_CTRL_NLOOP];  /* steps with a command beyond its limit */
+    double sat_first_s[SHOAL_CTRL_NLOOP], sat_last_s[SHOAL_CTRL_NLOOP]; /* −1 if never */
+    double demand_max[SHOAL_CTRL_NLOOP];        /* largest |command| asked for (N or rad) */
+    unsigned long steps;
+} shoal_ctrl_state;
+void shoal_ctrl_reset(const shoal_ctrl_design *d, shoal_ctrl_state *s);
+
+/* One control step: from the vehicle's state x (13) and actuator state act, commands for the
+ * fins (rad, clamped to ±δ_max) and the propeller (rev/s, through shoal_ctrl_thrust_to_rate).
+ * Neither allocates nor fails. */
+void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
+                     const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                     const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd);
+
+
+/* ---- closed-loop runs and metrics (run.c) ---- */
+
+#define SHOAL_CTRL_MAX_SEGMENTS 32
+
+/* A setpoint schedule: segment k holds from t_s[k] until the next one. */
+typedef struct shoal_ctrl_schedule {
+    size_t n;
+    double t_s[SHOAL_CTRL_MAX_SEGMENTS];
+    shoal_ctrl_setpoint sp[SHOAL_CTRL_MAX_SEGMENTS];
+} shoal_ctrl_schedule;
+
+/* One logged sample of a run. */
+typedef struct shoal_ctrl_sample {
+    double t_s;
+    double pos_m[3];          /* NED */
+    double euler_rad[3];      /* φ θ ψ */
+    double nu[6];             /* u v w p q r */
+    shoal_actuators act;      /* actuator state (rad, rad, rev/s) */
+    shoal_actuators cmd;      /* commands */
+    shoal_ctrl_setpoint sp;
+    double thrust_N;          /* total thrust at this sample */
+} shoal_ctrl_sample;
+
+typedef struct shoal_ctrl_run_def {
+    double dt_s;              /* RK4 and control step, default 0.01 */
+    double duration_s;
+    double x0[SHOAL_NSTATE];  /* initial state */
+    shoal_actuators act0;     /* initial actuator state */
+    int log_every;            /* log one sample every k steps (≥ 1) */
+    double theta_limit_rad;   /* |θ| beyond this = diverged (default 80°) */
+} shoal_ctrl_run_def;
+void shoal_ctrl_run_def_default(shoal_ctrl_run_def *r); /* at rest at the surface, level */
+
+typedef struct shoal_ctrl_run_result {
+    size_t nlog;              /* samples written */
+    int diverged;             /* state non-finite or |θ| past the limit: the run stopped */
+    double t_end_s;
+    shoal_ctrl_state ctrl;    /* the controller's final state: saturation report */
+} shoal_ctrl_run_result;
+
+/* Run the closed loop on the full nonlinear model: each step the controller reads the state,
+ * the actuators move toward the commands (shoal_actuators_step), then one RK4 step. log has room
+ * for cap samples (extra samples are dropped). Fails only on bad arguments. */
+shoal_status shoal_ctrl_run(const shoal_vehicle *v, const shoal_ctrl_design *d,
+                            const shoal_ctrl_run_def *r, const shoal_ctrl_schedule *sched,
+                            shoal_ctrl_sample *log, size_t cap, shoal_ctrl_run_result *res,
+                            shoal_error *err);
+
+/* Step-response metrics of y(t) (n samples) for a step at t_step to y_sp, from y0 = y(t_step):
+ *   rise     10 % → 90 % of the step, s (NaN if never reached)
+ *   settle   2 % band: time after t_step of the last exit from |y − y_sp| ≤ 2 % |step| (NaN if
+ *            still outside at the end)
+ *   overshoot  max past y_sp in the step's direction, % of |step| (≥ 0)
+ *   sse      |y_sp − y(end)|, the steady-state error at the end of the run */
+typedef struct shoal_ctrl_metrics {
+    double y0, y_sp, y_end;
+    double rise_s, settle_s, overshoot_pct, sse;
+} shoal_ctrl_metrics;
+void shoal_ctrl_step_metrics(const double *t, const double *y, size_t n, double t_step,
+                             double y_sp, shoal_ctrl_metrics *m);
 
 #ifdef __cplusplus
 }
