@@ -1,0 +1,586 @@
+/* bathy.c — bathymetry grids from ESRI ASCII (.asc) and GDAL-style `x y z` text, and the text
+ * grid reader the current field shares. Every malformed file is refused with
+ * "file:line[:column]: what is wrong (got ...)" and nothing is returned. */
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "world_internal.h"
+
+/* ---- reading a text file line by line ---- */
+
+typedef struct text_file {
+    char *data;
+    size_t len;
+    size_t pos;  /* start of the next line */
+    int lineno;  /* 1-based number of the line last returned */
+} text_file;
+
+static shoal_status text_open(const char *path, text_file *t, shoal_error *err) {
+    memset(t, 0, sizeof *t);
+    FILE *f = fopen(path, "rb");
+    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap + 1);
+    if (!buf) {
+        fclose(f);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
+    }
+    for (;;) {
+        if (len == cap) {
+            char *nb = realloc(buf, 2 * cap + 1);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (got == 0) break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "read error");
+    }
+    buf[len] = '\0';
+    t->data = buf;
+    t->len = len;
+    return SHOAL_OK;
+}
+
+/* The next line (without its newline; '\r' dropped), or NULL at the end. */
+static const char *text_line(text_file *t, size_t *n) {
+    if (t->pos >= t->len) return NULL;
+    const char *s = t->data + t->pos;
+    const char *nl = memchr(s, '\n', t->len - t->pos);
+    size_t l = nl ? (size_t)(nl - s) : t->len - t->pos;
+    t->pos += l + (nl ? 1 : 0);
+    t->lineno++;
+    if (l > 0 && s[l - 1] == '\r') l--;
+    *n = l;
+    return s;
+}
+
+/* Next whitespace-separated token in [*p, end); returns its length, 0 at the end. */
+static size_t next_token(const char **p, const char *end, const char **tok) {
+    const char *s = *p;
+    while (s < end && (*s == ' ' || *s == '\t' || *s == '\v' || *s == '\f')) s++;
+    const char *b = s;
+    while (s < end && !(*s == ' ' || *s == '\t' || *s == '\v' || *s == '\f')) s++;
+    *tok = b;
+    *p = s;
+    return (size_t)(s - b);
+}
+
+/* Parse a token as a finite number; on failure an error at (line, column of the token). */
+static shoal_status token_number(const char *path, int line, const char *linestart, const char *tok,
+                                 size_t len, const char *what, double *out, shoal_error *err) {
+    char buf[80];
+    int col = (int)(tok - linestart) + 1;
+    if (len >= sizeof buf)
+        return shoal_error_set(err, SHOAL_ERR_PARSE, path, line, col,
+                               "%s is not a number (got '%.40s...')", what, tok);
+    memcpy(buf, tok, len);
+    buf[len] = '\0';
+    int rc = shoal_parse_double(buf, out);
+    if (rc == SHOAL_ERR_RANGE)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, path, line, col,
+                               "%s must be a finite number (got '%s')", what, buf);
+    if (rc != 0)
+        return shoal_error_set(err, SHOAL_ERR_PARSE, path, line, col,
+                               "%s is not a number (got '%s')", what, buf);
+    return SHOAL_OK;
+}
+
+static int blank(const char *s, size_t n) {
+    for (size_t i = 0; i < n; i++)
+        if (!isspace((unsigned char)s[i])) return 0;
+    return 1;
+}
+
+/* Equal up to parsing noise: a few ulps of the spacing. */
+static int same_coord(double a, double b, double spacing) {
+    return fabs(a - b) <= 1e-6 * fabs(spacing) + 1e-9;
+}
+
+/* ---- x y v... text grids ---- */
+
+typedef struct point_list {
+    double *v;  /* (n·(2+k)) */
+    int *line;  /* (n) */
+    size_t n, cap, stride;
+} point_list;
+
+static int points_push(point_list *pl, const double *row, int line) {
+    if (pl->n == pl->cap) {
+        size_t nc = pl->cap ? 2 * pl->cap : 1024;
+        double *nv = realloc(pl->v, nc * pl->stride * sizeof *nv);
+        if (!nv) return -1;
+        pl->v = nv;
+        int *nl = realloc(pl->line, nc * sizeof *nl);
+        if (!nl) return -1;
+        pl->line = nl;
+        pl->cap = nc;
+    }
+    memcpy(pl->v + pl->n * pl->stride, row, pl->stride * sizeof *row);
+    pl->line[pl->n++] = line;
+    return 0;
+}
+
+/* A `# values: depth|elevation` comment; 0 if the comment is something else. */
+static shoal_status comment_values(const char *path, int line, const char *c, size_t n,
+                                   shoal_world_values *values, shoal_error *err) {
+    const char *p = c + 1, *end = c + n;
+    while (p < end && isspace((unsigned char)*p)) p++;
+    if ((size_t)(end - p) < 7 || strncasecmp(p, "values:", 7) != 0) return SHOAL_OK;
+    p += 7;
+    while (p < end && isspace((unsigned char)*p)) p++;
+    const char *q = end;
+    while (q > p && isspace((unsigned char)q[-1])) q--;
+    shoal_world_values v;
+    if ((size_t)(q - p) == 5 && strncasecmp(p, "depth", 5) == 0) {
+        v = SHOAL_WORLD_DEPTH;
+    } else if ((size_t)(q - p) == 9 && strncasecmp(p, "elevation", 9) == 0) {
+        v = SHOAL_WORLD_ELEVATION;
+    } else {
+        return shoal_error_set(err, SHOAL_ERR_UNKNOWN, path, line, (int)(p - c) + 1,
+                               "values must be 'depth' or 'elevation' (got '%.*s')",
+                               (int)(q - p > 40 ? 40 : q - p), p);
+    }
+    if (*values != SHOAL_WORLD_VALUES_UNSTATED && *values != v)
+        return shoal_error_set(err, SHOAL_ERR_INVALID, path, line, (int)(p - c) + 1,
+                               "values stated twice, differently");
+    *values = v;
+    return SHOAL_OK;
+}
+
+void shoal_world_textgrid_free(shoal_world_textgrid *g) {
+    if (!g) return;
+    free(g->v);
+    g->v = NULL;
+}
+
+shoal_status shoal_world_textgrid_load(const char *path, size_t k, const char *names,
+                                       shoal_world_textgrid *out, shoal_error *err) {
+    shoal_status st;
+    text_file tf;
+    point_list pl = {NULL, NULL, 0, 0, 2 + k};
+    shoal_world_values values = SHOAL_WORLD_VALUES_UNSTATED;
+    double *v = NULL;
+    const size_t ncol = 2 + k;
+    st = text_open(path, &tf, err);
+    if (st) return st;
+
+    const char *ln;
+    size_t n;
+    while ((ln = text_line(&tf, &n))) {
+        const char *hash = memchr(ln, '#', n);
+        size_t body = hash ? (size_t)(hash - ln) : n;
+        if (hash) {
+            st = comment_values(path, tf.lineno, hash, n - body, &values, err);
+            if (st) goto fail;
+        }
+        if (blank(ln, body)) continue;
+        double row[8];
+        const char *p = ln, *end = ln + body, *tok;
+        size_t got = 0, tl;
+        while ((tl = next_token(&p, end, &tok)) > 0) {
+            if (got == ncol) {
+                st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, (int)(tok - ln) + 1,
+                                     "expected %zu numbers (%s) on a line, got more", ncol,
+                                     names);
+                goto fail;
+            }
+            char what[32];
+            snprintf(what, sizeof what, "column %zu", got + 1);
+            st = token_number(path, tf.lineno, ln, tok, tl, what, &row[got], err);
+            if (st) goto fail;
+            got++;
+        }
+        if (got != ncol) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, 0,
+                                 "expected %zu numbers (%s) on a line, got %zu (short row)", ncol,
+                                 names, got);
+            goto fail;
+        }
+        if (points_push(&pl, row, tf.lineno)) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, tf.lineno, 0, "out of memory");
+            goto fail;
+        }
+    }
+    if (pl.n == 0) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, 0, "no data points");
+        goto fail;
+    }
+
+    /* The first row fixes the x of every column and the spacing. */
+#define PX(i) (pl.v[(i) * ncol + 0])
+#define PY(i) (pl.v[(i) * ncol + 1])
+    size_t ne = 1;
+    while (ne < pl.n && PY(ne) == PY(0)) {
+        if (!(PX(ne) > PX(ne - 1))) {
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[ne], 0,
+                                 "x must increase along a row (got x = %g after x = %g at the "
+                                 "same y = %g)",
+                                 PX(ne), PX(ne - 1), PY(0));
+            goto fail;
+        }
+        ne++;
+    }
+    if (ne < 2) {
+        st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[0], 0,
+                             "a row needs at least 2 points (the row at y = %g has 1)", PY(0));
+        goto fail;
+    }
+    const double de = PX(1) - PX(0);
+    for (size_t i = 2; i < ne; i++)
+        if (!same_coord(PX(i) - PX(i - 1), de, de)) {
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[i], 0,
+                                 "x spacing must be constant (got %g, the first is %g)",
+                                 PX(i) - PX(i - 1), de);
+            goto fail;
+        }
+    if (pl.n % ne != 0 || pl.n / ne < 2) {
+        /* Found precisely below, row by row; this only catches a lone first row. */
+        if (pl.n == ne) {
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[ne - 1], 0,
+                                 "a grid needs at least 2 rows (got 1)");
+            goto fail;
+        }
+    }
+    /* Every later row: same y throughout, the first row's x, a constant y step. */
+    double dn = 0;
+    size_t s = ne, nrows = 1;
+    while (s < pl.n) {
+        const double y = PY(s);
+        double step = y - PY(s - 1);
+        if (nrows == 1) {
+            dn = step;
+        } else if (!same_coord(step, dn, dn)) {
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[s], 0,
+                                 "y must change by a constant step from row to row (got %g, the "
+                                 "first step is %g)",
+                                 step, dn);
+            goto fail;
+        }
+        size_t c = 0;
+        while (s + c < pl.n && PY(s + c) == y) {
+            size_t i = s + c;
+            if (c >= ne) {
+                st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[i], 0,
+                                     "the row at y = %g has more points than the first row (%zu)",
+                                     y, ne);
+                goto fail;
+            }
+            if (c > 0 && !(PX(i) > PX(i - 1))) {
+                st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[i], 0,
+                                     "x must increase along a row (got x = %g after x = %g at "
+                                     "the same y = %g)",
+                                     PX(i), PX(i - 1), y);
+                goto fail;
+            }
+            if (!same_coord(PX(i), PX(c), de)) {
+                st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[i], 0,
+                                     "point %zu of the row at y = %g has x = %g, the first row "
+                                     "has x = %g there",
+                                     c + 1, y, PX(i), PX(c));
+                goto fail;
+            }
+            c++;
+        }
+        if (c < ne) {
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[s + c - 1], 0,
+                                 "the row at y = %g ends after %zu points, the first row has %zu "
+                                 "(short row)",
+                                 y, c, ne);
+            goto fail;
+        }
+        s += c;
+        nrows++;
+    }
+    if (nrows < 2) {
+        st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[pl.n - 1], 0,
+                             "a grid needs at least 2 rows (got 1)");
+        goto fail;
+    }
+    if (dn == 0) { /* cannot happen: a row ends where y changes */
+        st = shoal_error_set(err, SHOAL_ERR_INVALID, path, pl.line[ne], 0, "rows must differ in y");
+        goto fail;
+    }
+
+    v = malloc(nrows * ne * k * sizeof *v);
+    if (!v) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
+        goto fail;
+    }
+    /* Store south to north: rows that run north to south (dn < 0) are reversed. */
+    for (size_t r = 0; r < nrows; r++) {
+        size_t rs = dn > 0 ? r : nrows - 1 - r;
+        for (size_t c = 0; c < ne; c++)
+            for (size_t q = 0; q < k; q++)
+                v[(r * ne + c) * k + q] = pl.v[(rs * ne + c) * ncol + 2 + q];
+    }
+    out->ne = ne;
+    out->nn = nrows;
+    out->e0_m = PX(0);
+    out->n0_m = dn > 0 ? PY(0) : PY(pl.n - 1);
+    out->de_m = de;
+    out->dn_m = fabs(dn);
+    out->k = k;
+    out->v = v;
+    out->values = values;
+#undef PX
+#undef PY
+    free(pl.v);
+    free(pl.line);
+    free(tf.data);
+    return SHOAL_OK;
+fail:
+    free(pl.v);
+    free(pl.line);
+    free(tf.data);
+    return st;
+}
+
+/* ---- bathymetry ---- */
+
+static shoal_status need_values(const char *path, shoal_world_values v, shoal_error *err) {
+    if (v == SHOAL_WORLD_DEPTH || v == SHOAL_WORLD_ELEVATION) return SHOAL_OK;
+    return shoal_error_set(err, SHOAL_ERR_MISSING, path, 0, 0,
+                           "the file does not say whether it holds depths or elevations: state "
+                           "it (values: depth|elevation)");
+}
+
+shoal_status shoal_world_bathy_load_xyz(const char *path, shoal_world_values values,
+                                        shoal_world_bathy *out, shoal_error *err) {
+    shoal_world_textgrid g;
+    shoal_status st = shoal_world_textgrid_load(path, 1, "x y z", &g, err);
+    if (st) return st;
+    if (g.values != SHOAL_WORLD_VALUES_UNSTATED && values != SHOAL_WORLD_VALUES_UNSTATED &&
+        g.values != values) {
+        shoal_world_textgrid_free(&g);
+        return shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
+                               "the file says values: %s but the world file says %s",
+                               g.values == SHOAL_WORLD_DEPTH ? "depth" : "elevation",
+                               values == SHOAL_WORLD_DEPTH ? "depth" : "elevation");
+    }
+    if (values == SHOAL_WORLD_VALUES_UNSTATED) values = g.values;
+    st = need_values(path, values, err);
+    if (st) {
+        shoal_world_textgrid_free(&g);
+        return st;
+    }
+    /* File rows run along east at constant north: node (r north, c east) is NED (a = r, b = c). */
+    const double sign = values == SHOAL_WORLD_DEPTH ? 1.0 : -1.0;
+    for (size_t i = 0; i < g.nn * g.ne; i++) g.v[i] *= sign;
+    memset(out, 0, sizeof *out);
+    out->nx = g.nn;
+    out->ny = g.ne;
+    out->x0_m = g.n0_m;
+    out->y0_m = g.e0_m;
+    out->dx_m = g.dn_m;
+    out->dy_m = g.de_m;
+    out->depth_m = g.v;
+    snprintf(out->source, sizeof out->source, "%s", path);
+    return SHOAL_OK;
+}
+
+/* ESRI ASCII grid header keys. */
+enum { ASC_NCOLS, ASC_NROWS, ASC_XLL, ASC_YLL, ASC_CELL, ASC_NODATA, ASC_NKEYS };
+
+shoal_status shoal_world_bathy_load_asc(const char *path, shoal_world_values values,
+                                        shoal_world_bathy *out, shoal_error *err) {
+    shoal_status st = need_values(path, values, err);
+    if (st) return st;
+    text_file tf;
+    st = text_open(path, &tf, err);
+    if (st) return st;
+    double *depth = NULL;
+    double hv[ASC_NKEYS] = {0};
+    int have[ASC_NKEYS] = {0};
+    int xcenter = 0, ycenter = 0;
+    const char *ln;
+    size_t n;
+    static const char *const required[] = {"ncols", "nrows", "xllcorner or xllcenter",
+                                           "yllcorner or yllcenter", "cellsize"};
+
+    /* Header: "key value" lines until the first line that starts with a number. */
+    size_t saved_pos = 0;
+    int saved_line = 0;
+    for (;;) {
+        saved_pos = tf.pos;
+        saved_line = tf.lineno;
+        ln = text_line(&tf, &n);
+        if (!ln) break;
+        if (blank(ln, n)) continue;
+        const char *p = ln, *end = ln + n, *tok;
+        size_t tl = next_token(&p, end, &tok);
+        if (isdigit((unsigned char)tok[0]) || tok[0] == '-' || tok[0] == '+' || tok[0] == '.') {
+            tf.pos = saved_pos; /* the first data row: read it again below */
+            tf.lineno = saved_line;
+            break;
+        }
+        int key = -1;
+        if (tl == 5 && !strncasecmp(tok, "ncols", 5)) key = ASC_NCOLS;
+        else if (tl == 5 && !strncasecmp(tok, "nrows", 5)) key = ASC_NROWS;
+        else if (tl == 9 && !strncasecmp(tok, "xllcorner", 9)) key = ASC_XLL;
+        else if (tl == 9 && !strncasecmp(tok, "xllcenter", 9)) key = ASC_XLL, xcenter = 1;
+        else if (tl == 9 && !strncasecmp(tok, "yllcorner", 9)) key = ASC_YLL;
+        else if (tl == 9 && !strncasecmp(tok, "yllcenter", 9)) key = ASC_YLL, ycenter = 1;
+        else if (tl == 8 && !strncasecmp(tok, "cellsize", 8)) key = ASC_CELL;
+        else if (tl == 12 && !strncasecmp(tok, "nodata_value", 12)) key = ASC_NODATA;
+        if (key < 0) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, (int)(tok - ln) + 1,
+                                 "unknown ESRI ASCII header key (got '%.*s'; want ncols, nrows, "
+                                 "xllcorner|xllcenter, yllcorner|yllcenter, cellsize, "
+                                 "NODATA_value)",
+                                 (int)(tl > 40 ? 40 : tl), tok);
+            goto fail;
+        }
+        if (have[key]) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, (int)(tok - ln) + 1,
+                                 "header key '%.*s' given twice", (int)tl, tok);
+            goto fail;
+        }
+        const char *vt;
+        size_t vl = next_token(&p, end, &vt);
+        if (vl == 0) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, (int)(p - ln) + 1,
+                                 "header key '%.*s' has no value", (int)tl, tok);
+            goto fail;
+        }
+        char what[32];
+        snprintf(what, sizeof what, "%.*s", (int)(tl > 20 ? 20 : tl), tok);
+        st = token_number(path, tf.lineno, ln, vt, vl, what, &hv[key], err);
+        if (st) goto fail;
+        const char *extra;
+        if (next_token(&p, end, &extra) > 0) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, (int)(extra - ln) + 1,
+                                 "one value per header line (got more after '%s')", what);
+            goto fail;
+        }
+        have[key] = 1;
+        if ((key == ASC_NCOLS || key == ASC_NROWS) &&
+            !(hv[key] >= 2 && hv[key] <= 1e8 && hv[key] == floor(hv[key]))) {
+            st = shoal_error_set(err, SHOAL_ERR_RANGE, path, tf.lineno, (int)(vt - ln) + 1,
+                                 "%s must be a whole number >= 2 (got %g)", what, hv[key]);
+            goto fail;
+        }
+        if (key == ASC_CELL && !(hv[key] > 0)) {
+            st = shoal_error_set(err, SHOAL_ERR_RANGE, path, tf.lineno, (int)(vt - ln) + 1,
+                                 "cellsize must be > 0 (got %g)", hv[key]);
+            goto fail;
+        }
+    }
+    for (int key = 0; key < ASC_NODATA; key++)
+        if (!have[key]) {
+            st = shoal_error_set(err, SHOAL_ERR_MISSING, path, tf.lineno + 1, 0,
+                                 "the ESRI ASCII header lacks %s", required[key]);
+            goto fail;
+        }
+    const size_t ncols = (size_t)hv[ASC_NCOLS], nrows = (size_t)hv[ASC_NROWS];
+    const double cs = hv[ASC_CELL];
+    depth = malloc(ncols * nrows * sizeof *depth);
+    if (!depth) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory for %zu x %zu",
+                             nrows, ncols);
+        goto fail;
+    }
+    const double sign = values == SHOAL_WORLD_DEPTH ? 1.0 : -1.0;
+    size_t r = 0;
+    while ((ln = text_line(&tf, &n))) {
+        if (blank(ln, n)) continue;
+        if (r == nrows) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, 0,
+                                 "more rows than nrows = %zu", nrows);
+            goto fail;
+        }
+        const char *p = ln, *end = ln + n, *tok;
+        size_t c = 0, tl;
+        /* The first row in the file is the northmost: NED row a = nrows − 1 − r. */
+        const size_t a = nrows - 1 - r;
+        while ((tl = next_token(&p, end, &tok)) > 0) {
+            if (c == ncols) {
+                st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, (int)(tok - ln) + 1,
+                                     "row %zu has more than ncols = %zu values", r + 1, ncols);
+                goto fail;
+            }
+            double val;
+            st = token_number(path, tf.lineno, ln, tok, tl, "grid value", &val, err);
+            if (st) goto fail;
+            depth[a * ncols + c] = (have[ASC_NODATA] && val == hv[ASC_NODATA]) ? NAN : sign * val;
+            c++;
+        }
+        if (c < ncols) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, 0,
+                                 "row %zu has %zu values, ncols is %zu (short row)", r + 1, c,
+                                 ncols);
+            goto fail;
+        }
+        r++;
+    }
+    if (r < nrows) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno, 0,
+                             "the grid ends after %zu rows, nrows is %zu", r, nrows);
+        goto fail;
+    }
+    memset(out, 0, sizeof *out);
+    out->nx = nrows;
+    out->ny = ncols;
+    /* ESRI x is east, y north; corner → first node at half a cell in. */
+    out->x0_m = hv[ASC_YLL] + (ycenter ? 0.0 : 0.5 * cs);
+    out->y0_m = hv[ASC_XLL] + (xcenter ? 0.0 : 0.5 * cs);
+    out->dx_m = cs;
+    out->dy_m = cs;
+    out->depth_m = depth;
+    snprintf(out->source, sizeof out->source, "%s", path);
+    free(tf.data);
+    return SHOAL_OK;
+fail:
+    free(depth);
+    free(tf.data);
+    return st;
+}
+
+shoal_status shoal_world_bathy_load(const char *path, shoal_world_values values,
+                                    shoal_world_bathy *out, shoal_error *err) {
+    size_t l = strlen(path);
+    if (l >= 4 && strcasecmp(path + l - 4, ".asc") == 0)
+        return shoal_world_bathy_load_asc(path, values, out, err);
+    return shoal_world_bathy_load_xyz(path, values, out, err);
+}
+
+void shoal_world_bathy_free(shoal_world_bathy *b) {
+    if (!b) return;
+    free(b->depth_m);
+    b->depth_m = NULL;
+}
+
+/* d(x, y) = Σ w_ab d_ab over the four nodes around (x, y), w the bilinear weights; a node of
+ * zero weight is not read, so a point on a node or an edge beside a no-data node keeps its
+ * value. */
+double shoal_world_bathy_depth(const shoal_world_bathy *b, double x_m, double y_m) {
+    double u = (x_m - b->x0_m) / b->dx_m, v = (y_m - b->y0_m) / b->dy_m;
+    if (!(u >= 0 && u <= (double)(b->nx - 1) && v >= 0 && v <= (double)(b->ny - 1))) return NAN;
+    size_t a = (size_t)u, c = (size_t)v;
+    if (a > b->nx - 2) a = b->nx - 2;
+    if (c > b->ny - 2) c = b->ny - 2;
+    const double fu = u - (double)a, fv = v - (double)c;
+    const double wt[4] = {(1 - fu) * (1 - fv), (1 - fu) * fv, fu * (1 - fv), fu * fv};
+    const size_t at[4] = {a * b->ny + c, a * b->ny + c + 1, (a + 1) * b->ny + c,
+                          (a + 1) * b->ny + c + 1};
+    double d = 0;
+    for (int k = 0; k < 4; k++)
+        if (wt[k] > 0) d += wt[k] * b->depth_m[at[k]];
+    return d;
+}

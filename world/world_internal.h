@@ -1,0 +1,61 @@
+/* world_internal.h — what the files of world/ share and nobody else sees: the world object, and
+ * the reader of regular `x y v...` text grids (bathymetry and current fields). */
+#ifndef SHOAL_WORLD_INTERNAL_H
+#define SHOAL_WORLD_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "octomap_shim.h"
+#include "shoal_world.h"
+
+/* A regular grid read from a text file of `x y v1..vk` points (x east, y north, m), laid out as
+ * GDAL's XYZ: rows of constant y, x increasing along a row. Stored south to north. */
+typedef struct shoal_world_textgrid {
+    size_t ne, nn;             /* nodes east (along a row), north (rows) */
+    double e0_m, n0_m;         /* east, north of node (0, 0), the south-west corner */
+    double de_m, dn_m;         /* spacing east, north, m (> 0) */
+    size_t k;                  /* values per node */
+    double *v;                 /* (nn·ne·k): node (r north, c east) at v[(r·ne + c)·k] */
+    shoal_world_values values; /* stated by a `# values: depth|elevation` comment, or unstated */
+} shoal_world_textgrid;
+
+/* k = 1 for bathymetry (`x y z`), 2 for currents (`x y u v`). names labels the columns in
+ * messages ("x y z"). */
+shoal_status shoal_world_textgrid_load(const char *path, size_t k, const char *names,
+                                       shoal_world_textgrid *out, shoal_error *err);
+void shoal_world_textgrid_free(shoal_world_textgrid *g);
+
+/* The world. Built once, then const. */
+struct shoal_world {
+    shoal_world_octree *tree;
+    double res_m, inv_res;
+    /* Top-of-seabed grid over the occupied columns. Column (a, b): a along north, b along east;
+     * it is the voxel column j = j0 + a (north), i = i0 + b (east). */
+    int32_t j0, i0;
+    size_t gnx, gny;
+    float *top_m;          /* (gnx·gny) depth of the top face of the topmost occupied voxel, m;
+                              an empty column holds bottom_m (never read on the grid path) */
+    unsigned char *flag;   /* (gnx·gny) SHOAL_WORLD_F_* */
+    /* Hull reject: blocks of `block`×`block` columns, one padding block on every side. */
+    int block;
+    size_t bnx, bny;
+    float *block_top_m;    /* (bnx·bny) shallowest top over the block and its 8 neighbours, m;
+                              FLT_MAX where there is no seabed */
+    double bottom_m;       /* depth of the bottom face of the deepest occupied voxel, m */
+    double min_m[3], max_m[3];
+    double margin_m;
+    size_t columns_ray, columns_overhang;
+    shoal_world_current *current;
+};
+
+enum {
+    SHOAL_WORLD_F_RAY = 1,      /* the grid is not trusted here: always cast the ray */
+    SHOAL_WORLD_F_OVERHANG = 2, /* occupied, a gap, occupied again in this column */
+    SHOAL_WORLD_F_EMPTY = 4     /* no occupied voxel in this column */
+};
+
+/* Build the derived grids of w from w->tree (finished). */
+shoal_status shoal_world_derive_grids(shoal_world *w, shoal_error *err);
+
+#endif
