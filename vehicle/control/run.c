@@ -48,18 +48,24 @@ static void sample(const shoal_vehicle *v, double t, const double x[SHOAL_NSTATE
     o->thrust_N = T;
 }
 
-shoal_status shoal_ctrl_run(const shoal_vehicle *v, const shoal_ctrl_design *d,
-                            const shoal_ctrl_run_def *r, const shoal_ctrl_schedule *sched,
-                            shoal_ctrl_sample *log, size_t cap, shoal_ctrl_run_result *res,
-                            shoal_error *err) {
+/* The loop shared by schedule and mission runs: sp_of fills the setpoint at step k. */
+typedef struct provider {
+    const shoal_ctrl_schedule *sched;
+    const shoal_ctrl_mission *mission;
+    shoal_ctrl_guidance *g;
+} provider;
+
+static shoal_status run_loop(const shoal_vehicle *v, const shoal_ctrl_design *d,
+                             const shoal_ctrl_run_def *r, provider *pv, shoal_ctrl_sample *log,
+                             size_t cap, shoal_ctrl_run_result *res, shoal_error *err) {
     if (!(r->dt_s > 0.0) || !(r->duration_s > 0.0) || !isfinite(r->duration_s))
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "run: dt and duration must be > 0 s (got dt %g, duration %g)",
                                r->dt_s, r->duration_s);
-    if (sched->n < 1 || sched->n > SHOAL_CTRL_MAX_SEGMENTS)
+    if (pv->sched && (pv->sched->n < 1 || pv->sched->n > SHOAL_CTRL_MAX_SEGMENTS))
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "run: the schedule needs 1 to %d setpoints (got %zu)",
-                               SHOAL_CTRL_MAX_SEGMENTS, sched->n);
+                               SHOAL_CTRL_MAX_SEGMENTS, pv->sched->n);
     memset(res, 0, sizeof *res);
     shoal_ctrl_reset(d, &res->ctrl);
     double x[SHOAL_NSTATE];
@@ -67,14 +73,24 @@ shoal_status shoal_ctrl_run(const shoal_vehicle *v, const shoal_ctrl_design *d,
     shoal_actuators act = r->act0, cmd = r->act0;
     const long nsteps = lround(r->duration_s / r->dt_s);
     const int every = r->log_every > 0 ? r->log_every : 1;
-    shoal_ctrl_setpoint sp;
+    shoal_ctrl_setpoint sp = {0};
+    if (pv->mission) {
+        double e[3];
+        shoal_quat_to_euler(x + 3, e);
+        shoal_ctrl_guidance_reset(pv->mission, pv->g, x, e[2]);
+    }
     long k = 0;
     for (; k <= nsteps; k++) {
         const double t = (double)k * r->dt_s;
-        setpoint_at(sched, t, &sp);
+        if (pv->sched)
+            setpoint_at(pv->sched, t, &sp);
+        else
+            shoal_ctrl_guidance_step(pv->mission, pv->g, x, -1.0, !res->diverged,
+                                     k ? r->dt_s : 0.0, &sp);
         shoal_ctrl_step(d, v, &res->ctrl, x, &act, &sp, r->dt_s, &cmd);
         if (k % every == 0 && res->nlog < cap) sample(v, t, x, &act, &cmd, &sp, &log[res->nlog++]);
         if (k == nsteps) break;
+        if (pv->mission && pv->g->status != SHOAL_MISSION_ACTIVE) break;
         shoal_actuators_step(v, &act, &cmd, r->dt_s);
         shoal_vehicle_rk4(v, x, &act, NULL, SHOAL_TERM_ALL, r->dt_s);
         int bad = 0;
@@ -86,12 +102,38 @@ shoal_status shoal_ctrl_run(const shoal_vehicle *v, const shoal_ctrl_design *d,
         }
         if (bad) {
             res->diverged = 1;
+            if (pv->mission) pv->g->status = SHOAL_MISSION_DIVERGED;
             k++;
             break;
         }
     }
     res->t_end_s = (double)k * r->dt_s;
     return SHOAL_OK;
+}
+
+shoal_status shoal_ctrl_run(const shoal_vehicle *v, const shoal_ctrl_design *d,
+                            const shoal_ctrl_run_def *r, const shoal_ctrl_schedule *sched,
+                            shoal_ctrl_sample *log, size_t cap, shoal_ctrl_run_result *res,
+                            shoal_error *err) {
+    provider pv = {sched, NULL, NULL};
+    return run_loop(v, d, r, &pv, log, cap, res, err);
+}
+
+shoal_status shoal_ctrl_run_mission(const shoal_vehicle *v, const shoal_ctrl_design *d,
+                                    const shoal_ctrl_run_def *r, const shoal_ctrl_mission *m,
+                                    shoal_ctrl_sample *log, size_t cap, shoal_ctrl_run_result *res,
+                                    shoal_ctrl_guidance *g, shoal_error *err) {
+    if (m->n < 1 || m->n > SHOAL_CTRL_MAX_WAYPOINTS)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "mission: needs 1 to %d waypoints (got %zu)",
+                               SHOAL_CTRL_MAX_WAYPOINTS, m->n);
+    if (!(m->accept_m > 0.0) || !(m->lookahead_m > 0.0))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "mission: acceptance radius and lookahead must be > 0 m (got %g, "
+                               "%g)",
+                               m->accept_m, m->lookahead_m);
+    provider pv = {NULL, m, g};
+    return run_loop(v, d, r, &pv, log, cap, res, err);
 }
 
 void shoal_ctrl_step_metrics(const double *t, const double *y, size_t n, double t_step,

@@ -384,6 +384,70 @@ typedef struct shoal_ctrl_metrics {
 void shoal_ctrl_step_metrics(const double *t, const double *y, size_t n, double t_step,
                              double y_sp, shoal_ctrl_metrics *m);
 
+
+/* ---- guidance (guidance.c) ---- */
+
+#define SHOAL_CTRL_MAX_WAYPOINTS 64
+
+typedef struct shoal_ctrl_waypoint {
+    double x_m, y_m;    /* NED north, east */
+    double z_m;         /* depth, or altitude above the seabed when altitude = 1 */
+    int altitude;
+    double u_m_s;       /* speed on the leg toward this waypoint; ≤ 0 = the mission's speed */
+} shoal_ctrl_waypoint;
+
+typedef struct shoal_ctrl_mission {
+    size_t n;
+    shoal_ctrl_waypoint wp[SHOAL_CTRL_MAX_WAYPOINTS];
+    double speed_m_s;       /* default speed, 1.5 */
+    double lookahead_m;     /* LOS lookahead Δ, default 10 m */
+    double accept_m;        /* acceptance radius, default 3 m */
+    double timeout_s;       /* mission time limit (failed past it); 0 = none */
+    double diverge_m;       /* |cross-track| beyond this = diverged, default 50 m */
+} shoal_ctrl_mission;
+void shoal_ctrl_mission_default(shoal_ctrl_mission *m);
+
+typedef enum shoal_ctrl_mission_status {
+    SHOAL_MISSION_ACTIVE = 0,
+    SHOAL_MISSION_REACHED = 1,  /* every waypoint entered within the acceptance radius */
+    SHOAL_MISSION_FAILED = 2,   /* timed out, or a waypoint was passed outside its radius */
+    SHOAL_MISSION_DIVERGED = 3  /* cross-track past the limit, or the vehicle state went bad */
+} shoal_ctrl_mission_status;
+const char *shoal_ctrl_mission_status_name(int s); /* "active", "reached", "failed", "diverged" */
+
+typedef struct shoal_ctrl_guidance {
+    size_t leg;                /* index of the waypoint being steered to */
+    int status;                /* shoal_ctrl_mission_status */
+    double from_m[2];          /* start of the current leg (the previous waypoint or start) */
+    double xtrack_m;           /* signed cross-track error (positive: right of the track) */
+    double max_xtrack_m;       /* largest |cross-track| so far */
+    double sum_xtrack2, n_xtrack; /* for the RMS */
+    size_t missed;             /* waypoints passed outside the acceptance radius */
+    double t_s;
+    double psi_hold_rad;       /* heading held once the mission ended */
+} shoal_ctrl_guidance;
+
+/* Start a mission at NED position pos (3). */
+void shoal_ctrl_guidance_reset(const shoal_ctrl_mission *m, shoal_ctrl_guidance *g,
+                               const double pos[3], double psi_rad);
+
+/* One guidance step: line-of-sight heading along the leg from g->from_m to waypoint g->leg,
+ *   α = atan2(Δy, Δx), e = −(x − x₀) sin α + (y − y₀) cos α,  ψ_d = α + atan2(−e, Δ);
+ * the waypoint counts as reached inside the acceptance radius; a waypoint whose leg is overrun
+ * (along-track past the leg's end) without entering it is missed. Depth setpoint: the waypoint's
+ * depth, or for altitude, z_d = z + (altitude_meas − altitude_d) (altitude_meas < 0 = unknown:
+ * hold z). state_ok = 0 marks the mission diverged. Fills sp. */
+void shoal_ctrl_guidance_step(const shoal_ctrl_mission *m, shoal_ctrl_guidance *g,
+                              const double pos[3], double altitude_m, int state_ok, double dt_s,
+                              shoal_ctrl_setpoint *sp);
+
+/* A closed-loop run steered by guidance instead of a schedule (run.c): stops when the mission
+ * is no longer active or at r->duration_s. */
+shoal_status shoal_ctrl_run_mission(const shoal_vehicle *v, const shoal_ctrl_design *d,
+                                    const shoal_ctrl_run_def *r, const shoal_ctrl_mission *m,
+                                    shoal_ctrl_sample *log, size_t cap, shoal_ctrl_run_result *res,
+                                    shoal_ctrl_guidance *g, shoal_error *err);
+
 #ifdef __cplusplus
 }
 #endif
