@@ -47,7 +47,10 @@ modules:
     a_off: 0
     n: 2
     d: 0.2
-    cg: [0.12, 0, 0.003]   # volume centroid 5a/8 = 0.125 m, slightly forward and low
+    # volume centroid 5a/8 = 0.125 m; 0.6 kg of trim lead in the tip brings the CG to 0.085 m so
+    # that with the tail, its motor and the propeller aft, the assembled CG sits over the CB (a
+    # vehicle whose CG is 3.5 mm aft of the CB and 5 mm below it trims 35 deg nose-up).
+    cg: [0.085, 0, 0.003]
 
   - name: nose_sonar
     kind: nose
@@ -57,7 +60,7 @@ modules:
     a_off: 0
     n: 2
     d: 0.2
-    cg: [0.17, 0, 0.004]   # centroid 0.1875 m; the transducer head pulls the CG forward
+    cg: [0.163, 0, 0.004]  # centroid 0.1875 m; the transducer head and trim lead pull the CG forward
 
   # --- middles: cylinders, rho*V = 32.36 kg/m * length.
   - name: nav_dvl
@@ -66,7 +69,7 @@ modules:
     mass: 9.62             # 0.9 % light
     length: 0.30
     d: 0.2
-    cg: [0.15, 0, 0.004]
+    cg: [0.15, 0, 0.007]
 
   - name: battery
     kind: middle
@@ -74,7 +77,7 @@ modules:
     mass: 12.85            # 0.7 % light
     length: 0.40
     d: 0.2
-    cg: [0.20, 0, 0.008]   # cells packed low: the main righting moment of the vehicle
+    cg: [0.20, 0, 0.010]   # cells packed low: the main righting moment of the vehicle
 
   - name: ctd_payload
     kind: middle
@@ -82,7 +85,7 @@ modules:
     mass: 8.02             # 0.9 % light
     length: 0.25
     d: 0.2
-    cg: [0.125, 0, 0.005]
+    cg: [0.125, 0, 0.007]
 
   - name: sidescan_payload
     kind: middle
@@ -90,7 +93,7 @@ modules:
     mass: 11.20            # 1.1 % light
     length: 0.35
     d: 0.2
-    cg: [0.175, 0, 0.006]
+    cg: [0.175, 0, 0.008]
 
   - name: acoustic_modem
     kind: middle
@@ -98,7 +101,7 @@ modules:
     mass: 6.40             # 1.1 % light
     length: 0.20
     d: 0.2
-    cg: [0.10, 0, 0.004]
+    cg: [0.10, 0, 0.006]
 
   # --- tail: Myring tail c = 0.45 m cut at c_off = 0.045 m (length 0.405 m, end radius 16 mm for
   # the propeller shaft), 20 deg half-angle. V = 7.033 L, rho*V = 7.244 kg, centroid xi 0.134 m.
