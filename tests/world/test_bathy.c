@@ -94,13 +94,14 @@ int main(void) {
             shoal_error_format(&err, buf, sizeof buf));
     shoal_world_bathy_free(&b);
 
-    /* No data: the node (north 15, east 15) is NODATA. On a node or an edge away from it the
-     * depth stands (its weight there is zero); inside a cell touching it there is none. */
+    /* No data: the node (north 25, east 5) is NODATA. On a node or an edge beside it the depth
+     * stands (its weight there is zero); inside the cell touching it there is none. */
     REQUIRE(shoal_world_bathy_load(DATA "nodata.asc", SHOAL_WORLD_DEPTH, &b, &err) == SHOAL_OK,
             shoal_error_format(&err, buf, sizeof buf));
-    CHECK_ABS(shoal_world_bathy_depth(&b, 5, 5), 30, 0, "nodata.asc: node beside the hole");
-    CHECK_ABS(shoal_world_bathy_depth(&b, 5, 10), 30, 0, "nodata.asc: edge beside the hole");
-    CHECK(isnan(shoal_world_bathy_depth(&b, 10, 10)), "nodata.asc: a cell touching the hole");
+    CHECK_ABS(shoal_world_bathy_depth(&b, 25, 15), 30, 0, "nodata.asc: node beside the hole");
+    CHECK_ABS(shoal_world_bathy_depth(&b, 15, 10), 30, 0, "nodata.asc: edge beside the hole");
+    CHECK(isnan(shoal_world_bathy_depth(&b, 20, 10)), "nodata.asc: the cell touching the hole");
+    CHECK_ABS(shoal_world_bathy_depth(&b, 10, 30), 30, 0, "nodata.asc: a cell away from it");
     shoal_world_bathy_free(&b);
 
     /* Every malformed file: where, and what is wrong. */

@@ -1,0 +1,695 @@
+/* build.c — building a world: the seabed surface sampled per voxel column, filled into the
+ * OctoMap down to a thickness, obstacles voxelised on top, then the derived top-of-seabed grid,
+ * its flags and the hull-reject blocks (shoal_world.h describes what they answer). */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "world_internal.h"
+
+#define KEY_CELLS 32768.0
+#define EMPTY_K INT32_MIN
+
+void shoal_world_def_default(shoal_world_def *def) {
+    memset(def, 0, sizeof *def);
+    def->resolution_m = 1.0;
+    def->thickness_m = 2.0;
+    def->altitude_margin_m = 3.0;
+    def->seabed = SHOAL_WORLD_SEABED_NONE;
+    shoal_world_procedural *p = &def->procedural;
+    p->extent_m[0] = -100;
+    p->extent_m[1] = 100;
+    p->extent_m[2] = -100;
+    p->extent_m[3] = 100;
+    p->depth_m = 50;
+    p->bump_radius_m = 10;
+    p->bump_seed = 1;
+}
+
+/* ---- small helpers ---- */
+
+/* splitmix64 (Steele, Lea, Flood 2014): the bump generator's state lives in the builder. */
+typedef struct rng {
+    uint64_t s;
+} rng;
+static uint64_t rng_next(rng *r) {
+    uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+static double rng_uniform(rng *r) { return (double)(rng_next(r) >> 11) * 0x1.0p-53; }
+
+/* The voxel index floor(c / res) of a coordinate in the tree frame, refused outside the key
+ * range. what names the NED coordinate for the message. */
+static shoal_status key_range_error(const shoal_world_def *def, const char *what, double c_ned,
+                                    double res, shoal_error *err) {
+    return shoal_error_set(err, SHOAL_ERR_RANGE, def->source[0] ? def->source : NULL, 0, 0,
+                           "the world reaches %s = %g m, beyond OctoMap's key range of ±32768 "
+                           "cells × %g m = ±%g m (use a coarser resolution)",
+                           what, c_ned, res, KEY_CELLS * res);
+}
+
+static shoal_status voxel_index(const shoal_world_def *def, double c_tree, double inv_res,
+                                double res, const char *what, double c_ned, int32_t *out,
+                                shoal_error *err) {
+    double f = floor(c_tree * inv_res);
+    if (!(f >= -KEY_CELLS && f <= KEY_CELLS - 1)) return key_range_error(def, what, c_ned, res, err);
+    *out = (int32_t)f;
+    return SHOAL_OK;
+}
+
+static const char *src_of(const shoal_world_def *def) {
+    return def->source[0] ? def->source : NULL;
+}
+
+/* ---- seabed surface ---- */
+
+/* Columns whose centres (c + 1/2)·res lie in [lo, hi]: c0 = ceil(lo/res − 1/2), c1 =
+ * floor(hi/res − 1/2). */
+static void column_span(double lo, double hi, double inv_res, double *c0, double *c1) {
+    *c0 = ceil(lo * inv_res - 0.5);
+    *c1 = floor(hi * inv_res - 0.5);
+}
+
+/* Add h·exp(−r²/(2σ²)) to the depth of every column within 5σ of (cx, cy) (exp(−12.5) ≈ 4e−6
+ * of h is where the Gaussian is cut). */
+static void add_gaussian(double *D, size_t nx, size_t ny, int32_t j0, int32_t i0, double res,
+                         double cx, double cy, double h, double sigma) {
+    double reach = 5.0 * sigma, inv = 1.0 / res;
+    double a0 = floor((cx - reach) * inv) - j0, a1 = floor((cx + reach) * inv) - j0;
+    double b0 = floor((cy - reach) * inv) - i0, b1 = floor((cy + reach) * inv) - i0;
+    if (a0 < 0) a0 = 0;
+    if (b0 < 0) b0 = 0;
+    if (a1 > (double)nx - 1) a1 = (double)nx - 1;
+    if (b1 > (double)ny - 1) b1 = (double)ny - 1;
+    const double k = 1.0 / (2.0 * sigma * sigma);
+    for (double a = a0; a <= a1; a++) {
+        double x = (j0 + a + 0.5) * res, dx = x - cx;
+        for (double b = b0; b <= b1; b++) {
+            double y = (i0 + b + 0.5) * res, dy = y - cy;
+            D[(size_t)a * ny + (size_t)b] += h * exp(-(dx * dx + dy * dy) * k);
+        }
+    }
+}
+
+/* Add D·exp(−d²/(2w²)), d = distance to the segment p → q, within 5w of it. */
+static void add_trench(double *D, size_t nx, size_t ny, int32_t j0, int32_t i0, double res,
+                       const shoal_world_trench *t) {
+    const double px = t->from_m[0], py = t->from_m[1], qx = t->to_m[0], qy = t->to_m[1];
+    const double reach = 5.0 * t->width_m, inv = 1.0 / res;
+    double a0 = floor((fmin(px, qx) - reach) * inv) - j0, a1 = floor((fmax(px, qx) + reach) * inv) - j0;
+    double b0 = floor((fmin(py, qy) - reach) * inv) - i0, b1 = floor((fmax(py, qy) + reach) * inv) - i0;
+    if (a0 < 0) a0 = 0;
+    if (b0 < 0) b0 = 0;
+    if (a1 > (double)nx - 1) a1 = (double)nx - 1;
+    if (b1 > (double)ny - 1) b1 = (double)ny - 1;
+    const double ux = qx - px, uy = qy - py, uu = ux * ux + uy * uy;
+    const double k = 1.0 / (2.0 * t->width_m * t->width_m);
+    for (double a = a0; a <= a1; a++) {
+        double x = (j0 + a + 0.5) * res;
+        for (double b = b0; b <= b1; b++) {
+            double y = (i0 + b + 0.5) * res;
+            double s = uu > 0 ? ((x - px) * ux + (y - py) * uy) / uu : 0.0;
+            s = s < 0 ? 0 : s > 1 ? 1 : s;
+            double dx = x - (px + s * ux), dy = y - (py + s * uy);
+            D[(size_t)a * ny + (size_t)b] += t->depth_m * exp(-(dx * dx + dy * dy) * k);
+        }
+    }
+}
+
+static shoal_status check_procedural(const shoal_world_def *def, shoal_error *err) {
+    const shoal_world_procedural *p = &def->procedural;
+    const char *src = src_of(def);
+    for (int i = 0; i < 4; i++)
+        if (!isfinite(p->extent_m[i]))
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "procedural extent_m must be finite (got %g)", p->extent_m[i]);
+    if (!(p->extent_m[1] > p->extent_m[0]) || !(p->extent_m[3] > p->extent_m[2]))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "procedural extent_m must be [x_min, x_max, y_min, y_max] with "
+                               "min < max (got [%g, %g, %g, %g])",
+                               p->extent_m[0], p->extent_m[1], p->extent_m[2], p->extent_m[3]);
+    if (!isfinite(p->depth_m) || !isfinite(p->slope[0]) || !isfinite(p->slope[1]))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "procedural depth_m and slope must be finite");
+    if (p->bump_count > 1000000)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "bump count must be <= 1000000 (got %zu)", p->bump_count);
+    if (p->bump_count && (!(p->bump_radius_m > 0) || !isfinite(p->bump_radius_m) ||
+                          !isfinite(p->bump_height_m)))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "bumps need a finite height_m and radius_m > 0 (got %g, %g)",
+                               p->bump_height_m, p->bump_radius_m);
+    if (p->nmounds > SHOAL_WORLD_MAX_FEATURES || p->ntrenches > SHOAL_WORLD_MAX_FEATURES)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "at most %d seamounts and %d trenches", SHOAL_WORLD_MAX_FEATURES,
+                               SHOAL_WORLD_MAX_FEATURES);
+    for (size_t i = 0; i < p->nmounds; i++) {
+        const shoal_world_mound *m = &p->mounds[i];
+        if (!isfinite(m->x_m) || !isfinite(m->y_m) || !isfinite(m->height_m) ||
+            !(m->radius_m > 0) || !isfinite(m->radius_m))
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "seamount %zu needs finite x_m, y_m, height_m and radius_m > 0 "
+                                   "(got radius_m = %g)",
+                                   i + 1, m->radius_m);
+    }
+    for (size_t i = 0; i < p->ntrenches; i++) {
+        const shoal_world_trench *t = &p->trenches[i];
+        int ok = isfinite(t->depth_m) && t->width_m > 0 && isfinite(t->width_m);
+        for (int k = 0; k < 2; k++) ok = ok && isfinite(t->from_m[k]) && isfinite(t->to_m[k]);
+        if (!ok)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "trench %zu needs finite ends and depth_m, width_m > 0 (got "
+                                   "width_m = %g)",
+                                   i + 1, t->width_m);
+    }
+    return SHOAL_OK;
+}
+
+/* Sample the seabed surface depth D at every column centre, and fill the columns. */
+static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree *tree, double res,
+                                 shoal_error *err) {
+    const double inv = 1.0 / res;
+    const char *src = src_of(def);
+    shoal_status st = SHOAL_OK;
+    shoal_world_bathy bathy = {0};
+    double *D = NULL;
+    int32_t *kt = NULL;
+    double lo[2], hi[2];
+
+    if (def->seabed == SHOAL_WORLD_SEABED_PROCEDURAL) {
+        st = check_procedural(def, err);
+        if (st) return st;
+        lo[0] = def->procedural.extent_m[0];
+        hi[0] = def->procedural.extent_m[1];
+        lo[1] = def->procedural.extent_m[2];
+        hi[1] = def->procedural.extent_m[3];
+    } else {
+        st = shoal_world_bathy_load(def->seabed_path, def->values, &bathy, err);
+        if (st) return st;
+        lo[0] = bathy.x0_m;
+        hi[0] = bathy.x0_m + (double)(bathy.nx - 1) * bathy.dx_m;
+        lo[1] = bathy.y0_m;
+        hi[1] = bathy.y0_m + (double)(bathy.ny - 1) * bathy.dy_m;
+    }
+    double c0[2], c1[2];
+    column_span(lo[0], hi[0], inv, &c0[0], &c1[0]);
+    column_span(lo[1], hi[1], inv, &c0[1], &c1[1]);
+    static const char *const axis[2] = {"x", "y"};
+    for (int a = 0; a < 2; a++) {
+        if (!(c1[a] >= c0[a])) {
+            st = shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                 "the seabed spans %g m along %s, less than one %g m column",
+                                 hi[a] - lo[a], axis[a], res);
+            goto done;
+        }
+        int32_t t;
+        double edge[2] = {lo[a], hi[a]};
+        for (int e = 0; e < 2; e++)
+            if ((st = voxel_index(def, edge[e], inv, res, axis[a], edge[e], &t, err))) goto done;
+    }
+    const int32_t j0 = (int32_t)c0[0], i0 = (int32_t)c0[1];
+    const size_t nx = (size_t)(c1[0] - c0[0] + 1), ny = (size_t)(c1[1] - c0[1] + 1);
+    D = malloc(nx * ny * sizeof *D);
+    kt = malloc(nx * ny * sizeof *kt);
+    if (!D || !kt) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0,
+                             "out of memory for %zu x %zu seabed columns", nx, ny);
+        goto done;
+    }
+    if (def->seabed == SHOAL_WORLD_SEABED_PROCEDURAL) {
+        const shoal_world_procedural *p = &def->procedural;
+        for (size_t a = 0; a < nx; a++) {
+            double x = (j0 + (double)a + 0.5) * res;
+            for (size_t b = 0; b < ny; b++) {
+                double y = (i0 + (double)b + 0.5) * res;
+                D[a * ny + b] = p->depth_m + p->slope[0] * x + p->slope[1] * y;
+            }
+        }
+        rng r = {p->bump_seed};
+        for (size_t k = 0; k < p->bump_count; k++) {
+            double cx = p->extent_m[0] + rng_uniform(&r) * (p->extent_m[1] - p->extent_m[0]);
+            double cy = p->extent_m[2] + rng_uniform(&r) * (p->extent_m[3] - p->extent_m[2]);
+            double h = (2.0 * rng_uniform(&r) - 1.0) * p->bump_height_m;
+            double s = p->bump_radius_m * (0.5 + rng_uniform(&r));
+            add_gaussian(D, nx, ny, j0, i0, res, cx, cy, -h, s);
+        }
+        for (size_t k = 0; k < p->nmounds; k++) {
+            const shoal_world_mound *m = &p->mounds[k];
+            add_gaussian(D, nx, ny, j0, i0, res, m->x_m, m->y_m, -m->height_m, m->radius_m);
+        }
+        for (size_t k = 0; k < p->ntrenches; k++)
+            add_trench(D, nx, ny, j0, i0, res, &p->trenches[k]);
+    } else {
+        for (size_t a = 0; a < nx; a++)
+            for (size_t b = 0; b < ny; b++)
+                D[a * ny + b] = shoal_world_bathy_depth(&bathy, (j0 + (double)a + 0.5) * res,
+                                                        (i0 + (double)b + 0.5) * res);
+    }
+    /* A voxel is seabed when its centre is at or below the surface: (k + 1/2)·res <= −D, so the
+     * top voxel is k_top = floor(−D/res − 1/2). */
+    int nth = (int)llround(def->thickness_m * inv);
+    if (nth < 1) nth = 1;
+    for (size_t c = 0; c < nx * ny; c++) {
+        if (isnan(D[c])) {
+            kt[c] = EMPTY_K;
+            continue;
+        }
+        double kf = floor(-D[c] * inv - 0.5);
+        if (!(kf <= KEY_CELLS - 1 && kf - nth + 1 >= -KEY_CELLS)) {
+            st = key_range_error(def, "z", D[c], res, err);
+            goto done;
+        }
+        kt[c] = (int32_t)kf;
+    }
+    for (size_t a = 0; a < nx; a++)
+        for (size_t b = 0; b < ny; b++) {
+            int32_t top = kt[a * ny + b];
+            if (top == EMPTY_K) continue;
+            int32_t bot = top - nth + 1;
+            /* Close the side wall down to each lower neighbour's top: no gap a horizontal ray
+             * could slip through under a thin shell. */
+            const int32_t nb[4] = {a > 0 ? kt[(a - 1) * ny + b] : EMPTY_K,
+                                   a + 1 < nx ? kt[(a + 1) * ny + b] : EMPTY_K,
+                                   b > 0 ? kt[a * ny + b - 1] : EMPTY_K,
+                                   b + 1 < ny ? kt[a * ny + b + 1] : EMPTY_K};
+            for (int q = 0; q < 4; q++)
+                if (nb[q] != EMPTY_K && nb[q] + 1 < bot) bot = nb[q] + 1;
+            if ((st = shoal_world_octree_set_column(tree, i0 + (int32_t)b, j0 + (int32_t)a, bot,
+                                                    top, err)))
+                goto done;
+        }
+done:
+    free(D);
+    free(kt);
+    shoal_world_bathy_free(&bathy);
+    return st;
+}
+
+/* ---- obstacles ---- */
+
+static const char *shape_name(shoal_world_shape s) {
+    switch (s) {
+    case SHOAL_WORLD_BOX: return "box";
+    case SHOAL_WORLD_CYLINDER: return "cylinder";
+    case SHOAL_WORLD_SPHERE: return "sphere";
+    case SHOAL_WORLD_ARCH: return "arch";
+    }
+    return "obstacle";
+}
+
+static shoal_status obstacle_error(const shoal_world_def *def, const shoal_world_obstacle *o,
+                                   size_t idx, shoal_error *err, shoal_status code,
+                                   const char *what) {
+    return shoal_error_set(err, code, src_of(def), o->line, o->column, "%s %zu: %s",
+                           shape_name(o->shape), idx + 1, what);
+}
+
+static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
+
+/* Inside test at a NED point. */
+static int inside(const shoal_world_obstacle *o, double x, double y, double z) {
+    switch (o->shape) {
+    case SHOAL_WORLD_BOX:
+    case SHOAL_WORLD_ARCH: {
+        /* Local frame: its x along the heading yaw from north, z down. */
+        double dx = x - o->center_m[0], dy = y - o->center_m[1], dz = z - o->center_m[2];
+        double c = cos(o->yaw_rad), s = sin(o->yaw_rad);
+        double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+        if (!(fabs(lx) <= 0.5 * o->size_m[0] && fabs(ly) <= 0.5 * o->size_m[1] &&
+              fabs(dz) <= 0.5 * o->size_m[2]))
+            return 0;
+        if (o->shape == SHOAL_WORLD_BOX) return 1;
+        /* The tunnel: |ly| < w/2 and within h of the base (the base is the deep face). */
+        return !(fabs(ly) < 0.5 * o->hole_m[0] && dz > 0.5 * o->size_m[2] - o->hole_m[1]);
+    }
+    case SHOAL_WORLD_SPHERE: {
+        double dx = x - o->center_m[0], dy = y - o->center_m[1], dz = z - o->center_m[2];
+        return dx * dx + dy * dy + dz * dz <= o->radius_m * o->radius_m;
+    }
+    case SHOAL_WORLD_CYLINDER: {
+        double ux = o->to_m[0] - o->from_m[0], uy = o->to_m[1] - o->from_m[1],
+               uz = o->to_m[2] - o->from_m[2];
+        double px = x - o->from_m[0], py = y - o->from_m[1], pz = z - o->from_m[2];
+        double uu = ux * ux + uy * uy + uz * uz, s = (px * ux + py * uy + pz * uz) / uu;
+        if (s < 0 || s > 1) return 0;
+        double rx = px - s * ux, ry = py - s * uy, rz = pz - s * uz;
+        return rx * rx + ry * ry + rz * rz <= o->radius_m * o->radius_m;
+    }
+    }
+    return 0;
+}
+
+static shoal_status check_obstacle(const shoal_world_def *def, const shoal_world_obstacle *o,
+                                   size_t idx, double lo[3], double hi[3], shoal_error *err) {
+    switch (o->shape) {
+    case SHOAL_WORLD_BOX:
+    case SHOAL_WORLD_ARCH: {
+        if (!finite3(o->center_m) || !isfinite(o->yaw_rad))
+            return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                                  "center_m and yaw must be finite");
+        for (int k = 0; k < 3; k++)
+            if (!(o->size_m[k] > 0) || !isfinite(o->size_m[k]))
+                return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                                      "every size_m must be > 0");
+        if (o->shape == SHOAL_WORLD_ARCH &&
+            !(o->hole_m[0] > 0 && o->hole_m[0] < o->size_m[1] && o->hole_m[1] > 0 &&
+              o->hole_m[1] < o->size_m[2]))
+            return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                                  "hole_m [width, height] must be > 0 and smaller than the "
+                                  "arch's width and height");
+        double c = fabs(cos(o->yaw_rad)), s = fabs(sin(o->yaw_rad));
+        double h[3] = {0.5 * (c * o->size_m[0] + s * o->size_m[1]),
+                       0.5 * (s * o->size_m[0] + c * o->size_m[1]), 0.5 * o->size_m[2]};
+        for (int k = 0; k < 3; k++) lo[k] = o->center_m[k] - h[k], hi[k] = o->center_m[k] + h[k];
+        return SHOAL_OK;
+    }
+    case SHOAL_WORLD_SPHERE:
+        if (!finite3(o->center_m) || !(o->radius_m > 0) || !isfinite(o->radius_m))
+            return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                                  "center_m must be finite and radius_m > 0");
+        for (int k = 0; k < 3; k++)
+            lo[k] = o->center_m[k] - o->radius_m, hi[k] = o->center_m[k] + o->radius_m;
+        return SHOAL_OK;
+    case SHOAL_WORLD_CYLINDER: {
+        if (!finite3(o->from_m) || !finite3(o->to_m) || !(o->radius_m > 0) ||
+            !isfinite(o->radius_m))
+            return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                                  "from_m, to_m must be finite and radius_m > 0");
+        double d2 = 0;
+        for (int k = 0; k < 3; k++) d2 += (o->to_m[k] - o->from_m[k]) * (o->to_m[k] - o->from_m[k]);
+        if (!(d2 > 0))
+            return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                                  "from_m and to_m must differ");
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(o->from_m[k], o->to_m[k]) - o->radius_m;
+            hi[k] = fmax(o->from_m[k], o->to_m[k]) + o->radius_m;
+        }
+        return SHOAL_OK;
+    }
+    }
+    return obstacle_error(def, o, idx, err, SHOAL_ERR_UNKNOWN, "unknown shape");
+}
+
+/* Voxelise one obstacle: every voxel whose centre is inside, written as vertical runs. */
+static shoal_status build_obstacle(const shoal_world_def *def, const shoal_world_obstacle *o,
+                                   size_t idx, shoal_world_octree *tree, double res,
+                                   shoal_error *err) {
+    const double inv = 1.0 / res;
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    shoal_status st = check_obstacle(def, o, idx, lo, hi, err);
+    if (st) return st;
+    /* Tree frame: i east (from y), j north (from x), k up (from −z). */
+    int32_t j0 = 0, j1 = 0, i0 = 0, i1 = 0, k0 = 0, k1 = 0;
+    if ((st = voxel_index(def, lo[0], inv, res, "x", lo[0], &j0, err)) ||
+        (st = voxel_index(def, hi[0], inv, res, "x", hi[0], &j1, err)) ||
+        (st = voxel_index(def, lo[1], inv, res, "y", lo[1], &i0, err)) ||
+        (st = voxel_index(def, hi[1], inv, res, "y", hi[1], &i1, err)) ||
+        (st = voxel_index(def, -hi[2], inv, res, "z", hi[2], &k0, err)) ||
+        (st = voxel_index(def, -lo[2], inv, res, "z", lo[2], &k1, err)))
+        return st;
+    double cells = ((double)j1 - j0 + 1) * ((double)i1 - i0 + 1) * ((double)k1 - k0 + 1);
+    if (cells > 2e8)
+        return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                              "spans more than 2e8 voxels at this resolution (use a coarser one)");
+    size_t filled = 0;
+    for (int32_t j = j0; j <= j1; j++) {
+        double x = (j + 0.5) * res;
+        for (int32_t i = i0; i <= i1; i++) {
+            double y = (i + 0.5) * res;
+            int32_t run = EMPTY_K;
+            for (int32_t k = k0; k <= k1 + 1; k++) {
+                int in = k <= k1 && inside(o, x, y, -(k + 0.5) * res);
+                if (in && run == EMPTY_K) run = k;
+                if (!in && run != EMPTY_K) {
+                    if ((st = shoal_world_octree_set_column(tree, i, j, run, k - 1, err)))
+                        return st;
+                    filled += (size_t)(k - run);
+                    run = EMPTY_K;
+                }
+            }
+        }
+    }
+    if (filled == 0)
+        return obstacle_error(def, o, idx, err, SHOAL_ERR_RANGE,
+                              "fills no voxel at this resolution (smaller than a voxel?)");
+    return SHOAL_OK;
+}
+
+/* ---- derived grids ---- */
+
+typedef struct leaf_ctx {
+    int32_t imin, imax, jmin, jmax, kmin, kmax;
+    size_t nleaves;
+    /* pass 2 */
+    int32_t j0, i0;
+    size_t ny;
+    int32_t *topk, *botk, *cnt;
+} leaf_ctx;
+
+static void leaf_bounds(void *vctx, int32_t i, int32_t j, int32_t k, int32_t span) {
+    leaf_ctx *c = vctx;
+    if (c->nleaves == 0) {
+        c->imin = i, c->imax = i + span - 1;
+        c->jmin = j, c->jmax = j + span - 1;
+        c->kmin = k, c->kmax = k + span - 1;
+    } else {
+        if (i < c->imin) c->imin = i;
+        if (i + span - 1 > c->imax) c->imax = i + span - 1;
+        if (j < c->jmin) c->jmin = j;
+        if (j + span - 1 > c->jmax) c->jmax = j + span - 1;
+        if (k < c->kmin) c->kmin = k;
+        if (k + span - 1 > c->kmax) c->kmax = k + span - 1;
+    }
+    c->nleaves++;
+}
+
+static void leaf_columns(void *vctx, int32_t i, int32_t j, int32_t k, int32_t span) {
+    leaf_ctx *c = vctx;
+    for (int32_t jj = j; jj < j + span; jj++)
+        for (int32_t ii = i; ii < i + span; ii++) {
+            size_t col = (size_t)(jj - c->j0) * c->ny + (size_t)(ii - c->i0);
+            if (c->cnt[col] == 0) {
+                c->topk[col] = k + span - 1;
+                c->botk[col] = k;
+            } else {
+                if (k + span - 1 > c->topk[col]) c->topk[col] = k + span - 1;
+                if (k < c->botk[col]) c->botk[col] = k;
+            }
+            c->cnt[col] += span;
+        }
+}
+
+shoal_status shoal_world_derive_grids(shoal_world *w, shoal_error *err) {
+    leaf_ctx c;
+    memset(&c, 0, sizeof c);
+    shoal_status st = shoal_world_octree_leaves(w->tree, leaf_bounds, &c, err);
+    if (st) return st;
+    const double res = w->res_m;
+    if (c.nleaves == 0) { /* open water: nothing to stand on */
+        w->gnx = w->gny = 0;
+        w->bottom_m = 0;
+        for (int k = 0; k < 3; k++) w->min_m[k] = w->max_m[k] = 0;
+        return SHOAL_OK;
+    }
+    w->j0 = c.jmin;
+    w->i0 = c.imin;
+    w->gnx = (size_t)(c.jmax - c.jmin + 1);
+    w->gny = (size_t)(c.imax - c.imin + 1);
+    w->min_m[0] = c.jmin * res, w->max_m[0] = (c.jmax + 1) * res;
+    w->min_m[1] = c.imin * res, w->max_m[1] = (c.imax + 1) * res;
+    w->min_m[2] = -(c.kmax + 1) * res, w->max_m[2] = -c.kmin * res;
+    w->bottom_m = -c.kmin * res;
+    const size_t nx = w->gnx, ny = w->gny, ncol = nx * ny;
+    c.j0 = w->j0;
+    c.i0 = w->i0;
+    c.ny = ny;
+    c.topk = malloc(ncol * sizeof *c.topk);
+    c.botk = malloc(ncol * sizeof *c.botk);
+    c.cnt = calloc(ncol, sizeof *c.cnt);
+    w->top_m = malloc(ncol * sizeof *w->top_m);
+    w->flag = calloc(ncol, 1);
+    if (!c.topk || !c.botk || !c.cnt || !w->top_m || !w->flag) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                             "out of memory for the %zu x %zu top-of-seabed grid", nx, ny);
+        goto done;
+    }
+    c.nleaves = 0;
+    if ((st = shoal_world_octree_leaves(w->tree, leaf_columns, &c, err))) goto done;
+
+    /* Own flags: empty, overhang (the occupied voxels are not one run). */
+    for (size_t q = 0; q < ncol; q++) {
+        if (c.cnt[q] == 0) {
+            w->flag[q] = SHOAL_WORLD_F_EMPTY;
+            w->top_m[q] = (float)w->bottom_m;
+        } else {
+            w->top_m[q] = (float)(-(c.topk[q] + 1) * res);
+            if (c.cnt[q] != c.topk[q] - c.botk[q] + 1) {
+                w->flag[q] = SHOAL_WORLD_F_OVERHANG;
+                w->columns_overhang++;
+            }
+        }
+    }
+    /* Ray flag: an empty or overhung column among the 3×3 around (also off the grid), or a
+     * neighbour whose top differs by more than one voxel. The bilinear stencil of a point in
+     * column (a, b) uses (a, b) and three of its 8 neighbours, so with neither it lies within
+     * one voxel of (a, b)'s own top: of the ray's answer. */
+    for (size_t a = 0; a < nx; a++)
+        for (size_t b = 0; b < ny; b++) {
+            size_t q = a * ny + b;
+            int ray = 0;
+            for (int da = -1; da <= 1 && !ray; da++)
+                for (int db = -1; db <= 1 && !ray; db++) {
+                    long aa = (long)a + da, bb = (long)b + db;
+                    if (aa < 0 || bb < 0 || aa >= (long)nx || bb >= (long)ny) {
+                        ray = 1;
+                        break;
+                    }
+                    size_t r = (size_t)aa * ny + (size_t)bb;
+                    if (w->flag[r] & (SHOAL_WORLD_F_EMPTY | SHOAL_WORLD_F_OVERHANG)) ray = 1;
+                    else if (!(w->flag[q] & SHOAL_WORLD_F_EMPTY) &&
+                             abs(c.topk[r] - c.topk[q]) > 1)
+                        ray = 1;
+                }
+            if (ray) {
+                w->flag[q] |= SHOAL_WORLD_F_RAY;
+                w->columns_ray++;
+            }
+        }
+
+    /* Hull-reject blocks: B columns ≥ 8 m a side, so a hull of bounding radius <= B·res around
+     * its centre's block touches only the 3×3 blocks around it. */
+    int B = (int)ceil(8.0 / res);
+    if (B < 1) B = 1;
+    if (B > 4096) B = 4096;
+    w->block = B;
+    w->bnx = (nx + (size_t)B - 1) / (size_t)B + 2;
+    w->bny = (ny + (size_t)B - 1) / (size_t)B + 2;
+    float *raw = malloc(w->bnx * w->bny * sizeof *raw);
+    w->block_top_m = malloc(w->bnx * w->bny * sizeof *w->block_top_m);
+    if (!raw || !w->block_top_m) {
+        free(raw);
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory for hull blocks");
+        goto done;
+    }
+    for (size_t q = 0; q < w->bnx * w->bny; q++) raw[q] = FLT_MAX;
+    for (size_t a = 0; a < nx; a++)
+        for (size_t b = 0; b < ny; b++) {
+            size_t q = a * ny + b;
+            if (w->flag[q] & SHOAL_WORLD_F_EMPTY) continue;
+            size_t p = (a / (size_t)B + 1) * w->bny + (b / (size_t)B + 1);
+            if (w->top_m[q] < raw[p]) raw[p] = w->top_m[q];
+        }
+    for (size_t p = 0; p < w->bnx; p++)
+        for (size_t r = 0; r < w->bny; r++) {
+            float m = FLT_MAX;
+            for (int dp = -1; dp <= 1; dp++)
+                for (int dr = -1; dr <= 1; dr++) {
+                    long pp = (long)p + dp, rr = (long)r + dr;
+                    if (pp < 0 || rr < 0 || pp >= (long)w->bnx || rr >= (long)w->bny) continue;
+                    float v = raw[(size_t)pp * w->bny + (size_t)rr];
+                    if (v < m) m = v;
+                }
+            w->block_top_m[p * w->bny + r] = m;
+        }
+    free(raw);
+done:
+    free(c.topk);
+    free(c.botk);
+    free(c.cnt);
+    return st;
+}
+
+/* ---- create / destroy ---- */
+
+void shoal_world_destroy(shoal_world *w) {
+    if (!w) return;
+    shoal_world_octree_destroy(w->tree);
+    free(w->top_m);
+    free(w->flag);
+    free(w->block_top_m);
+    shoal_world_current_free(w->current);
+    free(w);
+}
+
+shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, shoal_error *err) {
+    const char *src = src_of(def);
+    shoal_status st;
+    if (!(def->thickness_m >= 0) || !isfinite(def->thickness_m))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "thickness_m must be >= 0 (got %g)", def->thickness_m);
+    if (!(def->altitude_margin_m >= 0) || !isfinite(def->altitude_margin_m))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "altitude_margin_m must be >= 0 (got %g)", def->altitude_margin_m);
+    if (def->nobstacles > SHOAL_WORLD_MAX_OBSTACLES)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0, "at most %d obstacles (got %zu)",
+                               SHOAL_WORLD_MAX_OBSTACLES, def->nobstacles);
+    int from_file = def->seabed == SHOAL_WORLD_SEABED_OCTOMAP;
+    if (!from_file && (!(def->resolution_m > 0) || !isfinite(def->resolution_m)))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "resolution_m must be > 0 (got %g)", def->resolution_m);
+    shoal_world *w = calloc(1, sizeof *w);
+    if (!w) return shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0, "out of memory");
+    w->margin_m = def->altitude_margin_m;
+    if (from_file) {
+        if ((st = shoal_world_octree_read_bt(def->seabed_path, &w->tree, err))) goto fail;
+        double r = shoal_world_octree_resolution(w->tree);
+        if (def->resolution_m > 0 && fabs(def->resolution_m - r) > 1e-9 * r) {
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, src, 0, 0,
+                                 "resolution_m = %g m differs from the .bt file's %g m (%s)",
+                                 def->resolution_m, r, def->seabed_path);
+            goto fail;
+        }
+    } else {
+        if ((st = shoal_world_octree_create(def->resolution_m, &w->tree, err))) goto fail;
+    }
+    w->res_m = shoal_world_octree_resolution(w->tree);
+    w->inv_res = 1.0 / w->res_m;
+    const shoal_world_def *d = def;
+    if (d->seabed == SHOAL_WORLD_SEABED_PROCEDURAL || d->seabed == SHOAL_WORLD_SEABED_GRID) {
+        if ((st = build_seabed(d, w->tree, w->res_m, err))) goto fail;
+    } else if (d->seabed != SHOAL_WORLD_SEABED_NONE && !from_file) {
+        st = shoal_error_set(err, SHOAL_ERR_UNKNOWN, src, 0, 0, "unknown seabed kind %d",
+                             (int)d->seabed);
+        goto fail;
+    }
+    for (size_t k = 0; k < d->nobstacles; k++)
+        if ((st = build_obstacle(d, &d->obstacles[k], k, w->tree, w->res_m, err))) goto fail;
+    if ((st = shoal_world_octree_finish(w->tree, err))) goto fail;
+    if ((st = shoal_world_derive_grids(w, err))) goto fail;
+    *out = w;
+    return SHOAL_OK;
+fail:
+    shoal_world_destroy(w);
+    return st;
+}
+
+shoal_status shoal_world_save_bt(const shoal_world *w, const char *path, shoal_error *err) {
+    char *data = NULL;
+    size_t len = 0;
+    shoal_status st = shoal_world_octree_bt_bytes(w->tree, &data, &len, err);
+    if (st) return st;
+    st = shoal_write_file_atomic(path, data, len, err);
+    free(data);
+    return st;
+}
+
+const shoal_world_current *shoal_world_current_of(const shoal_world *w) { return w->current; }
+
+void shoal_world_get_info(const shoal_world *w, shoal_world_info *info) {
+    memset(info, 0, sizeof *info);
+    info->resolution_m = w->res_m;
+    memcpy(info->min_m, w->min_m, sizeof info->min_m);
+    memcpy(info->max_m, w->max_m, sizeof info->max_m);
+    info->grid_nx = w->gnx;
+    info->grid_ny = w->gny;
+    info->columns_ray = w->columns_ray;
+    info->columns_overhang = w->columns_overhang;
+    info->leaves = shoal_world_octree_leaf_count(w->tree);
+    info->tree_bytes = shoal_world_octree_memory(w->tree);
+    info->grid_bytes = w->gnx * w->gny * (sizeof *w->top_m + sizeof *w->flag) +
+                       w->bnx * w->bny * sizeof *w->block_top_m;
+}

@@ -1,0 +1,189 @@
+/* query.c — the per-step world queries over SoA arrays (shoal_world.h): altitude (grid with the
+ * OctoMap ray behind it), point occupancy, hull collision and forward range. All const, no
+ * allocation, no failure; safe from many threads at once (the OctoMap calls are const search()
+ * and castRay()). NED in, the tree frame (X = y, Y = x, Z = −z) only at the shim's door. */
+#include <float.h>
+#include <math.h>
+
+#include "world_internal.h"
+
+/* Altitude by the vertical ray: the distance from (x, y, z) down to the top face of the first
+ * occupied voxel, +INFINITY if there is none above the bottom of the deepest voxel. */
+static double ray_altitude(const shoal_world *w, double x, double y, double z) {
+    if (w->gnx == 0) return INFINITY;
+    double reach = w->bottom_m - z;
+    if (!(reach > 0)) return INFINITY;
+    double d;
+    if (shoal_world_octree_cast(w->tree, y, x, -z, 0.0, 0.0, -1.0, reach + 0.5 * w->res_m, &d))
+        return d;
+    return INFINITY;
+}
+
+/* Bilinear top-of-seabed depth from the grid, in one pass without branches. Column (a, b) has
+ * its centre at x = (j0 + a + 1/2)·res, y = (i0 + b + 1/2)·res, so u = x/res − j0 − 1/2 is the
+ * continuous column coordinate, and
+ *   T(x, y) = (1−fu)(1−fv) T_a,b + (1−fu) fv T_a,b+1 + fu (1−fv) T_a+1,b + fu fv T_a+1,b+1,
+ * with (a, fu), (b, fv) the integer and fractional parts of u, v clamped to the grid.
+ * Writes alt = T − z; marks `ray` where the grid is not trusted (the column's ray flag, or
+ * alt < margin), `out` where the point is off the grid (no seabed below it). */
+#define GRID_PASS(BODY)                                                                       \
+    const size_t nx = w->gnx, ny = w->gny;                                                    \
+    const float *restrict top = w->top_m;                                                     \
+    const unsigned char *restrict flag = w->flag;                                             \
+    const double inv = w->inv_res, u0 = w->j0 + 0.5, v0 = w->i0 + 0.5;                        \
+    const double umax = (double)(nx - 1), vmax = (double)(ny - 1);                            \
+    const size_t amax = nx >= 2 ? nx - 2 : 0, bmax = ny >= 2 ? ny - 2 : 0;                    \
+    const size_t a1max = nx - 1, b1max = ny - 1;                                              \
+    const double margin = w->margin_m;                                                        \
+    for (size_t i = 0; i < n; i++) {                                                          \
+        const double u = x[i] * inv - u0, v = y[i] * inv - v0;                                \
+        const int out = !(u >= -0.5 && u <= umax + 0.5 && v >= -0.5 && v <= vmax + 0.5);     \
+        const double uc = fmin(fmax(u, 0.0), umax), vc = fmin(fmax(v, 0.0), vmax);            \
+        size_t a = (size_t)uc, b = (size_t)vc;                                                \
+        a = a < amax ? a : amax;                                                              \
+        b = b < bmax ? b : bmax;                                                              \
+        const size_t a1 = a + 1 < a1max ? a + 1 : a1max, b1 = b + 1 < b1max ? b + 1 : b1max;  \
+        const double fu = uc - (double)a, fv = vc - (double)b;                                \
+        const double t = (1.0 - fu) * ((1.0 - fv) * top[a * ny + b] + fv * top[a * ny + b1]) + \
+                         fu * ((1.0 - fv) * top[a1 * ny + b] + fv * top[a1 * ny + b1]);       \
+        const size_t ac = (size_t)fmin(fmax(u + 0.5, 0.0), umax);                             \
+        const size_t bc = (size_t)fmin(fmax(v + 0.5, 0.0), vmax);                             \
+        const double alt = t - z[i];                                                          \
+        const int ray = ((flag[ac * ny + bc] & SHOAL_WORLD_F_RAY) != 0) | (alt < margin);      \
+        BODY                                                                                  \
+    }
+
+void shoal_world_altitude(const shoal_world *w, size_t n, const double *restrict x,
+                          const double *restrict y, const double *restrict z,
+                          double *restrict alt_m, unsigned char *restrict path) {
+    if (w->gnx == 0) {
+        for (size_t i = 0; i < n; i++) alt_m[i] = INFINITY;
+        if (path)
+            for (size_t i = 0; i < n; i++) path[i] = SHOAL_WORLD_PATH_OUTSIDE;
+        return;
+    }
+    /* Pass 1, branch-free: the grid answer, NaN where the ray must answer, +inf off the grid. */
+    {
+        GRID_PASS(alt_m[i] = out ? INFINITY : ray ? NAN : alt;)
+    }
+    /* Pass 2: the few marked points go to the OctoMap. */
+    for (size_t i = 0; i < n; i++) {
+        int r = isnan(alt_m[i]);
+        if (path) path[i] = r ? SHOAL_WORLD_PATH_RAY
+                              : isinf(alt_m[i]) ? SHOAL_WORLD_PATH_OUTSIDE : SHOAL_WORLD_PATH_GRID;
+        if (r) alt_m[i] = ray_altitude(w, x[i], y[i], z[i]);
+    }
+}
+
+void shoal_world_altitude_grid(const shoal_world *w, size_t n, const double *restrict x,
+                               const double *restrict y, const double *restrict z,
+                               double *restrict alt_m) {
+    if (w->gnx == 0) {
+        for (size_t i = 0; i < n; i++) alt_m[i] = INFINITY;
+        return;
+    }
+    GRID_PASS((void)ray; alt_m[i] = out ? INFINITY : alt;)
+}
+
+void shoal_world_altitude_ray(const shoal_world *w, size_t n, const double *restrict x,
+                              const double *restrict y, const double *restrict z,
+                              double *restrict alt_m) {
+    for (size_t i = 0; i < n; i++) alt_m[i] = ray_altitude(w, x[i], y[i], z[i]);
+}
+
+void shoal_world_occupied(const shoal_world *w, size_t n, const double *restrict x,
+                          const double *restrict y, const double *restrict z,
+                          unsigned char *restrict occ) {
+    for (size_t i = 0; i < n; i++)
+        occ[i] = (unsigned char)shoal_world_octree_occupied(w->tree, y[i], x[i], -z[i]);
+}
+
+/* Rotation body → earth of a quaternion (w, x, y, z), normalised on the way (s = 2/|q|²):
+ *   R = I + s·[[−(y²+z²), xy−wz, xz+wy], [xy+wz, −(x²+z²), yz−wx], [xz−wy, yz+wx, −(x²+y²)]]. */
+static void quat_matrix(double qw, double qx, double qy, double qz, double R[9]) {
+    double nn = qw * qw + qx * qx + qy * qy + qz * qz;
+    double s = nn > 0 ? 2.0 / nn : 0.0;
+    R[0] = 1 - s * (qy * qy + qz * qz), R[1] = s * (qx * qy - qw * qz), R[2] = s * (qx * qz + qw * qy);
+    R[3] = s * (qx * qy + qw * qz), R[4] = 1 - s * (qx * qx + qz * qz), R[5] = s * (qy * qz - qw * qx);
+    R[6] = s * (qx * qz - qw * qy), R[7] = s * (qy * qz + qw * qx), R[8] = 1 - s * (qx * qx + qy * qy);
+}
+
+/* Is the body point b (body frame) of a vehicle at p with rotation R in an occupied voxel?
+ * Fills e with its earth position. */
+static int hull_point(const shoal_world *w, const double p[3], const double R[9], double bx,
+                      double by, double bz, double e[3]) {
+    e[0] = p[0] + R[0] * bx + R[1] * by + R[2] * bz;
+    e[1] = p[1] + R[3] * bx + R[4] * by + R[5] * bz;
+    e[2] = p[2] + R[6] * bx + R[7] * by + R[8] * bz;
+    return shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]);
+}
+
+/* The shallowest seabed top within the 3×3 hull blocks around (x, y), m; FLT_MAX when none. */
+static double block_top(const shoal_world *w, double x, double y) {
+    double B = (double)w->block;
+    double pa = floor((x * w->inv_res - w->j0) / B) + 1, pb = floor((y * w->inv_res - w->i0) / B) + 1;
+    if (!(pa >= 0 && pa < (double)w->bnx && pb >= 0 && pb < (double)w->bny)) return FLT_MAX;
+    return w->block_top_m[(size_t)pa * w->bny + (size_t)pb];
+}
+
+void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
+                         const double *restrict x, const double *restrict y,
+                         const double *restrict z, const double *restrict qw,
+                         const double *restrict qx, const double *restrict qy,
+                         const double *restrict qz, unsigned char *restrict hit,
+                         double *restrict cx, double *restrict cy, double *restrict cz) {
+    const int ns = hull->stations > 0 ? hull->stations : 0;
+    const double reach_max = (double)w->block * w->res_m;
+    for (size_t i = 0; i < n; i++) {
+        hit[i] = 0;
+        if (cx) cx[i] = NAN;
+        if (cy) cy[i] = NAN;
+        if (cz) cz[i] = NAN;
+        if (w->gnx == 0) continue;
+        const double xn = hull->nose_x_m[i], xt = hull->tail_x_m[i], r = hull->radius_m[i];
+        const int fins = hull->fin_x_m && hull->fin_tip_m && hull->fin_tip_m[i] > 0;
+        const double xf = fins ? hull->fin_x_m[i] : 0.0, ft = fins ? hull->fin_tip_m[i] : 0.0;
+        /* Bounding radius about the origin: every hull point is within it. */
+        double L = fmax(fabs(xn), fabs(xt)), rr = fmax(r, ft);
+        if (fins) L = fmax(L, fabs(xf));
+        const double Rb = sqrt(L * L + rr * rr);
+        /* Cheap reject: shallower than every seabed top nearby means in open water. */
+        if (Rb <= reach_max && z[i] + Rb < block_top(w, x[i], y[i])) continue;
+        double R[9], e[3];
+        quat_matrix(qw[i], qx[i], qy[i], qz[i], R);
+        const double p[3] = {x[i], y[i], z[i]};
+        int found = hull_point(w, p, R, xn, 0, 0, e);
+        for (int k = 1; k <= ns && !found; k++) {
+            double xs = xn + (xt - xn) * (double)k / (double)(ns + 1);
+            found = hull_point(w, p, R, xs, r, 0, e) || hull_point(w, p, R, xs, -r, 0, e) ||
+                    hull_point(w, p, R, xs, 0, r, e) || hull_point(w, p, R, xs, 0, -r, e);
+        }
+        if (!found) found = hull_point(w, p, R, xt, 0, 0, e);
+        if (!found && fins)
+            found = hull_point(w, p, R, xf, ft, 0, e) || hull_point(w, p, R, xf, -ft, 0, e) ||
+                    hull_point(w, p, R, xf, 0, ft, e) || hull_point(w, p, R, xf, 0, -ft, e);
+        if (found) {
+            hit[i] = 1;
+            if (cx) cx[i] = e[0];
+            if (cy) cy[i] = e[1];
+            if (cz) cz[i] = e[2];
+        }
+    }
+}
+
+void shoal_world_range(const shoal_world *w, size_t n, const double *restrict x,
+                       const double *restrict y, const double *restrict z,
+                       const double *restrict qw, const double *restrict qx,
+                       const double *restrict qy, const double *restrict qz,
+                       double max_range_m, double *restrict range_m) {
+    for (size_t i = 0; i < n; i++) {
+        range_m[i] = INFINITY;
+        if (w->gnx == 0 || !(max_range_m > 0)) continue;
+        double R[9];
+        quat_matrix(qw[i], qx[i], qy[i], qz[i], R);
+        /* Body x in the earth frame is R's first column. */
+        double d;
+        if (shoal_world_octree_cast(w->tree, y[i], x[i], -z[i], R[3], R[0], -R[6], max_range_m, &d))
+            range_m[i] = d;
+    }
+}

@@ -1,0 +1,287 @@
+/* shoal_world.h — the face of world/: one shared seabed held in an OctoMap, bathymetry import,
+ * obstacles, and the queries every vehicle makes every step (altitude, hull collision, forward
+ * range) plus the water current.
+ *
+ * Conventions (STYLE.md §5)
+ *   SI units, radians; earth frame NED: x north, y east, z down, metres. z is depth (positive
+ *   down); the sea surface is z = 0.
+ *   Depth convention of bathymetry: shoal's depth is positive down. A grid file holds either
+ *   depths (positive down) or elevations (positive up, negative below the surface); which one is
+ *   stated by the file (`# values: depth` in an x y z file) or by the world file (`values:`), and
+ *   an unstated convention is an error, never a guess.
+ *   Quaternion (w, x, y, z) rotating body to earth; body x forward, y starboard, z down.
+ *   Inside the OctoMap the frame is ENU (X = y east, Y = x north, Z = −z up) so .bt files open the
+ *   right way up in OctoMap's own viewers (world/octomap_shim.h).
+ *
+ * Resolution and the key range: voxels are cubes of edge res. OctoMap keys span ±32768 cells,
+ * so every part of a world must lie within ±32768·res of the origin (±32.8 km at 1 m); a larger
+ * world is refused with SHOAL_ERR_RANGE (use a coarser resolution).
+ *
+ * Building fills each seabed column from its surface voxel down `thickness_m` (at least one
+ * voxel), and further down to its lowest 4-neighbour's surface, so a steep step leaves no gap a
+ * horizontal ray could pass through. A voxel is seabed when its centre is at or below the
+ * surface: the top face of a column is the surface rounded to the nearest voxel face.
+ *
+ * Queries (const once built; safe from many OpenMP threads at once; they neither allocate nor
+ * fail) take structure-of-arrays positions, n points, and write n outputs:
+ *   altitude: a 2-D top-of-seabed grid (depth of the top face of the topmost occupied voxel in
+ *     every column, derived from the tree once at load) answers by bilinear interpolation between
+ *     column centres, branch-free over the batch. The OctoMap's vertical castRay (unknown cells
+ *     free) answers instead for a point whose grid altitude is below altitude_margin_m, whose
+ *     column or a neighbour has an overhang (occupied cells, a gap, occupied again) or no seabed,
+ *     or whose column differs from a neighbour by more than one voxel (the interpolation could
+ *     then be off by more than a cell). Both paths measure to a top voxel face, so they agree to
+ *     one cell wherever the grid is used.
+ *   collision: hull points (nose tip, tail tip, stations along the axis at the hull radius, fin
+ *     tips) against occupied voxels, after a cheap reject against the shallowest seabed around.
+ *   range: the distance along body x to the first occupied voxel, by castRay.
+ * "Nothing there" is +INFINITY (no seabed below, no obstacle within range).
+ */
+#ifndef SHOAL_WORLD_H
+#define SHOAL_WORLD_H
+
+#include <stddef.h>
+
+#include "../modules/shoal_doc.h"
+#include "../modules/shoal_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- bathymetry grids */
+
+typedef enum shoal_world_values {
+    SHOAL_WORLD_VALUES_UNSTATED = 0, /* take it from the file; an error if the file is silent */
+    SHOAL_WORLD_DEPTH = 1,           /* positive down, m */
+    SHOAL_WORLD_ELEVATION = 2        /* positive up, m (negative below the sea surface) */
+} shoal_world_values;
+
+/* A regular bathymetry grid, depth at nodes, NED. Node (a, b) is at x = x0 + a·dx (north),
+ * y = y0 + b·dy (east); depth_m[a·ny + b], positive down; NaN marks "no data". */
+typedef struct shoal_world_bathy {
+    size_t nx, ny;      /* nodes north, east (each >= 2) */
+    double x0_m, y0_m;  /* node (0, 0), m */
+    double dx_m, dy_m;  /* node spacing, m (> 0) */
+    double *depth_m;    /* (nx·ny), m, positive down; NaN = no data */
+    char source[256];   /* file it came from */
+} shoal_world_bathy;
+
+/* ESRI ASCII grid (.asc): header ncols, nrows, xllcorner|xllcenter, yllcorner|yllcenter,
+ * cellsize, optional NODATA_value; then nrows rows of ncols values, the first row northmost.
+ * ESRI x is east, y north. values says depth or elevation (the format cannot say). */
+shoal_status shoal_world_bathy_load_asc(const char *path, shoal_world_values values,
+                                        shoal_world_bathy *out, shoal_error *err);
+/* Plain text `x y z` on a regular grid (GDAL's XYZ layout): x east, y north, m; one point per
+ * line, '#' starts a comment; the points of a row share y, x increases along a row with constant
+ * spacing; every row has the same x; y changes by a constant step from row to row. A comment
+ * `# values: depth` or `# values: elevation` states the convention; it must agree with values
+ * when both are given. */
+shoal_status shoal_world_bathy_load_xyz(const char *path, shoal_world_values values,
+                                        shoal_world_bathy *out, shoal_error *err);
+/* By extension: .asc → ESRI, anything else → x y z. */
+shoal_status shoal_world_bathy_load(const char *path, shoal_world_values values,
+                                    shoal_world_bathy *out, shoal_error *err);
+void shoal_world_bathy_free(shoal_world_bathy *b); /* frees depth_m; NULL is a no-op */
+/* Bilinear depth at (x north, y east), m; NaN outside the nodes or next to a no-data node. */
+double shoal_world_bathy_depth(const shoal_world_bathy *b, double x_m, double y_m);
+
+/* ---------------------------------------------------------------- world definition */
+
+#define SHOAL_WORLD_MAX_OBSTACLES 256
+#define SHOAL_WORLD_MAX_FEATURES 32
+
+typedef enum shoal_world_seabed_kind {
+    SHOAL_WORLD_SEABED_NONE = 0,       /* open water (obstacles only) */
+    SHOAL_WORLD_SEABED_PROCEDURAL = 1, /* shoal_world_procedural */
+    SHOAL_WORLD_SEABED_GRID = 2,       /* a bathymetry file (.asc or x y z) */
+    SHOAL_WORLD_SEABED_OCTOMAP = 3     /* an existing .bt; its resolution is the world's */
+} shoal_world_seabed_kind;
+
+/* A Gaussian seamount (height_m > 0 rises) or hollow (height_m < 0), centred at (x, y). */
+typedef struct shoal_world_mound {
+    double x_m, y_m;
+    double height_m; /* rise above the base seabed at the centre, m */
+    double radius_m; /* Gaussian σ, m (> 0) */
+} shoal_world_mound;
+
+/* A trench along the segment from → to: depth added D·exp(−d²/(2w²)), d = distance to the
+ * segment. */
+typedef struct shoal_world_trench {
+    double from_m[2], to_m[2]; /* (x north, y east), m */
+    double depth_m;            /* D, m (> 0 deepens) */
+    double width_m;            /* w, Gaussian σ across, m (> 0) */
+} shoal_world_trench;
+
+/* The procedural seabed: depth(x, y) = depth_m + slope·(x, y) − Σ mounds + Σ trenches, over
+ * extent. Bumps are `bump_count` Gaussian mounds placed by a seeded generator (splitmix64 of
+ * bump_seed, held in the builder, no globals): centre uniform in the extent, height uniform in
+ * [−bump_height_m, bump_height_m], σ uniform in [bump_radius_m/2, 3·bump_radius_m/2]. */
+typedef struct shoal_world_procedural {
+    double extent_m[4];  /* x_min, x_max (north), y_min, y_max (east), m */
+    double depth_m;      /* depth at the origin, m */
+    double slope[2];     /* ∂depth/∂x, ∂depth/∂y, m/m */
+    size_t bump_count;
+    double bump_height_m, bump_radius_m;
+    unsigned long long bump_seed;
+    size_t nmounds;
+    shoal_world_mound mounds[SHOAL_WORLD_MAX_FEATURES]; /* seamounts */
+    size_t ntrenches;
+    shoal_world_trench trenches[SHOAL_WORLD_MAX_FEATURES];
+} shoal_world_procedural;
+
+typedef enum shoal_world_shape {
+    SHOAL_WORLD_BOX = 1,
+    SHOAL_WORLD_CYLINDER = 2, /* a pipeline: the segment from → to, radius */
+    SHOAL_WORLD_SPHERE = 3,
+    SHOAL_WORLD_ARCH = 4      /* a box with a tunnel under it: a hole of width × height at its
+                                 base running the whole length along its own x */
+} shoal_world_shape;
+
+typedef struct shoal_world_obstacle {
+    shoal_world_shape shape;
+    double center_m[3];        /* box, sphere, arch: centre, NED, m */
+    double size_m[3];          /* box, arch: length along its own x, width (y), height (z), m */
+    double yaw_rad;            /* box, arch: heading of its own x from north, rad */
+    double from_m[3], to_m[3]; /* cylinder axis ends, NED, m */
+    double radius_m;           /* sphere, cylinder, m */
+    double hole_m[2];          /* arch: tunnel width (< size y), height from the base (< size z) */
+    int line, column;          /* where it was defined (1-based, 0 = not from a file) */
+} shoal_world_obstacle;
+
+typedef struct shoal_world_def {
+    double resolution_m;       /* voxel edge, m; default 1 */
+    double thickness_m;        /* seabed filled below the surface, m; default 2 (≥ one voxel) */
+    double altitude_margin_m;  /* below this grid altitude the ray answers, m; default 3 */
+    shoal_world_seabed_kind seabed;
+    shoal_world_procedural procedural;
+    char seabed_path[512];     /* GRID, OCTOMAP: the file */
+    shoal_world_values values; /* GRID: depth or elevation */
+    size_t nobstacles;
+    shoal_world_obstacle obstacles[SHOAL_WORLD_MAX_OBSTACLES];
+    char source[256];          /* the world file, for messages */
+} shoal_world_def;
+
+void shoal_world_def_default(shoal_world_def *def);
+/* The world file's map (keys resolution_m, thickness_m, altitude_margin_m, seabed, obstacles,
+ * current) into def; relative paths resolve against base_dir. The current is read by
+ * shoal_world_current_from_node. */
+shoal_status shoal_world_def_from_node(const shoal_doc *doc, const shoal_node *map,
+                                       const char *base_dir, shoal_world_def *def,
+                                       shoal_error *err);
+
+/* ---------------------------------------------------------------- currents */
+
+/* The water current, earth frame NED: uniform, a depth-layered profile (piecewise linear in
+ * depth between layers, constant above the first and below the last), or a 2-D horizontal field
+ * gridded from a file (bilinear, clamped at the edges, no vertical part). */
+typedef struct shoal_world_current shoal_world_current;
+
+shoal_status shoal_world_current_uniform(const double v_m_s[3], shoal_world_current **out,
+                                         shoal_error *err);
+/* n ≥ 1 layers at strictly increasing depth_m[i] with velocity v_m_s[3i..3i+2] (NED). */
+shoal_status shoal_world_current_layered(size_t n, const double *depth_m, const double *v_m_s,
+                                         shoal_world_current **out, shoal_error *err);
+/* A text file `x y u v` on a regular grid laid out as the x y z bathymetry (x east, y north, m;
+ * u eastward, v northward, m/s, the oceanographers' u, v). */
+shoal_status shoal_world_current_load_grid(const char *path, shoal_world_current **out,
+                                           shoal_error *err);
+/* From a world file's `current:` map: uniform_m_s: [n, e, d] | layers: [{depth_m, velocity_m_s}]
+ * | grid: FILE. */
+shoal_status shoal_world_current_from_node(const shoal_doc *doc, const shoal_node *map,
+                                           const char *base_dir, shoal_world_current **out,
+                                           shoal_error *err);
+void shoal_world_current_free(shoal_world_current *c); /* NULL is a no-op */
+/* v_c at n points, NED m/s. c == NULL means still water (zeros). */
+void shoal_world_current_at(const shoal_world_current *c, size_t n, const double *restrict x,
+                            const double *restrict y, const double *restrict z,
+                            double *restrict vn, double *restrict ve, double *restrict vd);
+
+/* ---------------------------------------------------------------- the world */
+
+typedef struct shoal_world shoal_world;
+
+/* Build the world of def: seabed, then obstacles, then the derived grids. */
+shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, shoal_error *err);
+/* Read a world file (YAML, shoal_world_def_from_node) and build it, with its current. */
+shoal_status shoal_world_load(const char *path, shoal_world **out, shoal_error *err);
+void shoal_world_destroy(shoal_world *w); /* NULL is a no-op */
+
+/* Write the OctoMap (.bt, OctoMap's binary format) atomically: PATH.tmp then rename. */
+shoal_status shoal_world_save_bt(const shoal_world *w, const char *path, shoal_error *err);
+
+/* The world's current (NULL = still water); the world keeps ownership. */
+const shoal_world_current *shoal_world_current_of(const shoal_world *w);
+
+typedef struct shoal_world_info {
+    double resolution_m;
+    double min_m[3], max_m[3];  /* bounds of the occupied voxels, NED (min depth = shallowest) */
+    size_t grid_nx, grid_ny;    /* columns of the top-of-seabed grid, north × east */
+    size_t columns_ray;         /* columns whose altitude always goes to the ray */
+    size_t columns_overhang;    /* columns with an overhang */
+    size_t leaves;              /* occupied and free leaves of the tree */
+    size_t tree_bytes;          /* OctoMap's memory estimate, bytes */
+    size_t grid_bytes;          /* the derived grids, bytes */
+} shoal_world_info;
+void shoal_world_get_info(const shoal_world *w, shoal_world_info *info);
+
+/* ---- queries (const, thread-safe, no allocation, no failure) ---- */
+
+/* Path taken per point, for tests and benchmarks. */
+enum { SHOAL_WORLD_PATH_GRID = 0, SHOAL_WORLD_PATH_RAY = 1, SHOAL_WORLD_PATH_OUTSIDE = 2 };
+
+/* Altitude above the seabed directly below each point, m (+INFINITY: no seabed below). Grid
+ * with the ray fallback described above; path (may be NULL) gets SHOAL_WORLD_PATH_*. */
+void shoal_world_altitude(const shoal_world *w, size_t n, const double *restrict x,
+                          const double *restrict y, const double *restrict z,
+                          double *restrict alt_m, unsigned char *restrict path);
+/* The grid path alone (no fallback; bilinear even where it is not trusted). */
+void shoal_world_altitude_grid(const shoal_world *w, size_t n, const double *restrict x,
+                               const double *restrict y, const double *restrict z,
+                               double *restrict alt_m);
+/* The ray path alone: vertical castRay down to below the deepest occupied voxel. */
+void shoal_world_altitude_ray(const shoal_world *w, size_t n, const double *restrict x,
+                              const double *restrict y, const double *restrict z,
+                              double *restrict alt_m);
+
+/* 1 where the point is in an occupied voxel. */
+void shoal_world_occupied(const shoal_world *w, size_t n, const double *restrict x,
+                          const double *restrict y, const double *restrict z,
+                          unsigned char *restrict occ);
+
+/* Hull geometry per vehicle (arrays of n, body frame, m). Points tested: the nose tip (nose_x,
+ * 0, 0), the tail tip (tail_x, 0, 0), `stations` evenly spaced stations strictly between them,
+ * each with four points at the hull radius (±y, ±z), and, where fin_tip_m[i] > 0, four fin
+ * tips (fin_x, ±fin_tip, 0), (fin_x, 0, ±fin_tip). Choose stations so their spacing is at most
+ * the resolution. */
+typedef struct shoal_world_hull {
+    const double *nose_x_m;  /* (n) body x of the nose tip, m */
+    const double *tail_x_m;  /* (n) body x of the tail tip, m (< nose) */
+    const double *radius_m;  /* (n) hull radius, m */
+    const double *fin_x_m;   /* (n) body x of the fin tips, m; NULL: no fins */
+    const double *fin_tip_m; /* (n) fin tip height above the centreline, m; NULL: no fins */
+    int stations;
+} shoal_world_hull;
+
+/* Collision of each hull with occupied voxels: hit[i] = 1 and the first occupied hull point
+ * (nose tip first, then stations nose to tail, tail tip, fins) in (cx, cy, cz), NED; else hit 0
+ * and NaN contact. The contact arrays may be NULL. */
+void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
+                         const double *restrict x, const double *restrict y,
+                         const double *restrict z, const double *restrict qw,
+                         const double *restrict qx, const double *restrict qy,
+                         const double *restrict qz, unsigned char *restrict hit,
+                         double *restrict cx, double *restrict cy, double *restrict cz);
+
+/* Distance from each point along its body x axis to the first occupied voxel, m, up to
+ * max_range_m (> 0); +INFINITY when nothing is within range. */
+void shoal_world_range(const shoal_world *w, size_t n, const double *restrict x,
+                       const double *restrict y, const double *restrict z,
+                       const double *restrict qw, const double *restrict qx,
+                       const double *restrict qy, const double *restrict qz,
+                       double max_range_m, double *restrict range_m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
