@@ -6,7 +6,11 @@
 #include "../../modules/shoal_status.h"
 
 int shoal_cmd_model(int argc, char **argv);
+int shoal_cmd_monitor(int argc, char **argv); /* cmd_monitor.c: watch a fleet over DDS */
+int shoal_cmd_command(int argc, char **argv); /* cmd_command.c: send one command over DDS */
 int shoal_cmd_maneuver(int argc, char **argv);
+int shoal_cmd_control(int argc, char **argv);
+int shoal_cmd_world(int argc, char **argv);
 
 /* Print an error record to stderr as "shoal: file:line:col: msg". */
 void shoal_cli_error(const shoal_error *err);

@@ -1,0 +1,895 @@
+/* cmd_control.c — `shoal control CONTROL.yaml [-o run.csv] [--plot resp.png]`: one vehicle under
+ * closed-loop control (a scheme per loop: PID, LQR or feedback linearisation; MODEL.md §10) on
+ * the full nonlinear model, following a setpoint schedule or a waypoint mission, with the
+ * step-response metrics (rise time 10–90 %, 2 % settling time, overshoot, steady-state error),
+ * the largest fin angles and pitch, the saturation report and, for LQR, the gains computed from
+ * the vehicle.
+ *
+ * A file with a `compare:` list instead runs every control file it names and prints one table
+ * (run × loop × metrics); --plot then draws one figure per experiment with the runs overlaid
+ * (PREFIX_<experiment>.png).
+ *
+ * Plots are drawn by gnuplot (pngcairo) as a subprocess on a temporary script, as
+ * `shoal maneuver` does. Output files are written atomically, and only after every run succeeded.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../../modules/shoal_doc.h"
+#include "../../vehicle/control/shoal_ctrl.h"
+#include "../../vehicle/shoal_vehicle.h"
+#include "shoal_cli.h"
+
+#define CC_PI 3.14159265358979323846
+#define CC_DEG (CC_PI / 180.0)
+#define CC_MAX_RUNS 32
+
+/* One control file, parsed. */
+typedef struct cc_file {
+    char path[1024];
+    char name[SHOAL_NAME_MAX];
+    char experiment[SHOAL_NAME_MAX];
+    char vehicle_path[1024];
+    shoal_ctrl_config cfg;
+    shoal_ctrl_run_def run;
+    int rpm_trim;
+    int has_mission;
+    shoal_ctrl_schedule sched;
+    shoal_ctrl_mission mission;
+    int step_loop; /* loop the metrics describe: −1 = every loop whose setpoint changes */
+} cc_file;
+
+/* One finished run. */
+typedef struct cc_run {
+    cc_file f;
+    shoal_vehicle v;
+    shoal_ctrl_design d;
+    shoal_ctrl_sample *log;
+    size_t cap;
+    shoal_ctrl_run_result res;
+    shoal_ctrl_guidance g;
+    shoal_ctrl_metrics m[SHOAL_CTRL_NLOOP];
+    int has_m[SHOAL_CTRL_NLOOP];
+    double max_ds_deg, max_dr_deg, max_pitch_deg;
+} cc_run;
+
+/* snprintf that reports truncation: 0 when the whole text fit, −1 otherwise. */
+static int cc_fmt(char *buf, size_t n, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static int cc_fmt(char *buf, size_t n, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    const int w = vsnprintf(buf, n, fmt, ap);
+    va_end(ap);
+    return (w < 0 || (size_t)w >= n) ? -1 : 0;
+}
+
+static void dir_of(const char *path, char *out, size_t n) {
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(out, n, ".");
+    else if (slash == path)
+        snprintf(out, n, "/");
+    else
+        cc_fmt(out, n, "%.*s", (int)(slash - path), path);
+}
+
+/* rel resolved against dir (absolute rel as is); −1 if it does not fit. */
+static int join(const char *dir, const char *rel, char *out, size_t n) {
+    return rel[0] == '/' ? cc_fmt(out, n, "%s", rel) : cc_fmt(out, n, "%s/%s", dir, rel);
+}
+
+/* ---- parsing ---- */
+
+static shoal_status parse_scheme(const shoal_doc *doc, const shoal_node *n, cc_file *f,
+                                 shoal_error *err) {
+    static const char *const keys[] = {"speed", "depth", "heading", NULL};
+    if (shoal_node_kind(n) == SHOAL_NODE_SCALAR) {
+        int s = shoal_ctrl_scheme_parse(shoal_node_text(n));
+        if (s < 0)
+            return shoal_doc_error(doc, n, err, SHOAL_ERR_UNKNOWN,
+                                   "scheme: unknown scheme '%s' (pid, lqr, fl, off)",
+                                   shoal_node_text(n));
+        for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) f->cfg.scheme[i] = (shoal_ctrl_scheme)s;
+        return SHOAL_OK;
+    }
+    shoal_status st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "scheme", err);
+    if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
+    if (st) return st;
+    for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) {
+        const shoal_node *it = shoal_node_get(n, keys[i]);
+        if (!it) continue;
+        const char *t = shoal_node_text(it);
+        int s = t ? shoal_ctrl_scheme_parse(t) : -1;
+        if (s < 0)
+            return shoal_doc_error(doc, it, err, SHOAL_ERR_UNKNOWN,
+                                   "scheme.%s: unknown scheme '%s' (pid, lqr, fl, off)", keys[i],
+                                   t ? t : "(not a scalar)");
+        f->cfg.scheme[i] = (shoal_ctrl_scheme)s;
+    }
+    return SHOAL_OK;
+}
+
+static shoal_status parse_gains(const shoal_doc *doc, const shoal_node *root, cc_file *f,
+                                shoal_error *err) {
+    shoal_status st = SHOAL_OK;
+    const shoal_node *n = shoal_node_get(root, "pid");
+    if (n) {
+        static const char *const keys[] = {"speed_kp", "speed_ki", "depth_kp1", "depth_kp2",
+                                           "depth_ki2", "depth_kd2", "theta_max", "heading_kp",
+                                           "heading_ki", "heading_kd", NULL};
+        shoal_ctrl_pid_gains *g = &f->cfg.pid;
+        double *dst[] = {&g->speed_kp, &g->speed_ki, &g->depth_kp1, &g->depth_kp2, &g->depth_ki2,
+                         &g->depth_kd2, &g->theta_max_rad, &g->heading_kp, &g->heading_ki,
+                         &g->heading_kd};
+        st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "pid", err);
+        if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
+        for (int i = 0; !st && keys[i]; i++) {
+            const int is_angle = !strcmp(keys[i], "theta_max");
+            double def = is_angle ? *dst[i] / CC_DEG : *dst[i];
+            st = shoal_doc_num(doc, n, keys[i], 0, def, is_angle ? SHOAL_INTERVAL : SHOAL_ANY,
+                               is_angle ? 1.0 : 0.0, is_angle ? 89.0 : 0.0, dst[i], NULL, err);
+            if (!st && is_angle) *dst[i] *= CC_DEG;
+        }
+        if (st) return st;
+    }
+    n = shoal_node_get(root, "lqr");
+    if (n) {
+        static const char *const keys[] = {"speed_q", "speed_r", "depth_q", "depth_r",
+                                           "heading_q", "heading_r", NULL};
+        shoal_ctrl_lqr_weights *w = &f->cfg.lqr;
+        st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "lqr", err);
+        if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
+        if (!st)
+            st = shoal_doc_num(doc, n, "speed_q", 0, w->speed_Q, SHOAL_NONNEG, 0, 0, &w->speed_Q,
+                               NULL, err);
+        if (!st)
+            st = shoal_doc_num(doc, n, "speed_r", 0, w->speed_R, SHOAL_POSITIVE, 0, 0, &w->speed_R,
+                               NULL, err);
+        if (!st)
+            st = shoal_doc_num(doc, n, "depth_r", 0, w->depth_R, SHOAL_POSITIVE, 0, 0, &w->depth_R,
+                               NULL, err);
+        if (!st)
+            st = shoal_doc_num(doc, n, "heading_r", 0, w->heading_R, SHOAL_POSITIVE, 0, 0,
+                               &w->heading_R, NULL, err);
+        /* Q as its diagonal (the published weights are diagonal). */
+        double dq[3];
+        if (!st && shoal_node_get(n, "depth_q")) {
+            st = shoal_doc_num_list(doc, n, "depth_q", 1, 3, 3, dq, NULL, err);
+            for (int i = 0; !st && i < 3; i++) {
+                if (dq[i] < 0)
+                    return shoal_doc_error(doc, shoal_node_get(n, "depth_q"), err, SHOAL_ERR_RANGE,
+                                           "lqr.depth_q: weights must be >= 0 (got %g)", dq[i]);
+                memset(w->depth_Q + 3 * i, 0, 3 * sizeof(double));
+            }
+            for (int i = 0; !st && i < 3; i++) w->depth_Q[4 * i] = dq[i];
+        }
+        if (!st && shoal_node_get(n, "heading_q")) {
+            st = shoal_doc_num_list(doc, n, "heading_q", 1, 2, 2, dq, NULL, err);
+            if (!st && (dq[0] < 0 || dq[1] < 0))
+                return shoal_doc_error(doc, shoal_node_get(n, "heading_q"), err, SHOAL_ERR_RANGE,
+                                       "lqr.heading_q: weights must be >= 0 (got %g, %g)", dq[0],
+                                       dq[1]);
+            if (!st) {
+                memset(w->heading_Q, 0, sizeof w->heading_Q);
+                w->heading_Q[0] = dq[0];
+                w->heading_Q[3] = dq[1];
+            }
+        }
+        if (st) return st;
+    }
+    n = shoal_node_get(root, "fl");
+    if (n) {
+        static const char *const keys[] = {"lambda1", "lambda21", "lambda22", "lambda23",
+                                           "lambda31", "lambda32", NULL};
+        shoal_ctrl_fl_gains *g = &f->cfg.fl;
+        double *dst[] = {&g->lambda1, &g->lambda21, &g->lambda22, &g->lambda23, &g->lambda31,
+                         &g->lambda32};
+        st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "fl", err);
+        if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
+        for (int i = 0; !st && keys[i]; i++)
+            st = shoal_doc_num(doc, n, keys[i], 0, *dst[i], SHOAL_POSITIVE, 0, 0, dst[i], NULL,
+                               err);
+        if (st) return st;
+    }
+    return SHOAL_OK;
+}
+
+static shoal_status parse_initial(const shoal_doc *doc, const shoal_node *n, cc_file *f,
+                                  shoal_error *err) {
+    static const char *const keys[] = {"x", "y", "z", "u", "theta", "psi", "rpm", NULL};
+    shoal_status st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "initial", err);
+    if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
+    double *x0 = f->run.x0, th = 0, psi = 0;
+    if (!st) st = shoal_doc_num(doc, n, "x", 0, 0, SHOAL_ANY, 0, 0, &x0[0], NULL, err);
+    if (!st) st = shoal_doc_num(doc, n, "y", 0, 0, SHOAL_ANY, 0, 0, &x0[1], NULL, err);
+    if (!st) st = shoal_doc_num(doc, n, "z", 0, 0, SHOAL_ANY, 0, 0, &x0[2], NULL, err);
+    if (!st) st = shoal_doc_num(doc, n, "u", 0, 0, SHOAL_INTERVAL, -5, 10, &x0[7], NULL, err);
+    if (!st) st = shoal_doc_num(doc, n, "theta", 0, 0, SHOAL_INTERVAL, -80, 80, &th, NULL, err);
+    if (!st) st = shoal_doc_num(doc, n, "psi", 0, 0, SHOAL_INTERVAL, -360, 360, &psi, NULL, err);
+    if (st) return st;
+    const double e[3] = {0.0, th * CC_DEG, psi * CC_DEG};
+    shoal_euler_to_quat(e, x0 + 3);
+    const shoal_node *rpm = shoal_node_get(n, "rpm");
+    f->rpm_trim = x0[7] > 0.0;
+    if (rpm) {
+        const char *t = shoal_node_text(rpm);
+        if (t && !strcmp(t, "trim")) {
+            f->rpm_trim = 1;
+        } else {
+            double r;
+            st = shoal_doc_num(doc, n, "rpm", 0, 0, SHOAL_INTERVAL, 0, 1e5, &r, NULL, err);
+            if (st) return st;
+            f->rpm_trim = 0;
+            f->run.act0.n_rps = r / 60.0;
+        }
+    }
+    return SHOAL_OK;
+}
+
+static shoal_status parse_setpoints(const shoal_doc *doc, const shoal_node *seq, cc_file *f,
+                                    shoal_error *err) {
+    static const char *const keys[] = {"t", "speed", "depth", "heading", NULL};
+    shoal_status st = shoal_doc_expect(doc, seq, SHOAL_NODE_SEQ, "setpoints", err);
+    if (st) return st;
+    const size_t n = shoal_node_size(seq);
+    if (n < 1 || n > SHOAL_CTRL_MAX_SEGMENTS)
+        return shoal_doc_error(doc, seq, err, SHOAL_ERR_RANGE,
+                               "setpoints: 1 to %d entries (got %zu)", SHOAL_CTRL_MAX_SEGMENTS, n);
+    double e[3];
+    shoal_quat_to_euler(f->run.x0 + 3, e);
+    shoal_ctrl_setpoint prev = {f->run.x0[7], f->run.x0[2], e[2]};
+    double prev_t = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        const shoal_node *it = shoal_node_at(seq, i);
+        st = shoal_doc_expect(doc, it, SHOAL_NODE_MAP, "setpoints entry", err);
+        if (!st) st = shoal_doc_check_keys(doc, it, keys, err);
+        double t, h = prev.psi_rad / CC_DEG;
+        if (!st)
+            st = shoal_doc_num(doc, it, "t", 1, 0, SHOAL_INTERVAL, prev_t, f->run.duration_s, &t,
+                               NULL, err);
+        if (!st)
+            st = shoal_doc_num(doc, it, "speed", 0, prev.u_m_s, SHOAL_INTERVAL, 0, 10, &prev.u_m_s,
+                               NULL, err);
+        if (!st)
+            st = shoal_doc_num(doc, it, "depth", 0, prev.z_m, SHOAL_INTERVAL, -10, 1e4, &prev.z_m,
+                               NULL, err);
+        if (!st)
+            st = shoal_doc_num(doc, it, "heading", 0, h, SHOAL_INTERVAL, -360, 360, &h, NULL, err);
+        if (st) return st;
+        prev.psi_rad = h * CC_DEG;
+        f->sched.t_s[i] = t;
+        f->sched.sp[i] = prev;
+        prev_t = t;
+    }
+    f->sched.n = n;
+    return SHOAL_OK;
+}
+
+static shoal_status parse_waypoints(const shoal_doc *doc, const shoal_node *n, cc_file *f,
+                                    shoal_error *err) {
+    static const char *const keys[] = {"lookahead", "accept", "speed", "timeout", "diverge",
+                                       "points", NULL};
+    static const char *const pkeys[] = {"x", "y", "depth", "altitude", "speed", NULL};
+    shoal_ctrl_mission *m = &f->mission;
+    shoal_ctrl_mission_default(m);
+    shoal_status st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "waypoints", err);
+    if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
+    if (!st)
+        st = shoal_doc_num(doc, n, "lookahead", 0, m->lookahead_m, SHOAL_POSITIVE, 0, 0,
+                           &m->lookahead_m, NULL, err);
+    if (!st)
+        st = shoal_doc_num(doc, n, "accept", 0, m->accept_m, SHOAL_POSITIVE, 0, 0, &m->accept_m,
+                           NULL, err);
+    if (!st)
+        st = shoal_doc_num(doc, n, "speed", 0, m->speed_m_s, SHOAL_INTERVAL, 0.1, 10,
+                           &m->speed_m_s, NULL, err);
+    if (!st)
+        st = shoal_doc_num(doc, n, "timeout", 0, 0, SHOAL_NONNEG, 0, 0, &m->timeout_s, NULL, err);
+    if (!st)
+        st = shoal_doc_num(doc, n, "diverge", 0, m->diverge_m, SHOAL_POSITIVE, 0, 0, &m->diverge_m,
+                           NULL, err);
+    if (st) return st;
+    const shoal_node *pts = shoal_node_get(n, "points");
+    if (!pts)
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING, "waypoints: 'points' is required");
+    st = shoal_doc_expect(doc, pts, SHOAL_NODE_SEQ, "waypoints.points", err);
+    if (st) return st;
+    if (shoal_node_size(pts) < 1 || shoal_node_size(pts) > SHOAL_CTRL_MAX_WAYPOINTS)
+        return shoal_doc_error(doc, pts, err, SHOAL_ERR_RANGE,
+                               "waypoints.points: 1 to %d points (got %zu)",
+                               SHOAL_CTRL_MAX_WAYPOINTS, shoal_node_size(pts));
+    for (size_t i = 0; i < shoal_node_size(pts); i++) {
+        const shoal_node *p = shoal_node_at(pts, i);
+        shoal_ctrl_waypoint *w = &m->wp[i];
+        memset(w, 0, sizeof *w);
+        st = shoal_doc_expect(doc, p, SHOAL_NODE_MAP, "waypoint", err);
+        if (!st) st = shoal_doc_check_keys(doc, p, pkeys, err);
+        if (!st) st = shoal_doc_num(doc, p, "x", 1, 0, SHOAL_ANY, 0, 0, &w->x_m, NULL, err);
+        if (!st) st = shoal_doc_num(doc, p, "y", 1, 0, SHOAL_ANY, 0, 0, &w->y_m, NULL, err);
+        if (!st && shoal_node_get(p, "altitude")) {
+            if (shoal_node_get(p, "depth"))
+                return shoal_doc_error(doc, p, err, SHOAL_ERR_INVALID,
+                                       "waypoint: give depth or altitude, not both");
+            w->altitude = 1;
+            st = shoal_doc_num(doc, p, "altitude", 1, 0, SHOAL_POSITIVE, 0, 0, &w->z_m, NULL, err);
+        } else if (!st) {
+            st = shoal_doc_num(doc, p, "depth", 0, i ? m->wp[i - 1].z_m : f->run.x0[2],
+                               SHOAL_INTERVAL, -10, 1e4, &w->z_m, NULL, err);
+        }
+        if (!st) st = shoal_doc_num(doc, p, "speed", 0, 0, SHOAL_INTERVAL, 0, 10, &w->u_m_s, NULL, err);
+        if (st) return st;
+    }
+    m->n = shoal_node_size(pts);
+    f->has_mission = 1;
+    return SHOAL_OK;
+}
+
+static shoal_status parse_control(const shoal_doc *doc, const shoal_node *root, cc_file *f,
+                                  shoal_error *err) {
+    static const char *const keys[] = {"name", "experiment", "description", "vehicle", "scheme",
+                                       "operating_speed", "duration", "dt", "initial",
+                                       "setpoints", "waypoints", "step", "pid", "lqr", "fl",
+                                       NULL};
+    shoal_status st = shoal_doc_expect(doc, root, SHOAL_NODE_MAP, "control file", err);
+    if (!st) st = shoal_doc_check_keys(doc, root, keys, err);
+    if (st) return st;
+    shoal_ctrl_config_default(&f->cfg);
+    shoal_ctrl_run_def_default(&f->run);
+    char rel[1024], dir[1024];
+    const char *slash = strrchr(f->path, '/');
+    const char *base = slash ? slash + 1 : f->path;
+    char stem[SHOAL_NAME_MAX];
+    cc_fmt(stem, sizeof stem, "%.*s", (int)strcspn(base, "."), base);
+    st = shoal_doc_str(doc, root, "name", 0, stem, f->name, sizeof f->name, err);
+    if (!st) st = shoal_doc_str(doc, root, "experiment", 0, f->name, f->experiment,
+                                sizeof f->experiment, err);
+    if (!st) st = shoal_doc_str(doc, root, "vehicle", 1, "", rel, sizeof rel, err);
+    if (st) return st;
+    dir_of(f->path, dir, sizeof dir);
+    if (join(dir, rel, f->vehicle_path, sizeof f->vehicle_path))
+        return shoal_doc_error(doc, shoal_node_get(root, "vehicle"), err, SHOAL_ERR_RANGE,
+                               "vehicle: path too long");
+    const shoal_node *n = shoal_node_get(root, "scheme");
+    if (n && (st = parse_scheme(doc, n, f, err))) return st;
+    st = shoal_doc_num(doc, root, "operating_speed", 0, 1.5, SHOAL_INTERVAL, 0.1, 10,
+                       &f->cfg.U_op_m_s, NULL, err);
+    if (!st)
+        st = shoal_doc_num(doc, root, "duration", 0, 60, SHOAL_INTERVAL, 0.01, 1e5,
+                           &f->run.duration_s, NULL, err);
+    if (!st)
+        st = shoal_doc_num(doc, root, "dt", 0, 0.01, SHOAL_INTERVAL, 1e-4, 0.1, &f->run.dt_s, NULL,
+                           err);
+    if (st) return st;
+    n = shoal_node_get(root, "initial");
+    if (n && (st = parse_initial(doc, n, f, err))) return st;
+    if (!n) f->rpm_trim = 0;
+    if ((st = parse_gains(doc, root, f, err))) return st;
+    const shoal_node *sp = shoal_node_get(root, "setpoints"), *wp = shoal_node_get(root, "waypoints");
+    if ((sp != NULL) == (wp != NULL))
+        return shoal_doc_error(doc, root, err, SHOAL_ERR_INVALID,
+                               "control file: give either 'setpoints' or 'waypoints' (got %s)",
+                               sp ? "both" : "neither");
+    st = sp ? parse_setpoints(doc, sp, f, err) : parse_waypoints(doc, wp, f, err);
+    if (st) return st;
+    f->step_loop = -1;
+    n = shoal_node_get(root, "step");
+    if (n) {
+        const char *t = shoal_node_text(n);
+        f->step_loop = -2;
+        for (int i = 0; t && i < SHOAL_CTRL_NLOOP; i++)
+            if (!strcmp(t, shoal_ctrl_loop_name(i))) f->step_loop = i;
+        if (f->step_loop == -2)
+            return shoal_doc_error(doc, n, err, SHOAL_ERR_UNKNOWN,
+                                   "step: unknown loop '%s' (speed, depth, heading)",
+                                   t ? t : "(not a scalar)");
+    }
+    return SHOAL_OK;
+}
+
+static shoal_status load_control(const char *path, cc_file *f, shoal_error *err) {
+    memset(f, 0, sizeof *f);
+    if (cc_fmt(f->path, sizeof f->path, "%s", path))
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "control file path too long");
+    shoal_doc *doc = NULL;
+    shoal_status st = shoal_doc_load(path, &doc, err);
+    if (st) return st;
+    st = parse_control(doc, shoal_doc_root(doc), f, err);
+    shoal_doc_free(doc);
+    return st;
+}
+
+/* ---- running ---- */
+
+static double loop_value(const shoal_ctrl_sample *s, int loop, double ref) {
+    if (loop == SHOAL_CTRL_SPEED) return s->nu[0];
+    if (loop == SHOAL_CTRL_DEPTH) return s->pos_m[2];
+    /* heading, unwrapped about the reference so a 180° turn reads 0 → 180 */
+    return ref + shoal_ctrl_wrap_pi(s->euler_rad[2] - ref);
+}
+
+static double loop_sp(const shoal_ctrl_setpoint *sp, int loop) {
+    return loop == SHOAL_CTRL_SPEED ? sp->u_m_s : loop == SHOAL_CTRL_DEPTH ? sp->z_m : sp->psi_rad;
+}
+
+static shoal_status run_one(cc_run *r, shoal_error *err) {
+    static shoal_vehicle_def def;
+    shoal_status st = shoal_vehicle_def_load(r->f.vehicle_path, &def, err);
+    if (!st) st = shoal_vehicle_assemble(&def, &r->v, err);
+    if (!st) st = shoal_ctrl_design_make(&r->v, &r->f.cfg, &r->d, err);
+    if (st) {
+        if (!err->file[0]) cc_fmt(err->file, sizeof err->file, "%s", r->f.path);
+        return st;
+    }
+    if (r->f.rpm_trim)
+        shoal_ctrl_thrust_to_rate(&r->v, r->f.run.x0[7],
+                                  -r->v.c.Xuu * r->f.run.x0[7] * fabs(r->f.run.x0[7]),
+                                  &r->f.run.act0.n_rps);
+    r->cap = (size_t)lround(r->f.run.duration_s / r->f.run.dt_s) + 2;
+    r->log = malloc(r->cap * sizeof *r->log);
+    if (!r->log) return shoal_error_set(err, SHOAL_ERR_NOMEM, r->f.path, 0, 0, "out of memory");
+    if (r->f.has_mission)
+        st = shoal_ctrl_run_mission(&r->v, &r->d, &r->f.run, &r->f.mission, r->log, r->cap,
+                                    &r->res, &r->g, err);
+    else
+        st = shoal_ctrl_run(&r->v, &r->d, &r->f.run, &r->f.sched, r->log, r->cap, &r->res, err);
+    if (st) return st;
+    const size_t n = r->res.nlog;
+    double *t = malloc(n * sizeof *t), *y = malloc(n * sizeof *y);
+    if (!t || !y) {
+        free(t);
+        free(y);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, r->f.path, 0, 0, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++) {
+        const shoal_ctrl_sample *s = &r->log[i];
+        t[i] = s->t_s;
+        r->max_ds_deg = fmax(r->max_ds_deg, fabs(s->act.delta_s_rad) / CC_DEG);
+        r->max_dr_deg = fmax(r->max_dr_deg, fabs(s->act.delta_r_rad) / CC_DEG);
+        r->max_pitch_deg = fmax(r->max_pitch_deg, fabs(s->euler_rad[1]) / CC_DEG);
+    }
+    /* Metrics: for each loop, the step at the last change of its setpoint (from the initial
+     * value at t = 0); a schedule only (a mission has no steps). */
+    if (!r->f.has_mission && n > 0) {
+        double e[3];
+        shoal_quat_to_euler(r->f.run.x0 + 3, e);
+        const shoal_ctrl_setpoint init = {r->f.run.x0[7], r->f.run.x0[2], e[2]};
+        for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) {
+            if (r->f.step_loop >= 0 && L != r->f.step_loop) continue;
+            double prev = loop_sp(&init, L), t_step = -1, target = prev;
+            for (size_t k = 0; k < r->f.sched.n; k++) {
+                const double s = loop_sp(&r->f.sched.sp[k], L);
+                if (fabs(s - prev) > 1e-12) {
+                    t_step = r->f.sched.t_s[k];
+                    target = s;
+                }
+                prev = s;
+            }
+            if (t_step < 0 && r->f.step_loop != L) continue;
+            if (t_step < 0) t_step = 0;
+            for (size_t i = 0; i < n; i++) y[i] = loop_value(&r->log[i], L, target);
+            shoal_ctrl_step_metrics(t, y, n, t_step, target, &r->m[L]);
+            r->has_m[L] = 1;
+        }
+    }
+    free(t);
+    free(y);
+    return SHOAL_OK;
+}
+
+/* ---- output ---- */
+
+static void print_run(const cc_run *r) {
+    const shoal_ctrl_design *d = &r->d;
+    printf("control %s: vehicle %s, schemes speed %s / depth %s / heading %s, U = %.2f m/s\n",
+           r->f.name, r->v.name, shoal_ctrl_scheme_name(d->cfg.scheme[0]),
+           shoal_ctrl_scheme_name(d->cfg.scheme[1]), shoal_ctrl_scheme_name(d->cfg.scheme[2]),
+           d->cfg.U_op_m_s);
+    printf("  linearised: depth rank ctrb %d obsv %d, heading rank ctrb %d obsv %d\n",
+           d->lin.depth_rank_ctrb, d->lin.depth_rank_obsv, d->lin.heading_rank_ctrb,
+           d->lin.heading_rank_obsv);
+    int any_lqr = 0;
+    for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) any_lqr |= d->cfg.scheme[i] == SHOAL_CTRL_LQR;
+    if (any_lqr)
+        printf("  LQR gains: speed K = %.4f N·s/m; depth K = [%.4f %.4f %.4f] (q, z, theta); "
+               "heading K = [%.4f %.4f] (r, psi); CARE residuals %.1e %.1e %.1e\n",
+               d->lqr.K_speed, d->lqr.K_depth[0], d->lqr.K_depth[1], d->lqr.K_depth[2],
+               d->lqr.K_heading[0], d->lqr.K_heading[1], d->lqr.residual_speed,
+               d->lqr.residual_depth, d->lqr.residual_heading);
+    if (!r->f.has_mission)
+        printf("  %-8s %9s %9s %10s %12s %12s\n", "loop", "rise(s)", "settle(s)", "overshoot%",
+               "sse", "final");
+    for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) {
+        if (!r->has_m[L]) continue;
+        const shoal_ctrl_metrics *m = &r->m[L];
+        const double k = L == SHOAL_CTRL_HEADING ? 1.0 / CC_DEG : 1.0;
+        const char *u = L == SHOAL_CTRL_SPEED ? "m/s" : L == SHOAL_CTRL_DEPTH ? "m" : "deg";
+        printf("  %-8s %9.2f %9.2f %10.1f %8.4f %-3s %8.3f %s\n", shoal_ctrl_loop_name(L),
+               m->rise_s, m->settle_s, m->overshoot_pct, m->sse * k, u, m->y_end * k, u);
+    }
+    printf("  max stern plane %.2f deg, max rudder %.2f deg (limit %.2f), max pitch %.2f deg\n",
+           r->max_ds_deg, r->max_dr_deg, r->v.delta_max_rad / CC_DEG, r->max_pitch_deg);
+    for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) {
+        const shoal_ctrl_state *s = &r->res.ctrl;
+        if (s->sat_steps[L])
+            printf("  saturation, %s: %lu of %lu steps (%.1f %%), from %.2f s to %.2f s, largest "
+                   "demand %.3g %s%s\n",
+                   shoal_ctrl_loop_name(L), s->sat_steps[L], s->steps,
+                   100.0 * (double)s->sat_steps[L] / (double)s->steps, s->sat_first_s[L],
+                   s->sat_last_s[L],
+                   L == SHOAL_CTRL_SPEED ? s->demand_max[L] : s->demand_max[L] / CC_DEG,
+                   L == SHOAL_CTRL_SPEED ? "N" : "deg",
+                   d->cfg.scheme[L] == SHOAL_CTRL_FL ? " — the linearisation did not hold then"
+                                                     : "");
+    }
+    if (r->f.has_mission)
+        printf("  mission %s at %.1f s: waypoint %zu of %zu, missed %zu, cross-track max %.2f m, "
+               "rms %.2f m\n",
+               shoal_ctrl_mission_status_name(r->g.status), r->res.t_end_s,
+               r->g.leg + (r->g.status == SHOAL_MISSION_REACHED), r->f.mission.n, r->g.missed,
+               r->g.max_xtrack_m, sqrt(r->g.sum_xtrack2 / (r->g.n_xtrack > 0 ? r->g.n_xtrack : 1)));
+    if (r->res.diverged) printf("  DIVERGED at %.2f s\n", r->res.t_end_s);
+}
+
+static char *csv_text(const cc_run *r, size_t *len) {
+    const size_t n = r->res.nlog, per = 400;
+    char *buf = malloc(512 + n * per);
+    if (!buf) return NULL;
+    size_t k = (size_t)sprintf(buf,
+                               "# shoal control %s: vehicle %s (angles deg, rates deg/s)\n"
+                               "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,delta_s,delta_r,rpm,"
+                               "delta_s_cmd,delta_r_cmd,rpm_cmd,u_d,z_d,psi_d,thrust\n",
+                               r->f.name, r->v.name);
+    for (size_t i = 0; i < n; i++) {
+        const shoal_ctrl_sample *s = &r->log[i];
+        k += (size_t)snprintf(
+            buf + k, per,
+            "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
+            "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+            s->t_s, s->pos_m[0], s->pos_m[1], s->pos_m[2], s->euler_rad[0] / CC_DEG,
+            s->euler_rad[1] / CC_DEG, s->euler_rad[2] / CC_DEG, s->nu[0], s->nu[1], s->nu[2],
+            s->nu[3] / CC_DEG, s->nu[4] / CC_DEG, s->nu[5] / CC_DEG, s->act.delta_s_rad / CC_DEG,
+            s->act.delta_r_rad / CC_DEG, s->act.n_rps * 60.0, s->cmd.delta_s_rad / CC_DEG,
+            s->cmd.delta_r_rad / CC_DEG, s->cmd.n_rps * 60.0, s->sp.u_m_s, s->sp.z_m,
+            s->sp.psi_rad / CC_DEG, s->thrust_N);
+    }
+    *len = k;
+    return buf;
+}
+
+/* Data file for gnuplot: t, speed, depth, heading (unwrapped about its final setpoint, deg),
+ * δs, δr (deg), pitch (deg), setpoints, x, y. */
+static shoal_status write_dat(const char *path, const cc_run *r, shoal_error *err) {
+    FILE *f = fopen(path, "w");
+    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+    const double ref = r->res.nlog ? r->log[r->res.nlog - 1].sp.psi_rad : 0.0;
+    for (size_t i = 0; i < r->res.nlog; i++) {
+        const shoal_ctrl_sample *s = &r->log[i];
+        fprintf(f, "%.4f %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g\n", s->t_s,
+                s->nu[0], s->pos_m[2], loop_value(s, SHOAL_CTRL_HEADING, ref) / CC_DEG,
+                s->act.delta_s_rad / CC_DEG, s->act.delta_r_rad / CC_DEG,
+                s->euler_rad[1] / CC_DEG, s->sp.u_m_s, s->sp.z_m,
+                (ref + shoal_ctrl_wrap_pi(s->sp.psi_rad - ref)) / CC_DEG, s->pos_m[0], s->pos_m[1]);
+    }
+    if (fclose(f) != 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+    return SHOAL_OK;
+}
+
+static shoal_status gnuplot(const char *script, shoal_error *err) {
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "cannot start gnuplot: %s",
+                               strerror(errno));
+    if (pid == 0) {
+        char *argv[] = {"gnuplot", (char *)script, NULL};
+        execvp("gnuplot", argv);
+        _exit(127);
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR)
+            return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "waiting for gnuplot: %s",
+                                   strerror(errno));
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                               "gnuplot not found (install gnuplot-nox: scripts/deps.sh)");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "gnuplot failed (exit status %d)",
+                               WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    return SHOAL_OK;
+}
+
+/* One figure: the runs idx[0..n) overlaid, 2×2 panels (the experiment's loop output with its
+ * setpoint, the fin that loop drives, pitch, and track or speed). png: output path. */
+static shoal_status plot_runs(const char *dir, const char *png, const char *title, cc_run *runs,
+                              const int *idx, int n, int loop, shoal_error *err) {
+    char script[1200], data[CC_MAX_RUNS][1200];
+    if (strchr(png, '\'') || strchr(dir, '\'') || strchr(title, '\''))
+        return shoal_error_set(err, SHOAL_ERR_USAGE, png, 0, 0,
+                               "a plot path or name may not contain a single quote");
+    for (int i = 0; i < n; i++) {
+        if (cc_fmt(data[i], sizeof data[i], "%s/run%d.dat", dir, idx[i]))
+            return shoal_error_set(err, SHOAL_ERR_USAGE, dir, 0, 0, "temporary path too long");
+        shoal_status st = write_dat(data[i], &runs[idx[i]], err);
+        if (st) return st;
+    }
+    if (cc_fmt(script, sizeof script, "%s/plot.gp", dir))
+        return shoal_error_set(err, SHOAL_ERR_USAGE, dir, 0, 0, "temporary path too long");
+    FILE *f = fopen(script, "w");
+    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, script, 0, 0, "cannot write: %s", strerror(errno));
+    static const char *const ylab[] = {"speed u (m/s)", "depth z (m)", "heading psi (deg)"};
+    const int ycol = 2 + loop, spcol = 8 + loop, fincol = loop == SHOAL_CTRL_HEADING ? 6 : 5;
+    fprintf(f,
+            "set terminal pngcairo size 1400,1000 font 'Sans,10' noenhanced\n"
+            "set output '%s'\nset grid\nset key bottom right\n"
+            "set multiplot layout 2,2 title '%s'\nset xlabel 't (s)'\n",
+            png, title);
+    for (int panel = 0; panel < 4; panel++) {
+        static const char *const titles[] = {"response", "fin", "pitch", "other"};
+        (void)titles;
+        if (panel == 0) fprintf(f, "set title 'Response'\nset ylabel '%s'\n%s", ylab[loop],
+                                loop == SHOAL_CTRL_DEPTH ? "set yrange [*:*] reverse\n" : "");
+        if (panel == 1) fprintf(f, "set yrange [*:*] noreverse\nset title '%s'\nset ylabel 'deg'\n",
+                                fincol == 5 ? "Stern plane delta_s" : "Rudder delta_r");
+        if (panel == 2) fprintf(f, "set title 'Pitch'\nset ylabel 'theta (deg)'\n");
+        if (panel == 3) {
+            if (loop == SHOAL_CTRL_SPEED)
+                fprintf(f, "set title 'Depth'\nset ylabel 'z (m)'\nset yrange [*:*] reverse\n");
+            else
+                fprintf(f, "set title 'Speed'\nset ylabel 'u (m/s)'\n");
+        }
+        fprintf(f, "plot ");
+        for (int i = 0; i < n; i++) {
+            const int col = panel == 0 ? ycol : panel == 1 ? fincol : panel == 2 ? 7
+                            : loop == SHOAL_CTRL_SPEED ? 3 : 2;
+            fprintf(f, "%s'%s' using 1:%d with lines lw 2 title '%s'", i ? ", " : "", data[i], col,
+                    runs[idx[i]].f.name);
+        }
+        if (panel == 0)
+            fprintf(f, ", '%s' using 1:%d with lines lw 1 dt 2 lc 'black' title 'setpoint'",
+                    data[0], spcol);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "unset multiplot\n");
+    if (fclose(f) != 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, script, 0, 0, "cannot write: %s", strerror(errno));
+    return gnuplot(script, err);
+}
+
+static int experiment_loop(const cc_run *r) {
+    if (r->f.step_loop >= 0) return r->f.step_loop;
+    for (int L = 0; L < SHOAL_CTRL_NLOOP; L++)
+        if (r->has_m[L]) return L;
+    return SHOAL_CTRL_DEPTH;
+}
+
+/* Draw the figures (one per experiment) into temporary files, then rename them into place. */
+static shoal_status plot_all(const char *png_path, cc_run *runs, int nrun, int compare,
+                             shoal_error *err) {
+    char dir[] = "/tmp/shoal-control-XXXXXX";
+    if (!mkdtemp(dir))
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "cannot make a temporary directory: %s",
+                               strerror(errno));
+    shoal_status st = SHOAL_OK;
+    char outs[CC_MAX_RUNS][1100], tmps[CC_MAX_RUNS][1100];
+    int nout = 0, done[CC_MAX_RUNS] = {0};
+    const char *dot = strrchr(png_path, '.');
+    const int stem = dot && !strchr(dot, '/') ? (int)(dot - png_path) : (int)strlen(png_path);
+    for (int i = 0; i < nrun && !st; i++) {
+        if (done[i]) continue;
+        int idx[CC_MAX_RUNS], n = 0;
+        for (int j = i; j < nrun; j++)
+            if (!done[j] && !strcmp(runs[j].f.experiment, runs[i].f.experiment)) {
+                idx[n++] = j;
+                done[j] = 1;
+            }
+        int bad = compare ? cc_fmt(outs[nout], sizeof outs[nout], "%.*s_%s.png", stem, png_path,
+                                   runs[i].f.experiment)
+                          : cc_fmt(outs[nout], sizeof outs[nout], "%s", png_path);
+        bad |= cc_fmt(tmps[nout], sizeof tmps[nout], "%s.tmp.%ld", outs[nout], (long)getpid());
+        if (bad) {
+            st = shoal_error_set(err, SHOAL_ERR_USAGE, png_path, 0, 0, "plot path too long");
+            break;
+        }
+        char title[200];
+        cc_fmt(title, sizeof title, "shoal control: %s (%s)", runs[i].f.experiment, runs[i].v.name);
+        st = plot_runs(dir, tmps[nout], title, runs, idx, n, experiment_loop(&runs[i]), err);
+        nout++;
+    }
+    for (int i = 0; i < nout; i++) {
+        if (!st && rename(tmps[i], outs[i]) != 0)
+            st = shoal_error_set(err, SHOAL_ERR_IO, outs[i], 0, 0, "cannot write: %s",
+                                 strerror(errno));
+        remove(tmps[i]);
+        if (!st) printf("wrote %s\n", outs[i]);
+    }
+    char p[1200];
+    for (int i = 0; i < nrun; i++)
+        if (!cc_fmt(p, sizeof p, "%s/run%d.dat", dir, i)) remove(p);
+    if (!cc_fmt(p, sizeof p, "%s/plot.gp", dir)) remove(p);
+    rmdir(dir);
+    return st;
+}
+
+static void print_table(const cc_run *runs, int n) {
+    printf("%-22s %-9s %-6s %-7s %8s %9s %9s %10s %9s %8s %8s %7s\n", "run", "experiment",
+           "scheme", "loop", "rise(s)", "settle(s)", "overshoot", "sse", "final", "fin(deg)",
+           "pitch", "sat%");
+    for (int i = 0; i < n; i++) {
+        const cc_run *r = &runs[i];
+        const int L = experiment_loop(r);
+        const shoal_ctrl_metrics *m = &r->m[L];
+        const double k = L == SHOAL_CTRL_HEADING ? 1.0 / CC_DEG : 1.0;
+        const double fin = L == SHOAL_CTRL_HEADING ? r->max_dr_deg : r->max_ds_deg;
+        printf("%-22s %-9s %-6s %-7s %8.2f %9.2f %8.1f%% %10.4f %9.4f %8.2f %8.2f %6.1f%s\n",
+               r->f.name, r->f.experiment, shoal_ctrl_scheme_name(r->d.cfg.scheme[L]),
+               shoal_ctrl_loop_name(L), m->rise_s, m->settle_s, m->overshoot_pct, m->sse * k,
+               m->y_end * k, fin, r->max_pitch_deg,
+               100.0 * (double)r->res.ctrl.sat_steps[L] /
+                   (double)(r->res.ctrl.steps ? r->res.ctrl.steps : 1),
+               r->res.diverged ? "  DIVERGED" : "");
+    }
+    printf("LQR gains computed from the vehicle (speed K; depth K on [q z theta]; heading K on "
+           "[r psi]):\n");
+    for (int i = 0; i < n; i++) {
+        const cc_run *r = &runs[i];
+        const int L = experiment_loop(r);
+        if (r->d.cfg.scheme[L] != SHOAL_CTRL_LQR) continue;
+        printf("  %-22s %.4f; [%.4f %.4f %.4f]; [%.4f %.4f]\n", r->f.name, r->d.lqr.K_speed,
+               r->d.lqr.K_depth[0], r->d.lqr.K_depth[1], r->d.lqr.K_depth[2], r->d.lqr.K_heading[0],
+               r->d.lqr.K_heading[1]);
+    }
+}
+
+/* A compare file: `compare: [a.yaml, b.yaml, ...]`, paths relative to it. Returns the count, or
+ * 0 if the file is a plain control file, −1 on error. */
+static int compare_list(const char *path, char (*out)[1024], shoal_error *err) {
+    shoal_doc *doc = NULL;
+    if (shoal_doc_load(path, &doc, err)) return -1;
+    const shoal_node *root = shoal_doc_root(doc);
+    const shoal_node *list = shoal_node_kind(root) == SHOAL_NODE_MAP ? shoal_node_get(root, "compare") : NULL;
+    int n = 0;
+    if (list) {
+        static const char *const keys[] = {"compare", "description", NULL};
+        if (shoal_doc_check_keys(doc, root, keys, err) ||
+            shoal_doc_expect(doc, list, SHOAL_NODE_SEQ, "compare", err)) {
+            shoal_doc_free(doc);
+            return -1;
+        }
+        if (shoal_node_size(list) < 1 || shoal_node_size(list) > CC_MAX_RUNS) {
+            shoal_doc_error(doc, list, err, SHOAL_ERR_RANGE, "compare: 1 to %d files (got %zu)",
+                            CC_MAX_RUNS, shoal_node_size(list));
+            shoal_doc_free(doc);
+            return -1;
+        }
+        char dir[1024];
+        dir_of(path, dir, sizeof dir);
+        for (size_t i = 0; i < shoal_node_size(list); i++) {
+            const char *t = shoal_node_text(shoal_node_at(list, i));
+            if (!t) {
+                shoal_doc_error(doc, shoal_node_at(list, i), err, SHOAL_ERR_TYPE,
+                                "compare: entries are file paths");
+                shoal_doc_free(doc);
+                return -1;
+            }
+            if (join(dir, t, out[n++], 1024)) {
+                shoal_doc_error(doc, shoal_node_at(list, i), err, SHOAL_ERR_RANGE,
+                                "compare: path too long");
+                shoal_doc_free(doc);
+                return -1;
+            }
+        }
+    }
+    shoal_doc_free(doc);
+    return n;
+}
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: shoal control CONTROL.yaml [-o run.csv] [--plot resp.png]\n"
+            "  Runs one vehicle under closed-loop speed, depth and heading control (PID, LQR or\n"
+            "  feedback linearisation per loop) on the full nonlinear model and prints rise time,\n"
+            "  2 %% settling time, overshoot, steady-state error, largest fin angles and pitch,\n"
+            "  saturation, and the LQR gains computed from the vehicle.\n"
+            "  A file with a 'compare:' list runs every control file it names and prints one\n"
+            "  table; --plot then writes one figure per experiment (resp_<experiment>.png).\n"
+            "  -o FILE      write the run as CSV (angles in degrees; not with compare)\n"
+            "  --plot FILE  draw the response to PNG (gnuplot, pngcairo)\n");
+}
+
+int shoal_cmd_control(int argc, char **argv) {
+    const char *path = NULL, *csv_path = NULL, *png_path = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "-o") && i + 1 < argc) {
+            csv_path = argv[++i];
+        } else if (!strcmp(argv[i], "--plot") && i + 1 < argc) {
+            png_path = argv[++i];
+        } else if (argv[i][0] == '-' || path) {
+            fprintf(stderr, "shoal control: unexpected argument '%s'\n", argv[i]);
+            usage(stderr);
+            return 2;
+        } else {
+            path = argv[i];
+        }
+    }
+    if (!path) {
+        usage(stderr);
+        return 2;
+    }
+    shoal_error err = {0};
+    static char files[CC_MAX_RUNS][1024];
+    int nfile = compare_list(path, files, &err);
+    if (nfile < 0) {
+        shoal_cli_error(&err);
+        return 1;
+    }
+    const int compare = nfile > 0;
+    if (compare && csv_path) {
+        fprintf(stderr, "shoal control: -o writes one run; it does not apply to a compare file\n");
+        return 2;
+    }
+    if (!compare) {
+        if (cc_fmt(files[0], sizeof files[0], "%s", path)) {
+            fprintf(stderr, "shoal control: path too long\n");
+            return 2;
+        }
+        nfile = 1;
+    }
+    cc_run *runs = calloc((size_t)nfile, sizeof *runs);
+    if (!runs) {
+        fprintf(stderr, "shoal control: out of memory\n");
+        return 1;
+    }
+    int rc = 0;
+    for (int i = 0; i < nfile && !rc; i++) {
+        shoal_status st = load_control(files[i], &runs[i].f, &err);
+        if (!st) st = run_one(&runs[i], &err);
+        if (st) {
+            shoal_cli_error(&err);
+            rc = 1;
+        }
+    }
+    if (!rc) {
+        if (compare)
+            print_table(runs, nfile);
+        else
+            print_run(&runs[0]);
+    }
+    if (!rc && csv_path) {
+        size_t len;
+        char *csv = csv_text(&runs[0], &len);
+        shoal_status st = csv ? shoal_write_file_atomic(csv_path, csv, len, &err)
+                              : shoal_error_set(&err, SHOAL_ERR_NOMEM, csv_path, 0, 0, "out of memory");
+        free(csv);
+        if (st) {
+            shoal_cli_error(&err);
+            rc = 1;
+        } else {
+            printf("wrote %s (%zu rows)\n", csv_path, runs[0].res.nlog);
+        }
+    }
+    if (!rc && png_path && plot_all(png_path, runs, nfile, compare, &err)) {
+        shoal_cli_error(&err);
+        rc = 1;
+    }
+    for (int i = 0; i < nfile; i++) free(runs[i].log);
+    free(runs);
+    return rc;
+}

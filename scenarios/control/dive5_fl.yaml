@@ -1,0 +1,15 @@
+# dive5, fl: 5 m dive at 1.5 m/s (published: PID 5 m in 25 s, stern <= 10 deg; LQR 18 s, <= 8 deg; FL 25 s, overshoot < 10 %, pitch < 27 deg).
+# Run: shoal control scenarios/control/dive5_fl.yaml [-o run.csv] [--plot resp.png]
+name: dive5_fl
+experiment: dive5
+vehicle: ../../vehicle/starfish_ctd.yaml
+scheme: fl             # every loop: speed, depth and heading
+operating_speed: 1.5     # m/s, where the LQR design is linearised
+duration: 60             # s
+dt: 0.01                 # s
+initial: {u: 1.5, z: 0, psi: 0, rpm: trim}   # m, m/s, deg; rpm trim = the rate that holds u
+setpoints:
+  - {t: 0, speed: 1.5, depth: 5, heading: 0}   # m/s, m, deg
+step: depth
+# Published error dynamics (MODEL.md 10).
+fl: {lambda1: 0.15, lambda21: 8, lambda22: 4, lambda23: 0.6, lambda31: 1.2, lambda32: 0.36}

@@ -1,0 +1,15 @@
+# turn30, fl: 30 deg turn at 1.5 m/s and 5 m (published PI: 13 deg in 5 s, ends at 26 deg; rudder <= 10 deg).
+# Run: shoal control scenarios/control/turn30_fl.yaml [-o run.csv] [--plot resp.png]
+name: turn30_fl
+experiment: turn30
+vehicle: ../../vehicle/starfish_ctd.yaml
+scheme: fl             # every loop: speed, depth and heading
+operating_speed: 1.5     # m/s, where the LQR design is linearised
+duration: 60             # s
+dt: 0.01                 # s
+initial: {u: 1.5, z: 5, psi: 0, rpm: trim}   # m, m/s, deg; rpm trim = the rate that holds u
+setpoints:
+  - {t: 0, speed: 1.5, depth: 5, heading: 30}   # m/s, m, deg
+step: heading
+# Published error dynamics (MODEL.md 10).
+fl: {lambda1: 0.15, lambda21: 8, lambda22: 4, lambda23: 0.6, lambda31: 1.2, lambda32: 0.36}
