@@ -38,12 +38,26 @@ if(SHOAL_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
+# fleet/dds/: state, commands and events over Cyclone DDS. idlc_generate() makes an INTERFACE
+# library whose generated .c would be compiled into every consumer: compile it once, here.
+find_package(CycloneDDS REQUIRED)
+find_package(Threads REQUIRED)
+idlc_generate(TARGET shoal_dds_idl FILES ${PROJECT_SOURCE_DIR}/fleet/dds/shoal.idl
+  BASE_DIR ${PROJECT_SOURCE_DIR})
+get_target_property(SHOAL_DDS_IDL_SOURCES shoal_dds_idl INTERFACE_SOURCES)
+add_library(shoal_dds_types STATIC ${SHOAL_DDS_IDL_SOURCES})
+add_dependencies(shoal_dds_types shoal_dds_idl_generate)
+target_include_directories(shoal_dds_types PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/shoal>)
+target_link_libraries(shoal_dds_types PUBLIC CycloneDDS::ddsc)
+
 # One library, one part per folder; sources are globbed so each part owns its own files.
 file(GLOB SHOAL_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/modules/*.c
   ${PROJECT_SOURCE_DIR}/vehicle/*.c
   ${PROJECT_SOURCE_DIR}/vehicle/control/*.c
   ${PROJECT_SOURCE_DIR}/fleet/*.c
+  ${PROJECT_SOURCE_DIR}/fleet/dds/*.c
   ${PROJECT_SOURCE_DIR}/world/*.c
   ${PROJECT_SOURCE_DIR}/world/*.cpp
   ${PROJECT_SOURCE_DIR}/scenarios/*.c)
@@ -55,6 +69,7 @@ target_include_directories(shoal PUBLIC
 target_link_libraries(shoal PUBLIC PkgConfig::YAML PkgConfig::JANSSON GSL::gsl OpenMP::OpenMP_C
   ${SLICOT_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} m)
 target_link_libraries(shoal PRIVATE octomap octomath)
+target_link_libraries(shoal PUBLIC shoal_dds_types Threads::Threads)
 # Where the shipped data (module catalogue, vehicle files, scenarios) live, for default paths.
 target_compile_definitions(shoal PUBLIC
   $<BUILD_INTERFACE:SHOAL_DATA_DIR="${PROJECT_SOURCE_DIR}">
@@ -75,7 +90,8 @@ if(SHOAL_BUILD_BENCH)
 endif()
 
 # Install and an exported CMake package: find_package(shoal) then link shoal::shoal.
-install(TARGETS shoal EXPORT shoalTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS shoal shoal_dds_types EXPORT shoalTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${PROJECT_BINARY_DIR}/fleet/dds/shoal.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shoal/fleet/dds)
 install(TARGETS shoal_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(part modules vehicle fleet world scenarios)
   install(DIRECTORY ${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shoal/${part}

@@ -11,6 +11,7 @@ pkgs=(
   gnuplot-nox                        # PNG plots (pngcairo)
   liboctomap-dev g++                 # world/: the seabed OctoMap and its C++ shim
   octomap-tools                      # optional: OctoMap's own tools read our .bt in tests
+  cyclonedds-dev cyclonedds-tools    # fleet/dds/: state, commands, events over DDS (idlc)
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -1,0 +1,330 @@
+/* shoal_dds.h — the face of fleet/dds/: fleet state, commands and events over Eclipse Cyclone DDS
+ * (issue 7).
+ *
+ * Network safety. Cyclone's built-in default picks the external interface and multicasts off the
+ * machine. shoal never opens a participant on it: every domain is created explicitly with
+ * dds_create_domain() and the configuration chosen by shoal_dds_config_select():
+ *   1. a --dds-config FILE the user names, else
+ *   2. the user's CYCLONEDDS_URI, when set and not empty, else
+ *   3. the embedded loopback configuration (shoal_dds_config_default(): interface `lo` only,
+ *      AllowMulticast false, unicast discovery to 127.0.0.1, up to 32 participants per domain
+ *      per machine, 4 MB receive buffer).
+ * Cyclone itself reads CYCLONEDDS_URI only when a participant creates its domain implicitly,
+ * which shoal never lets happen.
+ *
+ * Topics and types (ROS 2 naming, see shoal.idl for the mapping):
+ *   "rt/shoal/state"        shoal::msg::dds_::VehicleState_       keyed by vehicle id
+ *   "rt/shoal/state_batch"  shoal::msg::dds_::VehicleStateBatch_  keyed by (source, chunk)
+ *   "rt/shoal/command"      shoal::msg::dds_::VehicleCommand_     keyed by vehicle id
+ *   "rt/shoal/event"        shoal::msg::dds_::FleetEvent_
+ * QoS:
+ *   state, state_batch  writer reliable (default) or best-effort, KEEP_LAST 1 per instance,
+ *                       volatile: "the latest state". Readers: best-effort KEEP_LAST 1 (a
+ *                       live view, matches either writer) or reliable KEEP_ALL (a logger).
+ *   command             reliable, transient-local, KEEP_LAST 1 per vehicle: a command sent while
+ *                       the fleet is still discovering the sender is not lost.
+ *   event               reliable, transient-local, KEEP_ALL for live readers; the writer keeps
+ *                       the last event_history events for readers that join later.
+ *
+ * Threads. The stepper hands a snapshot to shoal_dds_pub_offer(), which copies it into a pending
+ * buffer under a mutex held only for the copy and returns: it never waits on the network. A
+ * background thread (pthreads) swaps the pending buffer with its own and writes it; a snapshot
+ * offered while the thread is still writing replaces the pending one (counted as replaced).
+ * Events go through a bounded queue to the same thread.
+ *
+ * Conventions (STYLE.md §5): SI, radians, NED earth frame, body x forward / y starboard / z down,
+ * quaternion (w, x, y, z) body to NED, ν = [u v w p q r].
+ */
+#ifndef SHOAL_DDS_H
+#define SHOAL_DDS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../../modules/shoal_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SHOAL_DDS_TOPIC_STATE "rt/shoal/state"
+#define SHOAL_DDS_TOPIC_STATE_BATCH "rt/shoal/state_batch"
+#define SHOAL_DDS_TOPIC_COMMAND "rt/shoal/command"
+#define SHOAL_DDS_TOPIC_EVENT "rt/shoal/event"
+
+/* Cyclone's ports are 7400 + 250·domain + 10 + 2·index: ids above ~230 overflow 16 bits. */
+#define SHOAL_DDS_DOMAIN_MAX 230u
+#define SHOAL_DDS_NAME_MAX 32        /* configuration name with its NUL (IDL string<31>) */
+#define SHOAL_DDS_TEXT_MAX 128       /* event text with its NUL (IDL string<127>) */
+#define SHOAL_DDS_CHUNK_MAX 16384u   /* states per batch sample (IDL sequence bound) */
+#define SHOAL_DDS_WAYPOINTS_MAX 64u  /* waypoints a command may carry and be accepted */
+#define SHOAL_DDS_WAYPOINTS_WIRE 128u/* waypoints a command can carry on the wire (IDL bound) */
+#define SHOAL_DDS_DEPTH_MAX_M 1000.0 /* accepted depth / altitude / waypoint depth: [0, 1000] m */
+#define SHOAL_DDS_SPEED_MAX_M_S 5.0  /* accepted speed: [0, 5] m/s */
+#define SHOAL_DDS_NO_VEHICLE 0xFFFFFFFFu
+
+/* ---- the snapshot: one plain state per vehicle, independent of the fleet's layout ---- */
+
+typedef enum shoal_dds_mission {
+    SHOAL_DDS_MISSION_IDLE = 0,
+    SHOAL_DDS_MISSION_RUNNING = 1,
+    SHOAL_DDS_MISSION_COMPLETE = 2,
+    SHOAL_DDS_MISSION_ABORTED = 3,
+    SHOAL_DDS_MISSION_FAILED = 4
+} shoal_dds_mission;
+
+/* Health bit flags (0 = healthy). A flagged vehicle is frozen by the stepper (STYLE.md §7). */
+enum {
+    SHOAL_DDS_HEALTH_NONFINITE = 1u << 0,
+    SHOAL_DDS_HEALTH_ENVELOPE = 1u << 1,
+    SHOAL_DDS_HEALTH_COLLIDED = 1u << 2
+};
+
+typedef struct shoal_dds_state {
+    uint32_t id;
+    uint32_t fleet_size;       /* vehicles the publisher holds; filled by the publisher */
+    double time_s;             /* simulated time, s */
+    double pos_m[3];           /* NED position, m */
+    double quat[4];            /* (w, x, y, z) body to NED */
+    double euler_rad[3];       /* φ θ ψ, rad */
+    double nu[6];              /* u v w m/s, p q r rad/s, body frame */
+    double fin_rad[2];         /* δr, δs, rad */
+    double prop_rps;           /* propeller rate, rev/s */
+    double altitude_m;         /* above the seabed, m; < 0 unknown */
+    uint8_t mission;           /* shoal_dds_mission */
+    uint32_t health;           /* SHOAL_DDS_HEALTH_* bits */
+    char config[SHOAL_DDS_NAME_MAX]; /* configuration name, NUL-terminated */
+} shoal_dds_state;
+
+/* ---- events ---- */
+
+typedef enum shoal_dds_event_kind {
+    SHOAL_DDS_EVENT_COLLISION = 0,
+    SHOAL_DDS_EVENT_DIVERGED = 1,
+    SHOAL_DDS_EVENT_WAYPOINT_REACHED = 2,
+    SHOAL_DDS_EVENT_RECONFIGURED = 3,
+    SHOAL_DDS_EVENT_COMMAND_REJECTED = 4
+} shoal_dds_event_kind;
+
+typedef struct shoal_dds_event {
+    uint32_t source;           /* publisher id (filled by the publisher) */
+    uint64_t seq;              /* event counter of that publisher, from 1 (filled by it) */
+    double time_s;             /* simulated time, s */
+    shoal_dds_event_kind kind;
+    uint32_t id;               /* vehicle concerned */
+    uint32_t other_id;         /* other vehicle, or SHOAL_DDS_NO_VEHICLE */
+    int32_t code;              /* waypoint number, or shoal_dds_reject */
+    double value;              /* offending value of a rejected command, or 0 */
+    char text[SHOAL_DDS_TEXT_MAX];
+} shoal_dds_event;
+
+const char *shoal_dds_event_kind_str(shoal_dds_event_kind k);
+
+/* ---- commands ---- */
+
+enum {
+    SHOAL_DDS_CMD_SPEED = 1u << 0,
+    SHOAL_DDS_CMD_DEPTH = 1u << 1,     /* exclusive with SHOAL_DDS_CMD_ALTITUDE */
+    SHOAL_DDS_CMD_ALTITUDE = 1u << 2,
+    SHOAL_DDS_CMD_HEADING = 1u << 3,
+    SHOAL_DDS_CMD_WAYPOINTS = 1u << 4,
+    SHOAL_DDS_CMD_ABORT = 1u << 5,
+    SHOAL_DDS_CMD_ALL = 0x3Fu
+};
+
+typedef struct shoal_dds_command {
+    uint32_t id;
+    uint32_t seq;
+    uint32_t fields;           /* SHOAL_DDS_CMD_* bits: what to apply */
+    double speed_m_s;
+    double depth_m;
+    double altitude_m;
+    double heading_rad;        /* wrapped to (-π, π] by the check */
+    size_t nwaypoints;
+    double waypoints_m[SHOAL_DDS_WAYPOINTS_WIRE][3]; /* NED, m */
+    int abort;
+} shoal_dds_command;
+
+/* Why a command was refused. Codes are stable: they travel in FleetEvent.code. */
+typedef enum shoal_dds_reject {
+    SHOAL_DDS_REJECT_NONE = 0,
+    SHOAL_DDS_REJECT_UNKNOWN_ID = 1,
+    SHOAL_DDS_REJECT_NONFINITE = 2,     /* NaN or ±inf in any number, set or not */
+    SHOAL_DDS_REJECT_DEPTH = 3,         /* depth outside [0, 1000] m */
+    SHOAL_DDS_REJECT_ALTITUDE = 4,      /* altitude outside [0, 1000] m */
+    SHOAL_DDS_REJECT_SPEED = 5,         /* speed outside [0, 5] m/s */
+    SHOAL_DDS_REJECT_WAYPOINT_COUNT = 6,/* more than SHOAL_DDS_WAYPOINTS_MAX (none = clear the list) */
+    SHOAL_DDS_REJECT_WAYPOINT = 7,      /* a waypoint's depth outside [0, 1000] m */
+    SHOAL_DDS_REJECT_FIELDS = 8,        /* no field, unknown bits, or depth and altitude together */
+    SHOAL_DDS_REJECT_COUNT = 9
+} shoal_dds_reject;
+
+const char *shoal_dds_reject_str(shoal_dds_reject r);
+
+/* Check every field of c. ids (sorted ascending, nids of them) are the vehicles the fleet has;
+ * ids == NULL skips that check (a sender checking before it sends). On acceptance c's heading is
+ * wrapped to (-π, π]. why (may be NULL) gets one line naming the field and the value. Pure. */
+shoal_dds_reject shoal_dds_command_check(shoal_dds_command *c, const uint32_t *ids, size_t nids,
+                                         double *bad_value, char *why, size_t whysize);
+
+/* ---- configuration ---- */
+
+typedef enum shoal_dds_config_source {
+    SHOAL_DDS_CONFIG_EMBEDDED = 0, /* the loopback default shipped in shoal */
+    SHOAL_DDS_CONFIG_FILE = 1,     /* --dds-config FILE */
+    SHOAL_DDS_CONFIG_ENV = 2       /* the user's CYCLONEDDS_URI */
+} shoal_dds_config_source;
+
+/* The embedded loopback configuration (XML). Static storage. */
+const char *shoal_dds_config_default(void);
+
+/* The configuration string shoal hands to dds_create_domain(). config_file: --dds-config FILE or
+ * NULL; env_uri: the caller's getenv("CYCLONEDDS_URI") (NULL or "" = unset; passed in so the
+ * choice is testable without touching the environment). Writes the string into buf; src (may be
+ * NULL) says which source was used. SHOAL_ERR_IO if config_file cannot be read, SHOAL_ERR_RANGE if
+ * buf is too small. Opens no participant. */
+shoal_status shoal_dds_config_select(const char *config_file, const char *env_uri, char *buf,
+                                     size_t bufsize, shoal_dds_config_source *src,
+                                     shoal_error *err);
+
+/* ---- context: one domain, one participant, the four topics ---- */
+
+typedef struct shoal_dds_ctx shoal_dds_ctx;
+
+typedef struct shoal_dds_ctx_def {
+    uint32_t domain_id;        /* 0 .. SHOAL_DDS_DOMAIN_MAX; default 0 */
+    const char *config_file;   /* --dds-config FILE, or NULL */
+    const char *env_uri;       /* the caller's CYCLONEDDS_URI, or NULL to ignore it */
+    const char *partition;     /* DDS partition for every endpoint, or NULL for the default */
+} shoal_dds_ctx_def;
+
+void shoal_dds_ctx_def_default(shoal_dds_ctx_def *def);
+
+/* Create the domain with the selected configuration, a participant and the topics. Fails with
+ * SHOAL_ERR_INVALID if this process already has that domain (its configuration could not be
+ * vouched for); share one context between the endpoints of a process instead. */
+shoal_status shoal_dds_ctx_create(const shoal_dds_ctx_def *def, shoal_dds_ctx **out,
+                                  shoal_error *err);
+void shoal_dds_ctx_destroy(shoal_dds_ctx *ctx); /* endpoints made from ctx must be gone first */
+shoal_dds_config_source shoal_dds_ctx_config_source(const shoal_dds_ctx *ctx);
+uint32_t shoal_dds_ctx_domain(const shoal_dds_ctx *ctx);
+
+/* ---- publisher: states and events, from a background thread ---- */
+
+typedef enum shoal_dds_mode {
+    SHOAL_DDS_MODE_KEYED = 0,  /* one VehicleState sample per vehicle (small fleets) */
+    SHOAL_DDS_MODE_BATCH = 1   /* VehicleStateBatch samples of `chunk` states (large fleets) */
+} shoal_dds_mode;
+
+typedef struct shoal_dds_pub_def {
+    double rate_hz;            /* snapshots per second of simulated time; 0 = every offer. 10 */
+    shoal_dds_mode mode;       /* KEYED */
+    size_t chunk;              /* states per batch sample, 1 .. SHOAL_DDS_CHUNK_MAX. 4096 */
+    size_t capacity;           /* most vehicles in one snapshot (buffers are sized once). 1024 */
+    int reliable;              /* state writers reliable (1) or best-effort (0). 1 */
+    uint32_t source;           /* publisher (shard) id, in batch keys and events. 0 */
+    size_t event_queue;        /* events buffered for the thread; more are dropped. 1024 */
+    size_t event_history;      /* events kept for late-joining readers. 1024 */
+} shoal_dds_pub_def;
+
+void shoal_dds_pub_def_default(shoal_dds_pub_def *def);
+
+typedef struct shoal_dds_pub_stats {
+    uint64_t offered;          /* snapshots handed in */
+    uint64_t published;        /* snapshots the thread wrote */
+    uint64_t replaced;         /* snapshots replaced by a newer one before the thread took them */
+    uint64_t samples;          /* DDS samples written (states or batches) */
+    uint64_t write_errors;     /* dds_write failures */
+    uint64_t events;           /* events written */
+    uint64_t events_dropped;   /* events refused because the queue was full, or failed to write */
+} shoal_dds_pub_stats;
+
+typedef struct shoal_dds_pub shoal_dds_pub;
+
+shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *def,
+                                  shoal_dds_pub **out, shoal_error *err);
+/* Writes what is pending and queued (bounded: at most ~2 s), stops the thread, frees. */
+void shoal_dds_pub_destroy(shoal_dds_pub *pub);
+
+/* 1 if a snapshot at time_s is due at rate_hz (the stepper can skip building one otherwise). */
+int shoal_dds_pub_due(const shoal_dds_pub *pub, double time_s);
+/* Copy n states (n <= capacity) as the snapshot at time_s and wake the thread. Never waits on the
+ * network. fleet_size is set to n in every published state. SHOAL_ERR_RANGE if n > capacity. */
+shoal_status shoal_dds_pub_offer(shoal_dds_pub *pub, const shoal_dds_state *states, size_t n,
+                                 double time_s, shoal_error *err);
+/* Queue an event (source and seq are filled in). SHOAL_ERR_NOMEM if the queue is full (the event
+ * is dropped and counted). */
+shoal_status shoal_dds_pub_event(shoal_dds_pub *pub, const shoal_dds_event *ev, shoal_error *err);
+/* Wait until the pending snapshot and queued events are written, at most timeout_s.
+ * SHOAL_ERR_IO on timeout. For tests and shutdown, not the step loop. */
+shoal_status shoal_dds_pub_flush(shoal_dds_pub *pub, double timeout_s, shoal_error *err);
+void shoal_dds_pub_stats_get(shoal_dds_pub *pub, shoal_dds_pub_stats *out);
+/* Readers currently matched on the state (or batch) writer. */
+int shoal_dds_pub_matched(shoal_dds_pub *pub);
+
+/* ---- subscriber: what a monitor reads ---- */
+
+typedef struct shoal_dds_sub_def {
+    const uint32_t *ids;       /* only these vehicles (copied), or NULL for all */
+    size_t nids;
+    int reliable;              /* reliable KEEP_ALL (a logger; needs a reliable publisher) or
+                                  best-effort KEEP_LAST 1 (a live view). 0 */
+    int events;                /* also read events (transient-local: recent ones arrive too). 1 */
+} shoal_dds_sub_def;
+
+void shoal_dds_sub_def_default(shoal_dds_sub_def *def);
+
+typedef struct shoal_dds_sub shoal_dds_sub;
+typedef void (*shoal_dds_state_fn)(void *user, const shoal_dds_state *s);
+typedef void (*shoal_dds_event_fn)(void *user, const shoal_dds_event *e);
+
+shoal_status shoal_dds_sub_create(shoal_dds_ctx *ctx, const shoal_dds_sub_def *def,
+                                  shoal_dds_sub **out, shoal_error *err);
+void shoal_dds_sub_destroy(shoal_dds_sub *sub);
+/* Wait up to timeout_s for data, then take what is there: each state (keyed or from a batch,
+ * filtered by ids) goes to on_state, each event to on_event (either may be NULL). Counts in
+ * nstates/nevents (may be NULL). At most max_samples DDS samples per call per topic. */
+shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_state_fn on_state,
+                                shoal_dds_event_fn on_event, void *user, size_t *nstates,
+                                size_t *nevents, shoal_error *err);
+/* Writers currently matched (state + batch). */
+int shoal_dds_sub_matched(shoal_dds_sub *sub);
+
+/* ---- command reader (the fleet side) and sender (shoal command) ---- */
+
+typedef struct shoal_dds_cmdr_def {
+    const uint32_t *ids;       /* the fleet's vehicle ids (copied, any order) */
+    size_t nids;
+    size_t history;            /* commands a peer can queue before the reader refuses more. 1024 */
+} shoal_dds_cmdr_def;
+
+void shoal_dds_cmdr_def_default(shoal_dds_cmdr_def *def);
+
+typedef struct shoal_dds_cmdr_stats {
+    uint64_t accepted;
+    uint64_t rejected;
+    uint64_t by_reason[SHOAL_DDS_REJECT_COUNT];
+} shoal_dds_cmdr_stats;
+
+typedef struct shoal_dds_cmdr shoal_dds_cmdr;
+
+/* events (may be NULL): where rejections are reported as COMMAND_REJECTED events. */
+shoal_status shoal_dds_cmdr_create(shoal_dds_ctx *ctx, const shoal_dds_cmdr_def *def,
+                                   shoal_dds_pub *events, shoal_dds_cmdr **out, shoal_error *err);
+void shoal_dds_cmdr_destroy(shoal_dds_cmdr *cmdr);
+/* Take the commands that arrived, without waiting: valid ones into out (at most max, the rest
+ * stay for the next call), rejected ones counted and reported (time_s stamps their events). */
+shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, size_t max,
+                                 size_t *nout, double time_s, shoal_error *err);
+void shoal_dds_cmdr_stats_get(const shoal_dds_cmdr *cmdr, shoal_dds_cmdr_stats *out);
+
+/* Publish one command as is (no check: the receiver checks) once a command reader is matched,
+ * waiting at most timeout_s for the match and then for its acknowledgement. SHOAL_ERR_IO if no
+ * reader matched or acknowledged in time. */
+shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
+                                    double timeout_s, shoal_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
