@@ -1,0 +1,184 @@
+/* cmd_command.c — `shoal command`: send one command to a vehicle of a running fleet over DDS.
+ *
+ *   shoal command --id N [--depth M | --altitude M] [--speed V] [--heading DEG]
+ *                 [--waypoints "N,E,D;N,E,D;..."] [--abort] [--seq K]
+ *                 [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]
+ *
+ * Waits (at most --timeout, default 5 s) for the fleet's command reader to match, writes one
+ * VehicleCommand and waits for its acknowledgement, then exits: 0 delivered, 1 no fleet listening
+ * or not acknowledged, 2 bad use. Values are checked here as the fleet will check them (ranges,
+ * finite numbers, waypoint count); whether the id exists only the fleet knows: it answers a
+ * refused command with a COMMAND_REJECTED event (see `shoal monitor`).
+ * Heading is in degrees here (a person types it) and radians on the wire.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../../fleet/dds/shoal_dds.h"
+#include "../../modules/shoal_doc.h"
+#include "shoal_cli.h"
+
+static void command_usage(FILE *f) {
+    fprintf(f, "usage: shoal command --id N [--depth M | --altitude M] [--speed V] [--heading DEG]\n"
+               "                     [--waypoints \"N,E,D;N,E,D;...\"] [--abort] [--seq K]\n"
+               "                     [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]\n"
+               "  --depth M        depth setpoint, m, [0, %g]\n"
+               "  --altitude M     altitude-above-seabed setpoint, m, [0, %g]\n"
+               "  --speed V        speed setpoint, m/s, [0, %g]\n"
+               "  --heading DEG    heading setpoint, degrees (0 = north, 90 = east)\n"
+               "  --waypoints L    replace the mission's waypoints: north,east,depth in m, ';' between\n"
+               "                   waypoints, at most %u (\"\" clears the list)\n"
+               "  --abort          abort the mission\n"
+               "  --timeout S      wait at most S seconds for the fleet (default 5)\n"
+               "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
+            SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_SPEED_MAX_M_S,
+            SHOAL_DDS_WAYPOINTS_MAX);
+}
+
+static int parse_u32(const char *s, uint32_t max, uint32_t *out) {
+    double v;
+    if (shoal_parse_double(s, &v) != 0 || v < 0 || v > max || v != floor(v)) return -1;
+    *out = (uint32_t)v;
+    return 0;
+}
+
+/* "n,e,d;n,e,d" -> c->waypoints_m; 0 ok, -1 syntax, -2 too many. */
+static int parse_waypoints(const char *s, shoal_dds_command *c) {
+    c->nwaypoints = 0;
+    if (!s[0]) return 0;
+    char *copy = strdup(s);
+    if (!copy) return -1;
+    int rc = 0;
+    char *save = NULL;
+    for (char *wp = strtok_r(copy, ";", &save); wp; wp = strtok_r(NULL, ";", &save)) {
+        if (c->nwaypoints == SHOAL_DDS_WAYPOINTS_WIRE) {
+            rc = -2;
+            break;
+        }
+        char *save2 = NULL;
+        int k = 0;
+        for (char *num = strtok_r(wp, ",", &save2); num; num = strtok_r(NULL, ",", &save2)) {
+            if (k == 3 || shoal_parse_double(num, &c->waypoints_m[c->nwaypoints][k]) != 0) {
+                rc = -1;
+                break;
+            }
+            k++;
+        }
+        if (rc || k != 3) {
+            rc = -1;
+            break;
+        }
+        c->nwaypoints++;
+    }
+    free(copy);
+    return rc;
+}
+
+int shoal_cmd_command(int argc, char **argv) {
+    const double pi = 3.14159265358979323846;
+    shoal_dds_command c;
+    memset(&c, 0, sizeof c);
+    c.seq = (uint32_t)time(NULL);
+    int have_id = 0;
+    const char *config_file = NULL, *partition = NULL;
+    uint32_t domain = 0;
+    double timeout = 5;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        double x;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            command_usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--abort")) {
+            c.fields |= SHOAL_DDS_CMD_ABORT;
+            c.abort = 1;
+        } else if (v && !strcmp(a, "--id")) {
+            if (parse_u32(v, UINT32_MAX - 1, &c.id)) goto bad_value;
+            have_id = 1, i++;
+        } else if (v && !strcmp(a, "--seq")) {
+            if (parse_u32(v, UINT32_MAX, &c.seq)) goto bad_value;
+            i++;
+        } else if (v && !strcmp(a, "--domain")) {
+            if (parse_u32(v, SHOAL_DDS_DOMAIN_MAX, &domain)) goto bad_value;
+            i++;
+        } else if (v && !strcmp(a, "--timeout")) {
+            if (shoal_parse_double(v, &timeout) != 0 || timeout < 0 || timeout > 3600) goto bad_value;
+            i++;
+        } else if (v && !strcmp(a, "--depth")) {
+            if (shoal_parse_double(v, &c.depth_m) != 0) goto bad_value;
+            c.fields |= SHOAL_DDS_CMD_DEPTH, i++;
+        } else if (v && !strcmp(a, "--altitude")) {
+            if (shoal_parse_double(v, &c.altitude_m) != 0) goto bad_value;
+            c.fields |= SHOAL_DDS_CMD_ALTITUDE, i++;
+        } else if (v && !strcmp(a, "--speed")) {
+            if (shoal_parse_double(v, &c.speed_m_s) != 0) goto bad_value;
+            c.fields |= SHOAL_DDS_CMD_SPEED, i++;
+        } else if (v && !strcmp(a, "--heading")) {
+            if (shoal_parse_double(v, &x) != 0) goto bad_value;
+            c.heading_rad = x * pi / 180.0;
+            c.fields |= SHOAL_DDS_CMD_HEADING, i++;
+        } else if (v && !strcmp(a, "--waypoints")) {
+            int w = parse_waypoints(v, &c);
+            if (w == -2) {
+                fprintf(stderr, "shoal command: --waypoints: at most %u waypoints (got more)\n",
+                        SHOAL_DDS_WAYPOINTS_MAX);
+                return 2;
+            }
+            if (w != 0) goto bad_value;
+            c.fields |= SHOAL_DDS_CMD_WAYPOINTS, i++;
+        } else if (v && !strcmp(a, "--dds-config")) {
+            config_file = v, i++;
+        } else if (v && !strcmp(a, "--partition")) {
+            partition = v, i++;
+        } else {
+            fprintf(stderr, "shoal command: unknown or incomplete option '%s'\n", a);
+            command_usage(stderr);
+            return 2;
+        }
+        continue;
+    bad_value:
+        fprintf(stderr, "shoal command: %s: not a valid value (got '%s')\n", a, v);
+        return 2;
+    }
+    if (!have_id) {
+        fprintf(stderr, "shoal command: --id N is required\n");
+        command_usage(stderr);
+        return 2;
+    }
+    char why[160];
+    double bad;
+    shoal_dds_command checked = c;
+    shoal_dds_reject r = shoal_dds_command_check(&checked, NULL, 0, &bad, why, sizeof why);
+    if (r != SHOAL_DDS_REJECT_NONE) {
+        fprintf(stderr, "shoal command: %s: %s\n", shoal_dds_reject_str(r), why);
+        return 2;
+    }
+
+    shoal_error err;
+    shoal_dds_ctx_def cdef;
+    shoal_dds_ctx_def_default(&cdef);
+    cdef.domain_id = domain;
+    cdef.config_file = config_file;
+    cdef.env_uri = getenv("CYCLONEDDS_URI");
+    cdef.partition = partition;
+    shoal_dds_ctx *ctx = NULL;
+    if (shoal_dds_ctx_create(&cdef, &ctx, &err) != SHOAL_OK) {
+        shoal_cli_error(&err);
+        return 1;
+    }
+    int rc = 0;
+    if (shoal_dds_command_send(ctx, &checked, timeout, &err) != SHOAL_OK) {
+        shoal_cli_error(&err);
+        rc = 1;
+    } else {
+        printf("shoal command: command %u to vehicle %u delivered on domain %u\n", checked.seq,
+               checked.id, domain);
+    }
+    shoal_dds_ctx_destroy(ctx);
+    return rc;
+}

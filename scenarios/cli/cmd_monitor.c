@@ -1,0 +1,443 @@
+/* cmd_monitor.c — `shoal monitor`: watch a running fleet over DDS.
+ *
+ *   shoal monitor [--once] [--csv FILE] [--ids LIST] [--domain N] [--timeout S]
+ *                 [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]
+ *
+ * A live table refreshed in place (id, configuration, position, depth, altitude, speed, heading,
+ * mission status, health; fleet totals and message rate) until Ctrl-C or --timeout. --once waits
+ * for the first full set (every id of --ids, or as many vehicles as the publisher says it holds)
+ * or --timeout (default 10 s), prints one table and exits: 0 with a full set, 1 without.
+ * --csv logs every state sample received, at full precision.
+ *
+ * The domain is created with shoal's loopback configuration unless CYCLONEDDS_URI is set or
+ * --dds-config names a file (fleet/dds/shoal_dds.h).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "../../fleet/dds/shoal_dds.h"
+#include "../../modules/shoal_doc.h"
+#include "shoal_cli.h"
+
+#define MAX_IDS 1000000u
+#define RECENT_EVENTS 8
+
+typedef struct {
+    shoal_dds_state s;
+    uint64_t samples;
+} mon_entry;
+
+typedef struct {
+    mon_entry *e;          /* one per vehicle seen */
+    size_t n, cap;
+    uint32_t *slot;        /* open-addressing id -> index + 1 (0 = empty), size nslot */
+    size_t nslot;
+    uint32_t fleet_size;   /* largest fleet_size seen */
+    uint64_t samples;      /* state samples received */
+    uint64_t events;
+    shoal_dds_event recent[RECENT_EVENTS];
+    FILE *csv;
+    int oom;
+} monitor;
+
+static double now_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static size_t hash_u32(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+static int mon_grow(monitor *m) {
+    size_t cap = m->cap ? 2 * m->cap : 256;
+    mon_entry *e = realloc(m->e, cap * sizeof *e);
+    if (!e) return -1;
+    m->e = e;
+    m->cap = cap;
+    size_t nslot = 2 * cap;
+    uint32_t *slot = calloc(nslot, sizeof *slot);
+    if (!slot) return -1;
+    free(m->slot);
+    m->slot = slot;
+    m->nslot = nslot;
+    for (size_t i = 0; i < m->n; i++) {
+        size_t h = hash_u32(m->e[i].s.id) & (nslot - 1);
+        while (slot[h]) h = (h + 1) & (nslot - 1);
+        slot[h] = (uint32_t)(i + 1);
+    }
+    return 0;
+}
+
+static mon_entry *mon_find(monitor *m, uint32_t id, int insert) {
+    if (m->nslot) {
+        size_t h = hash_u32(id) & (m->nslot - 1);
+        while (m->slot[h]) {
+            mon_entry *e = &m->e[m->slot[h] - 1];
+            if (e->s.id == id) return e;
+            h = (h + 1) & (m->nslot - 1);
+        }
+    }
+    if (!insert) return NULL;
+    if (m->n == m->cap && mon_grow(m) != 0) return NULL;
+    size_t h = hash_u32(id) & (m->nslot - 1);
+    while (m->slot[h]) h = (h + 1) & (m->nslot - 1);
+    m->slot[h] = (uint32_t)(m->n + 1);
+    mon_entry *e = &m->e[m->n++];
+    memset(e, 0, sizeof *e);
+    e->s.id = id;
+    return e;
+}
+
+static void csv_header(FILE *f) {
+    fprintf(f, "time_s,id,configuration,x_m,y_m,z_m,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,"
+               "u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s,delta_r_rad,delta_s_rad,prop_rps,"
+               "altitude_m,mission,health,fleet_size\n");
+}
+
+static void csv_row(FILE *f, const shoal_dds_state *s) {
+    /* The name goes in quotes with quotes doubled, so commas in it cannot shift columns. */
+    fprintf(f, "%.17g,%u,\"", s->time_s, s->id);
+    for (const char *c = s->config; *c; c++) {
+        if (*c == '"') fputc('"', f);
+        fputc(*c == '\n' || *c == '\r' ? ' ' : *c, f);
+    }
+    fprintf(f, "\"");
+    const double *v[] = {s->pos_m, s->quat, s->euler_rad, s->nu, s->fin_rad};
+    const int w[] = {3, 4, 3, 6, 2};
+    for (int k = 0; k < 5; k++)
+        for (int i = 0; i < w[k]; i++) fprintf(f, ",%.17g", v[k][i]);
+    fprintf(f, ",%.17g,%.17g,%u,%u,%u\n", s->prop_rps, s->altitude_m, (unsigned)s->mission,
+            s->health, s->fleet_size);
+}
+
+static void on_state(void *user, const shoal_dds_state *s) {
+    monitor *m = user;
+    m->samples++;
+    if (s->fleet_size > m->fleet_size) m->fleet_size = s->fleet_size;
+    if (m->csv) csv_row(m->csv, s);
+    mon_entry *e = mon_find(m, s->id, 1);
+    if (!e) {
+        m->oom = 1;
+        return;
+    }
+    e->s = *s;
+    e->samples++;
+}
+
+static void on_event(void *user, const shoal_dds_event *ev) {
+    monitor *m = user;
+    memmove(&m->recent[1], &m->recent[0], (RECENT_EVENTS - 1) * sizeof m->recent[0]);
+    m->recent[0] = *ev;
+    m->events++;
+}
+
+static const char *mission_str(uint8_t k) {
+    switch (k) {
+    case SHOAL_DDS_MISSION_IDLE: return "idle";
+    case SHOAL_DDS_MISSION_RUNNING: return "running";
+    case SHOAL_DDS_MISSION_COMPLETE: return "complete";
+    case SHOAL_DDS_MISSION_ABORTED: return "aborted";
+    case SHOAL_DDS_MISSION_FAILED: return "failed";
+    }
+    return "?";
+}
+
+static const char *health_str(uint32_t h, char *buf, size_t n) {
+    if (h == 0) return "ok";
+    snprintf(buf, n, "%s%s%s%s", (h & SHOAL_DDS_HEALTH_NONFINITE) ? "nonfinite " : "",
+             (h & SHOAL_DDS_HEALTH_ENVELOPE) ? "envelope " : "",
+             (h & SHOAL_DDS_HEALTH_COLLIDED) ? "collided " : "",
+             (h & ~7u) ? "other " : "");
+    size_t len = strlen(buf);
+    if (len && buf[len - 1] == ' ') buf[len - 1] = '\0';
+    return buf;
+}
+
+static int cmp_entry(const void *a, const void *b) {
+    uint32_t x = ((const mon_entry *)a)->s.id, y = ((const mon_entry *)b)->s.id;
+    return (x > y) - (x < y);
+}
+
+static void print_table(monitor *m, FILE *f, uint32_t domain, size_t expected, double rate,
+                        size_t rows) {
+    const double pi = 3.14159265358979323846;
+    /* Sorting moves entries: rebuild the index after. */
+    qsort(m->e, m->n, sizeof *m->e, cmp_entry);
+    memset(m->slot, 0, m->nslot * sizeof *m->slot);
+    for (size_t i = 0; i < m->n; i++) {
+        size_t h = hash_u32(m->e[i].s.id) & (m->nslot - 1);
+        while (m->slot[h]) h = (h + 1) & (m->nslot - 1);
+        m->slot[h] = (uint32_t)(i + 1);
+    }
+    fprintf(f, "shoal monitor  domain %u  vehicles %zu", domain, m->n);
+    if (expected) fprintf(f, "/%zu", expected);
+    fprintf(f, "  samples %llu  rate %.1f states/s  events %llu\n", (unsigned long long)m->samples,
+            rate, (unsigned long long)m->events);
+    fprintf(f, "%8s  %-20s %10s %10s %8s %7s %7s %7s  %-8s  %s\n", "id", "configuration",
+            "north m", "east m", "depth m", "alt m", "speed", "hdg deg", "mission", "health");
+    size_t shown = rows && rows < m->n ? rows : m->n;
+    for (size_t i = 0; i < shown; i++) {
+        const shoal_dds_state *s = &m->e[i].s;
+        double speed = sqrt(s->nu[0] * s->nu[0] + s->nu[1] * s->nu[1] + s->nu[2] * s->nu[2]);
+        double hdg = fmod(s->euler_rad[2] * 180.0 / pi, 360.0);
+        if (hdg < 0) hdg += 360.0;
+        char alt[16], hb[48];
+        if (s->altitude_m >= 0)
+            snprintf(alt, sizeof alt, "%7.2f", s->altitude_m);
+        else
+            snprintf(alt, sizeof alt, "%7s", "-");
+        fprintf(f, "%8u  %-20.20s %10.2f %10.2f %8.2f %s %7.2f %7.1f  %-8s  %s\n", s->id,
+                s->config, s->pos_m[0], s->pos_m[1], s->pos_m[2], alt, speed, hdg,
+                mission_str(s->mission), health_str(s->health, hb, sizeof hb));
+    }
+    if (shown < m->n) fprintf(f, "  ... %zu more (--rows)\n", m->n - shown);
+    size_t nev = m->events < RECENT_EVENTS ? (size_t)m->events : RECENT_EVENTS;
+    if (nev) fprintf(f, "recent events (newest first):\n");
+    for (size_t i = 0; i < nev; i++) {
+        const shoal_dds_event *e = &m->recent[i];
+        fprintf(f, "  t=%.2f s  %-12s id %u", e->time_s, shoal_dds_event_kind_str(e->kind), e->id);
+        if (e->other_id != SHOAL_DDS_NO_VEHICLE) fprintf(f, " other %u", e->other_id);
+        fprintf(f, "  code %d  %s\n", (int)e->code, e->text);
+    }
+    fflush(f);
+}
+
+static int parse_u32(const char *s, uint32_t max, uint32_t *out) {
+    double v;
+    if (shoal_parse_double(s, &v) != 0 || v < 0 || v > max || v != floor(v)) return -1;
+    *out = (uint32_t)v;
+    return 0;
+}
+
+/* "1,2,5-9" into a newly allocated array. */
+static int parse_ids(const char *s, uint32_t **out, size_t *n) {
+    size_t cap = 16, k = 0;
+    uint32_t *ids = malloc(cap * sizeof *ids);
+    char *copy = strdup(s);
+    if (!ids || !copy) goto fail;
+    char *save = NULL;
+    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        uint32_t lo, hi;
+        char *dash = strchr(tok, '-');
+        if (dash) {
+            *dash = '\0';
+            if (parse_u32(tok, UINT32_MAX - 1, &lo) || parse_u32(dash + 1, UINT32_MAX - 1, &hi) ||
+                hi < lo)
+                goto fail;
+        } else {
+            if (parse_u32(tok, UINT32_MAX - 1, &lo)) goto fail;
+            hi = lo;
+        }
+        for (uint64_t id = lo; id <= hi; id++) {
+            if (k == MAX_IDS) goto fail;
+            if (k == cap) {
+                uint32_t *g = realloc(ids, 2 * cap * sizeof *ids);
+                if (!g) goto fail;
+                ids = g;
+                cap *= 2;
+            }
+            ids[k++] = (uint32_t)id;
+        }
+    }
+    if (k == 0) goto fail;
+    free(copy);
+    *out = ids;
+    *n = k;
+    return 0;
+fail:
+    free(copy);
+    free(ids);
+    return -1;
+}
+
+static void monitor_usage(FILE *f) {
+    fprintf(f, "usage: shoal monitor [--once] [--csv FILE] [--ids LIST] [--domain N] [--timeout S]\n"
+               "                     [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]\n"
+               "  --once         print one table after the first full set (or --timeout) and exit:\n"
+               "                 0 with a full set, 1 without\n"
+               "  --csv FILE     log every state sample received\n"
+               "  --ids LIST     only these vehicles, e.g. 1,2,10-19 (a full set is all of them)\n"
+               "  --domain N     DDS domain id, 0..%u (default 0)\n"
+               "  --timeout S    --once: wait at most S seconds (default 10); live: stop after S\n"
+               "  --reliable     reliable KEEP_ALL reader (logging; needs a reliable publisher)\n"
+               "  --rows N       live table rows (default 40; --once prints all)\n"
+               "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
+            SHOAL_DDS_DOMAIN_MAX);
+}
+
+int shoal_cmd_monitor(int argc, char **argv) {
+    int once = 0, reliable = 0;
+    const char *csv_path = NULL, *ids_arg = NULL, *config_file = NULL, *partition = NULL;
+    uint32_t domain = 0, rows = 40;
+    double timeout = -1;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            monitor_usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--once")) {
+            once = 1;
+        } else if (!strcmp(a, "--reliable")) {
+            reliable = 1;
+        } else if (v && !strcmp(a, "--csv")) {
+            csv_path = v, i++;
+        } else if (v && !strcmp(a, "--ids")) {
+            ids_arg = v, i++;
+        } else if (v && !strcmp(a, "--dds-config")) {
+            config_file = v, i++;
+        } else if (v && !strcmp(a, "--partition")) {
+            partition = v, i++;
+        } else if (v && !strcmp(a, "--domain")) {
+            if (parse_u32(v, SHOAL_DDS_DOMAIN_MAX, &domain)) {
+                fprintf(stderr, "shoal monitor: --domain must be an integer in [0, %u] (got '%s')\n",
+                        SHOAL_DDS_DOMAIN_MAX, v);
+                return 2;
+            }
+            i++;
+        } else if (v && !strcmp(a, "--rows")) {
+            if (parse_u32(v, 1000000, &rows)) {
+                fprintf(stderr, "shoal monitor: --rows must be an integer in [0, 1000000] (got '%s')\n", v);
+                return 2;
+            }
+            i++;
+        } else if (v && !strcmp(a, "--timeout")) {
+            if (shoal_parse_double(v, &timeout) != 0 || timeout < 0 || timeout > 1e7) {
+                fprintf(stderr, "shoal monitor: --timeout must be seconds in [0, 1e7] (got '%s')\n", v);
+                return 2;
+            }
+            i++;
+        } else {
+            fprintf(stderr, "shoal monitor: unknown or incomplete option '%s'\n", a);
+            monitor_usage(stderr);
+            return 2;
+        }
+    }
+    if (once && timeout < 0) timeout = 10;
+
+    uint32_t *ids = NULL;
+    size_t nids = 0;
+    if (ids_arg && parse_ids(ids_arg, &ids, &nids) != 0) {
+        fprintf(stderr, "shoal monitor: --ids must be a list like 1,2,10-19 of at most %u ids (got '%s')\n",
+                MAX_IDS, ids_arg);
+        return 2;
+    }
+
+    /* Ctrl-C and TERM become pending signals polled in the loop (no handler, no global flag);
+     * blocked before DDS starts its threads so they inherit the mask. */
+    sigset_t stop_sigs;
+    sigemptyset(&stop_sigs);
+    sigaddset(&stop_sigs, SIGINT);
+    sigaddset(&stop_sigs, SIGTERM);
+    sigprocmask(SIG_BLOCK, &stop_sigs, NULL);
+
+    int rc = 1;
+    shoal_error err;
+    monitor m;
+    memset(&m, 0, sizeof m);
+    if (csv_path) {
+        m.csv = fopen(csv_path, "w");
+        if (!m.csv) {
+            shoal_error_set(&err, SHOAL_ERR_IO, csv_path, 0, 0, "cannot write the CSV log");
+            shoal_cli_error(&err);
+            goto out_ids;
+        }
+        csv_header(m.csv);
+    }
+    if (mon_grow(&m) != 0) goto out_csv;
+
+    shoal_dds_ctx_def cdef;
+    shoal_dds_ctx_def_default(&cdef);
+    cdef.domain_id = domain;
+    cdef.config_file = config_file;
+    cdef.env_uri = getenv("CYCLONEDDS_URI");
+    cdef.partition = partition;
+    shoal_dds_ctx *ctx = NULL;
+    if (shoal_dds_ctx_create(&cdef, &ctx, &err) != SHOAL_OK) {
+        shoal_cli_error(&err);
+        goto out_table;
+    }
+    shoal_dds_sub_def sdef;
+    shoal_dds_sub_def_default(&sdef);
+    sdef.ids = ids;
+    sdef.nids = nids;
+    sdef.reliable = reliable;
+    shoal_dds_sub *sub = NULL;
+    if (shoal_dds_sub_create(ctx, &sdef, &sub, &err) != SHOAL_OK) {
+        shoal_cli_error(&err);
+        goto out_ctx;
+    }
+
+    int tty = isatty(STDOUT_FILENO);
+    double t0 = now_s(), last_print = t0, refresh = tty ? 0.5 : 2.0;
+    uint64_t last_samples = 0;
+    const struct timespec zero = {0, 0};
+    for (;;) {
+        if (shoal_dds_sub_poll(sub, 0.1, on_state, on_event, &m, NULL, NULL, &err) != SHOAL_OK) {
+            shoal_cli_error(&err);
+            goto out_sub;
+        }
+        if (m.oom) {
+            fprintf(stderr, "shoal monitor: out of memory for the vehicle table\n");
+            goto out_sub;
+        }
+        double t = now_s();
+        size_t expected = nids ? nids : m.fleet_size;
+        int full = m.n > 0 && m.n >= expected;
+        int timed_out = timeout >= 0 && t - t0 >= timeout;
+        int stop = sigtimedwait(&stop_sigs, NULL, &zero) > 0;
+        if (once) {
+            if (full || timed_out || stop) {
+                double rate = t > t0 ? (double)m.samples / (t - t0) : 0;
+                print_table(&m, stdout, domain, expected, rate, 0);
+                if (!full)
+                    fprintf(stderr, "shoal monitor: %zu of %zu vehicles after %.1f s on domain %u\n",
+                            m.n, expected, t - t0, domain);
+                rc = full ? 0 : 1;
+                break;
+            }
+            continue;
+        }
+        if (t - last_print >= refresh || timed_out || stop) {
+            double rate = (double)(m.samples - last_samples) / (t - last_print);
+            if (tty) fputs("\033[H\033[J", stdout);
+            print_table(&m, stdout, domain, expected, rate, rows);
+            if (!tty) fputc('\n', stdout);
+            last_print = t;
+            last_samples = m.samples;
+        }
+        if (timed_out || stop) {
+            rc = 0;
+            break;
+        }
+    }
+
+out_sub:
+    shoal_dds_sub_destroy(sub);
+out_ctx:
+    shoal_dds_ctx_destroy(ctx);
+out_table:
+    free(m.slot);
+    free(m.e);
+out_csv:
+    if (m.csv && fclose(m.csv) != 0) {
+        fprintf(stderr, "shoal monitor: error writing %s\n", csv_path);
+        rc = 1;
+    }
+out_ids:
+    free(ids);
+    return rc;
+}
