@@ -219,13 +219,18 @@ uint32_t shoal_dds_ctx_domain(const shoal_dds_ctx *ctx) { return ctx->domain_id;
 
 /* ---- QoS recipes ---- */
 
-dds_qos_t *shoal_dds_qos_state_writer(int reliable) {
+dds_qos_t *shoal_dds_qos_state_writer(int reliable, int keep_all) {
     dds_qos_t *q = dds_create_qos();
+    /* A KEEP_ALL writer blocks while its readers catch up: on the publisher thread, for up to 1 s
+     * per write before it counts a write error. */
     if (reliable)
-        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, keep_all ? DDS_SECS(1) : DDS_MSECS(100));
     else
         dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+    if (keep_all)
+        dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    else
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
     dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
     return q;
 }

@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -37,6 +38,7 @@ struct shoal_dds_pub {
     int has_pending;
     int busy;
     int stop;
+    atomic_int give_up;     /* set by destroy: the thread abandons the snapshot it is writing */
     shoal_dds_event *queue; /* ring of def.event_queue */
     size_t qhead, qcount;
     uint64_t event_seq;
@@ -83,7 +85,7 @@ static uint64_t write_snapshot(shoal_dds_pub *p, size_t n, double t_s, uint64_t 
     uint64_t written = 0;
     uint32_t fleet = (uint32_t)n;
     if (p->def.mode == SHOAL_DDS_MODE_KEYED) {
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; i < n && !atomic_load_explicit(&p->give_up, memory_order_relaxed); i++) {
             shoal_dds_state_to_msg(&p->working[i], fleet, &p->msgs[0]);
             if (dds_write(p->w_state, &p->msgs[0]) < 0)
                 (*errors)++;
@@ -94,7 +96,7 @@ static uint64_t write_snapshot(shoal_dds_pub *p, size_t n, double t_s, uint64_t 
     }
     size_t chunk = p->def.chunk, nchunks = (n + chunk - 1) / chunk;
     p->snapshot_seq++;
-    for (size_t c = 0; c < nchunks; c++) {
+    for (size_t c = 0; c < nchunks && !atomic_load_explicit(&p->give_up, memory_order_relaxed); c++) {
         size_t lo = c * chunk, m = n - lo < chunk ? n - lo : chunk;
         for (size_t i = 0; i < m; i++) shoal_dds_state_to_msg(&p->working[lo + i], fleet, &p->msgs[i]);
         shoal_msg_dds__VehicleStateBatch_ b;
@@ -189,6 +191,7 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
     if (!p) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "DDS publisher");
     p->ctx = ctx;
     p->def = *def;
+    atomic_init(&p->give_up, 0);
     size_t nmsg = def->mode == SHOAL_DDS_MODE_BATCH ? def->chunk : 1;
     p->pending = calloc(def->capacity, sizeof *p->pending);
     p->working = calloc(def->capacity, sizeof *p->working);
@@ -200,7 +203,7 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
         goto fail_alloc;
     }
 
-    dds_qos_t *qs = shoal_dds_qos_state_writer(def->reliable);
+    dds_qos_t *qs = shoal_dds_qos_state_writer(def->reliable, def->keep_all);
     if (def->mode == SHOAL_DDS_MODE_KEYED)
         p->w_state = dds_create_writer(ctx->publisher, ctx->t_state, qs, NULL);
     else
@@ -268,6 +271,7 @@ fail_alloc:
 void shoal_dds_pub_destroy(shoal_dds_pub *pub) {
     if (!pub) return;
     (void)shoal_dds_pub_flush(pub, 2.0, NULL);
+    atomic_store(&pub->give_up, 1);
     pthread_mutex_lock(&pub->mu);
     pub->stop = 1;
     pub->has_pending = 0; /* what the flush could not write in time is given up */

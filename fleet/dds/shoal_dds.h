@@ -19,7 +19,8 @@
  *   "rt/shoal/event"        shoal::msg::dds_::FleetEvent_
  * QoS:
  *   state, state_batch  writer reliable (default) or best-effort, KEEP_LAST 1 per instance,
- *                       volatile: "the latest state". Readers: best-effort KEEP_LAST 1 (a
+ *                       volatile: "the latest state" (or KEEP_ALL, keep_all, for loggers
+ *                       that must see every snapshot). Readers: best-effort KEEP_LAST 1 (a
  *                       live view, matches either writer) or reliable KEEP_ALL (a logger).
  *   command             reliable, transient-local, KEEP_LAST 1 per vehicle: a command sent while
  *                       the fleet is still discovering the sender is not lost.
@@ -222,6 +223,10 @@ typedef struct shoal_dds_pub_def {
     size_t chunk;              /* states per batch sample, 1 .. SHOAL_DDS_CHUNK_MAX. 4096 */
     size_t capacity;           /* most vehicles in one snapshot (buffers are sized once). 1024 */
     int reliable;              /* state writers reliable (1) or best-effort (0). 1 */
+    int keep_all;              /* state writers KEEP_ALL instead of KEEP_LAST 1 per instance:
+                                  every snapshot reaches reliable readers (loggers); a slow
+                                  reader then throttles the publisher thread, never the
+                                  stepper (it only sees snapshots replaced). 0 */
     uint32_t source;           /* publisher (shard) id, in batch keys and events. 0 */
     size_t event_queue;        /* events buffered for the thread; more are dropped. 1024 */
     size_t event_history;      /* events kept for late-joining readers. 1024 */
