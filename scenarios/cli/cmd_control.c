@@ -122,6 +122,47 @@ static shoal_status parse_scheme(const shoal_doc *doc, const shoal_node *n, cc_f
     return SHOAL_OK;
 }
 
+/* lqr.integrator: true/false (every LQR loop), or a list of loop names (those loops);
+ * lqr.q_int: one weight (every loop), or a map {speed, depth, heading} of weights (> 0). */
+static shoal_status parse_integrator(const shoal_doc *doc, const shoal_node *lqr,
+                                     shoal_ctrl_lqr_weights *w, shoal_error *err) {
+    static const char *const loops[] = {"speed", "depth", "heading", NULL};
+    shoal_status st = SHOAL_OK;
+    const shoal_node *n = shoal_node_get(lqr, "integrator");
+    if (n && shoal_node_kind(n) == SHOAL_NODE_SEQ) {
+        for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) w->integrator[L] = 0;
+        for (size_t i = 0; i < shoal_node_size(n); i++) {
+            const shoal_node *it = shoal_node_at(n, i);
+            const char *t = shoal_node_text(it);
+            int L = -1;
+            for (int k = 0; t && k < SHOAL_CTRL_NLOOP; k++)
+                if (!strcmp(t, loops[k])) L = k;
+            if (L < 0)
+                return shoal_doc_error(doc, it, err, SHOAL_ERR_UNKNOWN,
+                                       "lqr.integrator: unknown loop '%s' (speed, depth, heading)",
+                                       t ? t : "(not a scalar)");
+            w->integrator[L] = 1;
+        }
+    } else if (n) {
+        int on = 0;
+        st = shoal_doc_bool(doc, lqr, "integrator", 0, 0, &on, err);
+        if (st) return st;
+        for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) w->integrator[L] = on;
+    }
+    n = shoal_node_get(lqr, "q_int");
+    if (n && shoal_node_kind(n) == SHOAL_NODE_MAP) {
+        st = shoal_doc_check_keys(doc, n, loops, err);
+        for (int L = 0; !st && L < SHOAL_CTRL_NLOOP; L++)
+            st = shoal_doc_num(doc, n, loops[L], 0, w->Q_int[L], SHOAL_POSITIVE, 0, 0,
+                               &w->Q_int[L], NULL, err);
+    } else if (n) {
+        double q;
+        st = shoal_doc_num(doc, lqr, "q_int", 0, 0.1, SHOAL_POSITIVE, 0, 0, &q, NULL, err);
+        for (int L = 0; !st && L < SHOAL_CTRL_NLOOP; L++) w->Q_int[L] = q;
+    }
+    return st;
+}
+
 static shoal_status parse_gains(const shoal_doc *doc, const shoal_node *root, cc_file *f,
                                 shoal_error *err) {
     shoal_status st = SHOAL_OK;
@@ -148,7 +189,7 @@ static shoal_status parse_gains(const shoal_doc *doc, const shoal_node *root, cc
     n = shoal_node_get(root, "lqr");
     if (n) {
         static const char *const keys[] = {"speed_q", "speed_r", "depth_q", "depth_r",
-                                           "heading_q", "heading_r", NULL};
+                                           "heading_q", "heading_r", "integrator", "q_int", NULL};
         shoal_ctrl_lqr_weights *w = &f->cfg.lqr;
         st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "lqr", err);
         if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
@@ -188,6 +229,7 @@ static shoal_status parse_gains(const shoal_doc *doc, const shoal_node *root, cc
                 w->heading_Q[3] = dq[1];
             }
         }
+        if (!st) st = parse_integrator(doc, n, w, err);
         if (st) return st;
     }
     n = shoal_node_get(root, "fl");
@@ -508,6 +550,27 @@ static void print_run(const cc_run *r) {
                d->lqr.K_speed, d->lqr.K_depth[0], d->lqr.K_depth[1], d->lqr.K_depth[2],
                d->lqr.K_heading[0], d->lqr.K_heading[1], d->lqr.residual_speed,
                d->lqr.residual_depth, d->lqr.residual_heading);
+    for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) {
+        if (d->cfg.scheme[L] != SHOAL_CTRL_LQR || !d->lqr.integrator[L]) continue;
+        const shoal_ctrl_lqr_gains *g = &d->lqr;
+        const double *K = L == SHOAL_CTRL_SPEED ? g->K_speed_aug
+                          : L == SHOAL_CTRL_DEPTH ? g->K_depth_aug : g->K_heading_aug;
+        const double *pre = L == SHOAL_CTRL_SPEED ? g->poles_speed_aug_re
+                            : L == SHOAL_CTRL_DEPTH ? g->poles_depth_aug_re : g->poles_heading_aug_re;
+        const double *pim = L == SHOAL_CTRL_SPEED ? g->poles_speed_aug_im
+                            : L == SHOAL_CTRL_DEPTH ? g->poles_depth_aug_im : g->poles_heading_aug_im;
+        const int na = L == SHOAL_CTRL_SPEED ? 2 : L == SHOAL_CTRL_DEPTH ? 4 : 3;
+        static const char *const st[] = {"u", "q, z, theta", "r, psi"};
+        printf("  LQR %s with integrator (q_int %g): K = [", shoal_ctrl_loop_name(L),
+               d->cfg.lqr.Q_int[L]);
+        for (int i = 0; i < na; i++) printf("%s%.4f", i ? " " : "", K[i]);
+        printf("] (%s, xi); poles", st[L]);
+        for (int i = 0; i < na; i++) printf(" %.4f%+.4fi", pre[i], pim[i]);
+        printf("; CARE residual %.1e; xi frozen %lu steps (saturated), final xi %.4g\n",
+               L == SHOAL_CTRL_SPEED ? g->residual_speed_aug
+               : L == SHOAL_CTRL_DEPTH ? g->residual_depth_aug : g->residual_heading_aug,
+               r->res.ctrl.int_frozen[L], r->res.ctrl.lqr_int[L]);
+    }
     if (!r->f.has_mission)
         printf("  %-8s %9s %9s %10s %12s %12s\n", "loop", "rise(s)", "settle(s)", "overshoot%",
                "sse", "final");
@@ -588,30 +651,6 @@ static shoal_status write_dat(const char *path, const cc_run *r, shoal_error *er
     return SHOAL_OK;
 }
 
-static shoal_status gnuplot(const char *script, shoal_error *err) {
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "cannot start gnuplot: %s",
-                               strerror(errno));
-    if (pid == 0) {
-        char *argv[] = {"gnuplot", (char *)script, NULL};
-        execvp("gnuplot", argv);
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "waiting for gnuplot: %s",
-                                   strerror(errno));
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
-                               "gnuplot not found (install gnuplot-nox: scripts/deps.sh)");
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "gnuplot failed (exit status %d)",
-                               WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-    return SHOAL_OK;
-}
 
 /* One figure: the runs idx[0..n) overlaid, 2×2 panels (the experiment's loop output with its
  * setpoint, the fin that loop drives, pitch, and track or speed). png: output path. */
@@ -667,7 +706,7 @@ static shoal_status plot_runs(const char *dir, const char *png, const char *titl
     fprintf(f, "unset multiplot\n");
     if (fclose(f) != 0)
         return shoal_error_set(err, SHOAL_ERR_IO, script, 0, 0, "cannot write: %s", strerror(errno));
-    return gnuplot(script, err);
+    return shoal_cli_gnuplot(script, err);
 }
 
 static int experiment_loop(const cc_run *r) {
@@ -744,14 +783,36 @@ static void print_table(const cc_run *runs, int n) {
                r->res.diverged ? "  DIVERGED" : "");
     }
     printf("LQR gains computed from the vehicle (speed K; depth K on [q z theta]; heading K on "
-           "[r psi]):\n");
+           "[r psi]; with an integrator, K on xi after the bar):\n");
     for (int i = 0; i < n; i++) {
         const cc_run *r = &runs[i];
         const int L = experiment_loop(r);
         if (r->d.cfg.scheme[L] != SHOAL_CTRL_LQR) continue;
-        printf("  %-22s %.4f; [%.4f %.4f %.4f]; [%.4f %.4f]\n", r->f.name, r->d.lqr.K_speed,
-               r->d.lqr.K_depth[0], r->d.lqr.K_depth[1], r->d.lqr.K_depth[2], r->d.lqr.K_heading[0],
-               r->d.lqr.K_heading[1]);
+        const shoal_ctrl_lqr_gains *g = &r->d.lqr;
+        int aug = 0;
+        for (int k = 0; k < SHOAL_CTRL_NLOOP; k++)
+            aug |= g->integrator[k] && r->d.cfg.scheme[k] == SHOAL_CTRL_LQR;
+        if (!aug) {
+            printf("  %-22s %.4f; [%.4f %.4f %.4f]; [%.4f %.4f]\n", r->f.name, g->K_speed,
+                   g->K_depth[0], g->K_depth[1], g->K_depth[2], g->K_heading[0], g->K_heading[1]);
+            continue;
+        }
+        /* With integrators: each augmented loop's gains, the one on xi after the bar. */
+        printf("  %-22s ", r->f.name);
+        if (g->integrator[SHOAL_CTRL_SPEED])
+            printf("[%.4f | %.4f]; ", g->K_speed_aug[0], g->K_speed_aug[1]);
+        else
+            printf("%.4f; ", g->K_speed);
+        if (g->integrator[SHOAL_CTRL_DEPTH])
+            printf("[%.4f %.4f %.4f | %.4f]; ", g->K_depth_aug[0], g->K_depth_aug[1],
+                   g->K_depth_aug[2], g->K_depth_aug[3]);
+        else
+            printf("[%.4f %.4f %.4f]; ", g->K_depth[0], g->K_depth[1], g->K_depth[2]);
+        if (g->integrator[SHOAL_CTRL_HEADING])
+            printf("[%.4f %.4f | %.4f]\n", g->K_heading_aug[0], g->K_heading_aug[1],
+                   g->K_heading_aug[2]);
+        else
+            printf("[%.4f %.4f]\n", g->K_heading[0], g->K_heading[1]);
     }
 }
 

@@ -578,29 +578,7 @@ static shoal_status plot_png(const char *dir, const char *png_tmp, const char *t
     if (write_all(script, gp, strlen(gp)))
         return shoal_error_set(err, SHOAL_ERR_IO, script, 0, 0, "cannot write plot script: %s",
                                strerror(errno));
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "cannot start gnuplot: %s",
-                               strerror(errno));
-    if (pid == 0) {
-        char *argv[] = {"gnuplot", script, NULL};
-        execvp("gnuplot", argv);
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "waiting for gnuplot: %s",
-                                   strerror(errno));
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
-                               "gnuplot not found (install gnuplot-nox: scripts/deps.sh)");
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
-                               "gnuplot failed (exit status %d) drawing the plots",
-                               WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-    return SHOAL_OK;
+    return shoal_cli_gnuplot(script, err);
 }
 
 /* ---- the command ---- */

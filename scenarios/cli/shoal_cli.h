@@ -12,6 +12,10 @@ int shoal_cmd_maneuver(int argc, char **argv);
 int shoal_cmd_control(int argc, char **argv);
 int shoal_cmd_world(int argc, char **argv);
 
+/* Run gnuplot on a script file (the one way the command line draws PNGs: gnuplot-nox with the
+ * pngcairo terminal); a missing gnuplot or a failed script becomes SHOAL_ERR_IO with a message. */
+shoal_status shoal_cli_gnuplot(const char *script, shoal_error *err);
+
 /* Print an error record to stderr as "shoal: file:line:col: msg". */
 void shoal_cli_error(const shoal_error *err);
 
