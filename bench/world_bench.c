@@ -4,11 +4,11 @@
  * collision, forward range) at N = 10⁴ and 10⁶ vehicles cruising 10 m above the seabed, on 1
  * and 2 OpenMP threads.
  *
- *   world_bench [--large] [--quick]
+ *   world_bench [--large] [--quick] [--max-gb G]
  *
  * Each build runs in a child process so its peak memory is its own and a size that does not fit
- * cannot take the table down; a size whose estimate exceeds 70 % of MemAvailable is skipped and
- * said so. Estimates use the measured ≈ 60 bytes per voxel at peak (NOTES: 121 MB for the 2·10⁶
+ * cannot take the table down; a size whose estimate exceeds half of MemAvailable or G GB
+ * (default 4: the machine is shared) is skipped and said so. Estimates use the measured ≈ 60 bytes per voxel at peak (NOTES: 121 MB for the 2·10⁶
  * voxels of 1 km² at 1 m). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -132,15 +132,16 @@ static void build_child(double side_m, double res_m, build_result *r) {
 }
 
 /* Build in a child; its result comes back through a pipe. */
-static void build_row(double side_m, double res_m) {
+static void build_row(double side_m, double res_m, double max_bytes) {
     double cols = (side_m / res_m) * (side_m / res_m);
     double est = cols * 2.0 * 60.0 + cols * 30.0; /* voxels at peak + grids and temporaries */
     double avail = mem_available_bytes();
     char name[64];
     snprintf(name, sizeof name, "%g km x %g km at %g m", side_m / 1000, side_m / 1000, res_m);
-    if (avail > 0 && est > 0.7 * avail) {
-        printf("  %-24s skipped: needs ~%.1f GB at peak, %.1f GB available\n", name, est / 1e9,
-               avail / 1e9);
+    if ((avail > 0 && est > 0.5 * avail) || est > max_bytes) {
+        printf("  %-24s skipped: needs ~%.1f GB at peak; %.1f GB available, limit %.1f GB "
+               "(--max-gb)\n",
+               name, est / 1e9, avail / 1e9, max_bytes / 1e9);
         fflush(stdout);
         return;
     }
@@ -316,11 +317,18 @@ static void query_rows(double side_m, double res_m, int quick) {
 
 int main(int argc, char **argv) {
     int large = 0, quick = 0;
+    double max_bytes = 4e9;
     for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--large")) large = 1;
-        else if (!strcmp(argv[i], "--quick")) quick = 1;
-        else {
-            fprintf(stderr, "usage: world_bench [--large] [--quick]\n");
+        if (!strcmp(argv[i], "--large")) {
+            large = 1;
+        } else if (!strcmp(argv[i], "--quick")) {
+            quick = 1;
+        } else if (!strcmp(argv[i], "--max-gb") && i + 1 < argc &&
+                   shoal_parse_double(argv[i + 1], &max_bytes) == 0 && max_bytes > 0) {
+            max_bytes *= 1e9;
+            i++;
+        } else {
+            fprintf(stderr, "usage: world_bench [--large] [--quick] [--max-gb G]\n");
             return 2;
         }
     }
@@ -337,11 +345,11 @@ int main(int argc, char **argv) {
     printf("  %-24s %8s %8s %9s %8s %9s %9s %8s %8s %8s\n", "world", "build s", "cpu s",
            "tree MB", "grid MB",
            "peak MB", "leaves", ".bt MB", "write s", "read s");
-    build_row(1000, 1.0);
-    build_row(1000, 0.5);
+    build_row(1000, 1.0, max_bytes);
+    build_row(1000, 0.5, max_bytes);
     if (large) {
-        build_row(10000, 2.0);
-        build_row(10000, 1.0);
+        build_row(10000, 2.0, max_bytes);
+        build_row(10000, 1.0, max_bytes);
     } else {
         printf("  (10 km x 10 km at 2 m and 1 m: run with --large)\n");
     }

@@ -648,16 +648,15 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
     }
     w->res_m = shoal_world_octree_resolution(w->tree);
     w->inv_res = 1.0 / w->res_m;
-    const shoal_world_def *d = def;
-    if (d->seabed == SHOAL_WORLD_SEABED_PROCEDURAL || d->seabed == SHOAL_WORLD_SEABED_GRID) {
-        if ((st = build_seabed(d, w->tree, w->res_m, err))) goto fail;
-    } else if (d->seabed != SHOAL_WORLD_SEABED_NONE && !from_file) {
+    if (def->seabed == SHOAL_WORLD_SEABED_PROCEDURAL || def->seabed == SHOAL_WORLD_SEABED_GRID) {
+        if ((st = build_seabed(def, w->tree, w->res_m, err))) goto fail;
+    } else if (def->seabed != SHOAL_WORLD_SEABED_NONE && !from_file) {
         st = shoal_error_set(err, SHOAL_ERR_UNKNOWN, src, 0, 0, "unknown seabed kind %d",
-                             (int)d->seabed);
+                             (int)def->seabed);
         goto fail;
     }
-    for (size_t k = 0; k < d->nobstacles; k++)
-        if ((st = build_obstacle(d, &d->obstacles[k], k, w->tree, w->res_m, err))) goto fail;
+    for (size_t k = 0; k < def->nobstacles; k++)
+        if ((st = build_obstacle(def, &def->obstacles[k], k, w->tree, w->res_m, err))) goto fail;
     if ((st = shoal_world_octree_finish(w->tree, err))) goto fail;
     if ((st = shoal_world_derive_grids(w, err))) goto fail;
     *out = w;
