@@ -1,0 +1,506 @@
+/* fleet.c — building a fleet: configurations, the structure-of-arrays layout of
+ * fleet_internal.h (allocated, reset and hashed from its tables), packing each lane's model,
+ * initial states, views, commands and in-flight reconfiguration. Nothing here runs in a step.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "fleet_internal.h"
+
+#define SHOAL_FLEET_ALIGN 64
+
+/* ---------------------------------------------------------------- definitions */
+
+void shoal_fleet_def_default(shoal_fleet_def *def) {
+    memset(def, 0, sizeof *def);
+    strcpy(def->name, "fleet");
+    def->dt_s = 0.01;
+    def->control_every = 1;
+    def->threads = 0;
+    def->block = 64;
+    def->isa = SHOAL_FLEET_ISA_AUTO;
+    def->duration_s = 60.0;
+    def->log_every_s = 1.0;
+    def->log_vehicles = 100;
+}
+
+void shoal_fleet_entry_default(shoal_fleet_entry *e) {
+    e->count = 1;
+    memset(&e->start, 0, sizeof e->start);
+    e->start.spacing_m[0] = e->start.spacing_m[1] = 10.0;
+    e->start.speed_m_s = 1.5;
+    shoal_fleet_control_default(&e->control);
+    memset(&e->mission, 0, sizeof e->mission);
+    e->mission.nlegs = 1;
+    e->mission.legs[0].duration_s = 1e9;
+    e->mission.legs[0].speed_m_s = 1.5;
+    shoal_fleet_mission_finish(&e->mission);
+}
+
+shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *e,
+                                 shoal_error *err) {
+    shoal_fleet_entry *grown = realloc(def->entries, (def->nentries + 1) * sizeof *grown);
+    if (!grown) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    def->entries = grown;
+    def->entries[def->nentries++] = *e;
+    return SHOAL_OK;
+}
+
+void shoal_fleet_def_free(shoal_fleet_def *def) {
+    if (!def) return;
+    free(def->entries);
+    def->entries = NULL;
+    def->nentries = 0;
+}
+
+/* ---------------------------------------------------------------- layout */
+
+static size_t align_up(size_t x, size_t a) { return (x + a - 1) / a * a; }
+
+/* Walk every table column: assign its pointer at `offset` into mem (or only count when mem is
+ * NULL) and return the bytes needed. */
+static size_t layout(struct shoal_fleet *f, char *mem) {
+    size_t off = 0;
+    const size_t cap = f->cap;
+#define SHOAL_X(name, type, width, unit, frame, reset, cols)                                   \
+    if (mem) f->st.name = (type *)(mem + off);                                                \
+    off += align_up(sizeof(type) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
+    SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, width, unit, what)                                                       \
+    if (mem) f->md.name = (double *)(mem + off);                                              \
+    off += align_up(sizeof(double) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
+    SHOAL_FLEET_MODEL_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, type, width, reset)                                                      \
+    if (mem) f->ln.name = (type *)(mem + off);                                                \
+    off += align_up(sizeof(type) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
+    SHOAL_FLEET_LANE_TABLE(SHOAL_X)
+#undef SHOAL_X
+    return off;
+}
+
+/* Every state and lane column to its table reset value; the model to zero. */
+static void reset_all(struct shoal_fleet *f) {
+    const size_t cap = f->cap;
+#define SHOAL_X(name, type, width, unit, frame, reset, cols)                                   \
+    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->st.name[i_] = (type)(reset);
+    SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, width, unit, what)                                                       \
+    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->md.name[i_] = 0.0;
+    SHOAL_FLEET_MODEL_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, type, width, reset)                                                      \
+    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->ln.name[i_] = (type)(reset);
+    SHOAL_FLEET_LANE_TABLE(SHOAL_X)
+#undef SHOAL_X
+}
+
+void shoal_fleet_pack_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_vehicle *veh) {
+    const size_t cap = f->cap;
+    const shoal_vehicle *v = &veh->v;
+    const shoal_coeffs *c = &v->c;
+    shoal_fleet_model_soa *M = &f->md;
+    M->W[i] = v->weight_N;
+    M->B[i] = v->buoyancy_N;
+    M->mass[i] = v->mass_kg;
+    for (int k = 0; k < 3; k++) M->rg[k * cap + i] = v->rg_m[k];
+    for (int k = 0; k < 9; k++) M->inertia[k * cap + i] = v->inertia_kgm2[k];
+    for (int k = 0; k < 36; k++) M->minv[k * cap + i] = v->mass_inverse[k];
+#define SHOAL_X(name, width, unit, what) M->name[i] = c->name;
+    SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
+#undef SHOAL_X
+}
+
+/* ---------------------------------------------------------------- configurations */
+
+static shoal_status config_add(struct shoal_fleet *f, const shoal_vehicle_def *def,
+                               const shoal_fleet_control_def *control, uint32_t entry,
+                               uint32_t *index, shoal_error *err) {
+    if (f->nconfigs == UINT32_MAX)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0, "too many configurations");
+    if (f->nconfigs == f->capconfigs) {
+        size_t cap = f->capconfigs ? 2 * f->capconfigs : 8;
+        shoal_fleet_config **grown = realloc(f->configs, cap * sizeof *grown);
+        if (!grown) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        f->configs = grown;
+        f->capconfigs = cap;
+    }
+    shoal_fleet_config *c = calloc(1, sizeof *c);
+    if (!c) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    shoal_status st = shoal_fleet_vehicle_build(def, control, &c->veh, err);
+    if (st) {
+        free(c);
+        return st;
+    }
+    c->def = *def;
+    c->entry = entry;
+    *index = (uint32_t)f->nconfigs;
+    f->configs[f->nconfigs++] = c;
+    return SHOAL_OK;
+}
+
+/* ---------------------------------------------------------------- threads and scratch */
+
+static unsigned threads_wanted(unsigned t) {
+    if (t > 0) return t;
+#ifdef _OPENMP
+    int m = omp_get_max_threads();
+    return m > 0 ? (unsigned)m : 1u;
+#else
+    return 1u;
+#endif
+}
+
+shoal_status shoal_fleet_set_threads(shoal_fleet *f, unsigned threads, shoal_error *err) {
+    const unsigned t = threads_wanted(threads);
+    if (t > 1024)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "threads must be at most 1024 (got %u)", t);
+    if (t > f->scratch_threads) {
+        double *s = aligned_alloc(SHOAL_FLEET_ALIGN, f->scratch_stride * t * sizeof(double));
+        if (!s) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        memset(s, 0, f->scratch_stride * t * sizeof(double));
+        free(f->scratch);
+        f->scratch = s;
+        f->scratch_threads = t;
+    }
+    f->nthreads = t;
+    return SHOAL_OK;
+}
+
+shoal_status shoal_fleet_set_isa(shoal_fleet *f, shoal_fleet_isa isa, shoal_error *err) {
+    if (isa == SHOAL_FLEET_ISA_AUTO) isa = shoal_fleet_isa_best();
+    if (!shoal_fleet_isa_available(isa))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "this CPU has no %s (or this build has no %s kernel)",
+                               shoal_fleet_isa_name(isa), shoal_fleet_isa_name(isa));
+    f->isa = isa;
+    f->rk4 = shoal_fleet_rk4_kernel(isa);
+    return SHOAL_OK;
+}
+
+/* ---------------------------------------------------------------- create / destroy */
+
+static void init_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_entry *e, unsigned k) {
+    const size_t cap = f->cap;
+    const shoal_fleet_vehicle *veh = &f->configs[f->ln.config[i]]->veh;
+    const shoal_fleet_start *s = &e->start;
+    const unsigned cols = s->columns ? s->columns : (e->count ? e->count : 1);
+    const double col = (double)(k % cols), row = (double)(k / cols);
+    f->st.pos[i] = s->origin_m[0] + row * s->spacing_m[1];
+    f->st.pos[cap + i] = s->origin_m[1] + col * s->spacing_m[0];
+    f->st.pos[2 * cap + i] = s->origin_m[2];
+    const double e3[3] = {0.0, 0.0, s->heading_rad};
+    double q[4];
+    shoal_euler_to_quat(e3, q);
+    for (int j = 0; j < 4; j++) f->st.quat[j * cap + i] = q[j];
+    f->st.nu[i] = s->speed_m_s;
+    /* The propeller at the rate whose thrust balances the axial drag at the start speed. */
+    const double U = s->speed_m_s, T = -veh->v.c.Xuu * U * fabs(U);
+    double n = 0.0;
+    if (U != 0.0) shoal_ctrl_thrust_to_rate(&veh->v, U, T, &n);
+    f->st.prop[i] = n;
+    f->st.cmd[2 * cap + i] = n;
+    f->st.thrust_cmd[i] = T;
+    f->st.setpoint[i] = U;
+    f->st.setpoint[cap + i] = s->origin_m[2];
+    f->st.setpoint[2 * cap + i] = s->heading_rad;
+}
+
+void shoal_fleet_destroy(shoal_fleet *f) {
+    if (!f) return;
+    for (size_t c = 0; c < f->nconfigs; c++) free(f->configs[c]);
+    free(f->configs);
+    free(f->missions);
+    free(f->controls);
+    free(f->scratch);
+    free(f->soa_mem);
+    free(f);
+}
+
+shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, shoal_error *err) {
+    *out = NULL;
+    const char *src = def->source[0] ? def->source : NULL;
+    if (!(def->dt_s > 0.0) || !isfinite(def->dt_s) || def->dt_s > 1.0)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "fleet %s: dt must be in (0, 1] s (got %g)", def->name, def->dt_s);
+    if (def->nentries == 0 || !def->entries)
+        return shoal_error_set(err, SHOAL_ERR_MISSING, src, 0, 0,
+                               "fleet %s: no entries (vehicle, count)", def->name);
+    const unsigned block = def->block ? def->block : 64;
+    if (block % 8 || block > 4096)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                               "fleet %s: block must be a multiple of 8 up to 4096 (got %u)",
+                               def->name, block);
+    size_t n = 0;
+    for (size_t e = 0; e < def->nentries; e++) {
+        if (def->entries[e].count == 0)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "fleet %s: entry %zu (%s) has count 0", def->name, e + 1,
+                                   def->entries[e].vehicle.name);
+        if (def->entries[e].mission.nlegs > SHOAL_FLEET_MAX_LEGS)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "fleet %s: entry %zu has %zu legs (at most %d)", def->name,
+                                   e + 1, def->entries[e].mission.nlegs, SHOAL_FLEET_MAX_LEGS);
+        n += def->entries[e].count;
+        if (n > (size_t)UINT32_MAX)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "fleet %s: more than 2^32 vehicles", def->name);
+    }
+
+    shoal_status st = SHOAL_OK;
+    struct shoal_fleet *f = calloc(1, sizeof *f);
+    if (!f) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    f->n = n;
+    f->block = block;
+    f->nblocks = (n + block - 1) / block;
+    f->cap = f->nblocks * block;
+    f->dt_s = def->dt_s;
+    f->control_every = def->control_every ? def->control_every : 1;
+    f->nentries = def->nentries;
+    f->missions = calloc(def->nentries, sizeof *f->missions);
+    f->controls = calloc(def->nentries, sizeof *f->controls);
+    if (!f->missions || !f->controls) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto fail;
+    }
+    for (size_t e = 0; e < def->nentries; e++) {
+        uint32_t idx = 0;
+        f->missions[e] = def->entries[e].mission;
+        shoal_fleet_mission_finish(&f->missions[e]);
+        f->controls[e] = def->entries[e].control;
+        st = config_add(f, &def->entries[e].vehicle, &def->entries[e].control, (uint32_t)e, &idx,
+                        err);
+        if (st) goto fail;
+    }
+
+    f->soa_bytes = layout(f, NULL);
+    f->soa_mem = aligned_alloc(SHOAL_FLEET_ALIGN, f->soa_bytes);
+    if (!f->soa_mem) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                             "out of memory (%zu vehicles need %zu MB)", n, f->soa_bytes >> 20);
+        goto fail;
+    }
+    layout(f, f->soa_mem);
+    reset_all(f);
+    /* Padding lanes (n … cap−1) are frozen copies of lane 0's model: never stepped, finite. */
+    size_t lane = 0;
+    for (size_t e = 0; e < def->nentries; e++) {
+        for (unsigned k = 0; k < def->entries[e].count; k++, lane++) {
+            f->ln.config[lane] = (uint32_t)e;
+            f->ln.entry[lane] = (uint32_t)e;
+            shoal_fleet_pack_lane(f, lane, &f->configs[e]->veh);
+            init_lane(f, lane, &def->entries[e], k);
+        }
+    }
+    for (; lane < f->cap; lane++) {
+        shoal_fleet_pack_lane(f, lane, &f->configs[0]->veh);
+        f->st.status[lane] = SHOAL_FLEET_FROZEN;
+        for (int k = 0; k < 4; k++) f->st.quat[(size_t)k * f->cap + lane] = k == 0 ? 1.0 : 0.0;
+    }
+
+    f->scratch_stride = align_up((size_t)SHOAL_FLEET_SCRATCH_ARRAYS * block, 8);
+    st = shoal_fleet_set_threads(f, def->threads, err);
+    if (st) goto fail;
+    st = shoal_fleet_set_isa(f, def->isa, err);
+    if (st) goto fail;
+    *out = f;
+    return SHOAL_OK;
+fail:
+    shoal_fleet_destroy(f);
+    return st;
+}
+
+/* ---------------------------------------------------------------- queries */
+
+size_t shoal_fleet_size(const shoal_fleet *f) { return f->n; }
+double shoal_fleet_time(const shoal_fleet *f) { return (double)f->step * f->dt_s; }
+uint64_t shoal_fleet_steps(const shoal_fleet *f) { return f->step; }
+double shoal_fleet_dt(const shoal_fleet *f) { return f->dt_s; }
+unsigned shoal_fleet_threads(const shoal_fleet *f) { return f->nthreads; }
+shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f) { return f->isa; }
+
+size_t shoal_fleet_bytes(const shoal_fleet *f) {
+    return sizeof *f + f->soa_bytes + f->scratch_threads * f->scratch_stride * sizeof(double) +
+           f->nconfigs * (sizeof(shoal_fleet_config) + sizeof(void *)) +
+           f->nentries * (sizeof(shoal_fleet_mission) + sizeof(shoal_fleet_control_def));
+}
+
+size_t shoal_fleet_count_status(const shoal_fleet *f, int status) {
+    size_t c = 0;
+    for (size_t i = 0; i < f->n; i++) c += f->st.status[i] == status;
+    return c;
+}
+
+void shoal_fleet_get_view(const shoal_fleet *f, shoal_fleet_view *o) {
+    const size_t cap = f->cap;
+    o->n = f->n;
+    o->time_s = shoal_fleet_time(f);
+    for (int k = 0; k < 3; k++) o->pos[k] = f->st.pos + k * cap;
+    for (int k = 0; k < 4; k++) o->quat[k] = f->st.quat + k * cap;
+    for (int k = 0; k < 6; k++) o->nu[k] = f->st.nu + k * cap;
+    for (int k = 0; k < 2; k++) o->fin[k] = f->st.fin + k * cap;
+    o->prop = f->st.prop;
+    for (int k = 0; k < 3; k++) o->setpoint[k] = f->st.setpoint + k * cap;
+    o->thrust_cmd = f->st.thrust_cmd;
+    o->leg = f->st.leg;
+    o->status = f->st.status;
+    o->reason = f->st.reason;
+    o->t_frozen = f->st.t_frozen;
+    o->config = f->ln.config;
+    o->entry = f->ln.entry;
+}
+
+const shoal_fleet_vehicle *shoal_fleet_lane_vehicle(const shoal_fleet *f, size_t lane) {
+    return lane < f->n ? &f->configs[f->ln.config[lane]]->veh : NULL;
+}
+const shoal_vehicle_def *shoal_fleet_lane_def(const shoal_fleet *f, size_t lane) {
+    return lane < f->n ? &f->configs[f->ln.config[lane]]->def : NULL;
+}
+const shoal_fleet_mission *shoal_fleet_lane_mission(const shoal_fleet *f, size_t lane) {
+    return lane < f->n ? &f->missions[f->ln.entry[lane]] : NULL;
+}
+
+double *shoal_fleet_current_body(shoal_fleet *f, int k) {
+    return k >= 0 && k < 6 ? f->ln.nuc + (size_t)k * f->cap : NULL;
+}
+double *shoal_fleet_altitude(shoal_fleet *f) { return f->ln.altitude; }
+
+void shoal_fleet_get_lane(const shoal_fleet *f, size_t i, double x[SHOAL_NSTATE],
+                          shoal_actuators *act) {
+    const size_t cap = f->cap;
+    for (int k = 0; k < 3; k++) x[k] = f->st.pos[k * cap + i];
+    for (int k = 0; k < 4; k++) x[3 + k] = f->st.quat[k * cap + i];
+    for (int k = 0; k < 6; k++) x[7 + k] = f->st.nu[k * cap + i];
+    if (act) {
+        act->delta_r_rad = f->st.fin[i];
+        act->delta_s_rad = f->st.fin[cap + i];
+        act->n_rps = f->st.prop[i];
+    }
+}
+
+void shoal_fleet_set_lane(shoal_fleet *f, size_t i, const double x[SHOAL_NSTATE],
+                          const shoal_actuators *act) {
+    if (i >= f->n) return;
+    const size_t cap = f->cap;
+    for (int k = 0; k < 3; k++) f->st.pos[k * cap + i] = x[k];
+    for (int k = 0; k < 4; k++) f->st.quat[k * cap + i] = x[3 + k];
+    for (int k = 0; k < 6; k++) f->st.nu[k * cap + i] = x[7 + k];
+    if (act) {
+        f->st.fin[i] = act->delta_r_rad;
+        f->st.fin[cap + i] = act->delta_s_rad;
+        f->st.prop[i] = act->n_rps;
+    }
+}
+
+shoal_status shoal_fleet_command(shoal_fleet *f, size_t lane, unsigned fields, double speed_m_s,
+                                 double depth_m, double heading_rad, shoal_error *err) {
+    if (lane >= f->n)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "command: no vehicle %zu (the fleet has %zu)", lane, f->n);
+    if (fields & ~(unsigned)(SHOAL_FLEET_SET_SPEED | SHOAL_FLEET_SET_DEPTH | SHOAL_FLEET_SET_HEADING))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "command: unknown fields 0x%x", fields);
+    if ((fields & SHOAL_FLEET_SET_SPEED) && !(speed_m_s >= 0.0 && speed_m_s <= 5.0))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "command: speed must be in [0, 5] m/s (got %g)", speed_m_s);
+    if ((fields & SHOAL_FLEET_SET_DEPTH) && !(depth_m >= 0.0 && depth_m <= 1000.0))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "command: depth must be in [0, 1000] m (got %g)", depth_m);
+    if ((fields & SHOAL_FLEET_SET_HEADING) && !isfinite(heading_rad))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "command: heading must be finite (got %g)", heading_rad);
+    const size_t cap = f->cap;
+    if (fields & SHOAL_FLEET_SET_SPEED) f->st.setpoint[lane] = speed_m_s;
+    if (fields & SHOAL_FLEET_SET_DEPTH) f->st.setpoint[cap + lane] = depth_m;
+    if (fields & SHOAL_FLEET_SET_HEADING) f->st.setpoint[2 * cap + lane] = heading_rad;
+    f->st.manual[lane] = 1;
+    return SHOAL_OK;
+}
+
+void shoal_fleet_resume_mission(shoal_fleet *f, size_t lane) {
+    if (lane < f->n) f->st.manual[lane] = 0;
+}
+
+void shoal_fleet_freeze(shoal_fleet *f, size_t lane) {
+    if (lane >= f->n || f->st.status[lane] == SHOAL_FLEET_FROZEN) return;
+    f->st.status[lane] = SHOAL_FLEET_FROZEN;
+    f->st.reason[lane] = SHOAL_FLEET_REASON_EXTERNAL;
+    f->st.t_frozen[lane] = shoal_fleet_time(f);
+}
+
+shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_vehicle_def *def,
+                                     shoal_error *err) {
+    if (lane >= f->n)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "reconfigure: no vehicle %zu (the fleet has %zu)", lane, f->n);
+    const uint32_t entry = f->ln.entry[lane];
+    uint32_t idx = 0;
+    shoal_status st = config_add(f, def, &f->controls[entry], entry, &idx, err);
+    if (st) return st;
+    f->ln.config[lane] = idx;
+    shoal_fleet_pack_lane(f, lane, &f->configs[idx]->veh);
+    return SHOAL_OK;
+}
+
+/* ---------------------------------------------------------------- hash */
+
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n) {
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+uint64_t shoal_fleet_hash_lanes(const shoal_fleet *f, size_t first, size_t count) {
+    uint64_t h = 14695981039346656037ULL;
+    if (first > f->n) return h;
+    if (count > f->n - first) count = f->n - first;
+    const size_t cap = f->cap;
+#define SHOAL_X(name, type, width, unit, frame, reset, cols)                                   \
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++)                                           \
+        h = fnv1a(h, f->st.name + k_ * cap + first, count * sizeof(type));
+    SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+    return h;
+}
+
+uint64_t shoal_fleet_hash(const shoal_fleet *f) { return shoal_fleet_hash_lanes(f, 0, f->n); }
+
+/* ---------------------------------------------------------------- the reference */
+
+void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t i, shoal_fleet_ref *r) {
+    memset(r, 0, sizeof *r);
+    const size_t cap = f->cap;
+    r->veh = &f->configs[f->ln.config[i]]->veh;
+    r->mission = &f->missions[f->ln.entry[i]];
+    shoal_fleet_get_lane(f, i, r->x, &r->act);
+    r->cmd.delta_r_rad = f->st.cmd[i];
+    r->cmd.delta_s_rad = f->st.cmd[cap + i];
+    r->cmd.n_rps = f->st.cmd[2 * cap + i];
+    for (int k = 0; k < 3; k++) {
+        r->ctrl.setpoint[k] = f->st.setpoint[k * cap + i];
+        r->ctrl.integ[k] = f->st.integ[k * cap + i];
+        r->ctrl.sat[k] = f->st.sat[k * cap + i];
+    }
+    r->ctrl.thrust_cmd_N = f->st.thrust_cmd[i];
+    r->ctrl.leg = f->st.leg[i];
+    r->ctrl.status = f->st.status[i];
+    r->ctrl.reason = f->st.reason[i];
+    r->ctrl.manual = f->st.manual[i];
+    r->ctrl.t_frozen_s = f->st.t_frozen[i];
+    for (int k = 0; k < 6; k++) r->nu_c[k] = f->ln.nuc[k * cap + i];
+    r->altitude_m = f->ln.altitude[i];
+    r->step = f->step;
+    r->dt_s = f->dt_s;
+    r->control_every = f->control_every;
+}

@@ -1,0 +1,143 @@
+/* fleet_internal.h — the fleet's structure-of-arrays layout (STYLE.md §3), shared by the fleet sources.
+ *
+ * Every per-lane quantity is declared once, in one of the X-macro tables below, with its type,
+ * width, unit and frame; allocation, reset, the CSV header and the state hash are generated from
+ * the tables, so adding a column is one line. A quantity of width w is w arrays of `cap` values
+ * (component k of lane i at base[k·cap + i]); every array starts on a 64-byte boundary and cap is
+ * a multiple of the block size, so a block's slice of any array is aligned.
+ *
+ * World hooks (read by every step, written by the world between steps):
+ *   nuc       (6 × cap) body-frame water current ν_c = [u v w p q r]_c, m/s and rad/s; every
+ *             hydrodynamic term takes ν_r = ν − ν_c (MODEL.md §9). Zero by default.
+ *   altitude  (cap) altitude above the seabed, m; +INFINITY (the world's "nothing there") by
+ *             default. Guidance reads it for altitude legs.
+ */
+#ifndef SHOAL_FLEET_INTERNAL_H
+#define SHOAL_FLEET_INTERNAL_H
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "shoal_fleet.h"
+
+/* State: X(name, C type, width, unit, frame, reset value, CSV column names) */
+#define SHOAL_FLEET_STATE_TABLE(X)                                                             \
+    X(pos, double, 3, "m", "NED", 0.0, "x_m y_m z_m")                                          \
+    X(quat, double, 4, "1", "body to NED", 0.0, "qw qx qy qz")                                 \
+    X(nu, double, 6, "m/s (u v w), rad/s (p q r)", "body", 0.0,                                \
+      "u_m_s v_m_s w_m_s p_rad_s q_rad_s r_rad_s")                                             \
+    X(fin, double, 2, "rad", "body", 0.0, "dr_rad ds_rad")                                     \
+    X(prop, double, 1, "rev/s", "shaft", 0.0, "n_rps")                                         \
+    X(cmd, double, 3, "rad, rad, rev/s", "body", 0.0, "dr_cmd_rad ds_cmd_rad n_cmd_rps")       \
+    X(thrust_cmd, double, 1, "N", "body x", 0.0, "thrust_cmd_N")                               \
+    X(setpoint, double, 3, "m/s, m, rad", "NED", 0.0, "speed_d_m_s depth_d_m heading_d_rad")   \
+    X(integ, double, 3, "m, rad s, rad s", "-", 0.0, "i_speed_m i_depth_rad_s i_heading_rad_s") \
+    X(sat, uint32_t, 3, "steps", "-", 0, "sat_speed sat_depth sat_heading")                    \
+    X(leg, uint32_t, 1, "-", "-", 0, "leg")                                                    \
+    X(status, uint8_t, 1, "-", "-", SHOAL_FLEET_RUNNING, "status")                             \
+    X(reason, uint8_t, 1, "-", "-", SHOAL_FLEET_REASON_NONE, "reason")                         \
+    X(manual, uint8_t, 1, "-", "-", 0, "manual")                                               \
+    X(t_frozen, double, 1, "s", "-", NAN, "t_frozen_s")
+
+/* Model, read-only in a step: X(name, width, unit, what), all double. The mass properties: */
+#define SHOAL_FLEET_MASS_TABLE(X)                                                              \
+    X(W, 1, "N", "weight W = m g")                                                             \
+    X(B, 1, "N", "buoyancy B = rho g V")                                                       \
+    X(mass, 1, "kg", "mass")                                                                   \
+    X(rg, 3, "m", "CG, body frame")                                                            \
+    X(inertia, 9, "kg m^2", "inertia about the origin (CB), row-major")                        \
+    X(minv, 36, "SI", "(M_RB + M_A)^-1, row-major, nu order")
+/* and the coefficients the step uses, each the shoal_coeffs field of the same name: */
+#define SHOAL_FLEET_COEFF_TABLE(X)                                                             \
+    X(Xuu, 1, "kg/m", "X_u|u|") X(Yvv, 1, "kg/m", "Y_v|v|") X(Yrr, 1, "kg m", "Y_r|r|")        \
+    X(Zww, 1, "kg/m", "Z_w|w|") X(Zqq, 1, "kg m", "Z_q|q|") X(Kpp, 1, "kg m^2", "K_p|p|")      \
+    X(Mww, 1, "kg", "M_w|w|") X(Mqq, 1, "kg m^2", "M_q|q|") X(Nvv, 1, "kg", "N_v|v|")          \
+    X(Nrr, 1, "kg m^2", "N_r|r|")                                                              \
+    X(Yuv, 1, "kg/m", "Y_uv") X(Yur, 1, "kg", "Y_ur") X(Zuw, 1, "kg/m", "Z_uw")                \
+    X(Zuq, 1, "kg", "Z_uq") X(Muw, 1, "kg", "M_uw") X(Muq, 1, "kg m", "M_uq")                  \
+    X(Nuv, 1, "kg", "N_uv") X(Nur, 1, "kg m", "N_ur")                                          \
+    X(Yuudr, 1, "kg/m", "Y_uu_dr") X(Zuuds, 1, "kg/m", "Z_uu_ds") X(Muuds, 1, "kg", "M_uu_ds") \
+    X(Nuudr, 1, "kg", "N_uu_dr")                                                               \
+    X(Xwq, 1, "kg", "X_wq") X(Xqq, 1, "kg m", "X_qq") X(Xvr, 1, "kg", "X_vr")                  \
+    X(Xrr, 1, "kg m", "X_rr") X(Ywp, 1, "kg", "Y_wp") X(Ypq, 1, "kg m", "Y_pq")                \
+    X(Zvp, 1, "kg", "Z_vp") X(Zrp, 1, "kg m", "Z_rp") X(Mvp, 1, "kg m", "M_vp")                \
+    X(Mrp, 1, "kg m^2", "M_rp") X(Nwp, 1, "kg m", "N_wp") X(Npq, 1, "kg m^2", "N_pq")
+#define SHOAL_FLEET_MODEL_TABLE(X) SHOAL_FLEET_MASS_TABLE(X) SHOAL_FLEET_COEFF_TABLE(X)
+
+/* Per-lane bookkeeping and the world hooks: X(name, C type, width, reset value). */
+#define SHOAL_FLEET_LANE_TABLE(X)                                                              \
+    X(config, uint32_t, 1, 0)                                                                  \
+    X(entry, uint32_t, 1, 0)                                                                   \
+    X(nuc, double, 6, 0.0)                                                                     \
+    X(altitude, double, 1, INFINITY)
+
+typedef struct shoal_fleet_state_soa {
+#define SHOAL_X(name, type, width, unit, frame, reset, cols) type *name;
+    SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_state_soa;
+
+typedef struct shoal_fleet_model_soa {
+#define SHOAL_X(name, width, unit, what) double *name;
+    SHOAL_FLEET_MODEL_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_model_soa;
+
+typedef struct shoal_fleet_lane_soa {
+#define SHOAL_X(name, type, width, reset) type *name;
+    SHOAL_FLEET_LANE_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_lane_soa;
+
+/* A configuration: one vehicle definition, its model and control design. Lanes point at it by
+ * index; the address is stable (references keep pointers). */
+typedef struct shoal_fleet_config {
+    shoal_vehicle_def def;
+    shoal_fleet_vehicle veh;
+    uint32_t entry;
+} shoal_fleet_config;
+
+/* Scratch of one thread for one block of B lanes: the RK4 stage input y, the running sum
+ * k1 + 2k2 + 2k3 (acc), the propeller force per stage (thr_X, thr_K). */
+enum { SHOAL_FLEET_SCRATCH_ARRAYS = 13 + 13 + 2 };
+
+struct shoal_fleet;
+typedef void (*shoal_fleet_rk4_fn)(struct shoal_fleet *f, double *scratch, size_t b0, size_t nb);
+
+struct shoal_fleet {
+    size_t n, cap, block, nblocks;
+    double dt_s;
+    unsigned control_every, nthreads;
+    uint64_t step;
+    shoal_fleet_isa isa;
+    shoal_fleet_rk4_fn rk4;
+
+    shoal_fleet_state_soa st;
+    shoal_fleet_model_soa md;
+    shoal_fleet_lane_soa ln;
+    void *soa_mem;             /* every array above, one allocation */
+    size_t soa_bytes;
+
+    size_t nconfigs, capconfigs;
+    shoal_fleet_config **configs;
+    size_t nentries;
+    shoal_fleet_mission *missions;   /* per entry */
+    shoal_fleet_control_def *controls; /* per entry */
+
+    double *scratch;           /* nthreads × scratch_stride doubles, 64-byte aligned slices */
+    size_t scratch_stride;
+    size_t scratch_threads;
+};
+
+/* fleet.c */
+void shoal_fleet_pack_lane(struct shoal_fleet *f, size_t lane, const shoal_fleet_vehicle *veh);
+static inline double *shoal_fleet_scratch_of(struct shoal_fleet *f, int thread) {
+    return f->scratch + (size_t)thread * f->scratch_stride;
+}
+/* fleet_step.c */
+shoal_fleet_rk4_fn shoal_fleet_rk4_kernel(shoal_fleet_isa isa);
+int shoal_fleet_isa_available(shoal_fleet_isa isa);
+shoal_fleet_isa shoal_fleet_isa_best(void);
+
+#endif

@@ -1,0 +1,426 @@
+/* fleet_step.c — one step of every lane: guidance → control → actuators → RK4 → containment.
+ *
+ * The RK4 of a block of B lanes runs stage by stage, as shoal_vehicle_rk4 does per vehicle:
+ *   k1 = f(x), k2 = f(x + h/2 k1), k3 = f(x + h/2 k2), k4 = f(x + h k3),
+ *   x ← x + h/6 (k1 + 2k2 + 2k3 + k4), q ← q/|q|
+ * with the sums formed in the same order (acc = k1; acc += 2k2; acc += 2k3; x + h/6 (acc + k4)),
+ * so each lane's arithmetic is the reference's, operation for operation. f is MODEL.md §9:
+ *   ν̇ = (M_RB + M_A)⁻¹ (τ_res + τ_drag + τ_lift + τ_am + τ_thr + τ_rb),  η̇ from kinematics,
+ * each τ the static-inline term of vehicle/shoal_terms.h, summed in that order (dynamics.c).
+ *
+ * Each stage is two loops over the block:
+ *   propeller  scalar: shoal_term_propeller of the lane's configuration (its branches on the
+ *              rated form and n = 0, and its Horner loop of run-time length, do not vectorise)
+ *   derivative vectorised: every other term, the 6×6 product written out, the stage update.
+ * The vectorised loop reads only local `const double *restrict` pointers, one per coefficient
+ * (NOTES.md: an array of coefficient pointers does not vectorise). It carries
+ * `#pragma GCC ivdep` rather than `#pragma omp simd`: GCC 12 lowers `omp simd` before inlining
+ * and turns the term functions' local arrays (nu_r[6], tau[6]) into per-lane "simd arrays" laid
+ * out [lane][6], whose strided stores it then refuses ("not suitable for scatter store"); ivdep
+ * asserts the same independence after inlining, where those arrays are plain registers.
+ * The quaternion renormalisation (sqrt with errno semantics) and containment are a scalar pass.
+ *
+ * Instruction sets: the RK4 body is compiled three times (baseline, target("avx2"),
+ * target("avx512f")) and picked at run time; -ffp-contract=off forbids FMA contraction and
+ * nothing reassociates, so every width gives the same bits (tests/fleet/test_determinism.c).
+ */
+#include <math.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "../vehicle/shoal_terms.h"
+#include "fleet_internal.h"
+
+#if defined(__GNUC__) && !defined(__clang__)
+#define SHOAL_FLEET_SIMD _Pragma("GCC ivdep")
+#elif defined(__clang__)
+#define SHOAL_FLEET_SIMD _Pragma("clang loop vectorize(assume_safety)")
+#else
+#define SHOAL_FLEET_SIMD _Pragma("omp simd")
+#endif
+
+#if defined(__GNUC__)
+#define SHOAL_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define SHOAL_ALWAYS_INLINE inline
+#endif
+
+/* ---------------------------------------------------------------- propeller (scalar) */
+
+/* τ_thr of every lane at stage input surge y_u: X and K of Σ_k shoal_term_thrust, summed from
+ * 0 as dynamics.c does (Y, Z, M, N of the thrust are 0). */
+static SHOAL_ALWAYS_INLINE void stage_propeller(const struct shoal_fleet *f, size_t b0, size_t nb,
+                                                const double *restrict yu,
+                                                double *restrict thr_X, double *restrict thr_K) {
+    const uint32_t *restrict cfg = f->ln.config + b0;
+    const uint8_t *restrict status = f->st.status + b0;
+    const double *restrict nuc0 = f->ln.nuc + b0;
+    const double *restrict n_rps = f->st.prop + b0;
+    for (size_t i = 0; i < nb; i++) {
+        double tx = 0.0, tk = 0.0;
+        if (status[i] != SHOAL_FLEET_FROZEN) {
+            const shoal_vehicle *v = &f->configs[cfg[i]]->veh.v;
+            const double u_r = yu[i] - nuc0[i];
+            for (int k = 0; k < v->nprop && k < 2; k++) {
+                double T, Q, t6[6];
+                shoal_term_propeller(&v->prop[k], v->rho_kg_m3, u_r, n_rps[i], &T, &Q);
+                shoal_term_thrust(T, Q, t6);
+                tx += t6[0];
+                tk += t6[3];
+            }
+        }
+        thr_X[i] = tx;
+        thr_K[i] = tk;
+    }
+}
+
+/* ---------------------------------------------------------------- derivative (vector) */
+
+/* The lift term with the combined u-products (shoal_uprod_split with lift and added mass both
+ * on gives lift the combined values and added mass zeros: dynamics.c with SHOAL_TERM_ALL). A
+ * function of its own so the shoal_uprod temporaries are not locals of the vector loop. */
+static SHOAL_ALWAYS_INLINE void lane_lift(double Yuv, double Yur, double Zuw, double Zuq,
+                                          double Muw, double Muq, double Nuv, double Nur,
+                                          double Yuudr, double Zuuds, double Muuds, double Nuudr,
+                                          const double nu_r[6], double dr, double ds,
+                                          double tau[6]) {
+    const shoal_uprod comb = {Yuv, Yur, Zuw, Zuq, Muw, Muq, Nuv, Nur};
+    const shoal_uprod am = {0, 0, 0, 0, 0, 0, 0, 0}; /* unused when both terms are on */
+    shoal_uprod k_lift, k_am;
+    shoal_uprod_split(&comb, &am, 1, 1, &k_lift, &k_am);
+    shoal_term_lift(&k_lift, Yuudr, Zuuds, Muuds, Nuudr, nu_r, dr, ds, tau);
+}
+
+static SHOAL_ALWAYS_INLINE void lane_added_mass(double Xwq, double Xqq, double Xvr, double Xrr,
+                                                double Ywp, double Ypq, double Zvp, double Zrp,
+                                                double Mvp, double Mrp, double Nwp, double Npq,
+                                                const double nu_r[6], double tau[6]) {
+    const shoal_uprod comb = {0, 0, 0, 0, 0, 0, 0, 0}, am = {0, 0, 0, 0, 0, 0, 0, 0};
+    shoal_uprod k_lift, k_am; /* k_am = zeros, as dynamics.c passes with every term on */
+    shoal_uprod_split(&comb, &am, 1, 1, &k_lift, &k_am);
+    shoal_term_added_mass(Xwq, Xqq, Xvr, Xrr, Ywp, Ypq, Zvp, Zrp, Mvp, Mrp, Nwp, Npq, &k_am, nu_r,
+                          tau);
+}
+
+/* Local restrict pointers to component k of a model or state array, at the block's start. */
+#define SHOAL_P(name, base, k) const double *restrict name = (base) + (size_t)(k)*cap + b0
+#define SHOAL_PW(name, base, k) double *restrict name = (base) + (size_t)(k)*cap + b0
+#define SHOAL_S(name, k) double *restrict name = scr + (size_t)(k)*B
+
+/* One RK4 stage (1..4) over lanes [b0, b0 + nb): reads the stage input (x for stage 1, the
+ * scratch y otherwise), writes k into acc and the next stage input into y; stage 4 writes the
+ * un-normalised new state into y. */
+static SHOAL_ALWAYS_INLINE void stage_derivative(const struct shoal_fleet *f, double *scr,
+                                                 size_t b0, size_t nb, int stage) {
+    const size_t cap = f->cap, B = f->block;
+    const double h = f->dt_s, h2 = 0.5 * f->dt_s;
+    const shoal_fleet_model_soa *M = &f->md;
+    SHOAL_P(W, M->W, 0); SHOAL_P(Bu, M->B, 0); SHOAL_P(mass, M->mass, 0);
+    SHOAL_P(rg0, M->rg, 0); SHOAL_P(rg1, M->rg, 1); SHOAL_P(rg2, M->rg, 2);
+    SHOAL_P(I0, M->inertia, 0); SHOAL_P(I1, M->inertia, 1); SHOAL_P(I2, M->inertia, 2);
+    SHOAL_P(I3, M->inertia, 3); SHOAL_P(I4, M->inertia, 4); SHOAL_P(I5, M->inertia, 5);
+    SHOAL_P(I6, M->inertia, 6); SHOAL_P(I7, M->inertia, 7); SHOAL_P(I8, M->inertia, 8);
+    SHOAL_P(Mi0, M->minv, 0); SHOAL_P(Mi1, M->minv, 1); SHOAL_P(Mi2, M->minv, 2);
+    SHOAL_P(Mi3, M->minv, 3); SHOAL_P(Mi4, M->minv, 4); SHOAL_P(Mi5, M->minv, 5);
+    SHOAL_P(Mi6, M->minv, 6); SHOAL_P(Mi7, M->minv, 7); SHOAL_P(Mi8, M->minv, 8);
+    SHOAL_P(Mi9, M->minv, 9); SHOAL_P(Mi10, M->minv, 10); SHOAL_P(Mi11, M->minv, 11);
+    SHOAL_P(Mi12, M->minv, 12); SHOAL_P(Mi13, M->minv, 13); SHOAL_P(Mi14, M->minv, 14);
+    SHOAL_P(Mi15, M->minv, 15); SHOAL_P(Mi16, M->minv, 16); SHOAL_P(Mi17, M->minv, 17);
+    SHOAL_P(Mi18, M->minv, 18); SHOAL_P(Mi19, M->minv, 19); SHOAL_P(Mi20, M->minv, 20);
+    SHOAL_P(Mi21, M->minv, 21); SHOAL_P(Mi22, M->minv, 22); SHOAL_P(Mi23, M->minv, 23);
+    SHOAL_P(Mi24, M->minv, 24); SHOAL_P(Mi25, M->minv, 25); SHOAL_P(Mi26, M->minv, 26);
+    SHOAL_P(Mi27, M->minv, 27); SHOAL_P(Mi28, M->minv, 28); SHOAL_P(Mi29, M->minv, 29);
+    SHOAL_P(Mi30, M->minv, 30); SHOAL_P(Mi31, M->minv, 31); SHOAL_P(Mi32, M->minv, 32);
+    SHOAL_P(Mi33, M->minv, 33); SHOAL_P(Mi34, M->minv, 34); SHOAL_P(Mi35, M->minv, 35);
+    SHOAL_P(Xuu, M->Xuu, 0); SHOAL_P(Yvv, M->Yvv, 0); SHOAL_P(Yrr, M->Yrr, 0);
+    SHOAL_P(Zww, M->Zww, 0); SHOAL_P(Zqq, M->Zqq, 0); SHOAL_P(Kpp, M->Kpp, 0);
+    SHOAL_P(Mww, M->Mww, 0); SHOAL_P(Mqq, M->Mqq, 0); SHOAL_P(Nvv, M->Nvv, 0);
+    SHOAL_P(Nrr, M->Nrr, 0);
+    SHOAL_P(Yuv, M->Yuv, 0); SHOAL_P(Yur, M->Yur, 0); SHOAL_P(Zuw, M->Zuw, 0);
+    SHOAL_P(Zuq, M->Zuq, 0); SHOAL_P(Muw, M->Muw, 0); SHOAL_P(Muq, M->Muq, 0);
+    SHOAL_P(Nuv, M->Nuv, 0); SHOAL_P(Nur, M->Nur, 0);
+    SHOAL_P(Yuudr, M->Yuudr, 0); SHOAL_P(Zuuds, M->Zuuds, 0); SHOAL_P(Muuds, M->Muuds, 0);
+    SHOAL_P(Nuudr, M->Nuudr, 0);
+    SHOAL_P(Xwq, M->Xwq, 0); SHOAL_P(Xqq, M->Xqq, 0); SHOAL_P(Xvr, M->Xvr, 0);
+    SHOAL_P(Xrr, M->Xrr, 0); SHOAL_P(Ywp, M->Ywp, 0); SHOAL_P(Ypq, M->Ypq, 0);
+    SHOAL_P(Zvp, M->Zvp, 0); SHOAL_P(Zrp, M->Zrp, 0); SHOAL_P(Mvp, M->Mvp, 0);
+    SHOAL_P(Mrp, M->Mrp, 0); SHOAL_P(Nwp, M->Nwp, 0); SHOAL_P(Npq, M->Npq, 0);
+    /* state x (the step's start), actuators (held over the step), current */
+    SHOAL_P(x0, f->st.pos, 0); SHOAL_P(x1, f->st.pos, 1); SHOAL_P(x2, f->st.pos, 2);
+    SHOAL_P(x3, f->st.quat, 0); SHOAL_P(x4, f->st.quat, 1); SHOAL_P(x5, f->st.quat, 2);
+    SHOAL_P(x6, f->st.quat, 3);
+    SHOAL_P(x7, f->st.nu, 0); SHOAL_P(x8, f->st.nu, 1); SHOAL_P(x9, f->st.nu, 2);
+    SHOAL_P(x10, f->st.nu, 3); SHOAL_P(x11, f->st.nu, 4); SHOAL_P(x12, f->st.nu, 5);
+    SHOAL_P(dr, f->st.fin, 0); SHOAL_P(ds, f->st.fin, 1);
+    SHOAL_P(c0, f->ln.nuc, 0); SHOAL_P(c1, f->ln.nuc, 1); SHOAL_P(c2, f->ln.nuc, 2);
+    SHOAL_P(c3, f->ln.nuc, 3); SHOAL_P(c4, f->ln.nuc, 4); SHOAL_P(c5, f->ln.nuc, 5);
+    /* scratch */
+    SHOAL_S(y0, 0); SHOAL_S(y1, 1); SHOAL_S(y2, 2); SHOAL_S(y3, 3); SHOAL_S(y4, 4);
+    SHOAL_S(y5, 5); SHOAL_S(y6, 6); SHOAL_S(y7, 7); SHOAL_S(y8, 8); SHOAL_S(y9, 9);
+    SHOAL_S(y10, 10); SHOAL_S(y11, 11); SHOAL_S(y12, 12);
+    SHOAL_S(a0, 13); SHOAL_S(a1, 14); SHOAL_S(a2, 15); SHOAL_S(a3, 16); SHOAL_S(a4, 17);
+    SHOAL_S(a5, 18); SHOAL_S(a6, 19); SHOAL_S(a7, 20); SHOAL_S(a8, 21); SHOAL_S(a9, 22);
+    SHOAL_S(a10, 23); SHOAL_S(a11, 24); SHOAL_S(a12, 25);
+    SHOAL_S(thr_X, 26); SHOAL_S(thr_K, 27);
+
+    SHOAL_FLEET_SIMD
+    for (size_t i = 0; i < nb; i++) {
+        const double x[SHOAL_NSTATE] = {x0[i], x1[i], x2[i], x3[i], x4[i], x5[i], x6[i],
+                                        x7[i], x8[i], x9[i], x10[i], x11[i], x12[i]};
+        double yv[SHOAL_NSTATE];
+        if (stage == 1) {
+            for (int j = 0; j < SHOAL_NSTATE; j++) yv[j] = x[j];
+        } else {
+            yv[0] = y0[i]; yv[1] = y1[i]; yv[2] = y2[i]; yv[3] = y3[i]; yv[4] = y4[i];
+            yv[5] = y5[i]; yv[6] = y6[i]; yv[7] = y7[i]; yv[8] = y8[i]; yv[9] = y9[i];
+            yv[10] = y10[i]; yv[11] = y11[i]; yv[12] = y12[i];
+        }
+        const double *quat = yv + 3, *nu = yv + 7;
+        const double nu_c[6] = {c0[i], c1[i], c2[i], c3[i], c4[i], c5[i]};
+        double nu_r[6];
+        for (int j = 0; j < 6; j++) nu_r[j] = nu[j] - nu_c[j];
+
+        double t_res[6], t_drag[6], t_lift[6], t_am[6], t_rb[6], down[3];
+        shoal_quat_down(quat, down);
+        shoal_term_restoring(W[i], Bu[i], rg0[i], rg1[i], rg2[i], 0.0, 0.0, 0.0, down, t_res);
+        shoal_term_drag(Xuu[i], Yvv[i], Yrr[i], Zww[i], Zqq[i], Kpp[i], Mww[i], Mqq[i], Nvv[i],
+                        Nrr[i], nu_r, t_drag);
+        lane_lift(Yuv[i], Yur[i], Zuw[i], Zuq[i], Muw[i], Muq[i], Nuv[i], Nur[i], Yuudr[i],
+                  Zuuds[i], Muuds[i], Nuudr[i], nu_r, dr[i], ds[i], t_lift);
+        lane_added_mass(Xwq[i], Xqq[i], Xvr[i], Xrr[i], Ywp[i], Ypq[i], Zvp[i], Zrp[i], Mvp[i],
+                        Mrp[i], Nwp[i], Npq[i], nu_r, t_am);
+        const double t_thr[6] = {thr_X[i], 0.0, 0.0, thr_K[i], 0.0, 0.0};
+        const double rG[3] = {rg0[i], rg1[i], rg2[i]};
+        const double In[9] = {I0[i], I1[i], I2[i], I3[i], I4[i], I5[i], I6[i], I7[i], I8[i]};
+        shoal_term_rigid_body(mass[i], rG, In, nu, t_rb);
+
+        /* The one sum, in dynamics.c's order. */
+        double tau[6];
+        for (int j = 0; j < 6; j++)
+            tau[j] = t_res[j] + t_drag[j] + t_lift[j] + t_am[j] + t_thr[j] + t_rb[j];
+
+        double k[SHOAL_NSTATE];
+        k[7] = Mi0[i] * tau[0] + Mi1[i] * tau[1] + Mi2[i] * tau[2] + Mi3[i] * tau[3] +
+               Mi4[i] * tau[4] + Mi5[i] * tau[5];
+        k[8] = Mi6[i] * tau[0] + Mi7[i] * tau[1] + Mi8[i] * tau[2] + Mi9[i] * tau[3] +
+               Mi10[i] * tau[4] + Mi11[i] * tau[5];
+        k[9] = Mi12[i] * tau[0] + Mi13[i] * tau[1] + Mi14[i] * tau[2] + Mi15[i] * tau[3] +
+               Mi16[i] * tau[4] + Mi17[i] * tau[5];
+        k[10] = Mi18[i] * tau[0] + Mi19[i] * tau[1] + Mi20[i] * tau[2] + Mi21[i] * tau[3] +
+                Mi22[i] * tau[4] + Mi23[i] * tau[5];
+        k[11] = Mi24[i] * tau[0] + Mi25[i] * tau[1] + Mi26[i] * tau[2] + Mi27[i] * tau[3] +
+                Mi28[i] * tau[4] + Mi29[i] * tau[5];
+        k[12] = Mi30[i] * tau[0] + Mi31[i] * tau[1] + Mi32[i] * tau[2] + Mi33[i] * tau[3] +
+                Mi34[i] * tau[4] + Mi35[i] * tau[5];
+        shoal_term_kinematics(quat, nu, k, k + 3);
+
+        double acc[SHOAL_NSTATE], yn[SHOAL_NSTATE];
+        if (stage == 1) {
+            for (int j = 0; j < SHOAL_NSTATE; j++) {
+                acc[j] = k[j];
+                yn[j] = x[j] + h2 * k[j];
+            }
+        } else {
+            const double a[SHOAL_NSTATE] = {a0[i], a1[i], a2[i], a3[i], a4[i], a5[i], a6[i],
+                                            a7[i], a8[i], a9[i], a10[i], a11[i], a12[i]};
+            for (int j = 0; j < SHOAL_NSTATE; j++) {
+                if (stage == 4) {
+                    yn[j] = x[j] + h / 6.0 * (a[j] + k[j]);
+                    acc[j] = a[j];
+                } else {
+                    acc[j] = a[j] + 2.0 * k[j];
+                    yn[j] = x[j] + (stage == 2 ? h2 : h) * k[j];
+                }
+            }
+        }
+        if (stage != 4) {
+            a0[i] = acc[0]; a1[i] = acc[1]; a2[i] = acc[2]; a3[i] = acc[3]; a4[i] = acc[4];
+            a5[i] = acc[5]; a6[i] = acc[6]; a7[i] = acc[7]; a8[i] = acc[8]; a9[i] = acc[9];
+            a10[i] = acc[10]; a11[i] = acc[11]; a12[i] = acc[12];
+        }
+        y0[i] = yn[0]; y1[i] = yn[1]; y2[i] = yn[2]; y3[i] = yn[3]; y4[i] = yn[4];
+        y5[i] = yn[5]; y6[i] = yn[6]; y7[i] = yn[7]; y8[i] = yn[8]; y9[i] = yn[9];
+        y10[i] = yn[10]; y11[i] = yn[11]; y12[i] = yn[12];
+    }
+}
+
+/* The four stages of one block; stage 1's propeller reads x's surge, the others y's. */
+static SHOAL_ALWAYS_INLINE void rk4_body(struct shoal_fleet *f, double *scr, size_t b0,
+                                         size_t nb) {
+    const size_t B = f->block;
+    double *y7 = scr + 7 * B, *thr_X = scr + 26 * B, *thr_K = scr + 27 * B;
+    stage_propeller(f, b0, nb, f->st.nu + b0, thr_X, thr_K);
+    stage_derivative(f, scr, b0, nb, 1);
+    stage_propeller(f, b0, nb, y7, thr_X, thr_K);
+    stage_derivative(f, scr, b0, nb, 2);
+    stage_propeller(f, b0, nb, y7, thr_X, thr_K);
+    stage_derivative(f, scr, b0, nb, 3);
+    stage_propeller(f, b0, nb, y7, thr_X, thr_K);
+    stage_derivative(f, scr, b0, nb, 4);
+}
+
+static void rk4_baseline(struct shoal_fleet *f, double *scr, size_t b0, size_t nb) {
+    rk4_body(f, scr, b0, nb);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SHOAL_FLEET_X86 1
+__attribute__((target("avx2"), flatten)) static void rk4_avx2(struct shoal_fleet *f, double *scr,
+                                                              size_t b0, size_t nb) {
+    rk4_body(f, scr, b0, nb);
+}
+__attribute__((target("avx512f"), flatten)) static void rk4_avx512(struct shoal_fleet *f,
+                                                                   double *scr, size_t b0,
+                                                                   size_t nb) {
+    rk4_body(f, scr, b0, nb);
+}
+#endif
+
+int shoal_fleet_isa_available(shoal_fleet_isa isa) {
+    switch (isa) {
+    case SHOAL_FLEET_ISA_AUTO:
+    case SHOAL_FLEET_ISA_SSE2: return 1;
+#ifdef SHOAL_FLEET_X86
+    case SHOAL_FLEET_ISA_AVX2: __builtin_cpu_init(); return __builtin_cpu_supports("avx2");
+    case SHOAL_FLEET_ISA_AVX512: __builtin_cpu_init(); return __builtin_cpu_supports("avx512f");
+#endif
+    default: return 0;
+    }
+}
+
+shoal_fleet_isa shoal_fleet_isa_best(void) {
+    if (shoal_fleet_isa_available(SHOAL_FLEET_ISA_AVX512)) return SHOAL_FLEET_ISA_AVX512;
+    if (shoal_fleet_isa_available(SHOAL_FLEET_ISA_AVX2)) return SHOAL_FLEET_ISA_AVX2;
+    return SHOAL_FLEET_ISA_SSE2;
+}
+
+const char *shoal_fleet_isa_name(shoal_fleet_isa isa) {
+    switch (isa) {
+    case SHOAL_FLEET_ISA_AUTO: return "auto";
+    case SHOAL_FLEET_ISA_SSE2: return "sse2";
+    case SHOAL_FLEET_ISA_AVX2: return "avx2";
+    case SHOAL_FLEET_ISA_AVX512: return "avx512";
+    }
+    return "?";
+}
+
+shoal_fleet_rk4_fn shoal_fleet_rk4_kernel(shoal_fleet_isa isa) {
+#ifdef SHOAL_FLEET_X86
+    if (isa == SHOAL_FLEET_ISA_AVX512) return rk4_avx512;
+    if (isa == SHOAL_FLEET_ISA_AVX2) return rk4_avx2;
+#endif
+    (void)isa;
+    return rk4_baseline;
+}
+
+/* ---------------------------------------------------------------- the scalar parts */
+
+static void lane_gather(const struct shoal_fleet *f, size_t i, double x[SHOAL_NSTATE]) {
+    const size_t cap = f->cap;
+    for (int k = 0; k < 3; k++) x[k] = f->st.pos[k * cap + i];
+    for (int k = 0; k < 4; k++) x[3 + k] = f->st.quat[k * cap + i];
+    for (int k = 0; k < 6; k++) x[7 + k] = f->st.nu[k * cap + i];
+}
+
+/* Guidance, control and actuators of lanes [b0, b0 + nb) at step `step`. */
+static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
+    const size_t cap = f->cap;
+    shoal_fleet_state_soa *S = &f->st;
+    for (size_t i = b0; i < b0 + nb; i++) {
+        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
+        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
+        double x[SHOAL_NSTATE];
+        lane_gather(f, i, x);
+        shoal_fleet_lane_ctrl c;
+        for (int k = 0; k < 3; k++) {
+            c.setpoint[k] = S->setpoint[k * cap + i];
+            c.integ[k] = S->integ[k * cap + i];
+            c.sat[k] = S->sat[k * cap + i];
+        }
+        c.thrust_cmd_N = S->thrust_cmd[i];
+        c.leg = S->leg[i];
+        c.status = S->status[i];
+        c.reason = S->reason[i];
+        c.manual = S->manual[i];
+        c.t_frozen_s = S->t_frozen[i];
+        shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
+        shoal_fleet_lane_control(&cf->veh, &f->missions[cf->entry], step, f->dt_s,
+                                 f->control_every, x, f->ln.altitude[i], &c, &cmd);
+        for (int k = 0; k < 3; k++) {
+            S->setpoint[k * cap + i] = c.setpoint[k];
+            S->integ[k * cap + i] = c.integ[k];
+            S->sat[k * cap + i] = c.sat[k];
+        }
+        S->thrust_cmd[i] = c.thrust_cmd_N;
+        S->leg[i] = c.leg;
+        S->status[i] = c.status;
+        S->cmd[i] = cmd.delta_r_rad;
+        S->cmd[cap + i] = cmd.delta_s_rad;
+        S->cmd[2 * cap + i] = cmd.n_rps;
+
+        shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
+        shoal_actuators_step(&cf->veh.v, &act, &cmd, f->dt_s);
+        S->fin[i] = act.delta_r_rad;
+        S->fin[cap + i] = act.delta_s_rad;
+        S->prop[i] = act.n_rps;
+    }
+}
+
+/* The new state from scratch y: renormalise the quaternion (as shoal_vehicle_rk4), store, and
+ * freeze lanes that left the envelope (shoal_fleet_check). */
+static void block_finish(struct shoal_fleet *f, const double *scr, size_t b0, size_t nb,
+                         uint64_t step) {
+    const size_t cap = f->cap, B = f->block;
+    shoal_fleet_state_soa *S = &f->st;
+    for (size_t j = 0; j < nb; j++) {
+        const size_t i = b0 + j;
+        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
+        double x[SHOAL_NSTATE];
+        for (int k = 0; k < SHOAL_NSTATE; k++) x[k] = scr[(size_t)k * B + j];
+        double *q = x + 3;
+        const double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        if (n > 0.0)
+            for (int k = 0; k < 4; k++) q[k] /= n;
+        for (int k = 0; k < 3; k++) S->pos[k * cap + i] = x[k];
+        for (int k = 0; k < 4; k++) S->quat[k * cap + i] = x[3 + k];
+        for (int k = 0; k < 6; k++) S->nu[k * cap + i] = x[7 + k];
+        const shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
+        const int why = shoal_fleet_check(&f->configs[f->ln.config[i]]->veh, x, &act);
+        if (why) {
+            S->status[i] = SHOAL_FLEET_FROZEN;
+            S->reason[i] = (uint8_t)why;
+            S->t_frozen[i] = (double)(step + 1) * f->dt_s;
+        }
+    }
+}
+
+static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nsteps) {
+    const size_t b0 = b * f->block;
+    const size_t nb = f->n - b0 < f->block ? f->n - b0 : f->block;
+    for (unsigned s = 0; s < nsteps; s++) {
+        const uint64_t step = f->step + s;
+        block_control(f, b0, nb, step);
+        f->rk4(f, scr, b0, nb);
+        block_finish(f, scr, b0, nb, step);
+    }
+}
+
+void shoal_fleet_step(shoal_fleet *f, unsigned nsteps) {
+    if (nsteps == 0) return;
+    const long nblocks = (long)f->nblocks;
+    if (f->nthreads <= 1 || nblocks <= 1) {
+        for (long b = 0; b < nblocks; b++) run_block(f, f->scratch, (size_t)b, nsteps);
+    } else {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(f->nthreads)
+        for (long b = 0; b < nblocks; b++)
+            run_block(f, shoal_fleet_scratch_of(f, omp_get_thread_num()), (size_t)b, nsteps);
+#else
+        for (long b = 0; b < nblocks; b++) run_block(f, f->scratch, (size_t)b, nsteps);
+#endif
+    }
+    f->step += nsteps;
+}

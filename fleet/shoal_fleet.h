@@ -1,0 +1,327 @@
+/* shoal_fleet.h — the face of fleet/: one vectorised stepper for a heterogeneous fleet of AUVs
+ * (issue 5). Every vehicle has its own assembled model, controllers and state; all of them are
+ * advanced together in structure-of-arrays form, OpenMP threads across blocks of vehicles and
+ * SIMD lanes inside a block.
+ *
+ * Conventions (STYLE.md §5, MODEL.md §0)
+ *   SI units, radians (degrees only in fleet files and printouts). Earth frame NED (x north,
+ *   y east, z down); body x forward, y starboard, z down. Quaternion (w, x, y, z), body to NED.
+ *   ν = [u v w p q r], τ = [X Y Z K M N]. δs > 0 trailing edge down, δr > 0 trailing edge to port.
+ *   A lane is one vehicle; lanes are numbered 0 … n−1 in entry order.
+ *
+ * Model / state / scratch (STYLE.md §2)
+ *   Built once by shoal_fleet_create from (vehicle file, count, initial-state rule) entries: each
+ *   lane's model (coefficients, the 6×6 inverse mass matrix, weight, buoyancy, CG, inertia) is
+ *   packed into one array per coefficient; the state is one array per component (fleet_internal.h,
+ *   the X-macro tables). Model data are read-only during a step; per-thread scratch is allocated
+ *   at creation; shoal_fleet_step allocates nothing and cannot fail.
+ *
+ * One step, for every lane (dt_s fixed per fleet):
+ *   guidance   t → the mission leg → setpoints (speed, depth or altitude, heading)
+ *   control    every control_every steps: setpoints → commands (δr, δs, propeller rate) through
+ *              vehicle/control (shoal_ctrl.h: PID loops or LQR gains + thrust → rate)
+ *   actuators  shoal_actuators_step (saturation, slew rate, propeller lag)
+ *   dynamics   RK4 of MODEL.md §9 with the force terms of vehicle/shoal_terms.h, actuators held,
+ *              quaternion renormalised — the same functions as shoal_vehicle_rk4
+ *   containment a lane whose state is non-finite, pitched beyond 80° or faster than 5× its design
+ *              speed is frozen with a reason and the time; the other lanes are unaffected.
+ *
+ * Exactness: a lane gives bit for bit the trajectory of shoal_fleet_ref_step (the scalar
+ * reference: the same guidance and control, then shoal_actuators_step and shoal_vehicle_rk4),
+ * for any number of threads and any SIMD width (tests/fleet/).
+ */
+#ifndef SHOAL_FLEET_H
+#define SHOAL_FLEET_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../vehicle/control/shoal_ctrl.h"
+#include "../vehicle/shoal_vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SHOAL_FLEET_MAX_LEGS 32
+
+/* ---------------------------------------------------------------- definition */
+
+typedef enum shoal_fleet_scheme {
+    SHOAL_FLEET_CTRL_NONE = 0, /* commands held at their initial values (open loop) */
+    SHOAL_FLEET_CTRL_PID = 1,  /* MODEL.md §10 PID loops (shoal_ctrl_pid_*) */
+    SHOAL_FLEET_CTRL_LQR = 2   /* MODEL.md §10 LQR gains (shoal_ctrl_lqr_design) */
+} shoal_fleet_scheme;
+
+const char *shoal_fleet_scheme_name(shoal_fleet_scheme s); /* "none", "pid", "lqr" */
+
+/* Control of one vehicle: the scheme, the speed the loops are designed at (also the envelope's
+ * "design speed"), and the gains or weights (published defaults). */
+typedef struct shoal_fleet_control_def {
+    shoal_fleet_scheme scheme;
+    double design_speed_m_s;        /* U of the linearisation, > 0; default 1.5 */
+    shoal_ctrl_pid_gains pid;       /* shoal_ctrl_pid_gains_default */
+    shoal_ctrl_lqr_weights lqr;     /* shoal_ctrl_lqr_weights_default */
+} shoal_fleet_control_def;
+
+/* One leg of a mission: setpoints held for duration_s. altitude_m > 0 asks for altitude above
+ * the seabed instead of depth (guidance turns it into a depth setpoint from the lane's altitude
+ * hook; with no altitude known it falls back to depth_m). */
+typedef struct shoal_fleet_leg {
+    double duration_s;
+    double speed_m_s;
+    double depth_m;
+    double altitude_m;  /* ≤ 0: depth mode */
+    double heading_rad;
+} shoal_fleet_leg;
+
+/* A mission: legs in order; cumulative end times filled by shoal_fleet_mission_finish. After the
+ * last leg the vehicle holds the last setpoints and its status is COMPLETE. */
+typedef struct shoal_fleet_mission {
+    size_t nlegs;
+    shoal_fleet_leg legs[SHOAL_FLEET_MAX_LEGS];
+    double end_s[SHOAL_FLEET_MAX_LEGS]; /* end of leg k, s from t = 0 */
+} shoal_fleet_mission;
+void shoal_fleet_mission_finish(shoal_fleet_mission *m);
+
+/* Initial-state rule of an entry: vehicle k of the entry starts at
+ *   origin + (k mod columns)·spacing_east·ê + (k div columns)·spacing_north·n̂
+ * (a grid of `columns` vehicles per row, rows stacked north; columns = 0 means one row), level,
+ * heading heading_rad, surge speed_m_s, the propeller at the rate that holds that speed. */
+typedef struct shoal_fleet_start {
+    double origin_m[3];     /* NED, m */
+    double spacing_m[2];    /* between columns (east), between rows (north), m */
+    unsigned columns;
+    double heading_rad;
+    double speed_m_s;
+} shoal_fleet_start;
+
+/* One entry: `count` vehicles of one configuration. */
+typedef struct shoal_fleet_entry {
+    shoal_vehicle_def vehicle;
+    unsigned count;
+    shoal_fleet_start start;
+    shoal_fleet_control_def control;
+    shoal_fleet_mission mission;
+} shoal_fleet_entry;
+
+/* SIMD instruction set of the dynamics kernel: AUTO picks the widest this CPU has. All give
+ * bit-identical results (IEEE double, no contraction, no reassociation). */
+typedef enum shoal_fleet_isa {
+    SHOAL_FLEET_ISA_AUTO = 0,
+    SHOAL_FLEET_ISA_SSE2 = 1,   /* x86-64 baseline (or the compiler's default elsewhere) */
+    SHOAL_FLEET_ISA_AVX2 = 2,
+    SHOAL_FLEET_ISA_AVX512 = 3
+} shoal_fleet_isa;
+const char *shoal_fleet_isa_name(shoal_fleet_isa isa);
+
+typedef struct shoal_fleet_def {
+    char name[SHOAL_NAME_MAX];
+    char source[256];          /* the fleet file, for messages */
+    double dt_s;               /* integration step, default 0.01 s */
+    unsigned control_every;    /* control update every k steps (zero-order hold), default 1 */
+    unsigned threads;          /* 0: OMP_NUM_THREADS / omp_get_max_threads() */
+    unsigned block;            /* lanes per block, multiple of 8, default 64 */
+    shoal_fleet_isa isa;
+    double duration_s;         /* for `shoal fleet`: how long to run, default 60 s */
+    double log_every_s;        /* for `shoal fleet`: state log interval, default 1 s; 0 = off */
+    unsigned log_vehicles;     /* for `shoal fleet`: log lanes 0, s, 2s, … at most this many */
+    size_t nentries;
+    shoal_fleet_entry *entries; /* owned when loaded by shoal_fleet_def_load (see _free) */
+} shoal_fleet_def;
+
+/* Defaults (no entries). */
+void shoal_fleet_def_default(shoal_fleet_def *def);
+void shoal_fleet_control_default(shoal_fleet_control_def *c);
+/* One entry's defaults: count 1, origin 0, spacing 10 m, heading 0, speed 1.5 m/s, LQR at
+ * 1.5 m/s, one leg of 1e9 s at 1.5 m/s, depth 0, heading 0. vehicle is left as given. */
+void shoal_fleet_entry_default(shoal_fleet_entry *e);
+/* Append entries (allocates; def owns them). */
+shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *e,
+                                 shoal_error *err);
+void shoal_fleet_def_free(shoal_fleet_def *def); /* frees the entries; NULL is a no-op */
+
+/* A fleet file (YAML, fleet/mixed_fleet.yaml documents every key). Vehicle paths resolve
+ * against the fleet file's folder. */
+shoal_status shoal_fleet_def_load(const char *path, shoal_fleet_def *def, shoal_error *err);
+
+/* ---------------------------------------------------------------- one vehicle's model */
+
+/* What every lane of one configuration shares: the assembled model and its control design.
+ * Built once per entry and per reconfiguration; const afterwards. */
+typedef struct shoal_fleet_vehicle {
+    shoal_vehicle v;
+    shoal_fleet_control_def control;
+    shoal_ctrl_linear lin;          /* at control.design_speed_m_s */
+    shoal_ctrl_lqr_gains lqr;       /* when scheme = LQR */
+    shoal_ctrl_pid_loops pid;       /* configured loops, zero states: the template of a lane */
+    double speed_limit_m_s;         /* envelope: 5 × design speed, m/s */
+    double sin_pitch_max;           /* envelope: sin 80°, |θ| > 80° ⇔ |sin θ| > this */
+} shoal_fleet_vehicle;
+
+/* Assemble def and design its controllers. out is untouched on failure. */
+shoal_status shoal_fleet_vehicle_build(const shoal_vehicle_def *def,
+                                       const shoal_fleet_control_def *control,
+                                       shoal_fleet_vehicle *out, shoal_error *err);
+
+/* ---------------------------------------------------------------- lane status */
+
+enum {
+    SHOAL_FLEET_RUNNING = 0,   /* on a mission leg */
+    SHOAL_FLEET_COMPLETE = 1,  /* past the last leg, holding its setpoints */
+    SHOAL_FLEET_FROZEN = 2     /* contained: no longer stepped */
+};
+enum {
+    SHOAL_FLEET_REASON_NONE = 0,
+    SHOAL_FLEET_REASON_NONFINITE = 1, /* a state, fin or propeller value is NaN or ±inf */
+    SHOAL_FLEET_REASON_PITCH = 2,     /* |θ| > 80°: outside the model's valid range */
+    SHOAL_FLEET_REASON_SPEED = 3,     /* |ν₁| > 5 × design speed */
+    SHOAL_FLEET_REASON_EXTERNAL = 4   /* frozen by shoal_fleet_freeze (collision, abort, …) */
+};
+const char *shoal_fleet_reason_name(int reason);
+const char *shoal_fleet_status_name(int status);
+
+/* The envelope of MODEL.md's valid range used by containment. */
+#define SHOAL_FLEET_PITCH_MAX_DEG 80.0
+#define SHOAL_FLEET_SPEED_FACTOR 5.0
+
+/* ---------------------------------------------------------------- the fleet */
+
+typedef struct shoal_fleet shoal_fleet;
+
+/* Build a fleet from def: assemble each entry's vehicle, design its controllers, pack every lane
+ * and set the initial states. *out is NULL on failure. */
+shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, shoal_error *err);
+void shoal_fleet_destroy(shoal_fleet *f); /* NULL is a no-op */
+
+/* Advance every lane by nsteps steps of dt_s. Lanes are independent, so each block of lanes is
+ * taken through all nsteps before the next (its model stays in cache); the hooks below are read
+ * every step but are held over the call. Allocates nothing, cannot fail. */
+void shoal_fleet_step(shoal_fleet *f, unsigned nsteps);
+
+size_t shoal_fleet_size(const shoal_fleet *f);
+double shoal_fleet_time(const shoal_fleet *f);      /* steps taken × dt, s */
+uint64_t shoal_fleet_steps(const shoal_fleet *f);   /* steps taken */
+double shoal_fleet_dt(const shoal_fleet *f);
+unsigned shoal_fleet_threads(const shoal_fleet *f);
+/* Threads for the following steps (0: omp_get_max_threads()); may reallocate the scratch. */
+shoal_status shoal_fleet_set_threads(shoal_fleet *f, unsigned threads, shoal_error *err);
+shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f);
+/* Pick the kernel (tests compare them). Refused if the CPU lacks it. */
+shoal_status shoal_fleet_set_isa(shoal_fleet *f, shoal_fleet_isa isa, shoal_error *err);
+size_t shoal_fleet_bytes(const shoal_fleet *f);     /* memory held, bytes */
+size_t shoal_fleet_count_status(const shoal_fleet *f, int status);
+
+/* Read-only view of the state, for DDS publishing, the world's queries, logs. The pointers stay
+ * valid for the fleet's life; read between steps only. Component k of a multi-wide quantity is
+ * its own array: pos[0][i] is lane i's north position. */
+typedef struct shoal_fleet_view {
+    size_t n;
+    double time_s;
+    const double *pos[3];      /* NED, m */
+    const double *quat[4];     /* (w, x, y, z), body to NED */
+    const double *nu[6];       /* u v w m/s, p q r rad/s, body */
+    const double *fin[2];      /* δr, δs, rad */
+    const double *prop;        /* propeller rate, rev/s */
+    const double *setpoint[3]; /* U_d m/s, z_d m (NED depth), ψ_d rad */
+    const double *thrust_cmd;  /* demanded thrust, N */
+    const uint32_t *leg;       /* mission leg */
+    const uint8_t *status;     /* SHOAL_FLEET_RUNNING / COMPLETE / FROZEN */
+    const uint8_t *reason;     /* SHOAL_FLEET_REASON_* */
+    const double *t_frozen;    /* s, NaN while not frozen */
+    const uint32_t *config;    /* index of the lane's configuration */
+    const uint32_t *entry;     /* index of the entry the lane came from */
+} shoal_fleet_view;
+void shoal_fleet_get_view(const shoal_fleet *f, shoal_fleet_view *out);
+
+/* The configuration of a lane (what it was built from / reconfigured to). */
+const shoal_fleet_vehicle *shoal_fleet_lane_vehicle(const shoal_fleet *f, size_t lane);
+const shoal_vehicle_def *shoal_fleet_lane_def(const shoal_fleet *f, size_t lane);
+const shoal_fleet_mission *shoal_fleet_lane_mission(const shoal_fleet *f, size_t lane);
+
+/* World hooks, read by every step (documented in fleet_internal.h): the water current as body-
+ * frame ν_c (6 arrays of n, m/s and rad/s; every hydrodynamic term uses ν − ν_c; zero by
+ * default) and the altitude above the seabed (n, m; +INFINITY = no seabed known, the default —
+ * the world's "nothing there"). Written by the world between steps. */
+double *shoal_fleet_current_body(shoal_fleet *f, int component);
+double *shoal_fleet_altitude(shoal_fleet *f);
+
+/* Lane state, 13 values [x y z | qw qx qy qz | u v w p q r] plus actuators. */
+void shoal_fleet_get_lane(const shoal_fleet *f, size_t lane, double x[SHOAL_NSTATE],
+                          shoal_actuators *act);
+/* Overwrite a lane's state between steps (tests, checkpoints, scenario resets). */
+void shoal_fleet_set_lane(shoal_fleet *f, size_t lane, const double x[SHOAL_NSTATE],
+                          const shoal_actuators *act);
+
+/* Setpoint command (DDS, scenarios): fields SHOAL_FLEET_SET_* say which values apply; the lane
+ * then leaves its mission's setpoints (manual mode) until shoal_fleet_resume_mission. Values are
+ * checked: speed [0, 5] m/s, depth [0, 1000] m, heading finite. */
+enum { SHOAL_FLEET_SET_SPEED = 1, SHOAL_FLEET_SET_DEPTH = 2, SHOAL_FLEET_SET_HEADING = 8 };
+shoal_status shoal_fleet_command(shoal_fleet *f, size_t lane, unsigned fields, double speed_m_s,
+                                 double depth_m, double heading_rad, shoal_error *err);
+void shoal_fleet_resume_mission(shoal_fleet *f, size_t lane);
+
+/* Freeze a lane from outside (collision, abort): status FROZEN, reason EXTERNAL, now. */
+void shoal_fleet_freeze(shoal_fleet *f, size_t lane);
+
+/* In-flight reconfiguration, between steps: the lane becomes a vehicle assembled from def
+ * (its module list replaced), with its entry's control settings; its controllers are re-designed,
+ * its model repacked; its state (position, attitude, velocities, actuators, integrators, mission)
+ * carries on. Other lanes are not touched. The lane is untouched on failure. */
+shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_vehicle_def *def,
+                                     shoal_error *err);
+
+/* FNV-1a 64 of every state array over lanes [first, first + count), in table order. */
+uint64_t shoal_fleet_hash_lanes(const shoal_fleet *f, size_t first, size_t count);
+uint64_t shoal_fleet_hash(const shoal_fleet *f);
+
+/* ---------------------------------------------------------------- the scalar reference */
+
+/* Per-lane controller state: what guidance and control carry from step to step. */
+typedef struct shoal_fleet_lane_ctrl {
+    double setpoint[3];        /* U_d m/s, z_d m, ψ_d rad */
+    double integ[3];           /* PID integrals: speed m, depth rad·s, heading rad·s */
+    uint32_t sat[3];           /* steps each loop's output was clamped */
+    double thrust_cmd_N;
+    uint32_t leg;
+    uint8_t status, reason, manual;
+    double t_frozen_s;
+} shoal_fleet_lane_ctrl;
+
+/* Guidance and control of one lane at step `step` (t = step·dt): the leg and setpoints, then, if
+ * step is a multiple of control_every, new commands in *cmd. The fleet calls this per lane; so
+ * does the reference. */
+void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
+                              uint64_t step, double dt_s, unsigned control_every,
+                              const double x[SHOAL_NSTATE], double altitude_m,
+                              shoal_fleet_lane_ctrl *c, shoal_actuators *cmd);
+
+/* Containment test of one state (also what the fleet's vector loop computes):
+ * SHOAL_FLEET_REASON_NONE or the reason it must be frozen. */
+int shoal_fleet_check(const shoal_fleet_vehicle *veh, const double x[SHOAL_NSTATE],
+                      const shoal_actuators *act);
+
+/* One vehicle stepped alone: the reference the fleet must equal. */
+typedef struct shoal_fleet_ref {
+    const shoal_fleet_vehicle *veh;
+    const shoal_fleet_mission *mission;
+    double x[SHOAL_NSTATE];
+    shoal_actuators act, cmd;
+    shoal_fleet_lane_ctrl ctrl;
+    double nu_c[6];            /* body-frame current, as the fleet hook */
+    double altitude_m;
+    uint64_t step;
+    double dt_s;
+    unsigned control_every;
+} shoal_fleet_ref;
+
+/* A reference starting from lane `lane` of f as it is now (same model pointer, same state). */
+void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t lane, shoal_fleet_ref *out);
+/* guidance → control → shoal_actuators_step → shoal_vehicle_rk4 → containment; a frozen
+ * reference does not move. */
+void shoal_fleet_ref_step(shoal_fleet_ref *r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

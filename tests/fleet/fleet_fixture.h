@@ -1,0 +1,80 @@
+/* fleet_fixture.h — fleets the fleet tests share: the five StarFish-style configurations of
+ * vehicle/ with a dive-and-turn mission, and the comparison of a lane with its reference. */
+#ifndef FLEET_FIXTURE_H
+#define FLEET_FIXTURE_H
+
+#include <string.h>
+
+#include "fleet/shoal_fleet.h"
+#include "shoal_test.h"
+
+static const double FX_PI = 3.14159265358979323846;
+
+static const char *const fx_files[5] = {
+    "vehicle/starfish_ctd.yaml", "vehicle/starfish_sidescan.yaml", "vehicle/starfish_sonar.yaml",
+    "vehicle/starfish_long.yaml", "vehicle/starfish_modem.yaml"};
+
+/* An entry of `count` vehicles from `path`: start at 2 m depth, 1.5 m/s, heading h0; dive to
+ * 5 m and hold for 20 s, then turn to h0 + 90° at 5 m (the published experiments' 5 m dive and
+ * 90° turn, MODEL.md §10, run back to back). */
+static void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
+                     shoal_fleet_scheme scheme, double h0_rad, double north_m) {
+    shoal_error err;
+    char buf[1024];
+    memset(e, 0, sizeof *e);
+    shoal_fleet_entry_default(e);
+    if (shoal_vehicle_def_load(path, &e->vehicle, &err)) {
+        fprintf(stderr, "%s\n", shoal_error_format(&err, buf, sizeof buf));
+        exit(1);
+    }
+    e->count = count;
+    e->control.scheme = scheme;
+    e->start.origin_m[0] = north_m;
+    e->start.origin_m[2] = 2.0;
+    e->start.spacing_m[0] = 5.0;
+    e->start.spacing_m[1] = 5.0;
+    e->start.columns = 8;
+    e->start.heading_rad = h0_rad;
+    e->start.speed_m_s = 1.5;
+    e->mission.nlegs = 2;
+    e->mission.legs[0] = (shoal_fleet_leg){20.0, 1.5, 5.0, 0.0, h0_rad};
+    e->mission.legs[1] = (shoal_fleet_leg){1e9, 1.5, 5.0, 0.0, h0_rad + 0.5 * FX_PI};
+}
+
+static shoal_fleet *fx_create(shoal_fleet_def *def) {
+    shoal_error err;
+    char buf[1024];
+    shoal_fleet *f = NULL;
+    if (shoal_fleet_create(def, &f, &err)) {
+        fprintf(stderr, "fleet: %s\n", shoal_error_format(&err, buf, sizeof buf));
+        exit(1);
+    }
+    return f;
+}
+
+/* 1 if lane i of f and reference r hold the same bits (state, actuators, controller state). */
+static int fx_lane_equals(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
+    double x[SHOAL_NSTATE];
+    shoal_actuators a;
+    shoal_fleet_get_lane(f, i, x, &a);
+    shoal_fleet_ref q;
+    shoal_fleet_ref_from_lane(f, i, &q);
+    return memcmp(x, r->x, sizeof x) == 0 && memcmp(&a, &r->act, sizeof a) == 0 &&
+           memcmp(&q.cmd, &r->cmd, sizeof q.cmd) == 0 &&
+           memcmp(q.ctrl.setpoint, r->ctrl.setpoint, sizeof q.ctrl.setpoint) == 0 &&
+           memcmp(q.ctrl.integ, r->ctrl.integ, sizeof q.ctrl.integ) == 0 &&
+           q.ctrl.leg == r->ctrl.leg && q.ctrl.status == r->ctrl.status;
+}
+
+/* Largest |difference| between lane i and r over the 13 states (for messages). */
+static double fx_lane_diff(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
+    double x[SHOAL_NSTATE], d = 0.0;
+    shoal_fleet_get_lane(f, i, x, NULL);
+    for (int k = 0; k < SHOAL_NSTATE; k++) {
+        double e = fabs(x[k] - r->x[k]);
+        if (!(e <= d)) d = e;
+    }
+    return d;
+}
+
+#endif

@@ -1,0 +1,128 @@
+/* test_exact.c — the fleet stepper against the single-vehicle reference (issue 5, tests 1-2).
+ *
+ * The reference is shoal_fleet_ref_step: the same guidance and control glue, then
+ * shoal_actuators_step and shoal_vehicle_rk4 (vehicle/dynamics.c) on one vehicle assembled on its
+ * own. The fleet evaluates the same force terms in structure-of-arrays form, vectorised; the
+ * arithmetic is the same operation for operation (fleet_step.c), so the expected difference is
+ * exactly zero: every check below is bit equality (memcmp), and the largest difference is printed
+ * when one fails.
+ */
+#include "fleet_fixture.h"
+
+/* Step a fleet and, beside it, one reference per lane built from an independently assembled
+ * vehicle; compare every lane after every chunk of `chunk` steps. */
+static void compare(shoal_fleet_def *def, unsigned steps, unsigned chunk, const char *what) {
+    shoal_fleet *f = fx_create(def);
+    const size_t n = shoal_fleet_size(f);
+    shoal_fleet_vehicle *own = calloc(def->nentries, sizeof *own);
+    shoal_fleet_ref *ref = calloc(n, sizeof *ref);
+    REQUIRE(own && ref, "alloc");
+    shoal_error err;
+    for (size_t e = 0; e < def->nentries; e++)
+        REQUIRE(shoal_fleet_vehicle_build(&def->entries[e].vehicle, &def->entries[e].control,
+                                          &own[e], &err) == SHOAL_OK,
+                "build reference vehicle");
+    shoal_fleet_view view;
+    shoal_fleet_get_view(f, &view);
+    for (size_t i = 0; i < n; i++) {
+        shoal_fleet_ref_from_lane(f, i, &ref[i]);
+        ref[i].veh = &own[view.entry[i]]; /* the vehicle assembled alone, not the fleet's copy */
+    }
+    size_t bad = 0, first_bad = n;
+    double worst = 0.0;
+    unsigned bad_step = 0;
+    for (unsigned s = 0; s < steps; s += chunk) {
+        shoal_fleet_step(f, chunk);
+        for (size_t i = 0; i < n; i++) {
+            for (unsigned k = 0; k < chunk; k++) shoal_fleet_ref_step(&ref[i]);
+            if (!fx_lane_equals(f, i, &ref[i])) {
+                if (first_bad == n) {
+                    first_bad = i;
+                    bad_step = s + chunk;
+                }
+                double d = fx_lane_diff(f, i, &ref[i]);
+                if (!(d <= worst)) worst = d;
+                bad++;
+            }
+        }
+        if (bad) break;
+    }
+    if (bad)
+        fprintf(stderr, "%s: %zu lanes differ from the reference, first lane %zu after %u steps, "
+                        "largest state difference %.3g\n",
+                what, bad, first_bad, bad_step, worst);
+    CHECK(bad == 0, what);
+    /* Not trivially equal: every lane moved and nobody was frozen. */
+    CHECK(shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN) == 0, "no lane frozen");
+    free(ref);
+    free(own);
+    shoal_fleet_destroy(f);
+}
+
+/* Test 1: one vehicle, 60 s dive-and-turn with controllers on, step by step. */
+static void test_one_vehicle(const char *path, shoal_fleet_scheme scheme) {
+    static shoal_fleet_entry e;
+    shoal_fleet_def def;
+    shoal_fleet_def_default(&def);
+    def.threads = 1;
+    fx_entry(&e, path, 1, scheme, 0.0, 0.0);
+    def.entries = &e;
+    def.nentries = 1;
+    char what[256];
+    snprintf(what, sizeof what, "one-vehicle fleet == reference, 60 s, %s, %s", path,
+             shoal_fleet_scheme_name(scheme));
+    compare(&def, 6000, 1, what);
+
+    /* And the manoeuvre happened: the same 6000 steps in one call end at 5 m, heading 90°.
+     * Tolerances: 0.3 m and 3°, settled responses of the published LQR experiments (MODEL.md
+     * §10: the 5 m dive settles in ~18 s, the 180° turn in ~15 s; 20 s and 40 s are left here).
+     * Only for LQR: the published PID gains were tuned for the published vehicle and are not
+     * expected to settle a StarFish variant in this time (that is the control issue's topic). */
+    shoal_fleet *f = fx_create(&def);
+    shoal_fleet_step(f, 6000);
+    double x[SHOAL_NSTATE], eul[3];
+    shoal_fleet_get_lane(f, 0, x, NULL);
+    shoal_quat_to_euler(x + 3, eul);
+    if (scheme == SHOAL_FLEET_CTRL_LQR) {
+        CHECK_ABS(x[2], 5.0, 0.3, "depth after the dive, m");
+        CHECK_ABS(eul[2], 0.5 * FX_PI, 3.0 * FX_PI / 180.0, "heading after the turn, rad");
+    }
+    /* One call of 6000 steps equals 6000 calls of one (temporal blocking changes nothing). */
+    shoal_fleet *g = fx_create(&def);
+    for (int s = 0; s < 6000; s++) shoal_fleet_step(g, 1);
+    CHECK(shoal_fleet_hash(f) == shoal_fleet_hash(g), "6000 steps in one call == 6000 calls");
+    shoal_fleet_destroy(g);
+    shoal_fleet_destroy(f);
+}
+
+/* Test 2: 64 vehicles of the five StarFish configurations, both schemes, different headings;
+ * every lane equals its vehicle stepped alone. 1 000 steps (10 s) with the control every step,
+ * then with the control every 10 steps, on 2 threads and blocks of 16 so several blocks and
+ * both threads are exercised. */
+static void test_mixed(unsigned control_every) {
+    static shoal_fleet_entry e[5];
+    shoal_fleet_def def;
+    shoal_fleet_def_default(&def);
+    def.threads = 2;
+    def.block = 16;
+    def.control_every = control_every;
+    const unsigned counts[5] = {13, 13, 13, 13, 12};
+    for (int k = 0; k < 5; k++)
+        fx_entry(&e[k], fx_files[k], counts[k], k % 2 ? SHOAL_FLEET_CTRL_PID : SHOAL_FLEET_CTRL_LQR,
+                 0.3 * k, 100.0 * k);
+    def.entries = e;
+    def.nentries = 5;
+    char what[128];
+    snprintf(what, sizeof what, "mixed fleet of 64 == each vehicle alone (control every %u)",
+             control_every);
+    compare(&def, 1000, 50, what);
+}
+
+int main(void) {
+    test_one_vehicle("vehicle/starfish_ctd.yaml", SHOAL_FLEET_CTRL_LQR);
+    test_one_vehicle("vehicle/starfish_sonar.yaml", SHOAL_FLEET_CTRL_PID);
+    test_one_vehicle("vehicle/remus100.yaml", SHOAL_FLEET_CTRL_LQR); /* rated-form propeller */
+    test_mixed(1);
+    test_mixed(10);
+    return shoal_test_finish("fleet_test_exact");
+}
