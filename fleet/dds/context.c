@@ -235,16 +235,21 @@ dds_qos_t *shoal_dds_qos_state_writer(int reliable, int keep_all) {
     return q;
 }
 
-dds_qos_t *shoal_dds_qos_state_reader(int reliable) {
+dds_qos_t *shoal_dds_qos_state_reader(int reliable, int batch) {
     dds_qos_t *q = dds_create_qos();
+    /* What a peer can make a monitor hold: at most 10^6 states (~250 MB) keyed, or 64 waiting
+     * batches / 1 024 chunk instances (a batch is at most 16 384 states). Beyond that a reliable
+     * writer is throttled and a best-effort one loses samples; the monitor stays bounded. */
+    int32_t max_samples = batch ? 64 : 1000000, max_instances = batch ? 1024 : 1000000;
     if (reliable) {
-        /* A logger: every sample, a bounded backlog (then the writer is throttled). */
+        /* A logger: every sample, a bounded backlog. */
         dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
         dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-        dds_qset_resource_limits(q, 1000000, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+        dds_qset_resource_limits(q, max_samples, max_instances, DDS_LENGTH_UNLIMITED);
     } else {
         dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
         dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+        dds_qset_resource_limits(q, max_instances, max_instances, 1);
     }
     dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
     return q;

@@ -50,8 +50,10 @@ shoal_status shoal_dds_sub_create(shoal_dds_ctx *ctx, const shoal_dds_sub_def *d
         st = shoal_dds_fail(err, "dds_create_waitset", s->ws);
         goto fail_alloc;
     }
-    dds_qos_t *q = shoal_dds_qos_state_reader(def->reliable);
+    dds_qos_t *q = shoal_dds_qos_state_reader(def->reliable, 0);
     s->r_state = dds_create_reader(ctx->subscriber, ctx->t_state, q, NULL);
+    dds_delete_qos(q);
+    q = shoal_dds_qos_state_reader(def->reliable, 1);
     s->r_batch = dds_create_reader(ctx->subscriber, ctx->t_batch, q, NULL);
     dds_delete_qos(q);
     if (s->r_state < 0 || s->r_batch < 0) {
