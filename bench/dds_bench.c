@@ -32,7 +32,7 @@
 #define LAT_MAX 4000000
 
 typedef struct {
-    uint32_t n, nsnap;
+    uint32_t n, nsnap, tag;
     int mode; /* shoal_dds_mode; n == 0 ends the child */
 } bench_req;
 
@@ -77,6 +77,7 @@ static shoal_dds_ctx *make_ctx(void) {
 /* ---- the child: a monitor that counts and times what arrives ---- */
 
 typedef struct {
+    uint32_t tag; /* the case number, carried in each state's health field */
     double *lat;
     size_t nlat;
     uint64_t received;
@@ -85,6 +86,7 @@ typedef struct {
 
 static void on_state(void *user, const shoal_dds_state *s) {
     rx *r = user;
+    if (s->health != r->tag) return; /* a late state of an earlier case */
     double t = now_s();
     if (!r->received) r->t_first = t;
     r->t_last = t;
@@ -121,7 +123,7 @@ static int child(int rfd, int wfd) {
     for (;;) {
         bench_req q;
         if (read_full(rfd, &q, sizeof q, 120000) != 0 || q.n == 0) break;
-        r.nlat = 0, r.received = 0;
+        r.nlat = 0, r.received = 0, r.tag = q.tag;
         uint64_t want = (uint64_t)q.n * q.nsnap;
         double t0 = now_s(), last = t0;
         /* until all arrived, 2 s without anything, or 60 s */
@@ -145,7 +147,7 @@ static int child(int rfd, int wfd) {
 /* ---- the parent: a publisher like the fleet's ---- */
 
 static int run_case(shoal_dds_ctx *ctx, int to_child, int from_child, shoal_dds_state *states,
-                    uint32_t n, shoal_dds_mode mode, uint32_t nsnap, int keep_all) {
+                    uint32_t n, shoal_dds_mode mode, uint32_t nsnap, int keep_all, uint32_t tag) {
     shoal_dds_pub_def pd;
     shoal_dds_pub_def_default(&pd);
     pd.mode = mode;
@@ -168,18 +170,22 @@ static int run_case(shoal_dds_ctx *ctx, int to_child, int from_child, shoal_dds_
     }
     struct timespec settle = {0, 300000000}; /* let the reader discover the writer too */
     nanosleep(&settle, NULL);
-    bench_req q = {n, nsnap, (int)mode};
+    bench_req q = {n, nsnap, tag, (int)mode};
+    for (uint32_t i = 0; i < n; i++) states[i].health = tag;
     if (write(to_child, &q, sizeof q) != sizeof q) return -1;
 
+    /* At most 20 s of writing per case, so a slow machine (or a sanitiser build) cannot make
+     * the run unbounded: fewer snapshots are then sent and the row says so. */
     double offer_total = 0, t_start = now_s();
-    for (uint32_t k = 0; k < nsnap; k++) {
+    uint32_t sent_snaps = 0;
+    for (uint32_t k = 0; k < nsnap && now_s() - t_start < 20.0; k++, sent_snaps++) {
         double t = now_s();
         for (uint32_t i = 0; i < n; i++) states[i].time_s = t;
         double a = now_s();
         shoal_dds_pub_offer(pub, states, n, t, NULL);
         offer_total += now_s() - a;
         /* one snapshot at a time: the figure is delivery, not replacement */
-        shoal_dds_pub_flush(pub, 30.0, NULL);
+        shoal_dds_pub_flush(pub, 20.0, NULL);
     }
     double t_sent = now_s();
     bench_rep p;
@@ -190,11 +196,11 @@ static int run_case(shoal_dds_ctx *ctx, int to_child, int from_child, shoal_dds_
     if (!ok) return -1;
     double span = p.t_last - t_start;
     printf("%-6s %-6s %7u %6u %9llu %10llu %11.0f %11.0f %8.2f %8.2f %8.2f %8.2f %9.1f\n",
-           mode == SHOAL_DDS_MODE_KEYED ? "keyed" : "batch", keep_all ? "logger" : "latest", n, nsnap,
-           (unsigned long long)((uint64_t)n * nsnap), (unsigned long long)p.received,
-           p.received && span > 0 ? (double)p.received / span : 0.0,
-           (double)n * nsnap / (t_sent - t_start), 1e3 * p.p50, 1e3 * p.p90, 1e3 * p.p99,
-           1e3 * p.pmax, 1e6 * offer_total / nsnap);
+           mode == SHOAL_DDS_MODE_KEYED ? "keyed" : "batch", keep_all ? "logger" : "latest", n,
+           sent_snaps, (unsigned long long)((uint64_t)n * sent_snaps),
+           (unsigned long long)p.received, p.received && span > 0 ? (double)p.received / span : 0.0,
+           (double)n * sent_snaps / (t_sent - t_start), 1e3 * p.p50, 1e3 * p.p90, 1e3 * p.p99,
+           1e3 * p.pmax, sent_snaps ? 1e6 * offer_total / sent_snaps : 0.0);
     if (st.write_errors) printf("         (%llu write errors)\n", (unsigned long long)st.write_errors);
     fflush(stdout);
     return 0;
@@ -237,8 +243,10 @@ int main(int argc, char **argv) {
     printf("%-6s %-6s %7s %6s %9s %10s %11s %11s %8s %8s %8s %8s %9s\n", "mode", "writer", "N", "snaps", "sent",
            "delivered", "deliv/s", "written/s", "p50 ms", "p90 ms", "p99 ms", "max ms",
            "offer us");
+    (void)0;
     const uint32_t sizes[3] = {1000, 10000, 100000};
     int rc = 0;
+    uint32_t tag = 0;
     for (int m = 0; m < 2 && !rc; m++) {
         for (int k = 0; k < 3 && !rc; k++) {
             uint32_t n = sizes[k];
@@ -248,15 +256,15 @@ int main(int argc, char **argv) {
             if (nsnap < 2) nsnap = 2;
             if (nsnap > 50) nsnap = 50;
             rc = run_case(ctx, down[1], up[0], states, n,
-                          m == 0 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH, nsnap, 1);
+                          m == 0 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH, nsnap, 1, ++tag);
         }
     }
     /* The default "latest state" writer, for comparison. */
     for (int k = 0; k < 3 && !rc; k++)
         if (sizes[k] <= nmax)
             rc = run_case(ctx, down[1], up[0], states, sizes[k], SHOAL_DDS_MODE_BATCH,
-                          1000000 / sizes[k] > 50 ? 50 : 1000000 / sizes[k], 0);
-    bench_req end = {0, 0, 0};
+                          1000000 / sizes[k] > 50 ? 50 : 1000000 / sizes[k], 0, ++tag);
+    bench_req end = {0, 0, 0, 0};
     (void)!write(down[1], &end, sizeof end);
     int status;
     waitpid(pid, &status, 0);
