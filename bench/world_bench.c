@@ -4,7 +4,7 @@
  * collision, forward range) at N = 10⁴ and 10⁶ vehicles cruising 10 m above the seabed, on 1
  * and 2 OpenMP threads.
  *
- *   world_bench [--large] [--quick] [--max-gb G]
+ *   world_bench [--large] [--quick] [--max-gb G] [--queries-only]
  *
  * Each build runs in a child process so its peak memory is its own and a size that does not fit
  * cannot take the table down; a size whose estimate exceeds half of MemAvailable or G GB
@@ -316,19 +316,21 @@ static void query_rows(double side_m, double res_m, int quick) {
 }
 
 int main(int argc, char **argv) {
-    int large = 0, quick = 0;
+    int large = 0, quick = 0, queries_only = 0;
     double max_bytes = 4e9;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--large")) {
             large = 1;
         } else if (!strcmp(argv[i], "--quick")) {
             quick = 1;
+        } else if (!strcmp(argv[i], "--queries-only")) {
+            queries_only = 1;
         } else if (!strcmp(argv[i], "--max-gb") && i + 1 < argc &&
                    shoal_parse_double(argv[i + 1], &max_bytes) == 0 && max_bytes > 0) {
             max_bytes *= 1e9;
             i++;
         } else {
-            fprintf(stderr, "usage: world_bench [--large] [--quick] [--max-gb G]\n");
+            fprintf(stderr, "usage: world_bench [--large] [--quick] [--max-gb G] [--queries-only]\n");
             return 2;
         }
     }
@@ -341,17 +343,19 @@ int main(int argc, char **argv) {
     printf("shoal world bench: procedural seabed (60 m, slope, bumps, a seamount), thickness 2 "
            "voxels; %d cores, load average %.1f at the start\n\n",
            (int)sysconf(_SC_NPROCESSORS_ONLN), load[0]);
-    printf("Build (each in its own process)\n");
-    printf("  %-24s %8s %8s %9s %8s %9s %9s %8s %8s %8s\n", "world", "build s", "cpu s",
-           "tree MB", "grid MB",
-           "peak MB", "leaves", ".bt MB", "write s", "read s");
-    build_row(1000, 1.0, max_bytes);
-    build_row(1000, 0.5, max_bytes);
-    if (large) {
-        build_row(10000, 2.0, max_bytes);
-        build_row(10000, 1.0, max_bytes);
-    } else {
-        printf("  (10 km x 10 km at 2 m and 1 m: run with --large)\n");
+    if (!queries_only) {
+        printf("Build (each in its own process)\n");
+        printf("  %-24s %8s %8s %9s %8s %9s %9s %8s %8s %8s\n", "world", "build s", "cpu s",
+               "tree MB", "grid MB",
+               "peak MB", "leaves", ".bt MB", "write s", "read s");
+        build_row(1000, 1.0, max_bytes);
+        build_row(1000, 0.5, max_bytes);
+        if (large) {
+            build_row(10000, 2.0, max_bytes);
+            build_row(10000, 1.0, max_bytes);
+        } else {
+            printf("  (10 km x 10 km at 2 m and 1 m: run with --large)\n");
+        }
     }
     printf("\nQueries on 1 km x 1 km, vehicles 10 m above the seabed, ns per vehicle\n");
     printf("  %7s %9s %7s %10s %10s %10s %10s %9s %6s\n", "res", "N", "threads", "altitude",
