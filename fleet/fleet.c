@@ -33,13 +33,15 @@ void shoal_fleet_entry_default(shoal_fleet_entry *e) {
     e->count = 1;
     memset(&e->start, 0, sizeof e->start);
     e->start.spacing_m[0] = e->start.spacing_m[1] = 10.0;
+    e->start.columns = 8;
     e->start.speed_m_s = 1.5;
-    shoal_fleet_control_default(&e->control);
+    shoal_ctrl_config_default(&e->control);
     memset(&e->mission, 0, sizeof e->mission);
-    e->mission.nlegs = 1;
-    e->mission.legs[0].duration_s = 1e9;
-    e->mission.legs[0].speed_m_s = 1.5;
-    shoal_fleet_mission_finish(&e->mission);
+    e->mission.kind = SHOAL_FLEET_SCHEDULE;
+    e->mission.schedule.n = 1;
+    e->mission.schedule.t_s[0] = 0.0;
+    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 0.0, 0.0};
+    shoal_ctrl_mission_default(&e->mission.waypoints);
 }
 
 shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *e,
@@ -72,6 +74,11 @@ static size_t layout(struct shoal_fleet *f, char *mem) {
     off += align_up(sizeof(type) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, type, what)                                                              \
+    if (mem) f->bl.name = (type *)(mem + off);                                                \
+    off += align_up(sizeof(type) * cap, SHOAL_FLEET_ALIGN);
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
 #define SHOAL_X(name, width, unit, what)                                                       \
     if (mem) f->md.name = (double *)(mem + off);                                              \
     off += align_up(sizeof(double) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
@@ -85,9 +92,12 @@ static size_t layout(struct shoal_fleet *f, char *mem) {
     return off;
 }
 
-/* Every state and lane column to its table reset value; the model to zero. */
+/* Every state and lane column to its table reset value; the structs and the model to zero. */
 static void reset_all(struct shoal_fleet *f) {
     const size_t cap = f->cap;
+#define SHOAL_X(name, type, what) memset(f->bl.name, 0, sizeof(type) * cap);
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
 #define SHOAL_X(name, type, width, unit, frame, reset, cols)                                   \
     for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->st.name[i_] = (type)(reset);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
@@ -121,7 +131,7 @@ void shoal_fleet_pack_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_ve
 /* ---------------------------------------------------------------- configurations */
 
 static shoal_status config_add(struct shoal_fleet *f, const shoal_vehicle_def *def,
-                               const shoal_fleet_control_def *control, uint32_t entry,
+                               const shoal_ctrl_config *control, uint32_t entry,
                                uint32_t *index, shoal_error *err) {
     if (f->nconfigs == UINT32_MAX)
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0, "too many configurations");
@@ -192,11 +202,13 @@ static void init_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_entry *
     const size_t cap = f->cap;
     const shoal_fleet_vehicle *veh = &f->configs[f->ln.config[i]]->veh;
     const shoal_fleet_start *s = &e->start;
-    const unsigned cols = s->columns ? s->columns : (e->count ? e->count : 1);
+    const unsigned cols = s->columns ? s->columns : e->count;
     const double col = (double)(k % cols), row = (double)(k / cols);
-    f->st.pos[i] = s->origin_m[0] + row * s->spacing_m[1];
-    f->st.pos[cap + i] = s->origin_m[1] + col * s->spacing_m[0];
-    f->st.pos[2 * cap + i] = s->origin_m[2];
+    const double pos[3] = {s->origin_m[0] + row * s->spacing_m[1],
+                           s->origin_m[1] + col * s->spacing_m[0], s->origin_m[2]};
+    for (int j = 0; j < 3; j++) f->st.pos[j * cap + i] = pos[j];
+    f->ln.origin[i] = pos[0];
+    f->ln.origin[cap + i] = pos[1];
     const double e3[3] = {0.0, 0.0, s->heading_rad};
     double q[4];
     shoal_euler_to_quat(e3, q);
@@ -208,10 +220,15 @@ static void init_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_entry *
     if (U != 0.0) shoal_ctrl_thrust_to_rate(&veh->v, U, T, &n);
     f->st.prop[i] = n;
     f->st.cmd[2 * cap + i] = n;
-    f->st.thrust_cmd[i] = T;
     f->st.setpoint[i] = U;
     f->st.setpoint[cap + i] = s->origin_m[2];
     f->st.setpoint[2 * cap + i] = s->heading_rad;
+    memcpy(&f->bl.ctrl[i], &veh->ctrl_reset, sizeof veh->ctrl_reset);
+    if (e->mission.kind == SHOAL_FLEET_WAYPOINTS) {
+        double rel[3] = {pos[0], pos[1], pos[2]};
+        if (e->mission.relative) rel[0] = rel[1] = 0.0;
+        shoal_ctrl_guidance_reset(&e->mission.waypoints, &f->bl.guid[i], rel, s->heading_rad);
+    }
 }
 
 void shoal_fleet_destroy(shoal_fleet *f) {
@@ -245,10 +262,17 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
             return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
                                    "fleet %s: entry %zu (%s) has count 0", def->name, e + 1,
                                    def->entries[e].vehicle.name);
-        if (def->entries[e].mission.nlegs > SHOAL_FLEET_MAX_LEGS)
+        const shoal_fleet_mission *m = &def->entries[e].mission;
+        if (m->schedule.n > SHOAL_CTRL_MAX_SEGMENTS || m->waypoints.n > SHOAL_CTRL_MAX_WAYPOINTS)
             return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
-                                   "fleet %s: entry %zu has %zu legs (at most %d)", def->name,
-                                   e + 1, def->entries[e].mission.nlegs, SHOAL_FLEET_MAX_LEGS);
+                                   "fleet %s: entry %zu has %zu setpoints and %zu waypoints (at "
+                                   "most %d and %d)",
+                                   def->name, e + 1, m->schedule.n, m->waypoints.n,
+                                   SHOAL_CTRL_MAX_SEGMENTS, SHOAL_CTRL_MAX_WAYPOINTS);
+        if (m->kind == SHOAL_FLEET_WAYPOINTS && m->waypoints.n == 0)
+            return shoal_error_set(err, SHOAL_ERR_MISSING, src, 0, 0,
+                                   "fleet %s: entry %zu follows waypoints but has none", def->name,
+                                   e + 1);
         n += def->entries[e].count;
         if (n > (size_t)UINT32_MAX)
             return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
@@ -274,7 +298,6 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
     for (size_t e = 0; e < def->nentries; e++) {
         uint32_t idx = 0;
         f->missions[e] = def->entries[e].mission;
-        shoal_fleet_mission_finish(&f->missions[e]);
         f->controls[e] = def->entries[e].control;
         st = config_add(f, &def->entries[e].vehicle, &def->entries[e].control, (uint32_t)e, &idx,
                         err);
@@ -304,6 +327,7 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
         shoal_fleet_pack_lane(f, lane, &f->configs[0]->veh);
         f->st.status[lane] = SHOAL_FLEET_FROZEN;
         for (int k = 0; k < 4; k++) f->st.quat[(size_t)k * f->cap + lane] = k == 0 ? 1.0 : 0.0;
+        memcpy(&f->bl.ctrl[lane], &f->configs[0]->veh.ctrl_reset, sizeof f->bl.ctrl[lane]);
     }
 
     f->scratch_stride = align_up((size_t)SHOAL_FLEET_SCRATCH_ARRAYS * block, 8);
@@ -330,7 +354,7 @@ shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f) { return f->isa; }
 size_t shoal_fleet_bytes(const shoal_fleet *f) {
     return sizeof *f + f->soa_bytes + f->scratch_threads * f->scratch_stride * sizeof(double) +
            f->nconfigs * (sizeof(shoal_fleet_config) + sizeof(void *)) +
-           f->nentries * (sizeof(shoal_fleet_mission) + sizeof(shoal_fleet_control_def));
+           f->nentries * (sizeof(shoal_fleet_mission) + sizeof(shoal_ctrl_config));
 }
 
 size_t shoal_fleet_count_status(const shoal_fleet *f, int status) {
@@ -348,12 +372,13 @@ void shoal_fleet_get_view(const shoal_fleet *f, shoal_fleet_view *o) {
     for (int k = 0; k < 6; k++) o->nu[k] = f->st.nu + k * cap;
     for (int k = 0; k < 2; k++) o->fin[k] = f->st.fin + k * cap;
     o->prop = f->st.prop;
+    for (int k = 0; k < 3; k++) o->cmd[k] = f->st.cmd + k * cap;
     for (int k = 0; k < 3; k++) o->setpoint[k] = f->st.setpoint + k * cap;
-    o->thrust_cmd = f->st.thrust_cmd;
-    o->leg = f->st.leg;
     o->status = f->st.status;
     o->reason = f->st.reason;
     o->t_frozen = f->st.t_frozen;
+    o->ctrl = f->bl.ctrl;
+    o->guid = f->bl.guid;
     o->config = f->ln.config;
     o->entry = f->ln.entry;
 }
@@ -434,6 +459,7 @@ void shoal_fleet_freeze(shoal_fleet *f, size_t lane) {
     f->st.status[lane] = SHOAL_FLEET_FROZEN;
     f->st.reason[lane] = SHOAL_FLEET_REASON_EXTERNAL;
     f->st.t_frozen[lane] = shoal_fleet_time(f);
+    f->bl.guid[lane].status = SHOAL_MISSION_DIVERGED;
 }
 
 shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_vehicle_def *def,
@@ -447,6 +473,17 @@ shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_ve
     if (st) return st;
     f->ln.config[lane] = idx;
     shoal_fleet_pack_lane(f, lane, &f->configs[idx]->veh);
+    /* The PID loops' gains and limits come from the new design; their states, the LQR
+     * integrators and the saturation report carry on. */
+    shoal_ctrl_pid_loops *P = &f->bl.ctrl[lane].pid;
+    shoal_ctrl_pid_state keep[3];
+    memcpy(&keep[0], &P->s_speed, sizeof keep[0]);
+    memcpy(&keep[1], &P->s_depth, sizeof keep[1]);
+    memcpy(&keep[2], &P->s_heading, sizeof keep[2]);
+    memcpy(P, &f->configs[idx]->veh.ctrl_reset.pid, sizeof *P);
+    memcpy(&P->s_speed, &keep[0], sizeof keep[0]);
+    memcpy(&P->s_depth, &keep[1], sizeof keep[1]);
+    memcpy(&P->s_heading, &keep[2], sizeof keep[2]);
     return SHOAL_OK;
 }
 
@@ -471,6 +508,9 @@ uint64_t shoal_fleet_hash_lanes(const shoal_fleet *f, size_t first, size_t count
         h = fnv1a(h, f->st.name + k_ * cap + first, count * sizeof(type));
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, type, what) h = fnv1a(h, f->bl.name + first, count * sizeof(type));
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
     return h;
 }
 
@@ -487,17 +527,17 @@ void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t i, shoal_fleet_ref *
     r->cmd.delta_r_rad = f->st.cmd[i];
     r->cmd.delta_s_rad = f->st.cmd[cap + i];
     r->cmd.n_rps = f->st.cmd[2 * cap + i];
-    for (int k = 0; k < 3; k++) {
-        r->ctrl.setpoint[k] = f->st.setpoint[k * cap + i];
-        r->ctrl.integ[k] = f->st.integ[k * cap + i];
-        r->ctrl.sat[k] = f->st.sat[k * cap + i];
-    }
-    r->ctrl.thrust_cmd_N = f->st.thrust_cmd[i];
-    r->ctrl.leg = f->st.leg[i];
-    r->ctrl.status = f->st.status[i];
-    r->ctrl.reason = f->st.reason[i];
-    r->ctrl.manual = f->st.manual[i];
-    r->ctrl.t_frozen_s = f->st.t_frozen[i];
+    r->sp.u_m_s = f->st.setpoint[i];
+    r->sp.z_m = f->st.setpoint[cap + i];
+    r->sp.psi_rad = f->st.setpoint[2 * cap + i];
+    memcpy(&r->ctrl, &f->bl.ctrl[i], sizeof r->ctrl);
+    memcpy(&r->guid, &f->bl.guid[i], sizeof r->guid);
+    r->origin_m[0] = f->ln.origin[i];
+    r->origin_m[1] = f->ln.origin[cap + i];
+    r->manual = f->st.manual[i];
+    r->status = f->st.status[i];
+    r->reason = f->st.reason[i];
+    r->t_frozen_s = f->st.t_frozen[i];
     for (int k = 0; k < 6; k++) r->nu_c[k] = f->ln.nuc[k * cap + i];
     r->altitude_m = f->ln.altitude[i];
     r->step = f->step;

@@ -10,7 +10,8 @@
  *   nuc       (6 × cap) body-frame water current ν_c = [u v w p q r]_c, m/s and rad/s; every
  *             hydrodynamic term takes ν_r = ν − ν_c (MODEL.md §9). Zero by default.
  *   altitude  (cap) altitude above the seabed, m; +INFINITY (the world's "nothing there") by
- *             default. Guidance reads it for altitude legs.
+ *             default. Waypoint guidance reads it for altitude waypoints (a non-finite value is
+ *             passed as −1, vehicle/control's "unknown", which holds the depth).
  */
 #ifndef SHOAL_FLEET_INTERNAL_H
 #define SHOAL_FLEET_INTERNAL_H
@@ -21,7 +22,7 @@
 
 #include "shoal_fleet.h"
 
-/* State: X(name, C type, width, unit, frame, reset value, CSV column names) */
+/* State, scalar columns: X(name, C type, width, unit, frame, reset value, CSV column names) */
 #define SHOAL_FLEET_STATE_TABLE(X)                                                             \
     X(pos, double, 3, "m", "NED", 0.0, "x_m y_m z_m")                                          \
     X(quat, double, 4, "1", "body to NED", 0.0, "qw qx qy qz")                                 \
@@ -30,15 +31,19 @@
     X(fin, double, 2, "rad", "body", 0.0, "dr_rad ds_rad")                                     \
     X(prop, double, 1, "rev/s", "shaft", 0.0, "n_rps")                                         \
     X(cmd, double, 3, "rad, rad, rev/s", "body", 0.0, "dr_cmd_rad ds_cmd_rad n_cmd_rps")       \
-    X(thrust_cmd, double, 1, "N", "body x", 0.0, "thrust_cmd_N")                               \
     X(setpoint, double, 3, "m/s, m, rad", "NED", 0.0, "speed_d_m_s depth_d_m heading_d_rad")   \
-    X(integ, double, 3, "m, rad s, rad s", "-", 0.0, "i_speed_m i_depth_rad_s i_heading_rad_s") \
-    X(sat, uint32_t, 3, "steps", "-", 0, "sat_speed sat_depth sat_heading")                    \
-    X(leg, uint32_t, 1, "-", "-", 0, "leg")                                                    \
-    X(status, uint8_t, 1, "-", "-", SHOAL_FLEET_RUNNING, "status")                             \
+    X(status, uint8_t, 1, "-", "-", SHOAL_FLEET_ACTIVE, "status")                              \
     X(reason, uint8_t, 1, "-", "-", SHOAL_FLEET_REASON_NONE, "reason")                         \
     X(manual, uint8_t, 1, "-", "-", 0, "manual")                                               \
     X(t_frozen, double, 1, "s", "-", NAN, "t_frozen_s")
+
+/* State kept whole per lane, one struct per lane: X(name, C type, what). The controller's and the
+ * guidance's states are vehicle/control's own structs (integrators, saturation counters, the
+ * waypoint leg, cross-track statistics), so they stay exactly what shoal_ctrl_step and
+ * shoal_ctrl_guidance_step expect whatever fields control adds; only scalar code touches them. */
+#define SHOAL_FLEET_BLOB_TABLE(X)                                                              \
+    X(ctrl, shoal_ctrl_state, "controller: PID/LQR integrators, saturation report")           \
+    X(guid, shoal_ctrl_guidance, "guidance: leg, mission status, cross-track")
 
 /* Model, read-only in a step: X(name, width, unit, what), all double. The mass properties: */
 #define SHOAL_FLEET_MASS_TABLE(X)                                                              \
@@ -69,6 +74,7 @@
 #define SHOAL_FLEET_LANE_TABLE(X)                                                              \
     X(config, uint32_t, 1, 0)                                                                  \
     X(entry, uint32_t, 1, 0)                                                                   \
+    X(origin, double, 2, 0.0)                                                                  \
     X(nuc, double, 6, 0.0)                                                                     \
     X(altitude, double, 1, INFINITY)
 
@@ -77,6 +83,12 @@ typedef struct shoal_fleet_state_soa {
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
 } shoal_fleet_state_soa;
+
+typedef struct shoal_fleet_blob_soa {
+#define SHOAL_X(name, type, what) type *name;
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_blob_soa;
 
 typedef struct shoal_fleet_model_soa {
 #define SHOAL_X(name, width, unit, what) double *name;
@@ -114,6 +126,7 @@ struct shoal_fleet {
     shoal_fleet_rk4_fn rk4;
 
     shoal_fleet_state_soa st;
+    shoal_fleet_blob_soa bl;
     shoal_fleet_model_soa md;
     shoal_fleet_lane_soa ln;
     void *soa_mem;             /* every array above, one allocation */
@@ -123,7 +136,7 @@ struct shoal_fleet {
     shoal_fleet_config **configs;
     size_t nentries;
     shoal_fleet_mission *missions;   /* per entry */
-    shoal_fleet_control_def *controls; /* per entry */
+    shoal_ctrl_config *controls;     /* per entry */
 
     double *scratch;           /* nthreads × scratch_stride doubles, 64-byte aligned slices */
     size_t scratch_stride;

@@ -328,40 +328,30 @@ static void lane_gather(const struct shoal_fleet *f, size_t i, double x[SHOAL_NS
 /* Guidance, control and actuators of lanes [b0, b0 + nb) at step `step`. */
 static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
     const size_t cap = f->cap;
+    const unsigned every = f->control_every ? f->control_every : 1;
+    const int due = step % every == 0;
     shoal_fleet_state_soa *S = &f->st;
     for (size_t i = b0; i < b0 + nb; i++) {
         if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
         const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
-        double x[SHOAL_NSTATE];
-        lane_gather(f, i, x);
-        shoal_fleet_lane_ctrl c;
-        for (int k = 0; k < 3; k++) {
-            c.setpoint[k] = S->setpoint[k * cap + i];
-            c.integ[k] = S->integ[k * cap + i];
-            c.sat[k] = S->sat[k * cap + i];
-        }
-        c.thrust_cmd_N = S->thrust_cmd[i];
-        c.leg = S->leg[i];
-        c.status = S->status[i];
-        c.reason = S->reason[i];
-        c.manual = S->manual[i];
-        c.t_frozen_s = S->t_frozen[i];
-        shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
-        shoal_fleet_lane_control(&cf->veh, &f->missions[cf->entry], step, f->dt_s,
-                                 f->control_every, x, f->ln.altitude[i], &c, &cmd);
-        for (int k = 0; k < 3; k++) {
-            S->setpoint[k * cap + i] = c.setpoint[k];
-            S->integ[k * cap + i] = c.integ[k];
-            S->sat[k * cap + i] = c.sat[k];
-        }
-        S->thrust_cmd[i] = c.thrust_cmd_N;
-        S->leg[i] = c.leg;
-        S->status[i] = c.status;
-        S->cmd[i] = cmd.delta_r_rad;
-        S->cmd[cap + i] = cmd.delta_s_rad;
-        S->cmd[2 * cap + i] = cmd.n_rps;
-
         shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
+        shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
+        if (due) {
+            double x[SHOAL_NSTATE];
+            lane_gather(f, i, x);
+            shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i],
+                                      S->setpoint[2 * cap + i]};
+            const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
+            shoal_fleet_lane_control(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s,
+                                     every, x, &act, f->ln.altitude[i], origin, S->manual[i], &sp,
+                                     &f->bl.ctrl[i], &f->bl.guid[i], &cmd);
+            S->setpoint[i] = sp.u_m_s;
+            S->setpoint[cap + i] = sp.z_m;
+            S->setpoint[2 * cap + i] = sp.psi_rad;
+            S->cmd[i] = cmd.delta_r_rad;
+            S->cmd[cap + i] = cmd.delta_s_rad;
+            S->cmd[2 * cap + i] = cmd.n_rps;
+        }
         shoal_actuators_step(&cf->veh.v, &act, &cmd, f->dt_s);
         S->fin[i] = act.delta_r_rad;
         S->fin[cap + i] = act.delta_s_rad;
@@ -393,6 +383,7 @@ static void block_finish(struct shoal_fleet *f, const double *scr, size_t b0, si
             S->status[i] = SHOAL_FLEET_FROZEN;
             S->reason[i] = (uint8_t)why;
             S->t_frozen[i] = (double)(step + 1) * f->dt_s;
+            f->bl.guid[i].status = SHOAL_MISSION_DIVERGED;
         }
     }
 }

@@ -17,9 +17,10 @@
  *   at creation; shoal_fleet_step allocates nothing and cannot fail.
  *
  * One step, for every lane (dt_s fixed per fleet):
- *   guidance   t → the mission leg → setpoints (speed, depth or altitude, heading)
- *   control    every control_every steps: setpoints → commands (δr, δs, propeller rate) through
- *              vehicle/control (shoal_ctrl.h: PID loops or LQR gains + thrust → rate)
+ *   guidance   every control_every steps: a setpoint schedule, or vehicle/control's line-of-sight
+ *              waypoint guidance (shoal_ctrl_guidance_step) → setpoints (speed, depth, heading)
+ *   control    on the same steps: shoal_ctrl_step (PID, LQR or feedback linearisation per loop,
+ *              thrust → propeller rate) → commands (δr, δs, n), held in between
  *   actuators  shoal_actuators_step (saturation, slew rate, propeller lag)
  *   dynamics   RK4 of MODEL.md §9 with the force terms of vehicle/shoal_terms.h, actuators held,
  *              quaternion renormalised — the same functions as shoal_vehicle_rk4
@@ -43,51 +44,27 @@
 extern "C" {
 #endif
 
-#define SHOAL_FLEET_MAX_LEGS 32
-
 /* ---------------------------------------------------------------- definition */
 
-typedef enum shoal_fleet_scheme {
-    SHOAL_FLEET_CTRL_NONE = 0, /* commands held at their initial values (open loop) */
-    SHOAL_FLEET_CTRL_PID = 1,  /* MODEL.md §10 PID loops (shoal_ctrl_pid_*) */
-    SHOAL_FLEET_CTRL_LQR = 2   /* MODEL.md §10 LQR gains (shoal_ctrl_lqr_design) */
-} shoal_fleet_scheme;
+/* What tells a vehicle where to go. */
+typedef enum shoal_fleet_guidance {
+    SHOAL_FLEET_SCHEDULE = 0,  /* setpoints by time: segment k holds from t_s[k] (s from t = 0) */
+    SHOAL_FLEET_WAYPOINTS = 1  /* vehicle/control's line-of-sight waypoint guidance */
+} shoal_fleet_guidance;
 
-const char *shoal_fleet_scheme_name(shoal_fleet_scheme s); /* "none", "pid", "lqr" */
-
-/* Control of one vehicle: the scheme, the speed the loops are designed at (also the envelope's
- * "design speed"), and the gains or weights (published defaults). */
-typedef struct shoal_fleet_control_def {
-    shoal_fleet_scheme scheme;
-    double design_speed_m_s;        /* U of the linearisation, > 0; default 1.5 */
-    shoal_ctrl_pid_gains pid;       /* shoal_ctrl_pid_gains_default */
-    shoal_ctrl_lqr_weights lqr;     /* shoal_ctrl_lqr_weights_default */
-} shoal_fleet_control_def;
-
-/* One leg of a mission: setpoints held for duration_s. altitude_m > 0 asks for altitude above
- * the seabed instead of depth (guidance turns it into a depth setpoint from the lane's altitude
- * hook; with no altitude known it falls back to depth_m). */
-typedef struct shoal_fleet_leg {
-    double duration_s;
-    double speed_m_s;
-    double depth_m;
-    double altitude_m;  /* ≤ 0: depth mode */
-    double heading_rad;
-} shoal_fleet_leg;
-
-/* A mission: legs in order; cumulative end times filled by shoal_fleet_mission_finish. After the
- * last leg the vehicle holds the last setpoints and its status is COMPLETE. */
 typedef struct shoal_fleet_mission {
-    size_t nlegs;
-    shoal_fleet_leg legs[SHOAL_FLEET_MAX_LEGS];
-    double end_s[SHOAL_FLEET_MAX_LEGS]; /* end of leg k, s from t = 0 */
+    shoal_fleet_guidance kind;
+    shoal_ctrl_schedule schedule;   /* SCHEDULE; n = 0 holds the start setpoints */
+    shoal_ctrl_mission waypoints;   /* WAYPOINTS */
+    int relative;                   /* waypoints x, y relative to each vehicle's start */
 } shoal_fleet_mission;
-void shoal_fleet_mission_finish(shoal_fleet_mission *m);
 
 /* Initial-state rule of an entry: vehicle k of the entry starts at
- *   origin + (k mod columns)·spacing_east·ê + (k div columns)·spacing_north·n̂
- * (a grid of `columns` vehicles per row, rows stacked north; columns = 0 means one row), level,
- * heading heading_rad, surge speed_m_s, the propeller at the rate that holds that speed. */
+ *   x = origin_x + (k div columns)·spacing_north,  y = origin_y + (k mod columns)·spacing_east,
+ *   z = origin_z
+ * (rows of `columns` vehicles stacked north; columns = 0 means one row), level, heading
+ * heading_rad, surge speed_m_s, the propeller at the rate whose thrust balances the axial drag
+ * at that speed, the controllers reset (shoal_ctrl_reset), the guidance started there. */
 typedef struct shoal_fleet_start {
     double origin_m[3];     /* NED, m */
     double spacing_m[2];    /* between columns (east), between rows (north), m */
@@ -96,12 +73,12 @@ typedef struct shoal_fleet_start {
     double speed_m_s;
 } shoal_fleet_start;
 
-/* One entry: `count` vehicles of one configuration. */
+/* One entry: `count` vehicles of one configuration, one control design, one mission. */
 typedef struct shoal_fleet_entry {
     shoal_vehicle_def vehicle;
     unsigned count;
     shoal_fleet_start start;
-    shoal_fleet_control_def control;
+    shoal_ctrl_config control;      /* scheme per loop, operating speed, gains and weights */
     shoal_fleet_mission mission;
 } shoal_fleet_entry;
 
@@ -109,7 +86,7 @@ typedef struct shoal_fleet_entry {
  * bit-identical results (IEEE double, no contraction, no reassociation). */
 typedef enum shoal_fleet_isa {
     SHOAL_FLEET_ISA_AUTO = 0,
-    SHOAL_FLEET_ISA_SSE2 = 1,   /* x86-64 baseline (or the compiler's default elsewhere) */
+    SHOAL_FLEET_ISA_SSE2 = 1,   /* x86-64 baseline (the compiler's default elsewhere) */
     SHOAL_FLEET_ISA_AVX2 = 2,
     SHOAL_FLEET_ISA_AVX512 = 3
 } shoal_fleet_isa;
@@ -119,30 +96,29 @@ typedef struct shoal_fleet_def {
     char name[SHOAL_NAME_MAX];
     char source[256];          /* the fleet file, for messages */
     double dt_s;               /* integration step, default 0.01 s */
-    unsigned control_every;    /* control update every k steps (zero-order hold), default 1 */
+    unsigned control_every;    /* guidance and control every k steps (zero-order hold), 1 */
     unsigned threads;          /* 0: OMP_NUM_THREADS / omp_get_max_threads() */
     unsigned block;            /* lanes per block, multiple of 8, default 64 */
     shoal_fleet_isa isa;
     double duration_s;         /* for `shoal fleet`: how long to run, default 60 s */
     double log_every_s;        /* for `shoal fleet`: state log interval, default 1 s; 0 = off */
-    unsigned log_vehicles;     /* for `shoal fleet`: log lanes 0, s, 2s, … at most this many */
+    unsigned log_vehicles;     /* for `shoal fleet`: log at most this many lanes, evenly spaced */
     size_t nentries;
-    shoal_fleet_entry *entries; /* owned when loaded by shoal_fleet_def_load (see _free) */
+    shoal_fleet_entry *entries; /* owned by the def when added with shoal_fleet_def_add */
 } shoal_fleet_def;
 
-/* Defaults (no entries). */
 void shoal_fleet_def_default(shoal_fleet_def *def);
-void shoal_fleet_control_default(shoal_fleet_control_def *c);
-/* One entry's defaults: count 1, origin 0, spacing 10 m, heading 0, speed 1.5 m/s, LQR at
- * 1.5 m/s, one leg of 1e9 s at 1.5 m/s, depth 0, heading 0. vehicle is left as given. */
+/* An entry's defaults: count 1, origin 0, spacing 10 m, 8 columns, heading 0, 1.5 m/s, LQR on
+ * every loop at 1.5 m/s (shoal_ctrl_config_default), a schedule of one setpoint: 1.5 m/s, the
+ * start depth and heading. The vehicle is left as it is. */
 void shoal_fleet_entry_default(shoal_fleet_entry *e);
-/* Append entries (allocates; def owns them). */
+/* Append a copy of e (allocates; the def owns its entries). */
 shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *e,
                                  shoal_error *err);
 void shoal_fleet_def_free(shoal_fleet_def *def); /* frees the entries; NULL is a no-op */
 
-/* A fleet file (YAML, fleet/mixed_fleet.yaml documents every key). Vehicle paths resolve
- * against the fleet file's folder. */
+/* A fleet file (YAML; fleet/mixed_fleet.yaml documents every key). Vehicle paths resolve
+ * against the fleet file's folder. def is untouched on failure. */
 shoal_status shoal_fleet_def_load(const char *path, shoal_fleet_def *def, shoal_error *err);
 
 /* ---------------------------------------------------------------- one vehicle's model */
@@ -151,35 +127,31 @@ shoal_status shoal_fleet_def_load(const char *path, shoal_fleet_def *def, shoal_
  * Built once per entry and per reconfiguration; const afterwards. */
 typedef struct shoal_fleet_vehicle {
     shoal_vehicle v;
-    shoal_fleet_control_def control;
-    shoal_ctrl_linear lin;          /* at control.design_speed_m_s */
-    shoal_ctrl_lqr_gains lqr;       /* when scheme = LQR */
-    shoal_ctrl_pid_loops pid;       /* configured loops, zero states: the template of a lane */
-    double speed_limit_m_s;         /* envelope: 5 × design speed, m/s */
-    double sin_pitch_max;           /* envelope: sin 80°, |θ| > 80° ⇔ |sin θ| > this */
+    shoal_ctrl_design design;       /* shoal_ctrl_design_make(v, control) */
+    shoal_ctrl_state ctrl_reset;    /* shoal_ctrl_reset(design): a lane's controller at start */
+    double speed_limit_m_s;         /* envelope: 5 × the operating speed U_op, m/s */
+    double sin_pitch_max;           /* envelope: sin 80°; |θ| > 80° ⇔ |sin θ| > this */
 } shoal_fleet_vehicle;
 
 /* Assemble def and design its controllers. out is untouched on failure. */
 shoal_status shoal_fleet_vehicle_build(const shoal_vehicle_def *def,
-                                       const shoal_fleet_control_def *control,
+                                       const shoal_ctrl_config *control,
                                        shoal_fleet_vehicle *out, shoal_error *err);
 
 /* ---------------------------------------------------------------- lane status */
 
 enum {
-    SHOAL_FLEET_RUNNING = 0,   /* on a mission leg */
-    SHOAL_FLEET_COMPLETE = 1,  /* past the last leg, holding its setpoints */
-    SHOAL_FLEET_FROZEN = 2     /* contained: no longer stepped */
+    SHOAL_FLEET_ACTIVE = 0,    /* stepped */
+    SHOAL_FLEET_FROZEN = 1     /* contained: no longer stepped (its mission is DIVERGED) */
 };
 enum {
     SHOAL_FLEET_REASON_NONE = 0,
     SHOAL_FLEET_REASON_NONFINITE = 1, /* a state, fin or propeller value is NaN or ±inf */
     SHOAL_FLEET_REASON_PITCH = 2,     /* |θ| > 80°: outside the model's valid range */
-    SHOAL_FLEET_REASON_SPEED = 3,     /* |ν₁| > 5 × design speed */
+    SHOAL_FLEET_REASON_SPEED = 3,     /* |ν₁| > 5 × the operating speed */
     SHOAL_FLEET_REASON_EXTERNAL = 4   /* frozen by shoal_fleet_freeze (collision, abort, …) */
 };
 const char *shoal_fleet_reason_name(int reason);
-const char *shoal_fleet_status_name(int status);
 
 /* The envelope of MODEL.md's valid range used by containment. */
 #define SHOAL_FLEET_PITCH_MAX_DEG 80.0
@@ -223,12 +195,13 @@ typedef struct shoal_fleet_view {
     const double *nu[6];       /* u v w m/s, p q r rad/s, body */
     const double *fin[2];      /* δr, δs, rad */
     const double *prop;        /* propeller rate, rev/s */
+    const double *cmd[3];      /* commanded δr, δs (rad), n (rev/s) */
     const double *setpoint[3]; /* U_d m/s, z_d m (NED depth), ψ_d rad */
-    const double *thrust_cmd;  /* demanded thrust, N */
-    const uint32_t *leg;       /* mission leg */
-    const uint8_t *status;     /* SHOAL_FLEET_RUNNING / COMPLETE / FROZEN */
+    const uint8_t *status;     /* SHOAL_FLEET_ACTIVE / FROZEN */
     const uint8_t *reason;     /* SHOAL_FLEET_REASON_* */
     const double *t_frozen;    /* s, NaN while not frozen */
+    const shoal_ctrl_state *ctrl;    /* controller state (integrators, saturation report) */
+    const shoal_ctrl_guidance *guid; /* guidance state: leg, mission status, cross-track */
     const uint32_t *config;    /* index of the lane's configuration */
     const uint32_t *entry;     /* index of the entry the lane came from */
 } shoal_fleet_view;
@@ -277,27 +250,21 @@ uint64_t shoal_fleet_hash(const shoal_fleet *f);
 
 /* ---------------------------------------------------------------- the scalar reference */
 
-/* Per-lane controller state: what guidance and control carry from step to step. */
-typedef struct shoal_fleet_lane_ctrl {
-    double setpoint[3];        /* U_d m/s, z_d m, ψ_d rad */
-    double integ[3];           /* PID integrals: speed m, depth rad·s, heading rad·s */
-    uint32_t sat[3];           /* steps each loop's output was clamped */
-    double thrust_cmd_N;
-    uint32_t leg;
-    uint8_t status, reason, manual;
-    double t_frozen_s;
-} shoal_fleet_lane_ctrl;
-
-/* Guidance and control of one lane at step `step` (t = step·dt): the leg and setpoints, then, if
- * step is a multiple of control_every, new commands in *cmd. The fleet calls this per lane; so
- * does the reference. */
+/* Guidance and control of one lane at step `step` (t = step·dt). When step is a multiple of
+ * control_every: unless manual, new setpoints *sp (the schedule at t, or shoal_ctrl_guidance_step
+ * on the position relative to origin_m for relative waypoints, with altitude_m as the world writes
+ * it: +INFINITY or NaN = unknown, passed to guidance as −1, its "unknown"); then
+ * shoal_ctrl_step(x, act, sp) over control_every·dt → *cmd. Otherwise nothing changes (commands
+ * held). The fleet calls this per lane; so does the reference. */
 void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
                               uint64_t step, double dt_s, unsigned control_every,
-                              const double x[SHOAL_NSTATE], double altitude_m,
-                              shoal_fleet_lane_ctrl *c, shoal_actuators *cmd);
+                              const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                              double altitude_m, const double origin_m[2], int manual,
+                              shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                              shoal_ctrl_guidance *guid, shoal_actuators *cmd);
 
-/* Containment test of one state (also what the fleet's vector loop computes):
- * SHOAL_FLEET_REASON_NONE or the reason it must be frozen. */
+/* Containment test of one state after a step (the fleet runs it per lane, so does the
+ * reference): SHOAL_FLEET_REASON_NONE or the reason it must be frozen. */
 int shoal_fleet_check(const shoal_fleet_vehicle *veh, const double x[SHOAL_NSTATE],
                       const shoal_actuators *act);
 
@@ -307,7 +274,13 @@ typedef struct shoal_fleet_ref {
     const shoal_fleet_mission *mission;
     double x[SHOAL_NSTATE];
     shoal_actuators act, cmd;
-    shoal_fleet_lane_ctrl ctrl;
+    shoal_ctrl_setpoint sp;
+    shoal_ctrl_state ctrl;
+    shoal_ctrl_guidance guid;
+    double origin_m[2];
+    int manual;
+    int status, reason;        /* SHOAL_FLEET_ACTIVE / FROZEN, SHOAL_FLEET_REASON_* */
+    double t_frozen_s;
     double nu_c[6];            /* body-frame current, as the fleet hook */
     double altitude_m;
     uint64_t step;
@@ -317,8 +290,8 @@ typedef struct shoal_fleet_ref {
 
 /* A reference starting from lane `lane` of f as it is now (same model pointer, same state). */
 void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t lane, shoal_fleet_ref *out);
-/* guidance → control → shoal_actuators_step → shoal_vehicle_rk4 → containment; a frozen
- * reference does not move. */
+/* guidance → control → shoal_actuators_step → shoal_vehicle_rk4 → containment, as the fleet
+ * does per lane; a frozen reference does not move. */
 void shoal_fleet_ref_step(shoal_fleet_ref *r);
 
 #ifdef __cplusplus

@@ -14,11 +14,11 @@ static const char *const fx_files[5] = {
     "vehicle/starfish_ctd.yaml", "vehicle/starfish_sidescan.yaml", "vehicle/starfish_sonar.yaml",
     "vehicle/starfish_long.yaml", "vehicle/starfish_modem.yaml"};
 
-/* An entry of `count` vehicles from `path`: start at 2 m depth, 1.5 m/s, heading h0; dive to
- * 5 m and hold for 20 s, then turn to h0 + 90° at 5 m (the published experiments' 5 m dive and
- * 90° turn, MODEL.md §10, run back to back). */
+/* An entry of `count` vehicles from `path`, every loop in `scheme`: start at 2 m depth,
+ * 1.5 m/s, heading h0; a schedule that dives to 5 m at t = 0 and turns to h0 + 90° at t = 20 s
+ * (the published experiments' 5 m dive and 90° turn, MODEL.md §10, back to back). */
 static void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
-                     shoal_fleet_scheme scheme, double h0_rad, double north_m) {
+                     shoal_ctrl_scheme scheme, double h0_rad, double north_m) {
     shoal_error err;
     char buf[1024];
     memset(e, 0, sizeof *e);
@@ -28,7 +28,7 @@ static void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
         exit(1);
     }
     e->count = count;
-    e->control.scheme = scheme;
+    for (int k = 0; k < SHOAL_CTRL_NLOOP; k++) e->control.scheme[k] = scheme;
     e->start.origin_m[0] = north_m;
     e->start.origin_m[2] = 2.0;
     e->start.spacing_m[0] = 5.0;
@@ -36,9 +36,12 @@ static void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
     e->start.columns = 8;
     e->start.heading_rad = h0_rad;
     e->start.speed_m_s = 1.5;
-    e->mission.nlegs = 2;
-    e->mission.legs[0] = (shoal_fleet_leg){20.0, 1.5, 5.0, 0.0, h0_rad};
-    e->mission.legs[1] = (shoal_fleet_leg){1e9, 1.5, 5.0, 0.0, h0_rad + 0.5 * FX_PI};
+    e->mission.kind = SHOAL_FLEET_SCHEDULE;
+    e->mission.schedule.n = 2;
+    e->mission.schedule.t_s[0] = 0.0;
+    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, h0_rad};
+    e->mission.schedule.t_s[1] = 20.0;
+    e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, h0_rad + 0.5 * FX_PI};
 }
 
 static shoal_fleet *fx_create(shoal_fleet_def *def) {
@@ -52,18 +55,16 @@ static shoal_fleet *fx_create(shoal_fleet_def *def) {
     return f;
 }
 
-/* 1 if lane i of f and reference r hold the same bits (state, actuators, controller state). */
+/* 1 if lane i of f and reference r hold the same bits: state, actuators, commands, setpoints,
+ * the controller's and the guidance's whole structs, status. */
 static int fx_lane_equals(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
-    double x[SHOAL_NSTATE];
-    shoal_actuators a;
-    shoal_fleet_get_lane(f, i, x, &a);
-    shoal_fleet_ref q;
+    static shoal_fleet_ref q;
     shoal_fleet_ref_from_lane(f, i, &q);
-    return memcmp(x, r->x, sizeof x) == 0 && memcmp(&a, &r->act, sizeof a) == 0 &&
-           memcmp(&q.cmd, &r->cmd, sizeof q.cmd) == 0 &&
-           memcmp(q.ctrl.setpoint, r->ctrl.setpoint, sizeof q.ctrl.setpoint) == 0 &&
-           memcmp(q.ctrl.integ, r->ctrl.integ, sizeof q.ctrl.integ) == 0 &&
-           q.ctrl.leg == r->ctrl.leg && q.ctrl.status == r->ctrl.status;
+    return memcmp(q.x, r->x, sizeof q.x) == 0 && memcmp(&q.act, &r->act, sizeof q.act) == 0 &&
+           memcmp(&q.cmd, &r->cmd, sizeof q.cmd) == 0 && memcmp(&q.sp, &r->sp, sizeof q.sp) == 0 &&
+           memcmp(&q.ctrl, &r->ctrl, sizeof q.ctrl) == 0 &&
+           memcmp(&q.guid, &r->guid, sizeof q.guid) == 0 && q.status == r->status &&
+           q.reason == r->reason;
 }
 
 /* Largest |difference| between lane i and r over the 13 states (for messages). */

@@ -60,7 +60,7 @@ static void compare(shoal_fleet_def *def, unsigned steps, unsigned chunk, const 
 }
 
 /* Test 1: one vehicle, 60 s dive-and-turn with controllers on, step by step. */
-static void test_one_vehicle(const char *path, shoal_fleet_scheme scheme) {
+static void test_one_vehicle(const char *path, shoal_ctrl_scheme scheme) {
     static shoal_fleet_entry e;
     shoal_fleet_def def;
     shoal_fleet_def_default(&def);
@@ -70,7 +70,7 @@ static void test_one_vehicle(const char *path, shoal_fleet_scheme scheme) {
     def.nentries = 1;
     char what[256];
     snprintf(what, sizeof what, "one-vehicle fleet == reference, 60 s, %s, %s", path,
-             shoal_fleet_scheme_name(scheme));
+             shoal_ctrl_scheme_name(scheme));
     compare(&def, 6000, 1, what);
 
     /* And the manoeuvre happened: the same 6000 steps in one call end at 5 m, heading 90°.
@@ -83,7 +83,7 @@ static void test_one_vehicle(const char *path, shoal_fleet_scheme scheme) {
     double x[SHOAL_NSTATE], eul[3];
     shoal_fleet_get_lane(f, 0, x, NULL);
     shoal_quat_to_euler(x + 3, eul);
-    if (scheme == SHOAL_FLEET_CTRL_LQR) {
+    if (scheme == SHOAL_CTRL_LQR) {
         CHECK_ABS(x[2], 5.0, 0.3, "depth after the dive, m");
         CHECK_ABS(eul[2], 0.5 * FX_PI, 3.0 * FX_PI / 180.0, "heading after the turn, rad");
     }
@@ -95,10 +95,11 @@ static void test_one_vehicle(const char *path, shoal_fleet_scheme scheme) {
     shoal_fleet_destroy(f);
 }
 
-/* Test 2: 64 vehicles of the five StarFish configurations, both schemes, different headings;
- * every lane equals its vehicle stepped alone. 1 000 steps (10 s) with the control every step,
- * then with the control every 10 steps, on 2 threads and blocks of 16 so several blocks and
- * both threads are exercised. */
+/* Test 2: 64 vehicles of the five StarFish configurations, every control scheme (LQR, PID,
+ * feedback linearisation) and both kinds of guidance (the dive-and-turn schedule; a 30 m square
+ * of waypoints relative to each start, the control issue's guidance test); every lane equals its
+ * vehicle stepped alone. 1 000 steps (10 s) with the control every step, then every 10 steps,
+ * on 2 threads and blocks of 16 so several blocks and both threads are exercised. */
 static void test_mixed(unsigned control_every) {
     static shoal_fleet_entry e[5];
     shoal_fleet_def def;
@@ -107,9 +108,20 @@ static void test_mixed(unsigned control_every) {
     def.block = 16;
     def.control_every = control_every;
     const unsigned counts[5] = {13, 13, 13, 13, 12};
-    for (int k = 0; k < 5; k++)
-        fx_entry(&e[k], fx_files[k], counts[k], k % 2 ? SHOAL_FLEET_CTRL_PID : SHOAL_FLEET_CTRL_LQR,
-                 0.3 * k, 100.0 * k);
+    const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
+                                          SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
+    for (int k = 0; k < 5; k++) {
+        fx_entry(&e[k], fx_files[k], counts[k], schemes[k], 0.3 * k, 100.0 * k);
+        if (k >= 3) { /* waypoints: a 30 m square at 5 m depth */
+            shoal_ctrl_mission *m = &e[k].mission.waypoints;
+            e[k].mission.kind = SHOAL_FLEET_WAYPOINTS;
+            e[k].mission.relative = 1;
+            m->n = 4;
+            const double sq[4][2] = {{30, 0}, {30, 30}, {0, 30}, {0, 0}};
+            for (int w = 0; w < 4; w++)
+                m->wp[w] = (shoal_ctrl_waypoint){sq[w][0], sq[w][1], 5.0, 0, 0.0};
+        }
+    }
     def.entries = e;
     def.nentries = 5;
     char what[128];
@@ -119,9 +131,9 @@ static void test_mixed(unsigned control_every) {
 }
 
 int main(void) {
-    test_one_vehicle("vehicle/starfish_ctd.yaml", SHOAL_FLEET_CTRL_LQR);
-    test_one_vehicle("vehicle/starfish_sonar.yaml", SHOAL_FLEET_CTRL_PID);
-    test_one_vehicle("vehicle/remus100.yaml", SHOAL_FLEET_CTRL_LQR); /* rated-form propeller */
+    test_one_vehicle("vehicle/starfish_ctd.yaml", SHOAL_CTRL_LQR);
+    test_one_vehicle("vehicle/starfish_sonar.yaml", SHOAL_CTRL_PID);
+    test_one_vehicle("vehicle/remus100.yaml", SHOAL_CTRL_LQR); /* rated-form propeller */
     test_mixed(1);
     test_mixed(10);
     return shoal_test_finish("fleet_test_exact");
