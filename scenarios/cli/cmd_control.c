@@ -550,9 +550,13 @@ static void print_run(const cc_run *r) {
                d->lqr.K_speed, d->lqr.K_depth[0], d->lqr.K_depth[1], d->lqr.K_depth[2],
                d->lqr.K_heading[0], d->lqr.K_heading[1], d->lqr.residual_speed,
                d->lqr.residual_depth, d->lqr.residual_heading);
+    int said = 0;
     for (int L = 0; L < SHOAL_CTRL_NLOOP; L++) {
         if (d->cfg.scheme[L] != SHOAL_CTRL_LQR || !d->lqr.integrator[L]) continue;
         const shoal_ctrl_lqr_gains *g = &d->lqr;
+        if (!said++)
+            printf("  (the gains above are the plain design; a loop with an integrator runs on "
+                   "its augmented gains:)\n");
         const double *K = L == SHOAL_CTRL_SPEED ? g->K_speed_aug
                           : L == SHOAL_CTRL_DEPTH ? g->K_depth_aug : g->K_heading_aug;
         const double *pre = L == SHOAL_CTRL_SPEED ? g->poles_speed_aug_re
@@ -783,7 +787,14 @@ static void print_table(const cc_run *runs, int n) {
                r->res.diverged ? "  DIVERGED" : "");
     }
     printf("LQR gains computed from the vehicle (speed K; depth K on [q z theta]; heading K on "
-           "[r psi]; with an integrator, K on xi after the bar):\n");
+           "[r psi]):\n");
+    for (int i = 0, said = 0; i < n && !said; i++)
+        for (int k = 0; k < SHOAL_CTRL_NLOOP && !said; k++)
+            if (runs[i].d.cfg.scheme[k] == SHOAL_CTRL_LQR && runs[i].d.lqr.integrator[k]) {
+                printf("  (a loop with an integrator: its K on [x | xi], xi = the integral of the "
+                       "tracked error)\n");
+                said = 1;
+            }
     for (int i = 0; i < n; i++) {
         const cc_run *r = &runs[i];
         const int L = experiment_loop(r);

@@ -7,6 +7,10 @@
  *                linearised model's input is the thrust deviation about the trim that holds u_d
  *   LQR depth    δs = −K_d [q, z − z_d, θ]ᵀ       (Fig. 6.5: plain state feedback, z integrates)
  *   LQR heading  δr = −K_h [r, wrap(ψ − ψ_d)]ᵀ
+ *   with an integrator (off by default; lqr.c), the loop's augmented gain also multiplies ξ,
+ *                ξ̇ = u − u_d, z − z_d or wrap(ψ − ψ_d) (forward Euler over the control step),
+ *                frozen (anti-windup) while the actuator saturates and the step of ξ would push
+ *                the command further past its limit: the sign of −K_ξ e equals that of the excess
  *   PID, FL      pid.c, fl.c
  * The thrust becomes a propeller rate through the propeller model (thrust.c). Fin commands beyond
  * ±δ_max and thrust outside what the propeller gives are clamped, counted and timed per loop.
@@ -104,6 +108,18 @@ static void note(shoal_ctrl_state *s, int loop, double demand, int sat) {
     }
 }
 
+/* Advance a loop's LQR integral ξ by e dt, unless the command was clamped (excess = asked −
+ * given ≠ 0) and this step's change of the command, −k_xi e dt, points the same way as the
+ * excess: integrating then would only wind ξ up. */
+static void integrate(shoal_ctrl_state *s, int loop, double k_xi, double e, double excess,
+                      double dt_s) {
+    if (excess != 0.0 && (-k_xi * e) * excess > 0.0) {
+        s->int_frozen[loop]++;
+        return;
+    }
+    s->lqr_int[loop] += e * dt_s;
+}
+
 static double clamp_fin(double d, double lim, int *sat) {
     *sat = fabs(d) > lim;
     return d > lim ? lim : (d < -lim ? -lim : d);
@@ -125,7 +141,12 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     switch (d->cfg.scheme[SHOAL_CTRL_SPEED]) {
     case SHOAL_CTRL_PID: T = shoal_ctrl_pid_speed(&s->pid, u, sp->u_m_s, dt_s); break;
     case SHOAL_CTRL_LQR:
-        T = -Xuu * sp->u_m_s * fabs(sp->u_m_s) - d->lqr.K_speed * (u - sp->u_m_s);
+        if (d->lqr.integrator[SHOAL_CTRL_SPEED])
+            T = -Xuu * sp->u_m_s * fabs(sp->u_m_s) -
+                (d->lqr.K_speed_aug[0] * (u - sp->u_m_s) +
+                 d->lqr.K_speed_aug[1] * s->lqr_int[SHOAL_CTRL_SPEED]);
+        else
+            T = -Xuu * sp->u_m_s * fabs(sp->u_m_s) - d->lqr.K_speed * (u - sp->u_m_s);
         break;
     case SHOAL_CTRL_FL: T = shoal_ctrl_fl_speed(v, x, act, &d->cfg.fl, sp->u_m_s, &noauth); break;
     default: T = -Xuu * sp->u_m_s * fabs(sp->u_m_s); break;
@@ -135,6 +156,10 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     note(s, SHOAL_CTRL_SPEED, T,
          tsat == 1 || (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_PID && s->pid.s_speed.saturated));
     cmd->n_rps = n;
+    if (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_SPEED])
+        /* Saturated thrust: below what n = 0 gives (excess < 0) or above n_max's (> 0). */
+        integrate(s, SHOAL_CTRL_SPEED, d->lqr.K_speed_aug[1], u - sp->u_m_s,
+                  tsat == 1 ? (n > 0.0 ? 1.0 : -1.0) : 0.0, dt_s);
 
     /* depth → δs */
     double ds = 0.0;
@@ -144,7 +169,13 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
         sat = s->pid.s_depth.saturated;
         break;
     case SHOAL_CTRL_LQR:
-        ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - sp->z_m) + d->lqr.K_depth[2] * th);
+        if (d->lqr.integrator[SHOAL_CTRL_DEPTH])
+            ds = -(d->lqr.K_depth_aug[0] * q + d->lqr.K_depth_aug[1] * (z - sp->z_m) +
+                   d->lqr.K_depth_aug[2] * th +
+                   d->lqr.K_depth_aug[3] * s->lqr_int[SHOAL_CTRL_DEPTH]);
+        else
+            ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - sp->z_m) +
+                   d->lqr.K_depth[2] * th);
         break;
     case SHOAL_CTRL_FL: ds = shoal_ctrl_fl_depth(v, x, act, &d->cfg.fl, sp->z_m, &noauth); break;
     default: break;
@@ -153,14 +184,21 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     note(s, SHOAL_CTRL_DEPTH, ds, sat || (d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_PID &&
                                           s->pid.s_depth.saturated));
     cmd->delta_s_rad = ds_c;
+    if (d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_DEPTH])
+        integrate(s, SHOAL_CTRL_DEPTH, d->lqr.K_depth_aug[3], z - sp->z_m, ds - ds_c, dt_s);
 
     /* heading → δr */
     double dr = 0.0;
     switch (d->cfg.scheme[SHOAL_CTRL_HEADING]) {
     case SHOAL_CTRL_PID: dr = shoal_ctrl_pid_heading(&s->pid, psi, r, sp->psi_rad, dt_s); break;
     case SHOAL_CTRL_LQR:
-        dr = -(d->lqr.K_heading[0] * r +
-               d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - sp->psi_rad));
+        if (d->lqr.integrator[SHOAL_CTRL_HEADING])
+            dr = -(d->lqr.K_heading_aug[0] * r +
+                   d->lqr.K_heading_aug[1] * shoal_ctrl_wrap_pi(psi - sp->psi_rad) +
+                   d->lqr.K_heading_aug[2] * s->lqr_int[SHOAL_CTRL_HEADING]);
+        else
+            dr = -(d->lqr.K_heading[0] * r +
+                   d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - sp->psi_rad));
         break;
     case SHOAL_CTRL_FL:
         dr = shoal_ctrl_fl_heading(v, x, act, &d->cfg.fl, sp->psi_rad, &noauth);
@@ -171,6 +209,10 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     note(s, SHOAL_CTRL_HEADING, dr, sat || (d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_PID &&
                                             s->pid.s_heading.saturated));
     cmd->delta_r_rad = dr_c;
+    if (d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_LQR &&
+        d->lqr.integrator[SHOAL_CTRL_HEADING])
+        integrate(s, SHOAL_CTRL_HEADING, d->lqr.K_heading_aug[2],
+                  shoal_ctrl_wrap_pi(psi - sp->psi_rad), dr - dr_c, dt_s);
 
     s->t_s += dt_s;
     s->steps++;

@@ -7,6 +7,13 @@
  * stable eigenvalues ordered first, P = U₂₁ U₁₁⁻¹). SB02MD is Fortran: arrays are column-major,
  * every argument is passed by reference, LOGICAL is a 4-byte int, and the lengths of the five
  * CHARACTER arguments follow the last argument as hidden size_t values (gfortran ≥ 8).
+ *
+ * Integral action (optional, off by default): a loop ẋ = A x + B u with tracked output y = C x
+ * gets ξ̇ = C x − y_d and is designed on [x, ξ] with the same CARE. The augmented pair is
+ * controllable iff (A, B) is and [[A, B], [C, 0]] is nonsingular (no plant zero at s = 0), which
+ * holds for the three loops whenever B ≠ 0 (and U ≠ 0 for depth): the determinants are −b
+ * (speed), b (heading) and U b (depth, b = M_δs/J). As ξ's column of A_aug is zero, the (ξ, ξ)
+ * entry of the CARE reads Q_int − (BᵀP)_ξ²/R = 0, so |K_ξ| = √(Q_int/R) for any vehicle.
  */
 #include <math.h>
 #include <stddef.h>
@@ -162,6 +169,52 @@ void shoal_ctrl_lqr_weights_default(shoal_ctrl_lqr_weights *w) {
     w->depth_R = 1.0;
     w->heading_Q[0] = w->heading_Q[3] = 1.0;
     w->heading_R = 1.0;
+    /* Integrators off (the published scheme has none). Their weight when switched on is not
+     * published: a tenth of the tracked output's own weight (speed 0.1·10, depth 0.1·Q_zz,
+     * heading 0.1·Q_ψψ), so ξ trims a steady offset away without dominating the design. The
+     * speed loop needs the larger number: its input is thrust (b = 1/(m − X_u̇) ≈ 0.02 1/kg
+     * against b ≈ 1 1/s² for the fins), and the integral mode's ω² = b √(Q_int/R). */
+    w->Q_int[SHOAL_CTRL_SPEED] = 1.0;
+    w->Q_int[SHOAL_CTRL_DEPTH] = 0.1;
+    w->Q_int[SHOAL_CTRL_HEADING] = 0.1;
+}
+
+int shoal_ctrl_lqr_augment(const shoal_ctrl_linear *lin, int loop, double *A_aug, double *B_aug) {
+    const double *A, *B;
+    int n, iy; /* plant order, index of the tracked output in x */
+    switch (loop) {
+    case SHOAL_CTRL_SPEED: A = &lin->speed_A; B = &lin->speed_B; n = 1; iy = 0; break;
+    case SHOAL_CTRL_DEPTH: A = lin->depth_A; B = lin->depth_B; n = 3; iy = 1; break;
+    case SHOAL_CTRL_HEADING: A = lin->heading_A; B = lin->heading_B; n = 2; iy = 1; break;
+    default: return -1;
+    }
+    /* A_aug = [[A, 0], [C, 0]], B_aug = [B; 0], C = e_iy. */
+    const int na = n + 1;
+    for (int i = 0; i < na * na; i++) A_aug[i] = 0.0;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) A_aug[i * na + j] = A[i * n + j];
+        B_aug[i] = B[i];
+    }
+    A_aug[n * na + iy] = 1.0;
+    B_aug[n] = 0.0;
+    return na;
+}
+
+/* The augmented design of one loop: Q_aug = diag(Q, Q_int), the loop's R. */
+static shoal_status design_aug(const shoal_ctrl_linear *lin, int loop, const double *Q, int n,
+                               double R, double q_int, double *K, double *re, double *im,
+                               double *residual, shoal_error *err) {
+    if (!(q_int > 0.0) || !isfinite(q_int))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "lqr: the %s integrator's weight q_int must be > 0 (got %g)",
+                               shoal_ctrl_loop_name(loop), q_int);
+    double Aa[16], Ba[4], Qa[16];
+    const int na = shoal_ctrl_lqr_augment(lin, loop, Aa, Ba);
+    for (int i = 0; i < na * na; i++) Qa[i] = 0.0;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) Qa[i * na + j] = Q[i * n + j];
+    Qa[n * na + n] = q_int;
+    return shoal_ctrl_care(na, 1, Aa, Ba, Qa, &R, NULL, K, re, im, residual, err);
 }
 
 shoal_status shoal_ctrl_lqr_design(const shoal_ctrl_linear *lin, const shoal_ctrl_lqr_weights *w,
@@ -182,6 +235,27 @@ shoal_status shoal_ctrl_lqr_design(const shoal_ctrl_linear *lin, const shoal_ctr
                          g.K_heading, g.poles_heading_re, g.poles_heading_im, &g.residual_heading,
                          err);
     if (st != SHOAL_OK) return st;
+    /* The integrators, each loop on its own. The plain gains above are computed exactly as
+     * without them, so the default design is bit-identical to the published scheme's. */
+    for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) g.integrator[i] = w->integrator[i] != 0;
+    if (g.integrator[SHOAL_CTRL_SPEED]) {
+        st = design_aug(lin, SHOAL_CTRL_SPEED, &w->speed_Q, 1, w->speed_R,
+                        w->Q_int[SHOAL_CTRL_SPEED], g.K_speed_aug, g.poles_speed_aug_re,
+                        g.poles_speed_aug_im, &g.residual_speed_aug, err);
+        if (st != SHOAL_OK) return st;
+    }
+    if (g.integrator[SHOAL_CTRL_DEPTH]) {
+        st = design_aug(lin, SHOAL_CTRL_DEPTH, w->depth_Q, 3, w->depth_R,
+                        w->Q_int[SHOAL_CTRL_DEPTH], g.K_depth_aug, g.poles_depth_aug_re,
+                        g.poles_depth_aug_im, &g.residual_depth_aug, err);
+        if (st != SHOAL_OK) return st;
+    }
+    if (g.integrator[SHOAL_CTRL_HEADING]) {
+        st = design_aug(lin, SHOAL_CTRL_HEADING, w->heading_Q, 2, w->heading_R,
+                        w->Q_int[SHOAL_CTRL_HEADING], g.K_heading_aug, g.poles_heading_aug_re,
+                        g.poles_heading_aug_im, &g.residual_heading_aug, err);
+        if (st != SHOAL_OK) return st;
+    }
     *out = g;
     return SHOAL_OK;
 }

@@ -6,7 +6,7 @@
  *   jacobian.c  the numerical Jacobian of the full nonlinear model about the same trim, for
  *               checking the simplification
  *   lqr.c       the continuous algebraic Riccati equation (SLICOT SB02MD, Laub's Schur method)
- *               and the LQR gains of the three loops
+ *               and the LQR gains of the three loops, optionally each with an extra integrator
  *   pid.c       PI(D) with anti-windup and derivative on measurement; the published loops
  *   thrust.c    thrust demand → propeller rate through the vehicle's propeller model
  *   fl.c        feedback linearisation of the three loops on the vehicle's own model
@@ -34,6 +34,9 @@ extern "C" {
 
 /* Largest state dimension any routine here handles (the full 12-state Euler model). */
 #define SHOAL_CTRL_NMAX 12
+
+/* The three loops, indexing every per-loop array here. */
+enum { SHOAL_CTRL_SPEED = 0, SHOAL_CTRL_DEPTH = 1, SHOAL_CTRL_HEADING = 2, SHOAL_CTRL_NLOOP = 3 };
 
 /* ---- linearisation (linear.c) ---- */
 
@@ -127,11 +130,18 @@ shoal_status shoal_ctrl_care(int n, int m, const double *A, const double *B, con
                              double *poles_im, double *residual_rel, shoal_error *err);
 
 /* Weights of the three loops. Defaults (shoal_ctrl_lqr_weights_default) are the published ones:
- * speed Q = 10, R = 1; depth Q = I₃, R = 1; heading Q = I₂, R = 1. */
+ * speed Q = 10, R = 1; depth Q = I₃, R = 1; heading Q = I₂, R = 1.
+ * Integral action, off by default (not in the published scheme): loop i with integrator[i] = 1
+ * is designed on its state augmented with ξ, the integral of the tracked output's error
+ * (speed ∫(u − u_d) dt in m, depth ∫(z − z_d) dt in m·s, heading ∫wrap(ψ − ψ_d) dt in rad·s),
+ * weighted Q_int[i] (> 0, per unit² of ξ as the other weights are; defaults, not published: a
+ * tenth of the tracked output's published weight, speed 1, depth 0.1, heading 0.1). */
 typedef struct shoal_ctrl_lqr_weights {
     double speed_Q, speed_R;
     double depth_Q[9], depth_R;
     double heading_Q[4], heading_R;
+    int integrator[SHOAL_CTRL_NLOOP];  /* 1 = that loop gets the extra integrator; default 0 */
+    double Q_int[SHOAL_CTRL_NLOOP];    /* weight on ξ: 1/m², 1/(m·s)², 1/(rad·s)² */
 } shoal_ctrl_lqr_weights;
 void shoal_ctrl_lqr_weights_default(shoal_ctrl_lqr_weights *w);
 
@@ -147,11 +157,33 @@ typedef struct shoal_ctrl_lqr_gains {
     double poles_depth_re[3], poles_depth_im[3];
     double poles_heading_re[2], poles_heading_im[2];
     double residual_speed, residual_depth, residual_heading;
+    /* Loops with an integrator (weights.integrator, copied here): the same CARE on the augmented
+     * loop (shoal_ctrl_lqr_augment), Q_aug = diag(Q, Q_int), gains on [x, ξ] with ξ's last, and
+     * the laws become
+     *   T  = T_trim(U_d) − K_speed_aug · [u − U_d, ξ_u]
+     *   δs = −K_depth_aug · [q, z − z_d, θ, ξ_z]
+     *   δr = −K_heading_aug · [r, wrap(ψ − ψ_d), ξ_ψ]
+     * ξ frozen while that loop's actuator saturates (ctrl.c). The plain gains above are still
+     * designed and reported; the *_aug fields are zero for a loop without an integrator. */
+    int integrator[SHOAL_CTRL_NLOOP];
+    double K_speed_aug[2], K_depth_aug[4], K_heading_aug[3];
+    double poles_speed_aug_re[2], poles_speed_aug_im[2];
+    double poles_depth_aug_re[4], poles_depth_aug_im[4];
+    double poles_heading_aug_re[3], poles_heading_aug_im[3];
+    double residual_speed_aug, residual_depth_aug, residual_heading_aug;
 } shoal_ctrl_lqr_gains;
 
-/* Design all three loops on lin. out is untouched on failure. */
+/* Design all three loops on lin (and the augmented loops w asks for). out is untouched on
+ * failure. */
 shoal_status shoal_ctrl_lqr_design(const shoal_ctrl_linear *lin, const shoal_ctrl_lqr_weights *w,
                                    shoal_ctrl_lqr_gains *out, shoal_error *err);
+
+/* The loop's simplified model (A n×n, B n×1, from lin) augmented with ξ̇ = C x, C picking the
+ * tracked output (speed δu, depth z, heading ψ):
+ *   A_aug = [[A, 0], [C, 0]],  B_aug = [B; 0],  n_aug = n + 1 (speed 2, depth 4, heading 3).
+ * A_aug (n_aug², row-major) and B_aug (n_aug) need room for 16 and 4 entries. Returns n_aug, or
+ * −1 for an unknown loop. */
+int shoal_ctrl_lqr_augment(const shoal_ctrl_linear *lin, int loop, double *A_aug, double *B_aug);
 
 /* ---- PID (pid.c) ---- */
 
@@ -273,7 +305,7 @@ typedef enum shoal_ctrl_scheme {
 const char *shoal_ctrl_scheme_name(shoal_ctrl_scheme s); /* "off", "pid", "lqr", "fl" */
 int shoal_ctrl_scheme_parse(const char *name);            /* −1 if unknown */
 
-enum { SHOAL_CTRL_SPEED = 0, SHOAL_CTRL_DEPTH = 1, SHOAL_CTRL_HEADING = 2, SHOAL_CTRL_NLOOP = 3 };
+/* The loop indices (SHOAL_CTRL_SPEED, _DEPTH, _HEADING, _NLOOP) are declared at the top. */
 const char *shoal_ctrl_loop_name(int loop); /* "speed", "depth", "heading" */
 
 typedef struct shoal_ctrl_config {
@@ -312,6 +344,10 @@ typedef struct shoal_ctrl_state {
     double sat_first_s[SHOAL_CTRL_NLOOP], sat_last_s[SHOAL_CTRL_NLOOP]; /* −1 if never */
     double demand_max[SHOAL_CTRL_NLOOP];        /* largest |command| asked for (N or rad) */
     unsigned long steps;
+    /* LQR integral states ξ (m, m·s, rad·s; see shoal_ctrl_lqr_gains), 0 for a loop without an
+     * integrator, and the steps on which ξ was frozen because the actuator saturated. */
+    double lqr_int[SHOAL_CTRL_NLOOP];
+    unsigned long int_frozen[SHOAL_CTRL_NLOOP];
 } shoal_ctrl_state;
 void shoal_ctrl_reset(const shoal_ctrl_design *d, shoal_ctrl_state *s);
 
