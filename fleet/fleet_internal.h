@@ -150,7 +150,6 @@ static inline double *shoal_fleet_scratch_of(struct shoal_fleet *f, int thread) 
 }
 /* fleet_step.c */
 shoal_fleet_rk4_fn shoal_fleet_rk4_kernel(shoal_fleet_isa isa);
-int shoal_fleet_isa_available(shoal_fleet_isa isa);
 shoal_fleet_isa shoal_fleet_isa_best(void);
 
 #endif

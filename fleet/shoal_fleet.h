@@ -91,6 +91,7 @@ typedef enum shoal_fleet_isa {
     SHOAL_FLEET_ISA_AVX512 = 3
 } shoal_fleet_isa;
 const char *shoal_fleet_isa_name(shoal_fleet_isa isa);
+int shoal_fleet_isa_available(shoal_fleet_isa isa); /* 1 if this CPU and build have it */
 
 typedef struct shoal_fleet_def {
     char name[SHOAL_NAME_MAX];
@@ -293,6 +294,97 @@ void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t lane, shoal_fleet_re
 /* guidance → control → shoal_actuators_step → shoal_vehicle_rk4 → containment, as the fleet
  * does per lane; a frozen reference does not move. */
 void shoal_fleet_ref_step(shoal_fleet_ref *r);
+
+/* ================================================================ the world (fleet_world.c)
+ *
+ * The fleet in one shared world (issue 6, items 4–5): world/'s queries run between chunks of
+ * fleet steps on the fleet's SoA positions and quaternions, and their answers go into the world
+ * hooks above and into per-lane sensor arrays held by a shoal_fleet_world attachment.
+ *
+ * shoal_fleet_world_step(fw, nsteps) advances the fleet by nsteps, stopping at every step index
+ * that is a multiple of `every` (and of `range_every` for the sonar) to run, on every lane not
+ * frozen, from the state at that step:
+ *   altitude   shoal_world_altitude → the fleet's altitude hook (guidance reads it for altitude
+ *              waypoints: bottom-following)
+ *   current    v_c (NED) = shoal_world_current_at(position), rotated into the body frame,
+ *              ν_c = Rᵀ(q) v_c → the current hook components u, v, w (p, q, r stay 0: the
+ *              current's shear vorticity is neglected), so every hydrodynamic term uses
+ *              ν_r = ν − ν_c (MODEL.md §9). Held until the next query.
+ *   collision  shoal_world_collide on the lane's hull (nose tip, tail tip, stations at most one
+ *              voxel apart, fin tips; each inflated by margin_m) → a lane that touches an
+ *              occupied voxel is frozen (shoal_fleet_freeze, then reason COLLISION) with the
+ *              first occupied hull point and the time recorded
+ *   surfaced   z < 0 (the CB above the sea surface) → the lane's surfaced flag (not frozen)
+ *   range      every range_every steps: shoal_world_range along body x up to range_max_m → the
+ *              lane's forward-range sensor (+INFINITY: nothing within reach)
+ * The queries are const and run from the fleet's OpenMP threads over blocks of lanes; nothing
+ * allocates after attach; each lane's answers depend on that lane alone, so results are the same
+ * for any thread count. Between query steps the hooks are held (a zero-order hold at the query
+ * rate); a collision is therefore seen up to every − 1 steps late.
+ */
+
+typedef struct shoal_world shoal_world; /* world/shoal_world.h */
+
+/* A lane the world froze: its hull touched the seabed or an obstacle (fleet_world.c sets it
+ * after shoal_fleet_freeze; shoal_fleet_world_reason_name names it). */
+enum { SHOAL_FLEET_REASON_COLLISION = 5 };
+
+typedef struct shoal_fleet_world_opts {
+    unsigned every;        /* altitude, current, collision, surfaced every k steps (≥ 1); 1 */
+    unsigned range_every;  /* forward range every k steps; 0 = off; 10 */
+    double range_max_m;    /* forward-range reach, m (> 0); 50 */
+    double margin_m;       /* hull inflated by this for collision, m (≥ 0); 0 */
+    int current;           /* 1: apply the world's current; 0: still water; 1 */
+} shoal_fleet_world_opts;
+void shoal_fleet_world_opts_default(shoal_fleet_world_opts *o);
+
+typedef struct shoal_fleet_world shoal_fleet_world;
+
+/* Attach world w to fleet f (both must outlive the attachment): checks o (NULL = defaults),
+ * takes each lane's hull from its vehicle, allocates every per-lane array. The first queries run
+ * at the next shoal_fleet_world_step (or shoal_fleet_world_query). *out is NULL on failure. */
+shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
+                                      const shoal_fleet_world_opts *o, shoal_fleet_world **out,
+                                      shoal_error *err);
+/* Free the attachment and put the fleet's hooks back to still water, altitude unknown. NULL is
+ * a no-op. */
+void shoal_fleet_world_detach(shoal_fleet_world *fw);
+
+/* Step the fleet by nsteps with the world queries at their rates (above). Allocates nothing,
+ * cannot fail. After it returns, the flags describe the current state whenever the current step
+ * is a query step. */
+void shoal_fleet_world_step(shoal_fleet_world *fw, unsigned nsteps);
+/* Run the queries now, on the current state, whatever the step (range included); e.g. after
+ * shoal_fleet_set_lane. */
+void shoal_fleet_world_query(shoal_fleet_world *fw);
+
+/* Per-lane world sensors and events, read-only, valid for the attachment's life; read between
+ * steps. */
+typedef struct shoal_fleet_world_view {
+    size_t n;
+    const double *altitude_m;  /* (n) the fleet's altitude hook, m; +INFINITY = no seabed */
+    const uint8_t *alt_path;   /* (n) SHOAL_WORLD_PATH_* of the last altitude answer */
+    const double *range_m;     /* (n) forward range along body x, m; +INFINITY = clear */
+    const uint8_t *collided;   /* (n) 1: frozen by a collision */
+    const double *contact[3];  /* (n each) first occupied hull point, NED, m; NaN if none */
+    const double *t_contact;   /* (n) time of the collision, s; NaN if none */
+    const uint8_t *surfaced;   /* (n) 1: z < 0 at the last query */
+    const double *t_surfaced;  /* (n) first query time it was seen surfaced, s; NaN if never */
+} shoal_fleet_world_view;
+void shoal_fleet_world_get_view(const shoal_fleet_world *fw, shoal_fleet_world_view *out);
+
+typedef struct shoal_fleet_world_stats {
+    uint64_t queries;          /* query passes run (altitude, current, collision, surfaced) */
+    uint64_t range_queries;    /* forward-range passes run */
+    size_t collided;           /* lanes frozen by a collision */
+    size_t surfaced;           /* lanes with z < 0 at the last query */
+    size_t alt_ray;            /* lanes whose last altitude came from the OctoMap ray */
+    int stations;              /* hull stations used between nose and tail */
+} shoal_fleet_world_stats;
+void shoal_fleet_world_get_stats(const shoal_fleet_world *fw, shoal_fleet_world_stats *out);
+
+/* shoal_fleet_reason_name, and "collision" for SHOAL_FLEET_REASON_COLLISION. */
+const char *shoal_fleet_world_reason_name(int reason);
 
 #ifdef __cplusplus
 }

@@ -17,7 +17,7 @@ static const char *const fx_files[5] = {
 /* An entry of `count` vehicles from `path`, every loop in `scheme`: start at 2 m depth,
  * 1.5 m/s, heading h0; a schedule that dives to 5 m at t = 0 and turns to h0 + 90° at t = 20 s
  * (the published experiments' 5 m dive and 90° turn, MODEL.md §10, back to back). */
-static void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
+static inline void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
                      shoal_ctrl_scheme scheme, double h0_rad, double north_m) {
     shoal_error err;
     char buf[1024];
@@ -44,7 +44,7 @@ static void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
     e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, h0_rad + 0.5 * FX_PI};
 }
 
-static shoal_fleet *fx_create(shoal_fleet_def *def) {
+static inline shoal_fleet *fx_create(shoal_fleet_def *def) {
     shoal_error err;
     char buf[1024];
     shoal_fleet *f = NULL;
@@ -57,7 +57,7 @@ static shoal_fleet *fx_create(shoal_fleet_def *def) {
 
 /* 1 if lane i of f and reference r hold the same bits: state, actuators, commands, setpoints,
  * the controller's and the guidance's whole structs, status. */
-static int fx_lane_equals(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
+static inline int fx_lane_equals(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
     static shoal_fleet_ref q;
     shoal_fleet_ref_from_lane(f, i, &q);
     return memcmp(q.x, r->x, sizeof q.x) == 0 && memcmp(&q.act, &r->act, sizeof q.act) == 0 &&
@@ -68,7 +68,7 @@ static int fx_lane_equals(const shoal_fleet *f, size_t i, const shoal_fleet_ref 
 }
 
 /* Largest |difference| between lane i and r over the 13 states (for messages). */
-static double fx_lane_diff(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
+static inline double fx_lane_diff(const shoal_fleet *f, size_t i, const shoal_fleet_ref *r) {
     double x[SHOAL_NSTATE], d = 0.0;
     shoal_fleet_get_lane(f, i, x, NULL);
     for (int k = 0; k < SHOAL_NSTATE; k++) {
