@@ -1,0 +1,74 @@
+# A mixed fleet of the five StarFish-style configurations (vehicle/starfish_*.yaml): every key a
+# fleet file may hold, with its unit and default. Run it with
+#   shoal fleet fleet/mixed_fleet.yaml [--duration S] [--threads N] [-o log.csv]
+# Angles are degrees here, radians inside. Paths are relative to this file.
+fleet: mixed_fleet
+description: "five StarFish configurations, three control schemes, schedules and waypoints"
+dt: 0.01              # s, RK4 step (default 0.01)
+duration: 120         # s, how long `shoal fleet` runs (default 60)
+control_every: 1      # guidance and control every k steps, commands held in between (default 1)
+threads: 0            # OpenMP threads; 0 = OMP_NUM_THREADS or all cores (default 0)
+block: 64             # vehicles per block, a multiple of 8 (default 64)
+isa: auto             # auto | sse2 | avx2 | avx512: the dynamics kernel (default auto)
+log:
+  every: 1.0          # s between state-log rows (default 1; 0 = no log)
+  vehicles: 50        # at most this many vehicles logged, evenly spaced (default 100)
+
+entries:
+  # Each entry: `count` vehicles of one vehicle file, placed by the start rule, one control
+  # design (a scheme per loop: lqr, pid, fl, off; gains and weights are the published ones,
+  # MODEL.md 10), one mission: a `schedule` of setpoints by time or `waypoints` (line-of-sight
+  # guidance). Without either, a vehicle holds its start speed, depth and heading.
+  - vehicle: ../vehicle/starfish_ctd.yaml
+    count: 40
+    start:
+      origin: [0, 0, 2]     # m, NED (north, east, depth) of vehicle 0
+      spacing: [10, 10]     # m between columns (east) and rows (north) (default [10, 10])
+      columns: 8            # vehicles per row; 0 = all in one row (default 8)
+      heading: 0            # deg (default 0)
+      speed: 1.5            # m/s surge at t = 0, propeller at its trim rate (default 1.5)
+    control: lqr            # every loop LQR at U_op = 1.5 m/s (the default)
+    schedule:               # t s (first 0, increasing), speed m/s, depth m, heading deg
+      - {t: 0, speed: 1.5, depth: 5, heading: 0}
+      - {t: 30, speed: 1.5, depth: 5, heading: 90}
+      - {t: 60, speed: 1.2, depth: 8, heading: 90}
+
+  - vehicle: ../vehicle/starfish_sidescan.yaml
+    count: 30
+    start: {origin: [0, 200, 3], heading: 90, speed: 1.5}
+    control: {speed: lqr, depth: lqr, heading: pid, U_op: 1.5}   # a scheme per loop; U_op m/s
+    waypoints:
+      relative: true        # points relative to each vehicle's start (default false: absolute)
+      speed: 1.5            # m/s on every leg unless a point says otherwise (default 1.5)
+      lookahead: 10         # m, line-of-sight lookahead (default 10)
+      accept: 3             # m, acceptance radius (default 3)
+      timeout: 0            # s, mission time limit, 0 = none (default 0)
+      diverge: 50           # m, cross-track beyond which the mission is diverged (default 50)
+      points:               # [north, east, depth] m, or {x, y, depth | altitude, speed}
+        - [60, 0, 5]
+        - [60, 60, 5]
+        - {x: 0, y: 60, depth: 8, speed: 1.2}
+        - [0, 0, 5]
+
+  - vehicle: ../vehicle/starfish_sonar.yaml
+    count: 20
+    start: {origin: [300, 0, 2], heading: 0, speed: 1.5}
+    control: fl             # feedback linearisation on every loop
+    schedule:
+      - {t: 0, speed: 1.5, depth: 5, heading: 0}
+      - {t: 40, speed: 1.5, depth: 5, heading: -90}
+
+  - vehicle: ../vehicle/starfish_long.yaml
+    count: 20
+    start: {origin: [300, 200, 2], heading: 45, speed: 1.5}
+    control: pid
+    schedule:
+      - {t: 0, speed: 1.5, depth: 6, heading: 45}
+
+  - vehicle: ../vehicle/starfish_modem.yaml
+    count: 18
+    start: {origin: [600, 0, 2], heading: 180, speed: 1.5}
+    control: lqr
+    waypoints:
+      relative: true
+      points: [[-50, 0, 4], [-50, 50, 4], [0, 50, 4]]

@@ -1,0 +1,122 @@
+#define _DEFAULT_SOURCE /* mkdtemp */
+/* test_io.c — fleet files: the documented example loads with the values it states, and each kind
+ * of mistake is refused with file:line:column and the key or value named (STYLE.md §6, §11).
+ * The bad files are written to a temporary folder by this test; the vehicle they name is the
+ * repository's vehicle/starfish_ctd.yaml (tests run from the repository root). */
+#include <unistd.h>
+
+#include "fleet_fixture.h"
+
+static char tmpdir[256];
+
+static shoal_status load_text(const char *text, shoal_fleet_def *def, shoal_error *err) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/fleet.yaml", tmpdir);
+    FILE *fp = fopen(path, "w");
+    REQUIRE(fp != NULL, "write the temporary fleet file");
+    fputs(text, fp);
+    fclose(fp);
+    return shoal_fleet_def_load(path, def, err);
+}
+
+static void test_example(void) {
+    shoal_fleet_def def;
+    shoal_error err;
+    char buf[1024];
+    shoal_status st = shoal_fleet_def_load("fleet/mixed_fleet.yaml", &def, &err);
+    if (st) fprintf(stderr, "%s\n", shoal_error_format(&err, buf, sizeof buf));
+    REQUIRE(st == SHOAL_OK, "fleet/mixed_fleet.yaml loads");
+    /* The values written in the file. */
+    CHECK(def.nentries == 5, "5 entries");
+    unsigned n = 0;
+    for (size_t k = 0; k < def.nentries; k++) n += def.entries[k].count;
+    CHECK(n == 40 + 30 + 20 + 20 + 18, "128 vehicles");
+    CHECK_ABS(def.dt_s, 0.01, 0.0, "dt 0.01 s");
+    CHECK_ABS(def.duration_s, 120.0, 0.0, "duration 120 s");
+    CHECK_ABS(def.log_every_s, 1.0, 0.0, "log every 1 s");
+    CHECK(def.log_vehicles == 50, "log 50 vehicles");
+    const shoal_fleet_entry *e0 = &def.entries[0], *e1 = &def.entries[1];
+    CHECK(e0->mission.kind == SHOAL_FLEET_SCHEDULE && e0->mission.schedule.n == 3, "schedule of 3");
+    CHECK_ABS(e0->mission.schedule.sp[1].psi_rad, 0.5 * FX_PI, 1e-15, "90 deg -> pi/2 rad");
+    CHECK_ABS(e0->mission.schedule.t_s[2], 60.0, 0.0, "third setpoint at 60 s");
+    CHECK(e1->mission.kind == SHOAL_FLEET_WAYPOINTS && e1->mission.waypoints.n == 4 &&
+              e1->mission.relative == 1,
+          "four relative waypoints");
+    CHECK_ABS(e1->mission.waypoints.wp[2].z_m, 8.0, 0.0, "waypoint 3 depth 8 m");
+    CHECK_ABS(e1->mission.waypoints.wp[2].u_m_s, 1.2, 0.0, "waypoint 3 speed 1.2 m/s");
+    CHECK(e1->control.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_PID &&
+              e1->control.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_LQR,
+          "a scheme per loop");
+    CHECK_ABS(e1->start.heading_rad, 0.5 * FX_PI, 1e-15, "start heading 90 deg");
+    CHECK(def.entries[2].control.scheme[0] == SHOAL_CTRL_FL, "fl");
+    shoal_fleet *f = NULL;
+    st = shoal_fleet_create(&def, &f, &err);
+    if (st) fprintf(stderr, "%s\n", shoal_error_format(&err, buf, sizeof buf));
+    CHECK(st == SHOAL_OK && shoal_fleet_size(f) == 128, "the example builds a fleet of 128");
+    if (f) {
+        /* Vehicle 9 of entry 0: row 1, column 1 of 8 columns spaced 10 m → (10, 10, 2) m. */
+        double x[SHOAL_NSTATE];
+        shoal_fleet_get_lane(f, 9, x, NULL);
+        CHECK(x[0] == 10.0 && x[1] == 10.0 && x[2] == 2.0, "start rule: lane 9 at (10, 10, 2)");
+    }
+    shoal_fleet_destroy(f);
+    shoal_fleet_def_free(&def);
+}
+
+/* Each bad file: the status and where the error points. */
+static void bad(const char *text, shoal_status want, int line, const char *needle) {
+    shoal_fleet_def def;
+    shoal_fleet_def_default(&def);
+    shoal_error err;
+    memset(&err, 0, sizeof err);
+    char buf[1024];
+    const shoal_status st = load_text(text, &def, &err);
+    shoal_error_format(&err, buf, sizeof buf);
+    char what[1400];
+    snprintf(what, sizeof what, "refused with %s at line %d naming '%s' (got %s: %s)",
+             shoal_status_str(want), line, needle, shoal_status_str(st), buf);
+    CHECK(st == want && err.line == line && strstr(buf, needle) != NULL && err.column > 0, what);
+    CHECK(def.entries == NULL, "def untouched on failure");
+}
+
+#define HEAD "fleet: bad\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n"
+
+static void test_bad(void) {
+    char cwd[512], t[2048];
+    REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "cwd");
+    snprintf(t, sizeof t, "fleet: bad\ndtt: 0.01\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n", cwd);
+    bad(t, SHOAL_ERR_UNKNOWN, 2, "dtt");
+    snprintf(t, sizeof t, HEAD "    count: 0\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 4, "count");
+    snprintf(t, sizeof t, HEAD "    count: 2.5\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 4, "whole");
+    snprintf(t, sizeof t, HEAD "    control: lqg\n", cwd);
+    bad(t, SHOAL_ERR_UNKNOWN, 4, "lqg");
+    snprintf(t, sizeof t, HEAD "    schedule:\n      - {t: 0, speed: 1, depth: 5, heading: 0}\n"
+                          "      - {t: 0, speed: 1, depth: 5, heading: 0}\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 6, "increase");
+    snprintf(t, sizeof t, HEAD "    schedule:\n      - {t: 0, speed: 9, depth: 5, heading: 0}\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 5, "speed");
+    snprintf(t, sizeof t, HEAD "    start: {origin: [0, 0, .nan]}\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 4, "origin");
+    snprintf(t, sizeof t, HEAD "    waypoints: {points: [[1, 2]]}\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 4, "waypoint");
+    snprintf(t, sizeof t, HEAD "    schedule: [{t: 0, speed: 1, depth: 5, heading: 0}]\n"
+                          "    waypoints: {points: [[1, 2, 3]]}\n", cwd);
+    bad(t, SHOAL_ERR_INVALID, 5, "not both");
+    snprintf(t, sizeof t, "fleet: bad\nblock: 12\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 2, "multiple of 8");
+    bad("fleet: bad\nentries:\n  - count: 3\n", SHOAL_ERR_MISSING, 3, "vehicle");
+}
+
+int main(void) {
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/shoal_fleet_io_XXXXXX");
+    REQUIRE(mkdtemp(tmpdir) != NULL, "temporary folder");
+    test_example();
+    test_bad();
+    char path[512];
+    snprintf(path, sizeof path, "%s/fleet.yaml", tmpdir);
+    unlink(path);
+    rmdir(tmpdir);
+    return shoal_test_finish("fleet_test_io");
+}
