@@ -36,6 +36,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "../vehicle/control/shoal_ctrl.h"
 #include "../vehicle/shoal_vehicle.h"
@@ -245,6 +246,12 @@ void shoal_fleet_freeze(shoal_fleet *f, size_t lane);
 shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_vehicle_def *def,
                                      shoal_error *err);
 
+/* The state log (fleet_log.c, CSV): the header, generated from the state table, and one row per
+ * logged lane (lanes 0, stride, 2·stride, …, at most max_rows) at the current time. 0 ok, −1 on a
+ * write error. */
+int shoal_fleet_log_header(FILE *fp, const shoal_fleet *f);
+int shoal_fleet_log_rows(FILE *fp, const shoal_fleet *f, size_t stride, size_t max_rows);
+
 /* FNV-1a 64 of every state array over lanes [first, first + count), in table order. */
 uint64_t shoal_fleet_hash_lanes(const shoal_fleet *f, size_t first, size_t count);
 uint64_t shoal_fleet_hash(const shoal_fleet *f);
@@ -323,7 +330,8 @@ void shoal_fleet_ref_step(shoal_fleet_ref *r);
  * rate); a collision is therefore seen up to every − 1 steps late.
  */
 
-typedef struct shoal_world shoal_world; /* world/shoal_world.h */
+typedef struct shoal_world shoal_world;                 /* world/shoal_world.h */
+typedef struct shoal_world_current shoal_world_current; /* world/shoal_world.h */
 
 /* A lane the world froze: its hull touched the seabed or an obstacle (fleet_world.c sets it
  * after shoal_fleet_freeze; shoal_fleet_world_reason_name names it). */
@@ -334,7 +342,9 @@ typedef struct shoal_fleet_world_opts {
     unsigned range_every;  /* forward range every k steps; 0 = off; 10 */
     double range_max_m;    /* forward-range reach, m (> 0); 50 */
     double margin_m;       /* hull inflated by this for collision, m (≥ 0); 0 */
-    int current;           /* 1: apply the world's current; 0: still water; 1 */
+    const shoal_world_current *current; /* the water's current (kept by the caller, outliving
+                                           the attachment); NULL: the world's own */
+    int still_water;       /* 1: no current at all, ν_c = 0; 0 */
 } shoal_fleet_world_opts;
 void shoal_fleet_world_opts_default(shoal_fleet_world_opts *o);
 

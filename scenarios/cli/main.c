@@ -14,6 +14,7 @@ static const shoal_command commands[] = {
     {"model", shoal_cmd_model, "VEHICLE.yaml [--json] [--save-modules DIR]  print the assembled model"},
     {"maneuver", shoal_cmd_maneuver, "MANEUVER.yaml [-o run.csv] [--plot tracks.png]  run open-loop inputs"},
     {"control", shoal_cmd_control, "CONTROL.yaml [-o run.csv] [--plot resp.png]  closed-loop speed/depth/heading"},
+    {"fleet", shoal_cmd_fleet, "FLEET.yaml [--duration S] [--threads N] [-o log.csv]  step a mixed fleet"},
     {"world", shoal_cmd_world, "build WORLD.yaml -o seabed.bt  build the seabed OctoMap"},
     {"monitor", shoal_cmd_monitor, "[--once] [--csv FILE] [--ids LIST] [--domain N]  watch a fleet over DDS"},
     {"command", shoal_cmd_command, "--id N --depth M|--speed V|--heading DEG|--waypoints L|--abort  steer a vehicle"},

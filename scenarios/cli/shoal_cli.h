@@ -6,6 +6,7 @@
 #include "../../modules/shoal_status.h"
 
 int shoal_cmd_model(int argc, char **argv);
+int shoal_cmd_fleet(int argc, char **argv);
 int shoal_cmd_monitor(int argc, char **argv); /* cmd_monitor.c: watch a fleet over DDS */
 int shoal_cmd_command(int argc, char **argv); /* cmd_command.c: send one command over DDS */
 int shoal_cmd_maneuver(int argc, char **argv);
