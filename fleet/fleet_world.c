@@ -1,0 +1,362 @@
+/* fleet_world.c — the fleet in the shared world (issue 6, items 4–5; shoal_fleet.h, the block
+ * "the world"): world/'s const queries between chunks of fleet steps, their answers into the
+ * fleet's hooks (altitude, body-frame current) and into per-lane sensors (forward range), and the
+ * events they raise (collision → frozen, z < 0 → surfaced).
+ *
+ * Body-frame current (MODEL.md §9: every hydrodynamic term uses ν_r = ν − ν_c). With R(q) the
+ * rotation body → NED of the unit quaternion (w, x, y, z),
+ *   R = I + 2·[[−(y²+z²), xy−wz, xz+wy], [xy+wz, −(x²+z²), yz−wx], [xz−wy, yz+wx, −(x²+y²)]],
+ * the earth-frame current v_c seen in the body frame is ν_c,1 = Rᵀ v_c:
+ *   u_c = R00 vN + R10 vE + R20 vD,  v_c = R01 vN + R11 vE + R21 vD,  w_c = R02 vN + R12 vE + R22 vD.
+ * (2/|q|² in place of 2, as world/query.c, so a quaternion a rounding off unit still rotates.)
+ *
+ * Hull (world/shoal_world.h, shoal_world_hull) from each lane's assembled vehicle (MODEL.md §0:
+ * body origin at the CB, body x = s_B − s): nose tip x = s_B, tail tip x = s_B − l, radius d/2,
+ * fin tips at x_fin, a_fin above the centreline; each grown by margin_m. Stations between nose and
+ * tail: ns = ⌈l_max/res⌉ − 1, so their spacing l/(ns + 1) is at most one voxel.
+ *
+ * The fleet's own files are not touched: the freeze goes through shoal_fleet_freeze, and only the
+ * reason it records (EXTERNAL) is then overwritten with COLLISION through fleet_internal.h.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "../world/shoal_world.h"
+#include "fleet_internal.h"
+
+/* Lanes per parallel work item: the fleet's default block size is 64, a few blocks per item
+ * keep the per-item overhead small and the work balanced at N = 10⁴. */
+#define FW_CHUNK 256
+
+struct shoal_fleet_world {
+    shoal_fleet *f;
+    const shoal_world *w;
+    shoal_fleet_world_opts o;
+    size_t n;
+    double res_m;
+    int stations;
+    const shoal_world_current *current; /* what the water does; NULL: still water */
+    uint64_t queried_step;     /* step of the last query pass, UINT64_MAX before the first */
+    uint64_t ranged_step;      /* step of the last range pass */
+    uint64_t queries, range_queries;
+
+    /* hull, (n) each, body x / radii in m; hull_cfg: the configuration they were taken from */
+    double *nose_x, *tail_x, *radius, *fin_x, *fin_tip;
+    uint32_t *hull_cfg;
+    /* scratch of the current pass, (n) each, NED m/s */
+    double *vn, *ve, *vd;
+    /* sensors and events, (n) each */
+    double *range;
+    uint8_t *alt_path, *hit, *collided, *surfaced;
+    double *contact[3], *t_contact, *t_surfaced;
+    void *mem;                 /* every array above, one allocation */
+};
+
+void shoal_fleet_world_opts_default(shoal_fleet_world_opts *o) {
+    memset(o, 0, sizeof *o);
+    o->every = 1;
+    o->range_every = 10;
+    o->range_max_m = 50.0;
+    o->margin_m = 0.0;
+    o->current = NULL;
+    o->still_water = 0;
+}
+
+const char *shoal_fleet_world_reason_name(int reason) {
+    return reason == SHOAL_FLEET_REASON_COLLISION ? "collision" : shoal_fleet_reason_name(reason);
+}
+
+/* ---------------------------------------------------------------- hull */
+
+/* a_fin of the first finned module (the fins the vehicle steers with, as assembly takes them),
+ * m; 0 when the vehicle has none. */
+static double fin_tip_of(const shoal_vehicle_def *def) {
+    for (size_t k = 0; k < def->nmod; k++)
+        if (def->mods[k].has_fins) return def->mods[k].fins.a_fin_m;
+    return 0.0;
+}
+
+static void hull_take(shoal_fleet_world *fw, size_t i) {
+    const shoal_fleet_vehicle *veh = shoal_fleet_lane_vehicle(fw->f, i);
+    const shoal_vehicle *v = &veh->v;
+    const double m = fw->o.margin_m;
+    fw->nose_x[i] = v->cb_station_m + m;
+    fw->tail_x[i] = v->cb_station_m - v->length_m - m;
+    fw->radius[i] = 0.5 * v->diameter_m + m;
+    const double tip = v->has_fins ? fin_tip_of(shoal_fleet_lane_def(fw->f, i)) : 0.0;
+    fw->fin_x[i] = v->has_fins ? v->x_fin_m : 0.0;
+    fw->fin_tip[i] = tip > 0.0 ? tip + m : 0.0;
+    fw->hull_cfg[i] = fw->f->ln.config[i];
+}
+
+/* Stations so that nose-to-tail spacing is at most one voxel for the longest hull. */
+static int stations_for(const shoal_fleet_world *fw) {
+    double L = 0.0;
+    for (size_t i = 0; i < fw->n; i++) {
+        double l = fw->nose_x[i] - fw->tail_x[i];
+        if (l > L) L = l;
+    }
+    double s = ceil(L / fw->res_m) - 1.0;
+    return s < 1.0 ? 1 : s > 4096.0 ? 4096 : (int)s;
+}
+
+/* A lane reconfigured since its hull was taken gets the new one (serial, before the parallel
+ * pass: the station count is shared). */
+static void hull_refresh(shoal_fleet_world *fw) {
+    const uint32_t *cfg = fw->f->ln.config;
+    int changed = 0;
+    for (size_t i = 0; i < fw->n; i++)
+        if (cfg[i] != fw->hull_cfg[i]) {
+            hull_take(fw, i);
+            changed = 1;
+        }
+    if (changed) fw->stations = stations_for(fw);
+}
+
+/* ---------------------------------------------------------------- attach / detach */
+
+static void hooks_still_water(shoal_fleet *f, size_t n) {
+    for (int k = 0; k < 6; k++) {
+        double *c = shoal_fleet_current_body(f, k);
+        for (size_t i = 0; i < n; i++) c[i] = 0.0;
+    }
+    double *alt = shoal_fleet_altitude(f);
+    for (size_t i = 0; i < n; i++) alt[i] = INFINITY;
+}
+
+shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
+                                      const shoal_fleet_world_opts *o, shoal_fleet_world **out,
+                                      shoal_error *err) {
+    *out = NULL;
+    shoal_fleet_world_opts d;
+    if (!o) {
+        shoal_fleet_world_opts_default(&d);
+        o = &d;
+    }
+    if (!f || !w)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "fleet world: needs a fleet and a world (got %s)",
+                               !f ? "no fleet" : "no world");
+    if (o->every < 1)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "fleet world: every must be at least 1 step (got %u)", o->every);
+    if (o->range_every > 0 && !(o->range_max_m > 0.0 && isfinite(o->range_max_m)))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "fleet world: range_max_m must be finite and > 0 (got %g)",
+                               o->range_max_m);
+    if (!(o->margin_m >= 0.0 && isfinite(o->margin_m)))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "fleet world: margin_m must be finite and >= 0 (got %g)",
+                               o->margin_m);
+
+    shoal_fleet_world *fw = calloc(1, sizeof *fw);
+    if (!fw) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "fleet world: out of memory");
+    const size_t n = shoal_fleet_size(f);
+    fw->f = f;
+    fw->w = w;
+    fw->o = *o;
+    fw->n = n;
+    shoal_world_info info;
+    shoal_world_get_info(w, &info);
+    fw->res_m = info.resolution_m;
+    fw->current = o->still_water ? NULL : o->current ? o->current : shoal_world_current_of(w);
+    fw->queried_step = fw->ranged_step = UINT64_MAX;
+
+    /* One block: 14 double arrays, 1 uint32 array, 4 byte arrays, each padded to 64 bytes. */
+    const size_t m = n ? n : 1;
+    if (m > (SIZE_MAX / 32) / sizeof(double)) {
+        free(fw);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                               "fleet world: %zu lanes is too many", n);
+    }
+    const size_t nd = 64 * ((m * sizeof(double) + 63) / 64);
+    const size_t nu = 64 * ((m * sizeof(uint32_t) + 63) / 64);
+    const size_t nb = 64 * ((m + 63) / 64);
+    fw->mem = aligned_alloc(64, 14 * nd + nu + 4 * nb);
+    if (!fw->mem) {
+        free(fw);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                               "fleet world: out of memory for %zu lanes", n);
+    }
+    char *p = fw->mem;
+    double **dbl[14] = {&fw->nose_x, &fw->tail_x, &fw->radius, &fw->fin_x, &fw->fin_tip,
+                        &fw->vn, &fw->ve, &fw->vd, &fw->range, &fw->contact[0],
+                        &fw->contact[1], &fw->contact[2], &fw->t_contact, &fw->t_surfaced};
+    for (int k = 0; k < 14; k++, p += nd) *dbl[k] = (double *)(void *)p;
+    fw->hull_cfg = (uint32_t *)(void *)p;
+    p += nu;
+    uint8_t **byt[4] = {&fw->alt_path, &fw->hit, &fw->collided, &fw->surfaced};
+    for (int k = 0; k < 4; k++, p += nb) *byt[k] = (uint8_t *)p;
+    for (size_t i = 0; i < n; i++) {
+        hull_take(fw, i);
+        fw->range[i] = INFINITY;
+        fw->contact[0][i] = fw->contact[1][i] = fw->contact[2][i] = NAN;
+        fw->t_contact[i] = fw->t_surfaced[i] = NAN;
+        fw->alt_path[i] = SHOAL_WORLD_PATH_OUTSIDE;
+        fw->hit[i] = fw->collided[i] = fw->surfaced[i] = 0;
+    }
+    fw->stations = stations_for(fw);
+    hooks_still_water(f, n);
+    *out = fw;
+    return SHOAL_OK;
+}
+
+void shoal_fleet_world_detach(shoal_fleet_world *fw) {
+    if (!fw) return;
+    hooks_still_water(fw->f, fw->n);
+    free(fw->mem);
+    free(fw);
+}
+
+/* ---------------------------------------------------------------- the queries */
+
+/* Lanes [i0, i0 + len), none of them frozen, at time t_s. */
+static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i0, size_t len,
+                      int main_due, int range_due, double t_s) {
+    const shoal_world *w = fw->w;
+    const double *x = v->pos[0] + i0, *y = v->pos[1] + i0, *z = v->pos[2] + i0;
+    const double *qw = v->quat[0] + i0, *qx = v->quat[1] + i0, *qy = v->quat[2] + i0,
+                 *qz = v->quat[3] + i0;
+    if (main_due) {
+        shoal_world_altitude(w, len, x, y, z, shoal_fleet_altitude(fw->f) + i0, fw->alt_path + i0);
+        if (fw->current) {
+            double *restrict vn = fw->vn + i0, *restrict ve = fw->ve + i0, *restrict vd = fw->vd + i0;
+            shoal_world_current_at(fw->current, len, x, y, z, vn, ve, vd);
+            double *restrict uc = shoal_fleet_current_body(fw->f, 0) + i0;
+            double *restrict vc = shoal_fleet_current_body(fw->f, 1) + i0;
+            double *restrict wc = shoal_fleet_current_body(fw->f, 2) + i0;
+            /* ν_c,1 = Rᵀ v_c (the file's head). */
+            for (size_t k = 0; k < len; k++) {
+                const double a = qw[k], b = qx[k], c = qy[k], d = qz[k];
+                const double nn = a * a + b * b + c * c + d * d;
+                const double s = nn > 0.0 ? 2.0 / nn : 0.0;
+                const double R00 = 1.0 - s * (c * c + d * d), R01 = s * (b * c - a * d),
+                             R02 = s * (b * d + a * c);
+                const double R10 = s * (b * c + a * d), R11 = 1.0 - s * (b * b + d * d),
+                             R12 = s * (c * d - a * b);
+                const double R20 = s * (b * d - a * c), R21 = s * (c * d + a * b),
+                             R22 = 1.0 - s * (b * b + c * c);
+                uc[k] = R00 * vn[k] + R10 * ve[k] + R20 * vd[k];
+                vc[k] = R01 * vn[k] + R11 * ve[k] + R21 * vd[k];
+                wc[k] = R02 * vn[k] + R12 * ve[k] + R22 * vd[k];
+            }
+        }
+        const shoal_world_hull hull = {fw->nose_x + i0, fw->tail_x + i0, fw->radius + i0,
+                                       fw->fin_x + i0,  fw->fin_tip + i0, fw->stations};
+        uint8_t *hit = fw->hit + i0;
+        shoal_world_collide(w, &hull, len, x, y, z, qw, qx, qy, qz, hit, fw->contact[0] + i0,
+                            fw->contact[1] + i0, fw->contact[2] + i0);
+        for (size_t k = 0; k < len; k++) {
+            const size_t i = i0 + k;
+            const uint8_t up = z[k] < 0.0;
+            fw->surfaced[i] = up;
+            if (up && isnan(fw->t_surfaced[i])) fw->t_surfaced[i] = t_s;
+            if (hit[k]) {
+                /* Lanes are disjoint across threads: these writes touch lane i only. */
+                shoal_fleet_freeze(fw->f, i);
+                fw->f->st.reason[i] = SHOAL_FLEET_REASON_COLLISION;
+                fw->collided[i] = 1;
+                fw->t_contact[i] = t_s;
+            }
+        }
+    }
+    if (range_due)
+        shoal_world_range(w, len, x, y, z, qw, qx, qy, qz, fw->o.range_max_m, fw->range + i0);
+}
+
+/* One chunk of lanes: the runs of lanes not frozen (a frozen lane may hold non-finite values,
+ * and it is no longer anywhere: its hooks and sensors keep their last values). */
+static void run_chunk(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t c0, size_t c1,
+                      int main_due, int range_due, double t_s) {
+    const uint8_t *status = v->status;
+    size_t i = c0;
+    while (i < c1) {
+        while (i < c1 && status[i] == SHOAL_FLEET_FROZEN) i++;
+        size_t j = i;
+        while (j < c1 && status[j] != SHOAL_FLEET_FROZEN) j++;
+        if (j > i) run_lanes(fw, v, i, j - i, main_due, range_due, t_s);
+        i = j;
+    }
+}
+
+static void run_pass(shoal_fleet_world *fw, int main_due, int range_due) {
+    shoal_fleet *f = fw->f;
+    if (main_due) hull_refresh(fw);
+    shoal_fleet_view v;
+    shoal_fleet_get_view(f, &v);
+    const double t_s = v.time_s;
+    const size_t n = fw->n;
+    const long nchunks = (long)((n + FW_CHUNK - 1) / FW_CHUNK);
+    const unsigned nt = shoal_fleet_threads(f) ? shoal_fleet_threads(f) : 1;
+    (void)nt;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && nchunks > 1)
+    for (long c = 0; c < nchunks; c++) {
+        const size_t c0 = (size_t)c * FW_CHUNK, c1 = c0 + FW_CHUNK < n ? c0 + FW_CHUNK : n;
+        run_chunk(fw, &v, c0, c1, main_due, range_due, t_s);
+    }
+    const uint64_t s = shoal_fleet_steps(f);
+    if (main_due) {
+        fw->queried_step = s;
+        fw->queries++;
+    }
+    if (range_due) {
+        fw->ranged_step = s;
+        fw->range_queries++;
+    }
+}
+
+void shoal_fleet_world_query(shoal_fleet_world *fw) {
+    run_pass(fw, 1, fw->o.range_every > 0);
+}
+
+void shoal_fleet_world_step(shoal_fleet_world *fw, unsigned nsteps) {
+    shoal_fleet *f = fw->f;
+    const uint64_t E = fw->o.every, RE = fw->o.range_every;
+    uint64_t s = shoal_fleet_steps(f);
+    const uint64_t end = s + nsteps;
+    for (;;) {
+        const int md = s % E == 0 && fw->queried_step != s;
+        const int rd = RE > 0 && s % RE == 0 && fw->ranged_step != s;
+        if (md || rd) run_pass(fw, md, rd);
+        if (s >= end) break;
+        uint64_t next = (s / E + 1) * E;
+        if (RE > 0) {
+            const uint64_t nr = (s / RE + 1) * RE;
+            if (nr < next) next = nr;
+        }
+        if (next > end) next = end;
+        shoal_fleet_step(f, (unsigned)(next - s));
+        s = next;
+    }
+}
+
+/* ---------------------------------------------------------------- views */
+
+void shoal_fleet_world_get_view(const shoal_fleet_world *fw, shoal_fleet_world_view *o) {
+    o->n = fw->n;
+    o->altitude_m = shoal_fleet_altitude(fw->f);
+    o->alt_path = fw->alt_path;
+    o->range_m = fw->range;
+    o->collided = fw->collided;
+    for (int k = 0; k < 3; k++) o->contact[k] = fw->contact[k];
+    o->t_contact = fw->t_contact;
+    o->surfaced = fw->surfaced;
+    o->t_surfaced = fw->t_surfaced;
+}
+
+void shoal_fleet_world_get_stats(const shoal_fleet_world *fw, shoal_fleet_world_stats *o) {
+    memset(o, 0, sizeof *o);
+    o->queries = fw->queries;
+    o->range_queries = fw->range_queries;
+    o->stations = fw->stations;
+    for (size_t i = 0; i < fw->n; i++) {
+        o->collided += fw->collided[i];
+        o->surfaced += fw->surfaced[i];
+        o->alt_ray += fw->alt_path[i] == SHOAL_WORLD_PATH_RAY;
+    }
+}
