@@ -11,6 +11,7 @@ typedef struct {
 } shoal_command;
 
 static const shoal_command commands[] = {
+    {"run", shoal_cmd_run, "[SCENARIO.yaml] [-o DIR] [--checkpoint-every S] [--resume DIR]  run a scenario"},
     {"model", shoal_cmd_model, "VEHICLE.yaml [--json] [--save-modules DIR]  print the assembled model"},
     {"maneuver", shoal_cmd_maneuver, "MANEUVER.yaml [-o run.csv] [--plot tracks.png]  run open-loop inputs"},
     {"control", shoal_cmd_control, "CONTROL.yaml [-o run.csv] [--plot resp.png]  closed-loop speed/depth/heading"},

@@ -5,6 +5,7 @@
 
 #include "../../modules/shoal_status.h"
 
+int shoal_cmd_run(int argc, char **argv); /* cmd_run.c: run a scenario */
 int shoal_cmd_model(int argc, char **argv);
 int shoal_cmd_fleet(int argc, char **argv);
 int shoal_cmd_monitor(int argc, char **argv); /* cmd_monitor.c: watch a fleet over DDS */

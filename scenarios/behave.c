@@ -1,0 +1,235 @@
+/* behave.c — what each vehicle does with what it knows, once per tick: its own state and
+ * sensors (position, attitude, altitude from the world), and the messages it received. No
+ * behaviour reads another vehicle's true state: a follower steers by its leader's last
+ * broadcast, a searcher stops on a teammate's report. Each turns into setpoints (speed, depth,
+ * heading) handed to the fleet's controllers by shoal_fleet_command.
+ *
+ *   waypoints, survey, search  the fleet's line-of-sight guidance along the vehicle's route
+ *                              (shoal_ctrl_guidance_step, Fossen 2011 §10.3.2, every control
+ *                              step inside shoal_fleet_step); here: watch it end
+ *   follow     the leader's position extrapolated from its last message at its broadcast
+ *              velocity, p̂_L = p_L + v_L (t − t_send); the desired point
+ *              p_d = p̂_L + R(ψ_L)[f, s]ᵀ (offset forward f, starboard s in the leader's frame);
+ *              along- and cross-track errors in the leader's frame
+ *                e_a = (p_d − p)·[cos ψ_L, sin ψ_L],  e_c = (p_d − p)·[−sin ψ_L, cos ψ_L];
+ *              heading ψ_d = ψ_L + atan2(e_c, Δ) (LOS on the line through p_d along ψ_L),
+ *              speed U_d = |v_L| + k e_a, clamped to [U_min, U_max]; depth the leader's plus the
+ *              offset's down component (or the mission's own depth or altitude).
+ *   rendezvous heading to the point, speed U_d = d / (T − t) clamped: arriving at the deadline.
+ *   search     the route of a lawnmower; the target is found when within sensor range.
+ * Altitude (bottom following) for the behaviours that steer here: z_d = z + (a − a_d), a the
+ * measured altitude, as vehicle/control's guidance does for altitude waypoints.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "scn_internal.h"
+
+static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+static void command(shoal_scn_sim *s, size_t i, double u, double z, double psi) {
+    scn_vehicle *V = &s->veh[i];
+    V->sp[0] = clamp(u, 0.0, 5.0);
+    V->sp[1] = clamp(z, 0.0, 1000.0);
+    V->sp[2] = shoal_ctrl_wrap_pi(psi);
+    shoal_error err;
+    shoal_fleet_command(s->fleet, i, SHOAL_FLEET_SET_SPEED | SHOAL_FLEET_SET_DEPTH |
+                                         SHOAL_FLEET_SET_HEADING,
+                        V->sp[0], V->sp[1], V->sp[2], &err);
+}
+
+/* The depth that keeps the mission's depth or altitude. */
+static double depth_for(const shoal_scn_sim *s, size_t i, const double *x) {
+    const scn_vehicle *V = &s->veh[i];
+    const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
+    if (m->altitude_m > 0) {
+        const double a = s->alt[i];
+        return isfinite(a) ? x[2] + (a - m->altitude_m) : V->sp[1];
+    }
+    return V->depth_m;
+}
+
+void shoal_scn_finish(shoal_scn_sim *s, size_t lane, int result, double t) {
+    scn_vehicle *V = &s->veh[lane];
+    if (V->state != SCN_ACTIVE) return;
+    V->state = SCN_DONE;
+    V->result = (uint8_t)result;
+    V->t_end_s = t;
+    shoal_fleet_freeze(s->fleet, lane); /* parked: its last state is kept, no longer stepped */
+    shoal_scn_event_log(s, lane, "mission_end", "%s (%s) after %.1f s, %.1f m",
+                        shoal_scn_result_name(result),
+                        shoal_scn_mission_name(s->def->groups[V->group].mission.kind), t,
+                        V->distance_m);
+}
+
+/* Every vehicle of a search group knows of the target: note when. */
+static void search_all_know(shoal_scn_sim *s, uint32_t g, double t) {
+    scn_group_rt *R = &s->grt[g];
+    if (R->t_all_know_s > 0) return;
+    const size_t first = shoal_scn_group_first(s->def, g);
+    for (size_t k = 0; k < s->def->groups[g].count; k++) {
+        const scn_vehicle *V = &s->veh[first + k];
+        if (!V->found && !V->reported) return;
+    }
+    R->t_all_know_s = t;
+}
+
+void shoal_scn_receive(void *user, uint32_t r, const shoal_scn_msg *m, double t_arrive) {
+    shoal_scn_sim *s = user;
+    scn_vehicle *V = &s->veh[r];
+    const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
+    const double t = (double)s->step * s->def->dt_s;
+    if (V->state != SCN_ACTIVE) return;
+    if (md->kind == SHOAL_SCN_FOLLOW) {
+        if (V->have_leader && m->t_send_s <= V->leader_msg.t_send_s) return; /* older news */
+        V->leader_msg = *m;
+        V->have_leader = 1;
+        V->t_last_rx_s = t_arrive;
+        if (V->lost) {
+            V->lost = 0;
+            shoal_scn_event_log(s, r, "leader_regained", "message sent %.2f s, %.2f s after "
+                                "the leader was lost", m->t_send_s, t);
+        }
+    } else if (md->kind == SHOAL_SCN_SEARCH && m->found && !V->found && !V->reported) {
+        V->reported = 1;
+        V->reported_by = m->sender;
+        char who[SHOAL_SCN_NAME_MAX + 16];
+        shoal_scn_vehicle_name(s->def, m->sender, who, sizeof who);
+        shoal_scn_event_log(s, r, "target_report", "from %s (sent %.2f s): target at x %.1f y "
+                            "%.1f z %.1f m", who, m->t_send_s, m->target_m[0], m->target_m[1],
+                            m->target_m[2]);
+        search_all_know(s, V->group, t);
+        shoal_scn_finish(s, r, SCN_RES_REPORTED, t);
+    }
+}
+
+/* A route is steered by the fleet's guidance every control step; here the behaviour only
+ * reads where it stands, and ends the mission when the guidance has passed the last waypoint
+ * (reached, or passed outside its acceptance radius: counted as missed). */
+static void route(shoal_scn_sim *s, size_t i, double t, const shoal_fleet_view *v) {
+    scn_vehicle *V = &s->veh[i];
+    for (int k = 0; k < 3; k++) V->sp[k] = v->setpoint[k][i];
+    const int status = v->guid[i].status;
+    if (status == SHOAL_MISSION_REACHED || status == SHOAL_MISSION_FAILED) {
+        const int search = s->def->groups[V->group].mission.kind == SHOAL_SCN_SEARCH;
+        shoal_scn_finish(s, i, search ? SCN_RES_NOT_FOUND : SCN_RES_COMPLETE, t);
+    }
+}
+
+static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
+    scn_vehicle *V = &s->veh[i];
+    const shoal_scn_group *G = &s->def->groups[V->group];
+    const shoal_scn_mission_def *m = &G->mission;
+    const double lost_after = m->lost_after_s > 0 ? m->lost_after_s : 10.0 * s->def->comms.period_s;
+    const double heard = V->have_leader ? V->t_last_rx_s : 0.0;
+    if (!V->lost && t - heard > lost_after) {
+        V->lost = 1;
+        V->lost_count++;
+        shoal_scn_event_log(s, i, "leader_lost", "no message from %s for %.1f s%s", m->leader,
+                            t - heard, V->have_leader ? "" : " (never heard)");
+    }
+    if (!V->have_leader) {
+        command(s, i, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
+        return;
+    }
+    const shoal_scn_msg *L = &V->leader_msg;
+    if (L->done) {
+        shoal_scn_finish(s, i, SCN_RES_COMPLETE, t);
+        return;
+    }
+    const double tau = t - L->t_send_s;
+    const double xl = L->pos_m[0] + L->vel_m_s[0] * tau, yl = L->pos_m[1] + L->vel_m_s[1] * tau;
+    const double c = cos(L->heading_rad), sn = sin(L->heading_rad);
+    const double *off = m->offsets_m[m->noffsets > 1 ? V->k : 0];
+    const double xd = xl + off[0] * c - off[1] * sn, yd = yl + off[0] * sn + off[1] * c;
+    const double ex = xd - x[0], ey = yd - x[1];
+    const double along = ex * c + ey * sn, cross = -ex * sn + ey * c;
+    const double psi = L->heading_rad + atan2(cross, m->lookahead_m);
+    const double UL = hypot(L->vel_m_s[0], L->vel_m_s[1]);
+    const double u = clamp(UL + m->speed_gain * along, m->speed_min_m_s, m->speed_max_m_s);
+    double z;
+    if (m->altitude_m > 0 || m->depth_m >= 0)
+        z = depth_for(s, i, x);
+    else
+        z = L->pos_m[2] + off[2];
+    command(s, i, u, z, psi);
+}
+
+static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
+    scn_vehicle *V = &s->veh[i];
+    const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
+    const double dx = m->point_m[0] - x[0], dy = m->point_m[1] - x[1];
+    const double d = hypot(dx, dy);
+    if (d <= m->accept_m) {
+        V->t_arrive_s = t;
+        shoal_scn_finish(s, i, t <= m->time_s ? SCN_RES_ARRIVED : SCN_RES_LATE, t);
+        return;
+    }
+    const double left = m->time_s - t;
+    const double u = clamp(left > 0 ? d / left : m->speed_max_m_s, m->speed_min_m_s,
+                           m->speed_max_m_s);
+    command(s, i, u, depth_for(s, i, x), atan2(dy, dx));
+}
+
+void shoal_scn_behave(shoal_scn_sim *s, double t) {
+    const shoal_scn_def *d = s->def;
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    for (size_t i = 0; i < s->n; i++) {
+        scn_vehicle *V = &s->veh[i];
+        if (V->state != SCN_ACTIVE) continue;
+        const shoal_scn_group *G = &d->groups[V->group];
+        const shoal_scn_mission_def *m = &G->mission;
+        double x[SHOAL_NSTATE];
+        shoal_fleet_get_lane(s->fleet, i, x, NULL);
+        if (m->timeout_s > 0 && t > m->timeout_s) {
+            shoal_scn_finish(s, i, SCN_RES_TIMEOUT, t);
+            continue;
+        }
+        switch (m->kind) {
+        case SHOAL_SCN_IDLE:
+            command(s, i, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
+            break;
+        case SHOAL_SCN_WAYPOINTS:
+        case SHOAL_SCN_SURVEY:
+            route(s, i, t, &v);
+            break;
+        case SHOAL_SCN_SEARCH: {
+            const double dx = x[0] - m->target_m[0], dy = x[1] - m->target_m[1],
+                         dz = x[2] - m->target_m[2];
+            if (sqrt(dx * dx + dy * dy + dz * dz) <= m->sensor_range_m) {
+                scn_group_rt *R = &s->grt[V->group];
+                V->found = 1;
+                if (!R->found) {
+                    R->found = 1;
+                    R->found_by = (uint32_t)i;
+                    R->t_found_s = t;
+                }
+                shoal_scn_event_log(s, i, "target_found",
+                                    "target at x %.1f y %.1f z %.1f m, %.1f m away",
+                                    m->target_m[0], m->target_m[1], m->target_m[2],
+                                    sqrt(dx * dx + dy * dy + dz * dz));
+                search_all_know(s, V->group, t);
+                shoal_scn_finish(s, i, SCN_RES_FOUND, t);
+                break;
+            }
+            route(s, i, t, &v);
+            break;
+        }
+        case SHOAL_SCN_FOLLOW:
+            follow(s, i, t, x);
+            break;
+        case SHOAL_SCN_RENDEZVOUS:
+            rendezvous(s, i, t, x);
+            break;
+        case SHOAL_SCN_LEGS: {
+            /* The fleet steers through its schedule; the mission ends with its last leg. */
+            double end = 0.0;
+            for (size_t q = 0; q < m->nlegs; q++) end += m->leg_m[q][0];
+            for (int k = 0; k < 3; k++) V->sp[k] = v.setpoint[k][i];
+            if (t >= end - 1e-9) shoal_scn_finish(s, i, SCN_RES_COMPLETE, t);
+            break;
+        }
+        }
+    }
+}

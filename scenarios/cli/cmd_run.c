@@ -1,0 +1,192 @@
+/* cmd_run.c — `shoal run [SCENARIO.yaml] [-o DIR] [--checkpoint-every S] [--resume DIR] ...`:
+ * run a scenario (scenarios/shoal_scenario.h) with a progress line, and leave the state log, the
+ * events log, summary.json and the plots in the output folder.
+ *
+ * Progress: on a terminal one line rewritten in place (sim time, real-time factor, vehicles
+ * active / done / frozen, ETA); otherwise a plain line at every tenth of the duration.
+ * Ctrl-C (SIGINT) asks the run to stop after the tick it is in: the logs are flushed, the summary
+ * is written (marked interrupted), a checkpoint too when --checkpoint-every is on, and the exit
+ * status is 130. A second Ctrl-C kills at once.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../shoal_scenario.h"
+#include "shoal_cli.h"
+
+/* The one piece of mutable global state: a signal handler can only reach a global. */
+static volatile sig_atomic_t run_stop = 0;
+
+static void on_sigint(int sig) {
+    (void)sig;
+    run_stop = 1;
+    signal(SIGINT, SIG_DFL); /* a second Ctrl-C ends the process */
+}
+
+typedef struct progress_state {
+    int tty;
+    double next_frac; /* non-tty: print when t / duration passes this */
+    int printed;
+} progress_state;
+
+static void progress(void *user, const shoal_scn_progress *p) {
+    progress_state *ps = user;
+    const double frac = p->duration_s > 0 ? p->t_s / p->duration_s : 1.0;
+    char eta[32];
+    if (p->eta_s > 0 && p->active > 0)
+        snprintf(eta, sizeof eta, "%.0f s", p->eta_s);
+    else
+        snprintf(eta, sizeof eta, "-");
+    if (ps->tty) {
+        printf("\r  t %8.1f / %.0f s  %6.1fx real time  active %zu  done %zu  frozen %zu  "
+               "ETA %s\033[K",
+               p->t_s, p->duration_s, p->rtf, p->active, p->done, p->frozen, eta);
+        fflush(stdout);
+        ps->printed = 1;
+        return;
+    }
+    if (frac + 1e-9 < ps->next_frac && p->active > 0 && frac < 1.0) return;
+    while (ps->next_frac <= frac + 1e-9) ps->next_frac += 0.1;
+    printf("  t %8.1f / %.0f s  %6.1fx real time  active %zu  done %zu  frozen %zu  ETA %s\n",
+           p->t_s, p->duration_s, p->rtf, p->active, p->done, p->frozen, eta);
+    fflush(stdout);
+}
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: shoal run [SCENARIO.yaml] [-o DIR] [--checkpoint-every S] [--duration S]\n"
+            "                 [--max-vehicles N] [--threads N] [--no-plots]\n"
+            "       shoal run --resume DIR\n"
+            "  SCENARIO.yaml        the scenario (default: scenarios/starfish_survey.yaml)\n"
+            "  -o DIR               output folder (default: runs/<scenario name>)\n"
+            "  --checkpoint-every S write DIR/checkpoint.bin every S simulated seconds\n"
+            "  --resume DIR         continue the run checkpointed in DIR (same scenario file)\n"
+            "  --duration S         simulate S seconds instead of the scenario's duration\n"
+            "  --max-vehicles N     scale the groups down to at most N vehicles in all\n"
+            "  --threads N          fleet threads (default: the scenario's, else OpenMP's)\n"
+            "  --no-plots           skip the PNG plots\n"
+            "Writes DIR/state.csv, DIR/events.csv, DIR/summary.json, DIR/tracks.png,\n"
+            "DIR/profiles.png (scripts in DIR/plot/). Ctrl-C stops cleanly (exit 130).\n");
+}
+
+static int parse_num(const char *s, double *out) {
+    return shoal_parse_double(s, out) == 0 && *out >= 0;
+}
+
+int shoal_cmd_run(int argc, char **argv) {
+    const char *path = NULL, *out = NULL, *resume = NULL;
+    shoal_scn_run_opts o;
+    shoal_scn_run_opts_default(&o);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        double v;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "-o") && i + 1 < argc) {
+            out = argv[++i];
+        } else if (!strcmp(a, "--resume") && i + 1 < argc) {
+            resume = argv[++i];
+        } else if (!strcmp(a, "--checkpoint-every") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v <= 0) {
+                fprintf(stderr, "shoal run: --checkpoint-every needs seconds > 0 (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.checkpoint_every_s = v;
+        } else if (!strcmp(a, "--duration") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v <= 0) {
+                fprintf(stderr, "shoal run: --duration needs seconds > 0 (got '%s')\n", argv[i]);
+                return 2;
+            }
+            o.duration_s = v;
+        } else if (!strcmp(a, "--max-vehicles") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v < 1 || v != (double)(size_t)v) {
+                fprintf(stderr, "shoal run: --max-vehicles needs a whole number >= 1 (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.max_vehicles = (size_t)v;
+        } else if (!strcmp(a, "--threads") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v < 1 || v > 1024 || v != (double)(unsigned)v) {
+                fprintf(stderr, "shoal run: --threads needs a whole number in [1, 1024] (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.threads = (unsigned)v;
+        } else if (!strcmp(a, "--no-plots")) {
+            o.plots = 0;
+        } else if (a[0] == '-' || path) {
+            fprintf(stderr, "shoal run: unexpected argument '%s'\n", a);
+            usage(stderr);
+            return 2;
+        } else {
+            path = a;
+        }
+    }
+    if (resume && (path || out || o.duration_s > 0 || o.max_vehicles)) {
+        fprintf(stderr, "shoal run: --resume DIR takes the scenario, folder and overrides from the "
+                        "checkpoint (give no SCENARIO, -o, --duration or --max-vehicles)\n");
+        return 2;
+    }
+    char def_path[1024], def_out[1024];
+    if (!path && !resume) {
+        snprintf(def_path, sizeof def_path, "%s/scenarios/starfish_survey.yaml", SHOAL_DATA_DIR);
+        path = def_path;
+    }
+    shoal_error err;
+    memset(&err, 0, sizeof err);
+    if (resume) {
+        out = resume;
+        o.resume = 1;
+    } else if (!out) {
+        /* runs/<scenario name>: the name is the file's `scenario:` key. */
+        shoal_scn_def def;
+        if (shoal_scn_load(path, &def, &err)) {
+            shoal_cli_error(&err);
+            return 1;
+        }
+        snprintf(def_out, sizeof def_out, "runs/%s", def.name);
+        shoal_scn_free(&def);
+        out = def_out;
+    }
+    o.out_dir = out;
+    o.stop = &run_stop;
+    progress_state ps = {isatty(STDOUT_FILENO), 0.1, 0};
+    o.progress = progress;
+    o.user = &ps;
+    o.progress_every_s = ps.tty ? 0.25 : 0.0; /* off a terminal: every tick, printed per tenth */
+    o.draw = shoal_cli_gnuplot;
+    printf("shoal run: %s -> %s/\n", resume ? "(resumed)" : path, out);
+    fflush(stdout);
+
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old);
+    shoal_scn_result res;
+    const shoal_status st = shoal_scn_run(path, &o, &res, &err);
+    sigaction(SIGINT, &old, NULL);
+    if (ps.tty && ps.printed) printf("\n");
+    if (st) {
+        shoal_cli_error(&err);
+        return 1;
+    }
+    if (res.plotted)
+        printf("  plots: %s/tracks.png (plan view over the seabed), %s/profiles.png (depth, "
+               "altitude)\n",
+               out, out);
+    else if (res.plot_error[0])
+        fprintf(stderr, "shoal run: no plots: %s\n", res.plot_error);
+    if (res.interrupted) {
+        printf("  interrupted at %.2f s: logs flushed up to there%s\n", res.t_end_s,
+               o.checkpoint_every_s > 0 ? "; continue with shoal run --resume DIR" : "");
+        return 130;
+    }
+    return 0;
+}

@@ -1,0 +1,219 @@
+/* comms.c — the acoustic broadcast model.
+ *
+ * Every vehicle broadcasts its own navigation state every T s (vehicle i first at i·T/n, so the
+ * team shares the channel in turn, then every T). A message sent at t from p_s reaches a
+ * receiver at p_r (positions at the send time) when
+ *   |p_r − p_s| ≤ R,   arriving at  t + |p_r − p_s| / c   (c: the speed of sound, 1500 m/s),
+ * unless the draw u ~ U[0, 1) of that (message, receiver) pair is below the loss probability.
+ * Draws come from a splitmix64 generator held here (no global state), taken in subscription
+ * order at the send time, so a run is reproducible from its seed and resumable from a
+ * checkpoint of this object. Only receivers that listen to the sender (shoal_scn_comms_subscribe)
+ * are simulated: a broadcast to vehicles that would ignore it changes nothing they do.
+ * Messages are handed over at the first tick at or after their arrival time.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scn_internal.h"
+
+typedef struct pending {
+    double t_arrive;
+    uint32_t receiver;
+    shoal_scn_msg msg;
+} pending;
+
+struct shoal_scn_comms {
+    shoal_scn_comms_def def;
+    size_t n;
+    uint64_t rng;
+    double *next_s;            /* (n) next broadcast time of each vehicle */
+    uint32_t *sub_first;       /* (n + 1) receivers of sender s: subs[sub_first[s] .. [s+1]) */
+    uint32_t *subs;
+    size_t nsubs, capsubs;
+    /* subscriptions are collected as (sender, receiver) pairs and indexed on first use */
+    uint32_t *pair_s, *pair_r;
+    size_t npairs, cappairs;
+    int indexed;
+    pending *q;
+    size_t nq, capq;
+    shoal_scn_comms_stats stats;
+};
+
+shoal_status shoal_scn_comms_create(const shoal_scn_comms_def *def, size_t n,
+                                    shoal_scn_comms **out, shoal_error *err) {
+    *out = NULL;
+    if (!(def->period_s > 0) || !(def->sound_speed_m_s > 0) || !(def->loss >= 0 && def->loss <= 1) ||
+        !(def->range_m >= 0))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "comms: period and sound speed must be > 0, range >= 0, loss in "
+                               "[0, 1] (got %g s, %g m/s, %g m, %g)",
+                               def->period_s, def->sound_speed_m_s, def->range_m, def->loss);
+    shoal_scn_comms *c = calloc(1, sizeof *c);
+    if (!c) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    c->def = *def;
+    c->n = n;
+    c->rng = def->seed;
+    c->next_s = malloc((n ? n : 1) * sizeof *c->next_s);
+    c->sub_first = calloc(n + 1, sizeof *c->sub_first);
+    if (!c->next_s || !c->sub_first) {
+        shoal_scn_comms_destroy(c);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++) c->next_s[i] = def->period_s * (double)i / (double)n;
+    *out = c;
+    return SHOAL_OK;
+}
+
+void shoal_scn_comms_destroy(shoal_scn_comms *c) {
+    if (!c) return;
+    free(c->next_s);
+    free(c->sub_first);
+    free(c->subs);
+    free(c->pair_s);
+    free(c->pair_r);
+    free(c->q);
+    free(c);
+}
+
+shoal_status shoal_scn_comms_subscribe(shoal_scn_comms *c, uint32_t receiver, uint32_t sender,
+                                       shoal_error *err) {
+    if (receiver >= c->n || sender >= c->n || receiver == sender || c->indexed)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "comms: cannot subscribe %u to %u (of %zu vehicles)", receiver,
+                               sender, c->n);
+    if (c->npairs == c->cappairs) {
+        size_t cap = c->cappairs ? 2 * c->cappairs : 16;
+        uint32_t *s = realloc(c->pair_s, cap * sizeof *s);
+        if (!s) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        c->pair_s = s;
+        uint32_t *r = realloc(c->pair_r, cap * sizeof *r);
+        if (!r) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        c->pair_r = r;
+        c->cappairs = cap;
+    }
+    c->pair_s[c->npairs] = sender;
+    c->pair_r[c->npairs] = receiver;
+    c->npairs++;
+    return SHOAL_OK;
+}
+
+/* Counting sort of the pairs by sender (stable: receivers keep their subscription order). */
+static int build_index(shoal_scn_comms *c) {
+    if (c->indexed) return 0;
+    c->subs = malloc((c->npairs ? c->npairs : 1) * sizeof *c->subs);
+    if (!c->subs) return -1;
+    memset(c->sub_first, 0, (c->n + 1) * sizeof *c->sub_first);
+    for (size_t i = 0; i < c->npairs; i++) c->sub_first[c->pair_s[i] + 1]++;
+    for (size_t s = 0; s < c->n; s++) c->sub_first[s + 1] += c->sub_first[s];
+    uint32_t *fill = calloc(c->n ? c->n : 1, sizeof *fill);
+    if (!fill) return -1;
+    for (size_t i = 0; i < c->npairs; i++) {
+        const uint32_t s = c->pair_s[i];
+        c->subs[c->sub_first[s] + fill[s]++] = c->pair_r[i];
+    }
+    free(fill);
+    c->nsubs = c->npairs;
+    c->indexed = 1;
+    return 0;
+}
+
+int shoal_scn_comms_due(const shoal_scn_comms *c, uint32_t i, double t_s) {
+    return i < c->n && t_s >= c->next_s[i];
+}
+
+double shoal_scn_comms_uniform(shoal_scn_comms *c) { return shoal_scn_uniform(&c->rng); }
+
+void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
+                               const double *const pos[3]) {
+    const uint32_t s = m->sender;
+    if (s >= c->n) return;
+    /* The next slot: the schedule advances by whole periods past the send time. */
+    while (c->next_s[s] <= m->t_send_s) c->next_s[s] += c->def.period_s;
+    c->stats.broadcasts++;
+    if (build_index(c)) return;
+    for (uint32_t k = c->sub_first[s]; k < c->sub_first[s + 1]; k++) {
+        const uint32_t r = c->subs[k];
+        c->stats.attempts++;
+        const double dx = pos[0][r] - m->pos_m[0], dy = pos[1][r] - m->pos_m[1],
+                     dz = pos[2][r] - m->pos_m[2];
+        const double d = sqrt(dx * dx + dy * dy + dz * dz);
+        if (!(d <= c->def.range_m)) {
+            c->stats.out_of_range++;
+            continue;
+        }
+        /* One draw per in-range delivery, whatever the loss probability, so the sequence of
+         * draws does not depend on it. */
+        const double u = shoal_scn_uniform(&c->rng);
+        if (u < c->def.loss) {
+            c->stats.lost++;
+            continue;
+        }
+        if (c->nq == c->capq) {
+            size_t cap = c->capq ? 2 * c->capq : 64;
+            pending *q = realloc(c->q, cap * sizeof *q);
+            if (!q) {
+                c->stats.lost++;
+                continue;
+            }
+            c->q = q;
+            c->capq = cap;
+        }
+        c->q[c->nq].t_arrive = m->t_send_s + d / c->def.sound_speed_m_s;
+        c->q[c->nq].receiver = r;
+        c->q[c->nq].msg = *m;
+        c->nq++;
+    }
+}
+
+void shoal_scn_comms_deliver(shoal_scn_comms *c, double t_s, shoal_scn_deliver_fn fn,
+                             void *user) {
+    size_t keep = 0;
+    for (size_t i = 0; i < c->nq; i++) {
+        if (c->q[i].t_arrive <= t_s) {
+            c->stats.delivered++;
+            fn(user, c->q[i].receiver, &c->q[i].msg, c->q[i].t_arrive);
+        } else {
+            c->q[keep++] = c->q[i];
+        }
+    }
+    c->nq = keep;
+}
+
+void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *out) {
+    *out = c->stats;
+}
+
+/* ---------------------------------------------------------------- checkpoint */
+
+shoal_status shoal_scn_comms_save(const shoal_scn_comms *c, void *file, shoal_error *err) {
+    FILE *f = file;
+    const uint64_t nq = c->nq;
+    if (fwrite(&c->rng, sizeof c->rng, 1, f) != 1 ||
+        fwrite(&c->stats, sizeof c->stats, 1, f) != 1 ||
+        (c->n && fwrite(c->next_s, sizeof *c->next_s, c->n, f) != c->n) ||
+        fwrite(&nq, sizeof nq, 1, f) != 1 || (nq && fwrite(c->q, sizeof *c->q, nq, f) != nq))
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: cannot write comms");
+    return SHOAL_OK;
+}
+
+shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, void *file, shoal_error *err) {
+    FILE *f = file;
+    uint64_t nq = 0;
+    if (fread(&c->rng, sizeof c->rng, 1, f) != 1 ||
+        fread(&c->stats, sizeof c->stats, 1, f) != 1 ||
+        (c->n && fread(c->next_s, sizeof *c->next_s, c->n, f) != c->n) ||
+        fread(&nq, sizeof nq, 1, f) != 1 || nq > 100000000ULL)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: comms truncated");
+    if (nq > c->capq) {
+        pending *q = realloc(c->q, nq * sizeof *q);
+        if (!q) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        c->q = q;
+        c->capq = nq;
+    }
+    if (nq && fread(c->q, sizeof *c->q, nq, f) != nq)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: comms truncated");
+    c->nq = nq;
+    return SHOAL_OK;
+}

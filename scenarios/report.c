@@ -1,0 +1,738 @@
+/* report.c — what a run leaves behind: summary.json (jansson), the readable summary on stdout,
+ * and two PNG plots from the state log, as gnuplot (pngcairo) scripts and data in DIR/plot/
+ * that the caller's draw function runs (the command line's shoal_cli_gnuplot, a subprocess):
+ *   tracks.png    plan view (east across, north up) of every plotted vehicle's track over the
+ *                 seabed's depth map (the world sampled straight down from the surface), with
+ *                 survey and search polygons, the search target and rendezvous points
+ *   profiles.png  depth and altitude against time
+ * The gnuplot scripts and their data stay in DIR/plot/ so a plot can be redrawn or edited.
+ * Plots read state.csv, so a resumed or interrupted run plots everything it logged.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <jansson.h>
+
+#include "scn_internal.h"
+
+static const char *state_name(int s) {
+    return s == SCN_ACTIVE ? "active" : s == SCN_DONE ? "done" : s == SCN_FROZEN ? "frozen" : "?";
+}
+
+static double coverage_pct(const shoal_scn_sim *s, size_t g) {
+    const scn_group_rt *R = &s->grt[g];
+    if (!s->grid[g] || !R->cells_inside) return NAN;
+    uint64_t c = 0;
+    const size_t nc = (size_t)R->gnx * R->gny;
+    for (size_t k = 0; k < nc; k++) c += s->grid[g][k] & s->inside[g][k];
+    return 100.0 * (double)c / (double)R->cells_inside;
+}
+
+/* Pooled formation error of a follow group: RMS over every follower's samples. */
+static void formation(const shoal_scn_sim *s, size_t g, double *rms, double *mx, uint32_t *lost) {
+    const size_t first = shoal_scn_group_first(s->def, g);
+    double s2 = 0, n = 0;
+    *mx = 0;
+    *lost = 0;
+    for (size_t k = 0; k < s->def->groups[g].count; k++) {
+        const scn_vehicle *V = &s->veh[first + k];
+        s2 += V->form_sum2;
+        n += V->form_n;
+        *mx = fmax(*mx, V->form_max);
+        *lost += V->lost_count;
+    }
+    *rms = n > 0 ? sqrt(s2 / n) : NAN;
+}
+
+/* The result a vehicle reports at the end: a follower still following but without its leader
+ * reports lost_leader. */
+static int final_result(const scn_vehicle *V, const shoal_scn_group *G) {
+    if (V->state == SCN_ACTIVE) {
+        if (G->mission.kind == SHOAL_SCN_FOLLOW && V->lost) return SCN_RES_LOST_LEADER;
+        if (G->mission.kind == SHOAL_SCN_IDLE) return SCN_RES_IDLE;
+    }
+    return V->result;
+}
+
+static json_t *jnum(double x) { return isfinite(x) ? json_real(x) : json_null(); }
+
+static json_t *modules_json(const shoal_vehicle_def *d) {
+    json_t *a = json_array();
+    for (size_t k = 0; k < d->nmod; k++) json_array_append_new(a, json_string(d->mods[k].name));
+    return a;
+}
+
+shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
+    const shoal_scn_def *d = s->def;
+    json_t *root = json_object();
+    const double t_end = (double)s->step * d->dt_s;
+    char hash[24];
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)shoal_fleet_hash(s->fleet));
+    json_object_set_new(root, "scenario", json_string(d->name));
+    json_object_set_new(root, "description", json_string(d->description));
+    json_object_set_new(root, "source", json_string(d->source));
+    json_object_set_new(root, "seed", json_integer((json_int_t)d->seed));
+    json_object_set_new(root, "vehicles_count", json_integer((json_int_t)s->n));
+    json_object_set_new(root, "duration_s", json_real(s->duration_s));
+    json_object_set_new(root, "dt_s", json_real(d->dt_s));
+    json_object_set_new(root, "t_end_s", json_real(t_end));
+    json_object_set_new(root, "steps", json_integer((json_int_t)s->step));
+    json_object_set_new(root, "wall_s", json_real(s->wall_s));
+    json_object_set_new(root, "real_time_factor", jnum(s->wall_s > 0 ? t_end / s->wall_s : NAN));
+    json_object_set_new(root, "interrupted", json_boolean(s->interrupted));
+    json_object_set_new(root, "resumed_at_s", jnum(s->resumed_at_s >= 0 ? s->resumed_at_s : NAN));
+    json_object_set_new(root, "state_hash", json_string(hash));
+    json_object_set_new(root, "active", json_integer(0));
+    size_t cnt[3] = {0, 0, 0};
+    for (size_t i = 0; i < s->n; i++) cnt[s->veh[i].state]++;
+    json_object_set_new(root, "active", json_integer((json_int_t)cnt[SCN_ACTIVE]));
+    json_object_set_new(root, "done", json_integer((json_int_t)cnt[SCN_DONE]));
+    json_object_set_new(root, "frozen", json_integer((json_int_t)cnt[SCN_FROZEN]));
+
+    /* vehicles */
+    shoal_fleet_view fv;
+    shoal_fleet_get_view(s->fleet, &fv);
+    json_t *va = json_array();
+    const size_t shown = s->n <= 10000 ? s->n : 10000;
+    for (size_t i = 0; i < shown; i++) {
+        const scn_vehicle *V = &s->veh[i];
+        const shoal_scn_group *G = &d->groups[V->group];
+        const shoal_vehicle_def *vd = shoal_fleet_lane_def(s->fleet, i);
+        const shoal_vehicle *vv = &shoal_fleet_lane_vehicle(s->fleet, i)->v;
+        char name[SHOAL_SCN_NAME_MAX + 16];
+        shoal_scn_vehicle_name(d, i, name, sizeof name);
+        json_t *o = json_object();
+        json_object_set_new(o, "id", json_integer((json_int_t)i));
+        json_object_set_new(o, "name", json_string(name));
+        json_object_set_new(o, "group", json_string(G->name));
+        json_object_set_new(o, "configuration", json_string(vd->name));
+        const shoal_scn_vdef *member = shoal_scn_member(G, V->k);
+        json_object_set_new(o, "vehicle_file", json_string(member->source));
+        json_object_set_new(o, "modules", modules_json(vd));
+        json_object_set_new(o, "mass_kg", json_real(vv->mass_kg));
+        json_object_set_new(o, "weight_minus_buoyancy_N", json_real(vv->weight_N - vv->buoyancy_N));
+        json_object_set_new(o, "length_m", json_real(vv->length_m));
+        {
+            char sch[64];
+            snprintf(sch, sizeof sch, "%s/%s/%s", shoal_ctrl_scheme_name(G->control.scheme[0]),
+                     shoal_ctrl_scheme_name(G->control.scheme[1]),
+                     shoal_ctrl_scheme_name(G->control.scheme[2]));
+            json_object_set_new(o, "control", json_string(sch));
+        }
+        json_object_set_new(o, "mission", json_string(shoal_scn_mission_name(G->mission.kind)));
+        json_object_set_new(o, "result", json_string(shoal_scn_result_name(final_result(V, G))));
+        json_object_set_new(o, "state", json_string(state_name(V->state)));
+        json_object_set_new(o, "t_end_s", jnum(V->t_end_s >= 0 ? V->t_end_s : NAN));
+        json_object_set_new(o, "distance_m", json_real(V->distance_m));
+        json_object_set_new(o, "energy_J", json_real(V->energy_J));
+        json_object_set_new(o, "collisions", json_integer(V->collided));
+        if (V->collided) {
+            json_t *c = json_array();
+            for (int k = 0; k < 3; k++) json_array_append_new(c, jnum(V->contact_m[k]));
+            json_object_set_new(o, "contact_m", c);
+        }
+        if (V->result == SCN_RES_CONTAINED)
+            json_object_set_new(o, "frozen_reason", json_string(shoal_fleet_reason_name(V->frozen_reason)));
+        json_object_set_new(o, "depth_error_max_m", json_real(V->depth_err_max_m));
+        json_object_set_new(o, "depth_error_rms_m",
+                            jnum(V->depth_err_n > 0 ? sqrt(V->depth_err_sum2 / V->depth_err_n) : NAN));
+        json_object_set_new(o, "altitude_min_m", jnum(V->alt_min_m));
+        if (V->wp_count) {
+            const shoal_ctrl_guidance *gd = &fv.guid[i];
+            json_object_set_new(o, "waypoints", json_integer(V->wp_count));
+            json_object_set_new(o, "waypoints_missed", json_integer((json_int_t)gd->missed));
+            json_object_set_new(o, "cross_track_max_m", json_real(gd->max_xtrack_m));
+            json_object_set_new(o, "cross_track_rms_m",
+                                jnum(gd->n_xtrack > 0 ? sqrt(gd->sum_xtrack2 / gd->n_xtrack) : NAN));
+        }
+        if (G->mission.kind == SHOAL_SCN_FOLLOW) {
+            json_object_set_new(o, "formation_rms_m",
+                                jnum(V->form_n > 0 ? sqrt(V->form_sum2 / V->form_n) : NAN));
+            json_object_set_new(o, "formation_max_m", json_real(V->form_max));
+            json_object_set_new(o, "formation_last_m", json_real(V->form_last));
+            json_object_set_new(o, "leader_lost_count", json_integer(V->lost_count));
+            json_object_set_new(o, "leader_lost", json_boolean(V->lost));
+            json_object_set_new(o, "leader_heard", json_boolean(V->have_leader));
+        }
+        if (G->mission.kind == SHOAL_SCN_RENDEZVOUS)
+            json_object_set_new(o, "t_arrive_s", jnum(V->t_arrive_s >= 0 ? V->t_arrive_s : NAN));
+        if (G->mission.kind == SHOAL_SCN_SEARCH) {
+            json_object_set_new(o, "found", json_boolean(V->found));
+            json_object_set_new(o, "reported", json_boolean(V->reported));
+            if (V->reported) {
+                char who[SHOAL_SCN_NAME_MAX + 16];
+                shoal_scn_vehicle_name(d, V->reported_by, who, sizeof who);
+                json_object_set_new(o, "reported_by", json_string(who));
+            }
+        }
+        /* configuration history */
+        json_t *h = json_array();
+        json_t *c0 = json_object();
+        json_object_set_new(c0, "t_s", json_real(0.0));
+        json_object_set_new(c0, "configuration", json_string(member->def.name));
+        json_object_set_new(c0, "modules", modules_json(&member->def));
+        json_array_append_new(h, c0);
+        for (size_t e = 0; e < d->nevents; e++) {
+            const scn_reconfig *R = &s->rec[e];
+            const shoal_scn_event *E = &d->events[e];
+            if (E->lane != i || (!R->applied && !R->failed)) continue;
+            json_t *c = json_object();
+            json_object_set_new(c, "t_s", json_real(R->t_s));
+            json_object_set_new(c, "change", json_string(E->kind == SHOAL_SCN_EVENT_DROP ? "drop" : "swap"));
+            json_object_set_new(c, "module", json_string(E->module));
+            if (E->kind == SHOAL_SCN_EVENT_SWAP) json_object_set_new(c, "with", json_string(E->with.name));
+            json_object_set_new(c, "applied", json_boolean(R->applied));
+            json_object_set_new(c, "mass_before_kg", json_real(R->mass_before_kg));
+            json_object_set_new(c, "mass_after_kg", json_real(R->mass_after_kg));
+            json_object_set_new(c, "weight_minus_buoyancy_before_N", json_real(R->wb_before_N));
+            json_object_set_new(c, "weight_minus_buoyancy_after_N", json_real(R->wb_after_N));
+            json_object_set_new(c, "length_before_m", json_real(R->length_before_m));
+            json_object_set_new(c, "length_after_m", json_real(R->length_after_m));
+            json_t *rb = json_array(), *ra = json_array();
+            for (int k = 0; k < 3; k++) {
+                json_array_append_new(rb, json_real(R->rg_before_m[k]));
+                json_array_append_new(ra, json_real(R->rg_after_m[k]));
+            }
+            json_object_set_new(c, "cg_before_m", rb);
+            json_object_set_new(c, "cg_after_m", ra);
+            json_object_set_new(c, "window_s", json_real(R->window_s));
+            json_object_set_new(c, "depth_excursion_before_m", json_real(R->exc_before_m));
+            json_object_set_new(c, "depth_excursion_after_m", json_real(R->exc_after_m));
+            json_array_append_new(h, c);
+        }
+        json_object_set_new(o, "configurations", h);
+        json_array_append_new(va, o);
+    }
+    json_object_set_new(root, "vehicles", va);
+    if (shown < s->n) json_object_set_new(root, "vehicles_listed", json_integer((json_int_t)shown));
+
+    /* missions */
+    json_t *ma = json_array();
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const scn_group_rt *R = &s->grt[g];
+        const size_t first = shoal_scn_group_first(d, g);
+        json_t *o = json_object();
+        json_object_set_new(o, "group", json_string(G->name));
+        json_object_set_new(o, "type", json_string(shoal_scn_mission_name(G->mission.kind)));
+        json_object_set_new(o, "vehicles", json_integer(G->count));
+        size_t res[SCN_RES_IDLE + 1] = {0};
+        for (size_t k = 0; k < G->count; k++) res[final_result(&s->veh[first + k], G)]++;
+        json_t *ro = json_object();
+        for (int r = 0; r <= SCN_RES_IDLE; r++)
+            if (res[r]) json_object_set_new(ro, shoal_scn_result_name(r), json_integer((json_int_t)res[r]));
+        json_object_set_new(o, "results", ro);
+        switch (G->mission.kind) {
+        case SHOAL_SCN_SURVEY:
+        case SHOAL_SCN_SEARCH:
+            json_object_set_new(o, "coverage_pct", jnum(coverage_pct(s, g)));
+            json_object_set_new(o, "lanes", json_integer(R->nlanes));
+            json_object_set_new(o, "swath_m", json_real(G->mission.swath_m));
+            json_object_set_new(o, "area_m2", json_real(shoal_scn_polygon_area(
+                                                  G->mission.npoly, (const double(*)[2])G->mission.poly_m)));
+            json_object_set_new(o, "coverage_cell_m", json_real(R->cell_m));
+            if (G->mission.kind == SHOAL_SCN_SEARCH) {
+                json_object_set_new(o, "found", json_boolean(R->found));
+                if (R->found) {
+                    char who[SHOAL_SCN_NAME_MAX + 16];
+                    shoal_scn_vehicle_name(d, R->found_by, who, sizeof who);
+                    json_object_set_new(o, "found_by", json_string(who));
+                    json_object_set_new(o, "t_found_s", json_real(R->t_found_s));
+                    json_object_set_new(o, "t_all_know_s", jnum(R->t_all_know_s > 0 ? R->t_all_know_s : NAN));
+                }
+            }
+            break;
+        case SHOAL_SCN_FOLLOW: {
+            double rms, mx;
+            uint32_t lost;
+            formation(s, g, &rms, &mx, &lost);
+            json_object_set_new(o, "leader", json_string(G->mission.leader));
+            json_object_set_new(o, "formation_rms_m", jnum(rms));
+            json_object_set_new(o, "formation_max_m", json_real(mx));
+            json_object_set_new(o, "settle_s", json_real(G->mission.settle_s));
+            json_object_set_new(o, "leader_lost_events", json_integer(lost));
+            break;
+        }
+        case SHOAL_SCN_RENDEZVOUS: {
+            json_t *p = json_array();
+            json_array_append_new(p, json_real(G->mission.point_m[0]));
+            json_array_append_new(p, json_real(G->mission.point_m[1]));
+            json_object_set_new(o, "point_m", p);
+            json_object_set_new(o, "time_s", json_real(G->mission.time_s));
+            json_object_set_new(o, "measured", json_boolean(R->measured));
+            json_object_set_new(o, "spread_m", jnum(R->measured ? R->spread_m : NAN));
+            json_object_set_new(o, "max_distance_m", jnum(R->measured ? R->max_dist_m : NAN));
+            break;
+        }
+        default: break;
+        }
+        json_array_append_new(ma, o);
+    }
+    json_object_set_new(root, "missions", ma);
+
+    shoal_scn_comms_stats cs;
+    shoal_scn_comms_get_stats(s->comms, &cs);
+    json_t *co = json_object();
+    json_object_set_new(co, "period_s", json_real(d->comms.period_s));
+    json_object_set_new(co, "range_m", json_real(d->comms.range_m));
+    json_object_set_new(co, "loss", json_real(d->comms.loss));
+    json_object_set_new(co, "broadcasts", json_integer((json_int_t)cs.broadcasts));
+    json_object_set_new(co, "attempts", json_integer((json_int_t)cs.attempts));
+    json_object_set_new(co, "out_of_range", json_integer((json_int_t)cs.out_of_range));
+    json_object_set_new(co, "lost", json_integer((json_int_t)cs.lost));
+    json_object_set_new(co, "delivered", json_integer((json_int_t)cs.delivered));
+    json_object_set_new(root, "comms", co);
+    json_object_set_new(root, "events_logged", json_integer((json_int_t)s->nevents_logged));
+
+    char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+    json_decref(root);
+    if (!text) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    char path[SHOAL_SCN_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/summary.json", s->out_dir);
+    const size_t len = strlen(text);
+    text[len] = '\0';
+    char *withnl = malloc(len + 2);
+    if (!withnl) {
+        free(text);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    memcpy(withnl, text, len);
+    withnl[len] = '\n';
+    free(text);
+    shoal_status st = shoal_write_file_atomic(path, withnl, len + 1, err);
+    free(withnl);
+    return st;
+}
+
+/* ---------------------------------------------------------------- stdout */
+
+void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
+    const shoal_scn_def *d = s->def;
+    const double t_end = (double)s->step * d->dt_s;
+    fprintf(out, "\nshoal run: %s (%s)%s\n", d->name, d->source,
+            s->interrupted ? "  INTERRUPTED" : "");
+    fprintf(out, "  %.1f s of %.1f s simulated in %.1f s wall (%.0fx real time), %zu vehicles, "
+                 "state hash %016llx\n",
+            t_end, s->duration_s, s->wall_s, s->wall_s > 0 ? t_end / s->wall_s : 0.0, s->n,
+            (unsigned long long)shoal_fleet_hash(s->fleet));
+    const size_t show = s->n <= 40 ? s->n : 40;
+    shoal_fleet_view fv;
+    shoal_fleet_get_view(s->fleet, &fv);
+    fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %10s %5s  %s\n", "vehicle", "configuration",
+            "mass", "mission", "result", "dist m", "energy kJ", "coll", "notes");
+    for (size_t i = 0; i < show; i++) {
+        const scn_vehicle *V = &s->veh[i];
+        const shoal_scn_group *G = &d->groups[V->group];
+        const shoal_vehicle *vv = &shoal_fleet_lane_vehicle(s->fleet, i)->v;
+        char name[SHOAL_SCN_NAME_MAX + 16], notes[200] = "";
+        shoal_scn_vehicle_name(d, i, name, sizeof name);
+        if (G->mission.kind == SHOAL_SCN_FOLLOW && V->form_n > 0)
+            snprintf(notes, sizeof notes, "formation rms %.2f m, max %.2f m%s",
+                     sqrt(V->form_sum2 / V->form_n), V->form_max, V->lost_count ? ", leader lost" : "");
+        else if (G->mission.kind == SHOAL_SCN_FOLLOW)
+            snprintf(notes, sizeof notes, "%s", V->lost_count ? "leader lost" : "");
+        else if (G->mission.kind == SHOAL_SCN_RENDEZVOUS && V->t_arrive_s >= 0)
+            snprintf(notes, sizeof notes, "arrived at %.1f s", V->t_arrive_s);
+        else if (V->wp_count)
+            snprintf(notes, sizeof notes, "%u waypoints, %zu passed wide, cross-track max %.1f m",
+                     V->wp_count, fv.guid[i].missed, fv.guid[i].max_xtrack_m);
+        if (V->nreconfig) {
+            size_t l = strlen(notes);
+            snprintf(notes + l, sizeof notes - l, "%s%u reconfiguration%s", l ? "; " : "",
+                     V->nreconfig, V->nreconfig > 1 ? "s" : "");
+        }
+        fprintf(out, "  %-14s %-18s %6.2f %-10s %-12s %9.1f %10.2f %5d  %s\n", name,
+                shoal_fleet_lane_def(s->fleet, i)->name, vv->mass_kg,
+                shoal_scn_mission_name(G->mission.kind),
+                shoal_scn_result_name(final_result(V, G)), V->distance_m, V->energy_J / 1000.0,
+                V->collided, notes);
+    }
+    if (show < s->n) fprintf(out, "  ... %zu more in summary.json\n", s->n - show);
+    fprintf(out, "\n");
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const scn_group_rt *R = &s->grt[g];
+        switch (G->mission.kind) {
+        case SHOAL_SCN_SURVEY:
+            fprintf(out, "  survey %-12s coverage %.1f %% of %.0f m2 (%u lanes, swath %.0f m)\n",
+                    G->name, coverage_pct(s, g),
+                    shoal_scn_polygon_area(G->mission.npoly, (const double(*)[2])G->mission.poly_m),
+                    R->nlanes, G->mission.swath_m);
+            break;
+        case SHOAL_SCN_SEARCH: {
+            char who[SHOAL_SCN_NAME_MAX + 16] = "-";
+            if (R->found) shoal_scn_vehicle_name(d, R->found_by, who, sizeof who);
+            fprintf(out, "  search %-12s %s", G->name, R->found ? "target found" : "target NOT found");
+            if (R->found) fprintf(out, " by %s at %.1f s", who, R->t_found_s);
+            if (R->t_all_know_s > 0) fprintf(out, ", whole team knew at %.1f s", R->t_all_know_s);
+            fprintf(out, " (coverage %.1f %%)\n", coverage_pct(s, g));
+            break;
+        }
+        case SHOAL_SCN_FOLLOW: {
+            double rms, mx;
+            uint32_t lost;
+            formation(s, g, &rms, &mx, &lost);
+            fprintf(out, "  follow %-12s formation rms %.2f m, max %.2f m after %.0f s behind %s; "
+                         "leader lost %u time%s\n",
+                    G->name, rms, mx, G->mission.settle_s, G->mission.leader, lost,
+                    lost == 1 ? "" : "s");
+            break;
+        }
+        case SHOAL_SCN_RENDEZVOUS:
+            if (R->measured)
+                fprintf(out, "  rendezvous %-8s spread %.2f m at %.0f s (farthest %.2f m from the "
+                             "point)\n",
+                        G->name, R->spread_m, G->mission.time_s, R->max_dist_m);
+            else
+                fprintf(out, "  rendezvous %-8s deadline %.0f s not reached\n", G->name,
+                        G->mission.time_s);
+            break;
+        default: break;
+        }
+    }
+    shoal_scn_comms_stats cs;
+    shoal_scn_comms_get_stats(s->comms, &cs);
+    if (cs.attempts)
+        fprintf(out, "  comms: %llu broadcasts, %llu deliveries tried: %llu delivered, %llu lost, "
+                     "%llu out of range\n",
+                (unsigned long long)cs.broadcasts, (unsigned long long)cs.attempts,
+                (unsigned long long)cs.delivered, (unsigned long long)cs.lost,
+                (unsigned long long)cs.out_of_range);
+    for (size_t e = 0; e < d->nevents; e++) {
+        const scn_reconfig *R = &s->rec[e];
+        const shoal_scn_event *E = &d->events[e];
+        if (!R->applied) continue;
+        fprintf(out, "  reconfiguration of %s at %.1f s: %s %s, mass %.2f -> %.2f kg, W-B %+.2f -> "
+                     "%+.2f N; |z - z_d| max %.3f m before, %.3f m in the %.0f s after\n",
+                E->vehicle, R->t_s, E->kind == SHOAL_SCN_EVENT_DROP ? "dropped" : "swapped",
+                E->module, R->mass_before_kg, R->mass_after_kg, R->wb_before_N, R->wb_after_N,
+                R->exc_before_m, R->exc_after_m, R->window_s);
+    }
+    fprintf(out, "  output in %s/: state.csv, events.csv, summary.json\n", s->out_dir);
+}
+
+/* ---------------------------------------------------------------- plots */
+
+typedef struct track {
+    size_t n, cap;
+    double *t, *x, *y, *z, *a;
+} track;
+
+static int track_push(track *tr, double t, double x, double y, double z, double a) {
+    if (tr->n == tr->cap) {
+        size_t cap = tr->cap ? 2 * tr->cap : 256;
+        double *p[5] = {tr->t, tr->x, tr->y, tr->z, tr->a};
+        for (int k = 0; k < 5; k++) {
+            double *q = realloc(p[k], cap * sizeof *q);
+            if (!q) return -1;
+            p[k] = q;
+        }
+        tr->t = p[0];
+        tr->x = p[1];
+        tr->y = p[2];
+        tr->z = p[3];
+        tr->a = p[4];
+        tr->cap = cap;
+    }
+    tr->t[tr->n] = t;
+    tr->x[tr->n] = x;
+    tr->y[tr->n] = y;
+    tr->z[tr->n] = z;
+    tr->a[tr->n] = a;
+    tr->n++;
+    return 0;
+}
+
+static void gp_quote(FILE *f, const char *s) {
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\') fputc('\\', f);
+        if (*s == '_') fputs("\\\\", f); /* no enhanced-text subscripts in names */
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
+    const shoal_scn_def *d = s->def;
+    char dir[SHOAL_SCN_PATH_MAX + 16], path[SHOAL_SCN_PATH_MAX + 64];
+    snprintf(dir, sizeof dir, "%s/plot", s->out_dir);
+    if (mkdir(dir, 0755) && errno != EEXIST)
+        return shoal_error_set(err, SHOAL_ERR_IO, dir, 0, 0, "cannot make: %s", strerror(errno));
+    /* The tracks of the first plot_vehicles logged vehicles, from the log. */
+    snprintf(path, sizeof path, "%s/state.csv", s->out_dir);
+    FILE *f = fopen(path, "r");
+    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot read: %s", strerror(errno));
+    const size_t maxv = d->output.plot_vehicles;
+    size_t *ids = calloc(maxv, sizeof *ids);
+    track *tr = calloc(maxv, sizeof *tr);
+    shoal_status st = SHOAL_OK;
+    size_t nt = 0;
+    if (!ids || !tr) {
+        fclose(f);
+        free(ids);
+        free(tr);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    }
+    char line[1024];
+    double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY, tmax = 0;
+    while (fgets(line, sizeof line, f)) {
+        double t, x, y, z, a;
+        size_t id;
+        char *p = line, *e;
+        t = strtod(p, &e);
+        if (e == p || *e != ',') continue; /* the header */
+        id = strtoul(e + 1, &e, 10);
+        x = strtod(e + 1, &e);
+        y = strtod(e + 1, &e);
+        z = strtod(e + 1, &e);
+        for (int skip = 0; skip < 12; skip++) strtod(e + 1, &e);
+        a = strtod(e + 1, &e);
+        size_t k = 0;
+        while (k < nt && ids[k] != id) k++;
+        if (k == nt) {
+            if (nt == maxv) continue;
+            ids[nt++] = id;
+        }
+        if (track_push(&tr[k], t, x, y, z, a < 0 ? NAN : a)) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            break;
+        }
+        bx0 = fmin(bx0, x);
+        bx1 = fmax(bx1, x);
+        by0 = fmin(by0, y);
+        by1 = fmax(by1, y);
+        tmax = fmax(tmax, t);
+    }
+    fclose(f);
+    if (st || nt == 0) {
+        if (!st) st = shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0, "nothing logged to plot");
+        goto out;
+    }
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_mission_def *m = &d->groups[g].mission;
+        for (size_t i = 0; i < m->npoly; i++) {
+            bx0 = fmin(bx0, m->poly_m[i][0]);
+            bx1 = fmax(bx1, m->poly_m[i][0]);
+            by0 = fmin(by0, m->poly_m[i][1]);
+            by1 = fmax(by1, m->poly_m[i][1]);
+        }
+    }
+    {
+        const double mx = 0.08 * fmax(bx1 - bx0, 20.0), my = 0.08 * fmax(by1 - by0, 20.0);
+        bx0 -= mx;
+        bx1 += mx;
+        by0 -= my;
+        by1 += my;
+    }
+    /* Data: tracks (one index block per vehicle: east north depth altitude time). */
+    snprintf(path, sizeof path, "%s/tracks.dat", dir);
+    FILE *df = fopen(path, "w");
+    if (!df) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        goto out;
+    }
+    for (size_t k = 0; k < nt; k++) {
+        char name[SHOAL_SCN_NAME_MAX + 16];
+        shoal_scn_vehicle_name(d, ids[k], name, sizeof name);
+        fprintf(df, "# %s\n", name);
+        for (size_t j = 0; j < tr[k].n; j++)
+            fprintf(df, "%.3f %.3f %.3f %.3f %.2f\n", tr[k].y[j], tr[k].x[j], tr[k].z[j],
+                    tr[k].a[j], tr[k].t[j]);
+        fprintf(df, "\n\n");
+    }
+    fclose(df);
+    /* Seabed depth straight down from the surface (obstacles standing on it included). */
+    int have_bed = 0;
+    if (s->world) {
+        enum { NG = 160 };
+        double *qx = malloc(NG * NG * sizeof *qx), *qy = malloc(NG * NG * sizeof *qy),
+               *qz = calloc(NG * NG, sizeof *qz), *qa = malloc(NG * NG * sizeof *qa);
+        if (!qx || !qy || !qz || !qa) {
+            free(qx);
+            free(qy);
+            free(qz);
+            free(qa);
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            goto out;
+        }
+        for (int a = 0; a < NG; a++)
+            for (int b = 0; b < NG; b++) {
+                qx[a * NG + b] = bx0 + (bx1 - bx0) * (a + 0.5) / NG;
+                qy[a * NG + b] = by0 + (by1 - by0) * (b + 0.5) / NG;
+            }
+        shoal_world_altitude(s->world, NG * NG, qx, qy, qz, qa, NULL);
+        snprintf(path, sizeof path, "%s/seabed.dat", dir);
+        df = fopen(path, "w");
+        if (df) {
+            for (int a = 0; a < NG; a++) {
+                for (int b = 0; b < NG; b++) {
+                    const double v = qa[a * NG + b];
+                    if (isfinite(v)) have_bed = 1;
+                    fprintf(df, "%.3f %.3f %s\n", qy[a * NG + b], qx[a * NG + b],
+                            isfinite(v) ? (snprintf(line, sizeof line, "%.3f", v), line) : "NaN");
+                }
+                fprintf(df, "\n");
+            }
+            fclose(df);
+        }
+        free(qx);
+        free(qy);
+        free(qz);
+        free(qa);
+    }
+    /* Polygons and points. */
+    snprintf(path, sizeof path, "%s/areas.dat", dir);
+    df = fopen(path, "w");
+    size_t nareas = 0;
+    if (df) {
+        for (size_t g = 0; g < d->ngroups; g++) {
+            const shoal_scn_mission_def *m = &d->groups[g].mission;
+            if (!m->npoly) continue;
+            for (size_t i = 0; i <= m->npoly; i++)
+                fprintf(df, "%.3f %.3f\n", m->poly_m[i % m->npoly][1], m->poly_m[i % m->npoly][0]);
+            fprintf(df, "\n\n");
+            nareas++;
+        }
+        fclose(df);
+    }
+    snprintf(path, sizeof path, "%s/points.dat", dir);
+    df = fopen(path, "w");
+    size_t npts = 0;
+    if (df) {
+        for (size_t g = 0; g < d->ngroups; g++) {
+            const shoal_scn_mission_def *m = &d->groups[g].mission;
+            if (m->kind == SHOAL_SCN_SEARCH) {
+                fprintf(df, "%.3f %.3f target\n", m->target_m[1], m->target_m[0]);
+                npts++;
+            }
+            if (m->kind == SHOAL_SCN_RENDEZVOUS) {
+                fprintf(df, "%.3f %.3f rendezvous\n", m->point_m[1], m->point_m[0]);
+                npts++;
+            }
+        }
+        fclose(df);
+    }
+
+    /* tracks.png */
+    snprintf(path, sizeof path, "%s/tracks.gp", dir);
+    FILE *gp = fopen(path, "w");
+    if (!gp) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        goto out;
+    }
+    {
+        const double w = by1 - by0, h = bx1 - bx0;
+        int pw = 1200, ph = (int)(1200.0 * h / w) + 60;
+        if (ph > 1400) {
+            ph = 1400;
+            pw = (int)(1400.0 * w / h) + 200;
+        }
+        if (ph < 500) ph = 500;
+        if (pw < 700) pw = 700;
+        fprintf(gp, "# shoal run: plan view of %s (east across, north up). Redraw: gnuplot "
+                    "tracks.gp\nset terminal pngcairo size %d,%d font 'Sans,11'\n",
+                d->name, pw, ph);
+    }
+    fprintf(gp, "cd '%s'\nset output '../tracks.png'\n", dir);
+    fprintf(gp, "set title ");
+    {
+        char title[SHOAL_SCN_NAME_MAX + 80];
+        snprintf(title, sizeof title, "%s: tracks over the seabed (%.0f s)", d->name, tmax);
+        gp_quote(gp, title);
+    }
+    fprintf(gp, "\nset xlabel 'east y (m)'\nset ylabel 'north x (m)'\nset size ratio -1\n");
+    fprintf(gp, "set xrange [%.3f:%.3f]\nset yrange [%.3f:%.3f]\n", by0, by1, bx0, bx1);
+    fprintf(gp, "set key outside right top box opaque\nset grid front\n");
+    fprintf(gp, "set palette defined (0 '#d8f0ff', 1 '#6fa8dc', 2 '#1c4587', 3 '#0b1a3a')\n");
+    fprintf(gp, "set cblabel 'seabed depth (m)'\n");
+    fprintf(gp, "plot ");
+    int first = 1;
+    if (have_bed) {
+        fprintf(gp, "'seabed.dat' using 1:2:3 with image notitle");
+        first = 0;
+    }
+    if (nareas) {
+        fprintf(gp, "%s'areas.dat' using 1:2 with lines dt 2 lw 1.5 lc rgb '#444444' title 'mission areas'",
+                first ? "" : ", \\\n     ");
+        first = 0;
+    }
+    for (size_t k = 0; k < nt; k++) {
+        char name[SHOAL_SCN_NAME_MAX + 16];
+        shoal_scn_vehicle_name(d, ids[k], name, sizeof name);
+        fprintf(gp, "%s'tracks.dat' index %zu using 1:2 with lines lw 2 lt %zu title ",
+                first ? "" : ", \\\n     ", k, k + 1);
+        gp_quote(gp, name);
+        fprintf(gp, ", \\\n     'tracks.dat' index %zu every ::0::0 using 1:2 with points pt 7 ps 1.2 lt %zu notitle",
+                k, k + 1);
+        first = 0;
+    }
+    if (npts)
+        fprintf(gp, ", \\\n     'points.dat' using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#cc0000' "
+                    "title 'target / meeting point'");
+    fprintf(gp, "\n");
+    fclose(gp);
+    if (s->draw && (st = s->draw(path, err))) goto out;
+
+    /* profiles.png */
+    snprintf(path, sizeof path, "%s/profiles.gp", dir);
+    gp = fopen(path, "w");
+    if (!gp) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        goto out;
+    }
+    fprintf(gp, "# shoal run: depth and altitude of %s. Redraw: gnuplot profiles.gp\n"
+                "set terminal pngcairo size 1200,900 font 'Sans,11'\ncd '%s'\n"
+                "set output '../profiles.png'\nset multiplot layout 2,1\n"
+                "set key outside right top\nset grid\nset xrange [0:%.3f]\n",
+            d->name, dir, tmax > 0 ? tmax : 1.0);
+    fprintf(gp, "set title ");
+    {
+        char title[SHOAL_SCN_NAME_MAX + 40];
+        snprintf(title, sizeof title, "%s: depth", d->name);
+        gp_quote(gp, title);
+    }
+    fprintf(gp, "\nset ylabel 'depth z (m)'\nset yrange [*:*] reverse\nplot ");
+    for (size_t k = 0; k < nt; k++) {
+        char name[SHOAL_SCN_NAME_MAX + 16];
+        shoal_scn_vehicle_name(d, ids[k], name, sizeof name);
+        fprintf(gp, "%s'tracks.dat' index %zu using 5:3 with lines lw 1.5 lt %zu title ",
+                k ? ", \\\n     " : "", k, k + 1);
+        gp_quote(gp, name);
+    }
+    fprintf(gp, "\nset title 'altitude above the seabed'\nset ylabel 'altitude (m)'\n"
+                "set xlabel 'time (s)'\nset yrange [0:*] noreverse\n");
+    if (have_bed) {
+        fprintf(gp, "plot ");
+        for (size_t k = 0; k < nt; k++) {
+            char name[SHOAL_SCN_NAME_MAX + 16];
+            shoal_scn_vehicle_name(d, ids[k], name, sizeof name);
+            fprintf(gp, "%s'tracks.dat' index %zu using 5:4 with lines lw 1.5 lt %zu title ",
+                    k ? ", \\\n     " : "", k, k + 1);
+            gp_quote(gp, name);
+        }
+        fprintf(gp, "\n");
+    } else {
+        fprintf(gp, "set label 1 'open water: no seabed' at graph 0.5, graph 0.5 center\n"
+                    "plot 2 notitle lc rgb 'white'\n");
+    }
+    fprintf(gp, "unset multiplot\n");
+    fclose(gp);
+    if (s->draw && (st = s->draw(path, err))) goto out;
+out:
+    for (size_t k = 0; k < nt; k++) {
+        free(tr[k].t);
+        free(tr[k].x);
+        free(tr[k].y);
+        free(tr[k].z);
+        free(tr[k].a);
+    }
+    free(tr);
+    free(ids);
+    return st;
+}

@@ -1,0 +1,198 @@
+/* scn_internal.h — the run's state, shared by sim.c, behave.c, report.c and checkpoint.c.
+ *
+ * Everything a run carries from tick to tick is plain data (no pointers) in the arrays of
+ * shoal_scn_sim, so a checkpoint is those arrays' bytes plus the fleet's state columns
+ * (checkpoint.c); the plan (waypoints, lanes, polygons) is rebuilt from the scenario on resume.
+ */
+#ifndef SHOAL_SCN_INTERNAL_H
+#define SHOAL_SCN_INTERNAL_H
+
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "shoal_scenario.h"
+
+#define SCN_PI 3.14159265358979323846
+#define SCN_DEG (SCN_PI / 180.0)
+
+/* Where a vehicle stands. */
+enum { SCN_ACTIVE = 0, SCN_DONE = 1, SCN_FROZEN = 2 };
+
+/* How its mission ended (or stands at the end of the run). */
+enum {
+    SCN_RES_RUNNING = 0,     /* still going when the run ended */
+    SCN_RES_COMPLETE = 1,    /* route / survey / legs done; follow: the leader finished */
+    SCN_RES_TIMEOUT = 2,     /* the mission's timeout passed */
+    SCN_RES_ARRIVED = 3,     /* rendezvous: at the point by the deadline */
+    SCN_RES_LATE = 4,        /* rendezvous: at the point after the deadline */
+    SCN_RES_FOUND = 5,       /* search: this vehicle found the target */
+    SCN_RES_REPORTED = 6,    /* search: learnt from a teammate's broadcast */
+    SCN_RES_NOT_FOUND = 7,   /* search: its lanes done, nothing found or heard */
+    SCN_RES_LOST_LEADER = 8, /* follow: the leader was lost and not regained */
+    SCN_RES_COLLISION = 9,   /* frozen by a hull collision */
+    SCN_RES_CONTAINED = 10,  /* frozen by the fleet (non-finite state, pitch, speed) */
+    SCN_RES_IDLE = 11        /* idle mission: held its course */
+};
+const char *shoal_scn_result_name(int r);
+
+/* One waypoint of a vehicle's planned route (followed by the fleet's guidance); lane = 1 when
+ * the leg ending here is a survey or search lane (coverage counts there). */
+typedef struct scn_wp {
+    shoal_ctrl_waypoint w;
+    uint8_t lane;
+} scn_wp;
+
+/* A vehicle's run state (checkpointed as bytes). */
+typedef struct scn_vehicle {
+    uint32_t group, k;           /* group index, index in the group */
+    uint32_t wp_first, wp_count; /* its route in the plan's waypoint pool */
+    uint8_t state;               /* SCN_ACTIVE / _DONE / _FROZEN */
+    uint8_t result;              /* SCN_RES_* */
+    uint8_t collided, lost, have_leader, found, reported, frozen_reason;
+    uint32_t reported_by;        /* lane that reported the target */
+    double t_end_s;              /* when the mission ended or the vehicle was frozen, −1 */
+    double contact_m[3];         /* first hull contact, NED */
+    double z_hold_m;             /* depth of an idle / depth-less mission (the start depth) */
+    double depth_m;              /* commanded depth of its mission (rendezvous: its level) */
+    double sp[3];                /* setpoints: speed m/s, depth m, heading rad (sent, or the
+                                    fleet's guidance's) */
+    /* follow: the last message from the leader, its arrival */
+    shoal_scn_msg leader_msg;
+    double t_last_rx_s;
+    uint32_t lost_count;
+    /* rendezvous */
+    double t_arrive_s;
+    /* measures (truth) */
+    double distance_m, energy_J;
+    double last_pos[3], last_power_W;
+    uint8_t has_last;
+    double form_sum2, form_n, form_max, form_last; /* follow: error after settling, m */
+    double depth_err_max_m;      /* largest |z − z_d| after the first 60 s on a depth mission */
+    double depth_err_sum2, depth_err_n;
+    double alt_min_m;            /* lowest altitude seen (+inf: never above a seabed) */
+    uint32_t nreconfig;
+} scn_vehicle;
+
+/* One reconfiguration as it happened (checkpointed). */
+typedef struct scn_reconfig {
+    uint8_t applied, failed;
+    double t_s;
+    double mass_before_kg, mass_after_kg, wb_before_N, wb_after_N; /* mass, W − B */
+    double length_before_m, length_after_m;
+    double rg_before_m[3], rg_after_m[3];
+    double exc_before_m;         /* max |z − z_d| over the window before the event */
+    double exc_after_m;          /* max |z − z_d| over the window after it */
+    double window_s;
+} scn_reconfig;
+
+/* A group's run state: the measures of its mission (checkpointed; the coverage grid too). */
+typedef struct scn_group_rt {
+    /* coverage (survey, search) */
+    double cell_m, gx0, gy0;     /* grid cell and origin */
+    uint32_t gnx, gny;
+    uint64_t cells_inside, cells_covered;
+    uint32_t nlanes;
+    /* rendezvous, at the deadline */
+    uint8_t measured;
+    double spread_m, max_dist_m, t_measured_s;
+    /* search */
+    uint8_t found;
+    uint32_t found_by;
+    double t_found_s, t_all_know_s;
+    uint32_t first_lane;
+} scn_group_rt;
+
+/* The run. */
+typedef struct shoal_scn_sim {
+    const shoal_scn_def *def;
+    shoal_fleet *fleet;
+    shoal_world *world;          /* NULL: open water */
+    shoal_scn_comms *comms;
+    size_t n;
+    uint64_t step, tick;         /* dt steps and ticks done */
+    double tick_dt;              /* s */
+    /* plan */
+    scn_wp *wp;                  /* pool */
+    size_t nwp;
+    uint8_t **grid;              /* per group: coverage cells (1 covered), NULL if none */
+    uint8_t **inside;            /* per group: 1 where the cell centre is inside the polygon */
+    /* state */
+    scn_vehicle *veh;            /* n */
+    scn_group_rt *grt;           /* ngroups */
+    scn_reconfig *rec;           /* nevents */
+    size_t next_event;
+    uint64_t next_log_step;
+    uint64_t log_every_steps;    /* 0: no log */
+    size_t log_stride;           /* log lanes 0, s, 2s, … */
+    uint64_t nevents_logged;
+    /* sensing buffers (n each) */
+    double *alt, *hit_c[3], *cur[3];
+    double *thrust;              /* propeller thrust at the last measure, N */
+    unsigned char *hit;
+    double *hull_nose, *hull_tail, *hull_r, *hull_finx, *hull_fint;
+    int hull_stations;
+    /* output */
+    FILE *state_log, *events_log;
+    long state_log_bytes, events_log_bytes; /* resuming: the logs' lengths at the checkpoint */
+    char out_dir[SHOAL_SCN_PATH_MAX];
+    double wall_s;               /* wall time of this and earlier (resumed) parts */
+    double resumed_at_s;         /* −1: not resumed */
+    int interrupted;
+    size_t max_vehicles;
+    double duration_s;
+    void *dds;                   /* shoal_dds state when output.dds (dds_out.c) */
+    shoal_status (*draw)(const char *script, shoal_error *err); /* opts.draw */
+} shoal_scn_sim;
+
+/* Copy src into dst (n bytes), cut to fit, always terminated. */
+static inline void shoal_scn_copy(char *dst, size_t n, const char *src) {
+    size_t l = strlen(src);
+    if (l >= n) l = n - 1;
+    memcpy(dst, src, l);
+    dst[l] = '\0';
+}
+
+/* plan.c */
+uint64_t shoal_scn_splitmix64(uint64_t *s);
+double shoal_scn_uniform(uint64_t *s);
+void shoal_scn_place(const shoal_scn_group *g, double (*pos)[3]);
+
+/* sim.c */
+void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* behave.c: one tick of every vehicle's behaviour at time t (sensing done). */
+void shoal_scn_behave(shoal_scn_sim *s, double t);
+/* The comms handler: a message reaches a receiver. */
+void shoal_scn_receive(void *user, uint32_t receiver, const shoal_scn_msg *m, double t_arrive);
+/* End a vehicle's mission: result, park it (no longer stepped). */
+void shoal_scn_finish(shoal_scn_sim *s, size_t lane, int result, double t);
+
+/* report.c */
+shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err);
+void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out);
+shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err);
+
+/* dds_out.c: states and events over DDS (output.dds) */
+shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err);
+void shoal_scn_dds_tick(shoal_scn_sim *s, double t);
+void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const char *text);
+void shoal_scn_dds_close(shoal_scn_sim *s);
+
+/* checkpoint.c */
+shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err);
+/* Read the header (scenario path, overrides) of DIR/checkpoint.bin. */
+shoal_status shoal_scn_checkpoint_peek(const char *dir, char *scenario, size_t n,
+                                       uint64_t *source_hash, double *duration_s,
+                                       uint64_t *max_vehicles, shoal_error *err);
+/* Restore the state of a freshly built sim from DIR/checkpoint.bin. */
+shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err);
+/* Replay reconfiguration event i on its lane (sim.c; used by resume too). */
+shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t i, double t, int log,
+                                   shoal_error *err);
+
+#endif

@@ -1,0 +1,1065 @@
+/* sim.c — one scenario run: the fleet of fleet/shoal_fleet.h stepping every vehicle, the world
+ * sensed every tick, the acoustic channel, the behaviours, scheduled reconfigurations, the
+ * measures, the logs and checkpoints (the tick is described in shoal_scenario.h).
+ *
+ * Time is counted in dt steps (an integer), t = step·dt, so ticks, logs and checkpoints fall on
+ * the same steps in a run and in its resumption. The fleet does guidance → control → actuators
+ * → RK4 inside shoal_fleet_step; this file only writes its hooks (altitude, current), its
+ * setpoints (shoal_fleet_command), and freezes or reconfigures lanes between steps.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "scn_internal.h"
+
+static const char *const result_names[] = {
+    "running",  "complete",  "timeout",     "arrived",   "late",      "found_target",
+    "reported", "not_found", "lost_leader", "collision", "contained", "idle"};
+
+const char *shoal_scn_result_name(int r) {
+    return (r >= 0 && r <= SCN_RES_IDLE) ? result_names[r] : "?";
+}
+
+void shoal_scn_run_opts_default(shoal_scn_run_opts *o) {
+    memset(o, 0, sizeof *o);
+    o->plots = -1;
+    o->progress_every_s = 0.5;
+}
+
+static double wall_now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---------------------------------------------------------------- events log */
+
+void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const char *fmt, ...) {
+    if (!s->events_log) return;
+    char name[SHOAL_SCN_NAME_MAX + 16], detail[600];
+    if (lane < s->n)
+        shoal_scn_vehicle_name(s->def, lane, name, sizeof name);
+    else
+        snprintf(name, sizeof name, "-");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(detail, sizeof detail, fmt, ap);
+    va_end(ap);
+    for (char *p = detail; *p; p++)
+        if (*p == '"') *p = '\'';
+    fprintf(s->events_log, "%.2f,%ld,%s,%s,\"%s\"\n", (double)s->step * s->def->dt_s,
+            lane < s->n ? (long)lane : -1L, name, kind, detail);
+    fflush(s->events_log);
+    s->nevents_logged++;
+    if (s->dds) shoal_scn_dds_event(s, lane, kind, detail);
+}
+
+/* ---------------------------------------------------------------- build */
+
+/* The hull a lane's collisions are tested with (shoal_world_hull), from its assembled model. */
+static void hull_of(shoal_scn_sim *s, size_t i) {
+    const shoal_fleet_vehicle *fv = shoal_fleet_lane_vehicle(s->fleet, i);
+    const shoal_vehicle_def *d = shoal_fleet_lane_def(s->fleet, i);
+    const shoal_vehicle *v = &fv->v;
+    s->hull_nose[i] = v->cb_station_m;                 /* body x = s_B − s, nose tip s = 0 */
+    s->hull_tail[i] = v->cb_station_m - v->length_m;
+    s->hull_r[i] = 0.5 * v->diameter_m;
+    s->hull_finx[i] = v->x_fin_m;
+    s->hull_fint[i] = 0.0;
+    for (size_t k = 0; k < d->nmod; k++)
+        if (d->mods[k].has_fins) s->hull_fint[i] = d->mods[k].fins.a_fin_m;
+}
+
+/* Route of vehicle k of a survey or search group: its block of lanes, boustrophedon, starting
+ * with the block end whose lane end is nearest its start. */
+static shoal_status plan_lanes(shoal_scn_sim *s, size_t g, const double (*start)[3],
+                               shoal_error *err) {
+    const shoal_scn_def *d = s->def;
+    const shoal_scn_group *G = &d->groups[g];
+    const shoal_scn_mission_def *m = &G->mission;
+    const size_t first = shoal_scn_group_first(d, g);
+    double spacing = m->lane_spacing_m > 0 ? m->lane_spacing_m : m->swath_m * (1.0 - m->overlap);
+    enum { CAP = 4096 };
+    double(*ends)[4] = malloc(CAP * sizeof *ends);
+    double *len = malloc(CAP * sizeof *len);
+    size_t *blk = malloc((G->count + 1) * sizeof *blk);
+    size_t *order = malloc(G->count * sizeof *order);
+    shoal_status st = SHOAL_OK;
+    if (!ends || !len || !blk || !order) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto out;
+    }
+    const size_t nl = shoal_scn_lanes(m->npoly, (const double(*)[2])m->poly_m, m->lane_heading_rad,
+                                      spacing, m->swath_m, m->run_in_m, G->count, ends, CAP);
+    if (nl < G->count) {
+        st = shoal_error_set(err, SHOAL_ERR_RANGE, d->source, m->line, m->column,
+                             "group '%s': the polygon gives %zu lanes for %u vehicles (at most %d "
+                             "lanes; check polygon_m and swath_m)",
+                             G->name, nl, G->count, CAP);
+        goto out;
+    }
+    for (size_t k = 0; k < nl; k++) len[k] = hypot(ends[k][2] - ends[k][0], ends[k][3] - ends[k][1]);
+    shoal_scn_split_lanes(nl, len, G->count, blk);
+    s->grt[g].nlanes = (uint32_t)nl;
+    /* Vehicles in order of their start across the lanes, so blocks and vehicles do not cross. */
+    const double ch = cos(m->lane_heading_rad), sh = sin(m->lane_heading_rad);
+    for (size_t k = 0; k < G->count; k++) order[k] = k;
+    for (size_t a = 1; a < G->count; a++) {
+        const size_t o = order[a];
+        const double ca = -start[o][0] * sh + start[o][1] * ch;
+        size_t b = a;
+        while (b > 0 && -start[order[b - 1]][0] * sh + start[order[b - 1]][1] * ch > ca) {
+            order[b] = order[b - 1];
+            b--;
+        }
+        order[b] = o;
+    }
+    const int alt = m->altitude_m > 0;
+    for (size_t j = 0; j < G->count; j++) {
+        const size_t k = order[j];
+        scn_vehicle *V = &s->veh[first + k];
+        const size_t b0 = blk[j], b1 = blk[j + 1];
+        const size_t nlanes = b1 - b0;
+        if (2 * nlanes > SHOAL_CTRL_MAX_WAYPOINTS) {
+            st = shoal_error_set(err, SHOAL_ERR_RANGE, d->source, m->line, m->column,
+                                 "group '%s': vehicle %zu gets %zu lanes (at most %d: add "
+                                 "vehicles or widen the swath)",
+                                 G->name, k, nlanes, SHOAL_CTRL_MAX_WAYPOINTS / 2);
+            goto out;
+        }
+        const double *p = start[k];
+        /* Nearest of the four candidate starts: block end lane, either end. */
+        double best = INFINITY;
+        int from_last = 0, reverse = 0;
+        for (int e = 0; e < 2; e++) {
+            const double *L = ends[e ? b1 - 1 : b0];
+            for (int r = 0; r < 2; r++) {
+                const double dd = hypot(L[2 * r] - p[0], L[2 * r + 1] - p[1]);
+                if (dd < best) {
+                    best = dd;
+                    from_last = e;
+                    reverse = r;
+                }
+            }
+        }
+        V->wp_first = (uint32_t)s->nwp;
+        for (size_t q = 0; q < nlanes; q++) {
+            const size_t li = from_last ? b1 - 1 - q : b0 + q;
+            const int rev = (int)((reverse + q) & 1u);
+            for (int e = 0; e < 2; e++) {
+                scn_wp *w = &s->wp[s->nwp++];
+                const int end = rev ? 1 - e : e;
+                w->w.x_m = ends[li][2 * end];
+                w->w.y_m = ends[li][2 * end + 1];
+                w->w.altitude = alt;
+                w->w.z_m = alt ? m->altitude_m : V->depth_m;
+                w->w.u_m_s = 0.0;
+                w->lane = (uint8_t)(e == 1);
+            }
+        }
+        V->wp_count = (uint32_t)(2 * nlanes);
+    }
+    (void)ch;
+out:
+    free(ends);
+    free(len);
+    free(blk);
+    free(order);
+    return st;
+}
+
+/* Coverage cells over the polygon's bounding box: a cell of at most swath/10 (and 2 m), grown
+ * if the grid would pass 4 million cells. */
+static shoal_status plan_grid(shoal_scn_sim *s, size_t g, shoal_error *err) {
+    const shoal_scn_mission_def *m = &s->def->groups[g].mission;
+    scn_group_rt *R = &s->grt[g];
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t i = 0; i < m->npoly; i++) {
+        x0 = fmin(x0, m->poly_m[i][0]);
+        x1 = fmax(x1, m->poly_m[i][0]);
+        y0 = fmin(y0, m->poly_m[i][1]);
+        y1 = fmax(y1, m->poly_m[i][1]);
+    }
+    double cell = fmin(2.0, m->swath_m / 10.0);
+    const double area = (x1 - x0) * (y1 - y0);
+    if (area / (cell * cell) > 4e6) cell = sqrt(area / 4e6);
+    R->cell_m = cell;
+    R->gx0 = x0;
+    R->gy0 = y0;
+    R->gnx = (uint32_t)ceil((x1 - x0) / cell);
+    R->gny = (uint32_t)ceil((y1 - y0) / cell);
+    if (R->gnx < 1) R->gnx = 1;
+    if (R->gny < 1) R->gny = 1;
+    const size_t nc = (size_t)R->gnx * R->gny;
+    s->grid[g] = calloc(nc, 1);
+    s->inside[g] = calloc(nc, 1);
+    if (!s->grid[g] || !s->inside[g])
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    R->cells_inside = 0;
+    for (uint32_t a = 0; a < R->gnx; a++)
+        for (uint32_t b = 0; b < R->gny; b++) {
+            const double cx = x0 + ((double)a + 0.5) * cell, cy = y0 + ((double)b + 0.5) * cell;
+            const int in = shoal_scn_point_in_polygon(m->npoly, (const double(*)[2])m->poly_m, cx, cy);
+            s->inside[g][(size_t)a * R->gny + b] = (uint8_t)in;
+            R->cells_inside += (uint64_t)in;
+        }
+    return SHOAL_OK;
+}
+
+static shoal_status plan(shoal_scn_sim *s, double (*start)[3], shoal_error *err) {
+    const shoal_scn_def *d = s->def;
+    shoal_status st;
+    /* Waypoint pool: routes, and up to 32 lanes' worth per survey vehicle. */
+    size_t cap = 0;
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        if (G->mission.kind == SHOAL_SCN_WAYPOINTS) cap += (size_t)G->count * G->mission.nwp;
+        if (G->mission.kind == SHOAL_SCN_SURVEY || G->mission.kind == SHOAL_SCN_SEARCH)
+            cap += (size_t)G->count * SHOAL_CTRL_MAX_WAYPOINTS;
+    }
+    s->wp = calloc(cap ? cap : 1, sizeof *s->wp);
+    if (!s->wp) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const shoal_scn_mission_def *m = &G->mission;
+        const size_t first = shoal_scn_group_first(d, g);
+        for (size_t k = 0; k < G->count; k++) {
+            scn_vehicle *V = &s->veh[first + k];
+            V->z_hold_m = start[first + k][2];
+            V->depth_m = m->depth_m >= 0 ? m->depth_m : V->z_hold_m;
+            if (m->kind == SHOAL_SCN_RENDEZVOUS) V->depth_m += (double)k * m->depth_step_m;
+        }
+        if (m->kind == SHOAL_SCN_WAYPOINTS) {
+            const int alt = m->altitude_m > 0;
+            for (size_t k = 0; k < G->count; k++) {
+                scn_vehicle *V = &s->veh[first + k];
+                V->wp_first = (uint32_t)s->nwp;
+                V->wp_count = (uint32_t)m->nwp;
+                for (size_t q = 0; q < m->nwp; q++) {
+                    scn_wp *w = &s->wp[s->nwp++];
+                    w->w.x_m = m->wp_m[q][0];
+                    w->w.y_m = m->wp_m[q][1];
+                    w->w.altitude = alt;
+                    w->w.z_m = !isnan(m->wp_m[q][2]) ? m->wp_m[q][2]
+                                                      : (alt ? m->altitude_m : V->depth_m);
+                    w->lane = 0;
+                }
+            }
+        }
+        if (m->kind == SHOAL_SCN_SURVEY || m->kind == SHOAL_SCN_SEARCH) {
+            if ((st = plan_lanes(s, g, (const double(*)[3])(start + first), err))) return st;
+            if ((st = plan_grid(s, g, err))) return st;
+        }
+    }
+    return SHOAL_OK;
+}
+
+static void sim_destroy(shoal_scn_sim *s);
+
+/* The route of vehicle V as vehicle/control's mission (the fleet's guidance follows it). */
+static void route_mission(const shoal_scn_sim *s, const scn_vehicle *V, shoal_ctrl_mission *m) {
+    const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
+    shoal_ctrl_mission_default(m);
+    m->n = V->wp_count;
+    for (uint32_t q = 0; q < V->wp_count; q++) m->wp[q] = s->wp[V->wp_first + q].w;
+    m->speed_m_s = md->speed_m_s;
+    m->lookahead_m = md->lookahead_m;
+    m->accept_m = md->accept_m;
+    m->timeout_s = 0.0; /* the scenario's own timeout applies (behave.c) */
+    m->diverge_m = 0.0; /* containment is the fleet's */
+}
+
+/* One fleet entry per group, or per vehicle when the vehicles of a group follow routes of
+ * their own (survey and search lanes) or one route from placements the fleet's grid rule cannot
+ * express (the guidance starts where the fleet puts the vehicle). */
+static int entry_per_vehicle(const shoal_scn_group *G) {
+    const shoal_scn_mission_kind k = G->mission.kind;
+    return G->ndefs > 1 || k == SHOAL_SCN_SURVEY || k == SHOAL_SCN_SEARCH ||
+           (k == SHOAL_SCN_WAYPOINTS && G->count > 1 && G->placement.kind != SHOAL_SCN_PLACE_GRID);
+}
+
+static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts *o,
+                               shoal_scn_sim **out, shoal_error *err) {
+    *out = NULL;
+    shoal_status st = SHOAL_OK;
+    shoal_scn_sim *s = calloc(1, sizeof *s);
+    double(*start)[3] = NULL;
+    shoal_fleet_entry *e = NULL;
+    shoal_fleet_def fd;
+    shoal_fleet_def_default(&fd);
+    if (!s) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    s->def = d;
+    s->n = d->nvehicles;
+    s->tick_dt = (double)d->tick_steps * d->dt_s;
+    s->resumed_at_s = -1.0;
+    s->duration_s = o->duration_s > 0 ? o->duration_s : d->duration_s;
+    s->max_vehicles = o->max_vehicles;
+    const size_t n = s->n;
+
+    /* Arrays. */
+    s->veh = calloc(n, sizeof *s->veh);
+    s->grt = calloc(d->ngroups, sizeof *s->grt);
+    s->rec = calloc(d->nevents ? d->nevents : 1, sizeof *s->rec);
+    s->grid = calloc(d->ngroups, sizeof *s->grid);
+    s->inside = calloc(d->ngroups, sizeof *s->inside);
+    s->alt = malloc(n * sizeof *s->alt);
+    s->thrust = calloc(n, sizeof *s->thrust);
+    s->hit = malloc(n);
+    for (int k = 0; k < 3; k++) {
+        s->hit_c[k] = malloc(n * sizeof(double));
+        s->cur[k] = calloc(n, sizeof(double));
+    }
+    s->hull_nose = malloc(n * sizeof(double));
+    s->hull_tail = malloc(n * sizeof(double));
+    s->hull_r = malloc(n * sizeof(double));
+    s->hull_finx = malloc(n * sizeof(double));
+    s->hull_fint = malloc(n * sizeof(double));
+    start = malloc(n * sizeof *start);
+    e = calloc(1, sizeof *e);
+    if (!s->veh || !s->grt || !s->rec || !s->grid || !s->inside || !s->alt || !s->thrust ||
+        !s->hit || !s->hit_c[0] || !s->hit_c[1] || !s->hit_c[2] || !s->cur[0] || !s->cur[1] ||
+        !s->cur[2] || !s->hull_nose || !s->hull_tail || !s->hull_r || !s->hull_finx ||
+        !s->hull_fint || !start || !e) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory (%zu vehicles)", n);
+        goto fail;
+    }
+
+    /* Start positions and vehicle records, then the plan (routes, lanes, coverage grids). */
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const size_t first = shoal_scn_group_first(d, g);
+        shoal_scn_place(&d->groups[g], start + first);
+        for (size_t k = 0; k < d->groups[g].count; k++) {
+            scn_vehicle *V = &s->veh[first + k];
+            V->group = (uint32_t)g;
+            V->k = (uint32_t)k;
+            V->t_end_s = -1.0;
+            V->t_arrive_s = -1.0;
+            V->t_last_rx_s = -1.0;
+            V->alt_min_m = INFINITY;
+            for (int c = 0; c < 3; c++) V->contact_m[c] = NAN;
+            memcpy(V->last_pos, start[first + k], sizeof V->last_pos);
+            V->sp[0] = d->groups[g].speed_m_s;
+            V->sp[1] = start[first + k][2];
+            V->sp[2] = d->groups[g].heading_rad;
+        }
+    }
+    if ((st = plan(s, start, err))) goto fail;
+
+    /* The fleet. */
+    shoal_scn_copy(fd.name, sizeof fd.name, d->name);
+    shoal_scn_copy(fd.source, sizeof fd.source, d->source);
+    fd.dt_s = d->dt_s;
+    fd.control_every = d->control_every;
+    fd.threads = o->threads ? o->threads : d->threads;
+    fd.block = n < 512 ? 8 : 64;
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const shoal_scn_mission_def *m = &G->mission;
+        const size_t first = shoal_scn_group_first(d, g);
+        const int per = entry_per_vehicle(G);
+        for (size_t k = 0; k < (per ? G->count : 1); k++) {
+            const scn_vehicle *V = &s->veh[first + k];
+            memset(e, 0, sizeof *e);
+            e->vehicle = shoal_scn_member(G, k)->def;
+            shoal_fleet_entry_default(e);
+            e->count = per ? 1 : G->count;
+            memcpy(e->start.origin_m, start[first + k], sizeof e->start.origin_m);
+            if (!per && G->placement.kind == SHOAL_SCN_PLACE_GRID) {
+                memcpy(e->start.origin_m, G->placement.origin_m, sizeof e->start.origin_m);
+                e->start.spacing_m[0] = G->placement.spacing_m[1]; /* between columns, east */
+                e->start.spacing_m[1] = G->placement.spacing_m[0]; /* between rows, north */
+                e->start.columns = G->placement.columns;
+            }
+            e->start.heading_rad = G->heading_rad;
+            e->start.speed_m_s = G->speed_m_s;
+            e->control = G->control;
+            memset(&e->mission, 0, sizeof e->mission);
+            if (m->kind == SHOAL_SCN_WAYPOINTS || m->kind == SHOAL_SCN_SURVEY ||
+                m->kind == SHOAL_SCN_SEARCH) {
+                e->mission.kind = SHOAL_FLEET_WAYPOINTS;
+                route_mission(s, V, &e->mission.waypoints);
+                e->mission.relative = m->kind == SHOAL_SCN_WAYPOINTS && m->relative;
+            } else if (m->kind == SHOAL_SCN_LEGS) {
+                /* Leg k holds from the sum of the durations before it. */
+                shoal_ctrl_schedule *sc = &e->mission.schedule;
+                double t0 = 0.0;
+                sc->n = m->nlegs;
+                for (size_t q = 0; q < m->nlegs; q++) {
+                    sc->t_s[q] = t0;
+                    sc->sp[q].u_m_s = m->leg_m[q][1];
+                    sc->sp[q].z_m = m->leg_m[q][2] >= 0 ? m->leg_m[q][2] : start[first][2];
+                    sc->sp[q].psi_rad = m->leg_m[q][3];
+                    t0 += m->leg_m[q][0];
+                }
+            } else {
+                /* Behaviours that steer every tick: an empty schedule holds the start
+                 * setpoints until the first command. */
+                e->mission.kind = SHOAL_FLEET_SCHEDULE;
+                e->mission.schedule.n = 0;
+            }
+            st = shoal_fleet_def_add(&fd, e, err);
+            if (st) goto fail;
+        }
+    }
+    if ((st = shoal_fleet_create(&fd, &s->fleet, err))) {
+        char buf[700];
+        shoal_error_format(err, buf, sizeof buf);
+        shoal_error_set(err, st, d->source, 0, 0, "building the fleet: %s", buf);
+        goto fail;
+    }
+    /* Placements the fleet's rule does not give: moved there before anything ran (their
+     * guidance, if any, was started there: per-vehicle entries). */
+    for (size_t i = 0; i < n; i++) {
+        double x[SHOAL_NSTATE];
+        shoal_actuators act;
+        shoal_fleet_get_lane(s->fleet, i, x, &act);
+        if (x[0] != start[i][0] || x[1] != start[i][1] || x[2] != start[i][2]) {
+            x[0] = start[i][0];
+            x[1] = start[i][1];
+            x[2] = start[i][2];
+            shoal_fleet_set_lane(s->fleet, i, x, &act);
+        }
+    }
+    for (size_t i = 0; i < n; i++) hull_of(s, i);
+
+    /* The world. */
+    if (d->has_world) {
+        if ((st = shoal_world_create(d->world, &s->world, err))) goto fail;
+        shoal_world_info info;
+        shoal_world_get_info(s->world, &info);
+        /* Hull stations about one per voxel along the longest vehicle. */
+        double lmax = 0;
+        for (size_t i = 0; i < n; i++) lmax = fmax(lmax, s->hull_nose[i] - s->hull_tail[i]);
+        s->hull_stations = (int)ceil(lmax / info.resolution_m) + 1;
+        if (s->hull_stations < 2) s->hull_stations = 2;
+    }
+
+    /* Comms: who listens to whom. */
+    if ((st = shoal_scn_comms_create(&d->comms, n, &s->comms, err))) goto fail;
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const size_t first = shoal_scn_group_first(d, g);
+        if (G->mission.kind == SHOAL_SCN_FOLLOW) {
+            const long leader = shoal_scn_find_vehicle(d, G->mission.leader);
+            for (size_t k = 0; k < G->count; k++)
+                if ((st = shoal_scn_comms_subscribe(s->comms, (uint32_t)(first + k),
+                                                    (uint32_t)leader, err)))
+                    goto fail;
+        }
+        if (G->mission.kind == SHOAL_SCN_SEARCH)
+            for (size_t k = 0; k < G->count; k++)
+                for (size_t j = 0; j < G->count; j++)
+                    if (j != k && (st = shoal_scn_comms_subscribe(s->comms, (uint32_t)(first + k),
+                                                                  (uint32_t)(first + j), err)))
+                        goto fail;
+    }
+
+    /* Logs. */
+    if (d->output.log_rate_hz > 0) {
+        double k = 1.0 / (d->output.log_rate_hz * d->dt_s);
+        s->log_every_steps = (uint64_t)floor(k + 0.5);
+        if (s->log_every_steps < 1) s->log_every_steps = 1;
+    }
+    s->log_stride = 1;
+    if (d->output.log_vehicles == 0)
+        s->log_every_steps = 0;
+    else if (n > d->output.log_vehicles)
+        s->log_stride = (n + d->output.log_vehicles - 1) / d->output.log_vehicles;
+    free(start);
+    free(e);
+    shoal_fleet_def_free(&fd);
+    *out = s;
+    return SHOAL_OK;
+fail:
+    free(start);
+    free(e);
+    shoal_fleet_def_free(&fd);
+    sim_destroy(s);
+    return st;
+}
+
+static void sim_destroy(shoal_scn_sim *s) {
+    if (!s) return;
+    shoal_fleet_destroy(s->fleet);
+    shoal_world_destroy(s->world);
+    shoal_scn_comms_destroy(s->comms);
+    if (s->grid)
+        for (size_t g = 0; g < s->def->ngroups; g++) free(s->grid[g]);
+    if (s->inside)
+        for (size_t g = 0; g < s->def->ngroups; g++) free(s->inside[g]);
+    free(s->grid);
+    free(s->inside);
+    free(s->wp);
+    free(s->veh);
+    free(s->grt);
+    free(s->rec);
+    free(s->alt);
+    free(s->thrust);
+    free(s->hit);
+    for (int k = 0; k < 3; k++) {
+        free(s->hit_c[k]);
+        free(s->cur[k]);
+    }
+    free(s->hull_nose);
+    free(s->hull_tail);
+    free(s->hull_r);
+    free(s->hull_finx);
+    free(s->hull_fint);
+    if (s->state_log) fclose(s->state_log);
+    if (s->events_log) fclose(s->events_log);
+    free(s);
+}
+
+/* ---------------------------------------------------------------- sensing */
+
+static void sense(shoal_scn_sim *s, double t) {
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    const size_t n = s->n;
+    double *alt_hook = shoal_fleet_altitude(s->fleet);
+    if (s->world) {
+        shoal_world_altitude(s->world, n, v.pos[0], v.pos[1], v.pos[2], s->alt, NULL);
+        for (size_t i = 0; i < n; i++) alt_hook[i] = s->alt[i];
+        const shoal_world_hull hull = {s->hull_nose, s->hull_tail, s->hull_r, s->hull_finx,
+                                       s->hull_fint, s->hull_stations};
+        shoal_world_collide(s->world, &hull, n, v.pos[0], v.pos[1], v.pos[2], v.quat[0],
+                            v.quat[1], v.quat[2], v.quat[3], s->hit, s->hit_c[0], s->hit_c[1],
+                            s->hit_c[2]);
+        for (size_t i = 0; i < n; i++) {
+            scn_vehicle *V = &s->veh[i];
+            if (!s->hit[i] || V->state != SCN_ACTIVE || v.status[i] == SHOAL_FLEET_FROZEN) continue;
+            shoal_fleet_freeze(s->fleet, i);
+            V->state = SCN_FROZEN;
+            V->collided = 1;
+            V->result = SCN_RES_COLLISION;
+            V->t_end_s = t;
+            for (int c = 0; c < 3; c++) V->contact_m[c] = s->hit_c[c][i];
+            shoal_scn_event_log(s, i, "collision",
+                                "hull contact at x %.2f y %.2f z %.2f m; frozen", V->contact_m[0],
+                                V->contact_m[1], V->contact_m[2]);
+        }
+    } else {
+        for (size_t i = 0; i < n; i++) s->alt[i] = INFINITY;
+    }
+    /* Lanes the fleet froze (containment) behind our back. */
+    for (size_t i = 0; i < n; i++) {
+        scn_vehicle *V = &s->veh[i];
+        if (V->state == SCN_ACTIVE && v.status[i] == SHOAL_FLEET_FROZEN) {
+            V->state = SCN_FROZEN;
+            V->result = SCN_RES_CONTAINED;
+            V->frozen_reason = v.reason[i];
+            V->t_end_s = t;
+            shoal_scn_event_log(s, i, "frozen", "%s at %.2f s", shoal_fleet_reason_name(v.reason[i]),
+                                v.t_frozen[i]);
+        }
+    }
+    /* The current, rotated into each body frame: ν_c = Rᵀ(q) v_c (MODEL.md §9). */
+    if (s->def->current) {
+        shoal_world_current_at(s->def->current, n, v.pos[0], v.pos[1], v.pos[2], s->cur[0],
+                               s->cur[1], s->cur[2]);
+        double *hu = shoal_fleet_current_body(s->fleet, 0), *hv = shoal_fleet_current_body(s->fleet, 1),
+               *hw = shoal_fleet_current_body(s->fleet, 2);
+        for (size_t i = 0; i < n; i++) {
+            const double w = v.quat[0][i], x = v.quat[1][i], y = v.quat[2][i], z = v.quat[3][i];
+            /* R (body → NED) of the unit quaternion (w, x, y, z), applied transposed. */
+            const double R00 = 1 - 2 * (y * y + z * z), R01 = 2 * (x * y - w * z),
+                         R02 = 2 * (x * z + w * y);
+            const double R10 = 2 * (x * y + w * z), R11 = 1 - 2 * (x * x + z * z),
+                         R12 = 2 * (y * z - w * x);
+            const double R20 = 2 * (x * z - w * y), R21 = 2 * (y * z + w * x),
+                         R22 = 1 - 2 * (x * x + y * y);
+            const double a = s->cur[0][i], b = s->cur[1][i], c = s->cur[2][i];
+            hu[i] = R00 * a + R10 * b + R20 * c;
+            hv[i] = R01 * a + R11 * b + R21 * c;
+            hw[i] = R02 * a + R12 * b + R22 * c;
+        }
+    }
+}
+
+/* ---------------------------------------------------------------- measures */
+
+static void stamp(shoal_scn_sim *s, size_t g, double x, double y, double r) {
+    const scn_group_rt *R = &s->grt[g];
+    uint8_t *grid = s->grid[g];
+    if (!grid) return;
+    const double c = R->cell_m;
+    long a0 = (long)floor((x - r - R->gx0) / c), a1 = (long)floor((x + r - R->gx0) / c);
+    long b0 = (long)floor((y - r - R->gy0) / c), b1 = (long)floor((y + r - R->gy0) / c);
+    if (a0 < 0) a0 = 0;
+    if (b0 < 0) b0 = 0;
+    if (a1 >= (long)R->gnx) a1 = (long)R->gnx - 1;
+    if (b1 >= (long)R->gny) b1 = (long)R->gny - 1;
+    const double r2 = r * r;
+    for (long a = a0; a <= a1; a++) {
+        const double dx = R->gx0 + ((double)a + 0.5) * c - x;
+        for (long b = b0; b <= b1; b++) {
+            const double dy = R->gy0 + ((double)b + 0.5) * c - y;
+            if (dx * dx + dy * dy <= r2) grid[(size_t)a * R->gny + (size_t)b] = 1;
+        }
+    }
+}
+
+/* On a lane of its route: the leg the fleet's guidance steers along ends at a lane waypoint. */
+static int on_lane(const shoal_scn_sim *s, const shoal_fleet_view *v, size_t i) {
+    const scn_vehicle *V = &s->veh[i];
+    const size_t leg = v->guid[i].leg;
+    return V->state == SCN_ACTIVE && V->wp_count && leg < V->wp_count &&
+           s->wp[V->wp_first + leg].lane;
+}
+
+/* The spread of a rendezvous group (largest horizontal distance between two of its vehicles)
+ * and its farthest vehicle from the point, at the first tick at or after the deadline; or, with
+ * at_end, when the run ends before the deadline with every vehicle of the group parked or
+ * frozen (their positions can no longer change, so they are the positions at the deadline). */
+static void rendezvous_measure(shoal_scn_sim *s, size_t g, double t, const shoal_fleet_view *v,
+                               int at_end) {
+    const shoal_scn_group *G = &s->def->groups[g];
+    scn_group_rt *R = &s->grt[g];
+    const size_t first = shoal_scn_group_first(s->def, g);
+    if (R->measured) return;
+    if (at_end) {
+        for (size_t a = first; a < first + G->count; a++)
+            if (s->veh[a].state == SCN_ACTIVE) return;
+    } else if (t < G->mission.time_s) {
+        return;
+    }
+    double spread = 0, far = 0;
+    for (size_t a = first; a < first + G->count; a++) {
+        far = fmax(far, hypot(v->pos[0][a] - G->mission.point_m[0],
+                              v->pos[1][a] - G->mission.point_m[1]));
+        for (size_t b = a + 1; b < first + G->count; b++)
+            spread = fmax(spread, hypot(v->pos[0][a] - v->pos[0][b], v->pos[1][a] - v->pos[1][b]));
+    }
+    R->measured = 1;
+    R->spread_m = spread;
+    R->max_dist_m = far;
+    R->t_measured_s = t;
+    shoal_scn_event_log(s, (size_t)-1, "rendezvous_deadline",
+                        "group %s%s: spread %.2f m, farthest %.2f m from the point", G->name,
+                        at_end ? " (all parked before the deadline)" : "", spread, far);
+}
+
+static void measure(shoal_scn_sim *s, double t) {
+    const shoal_scn_def *d = s->def;
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    const double *hu = shoal_fleet_current_body(s->fleet, 0);
+    for (size_t i = 0; i < s->n; i++) {
+        scn_vehicle *V = &s->veh[i];
+        const shoal_scn_group *G = &d->groups[V->group];
+        const double p[3] = {v.pos[0][i], v.pos[1][i], v.pos[2][i]};
+        if (V->has_last) {
+            const double dx = p[0] - V->last_pos[0], dy = p[1] - V->last_pos[1],
+                         dz = p[2] - V->last_pos[2];
+            V->distance_m += sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        /* Power T·u_r of the propellers (u_r surge through the water), trapezoid in time. */
+        double P = 0.0;
+        if (V->state == SCN_ACTIVE) {
+            const shoal_vehicle *veh = &shoal_fleet_lane_vehicle(s->fleet, i)->v;
+            const double ur = v.nu[0][i] - hu[i];
+            double Tsum = 0.0;
+            for (int k = 0; k < veh->nprop; k++) {
+                double T, Q;
+                shoal_propeller_force(&veh->prop[k], veh->rho_kg_m3, ur, v.prop[i], &T, &Q);
+                Tsum += T;
+            }
+            P = Tsum * ur;
+            s->thrust[i] = Tsum;
+            if (V->has_last) V->energy_J += 0.5 * (V->last_power_W + P) * s->tick_dt;
+        } else {
+            s->thrust[i] = 0.0;
+        }
+        memcpy(V->last_pos, p, sizeof p);
+        V->last_power_W = P;
+        V->has_last = 1;
+        if (V->state != SCN_ACTIVE) continue;
+        if (isfinite(s->alt[i]) && s->alt[i] < V->alt_min_m) V->alt_min_m = s->alt[i];
+        /* Depth tracking after the first minute (the dive from the start is not an error). */
+        if (t >= 60.0 && G->mission.kind != SHOAL_SCN_LEGS) {
+            const double e = fabs(p[2] - V->sp[1]);
+            if (e > V->depth_err_max_m) V->depth_err_max_m = e;
+            V->depth_err_sum2 += e * e;
+            V->depth_err_n += 1.0;
+        }
+        /* Coverage: a disc of the swath's half-width, stamped while on a lane. */
+        if ((G->mission.kind == SHOAL_SCN_SURVEY || G->mission.kind == SHOAL_SCN_SEARCH) &&
+            on_lane(s, &v, i))
+            stamp(s, V->group, p[0], p[1], 0.5 * G->mission.sensor_swath_m);
+        if (G->mission.kind == SHOAL_SCN_FOLLOW) {
+            const long L = shoal_scn_find_vehicle(d, G->mission.leader);
+            const scn_vehicle *LV = &s->veh[L];
+            const double *off = G->mission.offsets_m[G->mission.noffsets > 1 ? V->k : 0];
+            double e3[3];
+            const double q[4] = {v.quat[0][L], v.quat[1][L], v.quat[2][L], v.quat[3][L]};
+            shoal_quat_to_euler(q, e3);
+            const double psi = e3[2];
+            /* Where the follower should be, from the leader's true state (the measure, not
+             * what the follower knows). */
+            const double xd = v.pos[0][L] + off[0] * cos(psi) - off[1] * sin(psi);
+            const double yd = v.pos[1][L] + off[0] * sin(psi) + off[1] * cos(psi);
+            const double err = hypot(p[0] - xd, p[1] - yd);
+            V->form_last = err;
+            if (t >= G->mission.settle_s && LV->state == SCN_ACTIVE) {
+                V->form_sum2 += err * err;
+                V->form_n += 1.0;
+                if (err > V->form_max) V->form_max = err;
+            }
+            if (G->mission.follower_cover && on_lane(s, &v, (size_t)L))
+                stamp(s, LV->group, p[0], p[1], 0.5 * G->mission.swath_m);
+        }
+    }
+    /* Reconfiguration windows: |z − z_d| before and after each event. */
+    for (size_t e = 0; e < d->nevents; e++) {
+        scn_reconfig *R = &s->rec[e];
+        const shoal_scn_event *E = &d->events[e];
+        const size_t i = E->lane;
+        if (s->veh[i].state != SCN_ACTIVE) continue;
+        const double ez = fabs(v.pos[2][i] - s->veh[i].sp[1]);
+        R->window_s = 60.0;
+        if (t < E->time_s && t >= E->time_s - R->window_s && ez > R->exc_before_m)
+            R->exc_before_m = ez;
+        if (R->applied && t >= E->time_s && t <= E->time_s + R->window_s && ez > R->exc_after_m)
+            R->exc_after_m = ez;
+    }
+    /* Rendezvous: the spread at the deadline. */
+    for (size_t g = 0; g < d->ngroups; g++)
+        if (d->groups[g].mission.kind == SHOAL_SCN_RENDEZVOUS) rendezvous_measure(s, g, t, &v, 0);
+}
+
+/* ---------------------------------------------------------------- comms, events, log */
+
+static void comms_tick(shoal_scn_sim *s, double t) {
+    shoal_scn_comms_deliver(s->comms, t, shoal_scn_receive, s);
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    const double *pos[3] = {v.pos[0], v.pos[1], v.pos[2]};
+    for (size_t i = 0; i < s->n; i++) {
+        const scn_vehicle *V = &s->veh[i];
+        if (V->state == SCN_FROZEN || !shoal_scn_comms_due(s->comms, (uint32_t)i, t)) continue;
+        shoal_scn_msg m;
+        memset(&m, 0, sizeof m);
+        m.sender = (uint32_t)i;
+        m.t_send_s = t;
+        double x[SHOAL_NSTATE], e[3];
+        shoal_fleet_get_lane(s->fleet, i, x, NULL);
+        shoal_quat_to_euler(x + 3, e);
+        memcpy(m.pos_m, x, 3 * sizeof(double));
+        /* Velocity over ground: R(q) ν₁ (zero for a parked vehicle). */
+        if (V->state == SCN_ACTIVE) {
+            const double w = x[3], a = x[4], b = x[5], c = x[6], u = x[7], vv = x[8], ww = x[9];
+            m.vel_m_s[0] = (1 - 2 * (b * b + c * c)) * u + 2 * (a * b - w * c) * vv + 2 * (a * c + w * b) * ww;
+            m.vel_m_s[1] = 2 * (a * b + w * c) * u + (1 - 2 * (a * a + c * c)) * vv + 2 * (b * c - w * a) * ww;
+            m.vel_m_s[2] = 2 * (a * c - w * b) * u + 2 * (b * c + w * a) * vv + (1 - 2 * (a * a + b * b)) * ww;
+            m.speed_m_s = u;
+        }
+        m.heading_rad = e[2];
+        m.done = V->state == SCN_DONE;
+        m.found = V->found || V->reported;
+        if (m.found) memcpy(m.target_m, s->def->groups[V->group].mission.target_m, sizeof m.target_m);
+        shoal_scn_comms_broadcast(s->comms, &m, pos);
+    }
+}
+
+shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int log,
+                                   shoal_error *err) {
+    const shoal_scn_event *E = &s->def->events[ei];
+    scn_reconfig *R = &s->rec[ei];
+    const size_t lane = E->lane;
+    shoal_vehicle_def *work = malloc(sizeof *work);
+    if (!work) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    *work = *shoal_fleet_lane_def(s->fleet, lane);
+    const shoal_vehicle *before = &shoal_fleet_lane_vehicle(s->fleet, lane)->v;
+    R->t_s = t;
+    R->mass_before_kg = before->mass_kg;
+    R->wb_before_N = before->weight_N - before->buoyancy_N;
+    R->length_before_m = before->length_m;
+    memcpy(R->rg_before_m, before->rg_m, sizeof R->rg_before_m);
+    int mi = -1;
+    for (size_t k = 0; k < work->nmod && mi < 0; k++)
+        if (!strcmp(work->mods[k].name, E->module)) mi = (int)k;
+    shoal_status st = mi < 0 ? shoal_error_set(err, SHOAL_ERR_UNKNOWN, s->def->source, E->line,
+                                               E->column, "no module '%s' on %s", E->module,
+                                               E->vehicle)
+                             : E->kind == SHOAL_SCN_EVENT_DROP
+                                   ? shoal_vehicle_def_remove(work, (size_t)mi, err)
+                                   : shoal_vehicle_def_replace(work, (size_t)mi, &E->with, err);
+    if (!st) st = shoal_fleet_reconfigure(s->fleet, lane, work, err);
+    free(work);
+    if (st) {
+        R->failed = 1;
+        char buf[700];
+        if (log) shoal_scn_event_log(s, lane, "reconfigure_failed", "%s", shoal_error_format(err, buf, sizeof buf));
+        return st;
+    }
+    const shoal_vehicle *after = &shoal_fleet_lane_vehicle(s->fleet, lane)->v;
+    R->applied = 1;
+    R->mass_after_kg = after->mass_kg;
+    R->wb_after_N = after->weight_N - after->buoyancy_N;
+    R->length_after_m = after->length_m;
+    memcpy(R->rg_after_m, after->rg_m, sizeof R->rg_after_m);
+    s->veh[lane].nreconfig++;
+    hull_of(s, lane);
+    if (log)
+        shoal_scn_event_log(s, lane, "reconfigured",
+                            "%s %s%s%s: mass %.3f -> %.3f kg, W-B %+.3f -> %+.3f N, length %.3f "
+                            "-> %.3f m; controllers re-designed",
+                            E->kind == SHOAL_SCN_EVENT_DROP ? "dropped" : "swapped", E->module,
+                            E->kind == SHOAL_SCN_EVENT_SWAP ? " for " : "",
+                            E->kind == SHOAL_SCN_EVENT_SWAP ? E->with.name : "", R->mass_before_kg,
+                            R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->length_before_m,
+                            R->length_after_m);
+    return SHOAL_OK;
+}
+
+static void events_tick(shoal_scn_sim *s, double t) {
+    const shoal_scn_def *d = s->def;
+    while (s->next_event < d->nevents && d->events[s->next_event].time_s <= t + 1e-9) {
+        const size_t e = s->next_event++;
+        if (s->veh[d->events[e].lane].state == SCN_FROZEN) {
+            shoal_scn_event_log(s, d->events[e].lane, "reconfigure_skipped",
+                                "the vehicle is frozen");
+            continue;
+        }
+        shoal_error err;
+        shoal_scn_apply_event(s, e, t, 1, &err);
+    }
+}
+
+static void log_tick(shoal_scn_sim *s, double t) {
+    if (!s->state_log || !s->log_every_steps || s->step < s->next_log_step) return;
+    s->next_log_step += s->log_every_steps;
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    for (size_t i = 0; i < s->n; i += s->log_stride) {
+        double e[3];
+        const double q[4] = {v.quat[0][i], v.quat[1][i], v.quat[2][i], v.quat[3][i]};
+        shoal_quat_to_euler(q, e);
+        const scn_vehicle *V = &s->veh[i];
+        fprintf(s->state_log,
+                "%.2f,%zu,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.2f,%.2f,"
+                "%.1f,%.3f,%.3f,%.3f,%.2f,%.3f,%d,%d\n",
+                t, i, v.pos[0][i], v.pos[1][i], v.pos[2][i], e[0] / SCN_DEG, e[1] / SCN_DEG,
+                e[2] / SCN_DEG, v.nu[0][i], v.nu[1][i], v.nu[2][i], v.nu[3][i] / SCN_DEG,
+                v.nu[4][i] / SCN_DEG, v.nu[5][i] / SCN_DEG, v.fin[0][i] / SCN_DEG,
+                v.fin[1][i] / SCN_DEG, v.prop[i] * 60.0, isfinite(s->alt[i]) ? s->alt[i] : -1.0,
+                V->sp[0], V->sp[1], V->sp[2] / SCN_DEG, s->thrust[i], V->state, V->result);
+    }
+    fflush(s->state_log);
+}
+
+static const char state_header[] =
+    "t_s,id,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,"
+    "dr_deg,ds_deg,n_rpm,altitude_m,speed_d_m_s,depth_d_m,heading_d_deg,thrust_N,state,"
+    "result\n";
+static const char events_header[] = "t_s,id,vehicle,event,detail\n";
+
+/* ---------------------------------------------------------------- the run */
+
+static shoal_status make_dir(const char *dir, shoal_error *err) {
+    char tmp[SHOAL_SCN_PATH_MAX];
+    snprintf(tmp, sizeof tmp, "%s", dir);
+    for (char *p = tmp + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = 0;
+        if (mkdir(tmp, 0755) && errno != EEXIST)
+            return shoal_error_set(err, SHOAL_ERR_IO, dir, 0, 0, "cannot make the folder: %s",
+                                   strerror(errno));
+        *p = '/';
+    }
+    if (mkdir(tmp, 0755) && errno != EEXIST)
+        return shoal_error_set(err, SHOAL_ERR_IO, dir, 0, 0, "cannot make the folder: %s",
+                               strerror(errno));
+    return SHOAL_OK;
+}
+
+/* A log opened fresh (keep < 0: header written) or, resuming, cut back to the keep bytes the
+ * checkpoint saw and appended to: rows written after the checkpoint are dropped, so the log
+ * reads as if the run had never stopped. */
+static FILE *open_log(const char *dir, const char *name, const char *header, long keep,
+                      shoal_error *err) {
+    char path[SHOAL_SCN_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, keep >= 0 ? "r+" : "w");
+    if (!f) {
+        shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        return NULL;
+    }
+    if (keep >= 0) {
+        if (ftruncate(fileno(f), (off_t)keep) != 0 || fseek(f, 0, SEEK_END) != 0) {
+            shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot cut back to the checkpoint: %s",
+                            strerror(errno));
+            fclose(f);
+            return NULL;
+        }
+    } else {
+        fputs(header, f);
+    }
+    return f;
+}
+
+static size_t count_state(const shoal_scn_sim *s, int state) {
+    size_t c = 0;
+    for (size_t i = 0; i < s->n; i++) c += s->veh[i].state == state;
+    return c;
+}
+
+
+shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *o,
+                           shoal_scn_result *res, shoal_error *err) {
+    shoal_status st;
+    shoal_scn_def def;
+    shoal_scn_run_opts opts = *o;
+    char path[SHOAL_SCN_PATH_MAX];
+    uint64_t want_hash = 0;
+    if (!opts.out_dir || !opts.out_dir[0])
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "no output folder");
+    if (opts.resume) {
+        double dur = 0;
+        uint64_t maxv = 0;
+        if ((st = shoal_scn_checkpoint_peek(opts.out_dir, path, sizeof path, &want_hash, &dur,
+                                            &maxv, err)))
+            return st;
+        opts.duration_s = dur;
+        opts.max_vehicles = (size_t)maxv;
+    } else {
+        snprintf(path, sizeof path, "%s", scenario_path);
+    }
+    if ((st = shoal_scn_load(path, &def, err))) return st;
+    if (opts.resume && def.source_hash != want_hash) {
+        shoal_scn_free(&def);
+        return shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
+                               "the scenario file changed since the checkpoint in %s was written "
+                               "(a resumed run must read the same file)",
+                               opts.out_dir);
+    }
+    if ((st = shoal_scn_limit_vehicles(&def, opts.max_vehicles, err))) {
+        shoal_scn_free(&def);
+        return st;
+    }
+    if ((st = make_dir(opts.out_dir, err))) {
+        shoal_scn_free(&def);
+        return st;
+    }
+    shoal_scn_sim *s = NULL;
+    if ((st = sim_create(&def, &opts, &s, err))) {
+        shoal_scn_free(&def);
+        return st;
+    }
+    snprintf(s->out_dir, sizeof s->out_dir, "%s", opts.out_dir);
+    s->draw = opts.draw;
+    if (res) memset(res, 0, sizeof *res);
+    s->state_log_bytes = s->events_log_bytes = -1;
+    if (opts.resume && (st = shoal_scn_checkpoint_read(s, err))) goto out;
+    if (!(s->state_log = open_log(s->out_dir, "state.csv", state_header, s->state_log_bytes, err)) ||
+        !(s->events_log = open_log(s->out_dir, "events.csv", events_header, s->events_log_bytes,
+                                   err))) {
+        st = SHOAL_ERR_IO;
+        goto out;
+    }
+    if (!opts.resume)
+        shoal_scn_event_log(s, (size_t)-1, "start", "%s: %zu vehicles, %zu groups, %g s", def.name,
+                            s->n, def.ngroups, s->duration_s);
+    else
+        shoal_scn_event_log(s, (size_t)-1, "resume", "from the checkpoint at %.2f s",
+                            (double)s->step * def.dt_s);
+    if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
+
+    const double dt = def.dt_s;
+    const uint64_t end_step = (uint64_t)floor(s->duration_s / dt + 0.5);
+    const uint64_t ck_every = opts.checkpoint_every_s > 0
+                                  ? (uint64_t)floor(opts.checkpoint_every_s / dt + 0.5)
+                                  : 0;
+    const uint64_t first_step = s->step;
+    uint64_t next_ck = ck_every ? (s->step / ck_every + 1) * ck_every : UINT64_MAX;
+    const double wall0 = wall_now(), wall_before = s->wall_s;
+    double wall_last = wall0;
+    for (;;) {
+        const double t = (double)s->step * dt;
+        const int stop = opts.stop && *opts.stop;
+        /* A checkpoint holds the state at the top of a tick, before anything of it ran. */
+        if (ck_every && s->step != first_step && (s->step >= next_ck || stop)) {
+            s->wall_s = wall_before + (wall_now() - wall0);
+            if ((st = shoal_scn_checkpoint_write(s, err))) goto out;
+            next_ck = (s->step / ck_every + 1) * ck_every;
+        }
+        if (stop) {
+            s->interrupted = 1;
+            shoal_scn_event_log(s, (size_t)-1, "interrupted", "stopped at %.2f s", t);
+            break;
+        }
+        sense(s, t);
+        measure(s, t);
+        comms_tick(s, t);
+        events_tick(s, t);
+        shoal_scn_behave(s, t);
+        log_tick(s, t);
+        if (s->dds) shoal_scn_dds_tick(s, t);
+        const size_t active = count_state(s, SCN_ACTIVE);
+        const double wnow = wall_now();
+        if (opts.progress && (wnow - wall_last >= opts.progress_every_s || s->step >= end_step ||
+                              active == 0)) {
+            wall_last = wnow;
+            shoal_scn_progress p;
+            p.t_s = t;
+            p.duration_s = s->duration_s;
+            p.wall_s = wall_before + (wnow - wall0);
+            const double sim_done = (double)(s->step - first_step) * dt;
+            p.rtf = wnow > wall0 ? sim_done / (wnow - wall0) : 0.0;
+            p.eta_s = p.rtf > 0 ? (s->duration_s - t) / p.rtf : 0.0;
+            p.active = active;
+            p.done = count_state(s, SCN_DONE);
+            p.frozen = count_state(s, SCN_FROZEN);
+            opts.progress(opts.user, &p);
+        }
+        if (s->step >= end_step || active == 0) break;
+        shoal_fleet_step(s->fleet, def.tick_steps);
+        s->step += def.tick_steps;
+        s->tick++;
+    }
+    s->wall_s = wall_before + (wall_now() - wall0);
+    if (!s->interrupted) {
+        shoal_fleet_view v;
+        shoal_fleet_get_view(s->fleet, &v);
+        for (size_t g = 0; g < def.ngroups; g++)
+            if (def.groups[g].mission.kind == SHOAL_SCN_RENDEZVOUS)
+                rendezvous_measure(s, g, (double)s->step * dt, &v, 1);
+    }
+    shoal_scn_event_log(s, (size_t)-1, "end", "at %.2f s: %zu active, %zu done, %zu frozen",
+                        (double)s->step * dt, count_state(s, SCN_ACTIVE),
+                        count_state(s, SCN_DONE), count_state(s, SCN_FROZEN));
+    fflush(s->state_log);
+    fflush(s->events_log);
+    if ((st = shoal_scn_write_summary(s, err))) goto out;
+    shoal_scn_print_summary(s, stdout);
+    if (res) {
+        res->interrupted = s->interrupted;
+        res->t_end_s = (double)s->step * dt;
+        res->state_hash = shoal_fleet_hash(s->fleet);
+        res->active = count_state(s, SCN_ACTIVE);
+        res->done = count_state(s, SCN_DONE);
+        res->frozen = count_state(s, SCN_FROZEN);
+    }
+    const int plots = opts.plots >= 0 ? opts.plots : def.output.plots;
+    if (plots && s->log_every_steps) {
+        shoal_error perr;
+        if (shoal_scn_plot(s, &perr)) {
+            if (res) shoal_error_format(&perr, res->plot_error, sizeof res->plot_error);
+        } else if (res) {
+            res->plotted = s->draw != NULL;
+        }
+    }
+out:
+    if (s && s->dds) shoal_scn_dds_close(s);
+    sim_destroy(s);
+    shoal_scn_free(&def);
+    return st;
+}

@@ -1,0 +1,170 @@
+/* scn_fixture.h — what the scenario tests share: run the `shoal` binary (env SHOAL_CLI) on a
+ * scenario into a fresh temporary folder, and read the summary.json it leaves (jansson). Tests
+ * run from the repository root, so scenario paths are tests/data/scenarios/... and scenarios/... */
+#ifndef SCN_FIXTURE_H
+#define SCN_FIXTURE_H
+
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <jansson.h>
+
+#include "shoal_test.h"
+
+static const char *scn_cli(void) {
+    const char *c = getenv("SHOAL_CLI");
+    if (!c || !c[0]) {
+        fprintf(stderr, "SHOAL_CLI is not set (run through ctest)\n");
+        exit(1);
+    }
+    return c;
+}
+
+/* A fresh temporary folder; *dir gets its path. */
+static void scn_tmpdir(char *dir, size_t n, const char *tag) {
+    snprintf(dir, n, "/tmp/shoal-scn-%s-XXXXXX", tag);
+    if (!mkdtemp(dir)) {
+        fprintf(stderr, "mkdtemp: %s\n", strerror(errno));
+        exit(1);
+    }
+}
+
+/* Start `shoal ARGS...` (NULL-terminated) with stdout and stderr into DIR/NAME.out, .err; returns
+ * the pid. */
+static pid_t scn_spawn(const char *dir, const char *name, const char *const *args) {
+    char out[1200], errf[1200];
+    snprintf(out, sizeof out, "%s/%s.out", dir, name);
+    snprintf(errf, sizeof errf, "%s/%s.err", dir, name);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        fprintf(stderr, "fork: %s\n", strerror(errno));
+        exit(1);
+    }
+    if (pid == 0) {
+        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fe = open(errf, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fo < 0 || fe < 0) _exit(126);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        const char *argv[40];
+        size_t k = 0;
+        argv[k++] = scn_cli();
+        for (size_t i = 0; args[i] && k < 39; i++) argv[k++] = args[i];
+        argv[k] = NULL;
+        execv(argv[0], (char *const *)argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+/* The exit status of pid (128 + signal if killed). */
+static int scn_wait(pid_t pid) {
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0)
+        if (errno != EINTR) return -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+static int scn_run(const char *dir, const char *name, const char *const *args) {
+    return scn_wait(scn_spawn(dir, name, args));
+}
+
+/* The whole of a small text file (caller frees), or NULL. */
+static char *scn_slurp(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
+        free(b);
+        b = NULL;
+    }
+    if (b) b[n] = 0;
+    fclose(f);
+    return b;
+}
+
+/* Print what a failed run said, for the test log. */
+static void scn_show(const char *dir, const char *name) {
+    char p[1200];
+    for (int k = 0; k < 2; k++) {
+        snprintf(p, sizeof p, "%s/%s.%s", dir, name, k ? "err" : "out");
+        char *t = scn_slurp(p);
+        if (t) fprintf(stderr, "--- %s\n%s\n", p, t);
+        free(t);
+    }
+}
+
+static json_t *scn_summary(const char *out_dir) {
+    char p[1400];
+    snprintf(p, sizeof p, "%s/summary.json", out_dir);
+    json_error_t e;
+    json_t *j = json_load_file(p, 0, &e);
+    if (!j) fprintf(stderr, "%s: %s (line %d)\n", p, e.text, e.line);
+    return j;
+}
+
+/* The element of array key whose field `field` equals value, or NULL. */
+static json_t *scn_find(json_t *root, const char *key, const char *field, const char *value) {
+    json_t *a = json_object_get(root, key);
+    size_t i;
+    json_t *it;
+    json_array_foreach(a, i, it) {
+        const char *v = json_string_value(json_object_get(it, field));
+        if (v && !strcmp(v, value)) return it;
+    }
+    return NULL;
+}
+
+/* A number field (NaN when absent or null). */
+static double scn_num(json_t *o, const char *field) {
+    json_t *v = json_object_get(o, field);
+    return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+static const char *scn_str(json_t *o, const char *field) {
+    const char *s = json_string_value(json_object_get(o, field));
+    return s ? s : "";
+}
+
+/* Run a scenario into DIR/out and return its summary (NULL on failure, with the run's output
+ * shown). extra: more arguments (NULL-terminated, may be NULL). */
+static json_t *scn_run_summary(const char *dir, const char *scenario, const char *const *extra) {
+    char out[1200];
+    snprintf(out, sizeof out, "%s/out", dir);
+    const char *args[40] = {"run", scenario, "-o", out, "--no-plots"};
+    size_t k = 5;
+    for (size_t i = 0; extra && extra[i] && k < 39; i++) args[k++] = extra[i];
+    args[k] = NULL;
+    const int rc = scn_run(dir, "run", args);
+    if (rc != 0) {
+        fprintf(stderr, "shoal run %s: exit %d\n", scenario, rc);
+        scn_show(dir, "run");
+        return NULL;
+    }
+    return scn_summary(out);
+}
+
+/* rm -r of a test folder (only what the tests make: plain files and folders). */
+static void scn_rmtree(const char *dir) {
+    char cmd[1300];
+    if (strncmp(dir, "/tmp/shoal-scn-", 15) != 0) return;
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+}
+
+#endif
