@@ -123,6 +123,8 @@ void shoal_fleet_pack_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_ve
     for (int k = 0; k < 3; k++) M->rg[k * cap + i] = v->rg_m[k];
     for (int k = 0; k < 9; k++) M->inertia[k * cap + i] = v->inertia_kgm2[k];
     for (int k = 0; k < 36; k++) M->minv[k * cap + i] = v->mass_inverse[k];
+    M->env_sin_pitch[i] = veh->sin_pitch_max;
+    M->env_speed[i] = veh->speed_limit_m_s;
 #define SHOAL_X(name, width, unit, what) M->name[i] = c->name;
     SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
 #undef SHOAL_X
@@ -350,6 +352,8 @@ uint64_t shoal_fleet_steps(const shoal_fleet *f) { return f->step; }
 double shoal_fleet_dt(const shoal_fleet *f) { return f->dt_s; }
 unsigned shoal_fleet_threads(const shoal_fleet *f) { return f->nthreads; }
 shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f) { return f->isa; }
+void shoal_fleet_set_control_every(shoal_fleet *f, unsigned k) { f->control_every = k ? k : 1; }
+unsigned shoal_fleet_control_every(const shoal_fleet *f) { return f->control_every; }
 
 size_t shoal_fleet_bytes(const shoal_fleet *f) {
     return sizeof *f + f->soa_bytes + f->scratch_threads * f->scratch_stride * sizeof(double) +

@@ -52,7 +52,9 @@
     X(mass, 1, "kg", "mass")                                                                   \
     X(rg, 3, "m", "CG, body frame")                                                            \
     X(inertia, 9, "kg m^2", "inertia about the origin (CB), row-major")                        \
-    X(minv, 36, "SI", "(M_RB + M_A)^-1, row-major, nu order")
+    X(minv, 36, "SI", "(M_RB + M_A)^-1, row-major, nu order")                                  \
+    X(env_sin_pitch, 1, "1", "envelope: sin of the largest pitch, sin 80 deg")                 \
+    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")
 /* and the coefficients the step uses, each the shoal_coeffs field of the same name: */
 #define SHOAL_FLEET_COEFF_TABLE(X)                                                             \
     X(Xuu, 1, "kg/m", "X_u|u|") X(Yvv, 1, "kg/m", "Y_v|v|") X(Yrr, 1, "kg m", "Y_r|r|")        \
@@ -112,10 +114,33 @@ typedef struct shoal_fleet_config {
 
 /* Scratch of one thread for one block of B lanes: the RK4 stage input y, the running sum
  * k1 + 2k2 + 2k3 (acc), the propeller force per stage (thr_X, thr_K). */
-enum { SHOAL_FLEET_SCRATCH_ARRAYS = 13 + 13 + 2 };
+enum { SHOAL_FLEET_SCRATCH_ARRAYS = 13 + 13 + 2 + 2 }; /* + |q| and the containment verdict */
+
+/* The containment rule of shoal_fleet_check on plain doubles, written without short-circuits so
+ * the fleet's vector pass and the scalar reference evaluate one function:
+ *   non-finite state or actuator → NONFINITE; |sin θ| = |2(wy − xz)| > sin 80° → PITCH
+ *   (θ = asin(2(wy − xz)), shoal_quat_to_euler; asin is increasing); u² + v² + w² > v_max² →
+ *   SPEED. */
+static inline int shoal_fleet_envelope(double sin_pitch_max, double speed_max,
+                                       const double x[SHOAL_NSTATE], double dr, double ds,
+                                       double n) {
+    const int finite = isfinite(dr) & isfinite(ds) & isfinite(n) & isfinite(x[0]) &
+                       isfinite(x[1]) & isfinite(x[2]) & isfinite(x[3]) & isfinite(x[4]) &
+                       isfinite(x[5]) & isfinite(x[6]) & isfinite(x[7]) & isfinite(x[8]) &
+                       isfinite(x[9]) & isfinite(x[10]) & isfinite(x[11]) & isfinite(x[12]);
+    const double s = 2.0 * (x[3] * x[5] - x[4] * x[6]);
+    const double v2 = x[7] * x[7] + x[8] * x[8] + x[9] * x[9];
+    const int pitch = fabs(s) > sin_pitch_max, speed = v2 > speed_max * speed_max;
+    /* The first rule that fails, as arithmetic (no branch the vectoriser would have to undo). */
+    const int nf = !finite, p = finite & pitch, sp = finite & !pitch & speed;
+    return nf * SHOAL_FLEET_REASON_NONFINITE + p * SHOAL_FLEET_REASON_PITCH +
+           sp * SHOAL_FLEET_REASON_SPEED;
+}
 
 struct shoal_fleet;
-typedef void (*shoal_fleet_rk4_fn)(struct shoal_fleet *f, double *scratch, size_t b0, size_t nb);
+/* The dynamics of one block for one step: RK4, renormalisation, containment (fleet_step.c). */
+typedef void (*shoal_fleet_rk4_fn)(struct shoal_fleet *f, double *scratch, size_t b0, size_t nb,
+                                   uint64_t step);
 
 struct shoal_fleet {
     size_t n, cap, block, nblocks;
@@ -150,6 +175,5 @@ static inline double *shoal_fleet_scratch_of(struct shoal_fleet *f, int thread) 
 }
 /* fleet_step.c */
 shoal_fleet_rk4_fn shoal_fleet_rk4_kernel(shoal_fleet_isa isa);
-shoal_fleet_isa shoal_fleet_isa_best(void);
 
 #endif

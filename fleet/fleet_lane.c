@@ -87,15 +87,8 @@ void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_
 
 int shoal_fleet_check(const shoal_fleet_vehicle *veh, const double x[SHOAL_NSTATE],
                       const shoal_actuators *act) {
-    int finite = isfinite(act->delta_r_rad) && isfinite(act->delta_s_rad) && isfinite(act->n_rps);
-    for (int i = 0; i < SHOAL_NSTATE; i++) finite = finite && isfinite(x[i]);
-    if (!finite) return SHOAL_FLEET_REASON_NONFINITE;
-    /* θ = asin(2(wy − xz)) (shoal_quat_to_euler); asin is increasing, so compare the sine. */
-    const double s = 2.0 * (x[3] * x[5] - x[4] * x[6]);
-    if (fabs(s) > veh->sin_pitch_max) return SHOAL_FLEET_REASON_PITCH;
-    const double v2 = x[7] * x[7] + x[8] * x[8] + x[9] * x[9];
-    if (v2 > veh->speed_limit_m_s * veh->speed_limit_m_s) return SHOAL_FLEET_REASON_SPEED;
-    return SHOAL_FLEET_REASON_NONE;
+    return shoal_fleet_envelope(veh->sin_pitch_max, veh->speed_limit_m_s, x, act->delta_r_rad,
+                                act->delta_s_rad, act->n_rps);
 }
 
 void shoal_fleet_ref_step(shoal_fleet_ref *r) {

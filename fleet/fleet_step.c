@@ -247,9 +247,57 @@ static SHOAL_ALWAYS_INLINE void stage_derivative(const struct shoal_fleet *f, do
     }
 }
 
-/* The four stages of one block; stage 1's propeller reads x's surge, the others y's. */
+/* The new state from scratch y: renormalise the quaternion (as shoal_vehicle_rk4: q /= |q| when
+ * |q| > 0), store it for the lanes that are not frozen, and freeze those that left the envelope
+ * (shoal_fleet_envelope). |q| is a scalar pass (sqrt keeps its errno semantics and does not
+ * vectorise without -fno-math-errno); the rest is a vector pass, then a scalar pass over the
+ * few lanes to freeze. Dividing by 1 where |q| is 0 or NaN leaves q as the reference does. */
+static SHOAL_ALWAYS_INLINE void finish_body(struct shoal_fleet *f, double *scr, size_t b0,
+                                            size_t nb, uint64_t step) {
+    const size_t cap = f->cap, B = f->block;
+    shoal_fleet_state_soa *S = &f->st;
+    SHOAL_S(y0, 0); SHOAL_S(y1, 1); SHOAL_S(y2, 2); SHOAL_S(y3, 3); SHOAL_S(y4, 4);
+    SHOAL_S(y5, 5); SHOAL_S(y6, 6); SHOAL_S(y7, 7); SHOAL_S(y8, 8); SHOAL_S(y9, 9);
+    SHOAL_S(y10, 10); SHOAL_S(y11, 11); SHOAL_S(y12, 12);
+    SHOAL_S(qn, 28); SHOAL_S(why, 29);
+    for (size_t i = 0; i < nb; i++)
+        qn[i] = sqrt(y3[i] * y3[i] + y4[i] * y4[i] + y5[i] * y5[i] + y6[i] * y6[i]);
+    SHOAL_PW(x0, S->pos, 0); SHOAL_PW(x1, S->pos, 1); SHOAL_PW(x2, S->pos, 2);
+    SHOAL_PW(x3, S->quat, 0); SHOAL_PW(x4, S->quat, 1); SHOAL_PW(x5, S->quat, 2);
+    SHOAL_PW(x6, S->quat, 3);
+    SHOAL_PW(x7, S->nu, 0); SHOAL_PW(x8, S->nu, 1); SHOAL_PW(x9, S->nu, 2);
+    SHOAL_PW(x10, S->nu, 3); SHOAL_PW(x11, S->nu, 4); SHOAL_PW(x12, S->nu, 5);
+    SHOAL_P(dr, S->fin, 0); SHOAL_P(ds, S->fin, 1); SHOAL_P(np, S->prop, 0);
+    SHOAL_P(sin_max, f->md.env_sin_pitch, 0); SHOAL_P(v_max, f->md.env_speed, 0);
+    const uint8_t *restrict status = S->status + b0;
+    SHOAL_FLEET_SIMD
+    for (size_t i = 0; i < nb; i++) {
+        const double s = qn[i] > 0.0 ? qn[i] : 1.0;
+        const double x[SHOAL_NSTATE] = {y0[i], y1[i], y2[i], y3[i] / s, y4[i] / s, y5[i] / s,
+                                        y6[i] / s, y7[i], y8[i], y9[i], y10[i], y11[i], y12[i]};
+        const int live = status[i] != SHOAL_FLEET_FROZEN;
+        const int r = shoal_fleet_envelope(sin_max[i], v_max[i], x, dr[i], ds[i], np[i]);
+        why[i] = live ? (double)r : 0.0;
+        x0[i] = live ? x[0] : x0[i]; x1[i] = live ? x[1] : x1[i]; x2[i] = live ? x[2] : x2[i];
+        x3[i] = live ? x[3] : x3[i]; x4[i] = live ? x[4] : x4[i]; x5[i] = live ? x[5] : x5[i];
+        x6[i] = live ? x[6] : x6[i]; x7[i] = live ? x[7] : x7[i]; x8[i] = live ? x[8] : x8[i];
+        x9[i] = live ? x[9] : x9[i]; x10[i] = live ? x[10] : x10[i];
+        x11[i] = live ? x[11] : x11[i]; x12[i] = live ? x[12] : x12[i];
+    }
+    for (size_t j = 0; j < nb; j++) {
+        if (why[j] == 0.0) continue;
+        const size_t i = b0 + j;
+        S->status[i] = SHOAL_FLEET_FROZEN;
+        S->reason[i] = (uint8_t)why[j];
+        S->t_frozen[i] = (double)(step + 1) * f->dt_s;
+        f->bl.guid[i].status = SHOAL_MISSION_DIVERGED;
+    }
+}
+
+/* The four stages of one block (stage 1's propeller reads x's surge, the others y's), then the
+ * new state. */
 static SHOAL_ALWAYS_INLINE void rk4_body(struct shoal_fleet *f, double *scr, size_t b0,
-                                         size_t nb) {
+                                         size_t nb, uint64_t step) {
     const size_t B = f->block;
     double *y7 = scr + 7 * B, *thr_X = scr + 26 * B, *thr_K = scr + 27 * B;
     stage_propeller(f, b0, nb, f->st.nu + b0, thr_X, thr_K);
@@ -260,22 +308,25 @@ static SHOAL_ALWAYS_INLINE void rk4_body(struct shoal_fleet *f, double *scr, siz
     stage_derivative(f, scr, b0, nb, 3);
     stage_propeller(f, b0, nb, y7, thr_X, thr_K);
     stage_derivative(f, scr, b0, nb, 4);
+    finish_body(f, scr, b0, nb, step);
 }
 
-static void rk4_baseline(struct shoal_fleet *f, double *scr, size_t b0, size_t nb) {
-    rk4_body(f, scr, b0, nb);
+static void rk4_baseline(struct shoal_fleet *f, double *scr, size_t b0, size_t nb,
+                         uint64_t step) {
+    rk4_body(f, scr, b0, nb, step);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SHOAL_FLEET_X86 1
 __attribute__((target("avx2"), flatten)) static void rk4_avx2(struct shoal_fleet *f, double *scr,
-                                                              size_t b0, size_t nb) {
-    rk4_body(f, scr, b0, nb);
+                                                              size_t b0, size_t nb,
+                                                              uint64_t step) {
+    rk4_body(f, scr, b0, nb, step);
 }
 __attribute__((target("avx512f"), flatten)) static void rk4_avx512(struct shoal_fleet *f,
                                                                    double *scr, size_t b0,
-                                                                   size_t nb) {
-    rk4_body(f, scr, b0, nb);
+                                                                   size_t nb, uint64_t step) {
+    rk4_body(f, scr, b0, nb, step);
 }
 #endif
 
@@ -359,43 +410,13 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
     }
 }
 
-/* The new state from scratch y: renormalise the quaternion (as shoal_vehicle_rk4), store, and
- * freeze lanes that left the envelope (shoal_fleet_check). */
-static void block_finish(struct shoal_fleet *f, const double *scr, size_t b0, size_t nb,
-                         uint64_t step) {
-    const size_t cap = f->cap, B = f->block;
-    shoal_fleet_state_soa *S = &f->st;
-    for (size_t j = 0; j < nb; j++) {
-        const size_t i = b0 + j;
-        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
-        double x[SHOAL_NSTATE];
-        for (int k = 0; k < SHOAL_NSTATE; k++) x[k] = scr[(size_t)k * B + j];
-        double *q = x + 3;
-        const double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-        if (n > 0.0)
-            for (int k = 0; k < 4; k++) q[k] /= n;
-        for (int k = 0; k < 3; k++) S->pos[k * cap + i] = x[k];
-        for (int k = 0; k < 4; k++) S->quat[k * cap + i] = x[3 + k];
-        for (int k = 0; k < 6; k++) S->nu[k * cap + i] = x[7 + k];
-        const shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
-        const int why = shoal_fleet_check(&f->configs[f->ln.config[i]]->veh, x, &act);
-        if (why) {
-            S->status[i] = SHOAL_FLEET_FROZEN;
-            S->reason[i] = (uint8_t)why;
-            S->t_frozen[i] = (double)(step + 1) * f->dt_s;
-            f->bl.guid[i].status = SHOAL_MISSION_DIVERGED;
-        }
-    }
-}
-
 static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nsteps) {
     const size_t b0 = b * f->block;
     const size_t nb = f->n - b0 < f->block ? f->n - b0 : f->block;
     for (unsigned s = 0; s < nsteps; s++) {
         const uint64_t step = f->step + s;
         block_control(f, b0, nb, step);
-        f->rk4(f, scr, b0, nb);
-        block_finish(f, scr, b0, nb, step);
+        f->rk4(f, scr, b0, nb, step);
     }
 }
 

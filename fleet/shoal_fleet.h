@@ -93,6 +93,7 @@ typedef enum shoal_fleet_isa {
 } shoal_fleet_isa;
 const char *shoal_fleet_isa_name(shoal_fleet_isa isa);
 int shoal_fleet_isa_available(shoal_fleet_isa isa); /* 1 if this CPU and build have it */
+shoal_fleet_isa shoal_fleet_isa_best(void);          /* the widest available */
 
 typedef struct shoal_fleet_def {
     char name[SHOAL_NAME_MAX];
@@ -180,6 +181,9 @@ double shoal_fleet_dt(const shoal_fleet *f);
 unsigned shoal_fleet_threads(const shoal_fleet *f);
 /* Threads for the following steps (0: omp_get_max_threads()); may reallocate the scratch. */
 shoal_status shoal_fleet_set_threads(shoal_fleet *f, unsigned threads, shoal_error *err);
+/* Guidance and control every k ≥ 1 steps from the next step on (benchmarks, scenarios). */
+void shoal_fleet_set_control_every(shoal_fleet *f, unsigned k);
+unsigned shoal_fleet_control_every(const shoal_fleet *f);
 shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f);
 /* Pick the kernel (tests compare them). Refused if the CPU lacks it. */
 shoal_status shoal_fleet_set_isa(shoal_fleet *f, shoal_fleet_isa isa, shoal_error *err);

@@ -1,0 +1,252 @@
+/* fleet_bench.c — throughput of the fleet stepper (issue 5, item 6).
+ *
+ *   build/<dir>/bench/fleet_bench [--full] [--max-n N] [--max-gb G] [--control-every K]...
+ *
+ * For N ∈ {1, 10, …, 10⁶} vehicles, a uniform fleet (N × starfish_ctd, LQR) and a mixed one (the
+ * five StarFish configurations of vehicle/, LQR / PID / feedback linearisation / LQR / PID), each
+ * stepping the dive-and-turn schedule with guidance and control on, at 1 and 2 threads, it prints
+ * vehicle-steps per second, the real-time factor at dt = 0.01 s, the memory per vehicle, and the
+ * scalar single-vehicle reference (shoal_fleet_ref_step: the same guidance and control, then
+ * shoal_actuators_step and shoal_vehicle_rk4) looping over the same vehicles on one thread in the
+ * same run, as a ratio per core. Control runs every step (100 Hz) and every 10 steps (10 Hz) by
+ * default (--control-every K for one rate). The default run takes a few minutes (fewer steps
+ * for large N); --full runs ~10× more vehicle-steps per point.
+ *
+ * Arithmetic per vehicle-step, counted from the code (the force terms of vehicle/terms/ and the
+ * RK4 of fleet_step.c; each +, −, ×, ÷, √ one flop):
+ *   derivative: ν_r 6, ĝ 15, restoring 22, drag 20, lift 33, added mass 55, propeller ~30,
+ *               rigid body 72, τ sum 30, M⁻¹τ 66, kinematics 69            = 418
+ *   RK4: 4 derivatives 1672, stage updates 170, quaternion renormalisation 12 ≈ 1850
+ * Guidance and control are extra (libm calls and the thrust → rate bisection of vehicle/control:
+ * 62 propeller evaluations, ~30 flops each, per control update). The machine's peak is measured
+ * here by a register-resident multiply-add loop per instruction set (no FMA: -ffp-contract=off).
+ * Figures are for one run on a shared machine; compare within a run.
+ */
+#define _POSIX_C_SOURCE 199309L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fleet/shoal_fleet.h"
+
+#define FLOPS_PER_STEP 1850.0
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---------------------------------------------------------------- peak probe */
+
+#define PEAK_BODY(NCH)                                                                         \
+    double a[NCH];                                                                             \
+    for (int i = 0; i < NCH; i++) a[i] = x[i % 8];                                             \
+    for (long r = 0; r < reps; r++) {                                                          \
+        _Pragma("GCC ivdep") for (int i = 0; i < NCH; i++) a[i] = a[i] * 0.9999999 + 1e-9;     \
+    }                                                                                          \
+    double s = 0;                                                                              \
+    for (int i = 0; i < NCH; i++) s += a[i];                                                   \
+    return s;
+
+/* 12 independent vectors of mul + add chains: enough to cover the latency of both. */
+static double peak_sse2(const double *x, long reps) { PEAK_BODY(24) }
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target("avx2"))) static double peak_avx2(const double *x, long reps) { PEAK_BODY(48) }
+__attribute__((target("avx512f"))) static double peak_avx512(const double *x, long reps) {
+    PEAK_BODY(96)
+}
+#endif
+
+/* Flops/s of one core with the kernel of this ISA (2 flops per element per rep). */
+static double peak_of(shoal_fleet_isa isa) {
+    const double x[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    int nch = 24;
+    double (*fn)(const double *, long) = peak_sse2;
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+    if (isa == SHOAL_FLEET_ISA_AVX2) fn = peak_avx2, nch = 48;
+    if (isa == SHOAL_FLEET_ISA_AVX512) fn = peak_avx512, nch = 96;
+#endif
+    long reps = 1000000;
+    volatile double sink = 0;
+    double best = 0;
+    for (int k = 0; k < 3; k++) {
+        const double t0 = now_s();
+        sink += fn(x, reps);
+        const double t = now_s() - t0;
+        const double f = 2.0 * nch * (double)reps / t;
+        if (f > best) best = f;
+    }
+    (void)sink;
+    return best;
+}
+
+/* ---------------------------------------------------------------- fleets */
+
+static const char *const files[5] = {
+    "vehicle/starfish_ctd.yaml", "vehicle/starfish_sidescan.yaml", "vehicle/starfish_sonar.yaml",
+    "vehicle/starfish_long.yaml", "vehicle/starfish_modem.yaml"};
+static const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
+                                             SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
+
+static shoal_vehicle_def vdefs[5];
+
+/* The dive-and-turn of the tests: start at 2 m, 1.5 m/s; 5 m; +90° at 20 s. 32 columns. */
+static void entry(shoal_fleet_entry *e, int k, unsigned count, shoal_ctrl_scheme scheme) {
+    memset(e, 0, sizeof *e);
+    shoal_fleet_entry_default(e);
+    e->vehicle = vdefs[k];
+    e->count = count;
+    for (int l = 0; l < SHOAL_CTRL_NLOOP; l++) e->control.scheme[l] = scheme;
+    e->start.origin_m[0] = 1000.0 * k;
+    e->start.origin_m[2] = 2.0;
+    e->start.columns = 32;
+    e->start.heading_rad = 0.3 * k;
+    e->mission.schedule.n = 2;
+    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, 0.3 * k};
+    e->mission.schedule.t_s[1] = 20.0;
+    e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, 0.3 * k + 1.5707963267948966};
+}
+
+static shoal_fleet *make(int mixed, size_t n, unsigned every) {
+    static shoal_fleet_entry e[5];
+    shoal_fleet_def def;
+    shoal_fleet_def_default(&def);
+    def.control_every = every;
+    def.threads = 1;
+    if (!mixed) {
+        entry(&e[0], 0, (unsigned)n, SHOAL_CTRL_LQR);
+        def.nentries = 1;
+    } else {
+        size_t left = n;
+        const size_t k = n < 5 ? n : 5;
+        for (size_t i = 0; i < k; i++) {
+            const size_t c = left / (k - i);
+            entry(&e[i], (int)i, (unsigned)c, schemes[i]);
+            left -= c;
+        }
+        def.nentries = k;
+    }
+    def.entries = e;
+    shoal_fleet *f = NULL;
+    shoal_error err;
+    char buf[1024];
+    if (shoal_fleet_create(&def, &f, &err)) {
+        fprintf(stderr, "fleet_bench: %s\n", shoal_error_format(&err, buf, sizeof buf));
+        exit(1);
+    }
+    return f;
+}
+
+/* vehicle-steps/s of f over `steps` steps (in chunks of at most 100 steps, as a 1 Hz log would
+ * call it), best of two. */
+static double time_fleet(shoal_fleet *f, unsigned steps) {
+    double best = 0;
+    for (int rep = 0; rep < 2; rep++) {
+        const double t0 = now_s();
+        for (unsigned s = 0; s < steps;) {
+            const unsigned c = steps - s < 100 ? steps - s : 100;
+            shoal_fleet_step(f, c);
+            s += c;
+        }
+        const double v = (double)shoal_fleet_size(f) * steps / (now_s() - t0);
+        if (v > best) best = v;
+    }
+    return best;
+}
+
+static double time_ref(const shoal_fleet *f, unsigned steps, shoal_fleet_ref *r) {
+    const size_t n = shoal_fleet_size(f);
+    for (size_t i = 0; i < n; i++) shoal_fleet_ref_from_lane(f, i, &r[i]);
+    const double t0 = now_s();
+    for (unsigned s = 0; s < steps; s++)
+        for (size_t i = 0; i < n; i++) shoal_fleet_ref_step(&r[i]);
+    return (double)n * steps / (now_s() - t0);
+}
+
+static unsigned steps_for(double work, size_t n, unsigned lo, unsigned hi) {
+    double s = work / (double)n;
+    if (s < lo) s = lo;
+    if (s > hi) s = hi;
+    return (unsigned)s;
+}
+
+int main(int argc, char **argv) {
+    int full = 0;
+    size_t max_n = 1000000;
+    double max_gb = 4.0;
+    int every_only = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--full")) full = 1;
+        else if (!strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = (size_t)atof(argv[++i]);
+        else if (!strcmp(argv[i], "--max-gb") && i + 1 < argc) max_gb = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--control-every") && i + 1 < argc) every_only = atoi(argv[++i]);
+        else {
+            fprintf(stderr, "usage: fleet_bench [--full] [--max-n N] [--max-gb G] "
+                            "[--control-every K]\n");
+            return 2;
+        }
+    }
+    shoal_error err;
+    char buf[1024];
+    for (int k = 0; k < 5; k++)
+        if (shoal_vehicle_def_load(files[k], &vdefs[k], &err)) {
+            fprintf(stderr, "fleet_bench: %s (run from the repository root)\n",
+                    shoal_error_format(&err, buf, sizeof buf));
+            return 1;
+        }
+    const double work = full ? 2e7 : 2e6, ref_work = full ? 2e6 : 3e5;
+    const shoal_fleet_isa isa = shoal_fleet_isa_best();
+    const double peak = peak_of(isa), peak_sse = peak_of(SHOAL_FLEET_ISA_SSE2);
+    printf("fleet_bench: dt = 0.01 s, %s kernel; measured peak per core (mul + add, no FMA): "
+           "%.1f GFlop/s (%s), %.1f GFlop/s (sse2)\n",
+           shoal_fleet_isa_name(isa), peak * 1e-9, shoal_fleet_isa_name(isa), peak_sse * 1e-9);
+    const unsigned everies[2] = {1, 10};
+    for (int ev = 0; ev < 2; ev++) {
+        const unsigned every = every_only ? (unsigned)every_only : everies[ev];
+        if (every_only && ev) break;
+        printf("\ncontrol every %u step%s (%g Hz), guidance + control + actuators + RK4\n", every,
+               every > 1 ? "s" : "", 100.0 / every);
+        printf("%-8s %8s %3s %6s %12s %10s %8s %12s %9s %8s\n", "fleet", "N", "thr", "steps",
+               "veh-steps/s", "RTF", "B/veh", "ref steps/s", "x/core", "%peak");
+        for (size_t n = 1; n <= max_n; n *= 10) {
+            for (int mixed = 0; mixed < 2; mixed++) {
+                /* ~2.7 kB per vehicle in the fleet, ~0.9 kB per reference. */
+                if ((double)n * 3.6e3 > max_gb * 1e9) {
+                    printf("%-8s %8zu   (skipped: over --max-gb %g)\n", mixed ? "mixed" : "uniform",
+                           n, max_gb);
+                    continue;
+                }
+                shoal_fleet *f = make(mixed, n, every);
+                const unsigned steps = steps_for(work, n, 2, 20000);
+                shoal_fleet_step(f, 10); /* warm the caches and the thread pool */
+                shoal_fleet_ref *r = malloc(n * sizeof *r);
+                if (!r) {
+                    fprintf(stderr, "fleet_bench: out of memory\n");
+                    return 1;
+                }
+                const double ref = time_ref(f, steps_for(ref_work, n, 1, 2000), r);
+                free(r);
+                for (unsigned thr = 1; thr <= 2; thr++) {
+                    if (shoal_fleet_set_threads(f, thr, &err)) return 1;
+                    const double vs = time_fleet(f, steps);
+                    const double flops = FLOPS_PER_STEP * vs / thr;
+                    printf("%-8s %8zu %3u %6u %12.4g %10.4g %8.0f %12.4g %9.2f %8.1f\n",
+                           mixed ? "mixed" : "uniform", n, thr, steps, vs, vs / (double)n * 0.01,
+                           (double)shoal_fleet_bytes(f) / (double)n, ref, vs / thr / ref,
+                           100.0 * flops / peak);
+                }
+                if (shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN))
+                    printf("         (%zu vehicles frozen during the run)\n",
+                           shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN));
+                shoal_fleet_destroy(f);
+            }
+        }
+    }
+    printf("\n%%peak: the dynamics' %.0f flops per vehicle-step at the measured rate per core, over "
+           "the measured peak; control is not counted.\n",
+           FLOPS_PER_STEP);
+    return 0;
+}
