@@ -139,7 +139,7 @@ shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
         o = &d;
     }
     if (!f || !w)
-        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+        return shoal_error_set(err, SHOAL_ERR_INVALID, NULL, 0, 0,
                                "fleet world: needs a fleet and a world (got %s)",
                                !f ? "no fleet" : "no world");
     if (o->every < 1)

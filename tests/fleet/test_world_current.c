@@ -107,7 +107,13 @@ int main(void) {
     shoal_fleet *F = wx_fleet(e, 3, 1), *G = wx_fleet(&e[1], 1, 1);
     set_surge(F, 1, -Uc); /* lane 1 moves with the water (astern at 0.5 m/s) */
     set_surge(G, 0, -Uc); /* and so does G's only lane, in still water */
-    shoal_fleet_world *fw = wx_attach(F, wu, NULL);
+    /* Queries every 10th step (0.1 s): the checked lanes never turn, so their hook is the same
+     * at any rate (and the test stays fast under the sanitizers); no sonar. */
+    shoal_fleet_world_opts o;
+    shoal_fleet_world_opts_default(&o);
+    o.every = 10;
+    o.range_every = 0;
+    shoal_fleet_world *fw = wx_attach(F, wu, &o);
     double a, band;
     rates(F, Uc, T, &a, &band);
     shoal_fleet_world_query(fw);
@@ -148,7 +154,7 @@ int main(void) {
     CHECK(-vg.pos[0][0] < 0.5 * Uc * T, "in still water it coasts to well under half of it");
     /* Lane 2 at any attitude it has reached: its speed over ground differs from the water's by
      * its speed through the water, |R ν₁ − v_c| = |ν₁ − ν_c| (R is orthogonal), when the hook
-     * holds Rᵀ v_c of this very state (a query ran at this step). */
+     * holds Rᵀ v_c of this very state (a query ran at this step: 60000 is a multiple of 10). */
     wx_earth_velocity(F, 2, ve);
     const double over = hypot(hypot(ve[0] + Uc, ve[1]), ve[2]);
     const double thru = hypot(hypot(v.nu[0][2] - uc[2], v.nu[1][2] - vc[2]), v.nu[2][2] - wc[2]);
@@ -173,8 +179,6 @@ int main(void) {
     const double depth[3] = {10.0, 30.0, 80.0}, layer[3] = {0.3, 0.45, 0.6};
     for (int k = 0; k < 3; k++) drifter(&e[k], 0.0, depth[k], 0.0);
     F = wx_fleet(e, 3, 1);
-    shoal_fleet_world_opts o;
-    shoal_fleet_world_opts_default(&o);
     o.current = layers;
     fw = wx_attach(F, wl, &o);
     shoal_fleet_world_step(fw, steps);
