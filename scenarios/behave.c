@@ -4,9 +4,8 @@
  * broadcast, a searcher stops on a teammate's report. Each turns into setpoints (speed, depth,
  * heading) handed to the fleet's controllers by shoal_fleet_command.
  *
- *   waypoints, survey, search  the fleet's line-of-sight guidance along the vehicle's route
- *                              (shoal_ctrl_guidance_step, Fossen 2011 §10.3.2, every control
- *                              step inside shoal_fleet_step); here: watch it end
+ *   waypoints, survey, search  line-of-sight guidance along the vehicle's route
+ *                              (vehicle/control's shoal_ctrl_guidance_step, Fossen 2011 §10.3.2)
  *   follow     the leader's position extrapolated from its last message at its broadcast
  *              velocity, p̂_L = p_L + v_L (t − t_send); the desired point
  *              p_d = p̂_L + R(ψ_L)[f, s]ᵀ (offset forward f, starboard s in the leader's frame);
@@ -17,8 +16,8 @@
  *              offset's down component (or the mission's own depth or altitude).
  *   rendezvous heading to the point, speed U_d = d / (T − t) clamped: arriving at the deadline.
  *   search     the route of a lawnmower; the target is found when within sensor range.
- * Altitude (bottom following) for the behaviours that steer here: z_d = z + (a − a_d), a the
- * measured altitude, as vehicle/control's guidance does for altitude waypoints.
+ * Altitude (bottom following): z_d = z + (a − a_d), a the measured altitude (as guidance does
+ * for altitude waypoints). Every depth setpoint then goes through the carrot of command().
  */
 #include <math.h>
 #include <string.h>
@@ -27,10 +26,20 @@
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
-static void command(shoal_scn_sim *s, size_t i, double u, double z, double psi) {
+/* Setpoints to the fleet. A large depth change must become a dive at a bounded pitch: with the
+ * LQR depth law δs = −(K_q q + K_z (z − z_d) + K_θ θ) the steady dive angle is about
+ * θ ≈ K_z (z − z_d) / −K_θ (0.36 rad per metre for the StarFish designs), so a 30 m step would
+ * pitch the vehicle past the model's range. The reference z_ref therefore ramps toward the
+ * target at depth_rate_m_s (an integrator, when the loop has one, follows a ramp without
+ * winding up), and the setpoint sent stays within depth_carrot_m of the vehicle's depth (the
+ * bound when the vehicle lags the ramp). */
+static void command(shoal_scn_sim *s, size_t i, const double *x, double u, double z, double psi) {
     scn_vehicle *V = &s->veh[i];
+    const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
+    const double step = m->depth_rate_m_s * s->tick_dt, c = m->depth_carrot_m;
+    V->z_ref_m = clamp(z, V->z_ref_m - step, V->z_ref_m + step);
     V->sp[0] = clamp(u, 0.0, 5.0);
-    V->sp[1] = clamp(z, 0.0, 1000.0);
+    V->sp[1] = clamp(clamp(V->z_ref_m, x[2] - c, x[2] + c), 0.0, 1000.0);
     V->sp[2] = shoal_ctrl_wrap_pi(psi);
     shoal_error err;
     shoal_fleet_command(s->fleet, i, SHOAL_FLEET_SET_SPEED | SHOAL_FLEET_SET_DEPTH |
@@ -103,17 +112,45 @@ void shoal_scn_receive(void *user, uint32_t r, const shoal_scn_msg *m, double t_
     }
 }
 
-/* A route is steered by the fleet's guidance every control step; here the behaviour only
- * reads where it stands, and ends the mission when the guidance has passed the last waypoint
- * (reached, or passed outside its acceptance radius: counted as missed). */
-static void route(shoal_scn_sim *s, size_t i, double t, const shoal_fleet_view *v) {
+/* The route as vehicle/control's mission (only what guidance reads). */
+static void route_mission(const shoal_scn_sim *s, const scn_vehicle *V, shoal_ctrl_mission *m) {
+    const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
+    m->n = V->wp_count;
+    for (uint32_t q = 0; q < V->wp_count; q++) m->wp[q] = s->wp[V->wp_first + q].w;
+    m->speed_m_s = md->speed_m_s;
+    m->lookahead_m = md->lookahead_m;
+    m->accept_m = md->accept_m;
+    m->timeout_s = 0.0; /* the scenario's own timeout applies (shoal_scn_behave) */
+    m->diverge_m = 0.0; /* containment is the fleet's */
+}
+
+/* Line-of-sight guidance along the route (shoal_ctrl_guidance_step, on positions relative to
+ * the start for a relative route); the mission ends past the last waypoint (reached, or passed
+ * outside its acceptance radius: counted as missed). */
+static void route(shoal_scn_sim *s, size_t i, double t, const double *x) {
     scn_vehicle *V = &s->veh[i];
-    for (int k = 0; k < 3; k++) V->sp[k] = v->setpoint[k][i];
-    const int status = v->guid[i].status;
-    if (status == SHOAL_MISSION_REACHED || status == SHOAL_MISSION_FAILED) {
-        const int search = s->def->groups[V->group].mission.kind == SHOAL_SCN_SEARCH;
-        shoal_scn_finish(s, i, search ? SCN_RES_NOT_FOUND : SCN_RES_COMPLETE, t);
+    const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
+    shoal_ctrl_mission m; /* filled up to m.n */
+    route_mission(s, V, &m);
+    double pos[3] = {x[0], x[1], x[2]};
+    if (md->kind == SHOAL_SCN_WAYPOINTS && md->relative) {
+        pos[0] -= V->start_m[0];
+        pos[1] -= V->start_m[1];
     }
+    if (!V->started) {
+        double e[3];
+        shoal_quat_to_euler(x + 3, e);
+        shoal_ctrl_guidance_reset(&m, &V->guid, pos, e[2]);
+        V->started = 1;
+    }
+    shoal_ctrl_setpoint sp;
+    const double a = isfinite(s->alt[i]) ? s->alt[i] : -1.0;
+    shoal_ctrl_guidance_step(&m, &V->guid, pos, a, 1, s->tick_dt, &sp);
+    if (V->guid.status != SHOAL_MISSION_ACTIVE) {
+        shoal_scn_finish(s, i, md->kind == SHOAL_SCN_SEARCH ? SCN_RES_NOT_FOUND : SCN_RES_COMPLETE, t);
+        return;
+    }
+    command(s, i, x, sp.u_m_s, sp.z_m, sp.psi_rad);
 }
 
 static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
@@ -129,7 +166,7 @@ static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
                             t - heard, V->have_leader ? "" : " (never heard)");
     }
     if (!V->have_leader) {
-        command(s, i, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
+        command(s, i, x, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
         return;
     }
     const shoal_scn_msg *L = &V->leader_msg;
@@ -152,7 +189,7 @@ static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
         z = depth_for(s, i, x);
     else
         z = L->pos_m[2] + off[2];
-    command(s, i, u, z, psi);
+    command(s, i, x, u, z, psi);
 }
 
 static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
@@ -168,7 +205,7 @@ static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
     const double left = m->time_s - t;
     const double u = clamp(left > 0 ? d / left : m->speed_max_m_s, m->speed_min_m_s,
                            m->speed_max_m_s);
-    command(s, i, u, depth_for(s, i, x), atan2(dy, dx));
+    command(s, i, x, u, depth_for(s, i, x), atan2(dy, dx));
 }
 
 void shoal_scn_behave(shoal_scn_sim *s, double t) {
@@ -188,11 +225,11 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
         }
         switch (m->kind) {
         case SHOAL_SCN_IDLE:
-            command(s, i, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
+            command(s, i, x, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
             break;
         case SHOAL_SCN_WAYPOINTS:
         case SHOAL_SCN_SURVEY:
-            route(s, i, t, &v);
+            route(s, i, t, x);
             break;
         case SHOAL_SCN_SEARCH: {
             const double dx = x[0] - m->target_m[0], dy = x[1] - m->target_m[1],
@@ -213,7 +250,7 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
                 shoal_scn_finish(s, i, SCN_RES_FOUND, t);
                 break;
             }
-            route(s, i, t, &v);
+            route(s, i, t, x);
             break;
         }
         case SHOAL_SCN_FOLLOW:

@@ -95,8 +95,6 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(root, "frozen", json_integer((json_int_t)cnt[SCN_FROZEN]));
 
     /* vehicles */
-    shoal_fleet_view fv;
-    shoal_fleet_get_view(s->fleet, &fv);
     json_t *va = json_array();
     const size_t shown = s->n <= 10000 ? s->n : 10000;
     for (size_t i = 0; i < shown; i++) {
@@ -143,7 +141,7 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
                             jnum(V->depth_err_n > 0 ? sqrt(V->depth_err_sum2 / V->depth_err_n) : NAN));
         json_object_set_new(o, "altitude_min_m", jnum(V->alt_min_m));
         if (V->wp_count) {
-            const shoal_ctrl_guidance *gd = &fv.guid[i];
+            const shoal_ctrl_guidance *gd = &V->guid;
             json_object_set_new(o, "waypoints", json_integer(V->wp_count));
             json_object_set_new(o, "waypoints_missed", json_integer((json_int_t)gd->missed));
             json_object_set_new(o, "cross_track_max_m", json_real(gd->max_xtrack_m));
@@ -316,13 +314,11 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
     const double t_end = (double)s->step * d->dt_s;
     fprintf(out, "\nshoal run: %s (%s)%s\n", d->name, d->source,
             s->interrupted ? "  INTERRUPTED" : "");
-    fprintf(out, "  %.1f s of %.1f s simulated in %.1f s wall (%.0fx real time), %zu vehicles, "
+    fprintf(out, "  %.1f s of %.1f s simulated in %.1f s wall (%.3gx real time), %zu vehicles, "
                  "state hash %016llx\n",
             t_end, s->duration_s, s->wall_s, s->wall_s > 0 ? t_end / s->wall_s : 0.0, s->n,
             (unsigned long long)shoal_fleet_hash(s->fleet));
     const size_t show = s->n <= 40 ? s->n : 40;
-    shoal_fleet_view fv;
-    shoal_fleet_get_view(s->fleet, &fv);
     fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %10s %5s  %s\n", "vehicle", "configuration",
             "mass", "mission", "result", "dist m", "energy kJ", "coll", "notes");
     for (size_t i = 0; i < show; i++) {
@@ -340,7 +336,7 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
             snprintf(notes, sizeof notes, "arrived at %.1f s", V->t_arrive_s);
         else if (V->wp_count)
             snprintf(notes, sizeof notes, "%u waypoints, %zu passed wide, cross-track max %.1f m",
-                     V->wp_count, fv.guid[i].missed, fv.guid[i].max_xtrack_m);
+                     V->wp_count, V->guid.missed, V->guid.max_xtrack_m);
         if (V->nreconfig) {
             size_t l = strlen(notes);
             snprintf(notes + l, sizeof notes - l, "%s%u reconfiguration%s", l ? "; " : "",
@@ -407,11 +403,13 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
         const scn_reconfig *R = &s->rec[e];
         const shoal_scn_event *E = &d->events[e];
         if (!R->applied) continue;
-        fprintf(out, "  reconfiguration of %s at %.1f s: %s %s, mass %.2f -> %.2f kg, W-B %+.2f -> "
+        fprintf(out, "  reconfiguration of %s at %.1f s: %s %s%s%s, mass %.2f -> %.2f kg, W-B %+.2f -> "
                      "%+.2f N; |z - z_d| max %.3f m before, %.3f m in the %.0f s after\n",
                 E->vehicle, R->t_s, E->kind == SHOAL_SCN_EVENT_DROP ? "dropped" : "swapped",
-                E->module, R->mass_before_kg, R->mass_after_kg, R->wb_before_N, R->wb_after_N,
-                R->exc_before_m, R->exc_after_m, R->window_s);
+                E->module, E->kind == SHOAL_SCN_EVENT_SWAP ? " for " : "",
+                E->kind == SHOAL_SCN_EVENT_SWAP ? E->with.name : "", R->mass_before_kg,
+                R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->exc_before_m, R->exc_after_m,
+                R->window_s);
     }
     fprintf(out, "  output in %s/: state.csv, events.csv, summary.json\n", s->out_dir);
 }

@@ -248,9 +248,10 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
                                      L->err)) ||
             (st = whole(L, m, "columns", 1, 0, 1, 1e7, &c)))
             return st;
-        if (!(p->spacing_m[0] > 0 && p->spacing_m[1] > 0))
+        if (!(p->spacing_m[0] != 0 && p->spacing_m[1] != 0))
             return shoal_doc_error(L->doc, shoal_node_get(m, "spacing_m"), L->err, SHOAL_ERR_RANGE,
-                                   "field 'spacing_m': both spacings must be > 0 (got [%g, %g])",
+                                   "field 'spacing_m': both spacings must be non-zero (negative "
+                                   "goes south / west) (got [%g, %g])",
                                    p->spacing_m[0], p->spacing_m[1]);
         p->columns = (unsigned)c;
     } else {
@@ -378,7 +379,8 @@ static shoal_status load_legs(ld *L, const shoal_node *m, shoal_scn_mission_def 
 
 static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g) {
     static const char *const common[] = {"type", "speed_m_s", "depth_m", "altitude_m",
-                                         "lookahead_m", "accept_m", "timeout_s"};
+                                         "lookahead_m", "accept_m", "timeout_s",
+                                         "depth_rate_m_s", "depth_carrot_m"};
     static const char *const extra[][12] = {
         [SHOAL_SCN_IDLE] = {NULL},
         [SHOAL_SCN_WAYPOINTS] = {"waypoints", "relative", NULL},
@@ -420,7 +422,9 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         (st = num(L, m, "altitude_m", 0, 0, SHOAL_INTERVAL, 0, 1000, &md->altitude_m)) ||
         (st = num(L, m, "lookahead_m", 0, 10.0, SHOAL_INTERVAL, 0.5, 1000, &md->lookahead_m)) ||
         (st = num(L, m, "accept_m", 0, 5.0, SHOAL_INTERVAL, 0.1, 1000, &md->accept_m)) ||
-        (st = num(L, m, "timeout_s", 0, 0, SHOAL_NONNEG, 0, 0, &md->timeout_s)))
+        (st = num(L, m, "timeout_s", 0, 0, SHOAL_NONNEG, 0, 0, &md->timeout_s)) ||
+        (st = num(L, m, "depth_rate_m_s", 0, 0.4, SHOAL_INTERVAL, 0.01, 10, &md->depth_rate_m_s)) ||
+        (st = num(L, m, "depth_carrot_m", 0, 1.5, SHOAL_INTERVAL, 0.1, 100, &md->depth_carrot_m)))
         return st;
     if (!shoal_node_get(m, "depth_m")) md->depth_m = -1.0;
     if (shoal_node_get(m, "depth_m") && shoal_node_get(m, "altitude_m"))
@@ -472,13 +476,6 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         }
         md->nwp = n;
         if ((st = shoal_doc_bool(L->doc, m, "relative", 0, 0, &md->relative, L->err))) return st;
-        /* Vehicles on one route start their guidance where the fleet places them: a grid, or
-         * one fleet entry each (a design per vehicle: bounded). */
-        if (g->count > 1024 && g->placement.kind != SHOAL_SCN_PLACE_GRID)
-            return shoal_doc_error(L->doc, m, L->err, SHOAL_ERR_INVALID,
-                                   "mission: %u vehicles on a waypoint route need a grid "
-                                   "placement (at most 1024 otherwise)",
-                                   g->count);
         break;
     }
     case SHOAL_SCN_SURVEY:
@@ -646,6 +643,8 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
     g->mission.speed_m_s = g->speed_m_s > 0 ? g->speed_m_s : 1.5;
     g->mission.lookahead_m = 10;
     g->mission.accept_m = 5;
+    g->mission.depth_rate_m_s = 0.4;
+    g->mission.depth_carrot_m = 1.5;
     if (mn && (st = load_mission(L, mn, g))) return st;
     return SHOAL_OK;
 }

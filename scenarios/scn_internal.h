@@ -36,8 +36,8 @@ enum {
 };
 const char *shoal_scn_result_name(int r);
 
-/* One waypoint of a vehicle's planned route (followed by the fleet's guidance); lane = 1 when
- * the leg ending here is a survey or search lane (coverage counts there). */
+/* One waypoint of a vehicle's planned route; lane = 1 when the leg ending here is a survey or
+ * search lane (coverage counts there). */
 typedef struct scn_wp {
     shoal_ctrl_waypoint w;
     uint8_t lane;
@@ -55,8 +55,12 @@ typedef struct scn_vehicle {
     double contact_m[3];         /* first hull contact, NED */
     double z_hold_m;             /* depth of an idle / depth-less mission (the start depth) */
     double depth_m;              /* commanded depth of its mission (rendezvous: its level) */
-    double sp[3];                /* setpoints: speed m/s, depth m, heading rad (sent, or the
-                                    fleet's guidance's) */
+    double sp[3];                /* setpoints sent: speed m/s, depth m (after the carrot),
+                                    heading rad */
+    double z_ref_m;              /* depth reference ramping toward the target (command()) */
+    double start_m[2];           /* where it started (relative waypoints), NED x, y */
+    uint8_t started;             /* its route's guidance has been reset */
+    shoal_ctrl_guidance guid;    /* route following (vehicle/control's LOS guidance state) */
     /* follow: the last message from the leader, its arrival */
     shoal_scn_msg leader_msg;
     double t_last_rx_s;

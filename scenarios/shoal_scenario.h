@@ -5,9 +5,9 @@
  *   plan.c           mission planning: lawnmower lanes over a polygon shared among a group,
  *                    point-in-polygon, placements
  *   comms.c          the acoustic broadcast model (period, range, delay d/c, loss, seeded RNG)
- *   behave.c         the behaviours, one per mission kind: waypoints, survey, search (routes
- *                    the fleet's own LOS guidance follows), follow, rendezvous, idle (setpoints
- *                    every tick), legs (the fleet's schedule)
+ *   behave.c         the behaviours, one per mission kind: waypoints, survey, search (routes,
+ *                    LOS guidance), follow, rendezvous, idle (setpoints every tick), legs (the
+ *                    fleet's schedule)
  *   sim.c            the run: fleet (fleet/shoal_fleet.h) + world + comms + behaviours + events,
  *                    metrics, state and events logs, checkpoints
  *   report.c         summary.json, the readable summary, gnuplot scripts for the plots
@@ -27,8 +27,9 @@
  *   events    scheduled reconfigurations due now (the vehicle's model is re-derived)
  *   behave    each active vehicle's behaviour turns what it knows (its own state, sensors, and
  *             the messages it received — never another vehicle's true state) into setpoints
- *             speed, depth, heading for the fleet's controllers; a vehicle on a route is steered
- *             by the fleet's LOS guidance every control step, the behaviour only watches it
+ *             speed, depth, heading for the fleet's controllers (routes through vehicle/control's
+ *             LOS guidance); the depth setpoint ramps at depth_rate_m_s and stays within
+ *             depth_carrot_m of the vehicle
  *   log       the state log at its rate
  *   step      the fleet advances every vehicle by the tick's dt steps (guidance → control →
  *             actuators → RK4 inside the fleet)
@@ -82,6 +83,10 @@ typedef struct shoal_scn_mission_def {
     double lookahead_m;        /* LOS lookahead Δ, default 10 m */
     double accept_m;           /* acceptance radius, default 5 m */
     double timeout_s;          /* the mission fails past this time; 0 = none */
+    double depth_rate_m_s;     /* the depth reference moves toward its target at most this
+                                  fast, m/s; default 0.4 (1.5 m/s at a 15° dive) */
+    double depth_carrot_m;     /* and the setpoint stays within this of the vehicle's depth, m;
+                                  default 1.5 (a dive of about 30° with the LQR depth gains) */
     /* waypoints: x, y (m) and a per-waypoint depth or altitude (NaN = the mission's) */
     size_t nwp;
     double wp_m[SHOAL_SCN_MAX_WAYPOINTS][3];
@@ -337,6 +342,7 @@ typedef struct shoal_scn_run_opts {
     size_t max_vehicles;       /* > 0: shoal_scn_limit_vehicles */
     unsigned threads;          /* > 0 overrides the scenario's */
     int plots;                 /* 1 draw, 0 skip, −1 as the scenario says */
+    double max_rtf;            /* > 0: sleep so the run goes at most this many times real time */
     const volatile sig_atomic_t *stop; /* set (by a signal handler) to stop after this tick */
     shoal_scn_progress_fn progress;    /* called about every progress_every_s of wall time */
     void *user;

@@ -264,27 +264,8 @@ static shoal_status plan(shoal_scn_sim *s, double (*start)[3], shoal_error *err)
 
 static void sim_destroy(shoal_scn_sim *s);
 
-/* The route of vehicle V as vehicle/control's mission (the fleet's guidance follows it). */
-static void route_mission(const shoal_scn_sim *s, const scn_vehicle *V, shoal_ctrl_mission *m) {
-    const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
-    shoal_ctrl_mission_default(m);
-    m->n = V->wp_count;
-    for (uint32_t q = 0; q < V->wp_count; q++) m->wp[q] = s->wp[V->wp_first + q].w;
-    m->speed_m_s = md->speed_m_s;
-    m->lookahead_m = md->lookahead_m;
-    m->accept_m = md->accept_m;
-    m->timeout_s = 0.0; /* the scenario's own timeout applies (behave.c) */
-    m->diverge_m = 0.0; /* containment is the fleet's */
-}
-
-/* One fleet entry per group, or per vehicle when the vehicles of a group follow routes of
- * their own (survey and search lanes) or one route from placements the fleet's grid rule cannot
- * express (the guidance starts where the fleet puts the vehicle). */
-static int entry_per_vehicle(const shoal_scn_group *G) {
-    const shoal_scn_mission_kind k = G->mission.kind;
-    return G->ndefs > 1 || k == SHOAL_SCN_SURVEY || k == SHOAL_SCN_SEARCH ||
-           (k == SHOAL_SCN_WAYPOINTS && G->count > 1 && G->placement.kind != SHOAL_SCN_PLACE_GRID);
-}
+/* One fleet entry per group, or per vehicle when the group lists different vehicles. */
+static int entry_per_vehicle(const shoal_scn_group *G) { return G->ndefs > 1; }
 
 static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts *o,
                                shoal_scn_sim **out, shoal_error *err) {
@@ -346,8 +327,11 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
             V->alt_min_m = INFINITY;
             for (int c = 0; c < 3; c++) V->contact_m[c] = NAN;
             memcpy(V->last_pos, start[first + k], sizeof V->last_pos);
+            V->start_m[0] = start[first + k][0];
+            V->start_m[1] = start[first + k][1];
             V->sp[0] = d->groups[g].speed_m_s;
             V->sp[1] = start[first + k][2];
+            V->z_ref_m = start[first + k][2];
             V->sp[2] = d->groups[g].heading_rad;
         }
     }
@@ -366,7 +350,6 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
         const size_t first = shoal_scn_group_first(d, g);
         const int per = entry_per_vehicle(G);
         for (size_t k = 0; k < (per ? G->count : 1); k++) {
-            const scn_vehicle *V = &s->veh[first + k];
             memset(e, 0, sizeof *e);
             e->vehicle = shoal_scn_member(G, k)->def;
             shoal_fleet_entry_default(e);
@@ -382,13 +365,13 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
             e->start.speed_m_s = G->speed_m_s;
             e->control = G->control;
             memset(&e->mission, 0, sizeof e->mission);
-            if (m->kind == SHOAL_SCN_WAYPOINTS || m->kind == SHOAL_SCN_SURVEY ||
-                m->kind == SHOAL_SCN_SEARCH) {
-                e->mission.kind = SHOAL_FLEET_WAYPOINTS;
-                route_mission(s, V, &e->mission.waypoints);
-                e->mission.relative = m->kind == SHOAL_SCN_WAYPOINTS && m->relative;
-            } else if (m->kind == SHOAL_SCN_LEGS) {
-                /* Leg k holds from the sum of the durations before it. */
+            if (m->kind != SHOAL_SCN_LEGS) {
+                /* Behaviours that steer every tick (shoal_fleet_command): an empty schedule
+                 * holds the start setpoints until the first command. */
+                e->mission.kind = SHOAL_FLEET_SCHEDULE;
+                e->mission.schedule.n = 0;            } else {
+                /* legs: the fleet's schedule, leg k holding from the sum of the durations
+                 * before it. */
                 shoal_ctrl_schedule *sc = &e->mission.schedule;
                 double t0 = 0.0;
                 sc->n = m->nlegs;
@@ -399,11 +382,6 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
                     sc->sp[q].psi_rad = m->leg_m[q][3];
                     t0 += m->leg_m[q][0];
                 }
-            } else {
-                /* Behaviours that steer every tick: an empty schedule holds the start
-                 * setpoints until the first command. */
-                e->mission.kind = SHOAL_FLEET_SCHEDULE;
-                e->mission.schedule.n = 0;
             }
             st = shoal_fleet_def_add(&fd, e, err);
             if (st) goto fail;
@@ -415,8 +393,7 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
         shoal_error_set(err, st, d->source, 0, 0, "building the fleet: %s", buf);
         goto fail;
     }
-    /* Placements the fleet's rule does not give: moved there before anything ran (their
-     * guidance, if any, was started there: per-vehicle entries). */
+    /* Placements the fleet's rule does not give: moved there before anything ran. */
     for (size_t i = 0; i < n; i++) {
         double x[SHOAL_NSTATE];
         shoal_actuators act;
@@ -607,10 +584,11 @@ static void stamp(shoal_scn_sim *s, size_t g, double x, double y, double r) {
     }
 }
 
-/* On a lane of its route: the leg the fleet's guidance steers along ends at a lane waypoint. */
+/* On a lane of its route: the leg it steers along ends at a lane waypoint. */
 static int on_lane(const shoal_scn_sim *s, const shoal_fleet_view *v, size_t i) {
     const scn_vehicle *V = &s->veh[i];
-    const size_t leg = v->guid[i].leg;
+    const size_t leg = V->guid.leg;
+    (void)v;
     return V->state == SCN_ACTIVE && V->wp_count && leg < V->wp_count &&
            s->wp[V->wp_first + leg].lane;
 }
@@ -1021,6 +999,15 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
             opts.progress(opts.user, &p);
         }
         if (s->step >= end_step || active == 0) break;
+        if (opts.max_rtf > 0) {
+            /* Hold the pace: simulated time so far / max_rtf of wall time. A signal wakes the
+             * sleep early; the stop flag is read at the top of the next tick. */
+            const double ahead = (double)(s->step - first_step) * dt / opts.max_rtf - (wall_now() - wall0);
+            if (ahead > 0) {
+                struct timespec ts = {(time_t)ahead, (long)((ahead - floor(ahead)) * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
         shoal_fleet_step(s->fleet, def.tick_steps);
         s->step += def.tick_steps;
         s->tick++;

@@ -42,7 +42,7 @@ static void progress(void *user, const shoal_scn_progress *p) {
     else
         snprintf(eta, sizeof eta, "-");
     if (ps->tty) {
-        printf("\r  t %8.1f / %.0f s  %6.1fx real time  active %zu  done %zu  frozen %zu  "
+        printf("\r  t %8.1f / %.0f s  %6.3gx real time  active %zu  done %zu  frozen %zu  "
                "ETA %s\033[K",
                p->t_s, p->duration_s, p->rtf, p->active, p->done, p->frozen, eta);
         fflush(stdout);
@@ -51,7 +51,7 @@ static void progress(void *user, const shoal_scn_progress *p) {
     }
     if (frac + 1e-9 < ps->next_frac && p->active > 0 && frac < 1.0) return;
     while (ps->next_frac <= frac + 1e-9) ps->next_frac += 0.1;
-    printf("  t %8.1f / %.0f s  %6.1fx real time  active %zu  done %zu  frozen %zu  ETA %s\n",
+    printf("  t %8.1f / %.0f s  %6.3gx real time  active %zu  done %zu  frozen %zu  ETA %s\n",
            p->t_s, p->duration_s, p->rtf, p->active, p->done, p->frozen, eta);
     fflush(stdout);
 }
@@ -59,7 +59,7 @@ static void progress(void *user, const shoal_scn_progress *p) {
 static void usage(FILE *f) {
     fprintf(f,
             "usage: shoal run [SCENARIO.yaml] [-o DIR] [--checkpoint-every S] [--duration S]\n"
-            "                 [--max-vehicles N] [--threads N] [--no-plots]\n"
+            "                 [--max-vehicles N] [--threads N] [--rate X] [--no-plots]\n"
             "       shoal run --resume DIR\n"
             "  SCENARIO.yaml        the scenario (default: scenarios/starfish_survey.yaml)\n"
             "  -o DIR               output folder (default: runs/<scenario name>)\n"
@@ -68,6 +68,7 @@ static void usage(FILE *f) {
             "  --duration S         simulate S seconds instead of the scenario's duration\n"
             "  --max-vehicles N     scale the groups down to at most N vehicles in all\n"
             "  --threads N          fleet threads (default: the scenario's, else OpenMP's)\n"
+            "  --rate X             run at most X times real time (e.g. to watch over DDS)\n"
             "  --no-plots           skip the PNG plots\n"
             "Writes DIR/state.csv, DIR/events.csv, DIR/summary.json, DIR/tracks.png,\n"
             "DIR/profiles.png (scripts in DIR/plot/). Ctrl-C stops cleanly (exit 130).\n");
@@ -118,6 +119,13 @@ int shoal_cmd_run(int argc, char **argv) {
                 return 2;
             }
             o.threads = (unsigned)v;
+        } else if (!strcmp(a, "--rate") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v <= 0) {
+                fprintf(stderr, "shoal run: --rate needs a real-time factor > 0 (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.max_rtf = v;
         } else if (!strcmp(a, "--no-plots")) {
             o.plots = 0;
         } else if (a[0] == '-' || path) {

@@ -22,7 +22,7 @@
 
 #include "shoal_test.h"
 
-static const char *scn_cli(void) {
+static inline const char *scn_cli(void) {
     const char *c = getenv("SHOAL_CLI");
     if (!c || !c[0]) {
         fprintf(stderr, "SHOAL_CLI is not set (run through ctest)\n");
@@ -32,7 +32,7 @@ static const char *scn_cli(void) {
 }
 
 /* A fresh temporary folder; *dir gets its path. */
-static void scn_tmpdir(char *dir, size_t n, const char *tag) {
+static inline void scn_tmpdir(char *dir, size_t n, const char *tag) {
     snprintf(dir, n, "/tmp/shoal-scn-%s-XXXXXX", tag);
     if (!mkdtemp(dir)) {
         fprintf(stderr, "mkdtemp: %s\n", strerror(errno));
@@ -42,7 +42,7 @@ static void scn_tmpdir(char *dir, size_t n, const char *tag) {
 
 /* Start `shoal ARGS...` (NULL-terminated) with stdout and stderr into DIR/NAME.out, .err; returns
  * the pid. */
-static pid_t scn_spawn(const char *dir, const char *name, const char *const *args) {
+static inline pid_t scn_spawn(const char *dir, const char *name, const char *const *args) {
     char out[1200], errf[1200];
     snprintf(out, sizeof out, "%s/%s.out", dir, name);
     snprintf(errf, sizeof errf, "%s/%s.err", dir, name);
@@ -70,19 +70,19 @@ static pid_t scn_spawn(const char *dir, const char *name, const char *const *arg
 }
 
 /* The exit status of pid (128 + signal if killed). */
-static int scn_wait(pid_t pid) {
+static inline int scn_wait(pid_t pid) {
     int st = 0;
     while (waitpid(pid, &st, 0) < 0)
         if (errno != EINTR) return -1;
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-static int scn_run(const char *dir, const char *name, const char *const *args) {
+static inline int scn_run(const char *dir, const char *name, const char *const *args) {
     return scn_wait(scn_spawn(dir, name, args));
 }
 
 /* The whole of a small text file (caller frees), or NULL. */
-static char *scn_slurp(const char *path) {
+static inline char *scn_slurp(const char *path) {
     FILE *f = fopen(path, "rb");
     if (!f) return NULL;
     fseek(f, 0, SEEK_END);
@@ -99,7 +99,7 @@ static char *scn_slurp(const char *path) {
 }
 
 /* Print what a failed run said, for the test log. */
-static void scn_show(const char *dir, const char *name) {
+static inline void scn_show(const char *dir, const char *name) {
     char p[1200];
     for (int k = 0; k < 2; k++) {
         snprintf(p, sizeof p, "%s/%s.%s", dir, name, k ? "err" : "out");
@@ -109,7 +109,7 @@ static void scn_show(const char *dir, const char *name) {
     }
 }
 
-static json_t *scn_summary(const char *out_dir) {
+static inline json_t *scn_summary(const char *out_dir) {
     char p[1400];
     snprintf(p, sizeof p, "%s/summary.json", out_dir);
     json_error_t e;
@@ -119,7 +119,7 @@ static json_t *scn_summary(const char *out_dir) {
 }
 
 /* The element of array key whose field `field` equals value, or NULL. */
-static json_t *scn_find(json_t *root, const char *key, const char *field, const char *value) {
+static inline json_t *scn_find(json_t *root, const char *key, const char *field, const char *value) {
     json_t *a = json_object_get(root, key);
     size_t i;
     json_t *it;
@@ -131,19 +131,19 @@ static json_t *scn_find(json_t *root, const char *key, const char *field, const 
 }
 
 /* A number field (NaN when absent or null). */
-static double scn_num(json_t *o, const char *field) {
+static inline double scn_num(json_t *o, const char *field) {
     json_t *v = json_object_get(o, field);
     return json_is_number(v) ? json_number_value(v) : NAN;
 }
 
-static const char *scn_str(json_t *o, const char *field) {
+static inline const char *scn_str(json_t *o, const char *field) {
     const char *s = json_string_value(json_object_get(o, field));
     return s ? s : "";
 }
 
 /* Run a scenario into DIR/out and return its summary (NULL on failure, with the run's output
  * shown). extra: more arguments (NULL-terminated, may be NULL). */
-static json_t *scn_run_summary(const char *dir, const char *scenario, const char *const *extra) {
+static inline json_t *scn_run_summary(const char *dir, const char *scenario, const char *const *extra) {
     char out[1200];
     snprintf(out, sizeof out, "%s/out", dir);
     const char *args[40] = {"run", scenario, "-o", out, "--no-plots"};
@@ -159,8 +159,43 @@ static json_t *scn_run_summary(const char *dir, const char *scenario, const char
     return scn_summary(out);
 }
 
+/* A variant of a scenario in tests/data/scenarios: its text with `from` replaced by `to` (once;
+ * from NULL: unchanged), written to DIR/NAME, the relative "../../../" paths to the repository
+ * made absolute so it still finds its vehicles. Returns 0 on success. */
+static inline int scn_variant(const char *src, const char *dir, const char *name, const char *from,
+                       const char *to, char *out, size_t n) {
+    char *t = scn_slurp(src), cwd[1024];
+    if (!t || !getcwd(cwd, sizeof cwd)) {
+        free(t);
+        return -1;
+    }
+    snprintf(out, n, "%s/%s", dir, name);
+    FILE *f = fopen(out, "w");
+    if (!f) {
+        free(t);
+        return -1;
+    }
+    const char *p = t;
+    int replaced = from == NULL;
+    while (*p) {
+        if (!replaced && !strncmp(p, from, strlen(from))) {
+            fputs(to, f);
+            p += strlen(from);
+            replaced = 1;
+        } else if (!strncmp(p, "../../../", 9)) {
+            fprintf(f, "%s/", cwd);
+            p += 9;
+        } else {
+            fputc(*p++, f);
+        }
+    }
+    fclose(f);
+    free(t);
+    return replaced ? 0 : -1;
+}
+
 /* rm -r of a test folder (only what the tests make: plain files and folders). */
-static void scn_rmtree(const char *dir) {
+static inline void scn_rmtree(const char *dir) {
     char cmd[1300];
     if (strncmp(dir, "/tmp/shoal-scn-", 15) != 0) return;
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
