@@ -13,16 +13,28 @@
  * asin, fmod, exp), so a libm that rounds one of them differently in the last bit gives another
  * hash; the thread and ISA comparisons hold everywhere.
  *
- * Control runs every 10 steps (10 Hz): at 100 Hz the controllers' thrust → rate bisection is
- * ~80 % of the step and this test would take ~6 s (tens under ASan).
+ * Guidance and control run every 20 steps (5 Hz): at 100 Hz the controllers' thrust → rate
+ * bisection is ~80 % of the step and this test would take ~6 s (tens under ASan); the hash
+ * property does not depend on the rate.
  */
 #include "fleet_fixture.h"
 
-#define COMMITTED_HASH 0x9672fba153280f7eULL
+/* After 300 and after 1 000 steps. */
+#define COMMITTED_HASH_300 0x43b5caa0918786eeULL
+#define COMMITTED_HASH 0xd3ef07eff54c6f0fULL
+
+/* Under the sanitizers GCC does not vectorise the kernel and instruments every access (~10×
+ * slower): there the comparison stops at 300 steps, checked against the 300-step hash, so the
+ * test stays a few seconds; the normal build runs all 1 000. */
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
+#define STEPS 300
+#else
+#define STEPS 1000
+#endif
 
 static void build(shoal_fleet_def *def, shoal_fleet_entry *e) {
     shoal_fleet_def_default(def);
-    def->control_every = 10;
+    def->control_every = 20;
     const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
                                           SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
     for (int k = 0; k < 5; k++) {
@@ -41,16 +53,17 @@ static void build(shoal_fleet_def *def, shoal_fleet_entry *e) {
     def->nentries = 5;
 }
 
-static uint64_t run(unsigned threads, shoal_fleet_isa isa, unsigned steps, size_t *frozen) {
+/* The hash after 300 steps (*h300) and after `steps` (returned). */
+static uint64_t run(unsigned threads, unsigned steps, uint64_t *h300, size_t *frozen) {
     static shoal_fleet_entry e[5];
     shoal_fleet_def def;
     build(&def, e);
     def.threads = threads;
-    def.isa = isa;
     def.block = 32; /* 32 blocks: uneven shares for 3 and 8 threads */
     shoal_fleet *f = fx_create(&def);
-    shoal_fleet_step(f, steps / 2);
-    shoal_fleet_step(f, steps - steps / 2); /* two calls: the step count carries over */
+    shoal_fleet_step(f, 300); /* two calls or more: the step count carries over */
+    *h300 = shoal_fleet_hash(f);
+    if (steps > 300) shoal_fleet_step(f, steps - 300);
     const uint64_t h = shoal_fleet_hash(f);
     if (frozen) *frozen = shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN);
     shoal_fleet_destroy(f);
@@ -59,31 +72,22 @@ static uint64_t run(unsigned threads, shoal_fleet_isa isa, unsigned steps, size_
 
 int main(void) {
     size_t frozen = 0;
-    const uint64_t h1 = run(1, SHOAL_FLEET_ISA_AUTO, 1000, &frozen);
-    printf("hash after 1000 steps of 1000 vehicles: 0x%016llxULL (%zu frozen)\n",
-           (unsigned long long)h1, frozen);
+    uint64_t h300_1, h300;
+    const uint64_t h1 = run(1, STEPS, &h300_1, &frozen);
+    printf("hash after 300 steps: 0x%016llxULL; after %d steps of 1000 vehicles: 0x%016llxULL "
+           "(%zu frozen)\n",
+           (unsigned long long)h300_1, STEPS, (unsigned long long)h1, frozen);
     CHECK(frozen == 0, "no vehicle frozen (the hash covers 1000 moving vehicles)");
     const unsigned threads[3] = {2, 3, 8};
     for (int k = 0; k < 3; k++) {
-        const uint64_t h = run(threads[k], SHOAL_FLEET_ISA_AUTO, 1000, NULL);
+        const uint64_t h = run(threads[k], STEPS, &h300, NULL);
         char what[64];
         snprintf(what, sizeof what, "hash with %u threads == 1 thread", threads[k]);
-        CHECK(h == h1, what);
+        CHECK(h == h1 && h300 == h300_1, what);
     }
-    /* The kernels against each other over 100 steps (the SSE2 one is the slowest). */
-    const shoal_fleet_isa isas[3] = {SHOAL_FLEET_ISA_SSE2, SHOAL_FLEET_ISA_AVX2,
-                                     SHOAL_FLEET_ISA_AVX512};
-    const uint64_t h100 = run(2, SHOAL_FLEET_ISA_AUTO, 100, NULL);
-    for (int k = 0; k < 3; k++) {
-        if (!shoal_fleet_isa_available(isas[k])) {
-            printf("(no %s on this CPU: not compared)\n", shoal_fleet_isa_name(isas[k]));
-            continue;
-        }
-        const uint64_t h = run(2, isas[k], 100, NULL);
-        char what[64];
-        snprintf(what, sizeof what, "hash with the %s kernel == auto", shoal_fleet_isa_name(isas[k]));
-        CHECK(h == h100, what);
-    }
-    CHECK(h1 == COMMITTED_HASH, "hash == the committed hash");
+    CHECK(h300_1 == COMMITTED_HASH_300, "300-step hash == the committed hash");
+#if STEPS == 1000
+    CHECK(h1 == COMMITTED_HASH, "1000-step hash == the committed hash");
+#endif
     return shoal_test_finish("fleet_test_determinism");
 }

@@ -13,6 +13,7 @@
  * vehicle; compare every lane after every chunk of `chunk` steps. */
 static void compare(shoal_fleet_def *def, unsigned steps, unsigned chunk, const char *what) {
     shoal_fleet *f = fx_create(def);
+    printf("%s: %s kernel\n", what, shoal_fleet_isa_name(shoal_fleet_isa_used(f)));
     const size_t n = shoal_fleet_size(f);
     shoal_fleet_vehicle *own = calloc(def->nentries, sizeof *own);
     shoal_fleet_ref *ref = calloc(n, sizeof *ref);
@@ -98,15 +99,16 @@ static void test_one_vehicle(const char *path, shoal_ctrl_scheme scheme) {
 /* Test 2: 64 vehicles of the five StarFish configurations, every control scheme (LQR, PID,
  * feedback linearisation) and both kinds of guidance (the dive-and-turn schedule; a 30 m square
  * of waypoints relative to each start, the control issue's guidance test); every lane equals its
- * vehicle stepped alone. 1 000 steps (10 s) with the control every step, then every 10 steps,
- * on 2 threads and blocks of 16 so several blocks and both threads are exercised. */
-static void test_mixed(unsigned control_every) {
+ * vehicle stepped alone. 1 000 steps (10 s) with the control every step, then every 10 steps with
+ * each SIMD kernel, on 2 threads and blocks of 16 so several blocks and both threads are used. */
+static void test_mixed(unsigned control_every, shoal_fleet_isa isa) {
     static shoal_fleet_entry e[5];
     shoal_fleet_def def;
     shoal_fleet_def_default(&def);
     def.threads = 2;
     def.block = 16;
     def.control_every = control_every;
+    def.isa = isa;
     const unsigned counts[5] = {13, 13, 13, 13, 12};
     const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
                                           SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
@@ -125,8 +127,8 @@ static void test_mixed(unsigned control_every) {
     def.entries = e;
     def.nentries = 5;
     char what[128];
-    snprintf(what, sizeof what, "mixed fleet of 64 == each vehicle alone (control every %u)",
-             control_every);
+    snprintf(what, sizeof what, "mixed fleet of 64 == each vehicle alone (control every %u, %s)",
+             control_every, shoal_fleet_isa_name(isa));
     compare(&def, 1000, 50, what);
 }
 
@@ -134,7 +136,15 @@ int main(void) {
     test_one_vehicle("vehicle/starfish_ctd.yaml", SHOAL_CTRL_LQR);
     test_one_vehicle("vehicle/starfish_sonar.yaml", SHOAL_CTRL_PID);
     test_one_vehicle("vehicle/remus100.yaml", SHOAL_CTRL_LQR); /* rated-form propeller */
-    test_mixed(1);
-    test_mixed(10);
+    test_mixed(1, SHOAL_FLEET_ISA_AUTO);
+    /* Every kernel this CPU has: the same bits as the scalar reference, lane by lane. */
+    const shoal_fleet_isa isas[3] = {SHOAL_FLEET_ISA_SSE2, SHOAL_FLEET_ISA_AVX2,
+                                     SHOAL_FLEET_ISA_AVX512};
+    for (int k = 0; k < 3; k++) {
+        if (shoal_fleet_isa_available(isas[k]))
+            test_mixed(10, isas[k]);
+        else
+            printf("(no %s kernel on this CPU: not compared)\n", shoal_fleet_isa_name(isas[k]));
+    }
     return shoal_test_finish("fleet_test_exact");
 }
