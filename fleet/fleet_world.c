@@ -41,6 +41,7 @@ struct shoal_fleet_world {
     double res_m;
     int stations;
     const shoal_world_current *current; /* what the water does; NULL: still water */
+    double box_min[3], box_max[3];      /* the occupied voxels' bounds, NED, grown by 1 mm */
     uint64_t queried_step;     /* step of the last query pass, UINT64_MAX before the first */
     uint64_t ranged_step;      /* step of the last range pass */
     uint64_t queries, range_queries;
@@ -164,6 +165,10 @@ shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
     shoal_world_info info;
     shoal_world_get_info(w, &info);
     fw->res_m = info.resolution_m;
+    for (int k = 0; k < 3; k++) {
+        fw->box_min[k] = info.min_m[k] - 1e-3;
+        fw->box_max[k] = info.max_m[k] + 1e-3;
+    }
     fw->current = o->still_water ? NULL : o->current ? o->current : shoal_world_current_of(w);
     fw->queried_step = fw->ranged_step = UINT64_MAX;
 
@@ -215,6 +220,31 @@ void shoal_fleet_world_detach(shoal_fleet_world *fw) {
 
 /* ---------------------------------------------------------------- the queries */
 
+/* Does the sonar segment p + t·d, 0 ≤ t ≤ L, miss the box that holds every occupied voxel?
+ * Slab test: on each axis the segment is inside for t in [(lo − p)/d, (hi − p)/d] (ordered);
+ * it meets the box iff the latest entry is at most the earliest exit, within [0, L]. A miss
+ * means nothing is within range (+inf) without casting the ray; a hit means cast it. The box is
+ * grown by 1 mm, far above the single-precision rounding of OctoMap's cast (4e-6 m at 60 m). */
+static int sonar_misses(const shoal_fleet_world *fw, const double p[3], const double d[3],
+                        double L) {
+    double t0 = 0.0, t1 = L;
+    for (int k = 0; k < 3; k++) {
+        if (d[k] == 0.0) {
+            if (p[k] < fw->box_min[k] || p[k] > fw->box_max[k]) return 1;
+            continue;
+        }
+        double a = (fw->box_min[k] - p[k]) / d[k], b = (fw->box_max[k] - p[k]) / d[k];
+        if (a > b) {
+            const double c = a;
+            a = b;
+            b = c;
+        }
+        if (a > t0) t0 = a;
+        if (b < t1) t1 = b;
+    }
+    return !(t0 <= t1);
+}
+
 /* Lanes [i0, i0 + len), none of them frozen, at time t_s. */
 static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i0, size_t len,
                       int main_due, int range_due, double t_s) {
@@ -265,8 +295,23 @@ static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i
             }
         }
     }
-    if (range_due)
-        shoal_world_range(w, len, x, y, z, qw, qx, qy, qz, fw->o.range_max_m, fw->range + i0);
+    if (range_due) {
+        /* Body x in NED, R's first column (the file's head), then the cheap reject. */
+        const double L = fw->o.range_max_m;
+        for (size_t k = 0; k < len; k++) {
+            const double a = qw[k], b = qx[k], c = qy[k], d = qz[k];
+            const double nn = a * a + b * b + c * c + d * d;
+            const double s = nn > 0.0 ? 2.0 / nn : 0.0;
+            const double dir[3] = {1.0 - s * (c * c + d * d), s * (b * c + a * d),
+                                   s * (b * d - a * c)};
+            const double pk[3] = {x[k], y[k], z[k]};
+            if (sonar_misses(fw, pk, dir, L))
+                fw->range[i0 + k] = INFINITY;
+            else
+                shoal_world_range(w, 1, x + k, y + k, z + k, qw + k, qx + k, qy + k, qz + k, L,
+                                  fw->range + i0 + k);
+        }
+    }
 }
 
 /* One chunk of lanes: the runs of lanes not frozen (a frozen lane may hold non-finite values,

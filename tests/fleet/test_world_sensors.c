@@ -1,5 +1,5 @@
 /* test_world_sensors.c — the rest of the fleet–world contract (issue 6, item 4): the surfaced
- * flag, the forward-range sensor and its rate, the collision margin, options refused and
+ * flag, the forward-range sensor, its rate and its cheap reject, the collision margin, options refused and
  * accepted at their boundaries, lanes already frozen left alone, a reconfigured lane's hull,
  * detach, and the same answers for 1 and 2 threads.
  * All positions NED (x north, y east, z down), m; 1 m voxels; dt = 0.01 s.
@@ -308,6 +308,69 @@ static void test_threads(void) {
     shoal_world_destroy(w);
 }
 
+/* The sonar's cheap reject (a ray that misses the box of all occupied voxels is +inf without a
+ * cast) changes no answer: 400 lanes at seeded random positions, some inside the occupied box,
+ * most above it, headings anywhere, pitched ±40°, against shoal_world_range on the same states,
+ * bit for bit. The world: the wall of test_range on its flat seabed at 60 m (the box's top is
+ * the wall's top at 20 m). */
+static void test_sonar_reject(void) {
+    static shoal_world_def d;
+    wx_flat(&d, -20, 80, -40, 40, 60);
+    d.nobstacles = 1;
+    d.obstacles[0] = (shoal_world_obstacle){.shape = SHOAL_WORLD_BOX,
+                                            .center_m = {60.0, 0.0, 40.0},
+                                            .size_m = {4.0, 40.0, 40.0}};
+    shoal_world *w = wx_world(&d);
+    static shoal_fleet_entry e;
+    wx_entry(&e, REMUS, 0.0, 0.0, 10.0, 0.0, 1.5, 1.5, 10.0, SHOAL_CTRL_LQR);
+    e.count = 400;
+    shoal_fleet *f = wx_fleet(&e, 1, 1);
+    uint64_t r = 12345;
+    size_t inside = 0, hits = 0;
+    for (size_t i = 0; i < 400; i++) {
+        double u[5];
+        for (int k = 0; k < 5; k++) {
+            r = r * 6364136223846793005ULL + 1442695040888963407ULL; /* Knuth's MMIX LCG */
+            u[k] = (double)(r >> 11) * (1.0 / 9007199254740992.0);
+        }
+        double x[SHOAL_NSTATE];
+        shoal_actuators act;
+        shoal_fleet_get_lane(f, i, x, &act);
+        x[0] = -60.0 + 160.0 * u[0];
+        x[1] = -70.0 + 140.0 * u[1];
+        x[2] = 1.0 + 58.0 * u[2];
+        const double psi = 2.0 * WX_PI * u[3], th = (u[4] - 0.5) * 80.0 * WX_PI / 180.0;
+        /* q = q_z(ψ) q_y(θ): (cψ cθ, −sψ sθ, cψ sθ, sψ cθ) with half angles. */
+        const double cp = cos(psi / 2), sp = sin(psi / 2), ct = cos(th / 2), st = sin(th / 2);
+        x[3] = cp * ct;
+        x[4] = -sp * st;
+        x[5] = cp * st;
+        x[6] = sp * ct;
+        shoal_fleet_set_lane(f, i, x, &act);
+        inside += x[0] >= -20 && x[0] <= 80 && x[1] >= -40 && x[1] <= 40 && x[2] >= 20;
+    }
+    shoal_fleet_world *fw = wx_attach(f, w, NULL);
+    shoal_fleet_world_query(fw);
+    shoal_fleet_world_view v;
+    shoal_fleet_world_get_view(fw, &v);
+    shoal_fleet_view fv;
+    shoal_fleet_get_view(f, &fv);
+    double *want = malloc(400 * sizeof *want);
+    REQUIRE(want, "memory");
+    shoal_world_range(w, 400, fv.pos[0], fv.pos[1], fv.pos[2], fv.quat[0], fv.quat[1], fv.quat[2],
+                      fv.quat[3], 50.0, want);
+    for (size_t i = 0; i < 400; i++) hits += isfinite(want[i]);
+    fprintf(stderr, "sonar reject: %zu of 400 lanes in the occupied box's footprint, %zu rays hit\n",
+            inside, hits);
+    CHECK(hits > 20 && hits < 380, "a mix of hits and misses");
+    CHECK(memcmp(v.range_m, want, 400 * sizeof *want) == 0,
+          "sonar with the reject == shoal_world_range, bit for bit");
+    free(want);
+    shoal_fleet_world_detach(fw);
+    shoal_fleet_destroy(f);
+    shoal_world_destroy(w);
+}
+
 int main(void) {
     static shoal_world_def d;
     wx_flat(&d, -20, 60, -20, 60, 60);
@@ -322,6 +385,7 @@ int main(void) {
     test_margin(flat60);
     test_frozen_and_reconfigured(flat60);
     test_threads();
+    test_sonar_reject();
     shoal_world_destroy(flat60);
     return shoal_test_finish("fleet world sensors");
 }
