@@ -8,7 +8,8 @@
  *   R = I + 2·[[−(y²+z²), xy−wz, xz+wy], [xy+wz, −(x²+z²), yz−wx], [xz−wy, yz+wx, −(x²+y²)]],
  * the earth-frame current v_c seen in the body frame is ν_c,1 = Rᵀ v_c:
  *   u_c = R00 vN + R10 vE + R20 vD,  v_c = R01 vN + R11 vE + R21 vD,  w_c = R02 vN + R12 vE + R22 vD.
- * (2/|q|² in place of 2, as world/query.c, so a quaternion a rounding off unit still rotates.)
+ * (2/|q|² in place of 2, as world/query.c, so a quaternion a rounding error off unit length still
+ * rotates exactly.)
  *
  * Hull (world/shoal_world.h, shoal_world_hull) from each lane's assembled vehicle (MODEL.md §0:
  * body origin at the CB, body x = s_B − s): nose tip x = s_B, tail tip x = s_B − l, radius d/2,
@@ -22,10 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "../world/shoal_world.h"
 #include "fleet_internal.h"
 
@@ -35,6 +32,7 @@
 
 struct shoal_fleet_world {
     shoal_fleet *f;
+    const uint32_t *config;    /* (n) each lane's configuration (the fleet's view) */
     const shoal_world *w;
     shoal_fleet_world_opts o;
     size_t n;
@@ -92,7 +90,7 @@ static void hull_take(shoal_fleet_world *fw, size_t i) {
     const double tip = v->has_fins ? fin_tip_of(shoal_fleet_lane_def(fw->f, i)) : 0.0;
     fw->fin_x[i] = v->has_fins ? v->x_fin_m : 0.0;
     fw->fin_tip[i] = tip > 0.0 ? tip + m : 0.0;
-    fw->hull_cfg[i] = fw->f->ln.config[i];
+    fw->hull_cfg[i] = fw->config[i];
 }
 
 /* Stations so that nose-to-tail spacing is at most one voxel for the longest hull. */
@@ -109,7 +107,7 @@ static int stations_for(const shoal_fleet_world *fw) {
 /* A lane reconfigured since its hull was taken gets the new one (serial, before the parallel
  * pass: the station count is shared). */
 static void hull_refresh(shoal_fleet_world *fw) {
-    const uint32_t *cfg = fw->f->ln.config;
+    const uint32_t *cfg = fw->config;
     int changed = 0;
     for (size_t i = 0; i < fw->n; i++)
         if (cfg[i] != fw->hull_cfg[i]) {
@@ -159,6 +157,9 @@ shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
     if (!fw) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "fleet world: out of memory");
     const size_t n = shoal_fleet_size(f);
     fw->f = f;
+    shoal_fleet_view fv;
+    shoal_fleet_get_view(f, &fv);
+    fw->config = fv.config;
     fw->w = w;
     fw->o = *o;
     fw->n = n;

@@ -327,11 +327,15 @@ void shoal_fleet_ref_step(shoal_fleet_ref *r);
  *              first occupied hull point and the time recorded
  *   surfaced   z < 0 (the CB above the sea surface) → the lane's surfaced flag (not frozen)
  *   range      every range_every steps: shoal_world_range along body x up to range_max_m → the
- *              lane's forward-range sensor (+INFINITY: nothing within reach)
+ *              lane's forward-range sensor (+INFINITY: nothing within reach); a ray that misses
+ *              the box holding every occupied voxel is answered +INFINITY without a cast
  * The queries are const and run from the fleet's OpenMP threads over blocks of lanes; nothing
  * allocates after attach; each lane's answers depend on that lane alone, so results are the same
  * for any thread count. Between query steps the hooks are held (a zero-order hold at the query
  * rate); a collision is therefore seen up to every − 1 steps late.
+ * Cost (bench/fleet_world_bench.c, 10⁵ vehicles 10 m above a 1 km² seabed, control at 10 Hz):
+ * queries every step add ~30–40 % to the fleet step (a third of it is stepping one step per
+ * call), every 5th step ~10 %; a cast sonar ray costs ~2 µs, so give it a low rate.
  */
 
 typedef struct shoal_world shoal_world;                 /* world/shoal_world.h */
