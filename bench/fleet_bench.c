@@ -9,8 +9,11 @@
  * scalar single-vehicle reference (shoal_fleet_ref_step: the same guidance and control, then
  * shoal_actuators_step and shoal_vehicle_rk4) looping over the same vehicles on one thread in the
  * same run, as a ratio per core. Control runs every step (100 Hz) and every 10 steps (10 Hz) by
- * default (--control-every K for one rate). The default run takes a few minutes (fewer steps
- * for large N); --full runs ~10× more vehicle-steps per point.
+ * default (--control-every K for one rate). Each point runs a whole number of control periods.
+ * The default run takes a few minutes: ~10⁶ vehicle-steps per point (fewer steps for large N, at
+ * least one control period), the reference over at most the first 10⁵ vehicles; --full runs
+ * 2·10⁷ vehicle-steps per point and the reference over every vehicle. CPU% (process CPU time over
+ * wall time) shows when the shared machine did not give the run its cores.
  *
  * Arithmetic per vehicle-step, counted from the code (the force terms of vehicle/terms/ and the
  * RK4 of fleet_step.c; each +, −, ×, ÷, √ one flop):
@@ -36,6 +39,12 @@
 static double now_s(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cpu_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -140,37 +149,66 @@ static shoal_fleet *make(int mixed, size_t n, unsigned every) {
     return f;
 }
 
-/* vehicle-steps/s of f over `steps` steps (in chunks of at most 100 steps, as a 1 Hz log would
- * call it), best of two. */
-static double time_fleet(shoal_fleet *f, unsigned steps) {
+/* vehicle-steps/s of f over `steps` steps (a multiple of the control period, starting on a
+ * control step, so every lane runs its guidance and control steps/every times), in chunks of at
+ * most 100 steps as a 1 Hz log would call it; best of two. */
+static double time_fleet(shoal_fleet *f, unsigned steps, double *cpu_share) {
     double best = 0;
     for (int rep = 0; rep < 2; rep++) {
-        const double t0 = now_s();
+        const double t0 = now_s(), c0 = cpu_s();
         for (unsigned s = 0; s < steps;) {
             const unsigned c = steps - s < 100 ? steps - s : 100;
             shoal_fleet_step(f, c);
             s += c;
         }
-        const double v = (double)shoal_fleet_size(f) * steps / (now_s() - t0);
+        const double wall = now_s() - t0;
+        const double v = (double)shoal_fleet_size(f) * steps / wall;
+        if (v > best) {
+            best = v;
+            *cpu_share = (cpu_s() - c0) / wall;
+        }
+    }
+    return best;
+}
+
+/* The reference over the first m lanes of f, from their present state, for `steps` steps; best
+ * of two. */
+static double time_ref(const shoal_fleet *f, size_t m, unsigned steps, shoal_fleet_ref *r) {
+    double best = 0;
+    for (int rep = 0; rep < 2; rep++) {
+        for (size_t i = 0; i < m; i++) shoal_fleet_ref_from_lane(f, i, &r[i]);
+        const double t0 = now_s();
+        for (unsigned s = 0; s < steps; s++)
+            for (size_t i = 0; i < m; i++) shoal_fleet_ref_step(&r[i]);
+        const double v = (double)m * steps / (now_s() - t0);
         if (v > best) best = v;
     }
     return best;
 }
 
-static double time_ref(const shoal_fleet *f, unsigned steps, shoal_fleet_ref *r) {
-    const size_t n = shoal_fleet_size(f);
-    for (size_t i = 0; i < n; i++) shoal_fleet_ref_from_lane(f, i, &r[i]);
-    const double t0 = now_s();
-    for (unsigned s = 0; s < steps; s++)
-        for (size_t i = 0; i < n; i++) shoal_fleet_ref_step(&r[i]);
-    return (double)n * steps / (now_s() - t0);
+/* Steps for about `work` vehicle-steps, a multiple of `every`, between every and hi. */
+static unsigned steps_for(double work, size_t n, unsigned every, unsigned hi) {
+    double s = work / (double)n;
+    unsigned k = (unsigned)(s / every);
+    if (k < 1) k = 1;
+    if (k * every > hi) k = hi / every ? hi / every : 1;
+    return k * every;
 }
 
-static unsigned steps_for(double work, size_t n, unsigned lo, unsigned hi) {
-    double s = work / (double)n;
-    if (s < lo) s = lo;
-    if (s > hi) s = hi;
-    return (unsigned)s;
+/* Step f until its step count is a multiple of `every` (the next step is a control step). */
+static void align(shoal_fleet *f, unsigned every) {
+    const unsigned r = (unsigned)(shoal_fleet_steps(f) % every);
+    if (r) shoal_fleet_step(f, every - r);
+}
+
+static double loadavg(void) {
+    double l = -1;
+    FILE *fp = fopen("/proc/loadavg", "r");
+    if (fp) {
+        if (fscanf(fp, "%lf", &l) != 1) l = -1;
+        fclose(fp);
+    }
+    return l;
 }
 
 int main(int argc, char **argv) {
@@ -189,6 +227,7 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
+    setvbuf(stdout, NULL, _IOLBF, 0);
     shoal_error err;
     char buf[1024];
     for (int k = 0; k < 5; k++)
@@ -197,56 +236,70 @@ int main(int argc, char **argv) {
                     shoal_error_format(&err, buf, sizeof buf));
             return 1;
         }
-    const double work = full ? 2e7 : 2e6, ref_work = full ? 2e6 : 3e5;
+    /* Vehicle-steps per point; the reference runs over at most ref_max lanes (all of them with
+     * --full) for one control period or more. */
+    const double work = full ? 2e7 : 1e6, ref_work = full ? 2e6 : 2e5;
+    const size_t ref_max = full ? (size_t)-1 : 100000;
     const shoal_fleet_isa isa = shoal_fleet_isa_best();
     const double peak = peak_of(isa), peak_sse = peak_of(SHOAL_FLEET_ISA_SSE2);
     printf("fleet_bench: dt = 0.01 s, %s kernel; measured peak per core (mul + add, no FMA): "
-           "%.1f GFlop/s (%s), %.1f GFlop/s (sse2)\n",
-           shoal_fleet_isa_name(isa), peak * 1e-9, shoal_fleet_isa_name(isa), peak_sse * 1e-9);
-    const unsigned everies[2] = {1, 10};
-    for (int ev = 0; ev < 2; ev++) {
-        const unsigned every = every_only ? (unsigned)every_only : everies[ev];
-        if (every_only && ev) break;
-        printf("\ncontrol every %u step%s (%g Hz), guidance + control + actuators + RK4\n", every,
-               every > 1 ? "s" : "", 100.0 / every);
-        printf("%-8s %8s %3s %6s %12s %10s %8s %12s %9s %8s\n", "fleet", "N", "thr", "steps",
-               "veh-steps/s", "RTF", "B/veh", "ref steps/s", "x/core", "%peak");
-        for (size_t n = 1; n <= max_n; n *= 10) {
-            for (int mixed = 0; mixed < 2; mixed++) {
-                /* ~2.7 kB per vehicle in the fleet, ~0.9 kB per reference. */
-                if ((double)n * 3.6e3 > max_gb * 1e9) {
-                    printf("%-8s %8zu   (skipped: over --max-gb %g)\n", mixed ? "mixed" : "uniform",
-                           n, max_gb);
-                    continue;
-                }
-                shoal_fleet *f = make(mixed, n, every);
-                const unsigned steps = steps_for(work, n, 2, 20000);
-                shoal_fleet_step(f, 10); /* warm the caches and the thread pool */
-                shoal_fleet_ref *r = malloc(n * sizeof *r);
-                if (!r) {
-                    fprintf(stderr, "fleet_bench: out of memory\n");
-                    return 1;
-                }
-                const double ref = time_ref(f, steps_for(ref_work, n, 1, 2000), r);
-                free(r);
+           "%.1f GFlop/s (%s), %.1f GFlop/s (sse2); load average at start %.2f\n",
+           shoal_fleet_isa_name(isa), peak * 1e-9, shoal_fleet_isa_name(isa), peak_sse * 1e-9,
+           loadavg());
+    printf("guidance + control + actuators + RK4 on every vehicle; control at 100 Hz (every "
+           "step) or 10 Hz (every 10 steps)\n\n");
+    printf("%-8s %8s %4s %3s %6s %12s %10s %8s %12s %8s %7s %5s\n", "fleet", "N", "ctlHz", "thr",
+           "steps", "veh-steps/s", "RTF", "B/veh", "ref steps/s", "x/core", "%peak", "CPU%");
+    unsigned everies[2] = {1, 10};
+    int nev = 2;
+    if (every_only > 0) everies[0] = (unsigned)every_only, nev = 1;
+    for (size_t n = 1; n <= max_n; n *= 10) {
+        for (int mixed = 0; mixed < 2; mixed++) {
+            /* ~1.5 kB per vehicle in the fleet, ~0.8 kB per reference lane. */
+            if ((double)n * 1.5e3 + (double)(n < ref_max ? n : ref_max) * 0.9e3 > max_gb * 1e9) {
+                printf("%-8s %8zu   (skipped: over --max-gb %g)\n", mixed ? "mixed" : "uniform",
+                       n, max_gb);
+                continue;
+            }
+            shoal_fleet *f = make(mixed, n, 1);
+            const size_t m = n < ref_max ? n : ref_max;
+            shoal_fleet_ref *r = malloc(m * sizeof *r);
+            if (!r) {
+                fprintf(stderr, "fleet_bench: out of memory\n");
+                return 1;
+            }
+            shoal_fleet_step(f, 10); /* warm the caches and the thread pool */
+            for (int ev = 0; ev < nev; ev++) {
+                const unsigned every = everies[ev];
+                shoal_fleet_set_control_every(f, every);
+                align(f, every);
+                const double ref = time_ref(f, m, steps_for(ref_work, m, every, 2000), r);
+                const unsigned steps = steps_for(work, n, every, 20000);
                 for (unsigned thr = 1; thr <= 2; thr++) {
                     if (shoal_fleet_set_threads(f, thr, &err)) return 1;
-                    const double vs = time_fleet(f, steps);
+                    align(f, every);
+                    double share = 0;
+                    const double vs = time_fleet(f, steps, &share);
                     const double flops = FLOPS_PER_STEP * vs / thr;
-                    printf("%-8s %8zu %3u %6u %12.4g %10.4g %8.0f %12.4g %9.2f %8.1f\n",
-                           mixed ? "mixed" : "uniform", n, thr, steps, vs, vs / (double)n * 0.01,
-                           (double)shoal_fleet_bytes(f) / (double)n, ref, vs / thr / ref,
-                           100.0 * flops / peak);
+                    printf("%-8s %8zu %5g %3u %6u %12.4g %10.4g %8.0f %12.4g %8.2f %7.1f %5.0f\n",
+                           mixed ? "mixed" : "uniform", n, 100.0 / every, thr, steps, vs,
+                           vs / (double)n * 0.01, (double)shoal_fleet_bytes(f) / (double)n, ref,
+                           vs / thr / ref, 100.0 * flops / peak, 100.0 * share);
                 }
-                if (shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN))
-                    printf("         (%zu vehicles frozen during the run)\n",
-                           shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN));
-                shoal_fleet_destroy(f);
             }
+            if (m < n) printf("         (reference over the first %zu of the %zu vehicles)\n", m, n);
+            if (shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN))
+                printf("         (%zu vehicles frozen during the run)\n",
+                       shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN));
+            free(r);
+            shoal_fleet_destroy(f);
         }
     }
-    printf("\n%%peak: the dynamics' %.0f flops per vehicle-step at the measured rate per core, over "
-           "the measured peak; control is not counted.\n",
-           FLOPS_PER_STEP);
+    printf("\nx/core: the fleet's vehicle-steps/s per thread over the scalar reference's on one "
+           "thread.\nCPU%%: process CPU time over wall time while timing (100 per busy thread; less "
+           "means the machine was shared).\n%%peak: the dynamics' %.0f flops per vehicle-step at the measured rate per "
+           "core, over the measured peak; guidance and control are not counted. Load average at "
+           "the end %.2f.\n",
+           FLOPS_PER_STEP, loadavg());
     return 0;
 }
