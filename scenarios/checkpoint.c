@@ -3,8 +3,9 @@
  * that never stopped.
  *
  * What is saved: the scenario file's path and hash (a resumed run must read the same file),
- * the overrides it ran with, the step counters, the fleet's state columns (every column of
- * fleet_internal.h's state table, so a column added there is saved too), the run's plain-data
+ * the overrides it ran with, the step counters, the fleet's state (every column of
+ * fleet_internal.h's state table and every per-lane struct of its blob table — controller and
+ * guidance states — so what is added there is saved too), the run's plain-data
  * arrays (vehicles, groups, reconfigurations, coverage grids), the acoustic channel (RNG,
  * schedule, messages in flight), and the byte lengths of the two logs. What is rebuilt: the
  * fleet, world, plan and subscriptions from the scenario, then the reconfigurations that had
@@ -12,8 +13,10 @@
  * the saved columns overwrite the state. The bytes are this build's in-memory layout: a
  * checkpoint is resumed by the same shoal binary (the layout sizes are checked).
  *
- * The fleet's state columns are read through fleet/fleet_internal.h: shoal_fleet.h has no call
- * that restores controller integrators, commands and the step counter. This is the one place
+ * The world attachment's hooks (altitude, current) are not saved: the resumed run queries the
+ * world on the restored state, as the uninterrupted run did at the end of its chunk.
+ * The fleet's state is read through fleet/fleet_internal.h: shoal_fleet.h has no call that
+ * restores controller integrators, commands and the step counter. This is the one place
  * scenarios/ reaches inside the fleet; a shoal_fleet_state_save/restore pair in fleet/ would
  * replace it.
  */
@@ -44,6 +47,9 @@ static void layout_sizes(uint32_t out[6]) {
     uint32_t cols = 0;
 #define SHOAL_X(name, type, width, unit, frame, reset, c) cols += (uint32_t)(sizeof(type) * (width));
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, type, what) cols += (uint32_t)sizeof(type);
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
     out[0] = (uint32_t)sizeof(scn_vehicle);
     out[1] = (uint32_t)sizeof(scn_group_rt);
@@ -89,6 +95,9 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
     for (size_t k_ = 0; k_ < (size_t)(width) && ok; k_++)                                     \
         ok = wr(f, fl->st.name + k_ * fl->cap, sizeof(type) * s->n);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, type, what) ok = ok && wr(f, fl->bl.name, sizeof(type) * s->n);
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
     ok = ok && wr(f, s->veh, s->n * sizeof *s->veh) &&
          wr(f, s->grt, d->ngroups * sizeof *s->grt) && wr(f, s->rec, d->nevents * sizeof *s->rec);
@@ -177,6 +186,9 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, type, width, unit, frame, reset, c) bytes += sizeof(type) * (width) * s->n;
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, type, what) bytes += sizeof(type) * s->n;
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
     saved = malloc(bytes ? bytes : 1);
     veh = malloc(s->n * sizeof *veh);
     grt = malloc((d->ngroups ? d->ngroups : 1) * sizeof *grt);
@@ -219,6 +231,11 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
         p += sizeof(type) * s->n;                                                             \
     }
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, type, what)                                                              \
+    memcpy(fl->bl.name, p, sizeof(type) * s->n);                                              \
+    p += sizeof(type) * s->n;
+    SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
     free(saved);
     fl->step = h.fleet_step;

@@ -1,5 +1,7 @@
-# A benchmark: 100 000 mixed StarFish-style AUVs (five configurations, 20 000 of each) in a grid
-# of parallel lanes, each running 2 km north and back at 25 m over a coarse flat-ish seabed.
+# A benchmark: 100 000 mixed StarFish-style AUVs (five configurations, 20 000 of each) in 1000
+# parallel lanes 8 m apart, the configurations interleaved lane by lane (each group's grid is
+# offset 8 m east on a 40 m spacing), 100 rows 100 m apart; each vehicle runs 2 km north along
+# its lane, steps 15 m east and comes back, at 25 m depth over a coarse bumpy seabed 120 m down.
 # Everything a scenario does happens for every vehicle: world queries, guidance, the fleet's
 # control and RK4. CI only loads it and runs a few seconds of a smaller count:
 #   shoal run scenarios/large_fleet.yaml --max-vehicles 500 --duration 5 --no-plots
@@ -11,11 +13,11 @@ duration_s: 60
 guidance_rate_hz: 1
 control_rate_hz: 10        # autopilot at 10 Hz (RK4 at 100 Hz): the control step dominates the cost
 world:
-  resolution_m: 8.0
-  thickness_m: 8.0
+  resolution_m: 16.0
+  thickness_m: 16.0
   seabed:
     procedural:
-      extent_m: [-200, 12800, -200, 8200]
+      extent_m: [-300, 12500, -300, 8300]
       depth_m: 120
       bumps: {count: 200, height_m: 6, radius_m: 200, seed: 2}
 output:
@@ -31,20 +33,20 @@ groups:
   - name: sidescan
     vehicle: ../vehicle/starfish_sidescan.yaml
     count: 20000
-    placement: {grid: {origin_m: [0, 8000, 25], spacing_m: [100, -40], columns: 200}}
+    placement: {grid: {origin_m: [0, 8, 25], spacing_m: [100, 40], columns: 200}}
     mission: {type: waypoints, relative: true, waypoints: [[2000, 0], [2000, 15], [0, 15]], depth_m: 25}
   - name: ctd
     vehicle: ../vehicle/starfish_ctd.yaml
     count: 20000
-    placement: {grid: {origin_m: [2500, 0, 25], spacing_m: [100, 40], columns: 200}}
+    placement: {grid: {origin_m: [0, 16, 25], spacing_m: [100, 40], columns: 200}}
     mission: {type: waypoints, relative: true, waypoints: [[2000, 0], [2000, 15], [0, 15]], depth_m: 25}
   - name: long
     vehicle: ../vehicle/starfish_long.yaml
     count: 20000
-    placement: {grid: {origin_m: [2500, 8000, 25], spacing_m: [100, -40], columns: 200}}
+    placement: {grid: {origin_m: [0, 24, 25], spacing_m: [100, 40], columns: 200}}
     mission: {type: waypoints, relative: true, waypoints: [[2000, 0], [2000, 15], [0, 15]], depth_m: 25}
   - name: modem
     vehicle: ../vehicle/starfish_modem.yaml
     count: 20000
-    placement: {grid: {origin_m: [5000, 0, 25], spacing_m: [100, 40], columns: 200}}
+    placement: {grid: {origin_m: [0, 32, 25], spacing_m: [100, 40], columns: 200}}
     mission: {type: waypoints, relative: true, waypoints: [[2000, 0], [2000, 15], [0, 15]], depth_m: 25}

@@ -348,7 +348,9 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
                 shoal_scn_result_name(final_result(V, G)), V->distance_m, V->energy_J / 1000.0,
                 V->collided, notes);
     }
-    if (show < s->n) fprintf(out, "  ... %zu more in summary.json\n", s->n - show);
+    if (show < s->n)
+        fprintf(out, "  ... %zu more (summary.json lists the first %zu)\n", s->n - show,
+                s->n <= 10000 ? s->n : (size_t)10000);
     fprintf(out, "\n");
     for (size_t g = 0; g < d->ngroups; g++) {
         const shoal_scn_group *G = &d->groups[g];

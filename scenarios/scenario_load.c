@@ -131,6 +131,15 @@ static int good_name(const char *s) {
     return 1;
 }
 
+/* A file the scenario names could not be read: say so at the scenario's key (an error inside a
+ * file that was read keeps that file's own position). */
+static shoal_status file_error(ld *L, const shoal_node *at, const char *key, shoal_status st) {
+    if (st != SHOAL_ERR_IO) return st;
+    char inner[700];
+    shoal_error_format(L->err, inner, sizeof inner);
+    return shoal_doc_error(L->doc, at, L->err, st, "field '%s': %s", key, inner);
+}
+
 /* ---------------------------------------------------------------- world */
 
 static shoal_status load_world(ld *L, const shoal_node *wn, shoal_scn_def *d) {
@@ -145,7 +154,7 @@ static shoal_status load_world(ld *L, const shoal_node *wn, shoal_scn_def *d) {
         if (!shoal_node_text(wn)[0])
             return err_at(L, wn, SHOAL_ERR_RANGE, "field '%s': empty file name%s", "world", "");
         join_path(path, sizeof path, L->dir, shoal_node_text(wn));
-        if ((st = shoal_doc_load(path, &wdoc, L->err))) return st;
+        if ((st = shoal_doc_load(path, &wdoc, L->err))) return file_error(L, wn, "world", st);
         doc = wdoc;
         map = shoal_doc_root(wdoc);
         dir_of(path, wdir, sizeof wdir);
@@ -192,7 +201,7 @@ static shoal_status load_vehicle(ld *L, const shoal_node *vn, shoal_scn_vdef *g)
             return err_at(L, vn, SHOAL_ERR_RANGE, "field '%s': empty file name%s", "vehicle", "");
         join_path(path, sizeof path, L->dir, shoal_node_text(vn));
         shoal_doc *vdoc = NULL;
-        if ((st = shoal_doc_load(path, &vdoc, L->err))) return st;
+        if ((st = shoal_doc_load(path, &vdoc, L->err))) return file_error(L, vn, "vehicle", st);
         dir_of(path, vdir, sizeof vdir);
         st = shoal_vehicle_def_from_node(vdoc, shoal_doc_root(vdoc), vdir, &g->def, L->err);
         if (!st) vehicle_catalogues(shoal_doc_root(vdoc), vdir, g);

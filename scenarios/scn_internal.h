@@ -49,7 +49,7 @@ typedef struct scn_vehicle {
     uint32_t wp_first, wp_count; /* its route in the plan's waypoint pool */
     uint8_t state;               /* SCN_ACTIVE / _DONE / _FROZEN */
     uint8_t result;              /* SCN_RES_* */
-    uint8_t collided, lost, have_leader, found, reported, frozen_reason;
+    uint8_t collided, lost, have_leader, found, reported, frozen_reason, surfaced;
     uint32_t reported_by;        /* lane that reported the target */
     double t_end_s;              /* when the mission ended or the vehicle was frozen, −1 */
     double contact_m[3];         /* first hull contact, NED */
@@ -130,12 +130,10 @@ typedef struct shoal_scn_sim {
     uint64_t log_every_steps;    /* 0: no log */
     size_t log_stride;           /* log lanes 0, s, 2s, … */
     uint64_t nevents_logged;
-    /* sensing buffers (n each) */
-    double *alt, *hit_c[3], *cur[3];
+    shoal_fleet_world *fw;       /* the world attached to the fleet (NULL: open water) */
+    /* sensing (n each) */
+    double *alt;                 /* altitude the vehicle measures, m (+inf: no seabed) */
     double *thrust;              /* propeller thrust at the last measure, N */
-    unsigned char *hit;
-    double *hull_nose, *hull_tail, *hull_r, *hull_finx, *hull_fint;
-    int hull_stations;
     /* output */
     FILE *state_log, *events_log;
     long state_log_bytes, events_log_bytes; /* resuming: the logs' lengths at the checkpoint */

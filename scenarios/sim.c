@@ -64,20 +64,6 @@ void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const 
 
 /* ---------------------------------------------------------------- build */
 
-/* The hull a lane's collisions are tested with (shoal_world_hull), from its assembled model. */
-static void hull_of(shoal_scn_sim *s, size_t i) {
-    const shoal_fleet_vehicle *fv = shoal_fleet_lane_vehicle(s->fleet, i);
-    const shoal_vehicle_def *d = shoal_fleet_lane_def(s->fleet, i);
-    const shoal_vehicle *v = &fv->v;
-    s->hull_nose[i] = v->cb_station_m;                 /* body x = s_B − s, nose tip s = 0 */
-    s->hull_tail[i] = v->cb_station_m - v->length_m;
-    s->hull_r[i] = 0.5 * v->diameter_m;
-    s->hull_finx[i] = v->x_fin_m;
-    s->hull_fint[i] = 0.0;
-    for (size_t k = 0; k < d->nmod; k++)
-        if (d->mods[k].has_fins) s->hull_fint[i] = d->mods[k].fins.a_fin_m;
-}
-
 /* Route of vehicle k of a survey or search group: its block of lanes, boustrophedon, starting
  * with the block end whose lane end is nearest its start. */
 static shoal_status plan_lanes(shoal_scn_sim *s, size_t g, const double (*start)[3],
@@ -293,22 +279,10 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
     s->inside = calloc(d->ngroups, sizeof *s->inside);
     s->alt = malloc(n * sizeof *s->alt);
     s->thrust = calloc(n, sizeof *s->thrust);
-    s->hit = malloc(n);
-    for (int k = 0; k < 3; k++) {
-        s->hit_c[k] = malloc(n * sizeof(double));
-        s->cur[k] = calloc(n, sizeof(double));
-    }
-    s->hull_nose = malloc(n * sizeof(double));
-    s->hull_tail = malloc(n * sizeof(double));
-    s->hull_r = malloc(n * sizeof(double));
-    s->hull_finx = malloc(n * sizeof(double));
-    s->hull_fint = malloc(n * sizeof(double));
     start = malloc(n * sizeof *start);
     e = calloc(1, sizeof *e);
     if (!s->veh || !s->grt || !s->rec || !s->grid || !s->inside || !s->alt || !s->thrust ||
-        !s->hit || !s->hit_c[0] || !s->hit_c[1] || !s->hit_c[2] || !s->cur[0] || !s->cur[1] ||
-        !s->cur[2] || !s->hull_nose || !s->hull_tail || !s->hull_r || !s->hull_finx ||
-        !s->hull_fint || !start || !e) {
+        !start || !e) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory (%zu vehicles)", n);
         goto fail;
     }
@@ -405,18 +379,19 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
             shoal_fleet_set_lane(s->fleet, i, x, &act);
         }
     }
-    for (size_t i = 0; i < n; i++) hull_of(s, i);
+    for (size_t i = 0; i < n; i++) s->alt[i] = INFINITY;
 
-    /* The world. */
+    /* The world, attached to the fleet (fleet/fleet_world.c): altitude and body-frame current
+     * into the fleet's hooks, hull collisions freezing a lane, the surfaced flag, once per tick
+     * (every tick_steps steps, at the end of each chunk of steps). */
     if (d->has_world) {
         if ((st = shoal_world_create(d->world, &s->world, err))) goto fail;
-        shoal_world_info info;
-        shoal_world_get_info(s->world, &info);
-        /* Hull stations about one per voxel along the longest vehicle. */
-        double lmax = 0;
-        for (size_t i = 0; i < n; i++) lmax = fmax(lmax, s->hull_nose[i] - s->hull_tail[i]);
-        s->hull_stations = (int)ceil(lmax / info.resolution_m) + 1;
-        if (s->hull_stations < 2) s->hull_stations = 2;
+        shoal_fleet_world_opts wo;
+        shoal_fleet_world_opts_default(&wo);
+        wo.every = d->tick_steps;
+        wo.range_every = 0;
+        wo.current = d->current;
+        if ((st = shoal_fleet_world_attach(s->fleet, s->world, &wo, &s->fw, err))) goto fail;
     }
 
     /* Comms: who listens to whom. */
@@ -465,6 +440,7 @@ fail:
 
 static void sim_destroy(shoal_scn_sim *s) {
     if (!s) return;
+    shoal_fleet_world_detach(s->fw);
     shoal_fleet_destroy(s->fleet);
     shoal_world_destroy(s->world);
     shoal_scn_comms_destroy(s->comms);
@@ -480,16 +456,6 @@ static void sim_destroy(shoal_scn_sim *s) {
     free(s->rec);
     free(s->alt);
     free(s->thrust);
-    free(s->hit);
-    for (int k = 0; k < 3; k++) {
-        free(s->hit_c[k]);
-        free(s->cur[k]);
-    }
-    free(s->hull_nose);
-    free(s->hull_tail);
-    free(s->hull_r);
-    free(s->hull_finx);
-    free(s->hull_fint);
     if (s->state_log) fclose(s->state_log);
     if (s->events_log) fclose(s->events_log);
     free(s);
@@ -497,36 +463,37 @@ static void sim_destroy(shoal_scn_sim *s) {
 
 /* ---------------------------------------------------------------- sensing */
 
+/* What the world told the fleet at this step (the attachment queried the current state at the
+ * end of the last chunk): the altitude each vehicle measures, collisions (the attachment froze
+ * those lanes, reason collision), surfacing; and lanes the fleet's containment froze. */
 static void sense(shoal_scn_sim *s, double t) {
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
     const size_t n = s->n;
-    double *alt_hook = shoal_fleet_altitude(s->fleet);
-    if (s->world) {
-        shoal_world_altitude(s->world, n, v.pos[0], v.pos[1], v.pos[2], s->alt, NULL);
-        for (size_t i = 0; i < n; i++) alt_hook[i] = s->alt[i];
-        const shoal_world_hull hull = {s->hull_nose, s->hull_tail, s->hull_r, s->hull_finx,
-                                       s->hull_fint, s->hull_stations};
-        shoal_world_collide(s->world, &hull, n, v.pos[0], v.pos[1], v.pos[2], v.quat[0],
-                            v.quat[1], v.quat[2], v.quat[3], s->hit, s->hit_c[0], s->hit_c[1],
-                            s->hit_c[2]);
+    if (s->fw) {
+        shoal_fleet_world_view w;
+        shoal_fleet_world_get_view(s->fw, &w);
         for (size_t i = 0; i < n; i++) {
             scn_vehicle *V = &s->veh[i];
-            if (!s->hit[i] || V->state != SCN_ACTIVE || v.status[i] == SHOAL_FLEET_FROZEN) continue;
-            shoal_fleet_freeze(s->fleet, i);
-            V->state = SCN_FROZEN;
-            V->collided = 1;
-            V->result = SCN_RES_COLLISION;
-            V->t_end_s = t;
-            for (int c = 0; c < 3; c++) V->contact_m[c] = s->hit_c[c][i];
-            shoal_scn_event_log(s, i, "collision",
-                                "hull contact at x %.2f y %.2f z %.2f m; frozen", V->contact_m[0],
-                                V->contact_m[1], V->contact_m[2]);
+            s->alt[i] = w.altitude_m[i];
+            if (V->state != SCN_ACTIVE) continue;
+            if (w.collided[i]) {
+                V->state = SCN_FROZEN;
+                V->collided = 1;
+                V->result = SCN_RES_COLLISION;
+                V->t_end_s = w.t_contact[i];
+                for (int c = 0; c < 3; c++) V->contact_m[c] = w.contact[c][i];
+                shoal_scn_event_log(s, i, "collision",
+                                    "hull contact at x %.2f y %.2f z %.2f m at %.2f s; frozen",
+                                    V->contact_m[0], V->contact_m[1], V->contact_m[2],
+                                    w.t_contact[i]);
+            } else if (w.surfaced[i] && !V->surfaced) {
+                V->surfaced = 1;
+                shoal_scn_event_log(s, i, "surfaced", "z %.2f m (above the sea surface)",
+                                    v.pos[2][i]);
+            }
         }
-    } else {
-        for (size_t i = 0; i < n; i++) s->alt[i] = INFINITY;
     }
-    /* Lanes the fleet froze (containment) behind our back. */
     for (size_t i = 0; i < n; i++) {
         scn_vehicle *V = &s->veh[i];
         if (V->state == SCN_ACTIVE && v.status[i] == SHOAL_FLEET_FROZEN) {
@@ -536,27 +503,6 @@ static void sense(shoal_scn_sim *s, double t) {
             V->t_end_s = t;
             shoal_scn_event_log(s, i, "frozen", "%s at %.2f s", shoal_fleet_reason_name(v.reason[i]),
                                 v.t_frozen[i]);
-        }
-    }
-    /* The current, rotated into each body frame: ν_c = Rᵀ(q) v_c (MODEL.md §9). */
-    if (s->def->current) {
-        shoal_world_current_at(s->def->current, n, v.pos[0], v.pos[1], v.pos[2], s->cur[0],
-                               s->cur[1], s->cur[2]);
-        double *hu = shoal_fleet_current_body(s->fleet, 0), *hv = shoal_fleet_current_body(s->fleet, 1),
-               *hw = shoal_fleet_current_body(s->fleet, 2);
-        for (size_t i = 0; i < n; i++) {
-            const double w = v.quat[0][i], x = v.quat[1][i], y = v.quat[2][i], z = v.quat[3][i];
-            /* R (body → NED) of the unit quaternion (w, x, y, z), applied transposed. */
-            const double R00 = 1 - 2 * (y * y + z * z), R01 = 2 * (x * y - w * z),
-                         R02 = 2 * (x * z + w * y);
-            const double R10 = 2 * (x * y + w * z), R11 = 1 - 2 * (x * x + z * z),
-                         R12 = 2 * (y * z - w * x);
-            const double R20 = 2 * (x * z - w * y), R21 = 2 * (y * z + w * x),
-                         R22 = 1 - 2 * (x * x + y * y);
-            const double a = s->cur[0][i], b = s->cur[1][i], c = s->cur[2][i];
-            hu[i] = R00 * a + R10 * b + R20 * c;
-            hv[i] = R01 * a + R11 * b + R21 * c;
-            hw[i] = R02 * a + R12 * b + R22 * c;
         }
     }
 }
@@ -784,8 +730,7 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     R->wb_after_N = after->weight_N - after->buoyancy_N;
     R->length_after_m = after->length_m;
     memcpy(R->rg_after_m, after->rg_m, sizeof R->rg_after_m);
-    s->veh[lane].nreconfig++;
-    hull_of(s, lane);
+    s->veh[lane].nreconfig++; /* the world attachment takes the new hull at its next query */
     if (log)
         shoal_scn_event_log(s, lane, "reconfigured",
                             "%s %s%s%s: mass %.3f -> %.3f kg, W-B %+.3f -> %+.3f N, length %.3f "
@@ -950,6 +895,9 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         shoal_scn_event_log(s, (size_t)-1, "resume", "from the checkpoint at %.2f s",
                             (double)s->step * def.dt_s);
     if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
+    /* The world's answers for the state the first tick starts from (a resumed run's too: the
+     * uninterrupted run had them from the query that ended its previous chunk). */
+    if (s->fw) shoal_fleet_world_query(s->fw);
 
     const double dt = def.dt_s;
     const uint64_t end_step = (uint64_t)floor(s->duration_s / dt + 0.5);
@@ -1008,7 +956,10 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
                 nanosleep(&ts, NULL);
             }
         }
-        shoal_fleet_step(s->fleet, def.tick_steps);
+        if (s->fw)
+            shoal_fleet_world_step(s->fw, def.tick_steps);
+        else
+            shoal_fleet_step(s->fleet, def.tick_steps);
         s->step += def.tick_steps;
         s->tick++;
     }

@@ -4,7 +4,9 @@
 #ifndef SCN_FIXTURE_H
 #define SCN_FIXTURE_H
 
+#ifndef _POSIX_C_SOURCE
 #define _POSIX_C_SOURCE 200809L
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>

@@ -1,0 +1,7 @@
+scenario: bad
+duration_s: 10
+groups:
+  - name: a
+    vehicle: ../../../../vehicle/starfish_ctd.yaml
+events:
+  - {time_s: 5, vehicle: a, drop: tail_finned}

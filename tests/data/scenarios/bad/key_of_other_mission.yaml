@@ -1,0 +1,6 @@
+scenario: bad
+duration_s: 10
+groups:
+  - name: a
+    vehicle: ../../../../vehicle/starfish_ctd.yaml
+    mission: {type: waypoints, waypoints: [[10, 0]], swath_m: 30}

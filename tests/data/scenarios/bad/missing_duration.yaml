@@ -1,0 +1,4 @@
+scenario: bad
+groups:
+  - name: a
+    vehicle: ../../../../vehicle/starfish_ctd.yaml

@@ -1,0 +1,5 @@
+scenario: bad
+duration_s: 10
+groups:
+  - name: a
+    vehicle: ../../../../vehicle/no_such.yaml
