@@ -658,7 +658,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
         first = 0;
     }
     if (nareas) {
-        fprintf(gp, "%s'areas.dat' using 1:2 with lines dt 2 lw 1.5 lc rgb '#444444' title 'mission areas'",
+        fprintf(gp, "%s'areas.dat' using 1:2 with lines dt 2 lw 2 lc rgb '#ff8c00' title 'mission areas'",
                 first ? "" : ", \\\n     ");
         first = 0;
     }
