@@ -9,6 +9,6 @@ mkdir -p "$here/build"
 "$here/scripts/build.sh" "$here/build/release" -DCMAKE_BUILD_TYPE=Release
 cd "$here"
 if [ $# -eq 0 ]; then
-  set -- model vehicle/remus100.yaml
+  set -- run scenarios/starfish_survey.yaml
 fi
 exec "$here/build/release/shoal" "$@"
