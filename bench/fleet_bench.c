@@ -1,6 +1,7 @@
 /* fleet_bench.c — throughput of the fleet stepper (issue 5, item 6).
  *
- *   build/<dir>/bench/fleet_bench [--full] [--max-n N] [--max-gb G] [--control-every K]...
+ *   build/<dir>/bench/fleet_bench [--full] [--max-n N | --n N] [--max-gb G] [--control-every K]
+ *   (run from the repository root: it reads vehicle/starfish_*.yaml)
  *
  * For N ∈ {1, 10, …, 10⁶} vehicles, a uniform fleet (N × starfish_ctd, LQR) and a mixed one (the
  * five StarFish configurations of vehicle/, LQR / PID / feedback linearisation / LQR / PID), each
@@ -9,7 +10,8 @@
  * scalar single-vehicle reference (shoal_fleet_ref_step: the same guidance and control, then
  * shoal_actuators_step and shoal_vehicle_rk4) looping over the same vehicles on one thread in the
  * same run, as a ratio per core. Control runs every step (100 Hz) and every 10 steps (10 Hz) by
- * default (--control-every K for one rate). Each point runs a whole number of control periods.
+ * default (--control-every K for one rate), and a third row per point holds the commands (no
+ * guidance or control after the warm-up): the stepper's own speed. Each point runs a whole number of control periods.
  * The default run takes a few minutes: ~10⁶ vehicle-steps per point (fewer steps for large N, at
  * least one control period), the reference over at most the first 10⁵ vehicles; --full runs
  * 2·10⁷ vehicle-steps per point and the reference over every vehicle. CPU% (process CPU time over
@@ -213,16 +215,17 @@ static double loadavg(void) {
 
 int main(int argc, char **argv) {
     int full = 0;
-    size_t max_n = 1000000;
+    size_t max_n = 1000000, min_n = 1;
     double max_gb = 4.0;
     int every_only = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--full")) full = 1;
         else if (!strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = (size_t)atof(argv[++i]);
+        else if (!strcmp(argv[i], "--n") && i + 1 < argc) min_n = max_n = (size_t)atof(argv[++i]);
         else if (!strcmp(argv[i], "--max-gb") && i + 1 < argc) max_gb = atof(argv[++i]);
         else if (!strcmp(argv[i], "--control-every") && i + 1 < argc) every_only = atoi(argv[++i]);
         else {
-            fprintf(stderr, "usage: fleet_bench [--full] [--max-n N] [--max-gb G] "
+            fprintf(stderr, "usage: fleet_bench [--full] [--max-n N | --n N] [--max-gb G] "
                             "[--control-every K]\n");
             return 2;
         }
@@ -247,13 +250,17 @@ int main(int argc, char **argv) {
            shoal_fleet_isa_name(isa), peak * 1e-9, shoal_fleet_isa_name(isa), peak_sse * 1e-9,
            loadavg());
     printf("guidance + control + actuators + RK4 on every vehicle; control at 100 Hz (every "
-           "step) or 10 Hz (every 10 steps)\n\n");
+           "step) or 10 Hz (every 10 steps); \"held\": commands held, no guidance or control "
+           "(the stepper alone)\n\n");
     printf("%-8s %8s %4s %3s %6s %12s %10s %8s %12s %8s %7s %5s\n", "fleet", "N", "ctlHz", "thr",
            "steps", "veh-steps/s", "RTF", "B/veh", "ref steps/s", "x/core", "%peak", "CPU%");
-    unsigned everies[2] = {1, 10};
-    int nev = 2;
+    /* 100 Hz, 10 Hz, and "held": no guidance or control after the warm-up (commands held), the
+     * stepper alone. */
+    const unsigned HELD = 1000000000u;
+    unsigned everies[3] = {1, 10, HELD};
+    int nev = 3;
     if (every_only > 0) everies[0] = (unsigned)every_only, nev = 1;
-    for (size_t n = 1; n <= max_n; n *= 10) {
+    for (size_t n = min_n; n <= max_n; n *= 10) {
         for (int mixed = 0; mixed < 2; mixed++) {
             /* ~1.5 kB per vehicle in the fleet, ~0.8 kB per reference lane. */
             if ((double)n * 1.5e3 + (double)(n < ref_max ? n : ref_max) * 0.9e3 > max_gb * 1e9) {
@@ -271,18 +278,21 @@ int main(int argc, char **argv) {
             shoal_fleet_step(f, 10); /* warm the caches and the thread pool */
             for (int ev = 0; ev < nev; ev++) {
                 const unsigned every = everies[ev];
+                const unsigned per = every == HELD ? 1 : every; /* steps per period */
                 shoal_fleet_set_control_every(f, every);
-                align(f, every);
-                const double ref = time_ref(f, m, steps_for(ref_work, m, every, 2000), r);
-                const unsigned steps = steps_for(work, n, every, 20000);
+                if (every != HELD) align(f, every);
+                const double ref = time_ref(f, m, steps_for(ref_work, m, per, 2000), r);
+                const unsigned steps = steps_for(work, n, per, 20000);
                 for (unsigned thr = 1; thr <= 2; thr++) {
                     if (shoal_fleet_set_threads(f, thr, &err)) return 1;
-                    align(f, every);
+                    if (every != HELD) align(f, every);
                     double share = 0;
                     const double vs = time_fleet(f, steps, &share);
                     const double flops = FLOPS_PER_STEP * vs / thr;
-                    printf("%-8s %8zu %5g %3u %6u %12.4g %10.4g %8.0f %12.4g %8.2f %7.1f %5.0f\n",
-                           mixed ? "mixed" : "uniform", n, 100.0 / every, thr, steps, vs,
+                    char hz[16];
+                    snprintf(hz, sizeof hz, every == HELD ? "held" : "%g", 100.0 / every);
+                    printf("%-8s %8zu %5s %3u %6u %12.4g %10.4g %8.0f %12.4g %8.2f %7.1f %5.0f\n",
+                           mixed ? "mixed" : "uniform", n, hz, thr, steps, vs,
                            vs / (double)n * 0.01, (double)shoal_fleet_bytes(f) / (double)n, ref,
                            vs / thr / ref, 100.0 * flops / peak, 100.0 * share);
                 }
