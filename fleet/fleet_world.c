@@ -67,7 +67,7 @@ void shoal_fleet_world_opts_default(shoal_fleet_world_opts *o) {
 }
 
 const char *shoal_fleet_world_reason_name(int reason) {
-    return reason == SHOAL_FLEET_REASON_COLLISION ? "collision" : shoal_fleet_reason_name(reason);
+    return shoal_fleet_reason_name(reason);
 }
 
 /* ---------------------------------------------------------------- hull */
