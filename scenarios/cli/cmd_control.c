@@ -885,26 +885,8 @@ static void usage(FILE *f) {
 
 int shoal_cmd_control(int argc, char **argv) {
     const char *path = NULL, *csv_path = NULL, *png_path = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(argv[i], "-o") && i + 1 < argc) {
-            csv_path = argv[++i];
-        } else if (!strcmp(argv[i], "--plot") && i + 1 < argc) {
-            png_path = argv[++i];
-        } else if (argv[i][0] == '-' || path) {
-            fprintf(stderr, "shoal control: unexpected argument '%s'\n", argv[i]);
-            usage(stderr);
-            return 2;
-        } else {
-            path = argv[i];
-        }
-    }
-    if (!path) {
-        usage(stderr);
-        return 2;
-    }
+    int rc_args = shoal_cli_file_args(argc, argv, "control", usage, &path, &csv_path, &png_path);
+    if (rc_args >= 0) return rc_args;
     shoal_error err = {0};
     static char files[CC_MAX_RUNS][1024];
     int nfile = compare_list(path, files, &err);

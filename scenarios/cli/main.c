@@ -28,6 +28,32 @@ static void usage(FILE *f) {
     fprintf(f, "\n`shoal COMMAND --help` describes one command.\n");
 }
 
+int shoal_cli_file_args(int argc, char **argv, const char *name, void (*usage)(FILE *),
+                        const char **path, const char **csv, const char **png) {
+    *path = *csv = *png = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "-o") && i + 1 < argc) {
+            *csv = argv[++i];
+        } else if (!strcmp(argv[i], "--plot") && i + 1 < argc) {
+            *png = argv[++i];
+        } else if (argv[i][0] == '-' || *path) {
+            fprintf(stderr, "shoal %s: unexpected argument '%s'\n", name, argv[i]);
+            usage(stderr);
+            return 2;
+        } else {
+            *path = argv[i];
+        }
+    }
+    if (!*path) {
+        usage(stderr);
+        return 2;
+    }
+    return -1;
+}
+
 void shoal_cli_error(const shoal_error *err) {
     char buf[1024];
     fprintf(stderr, "shoal: %s\n", shoal_error_format(err, buf, sizeof buf));

@@ -3,6 +3,8 @@
 #ifndef SHOAL_CLI_H
 #define SHOAL_CLI_H
 
+#include <stdio.h>
+
 #include "../../modules/shoal_status.h"
 
 int shoal_cmd_run(int argc, char **argv); /* cmd_run.c: run a scenario */
@@ -17,6 +19,12 @@ int shoal_cmd_world(int argc, char **argv);
 /* Run gnuplot on a script file (the one way the command line draws PNGs: gnuplot-nox with the
  * pngcairo terminal); a missing gnuplot or a failed script becomes SHOAL_ERR_IO with a message. */
 shoal_status shoal_cli_gnuplot(const char *script, shoal_error *err);
+
+/* The command line of a one-file command: `shoal NAME FILE [-o CSV] [--plot PNG] [--help]`.
+ * Returns -1 when the command should run (path set; csv and png set or NULL), else the exit
+ * code to return at once (0 after --help, 2 after a bad argument, with usage printed). */
+int shoal_cli_file_args(int argc, char **argv, const char *name, void (*usage)(FILE *),
+                        const char **path, const char **csv, const char **png);
 
 /* Print an error record to stderr as "shoal: file:line:col: msg". */
 void shoal_cli_error(const shoal_error *err);
