@@ -69,7 +69,9 @@
     X(Xwq, 1, "kg", "X_wq") X(Xqq, 1, "kg m", "X_qq") X(Xvr, 1, "kg", "X_vr")                  \
     X(Xrr, 1, "kg m", "X_rr") X(Ywp, 1, "kg", "Y_wp") X(Ypq, 1, "kg m", "Y_pq")                \
     X(Zvp, 1, "kg", "Z_vp") X(Zrp, 1, "kg m", "Z_rp") X(Mvp, 1, "kg m", "M_vp")                \
-    X(Mrp, 1, "kg m^2", "M_rp") X(Nwp, 1, "kg m", "N_wp") X(Npq, 1, "kg m^2", "N_pq")
+    X(Mrp, 1, "kg m^2", "M_rp") X(Nwp, 1, "kg m", "N_wp") X(Npq, 1, "kg m^2", "N_pq")     \
+    X(Xudot, 1, "kg", "X_udot") X(Yvdot, 1, "kg", "Y_vdot") X(Zwdot, 1, "kg", "Z_wdot")      \
+    X(Mwdot, 1, "kg m", "M_wdot") X(Nvdot, 1, "kg m", "N_vdot")
 #define SHOAL_FLEET_MODEL_TABLE(X) SHOAL_FLEET_MASS_TABLE(X) SHOAL_FLEET_COEFF_TABLE(X)
 
 /* Per-lane bookkeeping and the world hooks: X(name, C type, width, reset value). */

@@ -148,6 +148,8 @@ static SHOAL_ALWAYS_INLINE void stage_derivative(const struct shoal_fleet *f, do
     SHOAL_P(Xrr, M->Xrr, 0); SHOAL_P(Ywp, M->Ywp, 0); SHOAL_P(Ypq, M->Ypq, 0);
     SHOAL_P(Zvp, M->Zvp, 0); SHOAL_P(Zrp, M->Zrp, 0); SHOAL_P(Mvp, M->Mvp, 0);
     SHOAL_P(Mrp, M->Mrp, 0); SHOAL_P(Nwp, M->Nwp, 0); SHOAL_P(Npq, M->Npq, 0);
+    SHOAL_P(Xudot, M->Xudot, 0); SHOAL_P(Yvdot, M->Yvdot, 0); SHOAL_P(Zwdot, M->Zwdot, 0);
+    SHOAL_P(Mwdot, M->Mwdot, 0); SHOAL_P(Nvdot, M->Nvdot, 0);
     /* state x (the step's start), actuators (held over the step), current */
     SHOAL_P(x0, f->st.pos, 0); SHOAL_P(x1, f->st.pos, 1); SHOAL_P(x2, f->st.pos, 2);
     SHOAL_P(x3, f->st.quat, 0); SHOAL_P(x4, f->st.quat, 1); SHOAL_P(x5, f->st.quat, 2);
@@ -192,6 +194,10 @@ static SHOAL_ALWAYS_INLINE void stage_derivative(const struct shoal_fleet *f, do
                   Zuuds[i], Muuds[i], Nuudr[i], nu_r, dr[i], ds[i], t_lift);
         lane_added_mass(Xwq[i], Xqq[i], Xvr[i], Xrr[i], Ywp[i], Ypq[i], Zvp[i], Zrp[i], Mvp[i],
                         Mrp[i], Nwp[i], Npq[i], nu_r, t_am);
+        double t_cur[6];
+        shoal_term_current_inertia(Xudot[i], Yvdot[i], Zwdot[i], Mwdot[i], Nvdot[i], nu, nu_c,
+                                   t_cur);
+        for (int j = 0; j < 6; j++) t_am[j] += t_cur[j];
         const double t_thr[6] = {thr_X[i], 0.0, 0.0, thr_K[i], 0.0, 0.0};
         const double rG[3] = {rg0[i], rg1[i], rg2[i]};
         const double In[9] = {I0[i], I1[i], I2[i], I3[i], I4[i], I5[i], I6[i], I7[i], I8[i]};

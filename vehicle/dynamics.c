@@ -42,9 +42,15 @@ void shoal_vehicle_deriv(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
         if (lift_on)
             shoal_term_lift(&k_lift, c->Yuudr, c->Zuuds, c->Muuds, c->Nuudr, nu_r, a->delta_r_rad,
                             a->delta_s_rad, t_lift);
-        if (am_on)
+        if (am_on) {
+            static const double still[6] = {0};
+            double t_cur[6];
             shoal_term_added_mass(c->Xwq, c->Xqq, c->Xvr, c->Xrr, c->Ywp, c->Ypq, c->Zvp, c->Zrp,
                                   c->Mvp, c->Mrp, c->Nwp, c->Npq, &k_am, nu_r, t_am);
+            shoal_term_current_inertia(c->Xudot, c->Yvdot, c->Zwdot, c->Mwdot, c->Nvdot, nu,
+                                       nu_c ? nu_c : still, t_cur);
+            for (int i = 0; i < 6; i++) t_am[i] += t_cur[i];
+        }
     }
     if (terms & SHOAL_TERM_THRUST) {
         for (int k = 0; k < v->nprop && k < 2; k++) {

@@ -37,4 +37,28 @@ static inline void shoal_term_added_mass(double Xwq, double Xqq, double Xvr, dou
     tau[5] = ua->Nuv * u * v + ua->Nur * u * r + Nwp * w * p + Npq * p * q;
 }
 
+/* The added mass of a current seen from a rotating body (Fossen 2011, §10.3). The added mass
+ * acts on the relative acceleration: M_A ν̇_r = M_A ν̇ − M_A ν̇_c. For a current constant in the
+ * earth frame its body components turn with the vehicle, v̇_c = −ω × v_c (ω = (p, q, r)), and it
+ * has no angular part; moved to the right-hand side, τ += M_A [−ω × v_c; 0]. With M_A's entries
+ * (MODEL.md §9: −X_u̇, −Y_v̇, −Z_ẇ on the diagonal, −M_ẇ at (M, w), −N_v̇ at (N, v)) and
+ * a = −ω × v_c:
+ *   X = −X_u̇ a_x,  Y = −Y_v̇ a_y,  Z = −Z_ẇ a_z,  K = 0,  M = −M_ẇ a_z,  N = −N_v̇ a_y.
+ * Without it a turning vehicle in a current is not the same vehicle as in still water moving
+ * at ν_r. nu: the body's own velocity; nu_c: the current in body axes (only its linear part). */
+static inline void shoal_term_current_inertia(double Xudot, double Yvdot, double Zwdot,
+                                              double Mwdot, double Nvdot, const double nu[6],
+                                              const double nu_c[6], double tau[6]) {
+    const double p = nu[3], q = nu[4], r = nu[5];
+    const double ax = -(q * nu_c[2] - r * nu_c[1]);
+    const double ay = -(r * nu_c[0] - p * nu_c[2]);
+    const double az = -(p * nu_c[1] - q * nu_c[0]);
+    tau[0] = -Xudot * ax;
+    tau[1] = -Yvdot * ay;
+    tau[2] = -Zwdot * az;
+    tau[3] = 0.0;
+    tau[4] = -Mwdot * az;
+    tau[5] = -Nvdot * ay;
+}
+
 #endif
