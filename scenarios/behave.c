@@ -219,6 +219,14 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
         const shoal_scn_mission_def *m = &G->mission;
         double x[SHOAL_NSTATE];
         shoal_fleet_get_lane(s->fleet, i, x, NULL);
+        if (V->commanded) { /* a DDS command replaced its mission (dds_out.c): hold it */
+            const double a = s->alt[i];
+            const double z = !V->cmd_altitude ? V->cmd_z_m
+                             : isfinite(a)    ? x[2] + (a - V->cmd_z_m)
+                                              : V->sp[1];
+            command(s, i, x, V->cmd_u_m_s, z, V->cmd_psi_rad);
+            continue;
+        }
         if (m->timeout_s > 0 && t > m->timeout_s) {
             shoal_scn_finish(s, i, SCN_RES_TIMEOUT, t);
             continue;

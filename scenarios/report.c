@@ -286,6 +286,7 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(co, "delivered", json_integer((json_int_t)cs.delivered));
     json_object_set_new(root, "comms", co);
     json_object_set_new(root, "events_logged", json_integer((json_int_t)s->nevents_logged));
+    if (s->dds) shoal_scn_dds_summary(s, root);
 
     char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
     json_decref(root);

@@ -76,6 +76,9 @@ typedef struct scn_vehicle {
     double depth_err_sum2, depth_err_n;
     double alt_min_m;            /* lowest altitude seen (+inf: never above a seabed) */
     uint32_t nreconfig;
+    /* a DDS command (dds_out.c): the vehicle left its mission and holds these setpoints */
+    uint8_t commanded, cmd_altitude; /* cmd_altitude: cmd_z_m is an altitude above the seabed */
+    double cmd_u_m_s, cmd_z_m, cmd_psi_rad;
 } scn_vehicle;
 
 /* One reconfiguration as it happened (checkpointed). */
@@ -184,6 +187,13 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err);
 void shoal_scn_dds_tick(shoal_scn_sim *s, double t);
 void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const char *text);
 void shoal_scn_dds_close(shoal_scn_sim *s);
+/* Take the VehicleCommand samples that arrived (never waits): valid ones make their vehicle leave
+ * its mission and hold the command from this tick on (event 'commanded'); rejections are counted
+ * by the reader, published as COMMAND_REJECTED and logged as 'command_rejected'. */
+void shoal_scn_dds_commands(shoal_scn_sim *s, double t);
+/* summary.json's "dds" object: what was published, commands applied and rejected by reason. */
+struct json_t;
+void shoal_scn_dds_summary(shoal_scn_sim *s, struct json_t *root);
 
 /* checkpoint.c */
 shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err);

@@ -926,6 +926,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         measure(s, t);
         comms_tick(s, t);
         events_tick(s, t);
+        if (s->dds) shoal_scn_dds_commands(s, t); /* between steps, before the behaviours */
         shoal_scn_behave(s, t);
         log_tick(s, t);
         if (s->dds) shoal_scn_dds_tick(s, t);
