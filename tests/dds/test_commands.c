@@ -6,7 +6,7 @@
  *      nothing (the setpoint table the caller applies commands to stays as it was);
  *   3. `shoal command` in another process (domain 154): a valid one is applied, an unknown id
  *      rejected with an event, a bad value refused by the CLI itself (exit 2).
- * The fleet's dive after a depth command needs the fleet stepper (not built yet). */
+ * The fleet's dive after a depth command is tested with shoal run: tests/scenarios/test_dds_command.c. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <sys/wait.h>
