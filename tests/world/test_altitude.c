@@ -10,34 +10,10 @@
 
 #include "shoal_test.h"
 #include "world/shoal_world.h"
+#include "world_fixture.h"
 
-/* The test's own seeded generator (splitmix64). */
-static uint64_t rng_s = 12345;
-static double uniform(double lo, double hi) {
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return lo + (hi - lo) * ((double)(z >> 11) * 0x1.0p-53);
-}
 
-static shoal_world *build(const shoal_world_def *d) {
-    shoal_world *w = NULL;
-    shoal_error err;
-    char buf[1024];
-    shoal_status st = shoal_world_create(d, &w, &err);
-    if (st) fprintf(stderr, "build: %s\n", shoal_error_format(&err, buf, sizeof buf));
-    REQUIRE(st == SHOAL_OK && w, "world builds");
-    return w;
-}
 
-static void procedural(shoal_world_def *d, double half_m, double depth_m) {
-    shoal_world_def_default(d);
-    d->seabed = SHOAL_WORLD_SEABED_PROCEDURAL;
-    d->procedural.extent_m[0] = d->procedural.extent_m[2] = -half_m;
-    d->procedural.extent_m[1] = d->procedural.extent_m[3] = half_m;
-    d->procedural.depth_m = depth_m;
-}
 
 /* Grid-only and ray-only answers at n random points over [−half, half]², depth [z0, z1]; the
  * largest |grid − ray| and |dispatched − ray|. */
@@ -66,6 +42,7 @@ static void compare_paths(const shoal_world *w, size_t n, double half, double z0
 }
 
 int main(void) {
+    rng_s = 12345; /* this test's seed */
     shoal_world_def *d = malloc(sizeof *d);
     REQUIRE(d, "memory");
     shoal_error err;

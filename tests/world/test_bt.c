@@ -13,25 +13,9 @@
 
 #include "shoal_test.h"
 #include "world/shoal_world.h"
+#include "world_fixture.h"
 
-static uint64_t rng_s = 99;
-static double uniform(double lo, double hi) {
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return lo + (hi - lo) * ((double)(z >> 11) * 0x1.0p-53);
-}
 
-static shoal_world *build(const shoal_world_def *d) {
-    shoal_world *w = NULL;
-    shoal_error err;
-    char buf[1024];
-    shoal_status st = shoal_world_create(d, &w, &err);
-    if (st) fprintf(stderr, "build: %s\n", shoal_error_format(&err, buf, sizeof buf));
-    REQUIRE(st == SHOAL_OK && w, "world builds");
-    return w;
-}
 
 /* Same double, NaN = NaN, inf = inf. */
 static int same(double a, double b) { return (isnan(a) && isnan(b)) || a == b; }
@@ -39,6 +23,7 @@ static int same(double a, double b) { return (isnan(a) && isnan(b)) || a == b; }
 enum { N = 2000 };
 
 int main(void) {
+    rng_s = 99; /* this test's seed */
     char dir[] = "/tmp/shoal_test_bt_XXXXXX";
     REQUIRE(mkdtemp(dir), "temporary directory");
     char bt[256], ot[300], bad[256], cmd[1024];

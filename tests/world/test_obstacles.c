@@ -9,26 +9,11 @@
 
 #include "shoal_test.h"
 #include "world/shoal_world.h"
+#include "world_fixture.h"
 
 #define PI 3.14159265358979323846
 
-static shoal_world *build(const shoal_world_def *d) {
-    shoal_world *w = NULL;
-    shoal_error err;
-    char buf[1024];
-    shoal_status st = shoal_world_create(d, &w, &err);
-    if (st) fprintf(stderr, "build: %s\n", shoal_error_format(&err, buf, sizeof buf));
-    REQUIRE(st == SHOAL_OK && w, "world builds");
-    return w;
-}
 
-static void flat(shoal_world_def *d, double half_m, double depth_m) {
-    shoal_world_def_default(d);
-    d->seabed = SHOAL_WORLD_SEABED_PROCEDURAL;
-    d->procedural.extent_m[0] = d->procedural.extent_m[2] = -half_m;
-    d->procedural.extent_m[1] = d->procedural.extent_m[3] = half_m;
-    d->procedural.depth_m = depth_m;
-}
 
 /* One vehicle's hull: nose +1 m, tail −1 m, radius r, 3 stations (0.5 m apart, under the 1 m
  * voxel), fins at x = −0.9 m with tip height ft (0 = none). */
@@ -69,7 +54,7 @@ int main(void) {
     /* The arch: centre (0, 0, 44), 10 m long (north), 10 m wide, 12 m high, so it spans x, y in
      * [−5, 5] and depth [38, 50], standing on the flat seabed at 50 m. Its tunnel is 4 m wide
      * (|y| < 2) and 8 m high (depth 42–50): legs at 2 <= |y| <= 5, the lintel at depth 38–42. */
-    flat(d, 30, 50);
+    procedural(d, 30, 50);
     d->nobstacles = 5;
     d->obstacles[0] = (shoal_world_obstacle){.shape = SHOAL_WORLD_ARCH,
                                              .center_m = {0, 0, 44},
@@ -179,7 +164,7 @@ int main(void) {
 
     /* An obstacle smaller than a voxel fills nothing: refused, no world. */
     {
-        flat(d, 10, 50);
+        procedural(d, 10, 50);
         d->nobstacles = 1;
         d->obstacles[0] = (shoal_world_obstacle){.shape = SHOAL_WORLD_SPHERE,
                                                  .center_m = {0.3, 0.3, 20.3},
@@ -206,7 +191,7 @@ int main(void) {
      * d'(4.83) = 30·2·4.83/128·(25/30) = 1.89 (0.26 m), the 0.25 m hull radius over that slope
      * (0.13 m): 1.39 m. The others never collide. */
     {
-        flat(d, 40, 50);
+        procedural(d, 40, 50);
         d->procedural.nmounds = 1;
         d->procedural.mounds[0] = (shoal_world_mound){0, 0, 30, 8};
         w = build(d);

@@ -11,17 +11,10 @@
 
 #include "shoal_test.h"
 #include "world/shoal_world.h"
+#include "world_fixture.h"
 
 enum { N = 20000, CHUNK = 257 };
 
-static uint64_t rng_s = 4242;
-static double uniform(double lo, double hi) {
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return lo + (hi - lo) * ((double)(z >> 11) * 0x1.0p-53);
-}
 
 static int same(double a, double b) { return (isnan(a) && isnan(b)) || a == b; }
 
@@ -30,6 +23,7 @@ static double a1[N], a2[N], r1[N], r2[N], cx1[N], cy1[N], cz1[N], cx2[N], cy2[N]
 static unsigned char p1[N], p2[N], h1[N], h2[N];
 
 int main(void) {
+    rng_s = 4242; /* this test's seed */
     shoal_world_def *d = malloc(sizeof *d);
     REQUIRE(d, "memory");
     shoal_world_def_default(d);
