@@ -215,6 +215,7 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
     for (size_t i = 0; i < s->n; i++) {
         scn_vehicle *V = &s->veh[i];
         if (V->state != SCN_ACTIVE) continue;
+        if (s->shard && !shoal_scn_shard_owns(s, i)) continue; /* its shard decides (shard.c) */
         const shoal_scn_group *G = &d->groups[V->group];
         const shoal_scn_mission_def *m = &G->mission;
         double x[SHOAL_NSTATE];

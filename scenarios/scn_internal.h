@@ -147,6 +147,7 @@ typedef struct shoal_scn_sim {
     size_t max_vehicles;
     double duration_s;
     void *dds;                   /* shoal_dds state when output.dds (dds_out.c) */
+    void *shard;                 /* --shard K/N state (shard.c), NULL when unsharded */
     shoal_status (*draw)(const char *script, shoal_error *err); /* opts.draw */
 } shoal_scn_sim;
 
@@ -194,6 +195,21 @@ void shoal_scn_dds_commands(shoal_scn_sim *s, double t);
 /* summary.json's "dds" object: what was published, commands applied and rejected by reason. */
 struct json_t;
 void shoal_scn_dds_summary(shoal_scn_sim *s, struct json_t *root);
+
+/* shard.c: --shard K/N. Shard k owns lanes [first(k), first(k + 1)), first(k) = k·n/N. */
+size_t shoal_scn_shard_first(size_t n, unsigned k, unsigned nshards);
+/* Publisher, reader of the remote lanes its own lanes listen to, and discovery of the peers
+ * (bounded by timeout_s, default 30 s). */
+shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards, unsigned domain,
+                                  double timeout_s, shoal_error *err);
+/* Top of the tick at t: publish own lanes' states, wait (bounded) for the needed remote ones at
+ * t and write them into their replicas. SHOAL_ERR_IO on a timeout or a lost state. */
+shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err);
+void shoal_scn_shard_stats(const shoal_scn_sim *s, size_t *first, size_t *end, uint64_t *applied,
+                           double *waited_s);
+void shoal_scn_shard_close(shoal_scn_sim *s);
+/* 1 if this shard owns lane (always 1 unsharded). Lanes it does not own get no behaviour. */
+int shoal_scn_shard_owns(const shoal_scn_sim *s, size_t lane);
 
 /* checkpoint.c */
 shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err);

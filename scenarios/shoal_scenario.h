@@ -350,6 +350,11 @@ typedef struct shoal_scn_run_opts {
     /* Draws one gnuplot script into its PNG (the command line's shoal_cli_gnuplot); NULL: the
      * scripts and their data are written to DIR/plot/ but not drawn. */
     shoal_status (*draw)(const char *script, shoal_error *err);
+    /* --shard K/N (shard_n > 0): run lanes [K·n/N, (K+1)·n/N) and exchange states with the other
+     * shards over DDS on shard_domain (scenarios/shard.c); shard_timeout_s bounds every wait
+     * (0: 30 s). Not with resume or checkpoints. */
+    unsigned shard_k, shard_n, shard_domain;
+    double shard_timeout_s;
 } shoal_scn_run_opts;
 void shoal_scn_run_opts_default(shoal_scn_run_opts *o);
 

@@ -895,6 +895,16 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         shoal_scn_event_log(s, (size_t)-1, "resume", "from the checkpoint at %.2f s",
                             (double)s->step * def.dt_s);
     if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
+    if (opts.shard_n > 0) {
+        if (opts.resume || opts.checkpoint_every_s > 0) {
+            st = shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                                 "--shard cannot be combined with checkpoints or --resume");
+            goto out;
+        }
+        if ((st = shoal_scn_shard_open(s, opts.shard_k, opts.shard_n, opts.shard_domain,
+                                       opts.shard_timeout_s, err)))
+            goto out;
+    }
     /* The world's answers for the state the first tick starts from (a resumed run's too: the
      * uninterrupted run had them from the query that ended its previous chunk). */
     if (s->fw) shoal_fleet_world_query(s->fw);
@@ -922,6 +932,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
             shoal_scn_event_log(s, (size_t)-1, "interrupted", "stopped at %.2f s", t);
             break;
         }
+        if (s->shard && (st = shoal_scn_shard_sync(s, t, err))) goto out;
         sense(s, t);
         measure(s, t);
         comms_tick(s, t);
@@ -979,6 +990,14 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     fflush(s->events_log);
     if ((st = shoal_scn_write_summary(s, err))) goto out;
     shoal_scn_print_summary(s, stdout);
+    if (s->shard) {
+        size_t f0, f1;
+        uint64_t applied;
+        double waited;
+        shoal_scn_shard_stats(s, &f0, &f1, &applied, &waited);
+        printf("shard %u/%u: vehicles %zu..%zu, %llu remote states applied, %.2f s waiting\n",
+               opts.shard_k, opts.shard_n, f0, f1 - 1, (unsigned long long)applied, waited);
+    }
     if (res) {
         res->interrupted = s->interrupted;
         res->t_end_s = (double)s->step * dt;
@@ -997,6 +1016,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         }
     }
 out:
+    if (s && s->shard) shoal_scn_shard_close(s);
     if (s && s->dds) shoal_scn_dds_close(s);
     sim_destroy(s);
     shoal_scn_free(&def);

@@ -70,6 +70,9 @@ static void usage(FILE *f) {
             "  --threads N          fleet threads (default: the scenario's, else OpenMP's)\n"
             "  --rate X             run at most X times real time (e.g. to watch over DDS)\n"
             "  --no-plots           skip the PNG plots\n"
+            "  --shard K/N          run the K-th of N slices of the fleet, the others' states over\n"
+            "                       DDS (loopback unless CYCLONEDDS_URI); --shard-domain D (0),\n"
+            "                       --shard-timeout S (30) bounds every wait\n"
             "Writes DIR/state.csv, DIR/events.csv, DIR/summary.json, DIR/tracks.png,\n"
             "DIR/profiles.png (scripts in DIR/plot/). Ctrl-C stops cleanly (exit 130).\n");
 }
@@ -126,6 +129,30 @@ int shoal_cmd_run(int argc, char **argv) {
                 return 2;
             }
             o.max_rtf = v;
+        } else if (!strcmp(a, "--shard") && i + 1 < argc) {
+            unsigned k = 0, n = 0;
+            char tail = 0;
+            if (sscanf(argv[++i], "%u/%u%c", &k, &n, &tail) != 2 || n < 1 || k >= n) {
+                fprintf(stderr, "shoal run: --shard needs K/N with 0 <= K < N (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.shard_k = k;
+            o.shard_n = n;
+        } else if (!strcmp(a, "--shard-domain") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v < 0 || v > 230 || v != (double)(unsigned)v) {
+                fprintf(stderr, "shoal run: --shard-domain needs a whole number in [0, 230] "
+                                "(got '%s')\n", argv[i]);
+                return 2;
+            }
+            o.shard_domain = (unsigned)v;
+        } else if (!strcmp(a, "--shard-timeout") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v <= 0) {
+                fprintf(stderr, "shoal run: --shard-timeout needs seconds > 0 (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.shard_timeout_s = v;
         } else if (!strcmp(a, "--no-plots")) {
             o.plots = 0;
         } else if (a[0] == '-' || path) {

@@ -1,0 +1,325 @@
+/* shard.c — `shoal run SCENARIO --shard K/N` (issue 7, item 5): shard K of N owns a contiguous
+ * slice of the lanes, [K·n/N, (K+1)·n/N), and keeps every other vehicle as a replica. At the top
+ * of every tick (state at t, before anything of the tick ran) it
+ *   1. publishes its own lanes' states at t over DDS (keyed VehicleState, reliable, KEEP_ALL, on
+ *      its own domain and partition "shoal_shard"), and waits until the publisher thread wrote
+ *      them;
+ *   2. waits, bounded by the timeout, for the state at t of every remote lane one of its own
+ *      lanes listens to (a follower's leader, a search team's mates), and writes it into the
+ *      replica (position, attitude, ν, actuators; a remote mission that ended ends here too).
+ * The acoustic comms model then broadcasts from the replica as from any lane, so behaviours are
+ * unchanged: a follower still steers only by what comms delivers. Lockstep: a shard never runs
+ * ahead of a remote state it needs (it takes exactly the state at t); a shard whose lanes nobody
+ * needs runs freely and the reliable KEEP_ALL reader buffers its states. A missing state past the
+ * timeout ends the run with an error (SHOAL_ERR_IO), never a hang.
+ * Replicas of remote lanes get no behaviour here (their setpoints stay as they were): a needed
+ * one follows its owner only through the states that arrive; one nobody here needs drifts and is
+ * not worth reading. The fleet still steps every lane (slicing the fleet's own work is left).
+ * Each shard's summary.json is authoritative for its own lanes only.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../fleet/dds/shoal_dds.h"
+#include "scn_internal.h"
+
+typedef struct shard_queue {
+    shoal_dds_state *q;        /* received, in order, not yet used */
+    size_t n, cap;
+} shard_queue;
+
+typedef struct scn_shard {
+    unsigned k, nshards;
+    size_t n;                  /* vehicles */
+    size_t first, end;         /* own lanes [first, end) */
+    double timeout_s;
+    shoal_dds_ctx *ctx;
+    shoal_dds_pub *pub;
+    shoal_dds_sub *sub;
+    shoal_dds_state *buf;      /* own lanes' states */
+    uint32_t *need;            /* remote lanes needed, ascending */
+    size_t nneed;
+    uint8_t *needed;           /* n: 1 if lane is in need */
+    shard_queue *qs;           /* n (only needed lanes used) */
+    uint64_t received, applied;
+    double waited_s;
+} scn_shard;
+
+static double mono_now(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+size_t shoal_scn_shard_first(size_t n, unsigned k, unsigned nshards) {
+    return (size_t)(((uint64_t)n * k) / nshards);
+}
+
+static unsigned owner(size_t n, unsigned nshards, size_t lane) {
+    unsigned k = 0;
+    while (k + 1 < nshards && lane >= shoal_scn_shard_first(n, k + 1, nshards)) k++;
+    return k;
+}
+
+/* Lanes receiver listens to (sim.c's subscriptions: a follower its leader, a search team its
+ * mates): calls fn for each. */
+static void each_need(const shoal_scn_def *d, void (*fn)(void *, size_t recv, size_t send),
+                      void *user) {
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const size_t first = shoal_scn_group_first(d, g);
+        if (G->mission.kind == SHOAL_SCN_FOLLOW) {
+            const long leader = shoal_scn_find_vehicle(d, G->mission.leader);
+            if (leader >= 0)
+                for (size_t k = 0; k < G->count; k++) fn(user, first + k, (size_t)leader);
+        }
+        if (G->mission.kind == SHOAL_SCN_SEARCH)
+            for (size_t k = 0; k < G->count; k++)
+                for (size_t j = 0; j < G->count; j++)
+                    if (j != k) fn(user, first + k, first + j);
+    }
+}
+
+typedef struct need_ctx {
+    size_t n;
+    unsigned nshards, me;
+    uint8_t *needed;           /* lanes I need */
+    uint8_t *has_sub;          /* per shard: it needs some remote lane */
+    uint8_t *writers;          /* per shard: I need a lane it owns */
+    uint8_t *readers;          /* per shard: it needs a lane I own */
+} need_ctx;
+
+static void on_need(void *user, size_t recv, size_t send) {
+    need_ctx *c = user;
+    const unsigned ro = owner(c->n, c->nshards, recv), so = owner(c->n, c->nshards, send);
+    if (ro == so) return;
+    c->has_sub[ro] = 1;
+    if (ro == c->me) {
+        c->needed[send] = 1;
+        c->writers[so] = 1;
+    }
+    if (so == c->me) c->readers[ro] = 1;
+}
+
+static void on_state(void *user, const shoal_dds_state *st) {
+    scn_shard *S = user;
+    if (st->id >= S->n || !S->needed[st->id]) return;
+    shard_queue *Q = &S->qs[st->id];
+    if (Q->n == Q->cap) {
+        size_t cap = Q->cap ? 2 * Q->cap : 16;
+        shoal_dds_state *q = realloc(Q->q, cap * sizeof *q);
+        if (!q) return; /* counted as missing: the wait times out */
+        Q->q = q;
+        Q->cap = cap;
+    }
+    Q->q[Q->n++] = *st;
+    S->received++;
+}
+
+shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards, unsigned domain,
+                                  double timeout_s, shoal_error *err) {
+    if (nshards < 1 || k >= nshards || nshards > s->n)
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                               "--shard K/N needs 0 <= K < N <= the %zu vehicles (got %u/%u)", s->n,
+                               k, nshards);
+    if (domain > SHOAL_DDS_DOMAIN_MAX)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "shard domain must be at most %u (got %u)", SHOAL_DDS_DOMAIN_MAX,
+                               domain);
+    if (s->def->output.dds && s->def->output.dds_domain == domain)
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                               "the shards' DDS domain %u is the scenario's output.dds domain: "
+                               "give --shard-domain another one (got %u)",
+                               domain, domain);
+    scn_shard *S = calloc(1, sizeof *S);
+    if (!S) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    S->k = k;
+    S->nshards = nshards;
+    S->n = s->n;
+    S->first = shoal_scn_shard_first(s->n, k, nshards);
+    S->end = shoal_scn_shard_first(s->n, k + 1, nshards);
+    S->timeout_s = timeout_s > 0 ? timeout_s : 30.0;
+    shoal_status st = SHOAL_OK;
+    need_ctx c = {s->n, nshards, k, calloc(s->n, 1), calloc(nshards, 1), calloc(nshards, 1),
+                  calloc(nshards, 1)};
+    S->needed = c.needed;
+    S->buf = calloc(S->end - S->first, sizeof *S->buf);
+    S->need = malloc(s->n * sizeof *S->need);
+    S->qs = calloc(s->n, sizeof *S->qs);
+    if (!c.needed || !c.has_sub || !c.writers || !c.readers || !S->buf || !S->need || !S->qs) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto done;
+    }
+    each_need(s->def, on_need, &c);
+    for (size_t i = 0; i < s->n; i++)
+        if (S->needed[i]) S->need[S->nneed++] = (uint32_t)i;
+    shoal_dds_ctx_def cd;
+    shoal_dds_ctx_def_default(&cd);
+    cd.domain_id = domain;
+    cd.env_uri = getenv("CYCLONEDDS_URI");
+    cd.partition = "shoal_shard";
+    if ((st = shoal_dds_ctx_create(&cd, &S->ctx, err))) goto done;
+    shoal_dds_pub_def pd;
+    shoal_dds_pub_def_default(&pd);
+    pd.rate_hz = 0; /* every offer: one per tick */
+    pd.capacity = S->end - S->first;
+    pd.mode = SHOAL_DDS_MODE_KEYED;
+    pd.reliable = 1;
+    pd.keep_all = 1;
+    pd.source = k;
+    if ((st = shoal_dds_pub_create(S->ctx, &pd, &S->pub, err))) goto done;
+    int want_readers = 0, want_writers = 0;
+    if (S->nneed) {
+        shoal_dds_sub_def sd;
+        shoal_dds_sub_def_default(&sd);
+        sd.ids = S->need;
+        sd.nids = S->nneed;
+        sd.reliable = 1;
+        sd.events = 0;
+        if ((st = shoal_dds_sub_create(S->ctx, &sd, &S->sub, err))) goto done;
+        want_writers = 1; /* our own writer matches our reader */
+    }
+    for (unsigned j = 0; j < nshards; j++) {
+        if (j != k && c.readers[j]) want_readers++;
+        if (j != k && c.writers[j]) want_writers++;
+    }
+    if (S->sub) want_readers++;
+    /* Discovery: every peer matched before the first state (the writer is volatile). */
+    const double t0 = mono_now();
+    while (shoal_dds_pub_matched(S->pub) < want_readers ||
+           (S->sub && shoal_dds_sub_matched(S->sub) < want_writers)) {
+        if (mono_now() - t0 > S->timeout_s) {
+            st = shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                                 "shard %u/%u: the other shards did not appear on DDS domain %u "
+                                 "within %g s (got %d of %d readers, %d of %d writers)",
+                                 k, nshards, domain, S->timeout_s, shoal_dds_pub_matched(S->pub),
+                                 want_readers, S->sub ? shoal_dds_sub_matched(S->sub) : 0,
+                                 want_writers);
+            goto done;
+        }
+        struct timespec ts = {0, 10000000L};
+        nanosleep(&ts, NULL);
+    }
+done:
+    free(c.has_sub);
+    free(c.writers);
+    free(c.readers);
+    s->shard = S;
+    if (st) {
+        shoal_scn_shard_close(s);
+        return st;
+    }
+    return SHOAL_OK;
+}
+
+shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) {
+    scn_shard *S = s->shard;
+    if (!S) return SHOAL_OK;
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    for (size_t i = S->first; i < S->end; i++) {
+        shoal_dds_state *o = &S->buf[i - S->first];
+        const scn_vehicle *V = &s->veh[i];
+        memset(o, 0, sizeof *o);
+        o->id = (uint32_t)i;
+        o->time_s = t;
+        double x[SHOAL_NSTATE];
+        shoal_actuators act;
+        shoal_fleet_get_lane(s->fleet, i, x, &act);
+        memcpy(o->pos_m, x, 3 * sizeof(double));
+        memcpy(o->quat, x + 3, 4 * sizeof(double));
+        shoal_quat_to_euler(o->quat, o->euler_rad);
+        memcpy(o->nu, x + 7, 6 * sizeof(double));
+        o->fin_rad[0] = v.fin[0][i];
+        o->fin_rad[1] = v.fin[1][i];
+        o->prop_rps = v.prop[i];
+        o->altitude_m = s->alt[i] < 1e300 ? s->alt[i] : -1.0;
+        o->mission = V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
+                     : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
+                                            : SHOAL_DDS_MISSION_FAILED;
+        shoal_scn_copy(o->config, sizeof o->config, shoal_fleet_lane_def(s->fleet, i)->name);
+    }
+    shoal_status st;
+    if ((st = shoal_dds_pub_offer(S->pub, S->buf, S->end - S->first, t, err))) return st;
+    if ((st = shoal_dds_pub_flush(S->pub, S->timeout_s, err))) return st;
+    if (!S->sub) return SHOAL_OK;
+    const double half = 0.5 * s->def->dt_s, w0 = mono_now();
+    for (size_t r = 0; r < S->nneed; r++) {
+        const uint32_t lane = S->need[r];
+        shard_queue *Q = &S->qs[lane];
+        for (;;) {
+            size_t drop = 0;
+            while (drop < Q->n && Q->q[drop].time_s < t - half) drop++;
+            if (drop) {
+                memmove(Q->q, Q->q + drop, (Q->n - drop) * sizeof *Q->q);
+                Q->n -= drop;
+            }
+            if (Q->n && Q->q[0].time_s <= t + half) break;
+            if (Q->n) /* the owner is past t: a state was lost */
+                return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                                       "shard %u/%u: vehicle %u's state at %.2f s never arrived "
+                                       "(got %.2f s)",
+                                       S->k, S->nshards, lane, t, Q->q[0].time_s);
+            if (mono_now() - w0 > S->timeout_s)
+                return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                                       "shard %u/%u: no state of vehicle %u at %.2f s within %g s "
+                                       "(its shard stopped or is too slow)",
+                                       S->k, S->nshards, lane, t, S->timeout_s);
+            if ((st = shoal_dds_sub_poll(S->sub, 0.05, on_state, NULL, S, NULL, NULL, err)))
+                return st;
+        }
+        const shoal_dds_state *in = &Q->q[0];
+        double x[SHOAL_NSTATE];
+        shoal_actuators act;
+        shoal_fleet_get_lane(s->fleet, lane, x, &act);
+        memcpy(x, in->pos_m, 3 * sizeof(double));
+        memcpy(x + 3, in->quat, 4 * sizeof(double));
+        memcpy(x + 7, in->nu, 6 * sizeof(double));
+        shoal_fleet_set_lane(s->fleet, lane, x, &act);
+        S->applied++;
+        if (in->mission != SHOAL_DDS_MISSION_RUNNING && s->veh[lane].state == SCN_ACTIVE)
+            shoal_scn_finish(s, lane,
+                             in->mission == SHOAL_DDS_MISSION_COMPLETE ? SCN_RES_COMPLETE
+                                                                       : SCN_RES_CONTAINED,
+                             t);
+        memmove(Q->q, Q->q + 1, (Q->n - 1) * sizeof *Q->q);
+        Q->n--;
+    }
+    S->waited_s += mono_now() - w0;
+    /* Drain what else arrived so the reader's history stays short. */
+    return shoal_dds_sub_poll(S->sub, 0.0, on_state, NULL, S, NULL, NULL, err);
+}
+
+void shoal_scn_shard_stats(const shoal_scn_sim *s, size_t *first, size_t *end, uint64_t *applied,
+                           double *waited_s) {
+    const scn_shard *S = s->shard;
+    *first = S ? S->first : 0;
+    *end = S ? S->end : s->n;
+    *applied = S ? S->applied : 0;
+    *waited_s = S ? S->waited_s : 0.0;
+}
+
+int shoal_scn_shard_owns(const shoal_scn_sim *s, size_t lane) {
+    const scn_shard *S = s->shard;
+    return !S || (lane >= S->first && lane < S->end);
+}
+
+void shoal_scn_shard_close(shoal_scn_sim *s) {
+    scn_shard *S = s->shard;
+    if (!S) return;
+    shoal_dds_sub_destroy(S->sub);
+    shoal_dds_pub_destroy(S->pub);
+    shoal_dds_ctx_destroy(S->ctx);
+    if (S->qs)
+        for (size_t i = 0; i < s->n; i++) free(S->qs[i].q);
+    free(S->qs);
+    free(S->buf);
+    free(S->need);
+    free(S->needed);
+    free(S);
+    s->shard = NULL;
+}
