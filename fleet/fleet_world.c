@@ -66,10 +66,6 @@ void shoal_fleet_world_opts_default(shoal_fleet_world_opts *o) {
     o->still_water = 0;
 }
 
-const char *shoal_fleet_world_reason_name(int reason) {
-    return shoal_fleet_reason_name(reason);
-}
-
 /* ---------------------------------------------------------------- hull */
 
 /* a_fin of the first finned module (the fins the vehicle steers with, as assembly takes them),

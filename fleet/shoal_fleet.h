@@ -342,7 +342,7 @@ typedef struct shoal_world shoal_world;                 /* world/shoal_world.h *
 typedef struct shoal_world_current shoal_world_current; /* world/shoal_world.h */
 
 /* A lane the world froze: its hull touched the seabed or an obstacle (fleet_world.c sets it
- * after shoal_fleet_freeze; shoal_fleet_world_reason_name names it). */
+ * after shoal_fleet_freeze; shoal_fleet_reason_name names it "collision"). */
 enum { SHOAL_FLEET_REASON_COLLISION = 5 };
 
 typedef struct shoal_fleet_world_opts {
@@ -401,8 +401,6 @@ typedef struct shoal_fleet_world_stats {
 } shoal_fleet_world_stats;
 void shoal_fleet_world_get_stats(const shoal_fleet_world *fw, shoal_fleet_world_stats *out);
 
-/* shoal_fleet_reason_name, and "collision" for SHOAL_FLEET_REASON_COLLISION. */
-const char *shoal_fleet_world_reason_name(int reason);
 
 #ifdef __cplusplus
 }

@@ -74,7 +74,7 @@ int main(void) {
     shoal_fleet_world_get_view(fa, &wa);
     REQUIRE(frozen_at > 0, "lane 1 was frozen");
     CHECK(va.reason[1] == SHOAL_FLEET_REASON_COLLISION, "lane 1 frozen with reason collision");
-    CHECK(strcmp(shoal_fleet_world_reason_name(va.reason[1]), "collision") == 0,
+    CHECK(strcmp(shoal_fleet_reason_name(va.reason[1]), "collision") == 0,
           "reason name is \"collision\"");
     CHECK(wa.collided[1] == 1, "lane 1 flagged collided");
     /* Frozen at the query that found it: the step after which the freeze was seen. */

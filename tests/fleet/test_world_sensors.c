@@ -217,8 +217,7 @@ static void test_margin(const shoal_world *flat60) {
     shoal_fleet_get_view(f2, &fv);
     CHECK(fv.status[0] == SHOAL_FLEET_FROZEN && fv.reason[0] == SHOAL_FLEET_REASON_COLLISION,
           "frozen with reason collision");
-    CHECK(strcmp(shoal_fleet_world_reason_name(SHOAL_FLEET_REASON_PITCH),
-                 shoal_fleet_reason_name(SHOAL_FLEET_REASON_PITCH)) == 0,
+    CHECK(strcmp(shoal_fleet_reason_name(SHOAL_FLEET_REASON_PITCH), "pitch beyond 80 deg") == 0,
           "other reasons keep the fleet's names");
     shoal_fleet_world_detach(w0);
     shoal_fleet_world_detach(w2);
