@@ -1,9 +1,13 @@
 /* publisher.c — the state and event publisher: the stepper hands in snapshots, a background
- * thread writes them (double buffer: pending + working, swapped under a mutex).
- *
- * The mutex guards only the pending buffer, the event queue and the counters; the thread never
- * holds it while it writes to DDS, so shoal_dds_pub_offer() waits at most for one memcpy of the
- * snapshot already being handed over, never for the network.
+ * thread writes them. Three snapshot buffers rotate by pointer swaps under a mutex:
+ *   fill     the caller's, between shoal_dds_pub_begin() and shoal_dds_pub_commit();
+ *   pending  the newest committed snapshot, not yet taken by the thread;
+ *   working  the thread's, while it writes to DDS.
+ * commit swaps fill <-> pending, the thread swaps pending <-> working. The mutex guards the
+ * three pointers, the begin flag, the event queue and the counters, and is never held for more
+ * than a swap or a counter update: the thread does not hold it while it writes, and no copy runs
+ * under it (shoal_dds_pub_offer() copies into the fill buffer outside it). So the stepper waits
+ * at most for a pointer swap, never for the network or for a copy.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -32,6 +36,9 @@ struct shoal_dds_pub {
     pthread_cond_t cv_idle; /* the thread finished a round */
 
     /* guarded by mu */
+    shoal_dds_state *fill;  /* the caller's while filling; a spare otherwise */
+    int filling;            /* begin returned fill and commit has not taken it */
+    size_t nfill;           /* states the open begin allowed */
     shoal_dds_state *pending;
     size_t npending;
     double tpending;
@@ -193,11 +200,12 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
     p->def = *def;
     atomic_init(&p->give_up, 0);
     size_t nmsg = def->mode == SHOAL_DDS_MODE_BATCH ? def->chunk : 1;
+    p->fill = calloc(def->capacity, sizeof *p->fill);
     p->pending = calloc(def->capacity, sizeof *p->pending);
     p->working = calloc(def->capacity, sizeof *p->working);
     p->msgs = calloc(nmsg, sizeof *p->msgs);
     p->queue = calloc(def->event_queue, sizeof *p->queue);
-    if (!p->pending || !p->working || !p->msgs || !p->queue) {
+    if (!p->fill || !p->pending || !p->working || !p->msgs || !p->queue) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
                              "DDS publisher buffers for %zu vehicles", def->capacity);
         goto fail_alloc;
@@ -264,6 +272,7 @@ fail_alloc:
     free(p->msgs);
     free(p->working);
     free(p->pending);
+    free(p->fill);
     free(p);
     return st;
 }
@@ -290,6 +299,7 @@ void shoal_dds_pub_destroy(shoal_dds_pub *pub) {
     free(pub->msgs);
     free(pub->working);
     free(pub->pending);
+    free(pub->fill);
     free(pub);
 }
 
@@ -298,16 +308,61 @@ int shoal_dds_pub_due(const shoal_dds_pub *pub, double time_s) {
     return time_s >= pub->next_due_s;
 }
 
-shoal_status shoal_dds_pub_offer(shoal_dds_pub *pub, const shoal_dds_state *states, size_t n,
-                                 double time_s, shoal_error *err) {
+/* Hand the fill buffer to the caller for n states; on failure nothing changes. */
+static shoal_status begin_fill(shoal_dds_pub *pub, size_t n, shoal_dds_state **out,
+                               shoal_error *err) {
+    *out = NULL;
     if (n > pub->def.capacity)
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "snapshot of %zu vehicles exceeds the publisher's capacity %zu", n,
                                pub->def.capacity);
-    if (n > 0 && !states) return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "NULL states");
     pthread_mutex_lock(&pub->mu);
+    int open = pub->filling;
+    size_t begun = pub->nfill;
+    if (!open) {
+        pub->filling = 1;
+        pub->nfill = n;
+        *out = pub->fill;
+    }
+    pthread_mutex_unlock(&pub->mu);
+    if (open)
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                               "snapshot of %zu vehicles begun while one begun for %zu is not "
+                               "committed",
+                               n, begun);
+    return SHOAL_OK;
+}
+
+shoal_dds_state *shoal_dds_pub_begin(shoal_dds_pub *pub, size_t n, shoal_error *err) {
+    if (!pub) {
+        shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "NULL publisher");
+        return NULL;
+    }
+    shoal_dds_state *buf;
+    (void)begin_fill(pub, n, &buf, err);
+    return buf;
+}
+
+shoal_status shoal_dds_pub_commit(shoal_dds_pub *pub, size_t n, double time_s, shoal_error *err) {
+    if (!pub) return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "NULL publisher");
+    pthread_mutex_lock(&pub->mu);
+    if (!pub->filling || n > pub->nfill) {
+        int open = pub->filling;
+        size_t begun = pub->nfill;
+        pthread_mutex_unlock(&pub->mu);
+        if (!open)
+            return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                                   "commit of %zu vehicles without shoal_dds_pub_begin", n);
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "commit of %zu vehicles into a snapshot begun for %zu", n, begun);
+    }
+    /* O(1): the filled buffer becomes the pending snapshot, the old pending one (never taken by
+     * the thread, hence replaced) the next fill buffer. */
+    shoal_dds_state *swap = pub->pending;
+    pub->pending = pub->fill;
+    pub->fill = swap;
+    pub->filling = 0;
     if (pub->has_pending) pub->stats.replaced++;
-    if (n > 0) memcpy(pub->pending, states, n * sizeof *states);
     pub->npending = n;
     pub->tpending = time_s;
     pub->has_pending = 1;
@@ -321,6 +376,17 @@ shoal_status shoal_dds_pub_offer(shoal_dds_pub *pub, const shoal_dds_state *stat
         pub->has_due = 1;
     }
     return SHOAL_OK;
+}
+
+shoal_status shoal_dds_pub_offer(shoal_dds_pub *pub, const shoal_dds_state *states, size_t n,
+                                 double time_s, shoal_error *err) {
+    if (!pub) return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "NULL publisher");
+    if (n > 0 && !states) return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "NULL states");
+    shoal_dds_state *buf;
+    shoal_status st = begin_fill(pub, n, &buf, err);
+    if (st) return st;
+    if (n > 0) memcpy(buf, states, n * sizeof *states);
+    return shoal_dds_pub_commit(pub, n, time_s, err);
 }
 
 shoal_status shoal_dds_pub_event(shoal_dds_pub *pub, const shoal_dds_event *ev, shoal_error *err) {

@@ -221,7 +221,8 @@ typedef struct shoal_dds_pub_def {
     double rate_hz;            /* snapshots per second of simulated time; 0 = every offer. 10 */
     shoal_dds_mode mode;       /* KEYED */
     size_t chunk;              /* states per batch sample, 1 .. SHOAL_DDS_CHUNK_MAX. 4096 */
-    size_t capacity;           /* most vehicles in one snapshot (buffers are sized once). 1024 */
+    size_t capacity;           /* most vehicles in one snapshot (three buffers of it, sized
+                                  once: ~650 B per vehicle). 1024 */
     int reliable;              /* state writers reliable (1) or best-effort (0). 1 */
     int keep_all;              /* state writers KEEP_ALL instead of KEEP_LAST 1 per instance:
                                   every snapshot reaches reliable readers (loggers); a slow
@@ -253,8 +254,21 @@ void shoal_dds_pub_destroy(shoal_dds_pub *pub);
 
 /* 1 if a snapshot at time_s is due at rate_hz (the stepper can skip building one otherwise). */
 int shoal_dds_pub_due(const shoal_dds_pub *pub, double time_s);
-/* Copy n states (n <= capacity) as the snapshot at time_s and wake the thread. Never waits on the
- * network. fleet_size is set to n in every published state. SHOAL_ERR_RANGE if n > capacity. */
+/* Zero-copy hand-over: begin() lends the caller a buffer for n states (n <= capacity), which it
+ * fills (every field of states 0..n-1: the buffer holds an older snapshot) and commit()s as the
+ * snapshot at time_s. Commit publishes the first n' <= n states by swapping pointers under the
+ * mutex (O(1), no copy) and wakes the thread; a pending snapshot not yet taken is replaced and
+ * counted, as with offer. Three buffers of `capacity` states rotate (fill / pending / working),
+ * so the caller never waits for the thread. fleet_size is set to n' in every published state.
+ * The buffer is the caller's until commit (or destroy); one begin at a time, from one thread.
+ * begin: NULL and SHOAL_ERR_RANGE if n > capacity, SHOAL_ERR_USAGE if a begin is still open.
+ * commit: SHOAL_ERR_USAGE without an open begin, SHOAL_ERR_RANGE if n' > n (the begin stays
+ * open). Refused calls change nothing. */
+shoal_dds_state *shoal_dds_pub_begin(shoal_dds_pub *pub, size_t n, shoal_error *err);
+shoal_status shoal_dds_pub_commit(shoal_dds_pub *pub, size_t n, double time_s, shoal_error *err);
+/* Copy n states (n <= capacity) as the snapshot at time_s and wake the thread: begin, one memcpy
+ * (outside the mutex), commit. Never waits on the network. fleet_size is set to n in every
+ * published state. SHOAL_ERR_RANGE if n > capacity, SHOAL_ERR_USAGE while a begin is open. */
 shoal_status shoal_dds_pub_offer(shoal_dds_pub *pub, const shoal_dds_state *states, size_t n,
                                  double time_s, shoal_error *err);
 /* Queue an event (source and seq are filled in). SHOAL_ERR_NOMEM if the queue is full (the event
