@@ -287,6 +287,8 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
     f->n = n;
     f->block = block;
     f->nblocks = (n + block - 1) / block;
+    f->range_first = 0;
+    f->range_end = n;
     f->cap = f->nblocks * block;
     f->dt_s = def->dt_s;
     f->control_every = def->control_every ? def->control_every : 1;
@@ -547,4 +549,20 @@ void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t i, shoal_fleet_ref *
     r->step = f->step;
     r->dt_s = f->dt_s;
     r->control_every = f->control_every;
+}
+
+shoal_status shoal_fleet_set_range(shoal_fleet *f, size_t first, size_t end, shoal_error *err) {
+    if (first >= end || end > f->n)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "fleet: step range [%zu, %zu) is not a non-empty part of the %zu "
+                               "lanes",
+                               first, end, f->n);
+    f->range_first = first;
+    f->range_end = end;
+    return SHOAL_OK;
+}
+
+void shoal_fleet_range(const shoal_fleet *f, size_t *first, size_t *end) {
+    *first = f->range_first;
+    *end = f->range_end;
 }

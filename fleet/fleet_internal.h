@@ -146,6 +146,7 @@ typedef void (*shoal_fleet_rk4_fn)(struct shoal_fleet *f, double *scratch, size_
 
 struct shoal_fleet {
     size_t n, cap, block, nblocks;
+    size_t range_first, range_end; /* lanes the step advances (shoal_fleet_set_range) */
     double dt_s;
     unsigned control_every, nthreads;
     uint64_t step;

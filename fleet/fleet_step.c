@@ -416,9 +416,15 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
     }
 }
 
+/* Block b, clipped to the step range: lanes [max(b·B, first), min((b+1)·B, end)). A lane's
+ * arithmetic does not depend on where in a block it sits, so a clipped block gives its lanes
+ * the same bits as the whole one. */
 static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nsteps) {
-    const size_t b0 = b * f->block;
-    const size_t nb = f->n - b0 < f->block ? f->n - b0 : f->block;
+    size_t b0 = b * f->block, b1 = b0 + f->block;
+    if (b0 < f->range_first) b0 = f->range_first;
+    if (b1 > f->range_end) b1 = f->range_end;
+    if (b1 <= b0) return;
+    const size_t nb = b1 - b0;
     for (unsigned s = 0; s < nsteps; s++) {
         const uint64_t step = f->step + s;
         block_control(f, b0, nb, step);
@@ -428,16 +434,17 @@ static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nst
 
 void shoal_fleet_step(shoal_fleet *f, unsigned nsteps) {
     if (nsteps == 0) return;
-    const long nblocks = (long)f->nblocks;
-    if (f->nthreads <= 1 || nblocks <= 1) {
-        for (long b = 0; b < nblocks; b++) run_block(f, f->scratch, (size_t)b, nsteps);
+    const long bfirst = (long)(f->range_first / f->block);
+    const long bend = (long)((f->range_end + f->block - 1) / f->block);
+    if (f->nthreads <= 1 || bend - bfirst <= 1) {
+        for (long b = bfirst; b < bend; b++) run_block(f, f->scratch, (size_t)b, nsteps);
     } else {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(f->nthreads)
-        for (long b = 0; b < nblocks; b++)
+        for (long b = bfirst; b < bend; b++)
             run_block(f, shoal_fleet_scratch_of(f, omp_get_thread_num()), (size_t)b, nsteps);
 #else
-        for (long b = 0; b < nblocks; b++) run_block(f, f->scratch, (size_t)b, nsteps);
+        for (long b = bfirst; b < bend; b++) run_block(f, f->scratch, (size_t)b, nsteps);
 #endif
     }
     f->step += nsteps;

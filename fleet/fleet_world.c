@@ -332,13 +332,15 @@ static void run_pass(shoal_fleet_world *fw, int main_due, int range_due) {
     shoal_fleet_view v;
     shoal_fleet_get_view(f, &v);
     const double t_s = v.time_s;
-    const size_t n = fw->n;
-    const long nchunks = (long)((n + FW_CHUNK - 1) / FW_CHUNK);
+    size_t first, end; /* the lanes the fleet steps (shoal_fleet_set_range) */
+    shoal_fleet_range(f, &first, &end);
+    const long nchunks = (long)((end - first + FW_CHUNK - 1) / FW_CHUNK);
     const unsigned nt = shoal_fleet_threads(f) ? shoal_fleet_threads(f) : 1;
     (void)nt;
 #pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && nchunks > 1)
     for (long c = 0; c < nchunks; c++) {
-        const size_t c0 = (size_t)c * FW_CHUNK, c1 = c0 + FW_CHUNK < n ? c0 + FW_CHUNK : n;
+        const size_t c0 = first + (size_t)c * FW_CHUNK;
+        const size_t c1 = c0 + FW_CHUNK < end ? c0 + FW_CHUNK : end;
         run_chunk(fw, &v, c0, c1, main_due, range_due, t_s);
     }
     const uint64_t s = shoal_fleet_steps(f);

@@ -174,6 +174,13 @@ void shoal_fleet_destroy(shoal_fleet *f); /* NULL is a no-op */
  * every step but are held over the call. Allocates nothing, cannot fail. */
 void shoal_fleet_step(shoal_fleet *f, unsigned nsteps);
 
+/* Step only lanes [first, end) from the next step on (default: every lane). The others keep
+ * their state, actuators and controller state untouched: a shard's replicas of vehicles another
+ * process steps, written between steps with shoal_fleet_set_lane. The world's queries cover
+ * the same lanes. SHOAL_ERR_RANGE unless first < end <= n. */
+shoal_status shoal_fleet_set_range(shoal_fleet *f, size_t first, size_t end, shoal_error *err);
+void shoal_fleet_range(const shoal_fleet *f, size_t *first, size_t *end);
+
 size_t shoal_fleet_size(const shoal_fleet *f);
 double shoal_fleet_time(const shoal_fleet *f);      /* steps taken × dt, s */
 uint64_t shoal_fleet_steps(const shoal_fleet *f);   /* steps taken */

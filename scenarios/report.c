@@ -106,6 +106,8 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         shoal_scn_vehicle_name(d, i, name, sizeof name);
         json_t *o = json_object();
         json_object_set_new(o, "id", json_integer((json_int_t)i));
+        if (!shoal_scn_shard_owns(s, i)) /* another shard steps it: its figures are not ours */
+            json_object_set_new(o, "replica", json_true());
         json_object_set_new(o, "name", json_string(name));
         json_object_set_new(o, "group", json_string(G->name));
         json_object_set_new(o, "configuration", json_string(vd->name));
@@ -207,6 +209,18 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         json_array_append_new(va, o);
     }
     json_object_set_new(root, "vehicles", va);
+    if (s->shard) {
+        size_t f0, f1;
+        uint64_t applied;
+        double waited;
+        shoal_scn_shard_stats(s, &f0, &f1, &applied, &waited);
+        json_t *sh = json_object();
+        json_object_set_new(sh, "first_id", json_integer((json_int_t)f0));
+        json_object_set_new(sh, "last_id", json_integer((json_int_t)f1 - 1));
+        json_object_set_new(sh, "remote_states_applied", json_integer((json_int_t)applied));
+        json_object_set_new(sh, "waited_s", json_real(waited));
+        json_object_set_new(root, "shard", sh);
+    }
     if (shown < s->n) json_object_set_new(root, "vehicles_listed", json_integer((json_int_t)shown));
 
     /* missions */

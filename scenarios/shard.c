@@ -14,7 +14,9 @@
  * timeout ends the run with an error (SHOAL_ERR_IO), never a hang.
  * Replicas of remote lanes get no behaviour here (their setpoints stay as they were): a needed
  * one follows its owner only through the states that arrive; one nobody here needs drifts and is
- * not worth reading. The fleet still steps every lane (slicing the fleet's own work is left).
+ * not worth reading. The fleet steps only the shard's own lanes (shoal_fleet_set_range) and the
+ * world answers only for them, so N shards split the stepping N ways; a replica keeps whatever
+ * state last arrived for it.
  * Each shard's summary.json is authoritative for its own lanes only.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -154,6 +156,9 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto done;
     }
+    /* The fleet steps (and the world queries) only this shard's lanes: the others are replicas
+     * whose state comes from their shards (the needed ones) or is never read. */
+    if ((st = shoal_fleet_set_range(s->fleet, S->first, S->end, err))) goto done;
     each_need(s->def, on_need, &c);
     for (size_t i = 0; i < s->n; i++)
         if (S->needed[i]) S->need[S->nneed++] = (uint32_t)i;
@@ -279,7 +284,11 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         memcpy(x, in->pos_m, 3 * sizeof(double));
         memcpy(x + 3, in->quat, 4 * sizeof(double));
         memcpy(x + 7, in->nu, 6 * sizeof(double));
+        act.delta_r_rad = in->fin_rad[0];
+        act.delta_s_rad = in->fin_rad[1];
+        act.n_rps = in->prop_rps;
         shoal_fleet_set_lane(s->fleet, lane, x, &act);
+        s->alt[lane] = in->altitude_m >= 0 ? in->altitude_m : INFINITY;
         S->applied++;
         if (in->mission != SHOAL_DDS_MISSION_RUNNING && s->veh[lane].state == SCN_ACTIVE)
             shoal_scn_finish(s, lane,

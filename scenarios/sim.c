@@ -474,6 +474,9 @@ static void sense(shoal_scn_sim *s, double t) {
         shoal_fleet_world_view w;
         shoal_fleet_world_get_view(s->fw, &w);
         for (size_t i = 0; i < n; i++) {
+            /* A replica of another shard's vehicle: the world answers only for the lanes this
+             * shard steps; its altitude came with its state (shard.c). */
+            if (!shoal_scn_shard_owns(s, i)) continue;
             scn_vehicle *V = &s->veh[i];
             s->alt[i] = w.altitude_m[i];
             if (V->state != SCN_ACTIVE) continue;
@@ -577,6 +580,7 @@ static void measure(shoal_scn_sim *s, double t) {
     shoal_fleet_get_view(s->fleet, &v);
     const double *hu = shoal_fleet_current_body(s->fleet, 0);
     for (size_t i = 0; i < s->n; i++) {
+        if (!shoal_scn_shard_owns(s, i)) continue; /* its own shard measures it */
         scn_vehicle *V = &s->veh[i];
         const shoal_scn_group *G = &d->groups[V->group];
         const double p[3] = {v.pos[0][i], v.pos[1][i], v.pos[2][i]};
@@ -763,6 +767,7 @@ static void log_tick(shoal_scn_sim *s, double t) {
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
     for (size_t i = 0; i < s->n; i += s->log_stride) {
+        if (!shoal_scn_shard_owns(s, i)) continue; /* its own shard logs it */
         double e[3];
         const double q[4] = {v.quat[0][i], v.quat[1][i], v.quat[2][i], v.quat[3][i]};
         shoal_quat_to_euler(q, e);

@@ -12,7 +12,9 @@
  *      (scenarios/README.md, "Shards");
  *   4. shard 0's replica of the follower gets no behaviour and no states (nobody there needs
  *      it), so its RMS there is not the follower's: the agreement in 3 comes over DDS;
- *   5. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
+ *   5. each shard steps only its own vehicles: shard 0's replica of the follower stays where it
+ *      started, is marked a replica in summary.json and is not in shard 0's state.csv;
+ *   6. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
  *      hanging. */
 #include "scn_fixture.h"
 
@@ -78,6 +80,33 @@ int main(void) {
                     "unfed replica %.3f m\n", rms_one, rms_s1, rms_s0);
     CHECK_ABS(rms_s1, rms_one, 1e-6, "two shards: the follower's RMS is the one-process one");
     CHECK(!(fabs(rms_s0 - rms_one) < 1e-3), "shard 0's replica of the follower is not fed");
+
+    /* Each shard steps only its own vehicles (shoal_fleet_set_range): shard 0's replica of the
+     * follower never moves (0 m travelled), it is marked a replica, and shard 0's state log has
+     * no row of it. */
+    json_t *j0 = scn_summary(o0);
+    REQUIRE(j0, "shard 0's summary");
+    json_t *sh = json_object_get(j0, "shard");
+    CHECK(scn_num(sh, "first_id") == 0 && scn_num(sh, "last_id") == 0,
+          "shard 0's summary says it owns vehicle 0 only");
+    json_t *veh = json_object_get(j0, "vehicles");
+    json_t *lead = json_array_get(veh, 0), *rep = json_array_get(veh, 1);
+    CHECK(json_object_get(lead, "replica") == NULL && scn_num(lead, "distance_m") > 100.0,
+          "shard 0 stepped its leader (> 100 m travelled)");
+    CHECK(json_is_true(json_object_get(rep, "replica")) && scn_num(rep, "distance_m") == 0.0,
+          "shard 0 did not step its replica of the follower (marked replica, 0 m travelled)");
+    json_decref(j0);
+    snprintf(p, sizeof p, "%s/state.csv", o0);
+    char *log0 = scn_slurp(p);
+    REQUIRE(log0, "shard 0's state.csv");
+    int rows0 = 0, rows1 = 0;
+    for (const char *l = strchr(log0, '\n'); l && l[1]; l = strchr(l + 1, '\n')) {
+        const char *c = strchr(l + 1, ',');
+        if (c && c[1] == '0' && c[2] == ',') rows0++;
+        if (c && c[1] == '1' && c[2] == ',') rows1++;
+    }
+    CHECK(rows0 > 10 && rows1 == 0, "shard 0's state.csv logs its leader only");
+    free(log0);
 
     snprintf(oa, sizeof oa, "%s/alone", dir);
     const char *aa[] = {"run", SRC, "-o", oa, "--no-plots", "--shard", "1/2", "--shard-domain", "164",
