@@ -208,6 +208,53 @@ static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
     command(s, i, x, u, depth_for(s, i, x), atan2(dy, dx));
 }
 
+/* A vehicle under a DDS command (dds_out.c's command_apply): it holds the commanded setpoints,
+ * follows the commanded route (LOS guidance; each waypoint entered is an event; past the last it
+ * holds that leg), or surfaces on an abort and ends its mission there. */
+static void commanded(shoal_scn_sim *s, size_t i, double t, const double *x) {
+    scn_vehicle *V = &s->veh[i];
+    if (V->commanded == SCN_CMD_ABORT && x[2] <= SCN_ABORT_SURFACE_M) {
+        shoal_scn_finish(s, i, SCN_RES_ABORTED, t);
+        return;
+    }
+    if (V->commanded == SCN_CMD_ROUTE) {
+        const shoal_ctrl_mission *m = s->cmd_route[i];
+        const size_t leg = V->cmd_guid.leg, missed = V->cmd_guid.missed;
+        shoal_ctrl_setpoint sp;
+        const double a = isfinite(s->alt[i]) ? s->alt[i] : -1.0;
+        shoal_ctrl_guidance_step(m, &V->cmd_guid, x, a, 1, s->tick_dt, &sp);
+        /* The waypoints left behind this tick (the last one ends the route without a new leg);
+         * those passed outside the acceptance radius are the last of them. */
+        const size_t passed = V->cmd_guid.leg - leg + (V->cmd_guid.status != SHOAL_MISSION_ACTIVE);
+        const size_t wide = V->cmd_guid.missed - missed;
+        for (size_t q = leg; q < leg + passed && q < m->n; q++)
+            shoal_scn_event_log(s, i, q - leg < passed - wide ? "waypoint_reached" : "waypoint_missed",
+                                "commanded waypoint %zu of %zu (x %.1f y %.1f z %.1f m)", q + 1,
+                                m->n, m->wp[q].x_m, m->wp[q].y_m, m->wp[q].z_m);
+        if (V->cmd_guid.status == SHOAL_MISSION_ACTIVE) {
+            command(s, i, x, sp.u_m_s, sp.z_m, sp.psi_rad);
+            return;
+        }
+        /* Past the last waypoint: hold its leg's heading, the speed and its depth. */
+        V->commanded = SCN_CMD_HOLD;
+        V->cmd_altitude = 0;
+        V->cmd_u_m_s = m->speed_m_s;
+        V->cmd_z_m = m->wp[m->n - 1].z_m;
+        V->cmd_psi_rad = V->cmd_guid.psi_hold_rad;
+        shoal_scn_event_log(s, i, "command_route_done",
+                            "%s; holding heading %.1f deg at %.1f m depth",
+                            V->cmd_guid.status == SHOAL_MISSION_REACHED
+                                ? "every commanded waypoint reached"
+                                : "the commanded route ended with waypoints missed",
+                            V->cmd_psi_rad / SCN_DEG, V->cmd_z_m);
+    }
+    const double a = s->alt[i];
+    const double z = !V->cmd_altitude ? V->cmd_z_m
+                     : isfinite(a)    ? x[2] + (a - V->cmd_z_m)
+                                      : V->sp[1];
+    command(s, i, x, V->cmd_u_m_s, z, V->cmd_psi_rad);
+}
+
 void shoal_scn_behave(shoal_scn_sim *s, double t) {
     const shoal_scn_def *d = s->def;
     shoal_fleet_view v;
@@ -220,12 +267,8 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
         const shoal_scn_mission_def *m = &G->mission;
         double x[SHOAL_NSTATE];
         shoal_fleet_get_lane(s->fleet, i, x, NULL);
-        if (V->commanded) { /* a DDS command replaced its mission (dds_out.c): hold it */
-            const double a = s->alt[i];
-            const double z = !V->cmd_altitude ? V->cmd_z_m
-                             : isfinite(a)    ? x[2] + (a - V->cmd_z_m)
-                                              : V->sp[1];
-            command(s, i, x, V->cmd_u_m_s, z, V->cmd_psi_rad);
+        if (V->commanded) { /* a DDS command replaced its mission (dds_out.c) */
+            commanded(s, i, t, x);
             continue;
         }
         if (m->timeout_s > 0 && t > m->timeout_s) {

@@ -105,6 +105,16 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
         if (s->grid[g]) ok = wr(f, s->grid[g], (size_t)s->grt[g].gnx * s->grt[g].gny);
     shoal_status st = SHOAL_OK;
     if (ok) st = shoal_scn_comms_save(s->comms, f, err);
+    /* Routes DDS commands gave (dds_out.c): their count, then each lane and route. */
+    uint64_t nroutes = 0;
+    for (size_t i = 0; i < s->n && s->cmd_route; i++)
+        nroutes += s->cmd_route[i] && s->veh[i].commanded == SCN_CMD_ROUTE;
+    ok = ok && !st && wr(f, &nroutes, sizeof nroutes);
+    for (size_t i = 0; i < s->n && s->cmd_route && ok; i++) {
+        if (!s->cmd_route[i] || s->veh[i].commanded != SCN_CMD_ROUTE) continue;
+        const uint64_t lane = i;
+        ok = wr(f, &lane, sizeof lane) && wr(f, s->cmd_route[i], sizeof *s->cmd_route[i]);
+    }
     ok = ok && !st && wr(f, magic, sizeof magic);
     if (fclose(f) != 0) ok = 0;
     if (!ok || rename(tmp, path) != 0) {
@@ -210,6 +220,17 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     if (ok && (st = shoal_scn_comms_restore(s->comms, f, err))) {
         free(saved);
         goto out;
+    }
+    uint64_t nroutes = 0;
+    ok = ok && rd(f, &nroutes, sizeof nroutes) && nroutes <= s->n;
+    if (ok && nroutes && !s->cmd_route && !(s->cmd_route = calloc(s->n, sizeof *s->cmd_route)))
+        ok = 0;
+    for (uint64_t r = 0; r < nroutes && ok; r++) {
+        uint64_t lane = 0;
+        ok = rd(f, &lane, sizeof lane) && lane < s->n && !s->cmd_route[lane] &&
+             (s->cmd_route[lane] = malloc(sizeof *s->cmd_route[lane])) != NULL &&
+             rd(f, s->cmd_route[lane], sizeof *s->cmd_route[lane]) &&
+             s->cmd_route[lane]->n >= 1 && s->cmd_route[lane]->n <= SHOAL_CTRL_MAX_WAYPOINTS;
     }
     char end[8];
     if (!ok || !rd(f, end, sizeof end) || memcmp(end, magic, sizeof magic) != 0) {

@@ -6,12 +6,11 @@
  *
  * Commands: a command reader on the same domain, for the lanes' ids 0 .. n−1. Between ticks
  * shoal_scn_dds_commands takes what arrived without waiting (at most CMD_TAKE a tick; the rest
- * wait for the next one). A valid command makes its vehicle leave its mission and hold the
- * command: depth (or altitude), speed and heading, each the commanded value or, when not set,
- * the setpoint it had (behave.c sends them through shoal_fleet_command every tick, by the same
- * depth ramp and carrot as a mission). Waypoints and abort are not applied (event
- * 'command_unsupported'). Invalid ones are refused by the reader's check, which counts them and
- * publishes COMMAND_REJECTED; they are also logged here as 'command_rejected'.
+ * wait for the next one). A valid command makes its vehicle leave its mission (command_apply
+ * says how: hold setpoints, follow a commanded route, surface on abort; resume goes back); its
+ * setpoints reach the fleet through behave.c, by the same depth ramp and carrot as a mission.
+ * Invalid ones are refused by the reader's check, which counts them and publishes
+ * COMMAND_REJECTED; they are also logged here as 'command_rejected'.
  */
 #include <jansson.h>
 #include <math.h>
@@ -30,7 +29,7 @@ typedef struct scn_dds {
     uint32_t *ids;
     shoal_dds_command *cmd;     /* CMD_TAKE */
     uint64_t rejected_seen[SHOAL_DDS_REJECT_COUNT];
-    uint64_t applied, unsupported, inactive;
+    uint64_t applied, inactive;
 } scn_dds;
 
 enum { CMD_TAKE = 16 };
@@ -39,6 +38,14 @@ enum { CMD_TAKE = 16 };
 static const char *const reject_key[SHOAL_DDS_REJECT_COUNT] = {
     "none", "unknown_id", "nonfinite", "depth", "altitude", "speed", "waypoint_count",
     "waypoint", "fields"}; /* commands taken per tick (each holds 128 waypoints: 3 kB) */
+
+uint8_t shoal_scn_dds_mission(const scn_vehicle *V) {
+    if (V->commanded == SCN_CMD_ABORT || V->result == SCN_RES_ABORTED)
+        return SHOAL_DDS_MISSION_ABORTED;
+    return V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
+           : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
+                                  : SHOAL_DDS_MISSION_FAILED;
+}
 
 shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     scn_dds *D = calloc(1, sizeof *D);
@@ -99,9 +106,7 @@ void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
         o->fin_rad[1] = v.fin[1][i];
         o->prop_rps = v.prop[i];
         o->altitude_m = s->alt[i] < 1e300 ? s->alt[i] : -1.0;
-        o->mission = V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
-                     : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
-                                            : SHOAL_DDS_MISSION_FAILED;
+        o->mission = shoal_scn_dds_mission(V);
         o->health = V->collided ? SHOAL_DDS_HEALTH_COLLIDED
                     : V->result == SCN_RES_CONTAINED ? SHOAL_DDS_HEALTH_ENVELOPE
                                                      : 0u;
@@ -122,6 +127,11 @@ void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const 
         e.kind = SHOAL_DDS_EVENT_RECONFIGURED;
     else if (!strcmp(kind, "frozen"))
         e.kind = SHOAL_DDS_EVENT_DIVERGED;
+    else if (!strcmp(kind, "waypoint_reached")) {
+        e.kind = SHOAL_DDS_EVENT_WAYPOINT_REACHED;
+        int q = 0; /* the waypoint's number, from behave.c's text */
+        if (sscanf(text, "commanded waypoint %d", &q) == 1) e.code = q;
+    }
     else
         return;
     e.time_s = (double)s->step * s->def->dt_s;
@@ -147,48 +157,140 @@ void shoal_scn_dds_close(shoal_scn_sim *s) {
     s->dds = NULL;
 }
 
-/* One valid command on its lane: the vehicle holds it from this tick on. */
-static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command *c) {
+/* A commanded route: the command's waypoints (NED, depth), at the command's speed or the
+ * speed the vehicle had, with its group's lookahead and acceptance radius. */
+static shoal_status route_set(shoal_scn_sim *s, size_t lane, const shoal_dds_command *c,
+                              double u_m_s) {
+    if (!s->cmd_route && !(s->cmd_route = calloc(s->n, sizeof *s->cmd_route))) return SHOAL_ERR_NOMEM;
+    if (!s->cmd_route[lane] && !(s->cmd_route[lane] = malloc(sizeof *s->cmd_route[lane])))
+        return SHOAL_ERR_NOMEM;
+    shoal_ctrl_mission *m = s->cmd_route[lane];
+    const shoal_scn_mission_def *md = &s->def->groups[s->veh[lane].group].mission;
+    shoal_ctrl_mission_default(m);
+    m->n = c->nwaypoints; /* 1 .. SHOAL_DDS_WAYPOINTS_MAX = SHOAL_CTRL_MAX_WAYPOINTS (checked) */
+    for (size_t q = 0; q < m->n; q++) {
+        shoal_ctrl_waypoint *w = &m->wp[q];
+        w->x_m = c->waypoints_m[q][0];
+        w->y_m = c->waypoints_m[q][1];
+        w->z_m = c->waypoints_m[q][2];
+        w->altitude = 0;
+        w->u_m_s = 0.0; /* the route's speed */
+    }
+    m->speed_m_s = u_m_s;
+    if (md->lookahead_m > 0) m->lookahead_m = md->lookahead_m;
+    if (md->accept_m > 0) m->accept_m = md->accept_m;
+    m->timeout_s = 0.0;
+    m->diverge_m = 0.0; /* containment is the fleet's */
+    return SHOAL_OK;
+}
+
+/* One valid command on its lane, from this tick on:
+ *   resume      back to its mission, where its mission's guidance left off;
+ *   abort       leave the mission and surface: depth 0 at the speed it had, heading held; the
+ *               mission ends (aborted) above SCN_ABORT_SURFACE_M;
+ *   waypoints   leave the mission and follow the route (LOS guidance); past its last waypoint
+ *               it holds that leg's heading, its speed and the last depth, as commanded;
+ *               an empty list ends a commanded route (it holds where it is);
+ *   depth / altitude / speed / heading   hold each given value, and for the others the
+ *               setpoint it had (a route's speed applies to the route; depth or heading ends
+ *               it). */
+static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command *c, double t) {
     const size_t lane = c->id; /* the reader accepted it: an id of ours, < n */
     scn_vehicle *V = &s->veh[lane];
-    const unsigned held = SHOAL_DDS_CMD_SPEED | SHOAL_DDS_CMD_DEPTH | SHOAL_DDS_CMD_ALTITUDE |
-                          SHOAL_DDS_CMD_HEADING;
-    if (c->fields & ~held) {
-        D->unsupported++;
-        shoal_scn_event_log(s, lane, "command_unsupported",
-                            "command %u: %s%s not applied by shoal run", c->seq,
-                            (c->fields & SHOAL_DDS_CMD_WAYPOINTS) ? "waypoints " : "",
-                            (c->fields & SHOAL_DDS_CMD_ABORT) ? "abort " : "");
-        if (!(c->fields & held)) return;
-    }
     if (V->state != SCN_ACTIVE) {
         D->inactive++;
         shoal_scn_event_log(s, lane, "command_ignored", "command %u: the vehicle is no longer "
                             "active (%s)", c->seq, shoal_scn_result_name(V->result));
         return;
     }
+    if (c->fields & SHOAL_DDS_CMD_RESUME) { /* alone (the reader's check) */
+        if (!V->commanded) {
+            D->inactive++;
+            shoal_scn_event_log(s, lane, "command_ignored",
+                                "command %u: resume, but it is on its mission", c->seq);
+            return;
+        }
+        V->commanded = SCN_CMD_NONE;
+        D->applied++;
+        shoal_scn_event_log(s, lane, "commanded", "command %u: resume the mission", c->seq);
+        return;
+    }
     if (!V->commanded) { /* what it holds of what the command leaves out: its last setpoints */
-        V->commanded = 1;
         V->cmd_altitude = 0;
         V->cmd_u_m_s = V->sp[0];
         V->cmd_z_m = V->z_ref_m;
         V->cmd_psi_rad = V->sp[2];
+        V->commanded = SCN_CMD_HOLD;
+    }
+    if (c->fields & SHOAL_DDS_CMD_ABORT) { /* alone (the reader's check) */
+        V->commanded = SCN_CMD_ABORT;
+        V->cmd_altitude = 0;
+        V->cmd_z_m = 0.0;
+        V->cmd_psi_rad = V->sp[2];
+        D->applied++;
+        shoal_scn_event_log(s, lane, "commanded",
+                            "command %u: abort: surfacing at %.2f m/s, heading %.1f deg", c->seq,
+                            V->cmd_u_m_s, V->cmd_psi_rad / SCN_DEG);
+        return;
+    }
+    if (V->commanded == SCN_CMD_ABORT) { /* an abort is final until a resume */
+        D->inactive++;
+        shoal_scn_event_log(s, lane, "command_ignored",
+                            "command %u: the vehicle is aborting (resume first)", c->seq);
+        return;
     }
     if (c->fields & SHOAL_DDS_CMD_SPEED) V->cmd_u_m_s = c->speed_m_s;
-    if (c->fields & SHOAL_DDS_CMD_HEADING) V->cmd_psi_rad = c->heading_rad;
-    if (c->fields & SHOAL_DDS_CMD_DEPTH) {
-        V->cmd_altitude = 0;
-        V->cmd_z_m = c->depth_m;
-    } else if (c->fields & SHOAL_DDS_CMD_ALTITUDE) {
-        V->cmd_altitude = 1;
-        V->cmd_z_m = c->altitude_m;
+    if (c->fields & SHOAL_DDS_CMD_WAYPOINTS) {
+        if (c->nwaypoints == 0) {
+            V->commanded = SCN_CMD_HOLD;
+            V->cmd_z_m = V->z_ref_m;
+            V->cmd_psi_rad = V->sp[2];
+        } else {
+            if (route_set(s, lane, c, V->cmd_u_m_s) != SHOAL_OK) {
+                D->inactive++;
+                shoal_scn_event_log(s, lane, "command_ignored",
+                                    "command %u: out of memory for its route", c->seq);
+                return;
+            }
+            double x[SHOAL_NSTATE], e[3];
+            shoal_fleet_get_lane(s->fleet, lane, x, NULL);
+            shoal_quat_to_euler(x + 3, e);
+            shoal_ctrl_guidance_reset(s->cmd_route[lane], &V->cmd_guid, x, e[2]);
+            V->commanded = SCN_CMD_ROUTE;
+        }
+    } else if (V->commanded == SCN_CMD_ROUTE && (c->fields & SHOAL_DDS_CMD_SPEED)) {
+        s->cmd_route[lane]->speed_m_s = V->cmd_u_m_s;
+    }
+    if (c->fields & (SHOAL_DDS_CMD_HEADING | SHOAL_DDS_CMD_DEPTH | SHOAL_DDS_CMD_ALTITUDE)) {
+        if (V->commanded == SCN_CMD_ROUTE && !(c->fields & SHOAL_DDS_CMD_WAYPOINTS)) {
+            V->commanded = SCN_CMD_HOLD; /* a heading or depth of its own ends the route */
+            V->cmd_z_m = V->z_ref_m;
+            V->cmd_psi_rad = V->sp[2];
+        }
+        if (c->fields & SHOAL_DDS_CMD_HEADING) V->cmd_psi_rad = c->heading_rad;
+        if (c->fields & SHOAL_DDS_CMD_DEPTH) {
+            V->cmd_altitude = 0;
+            V->cmd_z_m = c->depth_m;
+        } else if (c->fields & SHOAL_DDS_CMD_ALTITUDE) {
+            V->cmd_altitude = 1;
+            V->cmd_z_m = c->altitude_m;
+        }
     }
     D->applied++;
-    shoal_scn_event_log(s, lane, "commanded",
-                        "command %u: %s %.2f m, speed %.2f m/s, heading %.1f deg; the mission is "
-                        "left",
-                        c->seq, V->cmd_altitude ? "altitude" : "depth", V->cmd_z_m, V->cmd_u_m_s,
-                        V->cmd_psi_rad / SCN_DEG);
+    if (V->commanded == SCN_CMD_ROUTE)
+        shoal_scn_event_log(s, lane, "commanded",
+                            "command %u: route of %zu waypoint(s) at %.2f m/s, first x %.1f y "
+                            "%.1f z %.1f m; the mission is left",
+                            c->seq, s->cmd_route[lane]->n, s->cmd_route[lane]->speed_m_s,
+                            s->cmd_route[lane]->wp[0].x_m, s->cmd_route[lane]->wp[0].y_m,
+                            s->cmd_route[lane]->wp[0].z_m);
+    else
+        shoal_scn_event_log(s, lane, "commanded",
+                            "command %u: %s %.2f m, speed %.2f m/s, heading %.1f deg; the mission "
+                            "is left",
+                            c->seq, V->cmd_altitude ? "altitude" : "depth", V->cmd_z_m,
+                            V->cmd_u_m_s, V->cmd_psi_rad / SCN_DEG);
+    (void)t;
 }
 
 void shoal_scn_dds_commands(shoal_scn_sim *s, double t) {
@@ -197,7 +299,7 @@ void shoal_scn_dds_commands(shoal_scn_sim *s, double t) {
     size_t n = 0;
     shoal_error err;
     if (shoal_dds_cmdr_take(D->cmdr, D->cmd, CMD_TAKE, &n, t, &err) == SHOAL_OK)
-        for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k]);
+        for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k], t);
     shoal_dds_cmdr_stats cs;
     shoal_dds_cmdr_stats_get(D->cmdr, &cs);
     for (int r = 1; r < SHOAL_DDS_REJECT_COUNT; r++) {
@@ -225,7 +327,6 @@ void shoal_scn_dds_summary(shoal_scn_sim *s, struct json_t *root) {
     json_object_set_new(o, "events_dropped", json_integer((json_int_t)ps.events_dropped));
     json_object_set_new(o, "commands_accepted", json_integer((json_int_t)cs.accepted));
     json_object_set_new(o, "commands_applied", json_integer((json_int_t)D->applied));
-    json_object_set_new(o, "commands_unsupported", json_integer((json_int_t)D->unsupported));
     json_object_set_new(o, "commands_inactive", json_integer((json_int_t)D->inactive));
     json_object_set_new(o, "commands_rejected", json_integer((json_int_t)cs.rejected));
     for (int r = 1; r < SHOAL_DDS_REJECT_COUNT; r++)

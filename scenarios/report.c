@@ -233,10 +233,10 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         json_object_set_new(o, "group", json_string(G->name));
         json_object_set_new(o, "type", json_string(shoal_scn_mission_name(G->mission.kind)));
         json_object_set_new(o, "vehicles", json_integer(G->count));
-        size_t res[SCN_RES_IDLE + 1] = {0};
+        size_t res[SCN_RES_ABORTED + 1] = {0};
         for (size_t k = 0; k < G->count; k++) res[final_result(&s->veh[first + k], G)]++;
         json_t *ro = json_object();
-        for (int r = 0; r <= SCN_RES_IDLE; r++)
+        for (int r = 0; r <= SCN_RES_ABORTED; r++)
             if (res[r]) json_object_set_new(ro, shoal_scn_result_name(r), json_integer((json_int_t)res[r]));
         json_object_set_new(o, "results", ro);
         switch (G->mission.kind) {

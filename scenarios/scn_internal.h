@@ -32,7 +32,8 @@ enum {
     SCN_RES_LOST_LEADER = 8, /* follow: the leader was lost and not regained */
     SCN_RES_COLLISION = 9,   /* frozen by a hull collision */
     SCN_RES_CONTAINED = 10,  /* frozen by the fleet (non-finite state, pitch, speed) */
-    SCN_RES_IDLE = 11        /* idle mission: held its course */
+    SCN_RES_IDLE = 11,       /* idle mission: held its course */
+    SCN_RES_ABORTED = 12     /* a DDS abort command: it surfaced and stopped */
 };
 const char *shoal_scn_result_name(int r);
 
@@ -76,10 +77,18 @@ typedef struct scn_vehicle {
     double depth_err_sum2, depth_err_n;
     double alt_min_m;            /* lowest altitude seen (+inf: never above a seabed) */
     uint32_t nreconfig;
-    /* a DDS command (dds_out.c): the vehicle left its mission and holds these setpoints */
+    /* a DDS command (dds_out.c): the vehicle left its mission (commanded = SCN_CMD_*) and holds
+     * these setpoints, follows the commanded route (sim's cmd_route[lane], guidance cmd_guid),
+     * or surfaces (abort) */
     uint8_t commanded, cmd_altitude; /* cmd_altitude: cmd_z_m is an altitude above the seabed */
     double cmd_u_m_s, cmd_z_m, cmd_psi_rad;
+    shoal_ctrl_guidance cmd_guid;
 } scn_vehicle;
+
+/* What a commanded vehicle does (scn_vehicle.commanded; 0 = its mission). */
+enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3 };
+/* An aborting vehicle's mission ends (result aborted) above this depth, m. */
+#define SCN_ABORT_SURFACE_M 0.5
 
 /* One reconfiguration as it happened (checkpointed). */
 typedef struct scn_reconfig {
@@ -147,6 +156,8 @@ typedef struct shoal_scn_sim {
     size_t max_vehicles;
     double duration_s;
     void *dds;                   /* shoal_dds state when output.dds (dds_out.c) */
+    shoal_ctrl_mission **cmd_route; /* n, NULL until a DDS command sent routes: each lane's
+                                       commanded route, or NULL (dds_out.c; checkpointed) */
     void *shard;                 /* --shard K/N state (shard.c), NULL when unsharded */
     shoal_status (*draw)(const char *script, shoal_error *err); /* opts.draw */
 } shoal_scn_sim;
@@ -186,6 +197,8 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err);
 /* dds_out.c: states and events over DDS (output.dds) */
 shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err);
 void shoal_scn_dds_tick(shoal_scn_sim *s, double t);
+/* The DDS mission status of a vehicle (shoal_dds_mission). */
+uint8_t shoal_scn_dds_mission(const scn_vehicle *V);
 void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const char *text);
 void shoal_scn_dds_close(shoal_scn_sim *s);
 /* Take the VehicleCommand samples that arrived (never waits): valid ones make their vehicle leave

@@ -243,9 +243,7 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         o->fin_rad[1] = v.fin[1][i];
         o->prop_rps = v.prop[i];
         o->altitude_m = s->alt[i] < 1e300 ? s->alt[i] : -1.0;
-        o->mission = V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
-                     : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
-                                            : SHOAL_DDS_MISSION_FAILED;
+        o->mission = shoal_scn_dds_mission(V);
         shoal_scn_copy(o->config, sizeof o->config, shoal_fleet_lane_def(s->fleet, i)->name);
     }
     shoal_status st;
@@ -292,8 +290,9 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         S->applied++;
         if (in->mission != SHOAL_DDS_MISSION_RUNNING && s->veh[lane].state == SCN_ACTIVE)
             shoal_scn_finish(s, lane,
-                             in->mission == SHOAL_DDS_MISSION_COMPLETE ? SCN_RES_COMPLETE
-                                                                       : SCN_RES_CONTAINED,
+                             in->mission == SHOAL_DDS_MISSION_COMPLETE  ? SCN_RES_COMPLETE
+                             : in->mission == SHOAL_DDS_MISSION_ABORTED ? SCN_RES_ABORTED
+                                                                        : SCN_RES_CONTAINED,
                              t);
         memmove(Q->q, Q->q + 1, (Q->n - 1) * sizeof *Q->q);
         Q->n--;

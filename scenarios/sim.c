@@ -22,10 +22,10 @@
 
 static const char *const result_names[] = {
     "running",  "complete",  "timeout",     "arrived",   "late",      "found_target",
-    "reported", "not_found", "lost_leader", "collision", "contained", "idle"};
+    "reported", "not_found", "lost_leader", "collision", "contained", "idle", "aborted"};
 
 const char *shoal_scn_result_name(int r) {
-    return (r >= 0 && r <= SCN_RES_IDLE) ? result_names[r] : "?";
+    return (r >= 0 && r <= SCN_RES_ABORTED) ? result_names[r] : "?";
 }
 
 void shoal_scn_run_opts_default(shoal_scn_run_opts *o) {
@@ -451,6 +451,9 @@ static void sim_destroy(shoal_scn_sim *s) {
     free(s->grid);
     free(s->inside);
     free(s->wp);
+    if (s->cmd_route)
+        for (size_t i = 0; i < s->n; i++) free(s->cmd_route[i]);
+    free(s->cmd_route);
     free(s->veh);
     free(s->grt);
     free(s->rec);

@@ -61,6 +61,10 @@ shoal_dds_reject shoal_dds_command_check(shoal_dds_command *c, const uint32_t *i
     if ((c->fields & SHOAL_DDS_CMD_DEPTH) && (c->fields & SHOAL_DDS_CMD_ALTITUDE))
         return reject(SHOAL_DDS_REJECT_FIELDS, c->fields, bad, why, whysize,
                       "fields: depth and altitude are exclusive (got both, fields %.0f)", c->fields);
+    if ((c->fields & (SHOAL_DDS_CMD_ABORT | SHOAL_DDS_CMD_RESUME)) &&
+        c->fields != SHOAL_DDS_CMD_ABORT && c->fields != SHOAL_DDS_CMD_RESUME)
+        return reject(SHOAL_DDS_REJECT_FIELDS, c->fields, bad, why, whysize,
+                      "fields: abort and resume go alone (got fields %.0f)", c->fields);
     /* Every number, set or not: a NaN anywhere means a broken sender. */
     const struct { const char *name; double v; } nums[] = {
         {"speed_m_s", c->speed_m_s}, {"depth_m", c->depth_m},
@@ -114,7 +118,7 @@ shoal_dds_reject shoal_dds_command_check(shoal_dds_command *c, const uint32_t *i
         if (h <= -pi) h += 2 * pi;
         c->heading_rad = h;
     }
-    c->abort = c->abort ? 1 : 0;
+    c->abort = (c->fields & SHOAL_DDS_CMD_ABORT) != 0; /* the field bit decides */
     return SHOAL_DDS_REJECT_NONE;
 }
 

@@ -129,8 +129,9 @@ enum {
     SHOAL_DDS_CMD_ALTITUDE = 1u << 2,
     SHOAL_DDS_CMD_HEADING = 1u << 3,
     SHOAL_DDS_CMD_WAYPOINTS = 1u << 4,
-    SHOAL_DDS_CMD_ABORT = 1u << 5,
-    SHOAL_DDS_CMD_ALL = 0x3Fu
+    SHOAL_DDS_CMD_ABORT = 1u << 5,     /* alone: leave the mission and surface */
+    SHOAL_DDS_CMD_RESUME = 1u << 6,    /* alone: back to the mission the commands replaced */
+    SHOAL_DDS_CMD_ALL = 0x7Fu
 };
 
 typedef struct shoal_dds_command {
@@ -156,7 +157,8 @@ typedef enum shoal_dds_reject {
     SHOAL_DDS_REJECT_SPEED = 5,         /* speed outside [0, 5] m/s */
     SHOAL_DDS_REJECT_WAYPOINT_COUNT = 6,/* more than SHOAL_DDS_WAYPOINTS_MAX (none = clear the list) */
     SHOAL_DDS_REJECT_WAYPOINT = 7,      /* a waypoint's depth outside [0, 1000] m */
-    SHOAL_DDS_REJECT_FIELDS = 8,        /* no field, unknown bits, or depth and altitude together */
+    SHOAL_DDS_REJECT_FIELDS = 8,        /* no field, unknown bits, depth and altitude together, or
+                                           abort / resume with anything else */
     SHOAL_DDS_REJECT_COUNT = 9
 } shoal_dds_reject;
 

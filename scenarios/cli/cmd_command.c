@@ -1,7 +1,7 @@
 /* cmd_command.c — `shoal command`: send one command to a vehicle of a running fleet over DDS.
  *
  *   shoal command --id N [--depth M | --altitude M] [--speed V] [--heading DEG]
- *                 [--waypoints "N,E,D;N,E,D;..."] [--abort] [--seq K]
+ *                 [--waypoints "N,E,D;N,E,D;..."] [--abort | --resume] [--seq K]
  *                 [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]
  *
  * Waits (at most --timeout, default 5 s) for the fleet's command reader to match, writes one
@@ -24,7 +24,7 @@
 
 static void command_usage(FILE *f) {
     fprintf(f, "usage: shoal command --id N [--depth M | --altitude M] [--speed V] [--heading DEG]\n"
-               "                     [--waypoints \"N,E,D;N,E,D;...\"] [--abort] [--seq K]\n"
+               "                     [--waypoints \"N,E,D;N,E,D;...\"] [--abort | --resume] [--seq K]\n"
                "                     [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]\n"
                "  --depth M        depth setpoint, m, [0, %g]\n"
                "  --altitude M     altitude-above-seabed setpoint, m, [0, %g]\n"
@@ -32,7 +32,8 @@ static void command_usage(FILE *f) {
                "  --heading DEG    heading setpoint, degrees (0 = north, 90 = east)\n"
                "  --waypoints L    replace the mission's waypoints: north,east,depth in m, ';' between\n"
                "                   waypoints, at most %u (\"\" clears the list)\n"
-               "  --abort          abort the mission\n"
+               "  --abort          abort the mission: surface (alone)\n"
+               "  --resume         back to the mission the commands replaced (alone)\n"
                "  --timeout S      wait at most S seconds for the fleet (default 5)\n"
                "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
             SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_SPEED_MAX_M_S,
@@ -97,6 +98,8 @@ int shoal_cmd_command(int argc, char **argv) {
         } else if (!strcmp(a, "--abort")) {
             c.fields |= SHOAL_DDS_CMD_ABORT;
             c.abort = 1;
+        } else if (!strcmp(a, "--resume")) {
+            c.fields |= SHOAL_DDS_CMD_RESUME;
         } else if (v && !strcmp(a, "--id")) {
             if (parse_u32(v, UINT32_MAX - 1, &c.id)) goto bad_value;
             have_id = 1, i++;

@@ -75,7 +75,11 @@ static size_t bad_cases(bad_case *b) {
     b[n].c.fields = SHOAL_DDS_CMD_WAYPOINTS, b[n].c.nwaypoints = 1, b[n].c.waypoints_m[0][0] = NAN, n++;
     b[n] = (bad_case){"no field", SHOAL_DDS_REJECT_FIELDS, base(1003)}, b[n].c.fields = 0, n++;
     b[n] = (bad_case){"unknown field bit", SHOAL_DDS_REJECT_FIELDS, base(1003)},
-    b[n].c.fields = SHOAL_DDS_CMD_DEPTH | 0x40u, n++;
+    b[n].c.fields = SHOAL_DDS_CMD_DEPTH | 0x80u, n++;
+    b[n] = (bad_case){"abort with a depth", SHOAL_DDS_REJECT_FIELDS, base(1003)},
+    b[n].c.fields = SHOAL_DDS_CMD_ABORT | SHOAL_DDS_CMD_DEPTH, n++;
+    b[n] = (bad_case){"resume with abort", SHOAL_DDS_REJECT_FIELDS, base(1003)},
+    b[n].c.fields = SHOAL_DDS_CMD_RESUME | SHOAL_DDS_CMD_ABORT, n++;
     b[n] = (bad_case){"depth and altitude", SHOAL_DDS_REJECT_FIELDS, base(1003)},
     b[n].c.fields = SHOAL_DDS_CMD_DEPTH | SHOAL_DDS_CMD_ALTITUDE, n++;
     return n;
@@ -117,6 +121,19 @@ static void check_alone(const uint32_t *ids) {
     CHECK(shoal_dds_command_check(&c, ids, NVEH, NULL, NULL, 0) == SHOAL_DDS_REJECT_NONE,
           "heading 3π/2 accepted");
     CHECK_ABS(c.heading_rad, -0.5 * PI, 1e-15, "heading 3π/2 wrapped to -π/2");
+    /* Abort and resume alone are accepted; the abort flag follows the field bit. */
+    c = base(1000);
+    c.fields = SHOAL_DDS_CMD_ABORT;
+    c.abort = 0;
+    CHECK(shoal_dds_command_check(&c, ids, NVEH, NULL, NULL, 0) == SHOAL_DDS_REJECT_NONE &&
+              c.abort == 1,
+          "abort alone accepted, its flag set");
+    c = base(1000);
+    c.fields = SHOAL_DDS_CMD_RESUME;
+    c.abort = 1;
+    CHECK(shoal_dds_command_check(&c, ids, NVEH, NULL, NULL, 0) == SHOAL_DDS_REJECT_NONE &&
+              c.abort == 0,
+          "resume alone accepted, no abort");
     /* Without the fleet's ids (a sender checking), any id passes. */
     c = base(999);
     CHECK(shoal_dds_command_check(&c, NULL, 0, NULL, NULL, 0) == SHOAL_DDS_REJECT_NONE,

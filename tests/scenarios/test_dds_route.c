@@ -1,0 +1,216 @@
+/* test_dds_route.c — waypoint, abort and resume commands applied by `shoal run` (issue 7, item
+ * 4), on loopback DDS domain 89 (used by no other test). Three StarFish-long vehicles start
+ * 30 m apart at 5 m depth on a 2 km northward waypoint mission; the run goes at --rate 8.
+ *   vehicle 0  `--waypoints "80,-60,8;80,-120,8"`: it leaves its mission, reaches both
+ *              waypoints (events waypoint_reached, each also a WAYPOINT_REACHED FleetEvent with
+ *              its number as code), then holds the last leg's heading (west, −90°) at 8 m;
+ *   vehicle 1  `--abort`: it surfaces (depth setpoint 0) and its mission ends 'aborted' above
+ *              0.5 m; its published state says ABORTED;
+ *   vehicle 2  `--depth 10`, then `--resume` once its depth setpoint has left 5 m: it goes back
+ *              to its mission, whose depth is 5 m.
+ * Hand-derived expectations: the commands arrive within ~3 s of wall time (≤ 24 s simulated),
+ * when vehicle 0 is within 40 m north of its start (1.5 m/s); the route is then at most
+ * ~70 m + 60 m long: ~90 s at 1.5 m/s, well inside the 200 s run. The leg from (80, −60) to
+ * (80, −120) points west, α = atan2(−60, 0) = −90°. Vehicle 1 at 5 m with the depth ramp of
+ * 0.4 m/s (scenarios/README.md) reaches the surface in some tens of seconds. Bounded: the run
+ * lasts 200 / 8 = 25 s of wall time and is killed after 60 s. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+
+#include "fleet/dds/shoal_dds.h"
+#include "scn_fixture.h"
+
+#define DOMAIN 89u
+
+/* `shoal command ARGS` through the shell (popen), its exit status. */
+static int cli_command(const char *args) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd,
+             "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command %s --domain %u --timeout 8 2>&1",
+             args, DOMAIN);
+    FILE *p = popen(cmd, "r");
+    if (!p) return -1;
+    char line[512];
+    while (fgets(line, sizeof line, p)) fprintf(stderr, "  shoal command %s: %s", args, line);
+    const int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+typedef struct {
+    int wp_events[3];          /* WAYPOINT_REACHED of vehicle 0 with code 1, 2; other */
+    int aborted_seen;          /* a state of vehicle 1 with mission ABORTED */
+    double z2;                 /* vehicle 2's last published depth */
+} seen;
+
+static void on_state(void *user, const shoal_dds_state *st) {
+    seen *S = user;
+    if (st->id == 1 && st->mission == SHOAL_DDS_MISSION_ABORTED) S->aborted_seen = 1;
+    if (st->id == 2) S->z2 = st->pos_m[2];
+}
+
+static void on_event(void *user, const shoal_dds_event *e) {
+    seen *S = user;
+    if (e->kind != SHOAL_DDS_EVENT_WAYPOINT_REACHED) return;
+    if (e->id == 0 && e->code == 1) S->wp_events[0]++;
+    else if (e->id == 0 && e->code == 2) S->wp_events[1]++;
+    else S->wp_events[2]++;
+}
+
+/* Last state.csv row of vehicle id: columns as in sim.c's header; and the largest depth_d. */
+static int last_row(const char *out, int id, double col_out[24], double *zd_max) {
+    char p[1400], line[1024];
+    snprintf(p, sizeof p, "%s/state.csv", out);
+    FILE *f = fopen(p, "r");
+    if (!f) return 0;
+    int rows = 0;
+    *zd_max = -1.0;
+    if (!fgets(line, sizeof line, f)) line[0] = 0;
+    while (fgets(line, sizeof line, f)) {
+        double col[24];
+        char *q = line;
+        int k = 0;
+        for (; k < 24 && q; k++) {
+            col[k] = strtod(q, NULL);
+            q = strchr(q, ',');
+            if (q) q++;
+        }
+        if (k < 22 || (int)col[1] != id) continue;
+        rows++;
+        memcpy(col_out, col, sizeof col);
+        if (col[19] > *zd_max) *zd_max = col[19];
+    }
+    fclose(f);
+    return rows;
+}
+
+static int count_lines(const char *text, const char *what, const char *prefix) {
+    int c = 0;
+    for (const char *l = text; l && *l;) {
+        const char *e = strchr(l, '\n');
+        size_t n = e ? (size_t)(e - l) : strlen(l);
+        char buf[1024];
+        if (n >= sizeof buf) n = sizeof buf - 1;
+        memcpy(buf, l, n);
+        buf[n] = 0;
+        if (strstr(buf, what) && (!prefix || strstr(buf, prefix))) c++;
+        l = e ? e + 1 : NULL;
+    }
+    return c;
+}
+
+int main(void) {
+    char dir[256], path[1400], out[400], cwd[1024];
+    REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
+    scn_tmpdir(dir, sizeof dir, "ddsroute");
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(path, sizeof path, "%s/dds_route.yaml", dir);
+    FILE *f = fopen(path, "w");
+    REQUIRE(f != NULL, "write the scenario");
+    fprintf(f,
+            "scenario: dds_route\nseed: 1\nduration_s: 200\nguidance_rate_hz: 5\n"
+            "groups:\n  - name: trio\n    vehicle: %s/vehicle/starfish_long.yaml\n    count: 3\n"
+            "    placement: {line: {origin_m: [0, 0, 5], spacing_m: 30, bearing_deg: 90}}\n"
+            "    mission: {type: waypoints, relative: true, waypoints: [[2000, 0]], depth_m: 5}\n"
+            "output: {dds: {rate_hz: 2, domain: %u}}\n",
+            cwd, DOMAIN);
+    fclose(f);
+
+    shoal_dds_ctx_def cd;
+    shoal_dds_ctx_def_default(&cd);
+    cd.domain_id = DOMAIN; /* env_uri NULL: the embedded loopback configuration */
+    shoal_dds_ctx *ctx = NULL;
+    shoal_error err;
+    REQUIRE(!shoal_dds_ctx_create(&cd, &ctx, &err), "a loopback DDS context on domain 89");
+    shoal_dds_sub_def sd;
+    shoal_dds_sub_def_default(&sd);
+    shoal_dds_sub *sub = NULL;
+    REQUIRE(!shoal_dds_sub_create(ctx, &sd, &sub, &err), "a monitor on domain 89");
+
+    const char *run_args[] = {"run", path, "-o", out, "--no-plots", "--rate", "8", NULL};
+    pid_t run = scn_spawn(dir, "run", run_args);
+    struct timespec moment = {0, 300000000};
+    nanosleep(&moment, NULL);
+    CHECK_ABS(cli_command("--id 0 --waypoints \"80,-60,8;80,-120,8\""), 0, 0,
+              "the fleet acknowledged the route");
+    CHECK_ABS(cli_command("--id 1 --abort"), 0, 0, "the fleet acknowledged the abort");
+    CHECK_ABS(cli_command("--id 2 --depth 10"), 0, 0, "the fleet acknowledged the depth");
+    CHECK_ABS(cli_command("--id 2 --abort --depth 3"), 2, 0, "the CLI refuses abort with a depth");
+
+    /* Resume vehicle 2 once its commanded dive shows (deeper than 6 m), watched over DDS. */
+    seen S;
+    memset(&S, 0, sizeof S);
+    int resumed = 0, rrc = -1;
+    struct timespec w0, wn;
+    clock_gettime(CLOCK_MONOTONIC, &w0);
+    for (;;) {
+        clock_gettime(CLOCK_MONOTONIC, &wn);
+        if ((double)(wn.tv_sec - w0.tv_sec) > 60.0) break; /* bounded: killed below */
+        shoal_dds_sub_poll(sub, 0.1, on_state, on_event, &S, NULL, NULL, &err);
+        if (!resumed && S.z2 > 6.0) {
+            CHECK_ABS(cli_command("--id 2 --resume"), 0, 0, "the fleet acknowledged the resume");
+            resumed = 1;
+        }
+        int st = 0;
+        const pid_t r = waitpid(run, &st, WNOHANG);
+        if (r == run) {
+            rrc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+            break;
+        }
+    }
+    if (rrc < 0) {
+        kill(run, SIGKILL);
+        scn_wait(run);
+    }
+    shoal_dds_sub_destroy(sub);
+    shoal_dds_ctx_destroy(ctx);
+    CHECK_ABS(rrc, 0, 0, "the run finished on its own");
+    CHECK(resumed, "vehicle 2 dived below 6 m after its depth command (then was resumed)");
+    CHECK(S.wp_events[0] == 1 && S.wp_events[1] == 1 && S.wp_events[2] == 0,
+          "one WAYPOINT_REACHED FleetEvent for each of vehicle 0's two waypoints, code 1 and 2");
+    CHECK(S.aborted_seen, "vehicle 1's published state said ABORTED");
+
+    json_t *sum = scn_summary(out);
+    REQUIRE(sum, "summary.json");
+    json_t *veh = json_object_get(sum, "vehicles");
+    CHECK(!strcmp(scn_str(json_array_get(veh, 1), "result"), "aborted"),
+          "vehicle 1's mission ended 'aborted'");
+    CHECK(!strcmp(scn_str(json_array_get(veh, 0), "state"), "active") &&
+              !strcmp(scn_str(json_array_get(veh, 2), "state"), "active"),
+          "vehicles 0 and 2 are still running at the end");
+    CHECK_ABS(scn_num(json_object_get(sum, "dds"), "commands_applied"), 4, 0,
+              "four commands applied (route, abort, depth, resume)");
+    json_decref(sum);
+
+    char ev[1400];
+    snprintf(ev, sizeof ev, "%s/events.csv", out);
+    char *evt = scn_slurp(ev);
+    REQUIRE(evt != NULL, "events.csv written");
+    CHECK_ABS(count_lines(evt, ",waypoint_reached,", ",0,"), 2, 0,
+              "vehicle 0 reached both commanded waypoints");
+    CHECK_ABS(count_lines(evt, ",command_route_done,", ",0,"), 1, 0,
+              "vehicle 0's route ended once, every waypoint reached");
+    CHECK(count_lines(evt, "every commanded waypoint reached", ",0,") == 1,
+          "and it says no waypoint was missed");
+    CHECK_ABS(count_lines(evt, ",mission_end,", ",1,"), 1, 0, "vehicle 1's mission ended");
+    CHECK_ABS(count_lines(evt, "resume the mission", ",2,"), 1, 0, "vehicle 2 resumed");
+
+    double c0[24], c1[24], c2[24], zd0, zd1, zd2;
+    CHECK(last_row(out, 0, c0, &zd0) > 20, "state.csv has vehicle 0's rows");
+    CHECK(last_row(out, 1, c1, &zd1) > 5, "state.csv has vehicle 1's rows");
+    CHECK(last_row(out, 2, c2, &zd2) > 20, "state.csv has vehicle 2's rows");
+    CHECK(c0[3] < -120.0, "vehicle 0 ended west of its last waypoint (y < -120 m)");
+    CHECK_ABS(c0[20], -90.0, 0.5, "vehicle 0 holds the last leg's heading, west (deg)");
+    CHECK_ABS(c0[19], 8.0, 1e-6, "vehicle 0 holds the route's 8 m depth setpoint");
+    CHECK_ABS(c0[4], 8.0, 1.0, "vehicle 0 is within 1 m of 8 m");
+    CHECK(c1[4] < 0.6, "vehicle 1 surfaced (z < 0.6 m in its last logged row)");
+    CHECK(zd2 > 5.5, "vehicle 2's depth setpoint went toward the commanded 10 m");
+    CHECK_ABS(c2[19], 5.0, 0.05, "vehicle 2's setpoint is back to its mission's 5 m");
+    CHECK_ABS(c2[4], 5.0, 0.5, "vehicle 2 is back at 5 m");
+    if (shoal_test_failures) {
+        scn_show(dir, "run");
+        fprintf(stderr, "--- events.csv\n%s\n", evt);
+    }
+    free(evt);
+    scn_rmtree(dir);
+    return shoal_test_finish("scenarios_test_dds_route");
+}
