@@ -9,10 +9,11 @@
  * under it (shoal_dds_pub_offer() copies into the fill buffer outside it). So the stepper waits
  * at most for a pointer swap, never for the network or for a copy.
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* SCHED_BATCH */
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -127,6 +128,13 @@ static uint64_t write_snapshot(shoal_dds_pub *p, size_t n, double t_s, uint64_t 
 
 static void *pub_thread(void *arg) {
     shoal_dds_pub *p = arg;
+#ifdef SCHED_BATCH
+    /* A batch thread never preempts the thread that wakes it: a commit returns at once instead
+     * of after the writer's time slice when the stepper's threads hold every core (measured in
+     * bench/dds_fleet_bench.c: 1.6 ms -> 0.04-0.2 ms per commit at 2 threads on 2 cores). */
+    struct sched_param sp = {0};
+    (void)pthread_setschedparam(pthread_self(), SCHED_BATCH, &sp);
+#endif
     pthread_mutex_lock(&p->mu);
     for (;;) {
         while (!p->stop && !p->has_pending && p->qcount == 0) pthread_cond_wait(&p->cv_work, &p->mu);
@@ -148,6 +156,8 @@ static void *pub_thread(void *arg) {
         pthread_mutex_unlock(&p->mu);
 
         uint64_t ev_ok = 0, ev_bad = 0, samples = 0, errors = 0;
+        struct timespec c0, c1;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
         for (size_t k = 0; k < ne; k++) {
             shoal_msg_dds__FleetEvent_ m;
             shoal_dds_event_to_msg(&p->evbuf[k], &m);
@@ -157,8 +167,11 @@ static void *pub_thread(void *arg) {
                 ev_ok++;
         }
         if (have) samples = write_snapshot(p, n, t, &errors);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
 
         pthread_mutex_lock(&p->mu);
+        p->stats.write_cpu_s +=
+            (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
         p->stats.events += ev_ok;
         p->stats.events_dropped += ev_bad;
         p->stats.samples += samples;
@@ -367,8 +380,9 @@ shoal_status shoal_dds_pub_commit(shoal_dds_pub *pub, size_t n, double time_s, s
     pub->tpending = time_s;
     pub->has_pending = 1;
     pub->stats.offered++;
-    pthread_cond_signal(&pub->cv_work);
     pthread_mutex_unlock(&pub->mu);
+    /* after the unlock: the woken thread does not then wait for the mutex the caller holds */
+    pthread_cond_signal(&pub->cv_work);
     /* Next due time on the grid k / rate, so the output rate does not drift with the step. */
     if (pub->def.rate_hz > 0 && isfinite(time_s)) {
         double k = floor(time_s * pub->def.rate_hz + 1e-9) + 1.0;

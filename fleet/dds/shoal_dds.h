@@ -245,10 +245,13 @@ typedef struct shoal_dds_pub_stats {
     uint64_t write_errors;     /* dds_write failures */
     uint64_t events;           /* events written */
     uint64_t events_dropped;   /* events refused because the queue was full, or failed to write */
+    double write_cpu_s;        /* CPU time of the publisher thread converting and writing, s
+                                  (Cyclone's own threads not included) */
 } shoal_dds_pub_stats;
 
 typedef struct shoal_dds_pub shoal_dds_pub;
 
+/* The writer thread runs SCHED_BATCH (Linux): waking it never preempts the stepper. */
 shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *def,
                                   shoal_dds_pub **out, shoal_error *err);
 /* Writes what is pending and queued (bounded: at most ~2 s), stops the thread, frees. */
