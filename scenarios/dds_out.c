@@ -61,6 +61,7 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     pd.rate_hz = s->def->output.dds_rate_hz;
     pd.capacity = s->n;
     pd.mode = s->n <= 1024 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH;
+    pd.source = shoal_scn_shard_index(s); /* batch keys and events: one source per shard */
     if ((st = shoal_dds_pub_create(D->ctx, &pd, &D->pub, err))) goto fail;
     D->buf = calloc(s->n, sizeof *D->buf);
     D->ids = malloc(s->n * sizeof *D->ids);
@@ -69,11 +70,13 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto fail;
     }
-    for (size_t i = 0; i < s->n; i++) D->ids[i] = (uint32_t)i;
+    size_t nids = 0; /* a shard's own vehicles (shard.c), else all */
+    for (size_t i = 0; i < s->n; i++)
+        if (shoal_scn_shard_owns(s, i)) D->ids[nids++] = (uint32_t)i;
     shoal_dds_cmdr_def rd;
     shoal_dds_cmdr_def_default(&rd);
     rd.ids = D->ids;
-    rd.nids = s->n;
+    rd.nids = nids;
     if ((st = shoal_dds_cmdr_create(D->ctx, &rd, D->pub, &D->cmdr, err))) goto fail;
     s->dds = D;
     return SHOAL_OK;
@@ -93,8 +96,10 @@ void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
     if (!D || !shoal_dds_pub_due(D->pub, t)) return;
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
+    size_t m = 0;
     for (size_t i = 0; i < s->n; i++) {
-        shoal_dds_state *o = &D->buf[i];
+        if (!shoal_scn_shard_owns(s, i)) continue; /* its own shard publishes it */
+        shoal_dds_state *o = &D->buf[m++];
         const scn_vehicle *V = &s->veh[i];
         o->id = (uint32_t)i;
         o->time_s = t;
@@ -113,7 +118,7 @@ void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
         shoal_scn_copy(o->config, sizeof o->config, shoal_fleet_lane_def(s->fleet, i)->name);
     }
     shoal_error err;
-    shoal_dds_pub_offer(D->pub, D->buf, s->n, t, &err);
+    shoal_dds_pub_offer(D->pub, D->buf, m, t, &err);
 }
 
 void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const char *text) {

@@ -223,6 +223,7 @@ void shoal_scn_shard_stats(const shoal_scn_sim *s, size_t *first, size_t *end, u
 void shoal_scn_shard_close(shoal_scn_sim *s);
 /* 1 if this shard owns lane (always 1 unsharded). Lanes it does not own get no behaviour. */
 int shoal_scn_shard_owns(const shoal_scn_sim *s, size_t lane);
+unsigned shoal_scn_shard_index(const shoal_scn_sim *s); /* K of --shard K/N, 0 unsharded */
 
 /* checkpoint.c */
 shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err);

@@ -311,6 +311,11 @@ void shoal_scn_shard_stats(const shoal_scn_sim *s, size_t *first, size_t *end, u
     *waited_s = S ? S->waited_s : 0.0;
 }
 
+unsigned shoal_scn_shard_index(const shoal_scn_sim *s) {
+    const scn_shard *S = s->shard;
+    return S ? S->k : 0;
+}
+
 int shoal_scn_shard_owns(const shoal_scn_sim *s, size_t lane) {
     const scn_shard *S = s->shard;
     return !S || (lane >= S->first && lane < S->end);

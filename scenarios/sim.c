@@ -902,7 +902,6 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     else
         shoal_scn_event_log(s, (size_t)-1, "resume", "from the checkpoint at %.2f s",
                             (double)s->step * def.dt_s);
-    if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
     if (opts.shard_n > 0) {
         if (opts.resume || opts.checkpoint_every_s > 0) {
             st = shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
@@ -913,6 +912,8 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
                                        opts.shard_timeout_s, err)))
             goto out;
     }
+    /* After the shard: a shard publishes and takes commands for its own vehicles only. */
+    if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
     /* The world's answers for the state the first tick starts from (a resumed run's too: the
      * uninterrupted run had them from the query that ended its previous chunk). */
     if (s->fw) shoal_fleet_world_query(s->fw);

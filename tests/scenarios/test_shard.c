@@ -14,9 +14,13 @@
  *      it), so its RMS there is not the follower's: the agreement in 3 comes over DDS;
  *   5. each shard steps only its own vehicles: shard 0's replica of the follower stays where it
  *      started, is marked a replica in summary.json and is not in shard 0's state.csv;
- *   6. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
+ *   6. with output.dds (domain 165, shards on 166) each shard publishes only its own vehicles:
+ *      a monitor never sees shard 0's unstepped replica of the follower;
+ *   7. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
  *      hanging. */
 #include "scn_fixture.h"
+
+#include "fleet/dds/shoal_dds.h"
 
 static const char *const SRC = "tests/data/scenarios/formation_shard.yaml";
 
@@ -32,6 +36,19 @@ static int wait_bounded(pid_t pid, double limit_s) {
     kill(pid, SIGKILL);
     scn_wait(pid);
     return -1;
+}
+
+typedef struct {
+    int n0, n1, stale1; /* states of vehicle 0, 1; of 1 at its start position after 10 s */
+} shard_seen;
+
+static void on_shard_state(void *user, const shoal_dds_state *st) {
+    shard_seen *S = user;
+    if (st->id == 0) S->n0++;
+    if (st->id != 1) return;
+    S->n1++;
+    if (st->time_s > 10.0 && fabs(st->pos_m[0] + 45.0) < 1e-9 && fabs(st->pos_m[1] + 35.0) < 1e-9)
+        S->stale1++;
 }
 
 static double wing_rms(const char *out) {
@@ -107,6 +124,75 @@ int main(void) {
     }
     CHECK(rows0 > 10 && rows1 == 0, "shard 0's state.csv logs its leader only");
     free(log0);
+
+    /* With output.dds on (domain 165), each shard publishes its own vehicles only: a monitor
+     * sees vehicle 1 moving (shard 1 owns it), never shard 0's unstepped replica of it, which
+     * stays at its start (-45, -35). Shards on domain 166. */
+    {
+        char cwd[1024], yaml[700], od0[700], od1[700];
+        REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory");
+        snprintf(yaml, sizeof yaml, "%s/formation_dds.yaml", dir);
+        FILE *f = fopen(yaml, "w");
+        REQUIRE(f != NULL, "write the DDS variant");
+        fprintf(f,
+                "scenario: formation_dds\nseed: 3\nduration_s: 60\n"
+                "comms: {period_s: 2, range_m: 1000, loss: 0.0}\n"
+                "output: {dds: {rate_hz: 2, domain: 165}}\ngroups:\n"
+                "  - name: lead\n    vehicle: %s/vehicle/starfish_sonar.yaml\n"
+                "    placement: {at: [0, 0, 10]}\n"
+                "    mission: {type: waypoints, waypoints: [[700, 0]], depth_m: 10}\n"
+                "  - name: wing\n    vehicle: %s/vehicle/starfish_long.yaml\n"
+                "    placement: {at: [-45, -35, 10]}\n"
+                "    mission: {type: follow, leader: lead, offset_m: [[-20, -20, 0]]}\n",
+                cwd, cwd);
+        fclose(f);
+        shoal_dds_ctx_def cd;
+        shoal_dds_ctx_def_default(&cd);
+        cd.domain_id = 165; /* env_uri NULL: the embedded loopback configuration */
+        shoal_dds_ctx *ctx = NULL;
+        shoal_error e;
+        REQUIRE(!shoal_dds_ctx_create(&cd, &ctx, &e), "a loopback monitor context, domain 165");
+        shoal_dds_sub_def sd;
+        shoal_dds_sub_def_default(&sd);
+        sd.reliable = 1;
+        shoal_dds_sub *sub = NULL;
+        REQUIRE(!shoal_dds_sub_create(ctx, &sd, &sub, &e), "a monitor on domain 165");
+        snprintf(od0, sizeof od0, "%s/d0", dir);
+        snprintf(od1, sizeof od1, "%s/d1", dir);
+        const char *b1[] = {"run", yaml, "-o", od1, "--no-plots", "--shard", "1/2",
+                            "--shard-domain", "166", "--shard-timeout", "10", "--rate", "20", NULL};
+        const char *b0[] = {"run", yaml, "-o", od0, "--no-plots", "--shard", "0/2",
+                            "--shard-domain", "166", "--shard-timeout", "10", "--rate", "20", NULL};
+        pid_t q1 = scn_spawn(dir, "d1", b1), q0 = scn_spawn(dir, "d0", b0);
+        shard_seen seen = {0, 0, 0};
+        struct timespec w0, wn;
+        clock_gettime(CLOCK_MONOTONIC, &w0);
+        int left = 2, rc[2] = {-1, -1};
+        while (left > 0) {
+            clock_gettime(CLOCK_MONOTONIC, &wn);
+            if (wn.tv_sec - w0.tv_sec > 20) break;
+            shoal_dds_sub_poll(sub, 0.05, on_shard_state, NULL, &seen, NULL, NULL, &e);
+            pid_t ps[2] = {q0, q1};
+            for (int k = 0; k < 2; k++) {
+                int st = 0;
+                if (rc[k] < 0 && waitpid(ps[k], &st, WNOHANG) == ps[k]) {
+                    rc[k] = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+                    left--;
+                }
+            }
+        }
+        shoal_dds_sub_poll(sub, 0.2, on_shard_state, NULL, &seen, NULL, NULL, &e);
+        if (rc[0] < 0) kill(q0, SIGKILL), scn_wait(q0);
+        if (rc[1] < 0) kill(q1, SIGKILL), scn_wait(q1);
+        shoal_dds_sub_destroy(sub);
+        shoal_dds_ctx_destroy(ctx);
+        if (rc[0] || rc[1]) scn_show(dir, "d0"), scn_show(dir, "d1");
+        CHECK(rc[0] == 0 && rc[1] == 0, "both DDS-publishing shards end well within 20 s");
+        fprintf(stderr, "  monitor: vehicle 0 %d states, vehicle 1 %d states, %d of them at the "
+                        "start after 10 s\n", seen.n0, seen.n1, seen.stale1);
+        CHECK(seen.n0 > 20 && seen.n1 > 20, "the monitor got both vehicles' states");
+        CHECK(seen.stale1 == 0, "no state of vehicle 1 came from shard 0's replica");
+    }
 
     snprintf(oa, sizeof oa, "%s/alone", dir);
     const char *aa[] = {"run", SRC, "-o", oa, "--no-plots", "--shard", "1/2", "--shard-domain", "164",
