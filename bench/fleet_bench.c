@@ -22,8 +22,8 @@
  *   derivative: ν_r 6, ĝ 15, restoring 22, drag 20, lift 33, added mass 55, propeller ~30,
  *               rigid body 72, τ sum 30, M⁻¹τ 66, kinematics 69            = 418
  *   RK4: 4 derivatives 1672, stage updates 170, quaternion renormalisation 12 ≈ 1850
- * Guidance and control are extra (libm calls and the thrust → rate bisection of vehicle/control:
- * 62 propeller evaluations, ~30 flops each, per control update). The machine's peak is measured
+ * Guidance and control are extra (libm calls and the thrust → rate inversion of vehicle/control:
+ * 4–6 propeller evaluations and slopes, ~30 flops each, per control update). The machine's peak is measured
  * here by a register-resident multiply-add loop per instruction set (no FMA: -ffp-contract=off).
  * Figures are for one run on a shared machine; compare within a run.
  */

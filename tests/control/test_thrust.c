@@ -10,7 +10,7 @@ int main(void) {
     double n;
     /* Rated form (Prestero sec. 4.6): T = X_prop (n/n_r)², X_prop = 3.86 N, n_r = 25 rev/s, so
      * T = 3.645 N (the drag 1.62·1.5² at 1.5 m/s) needs n = 25·√(3.645/3.86) = 24.29370 rev/s.
-     * Bisection over [0, 50] for 60 halvings: |n error| ≤ 50·2⁻⁶⁰ ≈ 4e-17 + rounding. */
+     * Safeguarded Newton on [0, 50] stops when its step is below one ulp of n: a few ulps. */
     CHECK(shoal_ctrl_thrust_to_rate(&v, 1.5, 3.645, &n) == 0, "in range");
     CHECK_REL(n, 25.0 * sqrt(3.645 / 3.86), 1e-13, "rated-form inverse");
     /* At the rated rate exactly: 3.86 N ↔ 1500 rpm. */
@@ -37,6 +37,26 @@ int main(void) {
     p->handedness = 1;
     CHECK(shoal_ctrl_thrust_to_rate(&v, 1.5, 10.0, &n) == 0, "open water in range");
     CHECK_REL(n, 4.8 + sqrt(4.8 * 4.8 + 2.0 * 10.0 / 0.103), 1e-12, "open-water inverse");
+
+    /* A windmilling curve (the StarFish catalogue's shape) K_T(J) = 0.4 − 0.3 J − 0.1 J²: at
+     * u = 1.5 m/s, T/ρD⁴ = 0.4 n² − 0.3·12 n − 0.1·144 is negative for n < 11.6 rev/s (the
+     * propeller brakes), so the root must be the rising branch's crossing:
+     * 0.4 n² − 3.6 n − (14.4 + 10/0.103) = 0, n = (3.6 + √(3.6² + 1.6 (14.4 + 10/0.103)))/0.8. */
+    p->nkt = 3;
+    p->kt[0] = 0.4;
+    p->kt[1] = -0.3;
+    p->kt[2] = -0.1;
+    CHECK(shoal_ctrl_thrust_to_rate(&v, 1.5, 10.0, &n) == 0, "windmilling curve in range");
+    CHECK_REL(n, (3.6 + sqrt(3.6 * 3.6 + 1.6 * (14.4 + 10.0 / 0.103))) / 0.8, 1e-12,
+              "windmilling curve: the rising branch's root");
+    /* A demand just above what n_max gives saturates; just below it does not. */
+    double Tmax, Q;
+    shoal_propeller_force(p, v.rho_kg_m3, 1.5, 50.0, &Tmax, &Q);
+    CHECK(shoal_ctrl_thrust_to_rate(&v, 1.5, Tmax * (1.0 + 1e-12), &n) == 1 && n == 50.0,
+          "a hair above n_max's thrust saturates");
+    CHECK(shoal_ctrl_thrust_to_rate(&v, 1.5, Tmax * (1.0 - 1e-12), &n) == 0 && n < 50.0 &&
+              n > 49.99,
+          "a hair below it does not");
 
     v.nprop = 0;
     CHECK(shoal_ctrl_thrust_to_rate(&v, 1.5, 3.0, &n) == -1 && n == 0.0, "no propeller");

@@ -13,15 +13,17 @@
  * asin, fmod, exp), so a libm that rounds one of them differently in the last bit gives another
  * hash; the thread and ISA comparisons hold everywhere.
  *
- * Guidance and control run every 20 steps (5 Hz): at 100 Hz the controllers' thrust → rate
- * bisection is ~80 % of the step and this test would take ~6 s (tens under ASan); the hash
- * property does not depend on the rate.
+ * Guidance and control run every 20 steps (5 Hz) to keep the test short, under ASan too; the
+ * hash property does not depend on the rate. The committed hashes were re-recorded when thrust →
+ * propeller rate became a safeguarded Newton iteration (the rate moves by ~1 ulp, which the
+ * chaotic closed loop carries into every bit of the hash); before that they were
+ * 0x43b5caa0918786ee (300 steps) and 0xd3ef07eff54c6f0f (1 000).
  */
 #include "fleet_fixture.h"
 
 /* After 300 and after 1 000 steps. */
-#define COMMITTED_HASH_300 0x43b5caa0918786eeULL
-#define COMMITTED_HASH 0xd3ef07eff54c6f0fULL
+#define COMMITTED_HASH_300 0x5e250d9ebb07bdc5ULL
+#define COMMITTED_HASH 0x2c506e28996c970eULL
 
 /* Under the sanitizers GCC does not vectorise the kernel and instruments every access (~10×
  * slower): there the comparison stops at 300 steps, checked against the 300-step hash, so the

@@ -257,8 +257,9 @@ double shoal_ctrl_wrap_pi(double a_rad);
 
 /* The propeller rate n ∈ [0, n_max] (rev/s, every propeller at the same rate, n_max the smallest
  * max_rpm/60) whose total thrust at surge u equals T_N, through shoal_propeller_force
- * (MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Bisection, 60 halvings
- * (n to 2⁻⁶⁰ n_max; no allocation, cannot fail: usable in a step). Returns 1 if T_N was outside
+ * (MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Safeguarded Newton in a
+ * shrinking bracket (4–6 propeller evaluations, n to ~1 ulp; no allocation, cannot fail: usable
+ * in a step). Returns 1 if T_N was outside
  * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
  * has no propeller (n = 0). */
 int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps);
