@@ -52,7 +52,8 @@ static void expect_snapshot(shoal_dds_sub *sub, double t, size_t n, const char *
     shoal_error err;
     double t0 = fx_now_s();
     while (r.nseen < n && fx_now_s() - t0 < 5.0)
-        CHECK(shoal_dds_sub_poll(sub, 0.1, rx_state, NULL, &r, NULL, NULL, &err) == SHOAL_OK, "poll");
+        CHECK(shoal_dds_sub_poll(sub, 0.1, rx_state, NULL, &r, NULL, NULL, &err) == SHOAL_OK,
+              "poll");
     /* a moment more: states of vehicles >= n of this snapshot would show as bad ids */
     CHECK(shoal_dds_sub_poll(sub, 0.2, rx_state, NULL, &r, NULL, NULL, &err) == SHOAL_OK, "poll");
     fprintf(stderr, "%s: %zu of %zu vehicles in %.3f s\n", what, r.nseen, n, fx_now_s() - t0);
@@ -140,7 +141,8 @@ static void run(shoal_dds_ctx *ctx, shoal_dds_sub *sub, shoal_dds_mode mode, siz
           "offer while a begin is open");
     CHECK(shoal_dds_pub_begin(NULL, 1, &err) == NULL, "begin on NULL publisher");
     CHECK(shoal_dds_pub_commit(NULL, 1, t2, &err) == SHOAL_ERR_USAGE, "commit on NULL publisher");
-    CHECK(shoal_dds_pub_offer(NULL, &one, 1, t2, &err) == SHOAL_ERR_USAGE, "offer on NULL publisher");
+    CHECK(shoal_dds_pub_offer(NULL, &one, 1, t2, &err) == SHOAL_ERR_USAGE,
+          "offer on NULL publisher");
     shoal_dds_pub_stats st1;
     shoal_dds_pub_stats_get(pub, &st1);
     CHECK(st1.offered == st0.offered && st1.published == st0.published,
@@ -168,7 +170,8 @@ static void run(shoal_dds_ctx *ctx, shoal_dds_sub *sub, shoal_dds_mode mode, siz
     CHECK(shoal_dds_pub_flush(pub, 5.0, &err) == SHOAL_OK, "flush within 5 s");
     shoal_dds_pub_stats st2;
     shoal_dds_pub_stats_get(pub, &st2);
-    CHECK(st2.offered == st1.offered + 2 + 20, "offered: the commit at t3, the empty offer, 20 commits");
+    CHECK(st2.offered == st1.offered + 2 + 20,
+          "offered: the commit at t3, the empty offer, 20 commits");
     fprintf(stderr, "%s: burst of 20: %llu published, %llu replaced\n", what,
             (unsigned long long)(st2.published - st1.published - 2),
             (unsigned long long)(st2.replaced - st1.replaced));
