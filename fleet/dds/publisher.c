@@ -131,7 +131,7 @@ static void *pub_thread(void *arg) {
 #ifdef SCHED_BATCH
     /* A batch thread never preempts the thread that wakes it: a commit returns at once instead
      * of after the writer's time slice when the stepper's threads hold every core (measured in
-     * bench/dds_fleet_bench.c: 1.6 ms -> 0.04-0.2 ms per commit at 2 threads on 2 cores). */
+     * bench/dds_fleet_bench.c: 1.6 ms -> 0.04-0.4 ms per commit at 2 threads on 2 cores). */
     struct sched_param sp = {0};
     (void)pthread_setschedparam(pthread_self(), SCHED_BATCH, &sp);
 #endif
