@@ -24,7 +24,6 @@
 typedef struct scn_dds {
     shoal_dds_ctx *ctx;
     shoal_dds_pub *pub;
-    shoal_dds_state *buf;
     shoal_dds_cmdr *cmdr;
     uint32_t *ids;
     shoal_dds_command *cmd;     /* CMD_TAKE */
@@ -62,11 +61,11 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     pd.capacity = s->n;
     pd.mode = s->n <= 1024 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH;
     pd.source = shoal_scn_shard_index(s); /* batch keys and events: one source per shard */
+    pd.only_when_read = 1; /* no monitor, no snapshot: nothing is lost (volatile writers) */
     if ((st = shoal_dds_pub_create(D->ctx, &pd, &D->pub, err))) goto fail;
-    D->buf = calloc(s->n, sizeof *D->buf);
     D->ids = malloc(s->n * sizeof *D->ids);
     D->cmd = malloc(CMD_TAKE * sizeof *D->cmd);
-    if (!D->buf || !D->ids || !D->cmd) {
+    if (!D->ids || !D->cmd) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto fail;
     }
@@ -84,22 +83,34 @@ fail:
     shoal_dds_cmdr_destroy(D->cmdr);
     shoal_dds_pub_destroy(D->pub);
     shoal_dds_ctx_destroy(D->ctx);
-    free(D->buf);
     free(D->ids);
     free(D->cmd);
     free(D);
     return st;
 }
 
+/* The snapshot is built straight into the publisher's lent buffer (shoal_dds_pub_begin /
+ * commit: no copy), over the fleet's threads for large fleets: between ticks the stepper's
+ * threads are idle, and at 10⁵ vehicles the build is most of what publishing costs the run
+ * (fleet/dds/README.md, "Benchmark"). A shard publishes its own lanes, a contiguous range. */
 void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
     scn_dds *D = s->dds;
     if (!D || !shoal_dds_pub_due(D->pub, t)) return;
+    size_t first, end;
+    uint64_t applied;
+    double waited;
+    shoal_scn_shard_stats(s, &first, &end, &applied, &waited);
+    const size_t m = end - first;
+    shoal_error err;
+    shoal_dds_state *buf = shoal_dds_pub_begin(D->pub, m, &err);
+    if (!buf) return; /* cannot happen: capacity n, one begin at a time */
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
-    size_t m = 0;
-    for (size_t i = 0; i < s->n; i++) {
-        if (!shoal_scn_shard_owns(s, i)) continue; /* its own shard publishes it */
-        shoal_dds_state *o = &D->buf[m++];
+    const unsigned nt = shoal_fleet_threads(s->fleet) ? shoal_fleet_threads(s->fleet) : 1;
+    (void)nt;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && m >= 8192)
+    for (size_t i = first; i < end; i++) {
+        shoal_dds_state *o = &buf[i - first];
         const scn_vehicle *V = &s->veh[i];
         o->id = (uint32_t)i;
         o->time_s = t;
@@ -115,10 +126,12 @@ void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
         o->health = V->collided ? SHOAL_DDS_HEALTH_COLLIDED
                     : V->result == SCN_RES_CONTAINED ? SHOAL_DDS_HEALTH_ENVELOPE
                                                      : 0u;
-        shoal_scn_copy(o->config, sizeof o->config, shoal_fleet_lane_def(s->fleet, i)->name);
+        /* The name's array is SHOAL_NAME_MAX bytes: a fixed-size copy, cut at 31. */
+        _Static_assert(SHOAL_NAME_MAX >= SHOAL_DDS_NAME_MAX, "the vehicle name outlasts the copy");
+        memcpy(o->config, shoal_fleet_lane_def(s->fleet, i)->name, sizeof o->config - 1);
+        o->config[sizeof o->config - 1] = '\0';
     }
-    shoal_error err;
-    shoal_dds_pub_offer(D->pub, D->buf, m, t, &err);
+    shoal_dds_pub_commit(D->pub, m, t, &err);
 }
 
 void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const char *text) {
@@ -155,7 +168,6 @@ void shoal_scn_dds_close(shoal_scn_sim *s) {
     shoal_dds_cmdr_destroy(D->cmdr);
     shoal_dds_pub_destroy(D->pub);
     shoal_dds_ctx_destroy(D->ctx);
-    free(D->buf);
     free(D->ids);
     free(D->cmd);
     free(D);

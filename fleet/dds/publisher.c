@@ -316,9 +316,16 @@ void shoal_dds_pub_destroy(shoal_dds_pub *pub) {
     free(pub);
 }
 
+static int matched_readers(const shoal_dds_pub *pub) {
+    dds_publication_matched_status_t s;
+    dds_entity_t w = pub->def.mode == SHOAL_DDS_MODE_KEYED ? pub->w_state : pub->w_batch;
+    if (dds_get_publication_matched_status(w, &s) < 0) return 0;
+    return (int)s.current_count;
+}
+
 int shoal_dds_pub_due(const shoal_dds_pub *pub, double time_s) {
-    if (!pub->has_due || pub->def.rate_hz == 0) return 1;
-    return time_s >= pub->next_due_s;
+    const int on_time = !pub->has_due || pub->def.rate_hz == 0 || time_s >= pub->next_due_s;
+    return on_time && (!pub->def.only_when_read || matched_readers(pub) > 0);
 }
 
 /* Hand the fill buffer to the caller for n states; on failure nothing changes. */
@@ -444,9 +451,4 @@ void shoal_dds_pub_stats_get(shoal_dds_pub *pub, shoal_dds_pub_stats *out) {
     pthread_mutex_unlock(&pub->mu);
 }
 
-int shoal_dds_pub_matched(shoal_dds_pub *pub) {
-    dds_publication_matched_status_t s;
-    dds_entity_t w = pub->def.mode == SHOAL_DDS_MODE_KEYED ? pub->w_state : pub->w_batch;
-    if (dds_get_publication_matched_status(w, &s) < 0) return 0;
-    return (int)s.current_count;
-}
+int shoal_dds_pub_matched(shoal_dds_pub *pub) { return matched_readers(pub); }

@@ -27,11 +27,12 @@
  *   event               reliable, transient-local, KEEP_ALL for live readers; the writer keeps
  *                       the last event_history events for readers that join later.
  *
- * Threads. The stepper hands a snapshot to shoal_dds_pub_offer(), which copies it into a pending
- * buffer under a mutex held only for the copy and returns: it never waits on the network. A
- * background thread (pthreads) swaps the pending buffer with its own and writes it; a snapshot
- * offered while the thread is still writing replaces the pending one (counted as replaced).
- * Events go through a bounded queue to the same thread.
+ * Threads. The stepper fills a buffer lent by shoal_dds_pub_begin() and hands it over with
+ * shoal_dds_pub_commit(), a pointer swap under a mutex (or copies one in with
+ * shoal_dds_pub_offer()): it never waits on the network. A background thread (pthreads,
+ * SCHED_BATCH so waking it never preempts the stepper) takes the pending buffer and writes it; a
+ * snapshot committed while the thread is still writing replaces the pending one (counted as
+ * replaced). Events go through a bounded queue to the same thread.
  *
  * Conventions (STYLE.md §5): SI, radians, NED earth frame, body x forward / y starboard / z down,
  * quaternion (w, x, y, z) body to NED, ν = [u v w p q r].
@@ -230,6 +231,11 @@ typedef struct shoal_dds_pub_def {
                                   every snapshot reaches reliable readers (loggers); a slow
                                   reader then throttles the publisher thread, never the
                                   stepper (it only sees snapshots replaced). 0 */
+    int only_when_read;        /* 1: shoal_dds_pub_due says no while no state reader is
+                                  matched. The state writers are volatile, so a reader that
+                                  joins later gets nothing older than its match anyway: with
+                                  nobody listening the stepper skips the build and the thread
+                                  the write. 0 */
     uint32_t source;           /* publisher (shard) id, in batch keys and events. 0 */
     size_t event_queue;        /* events buffered for the thread; more are dropped. 1024 */
     size_t event_history;      /* events kept for late-joining readers. 1024 */
@@ -257,7 +263,8 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
 /* Writes what is pending and queued (bounded: at most ~2 s), stops the thread, frees. */
 void shoal_dds_pub_destroy(shoal_dds_pub *pub);
 
-/* 1 if a snapshot at time_s is due at rate_hz (the stepper can skip building one otherwise). */
+/* 1 if a snapshot at time_s is due at rate_hz (the stepper can skip building one otherwise);
+ * with only_when_read, 0 while no state reader is matched. */
 int shoal_dds_pub_due(const shoal_dds_pub *pub, double time_s);
 /* Zero-copy hand-over: begin() lends the caller a buffer for n states (n <= capacity), which it
  * fills (every field of states 0..n-1: the buffer holds an older snapshot) and commit()s as the

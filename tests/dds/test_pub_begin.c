@@ -1,5 +1,6 @@
 /* test_pub_begin.c — the zero-copy hand-over shoal_dds_pub_begin() / shoal_dds_pub_commit()
- * (issue 7, item 6), on domain 171, in process, keyed and batches of 16:
+ * (issue 7, item 6), on domain 171, in process, keyed and batches of 16 (and only_when_read:
+ * nothing is due while no reader is matched):
  *   1. a snapshot filled in the begin() buffer and committed arrives at a reliable subscriber
  *      with every value as written (fx_state, bit for bit) and fleet_size 50;
  *   2. the buffer the caller gets after a commit is never the one just committed: scribbling on
@@ -183,9 +184,38 @@ static void run(shoal_dds_ctx *ctx, shoal_dds_sub *sub, shoal_dds_mode mode, siz
     shoal_dds_pub_destroy(pub);
 }
 
+/* only_when_read: no snapshot is due while no state reader is matched (the writers are
+ * volatile: a later reader would not get it), and snapshots are due again once one matches. */
+static void check_only_when_read(shoal_dds_ctx *ctx) {
+    shoal_error err;
+    shoal_dds_pub_def pd;
+    shoal_dds_pub_def_default(&pd);
+    pd.capacity = 4;
+    pd.only_when_read = 1;
+    shoal_dds_pub *pub = NULL;
+    REQUIRE(shoal_dds_pub_create(ctx, &pd, &pub, &err) == SHOAL_OK, "only_when_read publisher");
+    CHECK(!shoal_dds_pub_due(pub, 0.0), "only_when_read: not due with no reader");
+    pd.only_when_read = 0;
+    shoal_dds_pub *plain = NULL;
+    REQUIRE(shoal_dds_pub_create(ctx, &pd, &plain, &err) == SHOAL_OK, "plain publisher");
+    CHECK(shoal_dds_pub_due(plain, 0.0), "without it: due with no reader");
+    shoal_dds_sub_def sd;
+    shoal_dds_sub_def_default(&sd);
+    sd.events = 0;
+    shoal_dds_sub *sub = NULL;
+    REQUIRE(shoal_dds_sub_create(ctx, &sd, &sub, &err) == SHOAL_OK, "a reader");
+    const double t0 = fx_now_s();
+    while (shoal_dds_pub_matched(pub) < 1 && fx_now_s() - t0 < 5.0) fx_sleep_s(0.01);
+    CHECK(shoal_dds_pub_due(pub, 0.0), "only_when_read: due once a reader matched");
+    shoal_dds_sub_destroy(sub);
+    shoal_dds_pub_destroy(plain);
+    shoal_dds_pub_destroy(pub);
+}
+
 int main(void) {
     shoal_error err;
     shoal_dds_ctx *ctx = fx_ctx(DOMAIN);
+    check_only_when_read(ctx);
     shoal_dds_sub_def sd;
     shoal_dds_sub_def_default(&sd);
     sd.reliable = 1; /* a logger: every sample of a reliable publisher */
