@@ -985,6 +985,16 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
                 (st = whole(&L, dn, "domain", 0, 0, 0, 230, &dom)))
                 goto fail;
             d->output.dds_domain = (unsigned)dom;
+            /* Snapshots go out between ticks: more than one a tick cannot be. */
+            if (d->output.dds_rate_hz > d->guidance_rate_hz * (1.0 + 1e-12)) {
+                char msg[160];
+                snprintf(msg, sizeof msg,
+                         "field 'rate_hz': snapshots go out on ticks, at most guidance_rate_hz "
+                         "= %g Hz (got %g)",
+                         d->guidance_rate_hz, d->output.dds_rate_hz);
+                st = err_at(&L, shoal_node_get(dn, "rate_hz"), SHOAL_ERR_RANGE, "%s%s", msg, "");
+                goto fail;
+            }
         }
     }
 

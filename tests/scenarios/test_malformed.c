@@ -39,6 +39,7 @@ static const bad cases[] = {
     {"event_no_tail", 7, 5, "must come after the tail"},
     {"world_resolution", 3, 23, "'resolution_m': must be > 0 (got 0)"},
     {"dds_enabled", 3, 41, "expected true or false (got 'maybe')"},
+    {"dds_rate_above_ticks", 4, 40, "snapshots go out on ticks, at most guidance_rate_hz = 1 Hz (got 10)"},
     {"nan_speed", 6, 65, "expected a finite number (got '.nan')"},
     {"yaml_syntax", 7, 1, "did not find expected ',' or ']'"},
 };
