@@ -104,7 +104,7 @@ static void test_default_off(void) {
      * BLAS may legitimately round differently and then these literals must be re-recorded.
      * The gains K are still those of 7d5761a. The run's end values were re-recorded once, when
      * thrust → propeller rate went from 60 halvings to safeguarded Newton (vehicle/control/
-     * thrust.c): the rate moves by at most ~1 ulp (4.4e-16 relative over 2·10⁵ random demands),
+     * thrust.c): the rate moves by at most ~1 ulp (5.8e-16 relative over 2·10⁵ random demands),
      * which 60 s of closed loop carries to at most 2e-13 relative here (θ, ψ, u, δs). */
     static const struct {
         const char *path;
@@ -115,13 +115,13 @@ static void test_default_off(void) {
         {"vehicle/starfish_ctd.yaml", &sf,
          {0x1.c169a1ea4f451p-1, -0x1.1bf81afd9fce1p+1, 0x1.0000000000005p+0,
           -0x1.60d2393399119p+1, -0x1.6d22c7e099985p+0, -0x1.ffffffffffffep-1},
-         {0x1.413e844b91f2cp+2, -0x1.d502d40c03746p-7, 0x1.fd4368744d65p-1, 0x1.7ce7abd5a4e0cp+0,
-          -0x1.e1f49b452d692p-5}},
+         {0x1.413e844b91f2cp+2, -0x1.d502d40c03716p-7, 0x1.fd4368744d64dp-1, 0x1.7ce7abd5a4e0dp+0,
+          -0x1.e1f49b452d644p-5}},
         {"vehicle/remus100_prestero.yaml", &rm,
          {0x1.e061239cdfccp-1, -0x1.b5d2ce8fa6278p+0, 0x1.0000000000004p+0,
           -0x1.1b7d5be29c78cp+1, -0x1.489503575e7c9p+0, -0x1.ffffffffffff8p-1},
-         {0x1.43ee91d75af72p+2, -0x1.9443e7d581a01p-5, 0x1.f7a4b92d0bcfap-1, 0x1.6fec322c10641p+0,
-          -0x1.5d8168df01ddcp-3}},
+         {0x1.43ee91d75af72p+2, -0x1.9443e7d581a07p-5, 0x1.f7a4b92d0bcfap-1, 0x1.6fec322c10642p+0,
+          -0x1.5d8168df01de1p-3}},
     };
     for (int k = 0; k < 2; k++) {
         const shoal_vehicle *v = before[k].v;

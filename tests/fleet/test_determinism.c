@@ -22,8 +22,8 @@
 #include "fleet_fixture.h"
 
 /* After 300 and after 1 000 steps. */
-#define COMMITTED_HASH_300 0x5e250d9ebb07bdc5ULL
-#define COMMITTED_HASH 0x2c506e28996c970eULL
+#define COMMITTED_HASH_300 0x8a8c89ccc6ddf953ULL
+#define COMMITTED_HASH 0xc1e2ec9263bf385eULL
 
 /* Under the sanitizers GCC does not vectorise the kernel and instruments every access (~10×
  * slower): there the comparison stops at 300 steps, checked against the 300-step hash, so the

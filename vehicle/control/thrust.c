@@ -8,8 +8,9 @@
  * The root is kept in a bracket T(lo) < T ≤ T(hi) (from [0, n_max]) and found by Newton's method
  * on the analytic slope dT/dn, falling back to halving whenever a Newton step would leave the
  * bracket or the slope is not positive (the safeguarded Newton of Press et al., Numerical
- * Recipes §9.4, "rtsafe"). It converges in 4–6 propeller evaluations where 60 halvings took 62,
- * to within a few ulps of n. It neither allocates nor fails, which a control step needs.
+ * Recipes §9.4, "rtsafe"), started at the root of the curve's quadratic part, which is the root
+ * itself for the rated form and a K_T of degree ≤ 2. It takes 1–3 propeller evaluations there
+ * (and a few more for higher-degree curves) where 60 halvings took 62, to within a few ulps. It neither allocates nor fails, which a control step needs.
  */
 #include <float.h>
 #include <math.h>
@@ -54,6 +55,35 @@ static double total_slope(const shoal_vehicle *v, double u, double n) {
     return d;
 }
 
+/* The root of the thrust curve's quadratic part, as a start. For n > 0, K_T(J) n² with
+ * J = c/n, c = (1 − w_t)u/D, is Σ_k kt[k] c^k n^(2−k): for K_T of degree ≤ 2 (the usual
+ * open-water fit) and for the rated form, A n² + B n + C = T exactly, so Newton starts on the
+ * root; higher terms are left out of the start only. NaN when the quadratic has no positive
+ * root (the caller then starts mid-bracket). */
+static double quadratic_guess(const shoal_vehicle *v, double u, double T) {
+    double A = 0.0, B = 0.0, C = 0.0;
+    for (int i = 0; i < v->nprop && i < 2; i++) {
+        const shoal_propeller *p = &v->prop[i];
+        if (p->rated) {
+            const double nr = p->rated_rpm / 60.0;
+            if (nr > 0.0) A += p->x_prop_N / (nr * nr);
+            continue;
+        }
+        const double D = p->diameter_m, k = v->rho_kg_m3 * D * D * D * D;
+        const double c = (1.0 - p->wake_fraction) * u / D;
+        if (p->nkt > 0) A += k * p->kt[0];
+        if (p->nkt > 1) B += k * p->kt[1] * c;
+        if (p->nkt > 2) C += k * p->kt[2] * c * c;
+    }
+    C -= T;
+    const double disc = B * B - 4.0 * A * C;
+    if (!(A > 0.0) || !(disc >= 0.0)) return NAN;
+    /* The larger root, without cancellation: q = −(B + sign(B)√disc)/2, roots q/A and C/q. */
+    const double q = -0.5 * (B + copysign(sqrt(disc), B));
+    const double r1 = q / A, r2 = q != 0.0 ? C / q : -HUGE_VAL;
+    return r1 > r2 ? r1 : r2;
+}
+
 int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps) {
     if (v->nprop <= 0) {
         *n_rps = 0.0;
@@ -74,9 +104,8 @@ int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, 
         *n_rps = n_max;
         return T_N > t_hi ? 1 : 0;
     }
-    /* Start where T ∝ n² would put the root between the bracket's ends. */
     double lo = 0.0, hi = n_max;
-    double n = n_max * sqrt((T_N - t_lo) / (t_hi - t_lo));
+    double n = quadratic_guess(v, u_m_s, T_N);
     if (!(n > lo && n < hi)) n = 0.5 * (lo + hi);
     for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS; k++) {
         const double f = total_thrust(v, u_m_s, n) - T_N;
@@ -86,9 +115,11 @@ int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, 
         else
             hi = n;
         const double d = total_slope(v, u_m_s, n);
+        /* Converged: the Newton step is within a few ulps of n (the thrust's own rounding). */
+        if (d > 0.0 && fabs(f) <= 4.0 * DBL_EPSILON * n * d) break;
         double next = n - f / d;
         if (!(d > 0.0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (fabs(next - n) <= DBL_EPSILON * n || next == lo || next == hi) {
+        if (next == lo || next == hi) { /* the bracket is down to adjacent doubles */
             n = next;
             break;
         }
