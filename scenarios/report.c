@@ -89,7 +89,8 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(root, "state_hash", json_string(hash));
     json_object_set_new(root, "active", json_integer(0));
     size_t cnt[3] = {0, 0, 0};
-    for (size_t i = 0; i < s->n; i++) cnt[s->veh[i].state]++;
+    for (size_t i = 0; i < s->n; i++) /* a shard counts its own vehicles */
+        if (shoal_scn_shard_owns(s, i)) cnt[s->veh[i].state]++;
     json_object_set_new(root, "active", json_integer((json_int_t)cnt[SCN_ACTIVE]));
     json_object_set_new(root, "done", json_integer((json_int_t)cnt[SCN_DONE]));
     json_object_set_new(root, "frozen", json_integer((json_int_t)cnt[SCN_FROZEN]));

@@ -218,6 +218,9 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
 /* Top of the tick at t: publish own lanes' states, wait (bounded) for the needed remote ones at
  * t and write them into their replicas. SHOAL_ERR_IO on a timeout or a lost state. */
 shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err);
+/* Publish the shard's own states stamped t and wait until written (sync's first half; also the
+ * last word of a shard whose vehicles are all done). */
+shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err);
 void shoal_scn_shard_stats(const shoal_scn_sim *s, size_t *first, size_t *end, uint64_t *applied,
                            double *waited_s);
 void shoal_scn_shard_close(shoal_scn_sim *s);

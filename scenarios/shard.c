@@ -11,7 +11,9 @@
  * unchanged: a follower still steers only by what comms delivers. Lockstep: a shard never runs
  * ahead of a remote state it needs (it takes exactly the state at t); a shard whose lanes nobody
  * needs runs freely and the reliable KEEP_ALL reader buffers its states. A missing state past the
- * timeout ends the run with an error (SHOAL_ERR_IO), never a hang.
+ * timeout ends the run with an error (SHOAL_ERR_IO), never a hang. A remote vehicle whose
+ * mission ended is no longer waited for (it is parked); a shard whose own vehicles are all done
+ * publishes their parked states once more, for the next tick, and leaves.
  * Replicas of remote lanes get no behaviour here (their setpoints stay as they were): a needed
  * one follows its owner only through the states that arrive; one nobody here needs drifts and is
  * not worth reading. The fleet steps only the shard's own lanes (shoal_fleet_set_range) and the
@@ -221,7 +223,7 @@ done:
     return SHOAL_OK;
 }
 
-shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) {
+shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err) {
     scn_shard *S = s->shard;
     if (!S) return SHOAL_OK;
     shoal_fleet_view v;
@@ -248,12 +250,25 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
     }
     shoal_status st;
     if ((st = shoal_dds_pub_offer(S->pub, S->buf, S->end - S->first, t, err))) return st;
-    if ((st = shoal_dds_pub_flush(S->pub, S->timeout_s, err))) return st;
+    return shoal_dds_pub_flush(S->pub, S->timeout_s, err);
+}
+
+shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) {
+    scn_shard *S = s->shard;
+    if (!S) return SHOAL_OK;
+    shoal_status st;
+    if ((st = shoal_scn_shard_publish(s, t, err))) return st;
     if (!S->sub) return SHOAL_OK;
     const double half = 0.5 * s->def->dt_s, w0 = mono_now();
     for (size_t r = 0; r < S->nneed; r++) {
         const uint32_t lane = S->need[r];
         shard_queue *Q = &S->qs[lane];
+        /* Its mission ended (its owner said so): it is parked, its shard may be gone. */
+        if (s->veh[lane].state != SCN_ACTIVE) {
+            S->needed[lane] = 0;
+            Q->n = 0;
+            continue;
+        }
         for (;;) {
             size_t drop = 0;
             while (drop < Q->n && Q->q[drop].time_s < t - half) drop++;

@@ -837,9 +837,10 @@ static FILE *open_log(const char *dir, const char *name, const char *header, lon
     return f;
 }
 
+/* Vehicles in a state, of those this process runs (a shard's own; every one unsharded). */
 static size_t count_state(const shoal_scn_sim *s, int state) {
     size_t c = 0;
-    for (size_t i = 0; i < s->n; i++) c += s->veh[i].state == state;
+    for (size_t i = 0; i < s->n; i++) c += s->veh[i].state == state && shoal_scn_shard_owns(s, i);
     return c;
 }
 
@@ -967,7 +968,15 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
             p.frozen = count_state(s, SCN_FROZEN);
             opts.progress(opts.user, &p);
         }
-        if (s->step >= end_step || active == 0) break;
+        if (s->step >= end_step) break;
+        if (active == 0) {
+            /* A shard's vehicles are all done: its peers get their final (parked) states for
+             * the next tick and stop waiting for them (shard.c), so it may leave now. */
+            if (s->shard &&
+                (st = shoal_scn_shard_publish(s, (double)(s->step + def.tick_steps) * dt, err)))
+                goto out;
+            break;
+        }
         if (opts.max_rtf > 0) {
             /* Hold the pace: simulated time so far / max_rtf of wall time. A signal wakes the
              * sleep early; the stop flag is read at the top of the next tick. */

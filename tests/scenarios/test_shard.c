@@ -16,7 +16,10 @@
  *      started, is marked a replica in summary.json and is not in shard 0's state.csv;
  *   6. with output.dds (domain 165, shards on 166) each shard publishes only its own vehicles:
  *      a monitor never sees shard 0's unstepped replica of the follower;
- *   7. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
+ *   7. a leader whose route ends early (domain 167): its shard leaves after publishing its parked
+ *      state, the follower's shard stops waiting for it and its follower ends exactly as in one
+ *      process;
+ *   8. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
  *      hanging. */
 #include "scn_fixture.h"
 
@@ -192,6 +195,58 @@ int main(void) {
                         "start after 10 s\n", seen.n0, seen.n1, seen.stale1);
         CHECK(seen.n0 > 20 && seen.n1 > 20, "the monitor got both vehicles' states");
         CHECK(seen.stale1 == 0, "no state of vehicle 1 came from shard 0's replica");
+    }
+
+    /* The leader's route ends early (150 m): in one process the follower ends on hearing it,
+     * and so it must in two shards (domain 167): shard 0 leaves once its leader is done, after
+     * publishing its parked state; shard 1 stops waiting for it and runs on until its follower
+     * is done, at the same time as in one process. */
+    {
+        char v1[700], v2[700], e0[700], e1[700], eo[700];
+        REQUIRE(scn_variant(SRC, dir, "formation_end1.yaml", "waypoints: [[700, 0]]",
+                            "waypoints: [[150, 0]]", v1, sizeof v1) == 0 &&
+                    scn_variant(v1, dir, "formation_end.yaml", "duration_s: 120",
+                                "duration_s: 400", v2, sizeof v2) == 0,
+                "the early-end variant");
+        snprintf(eo, sizeof eo, "%s/eo", dir);
+        const char *ao[] = {"run", v2, "-o", eo, "--no-plots", NULL};
+        REQUIRE(scn_run(dir, "eo", ao) == 0, "one-process early-end run");
+        json_t *jo = scn_summary(eo);
+        REQUIRE(jo, "its summary");
+        json_t *lo = json_array_get(json_object_get(jo, "vehicles"), 0),
+               *wo = json_array_get(json_object_get(jo, "vehicles"), 1);
+        const double lead_end = scn_num(lo, "t_end_s"), wing_end = scn_num(wo, "t_end_s");
+        CHECK(!strcmp(scn_str(lo, "result"), "complete") &&
+                  !strcmp(scn_str(wo, "result"), "complete") && lead_end < wing_end &&
+                  wing_end < 400.0,
+              "one process: the leader completes first, the follower then ends too");
+        snprintf(e0, sizeof e0, "%s/e0", dir);
+        snprintf(e1, sizeof e1, "%s/e1", dir);
+        const char *c1[] = {"run", v2, "-o", e1, "--no-plots", "--shard", "1/2", "--shard-domain",
+                            "167", "--shard-timeout", "10", NULL};
+        const char *c0[] = {"run", v2, "-o", e0, "--no-plots", "--shard", "0/2", "--shard-domain",
+                            "167", "--shard-timeout", "10", NULL};
+        pid_t r1 = scn_spawn(dir, "e1", c1), r0 = scn_spawn(dir, "e0", c0);
+        const int q0 = wait_bounded(r0, 30.0), q1 = wait_bounded(r1, 30.0);
+        if (q0 || q1) scn_show(dir, "e0"), scn_show(dir, "e1");
+        CHECK(q0 == 0 && q1 == 0, "both early-end shards end well within 30 s");
+        json_t *j0e = scn_summary(e0), *j1e = scn_summary(e1);
+        REQUIRE(j0e && j1e, "both shards' summaries");
+        const double s0_end = scn_num(j0e, "t_end_s"), s1_end = scn_num(j1e, "t_end_s");
+        const double s0_lead = scn_num(json_array_get(json_object_get(j0e, "vehicles"), 0), "t_end_s");
+        json_t *w1 = json_array_get(json_object_get(j1e, "vehicles"), 1);
+        fprintf(stderr, "  early end: one process lead %.2f s, wing %.2f s; shard 0 ran to %.2f s, "
+                        "shard 1 to %.2f s, its wing ended %.2f s\n",
+                lead_end, wing_end, s0_end, s1_end, scn_num(w1, "t_end_s"));
+        CHECK_ABS(s0_lead, lead_end, 1e-9, "shard 0's leader ends when it does in one process");
+        CHECK(s0_end < s1_end, "shard 0 left before shard 1");
+        CHECK_ABS(scn_num(w1, "t_end_s"), wing_end, 1e-9, "shard 1's follower ends as in one process");
+        CHECK(!strcmp(scn_str(w1, "result"), "complete"), "and completes");
+        CHECK_ABS(scn_num(w1, "formation_rms_m"), scn_num(wo, "formation_rms_m"), 1e-6,
+                  "with the same formation RMS");
+        json_decref(jo);
+        json_decref(j0e);
+        json_decref(j1e);
     }
 
     snprintf(oa, sizeof oa, "%s/alone", dir);
