@@ -355,6 +355,11 @@ typedef struct shoal_scn_run_opts {
      * (0: 30 s). Not with resume or checkpoints. */
     unsigned shard_k, shard_n, shard_domain;
     double shard_timeout_s;
+    /* --dds D: publish states and events and take commands on DDS domain D (0..230) whatever
+     * the scenario's output.dds says; −1 (the default): as the scenario says. --dds-rate HZ
+     * (> 0) overrides output.dds.rate_hz (at most guidance_rate_hz). */
+    int dds_domain;
+    double dds_rate_hz;
 } shoal_scn_run_opts;
 void shoal_scn_run_opts_default(shoal_scn_run_opts *o);
 

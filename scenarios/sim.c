@@ -18,6 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../fleet/dds/shoal_dds.h"
 #include "scn_internal.h"
 
 static const char *const result_names[] = {
@@ -32,6 +33,7 @@ void shoal_scn_run_opts_default(shoal_scn_run_opts *o) {
     memset(o, 0, sizeof *o);
     o->plots = -1;
     o->progress_every_s = 0.5;
+    o->dds_domain = -1;
 }
 
 static double wall_now(void) {
@@ -876,6 +878,28 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     if ((st = shoal_scn_limit_vehicles(&def, opts.max_vehicles, err))) {
         shoal_scn_free(&def);
         return st;
+    }
+    if (opts.dds_domain >= 0) { /* --dds D */
+        if (opts.dds_domain > (int)SHOAL_DDS_DOMAIN_MAX) {
+            shoal_scn_free(&def);
+            return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                                   "--dds: the domain must be in [0, %d] (got %d)",
+                                   (int)SHOAL_DDS_DOMAIN_MAX, opts.dds_domain);
+        }
+        def.output.dds = 1;
+        def.output.dds_domain = (unsigned)opts.dds_domain;
+        if (def.output.dds_rate_hz > def.guidance_rate_hz) def.output.dds_rate_hz = def.guidance_rate_hz;
+    }
+    if (opts.dds_rate_hz > 0) { /* --dds-rate HZ */
+        if (opts.dds_rate_hz > def.guidance_rate_hz * (1.0 + 1e-12)) {
+            const double g = def.guidance_rate_hz;
+            shoal_scn_free(&def);
+            return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                                   "--dds-rate: snapshots go out on ticks, at most the scenario's "
+                                   "guidance_rate_hz = %g Hz (got %g)",
+                                   g, opts.dds_rate_hz);
+        }
+        def.output.dds_rate_hz = opts.dds_rate_hz;
     }
     if ((st = make_dir(opts.out_dir, err))) {
         shoal_scn_free(&def);

@@ -60,6 +60,7 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: shoal run [SCENARIO.yaml] [-o DIR] [--checkpoint-every S] [--duration S]\n"
             "                 [--max-vehicles N] [--threads N] [--rate X] [--no-plots]\n"
+            "                 [--dds D [--dds-rate HZ]] [--shard K/N ...]\n"
             "       shoal run --resume DIR\n"
             "  SCENARIO.yaml        the scenario (default: scenarios/starfish_survey.yaml)\n"
             "  -o DIR               output folder (default: runs/<scenario name>)\n"
@@ -70,6 +71,9 @@ static void usage(FILE *f) {
             "  --threads N          fleet threads (default: the scenario's, else OpenMP's)\n"
             "  --rate X             run at most X times real time (e.g. to watch over DDS)\n"
             "  --no-plots           skip the PNG plots\n"
+            "  --dds D              publish states and events, take commands, on DDS domain D\n"
+            "                       (loopback unless CYCLONEDDS_URI); --dds-rate HZ (the\n"
+            "                       scenario's output.dds.rate_hz, 2, at most guidance_rate_hz)\n"
             "  --shard K/N          run the K-th of N slices of the fleet, the others' states over\n"
             "                       DDS (loopback unless CYCLONEDDS_URI); --shard-domain D (0),\n"
             "                       --shard-timeout S (30) bounds every wait\n"
@@ -153,6 +157,20 @@ int shoal_cmd_run(int argc, char **argv) {
                 return 2;
             }
             o.shard_timeout_s = v;
+        } else if (!strcmp(a, "--dds") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v < 0 || v > 230 || v != (double)(unsigned)v) {
+                fprintf(stderr, "shoal run: --dds needs a DDS domain, a whole number in [0, 230] "
+                                "(got '%s')\n", argv[i]);
+                return 2;
+            }
+            o.dds_domain = (int)v;
+        } else if (!strcmp(a, "--dds-rate") && i + 1 < argc) {
+            if (!parse_num(argv[++i], &v) || v <= 0) {
+                fprintf(stderr, "shoal run: --dds-rate needs snapshots per second > 0 (got '%s')\n",
+                        argv[i]);
+                return 2;
+            }
+            o.dds_rate_hz = v;
         } else if (!strcmp(a, "--no-plots")) {
             o.plots = 0;
         } else if (a[0] == '-' || path) {
