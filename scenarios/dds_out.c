@@ -211,7 +211,7 @@ static shoal_status route_set(shoal_scn_sim *s, size_t lane, const shoal_dds_com
  *   depth / altitude / speed / heading   hold each given value, and for the others the
  *               setpoint it had (a route's speed applies to the route; depth or heading ends
  *               it). */
-static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command *c, double t) {
+static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command *c) {
     const size_t lane = c->id; /* the reader accepted it: an id of ours, < n */
     scn_vehicle *V = &s->veh[lane];
     if (V->state != SCN_ACTIVE) {
@@ -307,7 +307,6 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
                             "is left",
                             c->seq, V->cmd_altitude ? "altitude" : "depth", V->cmd_z_m,
                             V->cmd_u_m_s, V->cmd_psi_rad / SCN_DEG);
-    (void)t;
 }
 
 void shoal_scn_dds_commands(shoal_scn_sim *s, double t) {
@@ -316,7 +315,7 @@ void shoal_scn_dds_commands(shoal_scn_sim *s, double t) {
     size_t n = 0;
     shoal_error err;
     if (shoal_dds_cmdr_take(D->cmdr, D->cmd, CMD_TAKE, &n, t, &err) == SHOAL_OK)
-        for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k], t);
+        for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k]);
     shoal_dds_cmdr_stats cs;
     shoal_dds_cmdr_stats_get(D->cmdr, &cs);
     for (int r = 1; r < SHOAL_DDS_REJECT_COUNT; r++) {
