@@ -5,9 +5,13 @@
  * receiver at p_r (positions at the send time) when
  *   |p_r − p_s| ≤ R,   arriving at  t + |p_r − p_s| / c   (c: the speed of sound, 1500 m/s),
  * unless the draw u ~ U[0, 1) of that (message, receiver) pair is below the loss probability.
- * Draws come from a splitmix64 generator held here (no global state), taken in subscription
- * order at the send time, so a run is reproducible from its seed and resumable from a
- * checkpoint of this object. Only receivers that listen to the sender (shoal_scn_comms_subscribe)
+ * The draw is counter-based: splitmix64 over (seed, sender, receiver, send time), so a run is
+ * reproducible from its seed, and each delivery's fate is its own — it does not depend on which
+ * other deliveries were simulated or in what order. A shard (scenarios/shard.c) simulates the
+ * deliveries to its own vehicles from replicas that may be stale for everyone else, and must
+ * still lose exactly the messages the one-process run loses. (A shared stream drawn in
+ * broadcast order, as before 2026-12-18, let a replica's stale range check shift every later
+ * draw.) Only receivers that listen to the sender (shoal_scn_comms_subscribe)
  * are simulated: a broadcast to vehicles that would ignore it changes nothing they do.
  * Messages are handed over at the first tick at or after their arrival time.
  */
@@ -27,7 +31,6 @@ typedef struct pending {
 struct shoal_scn_comms {
     shoal_scn_comms_def def;
     size_t n;
-    uint64_t rng;
     double *next_s;            /* (n) next broadcast time of each vehicle */
     uint32_t *sub_first;       /* (n + 1) receivers of sender s: subs[sub_first[s] .. [s+1]) */
     uint32_t *subs;
@@ -54,7 +57,6 @@ shoal_status shoal_scn_comms_create(const shoal_scn_comms_def *def, size_t n,
     if (!c) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
     c->def = *def;
     c->n = n;
-    c->rng = def->seed;
     c->next_s = malloc((n ? n : 1) * sizeof *c->next_s);
     c->sub_first = calloc(n + 1, sizeof *c->sub_first);
     if (!c->next_s || !c->sub_first) {
@@ -123,7 +125,17 @@ int shoal_scn_comms_due(const shoal_scn_comms *c, uint32_t i, double t_s) {
     return i < c->n && t_s >= c->next_s[i];
 }
 
-double shoal_scn_comms_uniform(shoal_scn_comms *c) { return shoal_scn_uniform(&c->rng); }
+double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,
+                           double t_send_s) {
+    uint64_t tb;
+    memcpy(&tb, &t_send_s, sizeof tb);
+    uint64_t k = c->def.seed;
+    uint64_t h = shoal_scn_splitmix64(&k);
+    k = h ^ ((uint64_t)sender << 32 | receiver);
+    h = shoal_scn_splitmix64(&k);
+    k = h ^ tb;
+    return shoal_scn_uniform(&k);
+}
 
 void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
                                const double *const pos[3]) {
@@ -143,9 +155,8 @@ void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
             c->stats.out_of_range++;
             continue;
         }
-        /* One draw per in-range delivery, whatever the loss probability, so the sequence of
-         * draws does not depend on it. */
-        const double u = shoal_scn_uniform(&c->rng);
+        /* The pair's own draw, whatever the loss probability. */
+        const double u = shoal_scn_comms_draw(c, s, r, m->t_send_s);
         if (u < c->def.loss) {
             c->stats.lost++;
             continue;
@@ -190,8 +201,7 @@ void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *
 shoal_status shoal_scn_comms_save(const shoal_scn_comms *c, void *file, shoal_error *err) {
     FILE *f = file;
     const uint64_t nq = c->nq;
-    if (fwrite(&c->rng, sizeof c->rng, 1, f) != 1 ||
-        fwrite(&c->stats, sizeof c->stats, 1, f) != 1 ||
+    if (fwrite(&c->stats, sizeof c->stats, 1, f) != 1 ||
         (c->n && fwrite(c->next_s, sizeof *c->next_s, c->n, f) != c->n) ||
         fwrite(&nq, sizeof nq, 1, f) != 1 || (nq && fwrite(c->q, sizeof *c->q, nq, f) != nq))
         return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: cannot write comms");
@@ -201,8 +211,7 @@ shoal_status shoal_scn_comms_save(const shoal_scn_comms *c, void *file, shoal_er
 shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, void *file, shoal_error *err) {
     FILE *f = file;
     uint64_t nq = 0;
-    if (fread(&c->rng, sizeof c->rng, 1, f) != 1 ||
-        fread(&c->stats, sizeof c->stats, 1, f) != 1 ||
+    if (fread(&c->stats, sizeof c->stats, 1, f) != 1 ||
         (c->n && fread(c->next_s, sizeof *c->next_s, c->n, f) != c->n) ||
         fread(&nq, sizeof nq, 1, f) != 1 || nq > 100000000ULL)
         return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: comms truncated");

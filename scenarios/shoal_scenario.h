@@ -316,9 +316,11 @@ typedef void (*shoal_scn_deliver_fn)(void *user, uint32_t receiver, const shoal_
 void shoal_scn_comms_deliver(shoal_scn_comms *c, double t_s, shoal_scn_deliver_fn fn,
                              void *user);
 void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *out);
-/* The RNG's next uniform draw in [0, 1) (tests). */
-double shoal_scn_comms_uniform(shoal_scn_comms *c);
-/* Checkpoint: the whole state (RNG, schedule, messages in flight, stats) as bytes. */
+/* The loss draw in [0, 1) of the message sender sent at t_send_s, for receiver: a pure function
+ * of the seed and those three (tests). */
+double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,
+                           double t_send_s);
+/* Checkpoint: the whole state (schedule, messages in flight, stats) as bytes. */
 shoal_status shoal_scn_comms_save(const shoal_scn_comms *c, void *file, shoal_error *err);
 shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, void *file, shoal_error *err);
 

@@ -1,5 +1,5 @@
 /* test_comms.c — the acoustic broadcast model (scenarios/comms.c): delay = distance / c, range,
- * loss probability, the broadcast schedule and the seeded generator. */
+ * loss probability, the broadcast schedule and the seeded, counter-based loss draws. */
 #include <math.h>
 
 #include "scenarios/shoal_scenario.h"
@@ -18,6 +18,23 @@ static void on_msg(void *user, uint32_t r, const shoal_scn_msg *m, double t) {
         g->receiver[g->n] = r;
         g->t_arrive[g->n] = t;
         g->n++;
+    }
+}
+
+typedef struct fate {
+    int n;
+    uint32_t sender[1024];
+    double t_send[1024];
+} fate;
+
+static void on_fate(void *user, uint32_t r, const shoal_scn_msg *m, double t) {
+    fate *f = user;
+    (void)r;
+    (void)t;
+    if (f->n < 1024) {
+        f->sender[f->n] = m->sender;
+        f->t_send[f->n] = m->t_send_s;
+        f->n++;
     }
 }
 
@@ -78,22 +95,73 @@ int main(void) {
     CHECK_ABS((double)(st.lost + st.delivered), 20000.0, 0, "every attempt lost or delivered");
     shoal_scn_comms_destroy(c);
 
-    /* The generator lives in the object: two channels with one seed draw the same numbers, and a
-     * different seed different ones. */
+    /* The draws are the object's seed's: two channels with one seed draw the same numbers, a
+     * different seed different ones; and each (sender, receiver, send time) has its own draw,
+     * whatever else was drawn before (what keeps a shard's losses those of one process). */
     shoal_scn_comms *a = NULL, *b = NULL, *e = NULL;
-    shoal_scn_comms_create(&d, 1, &a, &err);
-    shoal_scn_comms_create(&d, 1, &b, &err);
+    shoal_scn_comms_create(&d, 3, &a, &err);
+    shoal_scn_comms_create(&d, 3, &b, &err);
     d.seed = 43;
-    shoal_scn_comms_create(&d, 1, &e, &err);
-    int same = 1, differ = 0;
-    for (int k = 0; k < 100; k++) {
-        const double u = shoal_scn_comms_uniform(a), v = shoal_scn_comms_uniform(b),
-                     w = shoal_scn_comms_uniform(e);
+    shoal_scn_comms_create(&d, 3, &e, &err);
+    int same = 1, differ = 0, pairs_differ = 0;
+    double mean = 0.0;
+    for (int k = 0; k < 1000; k++) {
+        const double t = 2.0 * k;
+        const double u = shoal_scn_comms_draw(a, 0, 1, t), v = shoal_scn_comms_draw(b, 0, 1, t),
+                     w = shoal_scn_comms_draw(e, 0, 1, t);
         same = same && u == v && u >= 0.0 && u < 1.0;
         differ = differ || u != w;
+        pairs_differ += u != shoal_scn_comms_draw(a, 0, 2, t) && u != shoal_scn_comms_draw(a, 1, 0, t);
+        mean += u / 1000.0;
     }
     CHECK(same, "same seed, same draws, all in [0, 1)");
     CHECK(differ, "another seed, other draws");
+    CHECK(pairs_differ == 1000, "another receiver or sender, another draw");
+    CHECK_ABS(mean, 0.5, 5.0 * sqrt(1.0 / 12.0 / 1000.0), "the draws' mean within 5 sigma of 1/2");
+    /* Order independence: the fate of 0's messages to 1 is the same whether or not 2's
+     * messages (to 1 and 0) were drawn before them. */
+    {
+        shoal_scn_comms_def ld = d;
+        ld.loss = 0.5;
+        shoal_scn_comms *x = NULL, *y = NULL;
+        REQUIRE(shoal_scn_comms_create(&ld, 3, &x, &err) == SHOAL_OK &&
+                    shoal_scn_comms_create(&ld, 3, &y, &err) == SHOAL_OK,
+                "two lossy channels");
+        for (int k = 0; k < 2; k++) {
+            shoal_scn_comms *ch = k ? y : x;
+            REQUIRE(shoal_scn_comms_subscribe(ch, 1, 0, &err) == SHOAL_OK &&
+                        shoal_scn_comms_subscribe(ch, 1, 2, &err) == SHOAL_OK &&
+                        shoal_scn_comms_subscribe(ch, 0, 2, &err) == SHOAL_OK,
+                    "1 listens to 0 and 2, 0 to 2");
+        }
+        double qx[3] = {0, 10, 20}, qy[3] = {0, 0, 0}, qz[3] = {0, 0, 0};
+        const double *qpos[3] = {qx, qy, qz};
+        for (int k = 0; k < 200; k++) {
+            shoal_scn_msg m0 = {0}, m2 = {0};
+            m0.sender = 0;
+            m2.sender = 2;
+            m0.t_send_s = m2.t_send_s = 2.0 * k;
+            shoal_scn_comms_broadcast(y, &m2, qpos); /* y draws 2's two deliveries first */
+            shoal_scn_comms_broadcast(x, &m0, qpos);
+            shoal_scn_comms_broadcast(y, &m0, qpos);
+        }
+        fate fx = {0}, fy = {0};
+        shoal_scn_comms_deliver(x, 1e9, on_fate, &fx);
+        shoal_scn_comms_deliver(y, 1e9, on_fate, &fy);
+        int same_fate = fx.n > 50 && fx.n < 150, j = 0;
+        for (int i = 0; i < fx.n; i++) {
+            while (j < fy.n && fy.sender[j] != 0) j++;
+            same_fate = same_fate && j < fy.n && fy.t_send[j] == fx.t_send[i];
+            j++;
+        }
+        while (j < fy.n && fy.sender[j] != 0) j++;
+        same_fate = same_fate && j == fy.n;
+        fprintf(stderr, "  loss 0.5: %d of 200 messages 0 -> 1 delivered, the same ones either way: %s\n",
+                fx.n, same_fate ? "yes" : "no");
+        CHECK(same_fate, "0's messages have the same fate with and without 2's drawn in between");
+        shoal_scn_comms_destroy(x);
+        shoal_scn_comms_destroy(y);
+    }
     shoal_scn_comms_destroy(a);
     shoal_scn_comms_destroy(b);
     shoal_scn_comms_destroy(e);

@@ -19,7 +19,8 @@
  *   7. a leader whose route ends early (domain 167): its shard leaves after publishing its parked
  *      state, the follower's shard stops waiting for it and its follower ends exactly as in one
  *      process;
- *   8. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
+ *   8. the same with a lossy channel (loss 0.4, domain 168): the same messages are lost;
+ *   9. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
  *      hanging. */
 #include "scn_fixture.h"
 
@@ -247,6 +248,40 @@ int main(void) {
         json_decref(jo);
         json_decref(j0e);
         json_decref(j1e);
+    }
+
+    /* A lossy channel (loss 0.4, domain 168): each delivery's draw is its own (comms.c), so
+     * shard 1 loses exactly the leader messages the one-process run loses. */
+    {
+        char vl[700], lo_[700], l0[700], l1[700];
+        REQUIRE(scn_variant(SRC, dir, "formation_lossy.yaml", "loss: 0.0", "loss: 0.4", vl,
+                            sizeof vl) == 0,
+                "the lossy variant");
+        snprintf(lo_, sizeof lo_, "%s/lo", dir);
+        const char *ao[] = {"run", vl, "-o", lo_, "--no-plots", NULL};
+        REQUIRE(scn_run(dir, "lo", ao) == 0, "one-process lossy run");
+        snprintf(l0, sizeof l0, "%s/l0", dir);
+        snprintf(l1, sizeof l1, "%s/l1", dir);
+        const char *c1[] = {"run", vl, "-o", l1, "--no-plots", "--shard", "1/2", "--shard-domain",
+                            "168", "--shard-timeout", "10", NULL};
+        const char *c0[] = {"run", vl, "-o", l0, "--no-plots", "--shard", "0/2", "--shard-domain",
+                            "168", "--shard-timeout", "10", NULL};
+        pid_t r1 = scn_spawn(dir, "l1", c1), r0 = scn_spawn(dir, "l0", c0);
+        const int q0 = wait_bounded(r0, 30.0), q1 = wait_bounded(r1, 30.0);
+        if (q0 || q1) scn_show(dir, "l0"), scn_show(dir, "l1");
+        CHECK(q0 == 0 && q1 == 0, "both lossy shards end well within 30 s");
+        json_t *jo = scn_summary(lo_), *j1 = scn_summary(l1);
+        REQUIRE(jo && j1, "the lossy summaries");
+        json_t *wo = json_array_get(json_object_get(jo, "vehicles"), 1),
+               *w1 = json_array_get(json_object_get(j1, "vehicles"), 1);
+        fprintf(stderr, "  loss 0.4: formation RMS one process %.10f m, shard 1/2 %.10f m\n",
+                scn_num(wo, "formation_rms_m"), scn_num(w1, "formation_rms_m"));
+        CHECK_ABS(scn_num(w1, "formation_rms_m"), scn_num(wo, "formation_rms_m"), 1e-6,
+                  "lossy channel: the follower's RMS is the one-process one");
+        CHECK(fabs(scn_num(wo, "formation_rms_m") - rms_one) > 1e-6,
+              "(the losses do change the run: the lossless RMS differs)");
+        json_decref(jo);
+        json_decref(j1);
     }
 
     snprintf(oa, sizeof oa, "%s/alone", dir);
