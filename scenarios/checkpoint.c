@@ -6,8 +6,9 @@
  * the overrides it ran with, the step counters, the fleet's state (every column of
  * fleet_internal.h's state table and every per-lane struct of its blob table — controller and
  * guidance states — so what is added there is saved too), the run's plain-data
- * arrays (vehicles, groups, reconfigurations, coverage grids), the acoustic channel (RNG,
- * schedule, messages in flight), and the byte lengths of the two logs. What is rebuilt: the
+ * arrays (vehicles, groups, reconfigurations, coverage grids), the acoustic channel (schedule,
+ * messages in flight, counters; its loss draws are a function of the seed), the routes DDS
+ * commands gave, and the byte lengths of the two logs. What is rebuilt: the
  * fleet, world, plan and subscriptions from the scenario, then the reconfigurations that had
  * happened are replayed in order (the fleet's configurations come out in the same order), then
  * the saved columns overwrite the state. The bytes are this build's in-memory layout: a
