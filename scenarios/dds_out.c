@@ -123,6 +123,7 @@ void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
         o->prop_rps = v.prop[i];
         o->altitude_m = s->alt[i] < 1e300 ? s->alt[i] : -1.0;
         o->mission = shoal_scn_dds_mission(V);
+        o->result = V->result;
         o->health = V->collided ? SHOAL_DDS_HEALTH_COLLIDED
                     : V->result == SCN_RES_CONTAINED ? SHOAL_DDS_HEALTH_ENVELOPE
                                                      : 0u;

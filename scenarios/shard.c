@@ -223,6 +223,21 @@ done:
     return SHOAL_OK;
 }
 
+/* A remote vehicle's mission ended in its shard: its replica here ends the same way, so the
+ * messages comms sends from it are the ones the owner's vehicle sends (a parked one's `done`, a
+ * finder's or a reported searcher's `found`; none from a frozen one). Its events are its owner's
+ * to log. */
+static void replica_end(shoal_scn_sim *s, size_t lane, const shoal_dds_state *in, double t) {
+    scn_vehicle *V = &s->veh[lane];
+    V->state = in->mission == SHOAL_DDS_MISSION_FAILED ? SCN_FROZEN : SCN_DONE;
+    V->result = in->result;
+    V->found = in->result == SCN_RES_FOUND;
+    V->reported = in->result == SCN_RES_REPORTED;
+    V->collided = (in->health & SHOAL_DDS_HEALTH_COLLIDED) != 0;
+    V->t_end_s = t;
+    shoal_fleet_freeze(s->fleet, lane);
+}
+
 shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err) {
     scn_shard *S = s->shard;
     if (!S) return SHOAL_OK;
@@ -246,6 +261,10 @@ shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *er
         o->prop_rps = v.prop[i];
         o->altitude_m = s->alt[i] < 1e300 ? s->alt[i] : -1.0;
         o->mission = shoal_scn_dds_mission(V);
+        o->result = V->result;
+        o->health = V->collided ? SHOAL_DDS_HEALTH_COLLIDED
+                    : V->result == SCN_RES_CONTAINED ? SHOAL_DDS_HEALTH_ENVELOPE
+                                                     : 0u;
         shoal_scn_copy(o->config, sizeof o->config, shoal_fleet_lane_def(s->fleet, i)->name);
     }
     shoal_status st;
@@ -304,11 +323,7 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         s->alt[lane] = in->altitude_m >= 0 ? in->altitude_m : INFINITY;
         S->applied++;
         if (in->mission != SHOAL_DDS_MISSION_RUNNING && s->veh[lane].state == SCN_ACTIVE)
-            shoal_scn_finish(s, lane,
-                             in->mission == SHOAL_DDS_MISSION_COMPLETE  ? SCN_RES_COMPLETE
-                             : in->mission == SHOAL_DDS_MISSION_ABORTED ? SCN_RES_ABORTED
-                                                                        : SCN_RES_CONTAINED,
-                             t);
+            replica_end(s, lane, in, t);
         memmove(Q->q, Q->q + 1, (Q->n - 1) * sizeof *Q->q);
         Q->n--;
     }

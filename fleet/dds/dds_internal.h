@@ -50,6 +50,7 @@ static inline void shoal_dds_state_to_msg(const shoal_dds_state *s, uint32_t fle
     m->propeller_rps = s->prop_rps;
     m->altitude_m = s->altitude_m;
     m->mission_status = s->mission;
+    m->mission_result = s->result;
     m->health = s->health;
     shoal_dds_copy_str(m->configuration, sizeof m->configuration, s->config);
 }
@@ -67,6 +68,7 @@ static inline void shoal_dds_state_from_msg(const shoal_msg_dds__VehicleState_ *
     s->prop_rps = m->propeller_rps;
     s->altitude_m = m->altitude_m;
     s->mission = m->mission_status;
+    s->result = m->mission_result;
     s->health = m->health;
     shoal_dds_copy_str(s->config, sizeof s->config, m->configuration);
 }

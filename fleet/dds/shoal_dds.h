@@ -94,6 +94,8 @@ typedef struct shoal_dds_state {
     double prop_rps;           /* propeller rate, rev/s */
     double altitude_m;         /* above the seabed, m; < 0 unknown */
     uint8_t mission;           /* shoal_dds_mission */
+    uint8_t result;            /* the mission's outcome: shoal run's result code (shoal.idl,
+                                  mission_result; 0 running) */
     uint32_t health;           /* SHOAL_DDS_HEALTH_* bits */
     char config[SHOAL_DDS_NAME_MAX]; /* configuration name, NUL-terminated */
 } shoal_dds_state;

@@ -20,7 +20,10 @@
  *      state, the follower's shard stops waiting for it and its follower ends exactly as in one
  *      process;
  *   8. the same with a lossy channel (loss 0.4, domain 168): the same messages are lost;
- *   9. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
+ *   9. a search team over three shards (domain 169): the finder's and the reported searchers'
+ *      outcomes reach the other shards with their states, so every searcher ends as in one
+ *      process;
+ *  10. shard 1 alone (no shard 0) ends with an error after its --shard-timeout of 1 s instead of
  *      hanging. */
 #include "scn_fixture.h"
 
@@ -282,6 +285,51 @@ int main(void) {
               "(the losses do change the run: the lossless RMS differs)");
         json_decref(jo);
         json_decref(j1);
+    }
+
+    /* A search team split over three shards (domain 169; every searcher listens to the other
+     * two): the finder's `found` and the others' `reported` travel with their states
+     * (mission_result), so every searcher ends as in one process, at the same time. */
+    {
+        const char *SS = "tests/data/scenarios/search_small.yaml";
+        char so[400], sk[3][400];
+        snprintf(so, sizeof so, "%s/so", dir);
+        const char *ao[] = {"run", SS, "-o", so, "--no-plots", NULL};
+        REQUIRE(scn_run(dir, "so", ao) == 0, "one-process search run");
+        pid_t ps[3];
+        static const char *const kk[3] = {"0/3", "1/3", "2/3"}, *const nm[3] = {"t0", "t1", "t2"};
+        for (int k = 0; k < 3; k++) {
+            snprintf(sk[k], sizeof sk[k], "%s/%s", dir, nm[k]);
+            const char *a[] = {"run", SS, "-o", sk[k], "--no-plots", "--shard", kk[k],
+                               "--shard-domain", "169", "--shard-timeout", "10", NULL};
+            ps[k] = scn_spawn(dir, nm[k], a);
+        }
+        int all_ok = 1;
+        for (int k = 0; k < 3; k++) {
+            const int rc = wait_bounded(ps[k], 40.0);
+            if (rc) scn_show(dir, nm[k]);
+            all_ok &= rc == 0;
+        }
+        CHECK(all_ok, "three search shards end well within 40 s");
+        json_t *jo = scn_summary(so);
+        REQUIRE(jo, "the search summary");
+        for (int i = 0; i < 3; i++) {
+            json_t *js = scn_summary(sk[i]); /* searcher i lives in shard i */
+            REQUIRE(js, "a shard's search summary");
+            json_t *vo = json_array_get(json_object_get(jo, "vehicles"), (size_t)i),
+                   *vs = json_array_get(json_object_get(js, "vehicles"), (size_t)i);
+            char what[160];
+            snprintf(what, sizeof what, "searcher %d in shard %d/3: result '%s' as in one process", i,
+                     i, scn_str(vo, "result"));
+            CHECK(json_object_get(vs, "replica") == NULL &&
+                      !strcmp(scn_str(vs, "result"), scn_str(vo, "result")),
+                  what);
+            snprintf(what, sizeof what, "searcher %d: ends at %.1f s as in one process", i,
+                     scn_num(vo, "t_end_s"));
+            CHECK_ABS(scn_num(vs, "t_end_s"), scn_num(vo, "t_end_s"), 1e-9, what);
+            json_decref(js);
+        }
+        json_decref(jo);
     }
 
     snprintf(oa, sizeof oa, "%s/alone", dir);
