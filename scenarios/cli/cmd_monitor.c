@@ -104,7 +104,7 @@ static mon_entry *mon_find(monitor *m, uint32_t id, int insert) {
 static void csv_header(FILE *f) {
     fprintf(f, "time_s,id,configuration,x_m,y_m,z_m,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,"
                "u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s,delta_r_rad,delta_s_rad,prop_rps,"
-               "altitude_m,mission,health,fleet_size\n");
+               "altitude_m,mission,health,fleet_size,result\n");
 }
 
 static void csv_row(FILE *f, const shoal_dds_state *s) {
@@ -119,8 +119,8 @@ static void csv_row(FILE *f, const shoal_dds_state *s) {
     const int w[] = {3, 4, 3, 6, 2};
     for (int k = 0; k < 5; k++)
         for (int i = 0; i < w[k]; i++) fprintf(f, ",%.17g", v[k][i]);
-    fprintf(f, ",%.17g,%.17g,%u,%u,%u\n", s->prop_rps, s->altitude_m, (unsigned)s->mission,
-            s->health, s->fleet_size);
+    fprintf(f, ",%.17g,%.17g,%u,%u,%u,%u\n", s->prop_rps, s->altitude_m, (unsigned)s->mission,
+            s->health, s->fleet_size, (unsigned)s->result);
 }
 
 static void on_state(void *user, const shoal_dds_state *s) {

@@ -46,6 +46,7 @@ static inline void fx_state(uint32_t i, double t_s, shoal_dds_state *s) {
     s->prop_rps = 20.0 + i;
     s->altitude_m = 30.0 - 0.125 * i;
     s->mission = (uint8_t)(i % 5);
+    s->result = (uint8_t)(i % 13);
     s->health = i % 8;
     snprintf(s->config, sizeof s->config, "remus100-%u", i);
 }
@@ -57,7 +58,8 @@ static inline int fx_state_equal(const shoal_dds_state *a, const shoal_dds_state
            !memcmp(a->euler_rad, b->euler_rad, sizeof a->euler_rad) &&
            !memcmp(a->nu, b->nu, sizeof a->nu) && !memcmp(a->fin_rad, b->fin_rad, sizeof a->fin_rad) &&
            a->prop_rps == b->prop_rps && a->altitude_m == b->altitude_m &&
-           a->mission == b->mission && a->health == b->health && !strcmp(a->config, b->config);
+           a->mission == b->mission && a->result == b->result && a->health == b->health &&
+           !strcmp(a->config, b->config);
 }
 
 /* A context on domain `domain` with the embedded loopback configuration, whatever the

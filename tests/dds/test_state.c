@@ -206,7 +206,8 @@ static void cli_monitor(uint32_t domain) {
         s.altitude_m = strtod(q, &end), q = end + 1;
         s.mission = (uint8_t)strtoul(q, &end, 10), q = end + 1;
         s.health = (uint32_t)strtoul(q, &end, 10), q = end + 1;
-        s.fleet_size = (uint32_t)strtoul(q, &end, 10);
+        s.fleet_size = (uint32_t)strtoul(q, &end, 10), q = end + 1;
+        s.result = (uint8_t)strtoul(q, &end, 10);
         shoal_dds_state want;
         fx_state(s.id - 1000, T_SNAPSHOT, &want);
         if (!fx_state_equal(&s, &want) || s.fleet_size != NVEH) csv_bad++;
