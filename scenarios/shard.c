@@ -41,6 +41,7 @@ typedef struct scn_shard {
     size_t n;                  /* vehicles */
     size_t first, end;         /* own lanes [first, end) */
     double timeout_s;
+    int readers;               /* other shards that need some of this shard's lanes */
     shoal_dds_ctx *ctx;
     shoal_dds_pub *pub;
     shoal_dds_sub *sub;
@@ -194,6 +195,7 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
         if (j != k && c.readers[j]) want_readers++;
         if (j != k && c.writers[j]) want_writers++;
     }
+    S->readers = want_readers;
     if (S->sub) want_readers++;
     /* Discovery: every peer matched before the first state (the writer is volatile). */
     const double t0 = mono_now();
@@ -240,7 +242,7 @@ static void replica_end(shoal_scn_sim *s, size_t lane, const shoal_dds_state *in
 
 shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err) {
     scn_shard *S = s->shard;
-    if (!S) return SHOAL_OK;
+    if (!S || !S->readers) return SHOAL_OK; /* nobody elsewhere listens to these vehicles */
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
     for (size_t i = S->first; i < S->end; i++) {
