@@ -25,6 +25,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_common.h"
 #include "fleet/dds/shoal_dds.h"
 
 #define DOMAIN 170
@@ -41,24 +42,6 @@ typedef struct {
     double t_first, t_last;
     double p50, p90, p99, pmax; /* s */
 } bench_rep;
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int read_full(int fd, void *buf, size_t n, int timeout_ms) {
-    char *p = buf;
-    while (n) {
-        struct pollfd pf = {fd, POLLIN, 0};
-        if (poll(&pf, 1, timeout_ms) != 1) return -1;
-        ssize_t k = read(fd, p, n);
-        if (k <= 0) return -1;
-        p += k, n -= (size_t)k;
-    }
-    return 0;
-}
 
 static shoal_dds_ctx *make_ctx(void) {
     shoal_dds_ctx_def def;
@@ -87,7 +70,7 @@ typedef struct {
 static void on_state(void *user, const shoal_dds_state *s) {
     rx *r = user;
     if (s->health != r->tag) return; /* a late state of an earlier case */
-    double t = now_s();
+    double t = bench_now_s();
     if (!r->received) r->t_first = t;
     r->t_last = t;
     r->received++;
@@ -122,15 +105,15 @@ static int child(int rfd, int wfd) {
     if (write(wfd, &ready, sizeof ready) != sizeof ready) return 1;
     for (;;) {
         bench_req q;
-        if (read_full(rfd, &q, sizeof q, 120000) != 0 || q.n == 0) break;
+        if (bench_read_full(rfd, &q, sizeof q, 120000) != 0 || q.n == 0) break;
         r.nlat = 0, r.received = 0, r.tag = q.tag;
         uint64_t want = (uint64_t)q.n * q.nsnap;
-        double t0 = now_s(), last = t0;
+        double t0 = bench_now_s(), last = t0;
         /* until all arrived, 2 s without anything, or 60 s */
-        while (r.received < want && now_s() - last < 2.0 && now_s() - t0 < 60.0) {
+        while (r.received < want && bench_now_s() - last < 2.0 && bench_now_s() - t0 < 60.0) {
             uint64_t before = r.received;
             shoal_dds_sub_poll(sub, 0.05, on_state, NULL, &r, NULL, NULL, NULL);
-            if (r.received != before) last = now_s();
+            if (r.received != before) last = bench_now_s();
         }
         qsort(r.lat, r.nlat, sizeof *r.lat, cmp_double);
         bench_rep p = {r.received, r.t_first, r.t_last, pct(r.lat, r.nlat, 0.5),
@@ -158,8 +141,8 @@ static int run_case(shoal_dds_ctx *ctx, int to_child, int from_child, shoal_dds_
     shoal_dds_pub *pub = NULL;
     shoal_error err;
     if (shoal_dds_pub_create(ctx, &pd, &pub, &err) != SHOAL_OK) return -1;
-    double t0 = now_s();
-    while (shoal_dds_pub_matched(pub) < 1 && now_s() - t0 < 5.0) {
+    double t0 = bench_now_s();
+    while (shoal_dds_pub_matched(pub) < 1 && bench_now_s() - t0 < 5.0) {
         struct timespec ts = {0, 10000000};
         nanosleep(&ts, NULL);
     }
@@ -176,20 +159,20 @@ static int run_case(shoal_dds_ctx *ctx, int to_child, int from_child, shoal_dds_
 
     /* At most 20 s of writing per case, so a slow machine (or a sanitiser build) cannot make
      * the run unbounded: fewer snapshots are then sent and the row says so. */
-    double offer_total = 0, t_start = now_s();
+    double offer_total = 0, t_start = bench_now_s();
     uint32_t sent_snaps = 0;
-    for (uint32_t k = 0; k < nsnap && now_s() - t_start < 20.0; k++, sent_snaps++) {
-        double t = now_s();
+    for (uint32_t k = 0; k < nsnap && bench_now_s() - t_start < 20.0; k++, sent_snaps++) {
+        double t = bench_now_s();
         for (uint32_t i = 0; i < n; i++) states[i].time_s = t;
-        double a = now_s();
+        double a = bench_now_s();
         shoal_dds_pub_offer(pub, states, n, t, NULL);
-        offer_total += now_s() - a;
+        offer_total += bench_now_s() - a;
         /* one snapshot at a time: the figure is delivery, not replacement */
         shoal_dds_pub_flush(pub, 20.0, NULL);
     }
-    double t_sent = now_s();
+    double t_sent = bench_now_s();
     bench_rep p;
-    int ok = read_full(from_child, &p, sizeof p, 90000) == 0;
+    int ok = bench_read_full(from_child, &p, sizeof p, 90000) == 0;
     shoal_dds_pub_stats st;
     shoal_dds_pub_stats_get(pub, &st);
     shoal_dds_pub_destroy(pub);
@@ -222,7 +205,7 @@ int main(int argc, char **argv) {
     close(down[0]);
     close(up[1]);
     int ready = 0;
-    if (read_full(up[0], &ready, sizeof ready, 10000) != 0) {
+    if (bench_read_full(up[0], &ready, sizeof ready, 10000) != 0) {
         fprintf(stderr, "dds_bench: the monitor process did not start\n");
         return 1;
     }

@@ -57,6 +57,7 @@
 #include <omp.h>
 #endif
 
+#include "bench_common.h"
 #include "fleet/dds/shoal_dds.h"
 #include "fleet/shoal_fleet.h"
 
@@ -64,18 +65,6 @@
 #define CHUNK 4096
 #define KMAX (1u << 20) /* snapshot bins: simulated time up to 104 857 s at 10 Hz */
 #define PAIRS_MAX 16
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double cpu_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* CPU time of another process (utime + stime of /proc/PID/stat), s; -1 if unreadable. */
 static double proc_cpu_s(pid_t pid) {
@@ -106,18 +95,6 @@ static double loadavg(void) {
 static void sleep_s(double s) {
     struct timespec t = {(time_t)s, (long)((s - floor(s)) * 1e9)};
     nanosleep(&t, NULL);
-}
-
-static int read_full(int fd, void *buf, size_t n, int timeout_ms) {
-    char *p = buf;
-    while (n) {
-        struct pollfd pf = {fd, POLLIN, 0};
-        if (poll(&pf, 1, timeout_ms) != 1) return -1;
-        ssize_t k = read(fd, p, n);
-        if (k <= 0) return -1;
-        p += k, n -= (size_t)k;
-    }
-    return 0;
 }
 
 static shoal_dds_ctx *make_ctx(void) {
@@ -178,23 +155,23 @@ static int child(int rfd, int wfd, int reliable) {
         struct pollfd pf = {rfd, POLLIN, 0};
         if (poll(&pf, 1, 0) != 1) continue;
         mon_req q;
-        if (read_full(rfd, &q, sizeof q, 1000) != 0 || q.op == OP_END) break;
+        if (bench_read_full(rfd, &q, sizeof q, 1000) != 0 || q.op == OP_END) break;
         mon_rep p = {1, 0};
         if (q.op == OP_SUB_ON && !sub) {
             p.ok = shoal_dds_sub_create(ctx, &sd, &sub, NULL) == SHOAL_OK;
-            double t0 = now_s();
-            while (p.ok && shoal_dds_sub_matched(sub) < 1 && now_s() - t0 < 5.0) sleep_s(0.01);
+            double t0 = bench_now_s();
+            while (p.ok && shoal_dds_sub_matched(sub) < 1 && bench_now_s() - t0 < 5.0) sleep_s(0.01);
             p.ok = p.ok && shoal_dds_sub_matched(sub) >= 1;
         } else if (q.op == OP_SUB_OFF && sub) {
             shoal_dds_sub_destroy(sub);
             sub = NULL;
         } else if (q.op == OP_COUNT) {
             /* drain: until 0.5 s without a state (at most 30 s) */
-            double t0 = now_s(), last = t0;
-            while (sub && now_s() - last < 0.5 && now_s() - t0 < 30.0) {
+            double t0 = bench_now_s(), last = t0;
+            while (sub && bench_now_s() - last < 0.5 && bench_now_s() - t0 < 30.0) {
                 uint64_t before = r.total;
                 shoal_dds_sub_poll(sub, 0.05, on_state, NULL, &r, NULL, NULL, NULL);
-                if (r.total != before) last = now_s();
+                if (r.total != before) last = bench_now_s();
             }
             for (uint32_t k = q.k0; k <= q.k1 && k < KMAX; k++) p.count += r.bins[k];
         }
@@ -209,59 +186,10 @@ static int child(int rfd, int wfd, int reliable) {
 static int ask(int to, int from, int op, uint32_t k0, uint32_t k1, mon_rep *out) {
     mon_req q = {op, k0, k1};
     if (write(to, &q, sizeof q) != sizeof q) return -1;
-    return read_full(from, out, sizeof *out, 60000) == 0 && out->ok ? 0 : -1;
+    return bench_read_full(from, out, sizeof *out, 60000) == 0 && out->ok ? 0 : -1;
 }
 
-/* ---- the fleet (as bench/fleet_bench.c) ---- */
-
-static const char *const files[5] = {
-    "vehicle/starfish_ctd.yaml", "vehicle/starfish_sidescan.yaml", "vehicle/starfish_sonar.yaml",
-    "vehicle/starfish_long.yaml", "vehicle/starfish_modem.yaml"};
-static const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
-                                             SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
-static shoal_vehicle_def vdefs[5];
-
-/* The dive-and-turn of the tests: start at 2 m, 1.5 m/s; 5 m; +90° at 20 s. 32 columns. */
-static void entry(shoal_fleet_entry *e, int k, unsigned count, shoal_ctrl_scheme scheme) {
-    memset(e, 0, sizeof *e);
-    shoal_fleet_entry_default(e);
-    e->vehicle = vdefs[k];
-    e->count = count;
-    for (int l = 0; l < SHOAL_CTRL_NLOOP; l++) e->control.scheme[l] = scheme;
-    e->start.origin_m[0] = 1000.0 * k;
-    e->start.origin_m[2] = 2.0;
-    e->start.columns = 32;
-    e->start.heading_rad = 0.3 * k;
-    e->mission.schedule.n = 2;
-    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, 0.3 * k};
-    e->mission.schedule.t_s[1] = 20.0;
-    e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, 0.3 * k + 1.5707963267948966};
-}
-
-static shoal_fleet *make_mixed(size_t n, unsigned threads) {
-    static shoal_fleet_entry e[5];
-    shoal_fleet_def def;
-    shoal_fleet_def_default(&def);
-    def.control_every = 10;
-    def.threads = threads;
-    size_t left = n;
-    const size_t k = n < 5 ? n : 5;
-    for (size_t i = 0; i < k; i++) {
-        const size_t c = left / (k - i);
-        entry(&e[i], (int)i, (unsigned)c, schemes[i]);
-        left -= c;
-    }
-    def.nentries = k;
-    def.entries = e;
-    shoal_fleet *f = NULL;
-    shoal_error err;
-    char buf[1024];
-    if (shoal_fleet_create(&def, &f, &err)) {
-        fprintf(stderr, "dds_fleet_bench: %s\n", shoal_error_format(&err, buf, sizeof buf));
-        exit(1);
-    }
-    return f;
-}
+static bench_vehicles bv;
 
 /* ---- the snapshot, from the fleet's view ---- */
 
@@ -368,32 +296,32 @@ static int run(bench *b, row_kind kind, unsigned steps, run_res *res) {
     shoal_dds_pub_stats s0, s1;
     shoal_dds_pub_stats_get(b->pub, &s0);
     const double k_first = floor(shoal_fleet_time(b->f) * 10.0 + 0.5) + 1;
-    const double c0 = cpu_s(), cc0 = proc_cpu_s(b->child), t0 = now_s();
+    const double c0 = bench_cpu_s(), cc0 = proc_cpu_s(b->child), t0 = bench_now_s();
     for (unsigned s = 0; s < steps; s += 10) {
         shoal_fleet_step(b->f, 10);
         if (!builds) continue;
         const double t = shoal_fleet_time(b->f);
         const size_t n = shoal_fleet_size(b->f);
-        const double a = now_s();
+        const double a = bench_now_s();
         if (kind == ROW_C || kind == ROW_X) {
             build(b->f, b->array, 0);
-            const double m = now_s();
+            const double m = bench_now_s();
             if (kind == ROW_C && shoal_dds_pub_offer(b->pub, b->array, n, t, &err)) return -1;
             res->build_s += m - a;
-            res->hand_s += now_s() - m;
+            res->hand_s += bench_now_s() - m;
         } else {
             shoal_dds_state *buf = shoal_dds_pub_begin(b->pub, n, &err);
             if (!buf) return -1;
             build(b->f, buf, kind == ROW_BP);
-            const double m = now_s();
+            const double m = bench_now_s();
             if (shoal_dds_pub_commit(b->pub, n, t, &err)) return -1;
             res->build_s += m - a;
-            res->hand_s += now_s() - m;
+            res->hand_s += bench_now_s() - m;
         }
         res->snaps++;
     }
-    res->wall = now_s() - t0;
-    res->cpu = cpu_s() - c0;
+    res->wall = bench_now_s() - t0;
+    res->cpu = bench_cpu_s() - c0;
     res->child_cpu = proc_cpu_s(b->child) - cc0;
     if (publish) {
         /* what is still to be written belongs to this run, not the next */
@@ -414,8 +342,8 @@ static int run(bench *b, row_kind kind, unsigned steps, run_res *res) {
 static int sub_set(bench *b, int on) {
     mon_rep p;
     if (ask(b->to, b->from, on ? OP_SUB_ON : OP_SUB_OFF, 0, 0, &p)) return -1;
-    double t0 = now_s();
-    while ((shoal_dds_pub_matched(b->pub) >= 1) != on && now_s() - t0 < 5.0) sleep_s(0.01);
+    double t0 = bench_now_s();
+    while ((shoal_dds_pub_matched(b->pub) >= 1) != on && bench_now_s() - t0 < 5.0) sleep_s(0.01);
     if ((shoal_dds_pub_matched(b->pub) >= 1) != on) return -1;
     if (on) sleep_s(0.3); /* let the writer's side of discovery settle too */
     return 0;
@@ -493,16 +421,11 @@ int main(int argc, char **argv) {
     shoal_error err;
     char buf[1024];
     int rc = 1;
-    for (int k = 0; k < 5; k++)
-        if (shoal_vehicle_def_load(files[k], &vdefs[k], &err)) {
-            fprintf(stderr, "dds_fleet_bench: %s (run from the repository root)\n",
-                    shoal_error_format(&err, buf, sizeof buf));
-            goto end_child;
-        }
+    if (bench_vehicles_load(&bv, "dds_fleet_bench")) goto end_child;
     bench b;
     memset(&b, 0, sizeof b);
     b.to = down[1], b.from = up[0], b.child = pid, b.threads = threads;
-    b.f = make_mixed(n, threads);
+    b.f = bench_fleet(&bv, 1, n, 10, threads, "dds_fleet_bench");
     b.array = calloc(n, sizeof *b.array);
     shoal_dds_ctx *ctx = make_ctx();
     if (!b.array || !ctx) goto end_ctx; /* destroy(NULL) is a no-op */

@@ -34,21 +34,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "fleet/shoal_fleet.h"
+#include "bench_common.h"
 
 #define FLOPS_PER_STEP 1850.0
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double cpu_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---------------------------------------------------------------- peak probe */
 
@@ -84,9 +72,9 @@ static double peak_of(shoal_fleet_isa isa) {
     volatile double sink = 0;
     double best = 0;
     for (int k = 0; k < 3; k++) {
-        const double t0 = now_s();
+        const double t0 = bench_now_s();
         sink += fn(x, reps);
-        const double t = now_s() - t0;
+        const double t = bench_now_s() - t0;
         const double f = 2.0 * nch * (double)reps / t;
         if (f > best) best = f;
     }
@@ -96,60 +84,7 @@ static double peak_of(shoal_fleet_isa isa) {
 
 /* ---------------------------------------------------------------- fleets */
 
-static const char *const files[5] = {
-    "vehicle/starfish_ctd.yaml", "vehicle/starfish_sidescan.yaml", "vehicle/starfish_sonar.yaml",
-    "vehicle/starfish_long.yaml", "vehicle/starfish_modem.yaml"};
-static const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
-                                             SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
-
-static shoal_vehicle_def vdefs[5];
-
-/* The dive-and-turn of the tests: start at 2 m, 1.5 m/s; 5 m; +90° at 20 s. 32 columns. */
-static void entry(shoal_fleet_entry *e, int k, unsigned count, shoal_ctrl_scheme scheme) {
-    memset(e, 0, sizeof *e);
-    shoal_fleet_entry_default(e);
-    e->vehicle = vdefs[k];
-    e->count = count;
-    for (int l = 0; l < SHOAL_CTRL_NLOOP; l++) e->control.scheme[l] = scheme;
-    e->start.origin_m[0] = 1000.0 * k;
-    e->start.origin_m[2] = 2.0;
-    e->start.columns = 32;
-    e->start.heading_rad = 0.3 * k;
-    e->mission.schedule.n = 2;
-    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, 0.3 * k};
-    e->mission.schedule.t_s[1] = 20.0;
-    e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, 0.3 * k + 1.5707963267948966};
-}
-
-static shoal_fleet *make(int mixed, size_t n, unsigned every) {
-    static shoal_fleet_entry e[5];
-    shoal_fleet_def def;
-    shoal_fleet_def_default(&def);
-    def.control_every = every;
-    def.threads = 1;
-    if (!mixed) {
-        entry(&e[0], 0, (unsigned)n, SHOAL_CTRL_LQR);
-        def.nentries = 1;
-    } else {
-        size_t left = n;
-        const size_t k = n < 5 ? n : 5;
-        for (size_t i = 0; i < k; i++) {
-            const size_t c = left / (k - i);
-            entry(&e[i], (int)i, (unsigned)c, schemes[i]);
-            left -= c;
-        }
-        def.nentries = k;
-    }
-    def.entries = e;
-    shoal_fleet *f = NULL;
-    shoal_error err;
-    char buf[1024];
-    if (shoal_fleet_create(&def, &f, &err)) {
-        fprintf(stderr, "fleet_bench: %s\n", shoal_error_format(&err, buf, sizeof buf));
-        exit(1);
-    }
-    return f;
-}
+static bench_vehicles bv;
 
 /* vehicle-steps/s of f over `steps` steps (a multiple of the control period, starting on a
  * control step, so every lane runs its guidance and control steps/every times), in chunks of at
@@ -157,17 +92,17 @@ static shoal_fleet *make(int mixed, size_t n, unsigned every) {
 static double time_fleet(shoal_fleet *f, unsigned steps, double *cpu_share) {
     double best = 0;
     for (int rep = 0; rep < 2; rep++) {
-        const double t0 = now_s(), c0 = cpu_s();
+        const double t0 = bench_now_s(), c0 = bench_cpu_s();
         for (unsigned s = 0; s < steps;) {
             const unsigned c = steps - s < 100 ? steps - s : 100;
             shoal_fleet_step(f, c);
             s += c;
         }
-        const double wall = now_s() - t0;
+        const double wall = bench_now_s() - t0;
         const double v = (double)shoal_fleet_size(f) * steps / wall;
         if (v > best) {
             best = v;
-            *cpu_share = (cpu_s() - c0) / wall;
+            *cpu_share = (bench_cpu_s() - c0) / wall;
         }
     }
     return best;
@@ -179,10 +114,10 @@ static double time_ref(const shoal_fleet *f, size_t m, unsigned steps, shoal_fle
     double best = 0;
     for (int rep = 0; rep < 2; rep++) {
         for (size_t i = 0; i < m; i++) shoal_fleet_ref_from_lane(f, i, &r[i]);
-        const double t0 = now_s();
+        const double t0 = bench_now_s();
         for (unsigned s = 0; s < steps; s++)
             for (size_t i = 0; i < m; i++) shoal_fleet_ref_step(&r[i]);
-        const double v = (double)m * steps / (now_s() - t0);
+        const double v = (double)m * steps / (bench_now_s() - t0);
         if (v > best) best = v;
     }
     return best;
@@ -231,14 +166,8 @@ int main(int argc, char **argv) {
         }
     }
     setvbuf(stdout, NULL, _IOLBF, 0);
+    if (bench_vehicles_load(&bv, "fleet_bench")) return 1;
     shoal_error err;
-    char buf[1024];
-    for (int k = 0; k < 5; k++)
-        if (shoal_vehicle_def_load(files[k], &vdefs[k], &err)) {
-            fprintf(stderr, "fleet_bench: %s (run from the repository root)\n",
-                    shoal_error_format(&err, buf, sizeof buf));
-            return 1;
-        }
     /* Vehicle-steps per point; the reference runs over at most ref_max lanes (all of them with
      * --full) for one control period or more. */
     const double work = full ? 2e7 : 1e6, ref_work = full ? 2e6 : 2e5;
@@ -268,7 +197,7 @@ int main(int argc, char **argv) {
                        n, max_gb);
                 continue;
             }
-            shoal_fleet *f = make(mixed, n, 1);
+            shoal_fleet *f = bench_fleet(&bv, mixed, n, 1, 1, "fleet_bench");
             const size_t m = n < ref_max ? n : ref_max;
             shoal_fleet_ref *r = malloc(m * sizeof *r);
             if (!r) {

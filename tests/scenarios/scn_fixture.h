@@ -196,6 +196,37 @@ static inline int scn_variant(const char *src, const char *dir, const char *name
     return replaced ? 0 : -1;
 }
 
+/* Lines of text holding `what` (and `prefix` too, unless NULL). */
+static inline int scn_count_lines(const char *text, const char *what, const char *prefix) {
+    int c = 0;
+    for (const char *l = text; l && *l;) {
+        const char *e = strchr(l, '\n');
+        size_t n = e ? (size_t)(e - l) : strlen(l);
+        char buf[1024];
+        if (n >= sizeof buf) n = sizeof buf - 1;
+        memcpy(buf, l, n);
+        buf[n] = 0;
+        if (strstr(buf, what) && (!prefix || strstr(buf, prefix))) c++;
+        l = e ? e + 1 : NULL;
+    }
+    return c;
+}
+
+/* `shoal command ARGS --domain D` through the shell (popen), with the embedded loopback
+ * configuration (CYCLONEDDS_URI unset); its output goes to stderr. Its exit status. */
+static inline int scn_cli_command(const char *args, unsigned domain) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd,
+             "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command %s --domain %u --timeout 8 2>&1",
+             args, domain);
+    FILE *p = popen(cmd, "r");
+    if (!p) return -1;
+    char line[512];
+    while (fgets(line, sizeof line, p)) fprintf(stderr, "  shoal command %s: %s", args, line);
+    const int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
 /* rm -r of a test folder (only what the tests make: plain files and folders). */
 static inline void scn_rmtree(const char *dir) {
     char cmd[1300];

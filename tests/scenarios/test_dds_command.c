@@ -50,35 +50,6 @@ static int state_rows(const char *out, int id, double *z, double *zd, double *de
     return rows;
 }
 
-static int count_lines(const char *text, const char *what, const char *prefix) {
-    int c = 0;
-    for (const char *l = text; l && *l;) {
-        const char *e = strchr(l, '\n');
-        size_t n = e ? (size_t)(e - l) : strlen(l);
-        char buf[1024];
-        if (n >= sizeof buf) n = sizeof buf - 1;
-        memcpy(buf, l, n);
-        buf[n] = 0;
-        if (strstr(buf, what) && (!prefix || strstr(buf, prefix))) c++;
-        l = e ? e + 1 : NULL;
-    }
-    return c;
-}
-
-/* `shoal command ARGS` through the shell (popen), its exit status. */
-static int cli_command(const char *args) {
-    char cmd[600];
-    snprintf(cmd, sizeof cmd,
-             "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command %s --domain %u --timeout 8 2>&1",
-             args, DOMAIN);
-    FILE *p = popen(cmd, "r");
-    if (!p) return -1;
-    char line[512];
-    while (fgets(line, sizeof line, p)) fprintf(stderr, "  shoal command %s: %s", args, line);
-    const int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 int main(void) {
     char dir[256], path[1400], out[400], cwd[1024];
     REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
@@ -96,13 +67,13 @@ int main(void) {
             cwd, DOMAIN);
     fclose(f);
 
-    CHECK_ABS(cli_command("--id 0 --depth 5000"), 2, 0, "the CLI refuses a 5000 m depth itself");
+    CHECK_ABS(scn_cli_command("--id 0 --depth 5000", DOMAIN), 2, 0, "the CLI refuses a 5000 m depth itself");
 
     const char *run_args[] = {"run", path, "-o", out, "--no-plots", "--rate", "8", NULL};
     pid_t run = scn_spawn(dir, "run", run_args);
     struct timespec moment = {0, 300000000};
     nanosleep(&moment, NULL);
-    CHECK_ABS(cli_command("--id 0 --depth 12"), 0, 0, "the fleet acknowledged the depth command");
+    CHECK_ABS(scn_cli_command("--id 0 --depth 12", DOMAIN), 0, 0, "the fleet acknowledged the depth command");
 
     /* Malformed commands to vehicle 1 (or an unknown one), from this process. */
     shoal_dds_ctx_def cd;
@@ -183,10 +154,10 @@ int main(void) {
     snprintf(ev, sizeof ev, "%s/events.csv", out);
     char *evt = scn_slurp(ev);
     CHECK(evt != NULL, "events.csv written");
-    CHECK_ABS(count_lines(evt, ",commanded,", ",0,"), 1, 0, "vehicle 0 reported 'commanded' once");
-    CHECK_ABS(count_lines(evt, ",commanded,", NULL), 1, 0, "no other vehicle was commanded");
-    CHECK(count_lines(evt, ",command_rejected,", NULL) >= 1, "rejections logged as events");
-    CHECK_ABS(count_lines(evt, ",mission_end,", ",1,"), 0, 0,
+    CHECK_ABS(scn_count_lines(evt, ",commanded,", ",0,"), 1, 0, "vehicle 0 reported 'commanded' once");
+    CHECK_ABS(scn_count_lines(evt, ",commanded,", NULL), 1, 0, "no other vehicle was commanded");
+    CHECK(scn_count_lines(evt, ",command_rejected,", NULL) >= 1, "rejections logged as events");
+    CHECK_ABS(scn_count_lines(evt, ",mission_end,", ",1,"), 0, 0,
               "vehicle 1 still runs its mission (2 km away)");
 
     double z0 = NAN, zd0 = NAN, dev0 = 0, z1 = NAN, zd1 = NAN, dev1 = 0;

@@ -22,20 +22,6 @@
 
 #define DOMAIN 89u
 
-/* `shoal command ARGS` through the shell (popen), its exit status. */
-static int cli_command(const char *args) {
-    char cmd[600];
-    snprintf(cmd, sizeof cmd,
-             "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command %s --domain %u --timeout 8 2>&1",
-             args, DOMAIN);
-    FILE *p = popen(cmd, "r");
-    if (!p) return -1;
-    char line[512];
-    while (fgets(line, sizeof line, p)) fprintf(stderr, "  shoal command %s: %s", args, line);
-    const int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 typedef struct {
     int wp_events[3];          /* WAYPOINT_REACHED of vehicle 0 with code 1, 2; other */
     int aborted_seen;          /* a state of vehicle 1 with mission ABORTED */
@@ -83,21 +69,6 @@ static int last_row(const char *out, int id, double col_out[24], double *zd_max)
     return rows;
 }
 
-static int count_lines(const char *text, const char *what, const char *prefix) {
-    int c = 0;
-    for (const char *l = text; l && *l;) {
-        const char *e = strchr(l, '\n');
-        size_t n = e ? (size_t)(e - l) : strlen(l);
-        char buf[1024];
-        if (n >= sizeof buf) n = sizeof buf - 1;
-        memcpy(buf, l, n);
-        buf[n] = 0;
-        if (strstr(buf, what) && (!prefix || strstr(buf, prefix))) c++;
-        l = e ? e + 1 : NULL;
-    }
-    return c;
-}
-
 int main(void) {
     char dir[256], path[1400], out[400], cwd[1024];
     REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
@@ -130,11 +101,11 @@ int main(void) {
     pid_t run = scn_spawn(dir, "run", run_args);
     struct timespec moment = {0, 300000000};
     nanosleep(&moment, NULL);
-    CHECK_ABS(cli_command("--id 0 --waypoints \"80,-60,8;80,-120,8\""), 0, 0,
+    CHECK_ABS(scn_cli_command("--id 0 --waypoints \"80,-60,8;80,-120,8\"", DOMAIN), 0, 0,
               "the fleet acknowledged the route");
-    CHECK_ABS(cli_command("--id 1 --abort"), 0, 0, "the fleet acknowledged the abort");
-    CHECK_ABS(cli_command("--id 2 --depth 10"), 0, 0, "the fleet acknowledged the depth");
-    CHECK_ABS(cli_command("--id 2 --abort --depth 3"), 2, 0, "the CLI refuses abort with a depth");
+    CHECK_ABS(scn_cli_command("--id 1 --abort", DOMAIN), 0, 0, "the fleet acknowledged the abort");
+    CHECK_ABS(scn_cli_command("--id 2 --depth 10", DOMAIN), 0, 0, "the fleet acknowledged the depth");
+    CHECK_ABS(scn_cli_command("--id 2 --abort --depth 3", DOMAIN), 2, 0, "the CLI refuses abort with a depth");
 
     /* Resume vehicle 2 once its commanded dive shows (deeper than 6 m), watched over DDS. */
     seen S;
@@ -147,7 +118,7 @@ int main(void) {
         if ((double)(wn.tv_sec - w0.tv_sec) > 60.0) break; /* bounded: killed below */
         shoal_dds_sub_poll(sub, 0.1, on_state, on_event, &S, NULL, NULL, &err);
         if (!resumed && S.z2 > 6.0) {
-            CHECK_ABS(cli_command("--id 2 --resume"), 0, 0, "the fleet acknowledged the resume");
+            CHECK_ABS(scn_cli_command("--id 2 --resume", DOMAIN), 0, 0, "the fleet acknowledged the resume");
             resumed = 1;
         }
         int st = 0;
@@ -185,14 +156,14 @@ int main(void) {
     snprintf(ev, sizeof ev, "%s/events.csv", out);
     char *evt = scn_slurp(ev);
     REQUIRE(evt != NULL, "events.csv written");
-    CHECK_ABS(count_lines(evt, ",waypoint_reached,", ",0,"), 2, 0,
+    CHECK_ABS(scn_count_lines(evt, ",waypoint_reached,", ",0,"), 2, 0,
               "vehicle 0 reached both commanded waypoints");
-    CHECK_ABS(count_lines(evt, ",command_route_done,", ",0,"), 1, 0,
+    CHECK_ABS(scn_count_lines(evt, ",command_route_done,", ",0,"), 1, 0,
               "vehicle 0's route ended once, every waypoint reached");
-    CHECK(count_lines(evt, "every commanded waypoint reached", ",0,") == 1,
+    CHECK(scn_count_lines(evt, "every commanded waypoint reached", ",0,") == 1,
           "and it says no waypoint was missed");
-    CHECK_ABS(count_lines(evt, ",mission_end,", ",1,"), 1, 0, "vehicle 1's mission ended");
-    CHECK_ABS(count_lines(evt, "resume the mission", ",2,"), 1, 0, "vehicle 2 resumed");
+    CHECK_ABS(scn_count_lines(evt, ",mission_end,", ",1,"), 1, 0, "vehicle 1's mission ended");
+    CHECK_ABS(scn_count_lines(evt, "resume the mission", ",2,"), 1, 0, "vehicle 2 resumed");
 
     double c0[24], c1[24], c2[24], zd0, zd1, zd2;
     CHECK(last_row(out, 0, c0, &zd0) > 20, "state.csv has vehicle 0's rows");
