@@ -1,6 +1,7 @@
 /* bench_common.h — what the benchmarks share: clocks, a bounded read from a pipe, and the fleets
  * of the fleet tests (the five StarFish configurations of vehicle/, flying the dive-and-turn
- * schedule). Header-only: each benchmark is one program. */
+ * schedule), and with fleet/dds/shoal_dds.h included first, a loopback DDS context.
+ * Header-only: each benchmark is one program. */
 #ifndef SHOAL_BENCH_COMMON_H
 #define SHOAL_BENCH_COMMON_H
 
@@ -23,6 +24,17 @@ static inline double bench_cpu_s(void) { /* this process, every thread */
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The 1-minute load average (/proc/loadavg), or −1: how shared the machine was. */
+static inline double bench_loadavg(void) {
+    double l = -1;
+    FILE *fp = fopen("/proc/loadavg", "r");
+    if (fp) {
+        if (fscanf(fp, "%lf", &l) != 1) l = -1;
+        fclose(fp);
+    }
+    return l;
 }
 
 /* Read exactly n bytes from fd, waiting at most timeout_ms for each chunk. 0 ok, −1 otherwise. */
@@ -116,5 +128,23 @@ static inline shoal_fleet *bench_fleet(const bench_vehicles *bv, int mixed, size
     }
     return f;
 }
+
+#ifdef SHOAL_DDS_H
+/* A DDS context on `domain` with shoal's embedded loopback configuration, whatever the
+ * environment says (env_uri NULL); NULL with the error printed under prog's name. */
+static inline shoal_dds_ctx *bench_dds_ctx(unsigned domain, const char *prog) {
+    shoal_dds_ctx_def def;
+    shoal_dds_ctx_def_default(&def);
+    def.domain_id = domain;
+    shoal_dds_ctx *ctx = NULL;
+    shoal_error err;
+    if (shoal_dds_ctx_create(&def, &ctx, &err) != SHOAL_OK) {
+        char buf[1024];
+        fprintf(stderr, "%s: %s\n", prog, shoal_error_format(&err, buf, sizeof buf));
+        return NULL;
+    }
+    return ctx;
+}
+#endif
 
 #endif

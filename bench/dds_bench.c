@@ -25,8 +25,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "bench_common.h"
 #include "fleet/dds/shoal_dds.h"
+#include "bench_common.h"
 
 #define DOMAIN 170
 #define CHUNK 4096
@@ -42,20 +42,6 @@ typedef struct {
     double t_first, t_last;
     double p50, p90, p99, pmax; /* s */
 } bench_rep;
-
-static shoal_dds_ctx *make_ctx(void) {
-    shoal_dds_ctx_def def;
-    shoal_dds_ctx_def_default(&def);
-    def.domain_id = DOMAIN; /* env_uri NULL: the loopback configuration, always */
-    shoal_dds_ctx *ctx = NULL;
-    shoal_error err;
-    if (shoal_dds_ctx_create(&def, &ctx, &err) != SHOAL_OK) {
-        char buf[1024];
-        fprintf(stderr, "dds_bench: %s\n", shoal_error_format(&err, buf, sizeof buf));
-        return NULL;
-    }
-    return ctx;
-}
 
 /* ---- the child: a monitor that counts and times what arrives ---- */
 
@@ -89,7 +75,7 @@ static double pct(const double *v, size_t n, double p) {
 }
 
 static int child(int rfd, int wfd) {
-    shoal_dds_ctx *ctx = make_ctx();
+    shoal_dds_ctx *ctx = bench_dds_ctx(DOMAIN, "dds_bench");
     if (!ctx) return 1;
     shoal_dds_sub_def sd;
     shoal_dds_sub_def_default(&sd);
@@ -209,7 +195,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "dds_bench: the monitor process did not start\n");
         return 1;
     }
-    shoal_dds_ctx *ctx = make_ctx();
+    shoal_dds_ctx *ctx = bench_dds_ctx(DOMAIN, "dds_bench");
     if (!ctx) return 1;
     shoal_dds_state *states = calloc(nmax, sizeof *states);
     if (!states) return 1;

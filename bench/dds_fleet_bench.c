@@ -57,8 +57,8 @@
 #include <omp.h>
 #endif
 
-#include "bench_common.h"
 #include "fleet/dds/shoal_dds.h"
+#include "bench_common.h"
 #include "fleet/shoal_fleet.h"
 
 #define DOMAIN 172
@@ -82,33 +82,9 @@ static double proc_cpu_s(pid_t pid) {
     return (double)(ut + st) / (double)sysconf(_SC_CLK_TCK);
 }
 
-static double loadavg(void) {
-    double l = -1;
-    FILE *fp = fopen("/proc/loadavg", "r");
-    if (fp) {
-        if (fscanf(fp, "%lf", &l) != 1) l = -1;
-        fclose(fp);
-    }
-    return l;
-}
-
 static void sleep_s(double s) {
     struct timespec t = {(time_t)s, (long)((s - floor(s)) * 1e9)};
     nanosleep(&t, NULL);
-}
-
-static shoal_dds_ctx *make_ctx(void) {
-    shoal_dds_ctx_def def;
-    shoal_dds_ctx_def_default(&def);
-    def.domain_id = DOMAIN; /* env_uri NULL: the loopback configuration, always */
-    shoal_dds_ctx *ctx = NULL;
-    shoal_error err;
-    if (shoal_dds_ctx_create(&def, &ctx, &err) != SHOAL_OK) {
-        char buf[1024];
-        fprintf(stderr, "dds_fleet_bench: %s\n", shoal_error_format(&err, buf, sizeof buf));
-        return NULL;
-    }
-    return ctx;
 }
 
 /* ---- the child: a monitor that counts the states of each snapshot ---- */
@@ -138,7 +114,7 @@ static void on_state(void *user, const shoal_dds_state *s) {
 }
 
 static int child(int rfd, int wfd, int reliable) {
-    shoal_dds_ctx *ctx = make_ctx();
+    shoal_dds_ctx *ctx = bench_dds_ctx(DOMAIN, "dds_fleet_bench");
     if (!ctx) return 1;
     mon_rx r = {calloc(KMAX, sizeof(uint32_t)), 0};
     if (!r.bins) return 1;
@@ -427,7 +403,7 @@ int main(int argc, char **argv) {
     b.to = down[1], b.from = up[0], b.child = pid, b.threads = threads;
     b.f = bench_fleet(&bv, 1, n, 10, threads, "dds_fleet_bench");
     b.array = calloc(n, sizeof *b.array);
-    shoal_dds_ctx *ctx = make_ctx();
+    shoal_dds_ctx *ctx = bench_dds_ctx(DOMAIN, "dds_fleet_bench");
     if (!b.array || !ctx) goto end_ctx; /* destroy(NULL) is a no-op */
     shoal_dds_pub_def pd;
     shoal_dds_pub_def_default(&pd);
@@ -450,7 +426,7 @@ int main(int argc, char **argv) {
            "simulated time (%zu B each: %.1f MB); batch %d, reliable KEEP_LAST writer, %s "
            "reader in a forked monitor, loopback domain %d; load average at start %.2f\n",
            n, threads, sim_s, pairs, sizeof(shoal_dds_state), n * sizeof(shoal_dds_state) / 1e6,
-           CHUNK, reliable ? "reliable KEEP_ALL" : "best-effort KEEP_LAST 1", DOMAIN, loadavg());
+           CHUNK, reliable ? "reliable KEEP_ALL" : "best-effort KEEP_LAST 1", DOMAIN, bench_loadavg());
     /* Warm-up: pages of the three buffers and of the array, the thread pool, the caches. */
     {
         run_res w;
@@ -575,7 +551,7 @@ int main(int argc, char **argv) {
                median(mon, pairs), median(pt, pairs), median(bh, pairs), median(rest, pairs),
                median(rel, pairs));
     }
-    printf("Load average at the end %.2f.\n", loadavg());
+    printf("Load average at the end %.2f.\n", bench_loadavg());
     rc = 0;
     goto end_pub;
 run_failed:

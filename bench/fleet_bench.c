@@ -138,16 +138,6 @@ static void align(shoal_fleet *f, unsigned every) {
     if (r) shoal_fleet_step(f, every - r);
 }
 
-static double loadavg(void) {
-    double l = -1;
-    FILE *fp = fopen("/proc/loadavg", "r");
-    if (fp) {
-        if (fscanf(fp, "%lf", &l) != 1) l = -1;
-        fclose(fp);
-    }
-    return l;
-}
-
 int main(int argc, char **argv) {
     int full = 0;
     size_t max_n = 1000000, min_n = 1;
@@ -177,7 +167,7 @@ int main(int argc, char **argv) {
     printf("fleet_bench: dt = 0.01 s, %s kernel; measured peak per core (mul + add, no FMA): "
            "%.1f GFlop/s (%s), %.1f GFlop/s (sse2); load average at start %.2f\n",
            shoal_fleet_isa_name(isa), peak * 1e-9, shoal_fleet_isa_name(isa), peak_sse * 1e-9,
-           loadavg());
+           bench_loadavg());
     printf("guidance + control + actuators + RK4 on every vehicle; control at 100 Hz (every "
            "step) or 10 Hz (every 10 steps); \"held\": commands held, no guidance or control "
            "(the stepper alone)\n\n");
@@ -239,6 +229,6 @@ int main(int argc, char **argv) {
            "means the machine was shared).\n%%peak: the dynamics' %.0f flops per vehicle-step at the measured rate per "
            "core, over the measured peak; guidance and control are not counted. Load average at "
            "the end %.2f.\n",
-           FLOPS_PER_STEP, loadavg());
+           FLOPS_PER_STEP, bench_loadavg());
     return 0;
 }
