@@ -58,6 +58,30 @@ static void on_shard_state(void *user, const shoal_dds_state *st) {
         S->stale1++;
 }
 
+/* Run `scenario` as n shards (n <= 4) side by side on DDS domain `domain`: shard k writes into
+ * DIR/<tag>k (its output in DIR/<tag>k.out and .err), each bounded to limit_s (killed past it).
+ * out[k] gets the folders. 1 if every shard exited 0; the failing ones' output is shown. */
+static int run_shards(const char *dir, const char *scenario, unsigned n, const char *domain,
+                      const char *tag, double limit_s, char out[][400]) {
+    pid_t ps[4];
+    char name[4][64], part[4][16];
+    for (unsigned k = 0; k < n && k < 4; k++) {
+        snprintf(name[k], sizeof name[k], "%s%u", tag, k);
+        snprintf(part[k], sizeof part[k], "%u/%u", k, n);
+        snprintf(out[k], 400, "%s/%s", dir, name[k]);
+        const char *a[] = {"run", scenario, "-o", out[k], "--no-plots", "--shard", part[k],
+                           "--shard-domain", domain, "--shard-timeout", "10", NULL};
+        ps[k] = scn_spawn(dir, name[k], a);
+    }
+    int ok = 1;
+    for (unsigned k = 0; k < n && k < 4; k++) {
+        const int rc = wait_bounded(ps[k], limit_s);
+        if (rc) scn_show(dir, name[k]);
+        ok &= rc == 0;
+    }
+    return ok;
+}
+
 static double wing_rms(const char *out) {
     json_t *j = scn_summary(out);
     if (!j) return NAN;
@@ -206,7 +230,7 @@ int main(void) {
      * publishing its parked state; shard 1 stops waiting for it and runs on until its follower
      * is done, at the same time as in one process. */
     {
-        char v1[700], v2[700], e0[700], e1[700], eo[700];
+        char v1[700], v2[700], eo[700];
         REQUIRE(scn_variant(SRC, dir, "formation_end1.yaml", "waypoints: [[700, 0]]",
                             "waypoints: [[150, 0]]", v1, sizeof v1) == 0 &&
                     scn_variant(v1, dir, "formation_end.yaml", "duration_s: 120",
@@ -224,17 +248,9 @@ int main(void) {
                   !strcmp(scn_str(wo, "result"), "complete") && lead_end < wing_end &&
                   wing_end < 400.0,
               "one process: the leader completes first, the follower then ends too");
-        snprintf(e0, sizeof e0, "%s/e0", dir);
-        snprintf(e1, sizeof e1, "%s/e1", dir);
-        const char *c1[] = {"run", v2, "-o", e1, "--no-plots", "--shard", "1/2", "--shard-domain",
-                            "167", "--shard-timeout", "10", NULL};
-        const char *c0[] = {"run", v2, "-o", e0, "--no-plots", "--shard", "0/2", "--shard-domain",
-                            "167", "--shard-timeout", "10", NULL};
-        pid_t r1 = scn_spawn(dir, "e1", c1), r0 = scn_spawn(dir, "e0", c0);
-        const int q0 = wait_bounded(r0, 30.0), q1 = wait_bounded(r1, 30.0);
-        if (q0 || q1) scn_show(dir, "e0"), scn_show(dir, "e1");
-        CHECK(q0 == 0 && q1 == 0, "both early-end shards end well within 30 s");
-        json_t *j0e = scn_summary(e0), *j1e = scn_summary(e1);
+        char e[2][400];
+        CHECK(run_shards(dir, v2, 2, "167", "e", 30.0, e), "both early-end shards end well within 30 s");
+        json_t *j0e = scn_summary(e[0]), *j1e = scn_summary(e[1]);
         REQUIRE(j0e && j1e, "both shards' summaries");
         const double s0_end = scn_num(j0e, "t_end_s"), s1_end = scn_num(j1e, "t_end_s");
         const double s0_lead = scn_num(json_array_get(json_object_get(j0e, "vehicles"), 0), "t_end_s");
@@ -256,24 +272,16 @@ int main(void) {
     /* A lossy channel (loss 0.4, domain 168): each delivery's draw is its own (comms.c), so
      * shard 1 loses exactly the leader messages the one-process run loses. */
     {
-        char vl[700], lo_[700], l0[700], l1[700];
+        char vl[700], lo_[700];
         REQUIRE(scn_variant(SRC, dir, "formation_lossy.yaml", "loss: 0.0", "loss: 0.4", vl,
                             sizeof vl) == 0,
                 "the lossy variant");
         snprintf(lo_, sizeof lo_, "%s/lo", dir);
         const char *ao[] = {"run", vl, "-o", lo_, "--no-plots", NULL};
         REQUIRE(scn_run(dir, "lo", ao) == 0, "one-process lossy run");
-        snprintf(l0, sizeof l0, "%s/l0", dir);
-        snprintf(l1, sizeof l1, "%s/l1", dir);
-        const char *c1[] = {"run", vl, "-o", l1, "--no-plots", "--shard", "1/2", "--shard-domain",
-                            "168", "--shard-timeout", "10", NULL};
-        const char *c0[] = {"run", vl, "-o", l0, "--no-plots", "--shard", "0/2", "--shard-domain",
-                            "168", "--shard-timeout", "10", NULL};
-        pid_t r1 = scn_spawn(dir, "l1", c1), r0 = scn_spawn(dir, "l0", c0);
-        const int q0 = wait_bounded(r0, 30.0), q1 = wait_bounded(r1, 30.0);
-        if (q0 || q1) scn_show(dir, "l0"), scn_show(dir, "l1");
-        CHECK(q0 == 0 && q1 == 0, "both lossy shards end well within 30 s");
-        json_t *jo = scn_summary(lo_), *j1 = scn_summary(l1);
+        char l[2][400];
+        CHECK(run_shards(dir, vl, 2, "168", "l", 30.0, l), "both lossy shards end well within 30 s");
+        json_t *jo = scn_summary(lo_), *j1 = scn_summary(l[1]);
         REQUIRE(jo && j1, "the lossy summaries");
         json_t *wo = json_array_get(json_object_get(jo, "vehicles"), 1),
                *w1 = json_array_get(json_object_get(j1, "vehicles"), 1);
@@ -296,20 +304,7 @@ int main(void) {
         snprintf(so, sizeof so, "%s/so", dir);
         const char *ao[] = {"run", SS, "-o", so, "--no-plots", NULL};
         REQUIRE(scn_run(dir, "so", ao) == 0, "one-process search run");
-        pid_t ps[3];
-        static const char *const kk[3] = {"0/3", "1/3", "2/3"}, *const nm[3] = {"t0", "t1", "t2"};
-        for (int k = 0; k < 3; k++) {
-            snprintf(sk[k], sizeof sk[k], "%s/%s", dir, nm[k]);
-            const char *a[] = {"run", SS, "-o", sk[k], "--no-plots", "--shard", kk[k],
-                               "--shard-domain", "169", "--shard-timeout", "10", NULL};
-            ps[k] = scn_spawn(dir, nm[k], a);
-        }
-        int all_ok = 1;
-        for (int k = 0; k < 3; k++) {
-            const int rc = wait_bounded(ps[k], 40.0);
-            if (rc) scn_show(dir, nm[k]);
-            all_ok &= rc == 0;
-        }
+        const int all_ok = run_shards(dir, SS, 3, "169", "t", 40.0, sk);
         CHECK(all_ok, "three search shards end well within 40 s");
         json_t *jo = scn_summary(so);
         REQUIRE(jo, "the search summary");
