@@ -153,6 +153,7 @@ static shoal_status config_add(struct shoal_fleet *f, const shoal_vehicle_def *d
     }
     c->def = *def;
     c->entry = entry;
+    c->prop_decay = shoal_actuators_decay(&c->veh.v, f->dt_s);
     *index = (uint32_t)f->nconfigs;
     f->configs[f->nconfigs++] = c;
     return SHOAL_OK;

@@ -112,6 +112,7 @@ typedef struct shoal_fleet_config {
     shoal_vehicle_def def;
     shoal_fleet_vehicle veh;
     uint32_t entry;
+    double prop_decay;         /* shoal_actuators_decay(&veh.v, dt): once, not every step */
 } shoal_fleet_config;
 
 /* Scratch of one thread for one block of B lanes: the RK4 stage input y, the running sum

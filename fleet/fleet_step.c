@@ -409,7 +409,7 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
             S->cmd[cap + i] = cmd.delta_s_rad;
             S->cmd[2 * cap + i] = cmd.n_rps;
         }
-        shoal_actuators_step(&cf->veh.v, &act, &cmd, f->dt_s);
+        shoal_actuators_step_with(&cf->veh.v, &act, &cmd, f->dt_s, cf->prop_decay);
         S->fin[i] = act.delta_r_rad;
         S->fin[cap + i] = act.delta_s_rad;
         S->prop[i] = act.n_rps;

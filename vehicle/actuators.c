@@ -19,8 +19,13 @@ static double fin_step(double cur, double cmd, double dmax, double rate, double 
     return cur + clampd(target - cur, rate * dt);
 }
 
-void shoal_actuators_step(const shoal_vehicle *v, shoal_actuators *state,
-                          const shoal_actuators *cmd, double dt_s) {
+double shoal_actuators_decay(const shoal_vehicle *v, double dt_s) {
+    if (v->nprop < 1 || !(v->prop[0].tau_s > 0.0)) return 0.0;
+    return exp(-dt_s / v->prop[0].tau_s);
+}
+
+void shoal_actuators_step_with(const shoal_vehicle *v, shoal_actuators *state,
+                               const shoal_actuators *cmd, double dt_s, double decay) {
     state->delta_r_rad =
         fin_step(state->delta_r_rad, cmd->delta_r_rad, v->delta_max_rad, v->rate_max_rad_s, dt_s);
     state->delta_s_rad =
@@ -34,9 +39,14 @@ void shoal_actuators_step(const shoal_vehicle *v, shoal_actuators *state,
     const double nmax = p->max_rpm / 60.0;  /* rev/s */
     const double target = nmax > 0.0 ? clampd(cmd->n_rps, nmax) : cmd->n_rps;
     if (p->tau_s > 0.0)
-        state->n_rps = target + (state->n_rps - target) * exp(-dt_s / p->tau_s);
+        state->n_rps = target + (state->n_rps - target) * decay;
     else
         state->n_rps = target;
+}
+
+void shoal_actuators_step(const shoal_vehicle *v, shoal_actuators *state,
+                          const shoal_actuators *cmd, double dt_s) {
+    shoal_actuators_step_with(v, state, cmd, dt_s, shoal_actuators_decay(v, dt_s));
 }
 
 void shoal_propeller_force(const shoal_propeller *p, double rho, double u_m_s, double n_rps,

@@ -250,6 +250,12 @@ void shoal_vehicle_rk4(const shoal_vehicle *v, double x[SHOAL_NSTATE], const sho
  * rate_max; the propeller follows with a first-order lag and saturates at max rpm. */
 void shoal_actuators_step(const shoal_vehicle *v, shoal_actuators *state,
                           const shoal_actuators *cmd, double dt_s);
+/* The propeller lag's factor over dt_s, exp(−dt_s/τ) (0 without a lag), which
+ * shoal_actuators_step computes at every call. A stepper with a fixed dt computes it once and
+ * calls shoal_actuators_step_with: the same bits, without an exp per vehicle-step. */
+double shoal_actuators_decay(const shoal_vehicle *v, double dt_s);
+void shoal_actuators_step_with(const shoal_vehicle *v, shoal_actuators *state,
+                               const shoal_actuators *cmd, double dt_s, double decay);
 
 /* Euler angles (φ, θ, ψ) of a unit quaternion (w, x, y, z), rad. */
 void shoal_quat_to_euler(const double q[4], double euler[3]);
