@@ -231,7 +231,8 @@ done:
  * to log. */
 static void replica_end(shoal_scn_sim *s, size_t lane, const shoal_dds_state *in, double t) {
     scn_vehicle *V = &s->veh[lane];
-    V->state = in->mission == SHOAL_DDS_MISSION_FAILED ? SCN_FROZEN : SCN_DONE;
+    V->state = in->result == SCN_RES_COLLISION || in->result == SCN_RES_CONTAINED ? SCN_FROZEN
+                                                                                 : SCN_DONE;
     V->result = in->result;
     V->found = in->result == SCN_RES_FOUND;
     V->reported = in->result == SCN_RES_REPORTED;
@@ -324,7 +325,9 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         shoal_fleet_set_lane(s->fleet, lane, x, &act);
         s->alt[lane] = in->altitude_m >= 0 ? in->altitude_m : INFINITY;
         S->applied++;
-        if (in->mission != SHOAL_DDS_MISSION_RUNNING && s->veh[lane].state == SCN_ACTIVE)
+        /* Ended: it has a result (an aborting vehicle is published ABORTED while it still
+         * surfaces, so the mission status alone would end it early). */
+        if (in->result != SCN_RES_RUNNING && s->veh[lane].state == SCN_ACTIVE)
             replica_end(s, lane, in, t);
         memmove(Q->q, Q->q + 1, (Q->n - 1) * sizeof *Q->q);
         Q->n--;
