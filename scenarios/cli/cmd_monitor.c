@@ -155,6 +155,18 @@ static const char *mission_str(uint8_t k) {
     return "?";
 }
 
+/* The mission column: the status while it runs, then its outcome (shoal.idl's mission_result,
+ * shoal run's result names: found_target, reported, collision, aborted, ...). */
+static const char *outcome_str(const shoal_dds_state *s) {
+    static const char *const names[] = {"running",   "complete",     "timeout",  "arrived",
+                                        "late",      "found_target", "reported", "not_found",
+                                        "lost_leader", "collision",  "contained", "idle",
+                                        "aborted"};
+    if (s->result == 0 || s->result >= sizeof names / sizeof names[0])
+        return mission_str(s->mission);
+    return names[s->result];
+}
+
 static const char *health_str(uint32_t h, char *buf, size_t n) {
     if (h == 0) return "ok";
     snprintf(buf, n, "%s%s%s%s", (h & SHOAL_DDS_HEALTH_NONFINITE) ? "nonfinite " : "",
@@ -186,7 +198,7 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t expected, d
     if (expected) fprintf(f, "/%zu", expected);
     fprintf(f, "  samples %llu  rate %.1f states/s  events %llu\n", (unsigned long long)m->samples,
             rate, (unsigned long long)m->events);
-    fprintf(f, "%8s  %-20s %10s %10s %8s %7s %7s %7s  %-8s  %s\n", "id", "configuration",
+    fprintf(f, "%8s  %-20s %10s %10s %8s %7s %7s %7s  %-12s  %s\n", "id", "configuration",
             "north m", "east m", "depth m", "alt m", "speed", "hdg deg", "mission", "health");
     size_t shown = rows && rows < m->n ? rows : m->n;
     for (size_t i = 0; i < shown; i++) {
@@ -199,9 +211,9 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t expected, d
             snprintf(alt, sizeof alt, "%7.2f", s->altitude_m);
         else
             snprintf(alt, sizeof alt, "%7s", "-");
-        fprintf(f, "%8u  %-20.20s %10.2f %10.2f %8.2f %s %7.2f %7.1f  %-8s  %s\n", s->id,
+        fprintf(f, "%8u  %-20.20s %10.2f %10.2f %8.2f %s %7.2f %7.1f  %-12s  %s\n", s->id,
                 s->config, s->pos_m[0], s->pos_m[1], s->pos_m[2], alt, speed, hdg,
-                mission_str(s->mission), health_str(s->health, hb, sizeof hb));
+                outcome_str(s), health_str(s->health, hb, sizeof hb));
     }
     if (shown < m->n) fprintf(f, "  ... %zu more (--rows)\n", m->n - shown);
     size_t nev = m->events < RECENT_EVENTS ? (size_t)m->events : RECENT_EVENTS;

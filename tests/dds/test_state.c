@@ -165,6 +165,9 @@ static void cli_monitor(uint32_t domain) {
             CHECK_ABS(north, w.pos_m[0], 0.005, "table: north");
             CHECK_ABS(east, w.pos_m[1], 0.005, "table: east");
             CHECK_ABS(depth, w.pos_m[2], 0.005, "table: depth");
+            /* The mission column: the outcome once there is one (fx_state's result i % 13). */
+            if (id == 1005) CHECK(strstr(line, " found_target ") != NULL, "table: outcome 5");
+            if (id == 1012) CHECK(strstr(line, " aborted ") != NULL, "table: outcome 12");
             if (!row_seen[id - 1000]) rows++;
             row_seen[id - 1000] = 1;
         }
