@@ -199,6 +199,11 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err);
 void shoal_scn_dds_tick(shoal_scn_sim *s, double t);
 /* The DDS mission status of a vehicle (shoal_dds_mission). */
 uint8_t shoal_scn_dds_mission(const scn_vehicle *V);
+/* Lane i's published state at t from the fleet's view v (what output.dds and the shards send):
+ * every field but fleet_size, which the publisher fills. */
+struct shoal_dds_state;
+void shoal_scn_dds_state(const shoal_scn_sim *s, const shoal_fleet_view *v, size_t i, double t,
+                         struct shoal_dds_state *o);
 void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const char *text);
 void shoal_scn_dds_close(shoal_scn_sim *s);
 /* Take the VehicleCommand samples that arrived (never waits): valid ones make their vehicle leave

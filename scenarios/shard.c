@@ -45,7 +45,6 @@ typedef struct scn_shard {
     shoal_dds_ctx *ctx;
     shoal_dds_pub *pub;
     shoal_dds_sub *sub;
-    shoal_dds_state *buf;      /* own lanes' states */
     uint32_t *need;            /* remote lanes needed, ascending */
     size_t nneed;
     uint8_t *needed;           /* n: 1 if lane is in need */
@@ -152,10 +151,9 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
     need_ctx c = {s->n, nshards, k, calloc(s->n, 1), calloc(nshards, 1), calloc(nshards, 1),
                   calloc(nshards, 1)};
     S->needed = c.needed;
-    S->buf = calloc(S->end - S->first, sizeof *S->buf);
     S->need = malloc(s->n * sizeof *S->need);
     S->qs = calloc(s->n, sizeof *S->qs);
-    if (!c.needed || !c.has_sub || !c.writers || !c.readers || !S->buf || !S->need || !S->qs) {
+    if (!c.needed || !c.has_sub || !c.writers || !c.readers || !S->need || !S->qs) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto done;
     }
@@ -244,34 +242,14 @@ static void replica_end(shoal_scn_sim *s, size_t lane, const shoal_dds_state *in
 shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err) {
     scn_shard *S = s->shard;
     if (!S || !S->readers) return SHOAL_OK; /* nobody elsewhere listens to these vehicles */
+    const size_t m = S->end - S->first;
+    shoal_dds_state *buf = shoal_dds_pub_begin(S->pub, m, err);
+    if (!buf) return SHOAL_ERR_USAGE; /* cannot happen: capacity m, one begin at a time */
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
-    for (size_t i = S->first; i < S->end; i++) {
-        shoal_dds_state *o = &S->buf[i - S->first];
-        const scn_vehicle *V = &s->veh[i];
-        memset(o, 0, sizeof *o);
-        o->id = (uint32_t)i;
-        o->time_s = t;
-        double x[SHOAL_NSTATE];
-        shoal_actuators act;
-        shoal_fleet_get_lane(s->fleet, i, x, &act);
-        memcpy(o->pos_m, x, 3 * sizeof(double));
-        memcpy(o->quat, x + 3, 4 * sizeof(double));
-        shoal_quat_to_euler(o->quat, o->euler_rad);
-        memcpy(o->nu, x + 7, 6 * sizeof(double));
-        o->fin_rad[0] = v.fin[0][i];
-        o->fin_rad[1] = v.fin[1][i];
-        o->prop_rps = v.prop[i];
-        o->altitude_m = s->alt[i] < 1e300 ? s->alt[i] : -1.0;
-        o->mission = shoal_scn_dds_mission(V);
-        o->result = V->result;
-        o->health = V->collided ? SHOAL_DDS_HEALTH_COLLIDED
-                    : V->result == SCN_RES_CONTAINED ? SHOAL_DDS_HEALTH_ENVELOPE
-                                                     : 0u;
-        shoal_scn_copy(o->config, sizeof o->config, shoal_fleet_lane_def(s->fleet, i)->name);
-    }
+    for (size_t i = S->first; i < S->end; i++) shoal_scn_dds_state(s, &v, i, t, &buf[i - S->first]);
     shoal_status st;
-    if ((st = shoal_dds_pub_offer(S->pub, S->buf, S->end - S->first, t, err))) return st;
+    if ((st = shoal_dds_pub_commit(S->pub, m, t, err))) return st;
     return shoal_dds_pub_flush(S->pub, S->timeout_s, err);
 }
 
@@ -365,7 +343,6 @@ void shoal_scn_shard_close(shoal_scn_sim *s) {
     if (S->qs)
         for (size_t i = 0; i < s->n; i++) free(S->qs[i].q);
     free(S->qs);
-    free(S->buf);
     free(S->need);
     free(S->needed);
     free(S);
