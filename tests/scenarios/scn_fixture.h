@@ -196,6 +196,39 @@ static inline int scn_variant(const char *src, const char *dir, const char *name
     return replaced ? 0 : -1;
 }
 
+/* state.csv's columns (sim.c): t_s, id, x_m, y_m, z_m, ..., depth_d_m (19), heading_d_deg (20),
+ * thrust_N, state, result. Vehicle id's rows of OUT/state.csv: the last one into last[] and the
+ * range of its depth setpoint over all of them into *zd_min, *zd_max. Returns the rows seen. */
+#define SCN_STATE_COLS 24
+static inline int scn_state_rows(const char *out, int id, double last[SCN_STATE_COLS],
+                                 double *zd_min, double *zd_max) {
+    char p[1400], line[1024];
+    snprintf(p, sizeof p, "%s/state.csv", out);
+    FILE *f = fopen(p, "r");
+    if (!f) return 0;
+    int rows = 0;
+    *zd_min = INFINITY;
+    *zd_max = -INFINITY;
+    if (!fgets(line, sizeof line, f)) line[0] = 0; /* header */
+    while (fgets(line, sizeof line, f)) {
+        double col[SCN_STATE_COLS];
+        char *q = line;
+        int k = 0;
+        for (; k < SCN_STATE_COLS && q; k++) {
+            col[k] = strtod(q, NULL);
+            q = strchr(q, ',');
+            if (q) q++;
+        }
+        if (k < SCN_STATE_COLS || (int)col[1] != id) continue;
+        rows++;
+        memcpy(last, col, sizeof col);
+        if (col[19] < *zd_min) *zd_min = col[19];
+        if (col[19] > *zd_max) *zd_max = col[19];
+    }
+    fclose(f);
+    return rows;
+}
+
 /* Lines of text holding `what` (and `prefix` too, unless NULL). */
 static inline int scn_count_lines(const char *text, const char *what, const char *prefix) {
     int c = 0;

@@ -21,35 +21,6 @@
 
 #define DOMAIN 88u
 
-/* Last row of vehicle id in state.csv: z (col 5) and depth_d_m (col 20); and the largest
- * |depth_d − 5| of vehicle 1 over every row. Returns rows seen for id. */
-static int state_rows(const char *out, int id, double *z, double *zd, double *dev5) {
-    char p[1400], line[1024];
-    snprintf(p, sizeof p, "%s/state.csv", out);
-    FILE *f = fopen(p, "r");
-    if (!f) return 0;
-    int rows = 0;
-    *dev5 = 0.0;
-    if (!fgets(line, sizeof line, f)) line[0] = 0; /* header */
-    while (fgets(line, sizeof line, f)) {
-        double col[20];
-        char *q = line;
-        int k = 0;
-        for (; k < 20 && q; k++) {
-            col[k] = strtod(q, NULL);
-            q = strchr(q, ',');
-            if (q) q++;
-        }
-        if (k < 20 || (int)col[1] != id) continue;
-        rows++;
-        *z = col[4];
-        *zd = col[19];
-        if (fabs(col[19] - 5.0) > *dev5) *dev5 = fabs(col[19] - 5.0);
-    }
-    fclose(f);
-    return rows;
-}
-
 int main(void) {
     char dir[256], path[1400], out[400], cwd[1024];
     REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
@@ -160,9 +131,11 @@ int main(void) {
     CHECK_ABS(scn_count_lines(evt, ",mission_end,", ",1,"), 0, 0,
               "vehicle 1 still runs its mission (2 km away)");
 
-    double z0 = NAN, zd0 = NAN, dev0 = 0, z1 = NAN, zd1 = NAN, dev1 = 0;
-    CHECK(state_rows(out, 0, &z0, &zd0, &dev0) >= 60, "state.csv has vehicle 0's rows");
-    CHECK(state_rows(out, 1, &z1, &zd1, &dev1) >= 60, "state.csv has vehicle 1's rows");
+    double r0[SCN_STATE_COLS], r1[SCN_STATE_COLS], lo0, hi0, lo1, hi1;
+    CHECK(scn_state_rows(out, 0, r0, &lo0, &hi0) >= 60, "state.csv has vehicle 0's rows");
+    CHECK(scn_state_rows(out, 1, r1, &lo1, &hi1) >= 60, "state.csv has vehicle 1's rows");
+    const double z0 = r0[4], zd0 = r0[19], z1 = r1[4], zd1 = r1[19];
+    const double dev1 = fmax(hi1 - 5.0, 5.0 - lo1); /* largest |depth_d - 5| of vehicle 1 */
     CHECK_ABS(zd0, 12.0, 1e-3, "vehicle 0's depth setpoint is the commanded 12 m");
     CHECK_ABS(z0, 12.0, 1.0, "vehicle 0 dived to within 1 m of 12 m");
     CHECK_ABS(zd1, 5.0, 0.05, "vehicle 1's depth setpoint stays at its mission's 5 m");

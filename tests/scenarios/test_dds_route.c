@@ -42,33 +42,6 @@ static void on_event(void *user, const shoal_dds_event *e) {
     else S->wp_events[2]++;
 }
 
-/* Last state.csv row of vehicle id: columns as in sim.c's header; and the largest depth_d. */
-static int last_row(const char *out, int id, double col_out[24], double *zd_max) {
-    char p[1400], line[1024];
-    snprintf(p, sizeof p, "%s/state.csv", out);
-    FILE *f = fopen(p, "r");
-    if (!f) return 0;
-    int rows = 0;
-    *zd_max = -1.0;
-    if (!fgets(line, sizeof line, f)) line[0] = 0;
-    while (fgets(line, sizeof line, f)) {
-        double col[24];
-        char *q = line;
-        int k = 0;
-        for (; k < 24 && q; k++) {
-            col[k] = strtod(q, NULL);
-            q = strchr(q, ',');
-            if (q) q++;
-        }
-        if (k < 22 || (int)col[1] != id) continue;
-        rows++;
-        memcpy(col_out, col, sizeof col);
-        if (col[19] > *zd_max) *zd_max = col[19];
-    }
-    fclose(f);
-    return rows;
-}
-
 int main(void) {
     char dir[256], path[1400], out[400], cwd[1024];
     REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
@@ -165,10 +138,10 @@ int main(void) {
     CHECK_ABS(scn_count_lines(evt, ",mission_end,", ",1,"), 1, 0, "vehicle 1's mission ended");
     CHECK_ABS(scn_count_lines(evt, "resume the mission", ",2,"), 1, 0, "vehicle 2 resumed");
 
-    double c0[24], c1[24], c2[24], zd0, zd1, zd2;
-    CHECK(last_row(out, 0, c0, &zd0) > 20, "state.csv has vehicle 0's rows");
-    CHECK(last_row(out, 1, c1, &zd1) > 5, "state.csv has vehicle 1's rows");
-    CHECK(last_row(out, 2, c2, &zd2) > 20, "state.csv has vehicle 2's rows");
+    double c0[SCN_STATE_COLS], c1[SCN_STATE_COLS], c2[SCN_STATE_COLS], lo, hi, lo2, zd2;
+    CHECK(scn_state_rows(out, 0, c0, &lo, &hi) > 20, "state.csv has vehicle 0's rows");
+    CHECK(scn_state_rows(out, 1, c1, &lo, &hi) > 5, "state.csv has vehicle 1's rows");
+    CHECK(scn_state_rows(out, 2, c2, &lo2, &zd2) > 20, "state.csv has vehicle 2's rows");
     CHECK(c0[3] < -120.0, "vehicle 0 ended west of its last waypoint (y < -120 m)");
     CHECK_ABS(c0[20], -90.0, 0.5, "vehicle 0 holds the last leg's heading, west (deg)");
     CHECK_ABS(c0[19], 8.0, 1e-6, "vehicle 0 holds the route's 8 m depth setpoint");
