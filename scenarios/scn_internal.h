@@ -35,7 +35,6 @@ enum {
     SCN_RES_IDLE = 11,       /* idle mission: held its course */
     SCN_RES_ABORTED = 12     /* a DDS abort command: it surfaced and stopped */
 };
-const char *shoal_scn_result_name(int r);
 
 /* One waypoint of a vehicle's planned route; lane = 1 when the leg ending here is a survey or
  * search lane (coverage counts there). */

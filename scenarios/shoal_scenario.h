@@ -72,6 +72,9 @@ typedef enum shoal_scn_mission_kind {
     SHOAL_SCN_LEGS = 6        /* setpoints by time, the fleet's schedule (no per-tick behaviour) */
 } shoal_scn_mission_kind;
 const char *shoal_scn_mission_name(shoal_scn_mission_kind k); /* "idle", "waypoints", ... */
+/* A vehicle's outcome code (summary.json's "result", VehicleState.mission_result over DDS):
+ * 0 "running", 1 "complete", ... 12 "aborted" (scenarios/README.md); "?" outside them. */
+const char *shoal_scn_result_name(int r);
 
 /* What a group of vehicles does. Depth or altitude: altitude_m > 0 follows the seabed at that
  * altitude, else depth_m (< 0 = hold the start depth). */

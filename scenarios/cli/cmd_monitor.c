@@ -23,6 +23,7 @@
 
 #include "../../fleet/dds/shoal_dds.h"
 #include "../../modules/shoal_doc.h"
+#include "../shoal_scenario.h"
 #include "shoal_cli.h"
 
 #define MAX_IDS 1000000u
@@ -158,13 +159,8 @@ static const char *mission_str(uint8_t k) {
 /* The mission column: the status while it runs, then its outcome (shoal.idl's mission_result,
  * shoal run's result names: found_target, reported, collision, aborted, ...). */
 static const char *outcome_str(const shoal_dds_state *s) {
-    static const char *const names[] = {"running",   "complete",     "timeout",  "arrived",
-                                        "late",      "found_target", "reported", "not_found",
-                                        "lost_leader", "collision",  "contained", "idle",
-                                        "aborted"};
-    if (s->result == 0 || s->result >= sizeof names / sizeof names[0])
-        return mission_str(s->mission);
-    return names[s->result];
+    const char *name = shoal_scn_result_name(s->result);
+    return s->result == 0 || name[0] == '?' ? mission_str(s->mission) : name;
 }
 
 static const char *health_str(uint32_t h, char *buf, size_t n) {
