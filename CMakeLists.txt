@@ -51,29 +51,43 @@ target_include_directories(shoal_dds_types PUBLIC $<BUILD_INTERFACE:${PROJECT_BI
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/shoal>)
 target_link_libraries(shoal_dds_types PUBLIC CycloneDDS::ddsc)
 
-# One library, one part per folder; sources are globbed so each part owns its own files.
-file(GLOB SHOAL_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/modules/*.c
-  ${PROJECT_SOURCE_DIR}/vehicle/*.c
-  ${PROJECT_SOURCE_DIR}/vehicle/control/*.c
-  ${PROJECT_SOURCE_DIR}/fleet/*.c
-  ${PROJECT_SOURCE_DIR}/fleet/dds/*.c
-  ${PROJECT_SOURCE_DIR}/world/*.c
-  ${PROJECT_SOURCE_DIR}/world/*.cpp
-  ${PROJECT_SOURCE_DIR}/scenarios/*.c)
-add_library(shoal STATIC ${SHOAL_SOURCES})
-target_compile_options(shoal PRIVATE ${SHOAL_C_FLAGS})
-target_include_directories(shoal PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/shoal>)
-target_link_libraries(shoal PUBLIC PkgConfig::YAML PkgConfig::JANSSON GSL::gsl OpenMP::OpenMP_C
-  ${SLICOT_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} m)
-target_link_libraries(shoal PRIVATE octomap octomath)
-target_link_libraries(shoal PUBLIC shoal_dds_types Threads::Threads)
-# Where the shipped data (module catalogue, vehicle files, scenarios) live, for default paths.
-target_compile_definitions(shoal PUBLIC
-  $<BUILD_INTERFACE:SHOAL_DATA_DIR="${PROJECT_SOURCE_DIR}">
-  $<INSTALL_INTERFACE:SHOAL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/shoal">)
+# One library per part, so a program that needs only the vehicle model links (and finds) only what
+# that part needs: find_package(shoal COMPONENTS vehicle) asks for libyaml, GSL and LAPACK alone.
+# The parts and what each stands on (data flows one way):
+#   vehicle   = modules/ + vehicle/ + vehicle/control/  (libyaml, GSL, LAPACKE, SLICOT)
+#   world     = world/                                  (vehicle; OctoMap behind the C++ shim)
+#   fleet     = fleet/                                  (vehicle, world; OpenMP)
+#   dds       = fleet/dds/                              (vehicle; Cyclone DDS)
+#   scenarios = scenarios/                              (all of the above; jansson)
+# `shoal` is every part at once. Sources are globbed so each part owns its own files.
+set(SHOAL_COMPONENTS vehicle world fleet dds scenarios)
+file(GLOB SHOAL_vehicle_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/modules/*.c
+  ${PROJECT_SOURCE_DIR}/vehicle/*.c ${PROJECT_SOURCE_DIR}/vehicle/control/*.c)
+file(GLOB SHOAL_world_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/*.c
+  ${PROJECT_SOURCE_DIR}/world/*.cpp)
+file(GLOB SHOAL_fleet_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/*.c)
+file(GLOB SHOAL_dds_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/dds/*.c)
+file(GLOB SHOAL_scenarios_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.c)
+foreach(part ${SHOAL_COMPONENTS})
+  add_library(shoal_${part} STATIC ${SHOAL_${part}_SOURCES})
+  target_compile_options(shoal_${part} PRIVATE ${SHOAL_C_FLAGS})
+  target_include_directories(shoal_${part} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/shoal>)
+  # Where the shipped data (module catalogue, vehicle files, scenarios) live, for default paths.
+  target_compile_definitions(shoal_${part} PUBLIC
+    $<BUILD_INTERFACE:SHOAL_DATA_DIR="${PROJECT_SOURCE_DIR}">
+    $<INSTALL_INTERFACE:SHOAL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/shoal">)
+endforeach()
+target_link_libraries(shoal_vehicle PUBLIC PkgConfig::YAML GSL::gsl ${SLICOT_LIB} ${LAPACKE_LIB}
+  ${LAPACK_LIBRARIES} m)
+target_link_libraries(shoal_world PUBLIC shoal_vehicle)
+target_link_libraries(shoal_world PRIVATE octomap octomath)
+target_link_libraries(shoal_fleet PUBLIC shoal_world shoal_vehicle OpenMP::OpenMP_C)
+target_link_libraries(shoal_dds PUBLIC shoal_vehicle shoal_dds_types Threads::Threads)
+target_link_libraries(shoal_scenarios PUBLIC shoal_fleet shoal_dds PkgConfig::JANSSON)
+add_library(shoal INTERFACE)
+target_link_libraries(shoal INTERFACE shoal_scenarios)
 
 file(GLOB SHOAL_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/cli/*.c)
 add_executable(shoal_cli ${SHOAL_CLI_SOURCES})
@@ -89,18 +103,34 @@ if(SHOAL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Install and an exported CMake package: find_package(shoal) then link shoal::shoal.
-install(TARGETS shoal shoal_dds_types EXPORT shoalTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Install and an exported CMake package, one export set per part:
+#   find_package(shoal COMPONENTS vehicle) then link shoal::shoal_vehicle; find_package(shoal) then
+#   shoal::shoal (every part). Only each part's face (its public headers) is installed.
+set(SHOAL_vehicle_HEADERS modules/shoal_status.h modules/shoal_doc.h modules/shoal_modules.h
+  vehicle/shoal_vehicle.h vehicle/shoal_terms.h vehicle/control/shoal_ctrl.h)
+file(GLOB SHOAL_TERM_HEADERS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/vehicle/terms/*.h)
+list(APPEND SHOAL_vehicle_HEADERS ${SHOAL_TERM_HEADERS})
+set(SHOAL_world_HEADERS world/shoal_world.h)
+set(SHOAL_fleet_HEADERS fleet/shoal_fleet.h)
+set(SHOAL_dds_HEADERS fleet/dds/shoal_dds.h)
+set(SHOAL_scenarios_HEADERS scenarios/shoal_scenario.h)
+install(TARGETS shoal_dds_types EXPORT shoal_ddsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${PROJECT_BINARY_DIR}/fleet/dds/shoal.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shoal/fleet/dds)
+foreach(part ${SHOAL_COMPONENTS})
+  install(TARGETS shoal_${part} EXPORT shoal_${part}Targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT shoal_${part}Targets NAMESPACE shoal:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shoal)
+  foreach(h ${SHOAL_${part}_HEADERS})
+    get_filename_component(hdir ${h} DIRECTORY)
+    install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shoal/${hdir})
+  endforeach()
+endforeach()
+install(TARGETS shoal EXPORT shoal_scenariosTargets)
 install(TARGETS shoal_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(part modules vehicle fleet world scenarios)
-  install(DIRECTORY ${part}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shoal/${part}
-    FILES_MATCHING PATTERN "*.h")
   install(DIRECTORY ${part}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/shoal/${part}
     FILES_MATCHING PATTERN "*.yaml")
 endforeach()
 include(CMakePackageConfigHelpers)
-install(EXPORT shoalTargets NAMESPACE shoal:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shoal)
 configure_package_config_file(cmake/shoalConfig.cmake.in
   ${PROJECT_BINARY_DIR}/shoalConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shoal)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/shoalConfigVersion.cmake

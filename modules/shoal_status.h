@@ -7,6 +7,14 @@
 #ifndef SHOAL_STATUS_H
 #define SHOAL_STATUS_H
 
+/* C99's restrict in public headers, spelled so the headers also compile as C++ (the GNU and
+ * Clang spelling there is __restrict). */
+#ifdef __cplusplus
+#define SHOAL_RESTRICT __restrict
+#else
+#define SHOAL_RESTRICT restrict
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif

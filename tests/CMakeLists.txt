@@ -13,3 +13,23 @@ foreach(part modules vehicle control fleet world dds scenarios)
     set_tests_properties(${exe} PROPERTIES ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>" TIMEOUT 300)
   endforeach()
 endforeach()
+
+# Every public header compiled as C++ and called from C++.
+add_executable(cxx_test_headers ${CMAKE_CURRENT_SOURCE_DIR}/cxx/test_headers.cpp)
+target_link_libraries(cxx_test_headers PRIVATE shoal)
+add_test(NAME cxx_test_headers COMMAND cxx_test_headers WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The embedding examples of the README, built in the tree and against an installed package.
+foreach(ex embed_vehicle embed_fleet)
+  add_executable(${ex}_intree ${CMAKE_CURRENT_SOURCE_DIR}/install/embed/${ex}.c)
+  target_compile_options(${ex}_intree PRIVATE ${SHOAL_C_FLAGS})
+  target_link_libraries(${ex}_intree PRIVATE shoal)
+endforeach()
+set(SHOAL_EMBED_CFLAGS "")
+if(SHOAL_SANITIZE)
+  set(SHOAL_EMBED_CFLAGS "-fsanitize=address,undefined -fno-sanitize-recover=all")
+endif()
+add_test(NAME install_test_embed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} "${SHOAL_EMBED_CFLAGS}")
+set_tests_properties(install_test_embed PROPERTIES TIMEOUT 300)

@@ -193,9 +193,10 @@ shoal_status shoal_world_current_from_node(const shoal_doc *doc, const shoal_nod
                                            shoal_error *err);
 void shoal_world_current_free(shoal_world_current *c); /* NULL is a no-op */
 /* v_c at n points, NED m/s. c == NULL means still water (zeros). */
-void shoal_world_current_at(const shoal_world_current *c, size_t n, const double *restrict x,
-                            const double *restrict y, const double *restrict z,
-                            double *restrict vn, double *restrict ve, double *restrict vd);
+void shoal_world_current_at(const shoal_world_current *c, size_t n,
+                            const double *SHOAL_RESTRICT x, const double *SHOAL_RESTRICT y,
+                            const double *SHOAL_RESTRICT z, double *SHOAL_RESTRICT vn,
+                            double *SHOAL_RESTRICT ve, double *SHOAL_RESTRICT vd);
 
 /* ---------------------------------------------------------------- the world */
 
@@ -232,22 +233,22 @@ enum { SHOAL_WORLD_PATH_GRID = 0, SHOAL_WORLD_PATH_RAY = 1, SHOAL_WORLD_PATH_OUT
 
 /* Altitude above the seabed directly below each point, m (+INFINITY: no seabed below). Grid
  * with the ray fallback described above; path (may be NULL) gets SHOAL_WORLD_PATH_*. */
-void shoal_world_altitude(const shoal_world *w, size_t n, const double *restrict x,
-                          const double *restrict y, const double *restrict z,
-                          double *restrict alt_m, unsigned char *restrict path);
+void shoal_world_altitude(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                          const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
+                          double *SHOAL_RESTRICT alt_m, unsigned char *SHOAL_RESTRICT path);
 /* The grid path alone (no fallback; bilinear even where it is not trusted). */
-void shoal_world_altitude_grid(const shoal_world *w, size_t n, const double *restrict x,
-                               const double *restrict y, const double *restrict z,
-                               double *restrict alt_m);
+void shoal_world_altitude_grid(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                               const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
+                               double *SHOAL_RESTRICT alt_m);
 /* The ray path alone: vertical castRay down to below the deepest occupied voxel. */
-void shoal_world_altitude_ray(const shoal_world *w, size_t n, const double *restrict x,
-                              const double *restrict y, const double *restrict z,
-                              double *restrict alt_m);
+void shoal_world_altitude_ray(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                              const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
+                              double *SHOAL_RESTRICT alt_m);
 
 /* 1 where the point is in an occupied voxel. */
-void shoal_world_occupied(const shoal_world *w, size_t n, const double *restrict x,
-                          const double *restrict y, const double *restrict z,
-                          unsigned char *restrict occ);
+void shoal_world_occupied(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                          const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
+                          unsigned char *SHOAL_RESTRICT occ);
 
 /* Hull geometry per vehicle (arrays of n, body frame, m). Points tested: the nose tip (nose_x,
  * 0, 0), the tail tip (tail_x, 0, 0), `stations` evenly spaced stations strictly between them,
@@ -267,19 +268,20 @@ typedef struct shoal_world_hull {
  * (nose tip first, then stations nose to tail, tail tip, fins) in (cx, cy, cz), NED; else hit 0
  * and NaN contact. The contact arrays may be NULL. */
 void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
-                         const double *restrict x, const double *restrict y,
-                         const double *restrict z, const double *restrict qw,
-                         const double *restrict qx, const double *restrict qy,
-                         const double *restrict qz, unsigned char *restrict hit,
-                         double *restrict cx, double *restrict cy, double *restrict cz);
+                         const double *SHOAL_RESTRICT x, const double *SHOAL_RESTRICT y,
+                         const double *SHOAL_RESTRICT z, const double *SHOAL_RESTRICT qw,
+                         const double *SHOAL_RESTRICT qx, const double *SHOAL_RESTRICT qy,
+                         const double *SHOAL_RESTRICT qz, unsigned char *SHOAL_RESTRICT hit,
+                         double *SHOAL_RESTRICT cx, double *SHOAL_RESTRICT cy,
+                         double *SHOAL_RESTRICT cz);
 
 /* Distance from each point along its body x axis to the first occupied voxel, m, up to
  * max_range_m (> 0); +INFINITY when nothing is within range. */
-void shoal_world_range(const shoal_world *w, size_t n, const double *restrict x,
-                       const double *restrict y, const double *restrict z,
-                       const double *restrict qw, const double *restrict qx,
-                       const double *restrict qy, const double *restrict qz,
-                       double max_range_m, double *restrict range_m);
+void shoal_world_range(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                       const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
+                       const double *SHOAL_RESTRICT qw, const double *SHOAL_RESTRICT qx,
+                       const double *SHOAL_RESTRICT qy, const double *SHOAL_RESTRICT qz,
+                       double max_range_m, double *SHOAL_RESTRICT range_m);
 
 #ifdef __cplusplus
 }
