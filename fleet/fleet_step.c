@@ -416,6 +416,17 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
     }
 }
 
+/* 1 if every lane of [b0, b0 + nb) is frozen (contained, or parked when its mission ended).
+ * Such a block is asleep, as Box2D's sleeping bodies leave its solver: nothing in it changes
+ * (frozen lanes keep their state, actuators and id; the stepper writes nothing to them and no
+ * step can wake one), so it is skipped whole, with the same bits as stepping it. */
+static int block_asleep(const struct shoal_fleet *f, size_t b0, size_t nb) {
+    const uint8_t *status = f->st.status + b0;
+    for (size_t i = 0; i < nb; i++)
+        if (status[i] != SHOAL_FLEET_FROZEN) return 0;
+    return 1;
+}
+
 /* Block b, clipped to the step range: lanes [max(b·B, first), min((b+1)·B, end)). A lane's
  * arithmetic does not depend on where in a block it sits, so a clipped block gives its lanes
  * the same bits as the whole one. */
@@ -425,6 +436,7 @@ static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nst
     if (b1 > f->range_end) b1 = f->range_end;
     if (b1 <= b0) return;
     const size_t nb = b1 - b0;
+    if (block_asleep(f, b0, nb)) return;
     for (unsigned s = 0; s < nsteps; s++) {
         const uint64_t step = f->step + s;
         block_control(f, b0, nb, step);
