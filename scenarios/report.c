@@ -95,7 +95,17 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(root, "done", json_integer((json_int_t)cnt[SCN_DONE]));
     json_object_set_new(root, "frozen", json_integer((json_int_t)cnt[SCN_FROZEN]));
 
+    if (d->origin.set) {
+        json_t *og = json_object();
+        json_object_set_new(og, "lat_deg", json_real(d->origin.lat_deg));
+        json_object_set_new(og, "lon_deg", json_real(d->origin.lon_deg));
+        json_object_set_new(og, "alt_m", json_real(d->origin.alt_m));
+        json_object_set_new(root, "origin", og);
+    }
+
     /* vehicles */
+    shoal_fleet_view fv;
+    shoal_fleet_get_view(s->fleet, &fv);
     json_t *va = json_array();
     const size_t shown = s->n <= 10000 ? s->n : 10000;
     for (size_t i = 0; i < shown; i++) {
@@ -130,6 +140,16 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         json_object_set_new(o, "state", json_string(state_name(V->state)));
         json_object_set_new(o, "t_end_s", jnum(V->t_end_s >= 0 ? V->t_end_s : NAN));
         json_object_set_new(o, "distance_m", json_real(V->distance_m));
+        /* Where it ended: NED, and on the globe when the scenario has an origin. */
+        const double end[3] = {fv.pos[0][i], fv.pos[1][i], fv.pos[2][i]};
+        json_t *ea = json_array();
+        for (int k = 0; k < 3; k++) json_array_append_new(ea, jnum(end[k]));
+        json_object_set_new(o, "end_m", ea);
+        double lat, lon;
+        if (s->geo && shoal_geo_to_wgs84(s->geo, end, &lat, &lon, NULL, NULL) == SHOAL_OK) {
+            json_object_set_new(o, "end_lat_deg", json_real(lat));
+            json_object_set_new(o, "end_lon_deg", json_real(lon));
+        }
         json_object_set_new(o, "energy_J", json_real(V->energy_J));
         json_object_set_new(o, "collisions", json_integer(V->collided));
         if (V->collided) {
@@ -367,6 +387,21 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
     if (show < s->n)
         fprintf(out, "  ... %zu more (summary.json lists the first %zu)\n", s->n - show,
                 s->n <= 10000 ? s->n : (size_t)10000);
+    if (s->geo) { /* where each ended, on the globe (WGS-84) */
+        shoal_fleet_view fv;
+        shoal_fleet_get_view(s->fleet, &fv);
+        fprintf(out, "\n  ended at (WGS-84; origin %.6f°, %.6f° is NED 0, 0):\n",
+                d->origin.lat_deg, d->origin.lon_deg);
+        for (size_t i = 0; i < show; i++) {
+            const double p[3] = {fv.pos[0][i], fv.pos[1][i], fv.pos[2][i]};
+            double lat, lon;
+            char name[SHOAL_SCN_NAME_MAX + 16];
+            shoal_scn_vehicle_name(d, i, name, sizeof name);
+            if (shoal_geo_to_wgs84(s->geo, p, &lat, &lon, NULL, NULL) == SHOAL_OK)
+                fprintf(out, "  %-14s %11.7f° %c  %12.7f° %c  depth %6.1f m\n", name, fabs(lat),
+                        lat >= 0 ? 'N' : 'S', fabs(lon), lon >= 0 ? 'E' : 'W', p[2]);
+        }
+    }
     fprintf(out, "\n");
     for (size_t g = 0; g < d->ngroups; g++) {
         const shoal_scn_group *G = &d->groups[g];

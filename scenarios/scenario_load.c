@@ -140,6 +140,36 @@ static shoal_status file_error(ld *L, const shoal_node *at, const char *key, sho
     return shoal_doc_error(L->doc, at, L->err, st, "field '%s': %s", key, inner);
 }
 
+/* ---------------------------------------------------------------- origin */
+
+/* The scenario's place on the globe: its own `origin:` or its world's. Both may be given only
+ * when they are the same point (two origins would place every position twice). */
+static shoal_status load_origin(ld *L, const shoal_node *on, shoal_scn_def *d) {
+    shoal_geo_origin mine;
+    shoal_geo_origin_default(&mine);
+    shoal_status st;
+    if (on && (st = shoal_geo_origin_from_node(L->doc, on, &mine, L->err))) return st;
+    const shoal_geo_origin *w = d->world ? &d->world->origin : NULL;
+    if (on && w && w->set &&
+        (mine.lat_deg != w->lat_deg || mine.lon_deg != w->lon_deg || mine.alt_m != w->alt_m))
+        return shoal_doc_error(L->doc, on, L->err, SHOAL_ERR_INVALID,
+                               "field 'origin': (%.9g°, %.9g°, %g m) differs from the world's "
+                               "origin (%.9g°, %.9g°, %g m); give one",
+                               mine.lat_deg, mine.lon_deg, mine.alt_m, w->lat_deg, w->lon_deg,
+                               w->alt_m);
+    d->origin = on ? mine : (w ? *w : mine);
+    if (d->world && !d->world->origin.set) d->world->origin = d->origin; /* a raster needs it */
+    if (d->origin.set) { /* PROJ must accept it now, not at the first log row */
+        shoal_geo *g = NULL;
+        shoal_error pe;
+        if ((st = shoal_geo_create(&d->origin, &g, &pe)))
+            return shoal_doc_error(L->doc, on ? on : shoal_node_get(shoal_doc_root(L->doc), "world"),
+                                   L->err, st, "field 'origin': %s", pe.msg);
+        shoal_geo_destroy(g);
+    }
+    return SHOAL_OK;
+}
+
 /* ---------------------------------------------------------------- world */
 
 static shoal_status load_world(ld *L, const shoal_node *wn, shoal_scn_def *d) {
@@ -880,7 +910,8 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
                                       "duration_s",   "dt_s",            "control_rate_hz",
                                       "guidance_rate_hz", "water_density", "threads",
                                       "world",        "comms",           "output",
-                                      "groups",       "events",          NULL};
+                                      "groups",       "events",          "origin",
+                                      NULL};
     shoal_doc *doc = NULL;
     shoal_status st = shoal_doc_load(path, &doc, err);
     if (st) return st;
@@ -931,6 +962,7 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
 
     const shoal_node *wn = shoal_node_get(root, "world");
     if (wn && (st = load_world(&L, wn, d))) goto fail;
+    if ((st = load_origin(&L, shoal_node_get(root, "origin"), d))) goto fail;
 
     /* comms */
     d->comms.period_s = 2.0;

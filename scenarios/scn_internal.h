@@ -123,6 +123,7 @@ typedef struct shoal_scn_sim {
     const shoal_scn_def *def;
     shoal_fleet *fleet;
     shoal_world *world;          /* NULL: open water */
+    shoal_geo *geo;              /* NED ↔ WGS-84 about def->origin; NULL without an origin */
     shoal_scn_comms *comms;
     size_t n;
     uint64_t step, tick;         /* dt steps and ticks done */

@@ -222,6 +222,7 @@ typedef struct shoal_scn_def {
     int has_world;
     shoal_world_def *world;    /* owned; NULL = open water */
     shoal_world_current *current; /* owned; NULL = still water */
+    shoal_geo_origin origin;   /* the scenario's (or its world's) place on the globe; else unset */
     shoal_scn_comms_def comms;
     shoal_scn_output_def output;
     size_t ngroups;

@@ -288,6 +288,7 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory (%zu vehicles)", n);
         goto fail;
     }
+    if (d->origin.set && (st = shoal_geo_create(&d->origin, &s->geo, err))) goto fail;
 
     /* Start positions and vehicle records, then the plan (routes, lanes, coverage grids). */
     for (size_t g = 0; g < d->ngroups; g++) {
@@ -445,6 +446,7 @@ static void sim_destroy(shoal_scn_sim *s) {
     shoal_fleet_world_detach(s->fw);
     shoal_fleet_destroy(s->fleet);
     shoal_world_destroy(s->world);
+    shoal_geo_destroy(s->geo);
     shoal_scn_comms_destroy(s->comms);
     if (s->grid)
         for (size_t g = 0; g < s->def->ngroups; g++) free(s->grid[g]);
@@ -779,20 +781,29 @@ static void log_tick(shoal_scn_sim *s, double t) {
         const scn_vehicle *V = &s->veh[i];
         fprintf(s->state_log,
                 "%.2f,%zu,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.2f,%.2f,"
-                "%.1f,%.3f,%.3f,%.3f,%.2f,%.3f,%d,%d\n",
+                "%.1f,%.3f,%.3f,%.3f,%.2f,%.3f,%d,%d",
                 t, i, v.pos[0][i], v.pos[1][i], v.pos[2][i], e[0] / SCN_DEG, e[1] / SCN_DEG,
                 e[2] / SCN_DEG, v.nu[0][i], v.nu[1][i], v.nu[2][i], v.nu[3][i] / SCN_DEG,
                 v.nu[4][i] / SCN_DEG, v.nu[5][i] / SCN_DEG, v.fin[0][i] / SCN_DEG,
                 v.fin[1][i] / SCN_DEG, v.prop[i] * 60.0, isfinite(s->alt[i]) ? s->alt[i] : -1.0,
                 V->sp[0], V->sp[1], V->sp[2] / SCN_DEG, s->thrust[i], V->state, V->result);
+        if (s->geo) { /* WGS-84 of the NED position, 1e-8° ≈ 1 mm */
+            const double ned[3] = {v.pos[0][i], v.pos[1][i], v.pos[2][i]};
+            double lat = NAN, lon = NAN;
+            shoal_geo_to_wgs84(s->geo, ned, &lat, &lon, NULL, NULL);
+            fprintf(s->state_log, ",%.8f,%.8f", lat, lon);
+        }
+        fputc('\n', s->state_log);
     }
     fflush(s->state_log);
 }
 
-static const char state_header[] =
-    "t_s,id,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,"
-    "dr_deg,ds_deg,n_rpm,altitude_m,speed_d_m_s,depth_d_m,heading_d_deg,thrust_N,state,"
-    "result\n";
+#define SCN_STATE_COLUMNS                                                                         \
+    "t_s,id,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,"  \
+    "dr_deg,ds_deg,n_rpm,altitude_m,speed_d_m_s,depth_d_m,heading_d_deg,thrust_N,state,result"
+static const char state_header[] = SCN_STATE_COLUMNS "\n";
+/* With a geographic origin: the position's WGS-84 latitude and longitude too. */
+static const char state_header_geo[] = SCN_STATE_COLUMNS ",lat_deg,lon_deg\n";
 static const char events_header[] = "t_s,id,vehicle,event,detail\n";
 
 /* ---------------------------------------------------------------- the run */
@@ -915,7 +926,9 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     if (res) memset(res, 0, sizeof *res);
     s->state_log_bytes = s->events_log_bytes = -1;
     if (opts.resume && (st = shoal_scn_checkpoint_read(s, err))) goto out;
-    if (!(s->state_log = open_log(s->out_dir, "state.csv", state_header, s->state_log_bytes, err)) ||
+    if (!(s->state_log = open_log(s->out_dir, "state.csv",
+                                   s->geo ? state_header_geo : state_header, s->state_log_bytes,
+                                   err)) ||
         !(s->events_log = open_log(s->out_dir, "events.csv", events_header, s->events_log_bytes,
                                    err))) {
         st = SHOAL_ERR_IO;

@@ -14,6 +14,7 @@ seed: 2024
 duration_s: 1500
 dt_s: 0.01
 guidance_rate_hz: 10
+origin: {lat_deg: 1.2, lon_deg: 103.8, alt_m: 0}   # NED (0, 0) on the globe: the Singapore Strait
 world:
   resolution_m: 1.0
   seabed:

@@ -12,6 +12,9 @@ pkgs=(
   liboctomap-dev g++                 # world/: the seabed OctoMap and its C++ shim
   octomap-tools                      # optional: OctoMap's own tools read our .bt in tests
   cyclonedds-dev cyclonedds-tools    # fleet/dds/: state, commands, events over DDS (idlc)
+  libproj-dev                        # world/: local NED <-> WGS-84 (PROJ)
+  libgdal-dev                        # world/: geo-referenced bathymetry rasters (GDAL)
+  geographiclib-tools                # tests: GeographicLib's CartConvert/GeodSolve check our geodesy
 )
 missing=()
 for p in "${pkgs[@]}"; do

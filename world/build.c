@@ -188,7 +188,12 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree 
         lo[1] = def->procedural.extent_m[2];
         hi[1] = def->procedural.extent_m[3];
     } else {
-        st = shoal_world_bathy_load(def->seabed_path, def->values, &bathy, err);
+        if (shoal_world_is_raster_path(def->seabed_path))
+            st = shoal_world_bathy_load_raster(def->seabed_path, def->values, &def->origin,
+                                               def->grid_extent_m, res,
+                                               def->grid_band ? def->grid_band : 1, &bathy, err);
+        else
+            st = shoal_world_bathy_load(def->seabed_path, def->values, &bathy, err);
         if (st) return st;
         lo[0] = bathy.x0_m;
         hi[0] = bathy.x0_m + (double)(bathy.nx - 1) * bathy.dx_m;

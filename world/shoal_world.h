@@ -49,6 +49,32 @@
 extern "C" {
 #endif
 
+/* ---------------------------------------------------------------- the globe */
+
+/* A geographic origin: the WGS-84 point (lat_deg, lon_deg, ellipsoidal height alt_m) that is
+ * NED (0, 0, 0). set = 0: the world has none (positions are local only). */
+typedef struct shoal_geo_origin {
+    int set;
+    double lat_deg, lon_deg, alt_m;
+} shoal_geo_origin;
+void shoal_geo_origin_default(shoal_geo_origin *o); /* not set */
+/* `origin: {lat_deg, lon_deg, alt_m}` (alt_m optional, 0); file:line:column on failure. */
+shoal_status shoal_geo_origin_from_node(const shoal_doc *doc, const shoal_node *map,
+                                        shoal_geo_origin *out, shoal_error *err);
+
+/* Local NED about an origin ↔ WGS-84, through PROJ (world/geo.c: the origin's topocentric frame;
+ * NED x north, y east, z down = −up). Not thread-safe: one per thread that converts. */
+typedef struct shoal_geo shoal_geo;
+shoal_status shoal_geo_create(const shoal_geo_origin *o, shoal_geo **out, shoal_error *err);
+void shoal_geo_destroy(shoal_geo *g); /* NULL is a no-op */
+const shoal_geo_origin *shoal_geo_origin_of(const shoal_geo *g);
+/* NED (m) → latitude, longitude (degrees), ellipsoidal height (m; h_m may be NULL). */
+shoal_status shoal_geo_to_wgs84(shoal_geo *g, const double ned_m[3], double *lat_deg,
+                                double *lon_deg, double *h_m, shoal_error *err);
+/* Latitude, longitude (degrees), ellipsoidal height (m) → NED (m). */
+shoal_status shoal_geo_from_wgs84(shoal_geo *g, double lat_deg, double lon_deg, double h_m,
+                                  double ned_m[3], shoal_error *err);
+
 /* ---------------------------------------------------------------- bathymetry grids */
 
 typedef enum shoal_world_values {
@@ -82,6 +108,16 @@ shoal_status shoal_world_bathy_load_xyz(const char *path, shoal_world_values val
 /* By extension: .asc → ESRI, anything else → x y z. */
 shoal_status shoal_world_bathy_load(const char *path, shoal_world_values values,
                                     shoal_world_bathy *out, shoal_error *err);
+/* A geo-referenced raster (GeoTIFF, BAG, NetCDF, … whatever GDAL reads; world/raster.c): band
+ * `band` (1-based) cropped to the NED window extent_m = [north_min, north_max, east_min,
+ * east_max] about origin and resampled to nodes spacing_m apart (bilinear between pixel
+ * centres, through the raster's own CRS). values says depth or elevation. */
+shoal_status shoal_world_bathy_load_raster(const char *path, shoal_world_values values,
+                                           const shoal_geo_origin *origin,
+                                           const double extent_m[4], double spacing_m, int band,
+                                           shoal_world_bathy *out, shoal_error *err);
+/* 1 if path names a raster GDAL should read (.tif, .tiff, .bag, .nc, .grd, .img, .vrt). */
+int shoal_world_is_raster_path(const char *path);
 void shoal_world_bathy_free(shoal_world_bathy *b); /* frees depth_m; NULL is a no-op */
 /* Bilinear depth at (x north, y east), m; NaN outside the nodes or next to a no-data node. */
 double shoal_world_bathy_depth(const shoal_world_bathy *b, double x_m, double y_m);
@@ -157,6 +193,11 @@ typedef struct shoal_world_def {
     shoal_world_procedural procedural;
     char seabed_path[512];     /* GRID, OCTOMAP: the file */
     shoal_world_values values; /* GRID: depth or elevation */
+    /* GRID from a geo-referenced raster (GeoTIFF, BAG, NetCDF, through GDAL): the NED window
+     * [north_min, north_max, east_min, east_max] it is cropped to, m, about origin. */
+    double grid_extent_m[4];
+    int grid_band;             /* the raster's band, 1-based (default 1) */
+    shoal_geo_origin origin;   /* the world's place on the globe (origin:), or not set */
     size_t nobstacles;
     shoal_world_obstacle obstacles[SHOAL_WORLD_MAX_OBSTACLES];
     char source[256];          /* the world file, for messages */

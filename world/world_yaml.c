@@ -154,7 +154,8 @@ static shoal_status read_procedural(const shoal_doc *doc, const shoal_node *m,
 
 static shoal_status read_seabed(const shoal_doc *doc, const shoal_node *m, const char *base_dir,
                                 shoal_world_def *def, int *resolution_given, shoal_error *err) {
-    static const char *const keys[] = {"procedural", "grid", "values", "octomap", NULL};
+    static const char *const keys[] = {"procedural", "grid", "values", "octomap",
+                                       "extent_m",   "band", NULL};
     shoal_status st;
     if ((st = shoal_doc_expect(doc, m, SHOAL_NODE_MAP, "seabed", err))) return st;
     if ((st = shoal_doc_check_keys(doc, m, keys, err))) return st;
@@ -178,6 +179,32 @@ static shoal_status read_seabed(const shoal_doc *doc, const shoal_node *m, const
                           err)))
             return st;
         def->values = SHOAL_WORLD_VALUES_UNSTATED;
+        const shoal_node *en = shoal_node_get(m, "extent_m"), *bn = shoal_node_get(m, "band");
+        if (shoal_world_is_raster_path(def->seabed_path)) {
+            /* A geo-referenced raster: the NED window it is cropped to, and its band. */
+            double band = 1;
+            if ((st = shoal_doc_num_list(doc, m, "extent_m", 1, 4, 4, def->grid_extent_m, NULL,
+                                         err)) ||
+                (st = shoal_doc_num(doc, m, "band", 0, 1, SHOAL_INTERVAL, 1, 65535, &band, NULL,
+                                    err)))
+                return st;
+            if (!(def->grid_extent_m[1] > def->grid_extent_m[0]) ||
+                !(def->grid_extent_m[3] > def->grid_extent_m[2]))
+                return shoal_doc_error(doc, en, err, SHOAL_ERR_RANGE,
+                                       "field 'extent_m': [north_min, north_max, east_min, "
+                                       "east_max] with min < max (got [%g, %g, %g, %g])",
+                                       def->grid_extent_m[0], def->grid_extent_m[1],
+                                       def->grid_extent_m[2], def->grid_extent_m[3]);
+            if (band != floor(band))
+                return shoal_doc_error(doc, bn, err, SHOAL_ERR_RANGE,
+                                       "field 'band': a whole number (got %g)", band);
+            def->grid_band = (int)band;
+        } else if (en || bn) {
+            return shoal_doc_error(doc, en ? en : bn, err, SHOAL_ERR_INVALID,
+                                   "field '%s': only a geo-referenced raster grid (.tif, .bag, "
+                                   ".nc, ...) takes it",
+                                   en ? "extent_m" : "band");
+        }
         if (vn) {
             char v[32];
             if ((st = shoal_doc_str(doc, m, "values", 1, NULL, v, sizeof v, err))) return st;
@@ -271,7 +298,7 @@ shoal_status shoal_world_def_from_node(const shoal_doc *doc, const shoal_node *m
                                        shoal_error *err) {
     static const char *const keys[] = {"resolution_m", "thickness_m", "altitude_margin_m",
                                        "seabed",       "obstacles",   "current",
-                                       NULL};
+                                       "origin",       NULL};
     shoal_status st;
     if ((st = shoal_doc_expect(doc, map, SHOAL_NODE_MAP, "world", err))) return st;
     if ((st = shoal_doc_check_keys(doc, map, keys, err))) return st;
@@ -287,6 +314,8 @@ shoal_status shoal_world_def_from_node(const shoal_doc *doc, const shoal_node *m
         (st = shoal_doc_num(doc, map, "altitude_margin_m", 0, 3.0, SHOAL_NONNEG, 0, 0,
                             &def->altitude_margin_m, NULL, err)))
         goto fail;
+    const shoal_node *on = shoal_node_get(map, "origin");
+    if (on && (st = shoal_geo_origin_from_node(doc, on, &def->origin, err))) goto fail;
     const shoal_node *sb = shoal_node_get(map, "seabed");
     if (sb && (st = read_seabed(doc, sb, base_dir, def, &res_given, err))) goto fail;
     const shoal_node *ob = shoal_node_get(map, "obstacles");
