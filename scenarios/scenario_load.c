@@ -60,6 +60,7 @@ typedef struct ld {
     const shoal_doc *doc;
     const char *dir;      /* the scenario's folder */
     shoal_error *err;
+    shoal_geo *geo;       /* the scenario's origin, once read (positions given in degrees) */
 } ld;
 
 static shoal_status num(ld *L, const shoal_node *m, const char *key, int req, double def,
@@ -160,12 +161,11 @@ static shoal_status load_origin(ld *L, const shoal_node *on, shoal_scn_def *d) {
     d->origin = on ? mine : (w ? *w : mine);
     if (d->world && !d->world->origin.set) d->world->origin = d->origin; /* a raster needs it */
     if (d->origin.set) { /* PROJ must accept it now, not at the first log row */
-        shoal_geo *g = NULL;
         shoal_error pe;
-        if ((st = shoal_geo_create(&d->origin, &g, &pe)))
-            return shoal_doc_error(L->doc, on ? on : shoal_node_get(shoal_doc_root(L->doc), "world"),
-                                   L->err, st, "field 'origin': %s", pe.msg);
-        shoal_geo_destroy(g);
+        if ((st = shoal_geo_create(&d->origin, &L->geo, &pe))) {
+            const shoal_node *at = on ? on : shoal_node_get(shoal_doc_root(L->doc), "world");
+            return shoal_doc_error(L->doc, at, L->err, st, "field 'origin': %s", pe.msg);
+        }
     }
     return SHOAL_OK;
 }
@@ -347,11 +347,42 @@ static shoal_status load_control(ld *L, const shoal_node *cn, shoal_ctrl_config 
 
 /* ---------------------------------------------------------------- missions */
 
+/* A point given on the globe, [lat_deg, lon_deg] or [lat_deg, lon_deg, z] (z as the metric
+ * form's third number), into NED x, y (and z, NaN when absent) through the scenario's origin. */
+static shoal_status latlon_point(ld *L, const shoal_node *n, const char *what, double out[3]) {
+    shoal_status st = point(L, n, what, 1, out);
+    if (st) return st;
+    if (!L->geo)
+        return shoal_doc_error(L->doc, n, L->err, SHOAL_ERR_MISSING,
+                               "field '%s': a position in degrees needs the scenario's origin "
+                               "(origin: {lat_deg, lon_deg})",
+                               what);
+    double ned[3];
+    shoal_error ge;
+    if (!(fabs(out[0]) <= 90.0) || !(fabs(out[1]) <= 180.0) ||
+        shoal_geo_from_wgs84(L->geo, out[0], out[1], 0.0, ned, &ge) != SHOAL_OK)
+        return shoal_doc_error(L->doc, n, L->err, SHOAL_ERR_RANGE,
+                               "field '%s': [lat_deg, lon_deg] must be a latitude in [-90, 90] "
+                               "and a longitude in [-180, 180] (got [%g, %g])",
+                               what, out[0], out[1]);
+    out[0] = ned[0];
+    out[1] = ned[1];
+    return SHOAL_OK;
+}
+
 static shoal_status load_polygon(ld *L, const shoal_node *m, shoal_scn_mission_def *md) {
-    const shoal_node *pn = shoal_node_get(m, "polygon_m");
+    const shoal_node *pm = shoal_node_get(m, "polygon_m"), *pd = shoal_node_get(m, "polygon_deg");
+    const shoal_node *pn = pm ? pm : pd;
+    const int deg = !pm && pd;
     shoal_status st;
-    if (!pn) return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s", "polygon_m", "");
-    if ((st = expect(L, pn, SHOAL_NODE_SEQ, "polygon_m"))) return st;
+    if (pm && pd)
+        return err_at(L, pd, SHOAL_ERR_INVALID,
+                      "field 'polygon_deg': give the polygon once, polygon_m or polygon_deg%s%s",
+                      "", "");
+    if (!pn)
+        return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s",
+                      "polygon_m (or polygon_deg)", "");
+    if ((st = expect(L, pn, SHOAL_NODE_SEQ, deg ? "polygon_deg" : "polygon_m"))) return st;
     const size_t n = shoal_node_size(pn);
     if (n < 3 || n > SHOAL_SCN_MAX_POLY)
         return shoal_doc_error(L->doc, pn, L->err, SHOAL_ERR_RANGE,
@@ -359,7 +390,9 @@ static shoal_status load_polygon(ld *L, const shoal_node *m, shoal_scn_mission_d
                                SHOAL_SCN_MAX_POLY, n);
     for (size_t i = 0; i < n; i++) {
         double v[3];
-        if ((st = point(L, shoal_node_at(pn, i), "polygon_m vertex", 1, v))) return st;
+        if ((st = deg ? latlon_point(L, shoal_node_at(pn, i), "polygon_deg", v)
+                      : point(L, shoal_node_at(pn, i), "polygon_m vertex", 1, v)))
+            return st;
         if (!isnan(v[2]))
             return err_at(L, shoal_node_at(pn, i), SHOAL_ERR_RANGE,
                           "field 'polygon_m': each vertex is [x, y] (got 3 numbers)%s%s", "", "");
@@ -422,14 +455,14 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
                                          "depth_rate_m_s", "depth_carrot_m"};
     static const char *const extra[][12] = {
         [SHOAL_SCN_IDLE] = {NULL},
-        [SHOAL_SCN_WAYPOINTS] = {"waypoints", "relative", NULL},
-        [SHOAL_SCN_SURVEY] = {"polygon_m", "swath_m", "sensor_swath_m", "overlap",
+        [SHOAL_SCN_WAYPOINTS] = {"waypoints", "waypoints_deg", "relative", NULL},
+        [SHOAL_SCN_SURVEY] = {"polygon_m", "polygon_deg", "swath_m", "sensor_swath_m", "overlap",
                               "lane_spacing_m", "lane_heading_deg", "run_in_m", NULL},
         [SHOAL_SCN_FOLLOW] = {"leader", "offset_m", "settle_s", "lost_after_s", "speed_gain",
                               "speed_min_m_s", "speed_max_m_s", "swath_m", NULL},
         [SHOAL_SCN_RENDEZVOUS] = {"point_m", "time_s", "speed_min_m_s", "speed_max_m_s",
                                   "depth_step_m", NULL},
-        [SHOAL_SCN_SEARCH] = {"polygon_m", "target_m", "sensor_range_m", "overlap",
+        [SHOAL_SCN_SEARCH] = {"polygon_m", "polygon_deg", "target_m", "sensor_range_m", "overlap",
                               "lane_spacing_m", "lane_heading_deg", "run_in_m", NULL},
         [SHOAL_SCN_LEGS] = {"legs", NULL},
     };
@@ -495,18 +528,27 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
     switch (md->kind) {
     case SHOAL_SCN_IDLE: break;
     case SHOAL_SCN_WAYPOINTS: {
-        const shoal_node *wn = shoal_node_get(m, "waypoints");
+        const shoal_node *wm = shoal_node_get(m, "waypoints"),
+                         *wd = shoal_node_get(m, "waypoints_deg"), *wn = wm ? wm : wd;
+        const int deg = !wm && wd;
+        if (wm && wd)
+            return err_at(L, wd, SHOAL_ERR_INVALID,
+                          "field 'waypoints_deg': give the route once, waypoints or "
+                          "waypoints_deg%s%s",
+                          "", "");
         if (!wn)
-            return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s", "waypoints",
-                          "");
-        if ((st = expect(L, wn, SHOAL_NODE_SEQ, "waypoints"))) return st;
+            return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s",
+                          "waypoints (or waypoints_deg)", "");
+        if ((st = expect(L, wn, SHOAL_NODE_SEQ, deg ? "waypoints_deg" : "waypoints"))) return st;
         const size_t n = shoal_node_size(wn);
         if (n < 1 || n > SHOAL_SCN_MAX_WAYPOINTS)
             return shoal_doc_error(L->doc, wn, L->err, SHOAL_ERR_RANGE,
                                    "field 'waypoints': needs 1 to %d waypoints (got %zu)",
                                    SHOAL_SCN_MAX_WAYPOINTS, n);
         for (size_t i = 0; i < n; i++) {
-            if ((st = point(L, shoal_node_at(wn, i), "waypoint", 1, md->wp_m[i]))) return st;
+            if ((st = deg ? latlon_point(L, shoal_node_at(wn, i), "waypoints_deg", md->wp_m[i])
+                          : point(L, shoal_node_at(wn, i), "waypoint", 1, md->wp_m[i])))
+                return st;
             if (!isnan(md->wp_m[i][2]) && !(md->wp_m[i][2] >= 0 && md->wp_m[i][2] <= 1000))
                 return shoal_doc_error(L->doc, shoal_node_at(wn, i), L->err, SHOAL_ERR_RANGE,
                                        "field 'waypoints': depth or altitude must be in "
@@ -515,6 +557,11 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         }
         md->nwp = n;
         if ((st = shoal_doc_bool(L->doc, m, "relative", 0, 0, &md->relative, L->err))) return st;
+        if (deg && md->relative)
+            return err_at(L, shoal_node_get(m, "relative"), SHOAL_ERR_INVALID,
+                          "field 'relative': waypoints_deg are places on the globe, not offsets "
+                          "from each vehicle's start%s%s",
+                          "", "");
         break;
     }
     case SHOAL_SCN_SURVEY:
@@ -917,7 +964,7 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
     if (st) return st;
     char dir[SHOAL_SCN_PATH_MAX];
     dir_of(path, dir, sizeof dir);
-    ld L = {doc, dir, err};
+    ld L = {doc, dir, err, NULL};
     const shoal_node *root = shoal_doc_root(doc);
     shoal_scn_def *d = calloc(1, sizeof *d);
     if (!d) {
@@ -1098,6 +1145,7 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
         }
         if ((st = check_events(&L, evn, d))) goto fail;
     }
+    shoal_geo_destroy(L.geo);
     shoal_doc_free(doc);
     *out = *d;
     free(d);
@@ -1105,6 +1153,7 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
 fail:
     shoal_scn_free(d);
     free(d);
+    shoal_geo_destroy(L.geo);
     shoal_doc_free(doc);
     return st;
 }

@@ -94,7 +94,52 @@ int main(void) {
           "the world's origin is the scenario's");
     json_decref(sum);
 
-    /* 3. Two different origins. */
+    /* 3. The survey polygon given on the globe: its corners' latitudes and longitudes from
+     * GeographicLib's inverse, so shoal's forward conversion must bring them back to the metric
+     * polygon's NED (to 1e-4 m: CartConvert prints 12 decimals of a degree, 1e-7 m). Its area
+     * is the metric polygon's, 200 m × 120 m = 24 000 m², to 0.01 m². */
+    {
+        const double corner[4][2] = {{0, 0}, {200, 0}, {200, 120}, {0, 120}};
+        char poly[512] = "polygon_deg: [";
+        for (int c = 0; c < 4; c++) {
+            const double p[3] = {corner[c][0], corner[c][1], 0};
+            REQUIRE(geo_ref_wgs84(1.25, 103.8, 0.0, p, ref) == 0, "CartConvert runs");
+            char v[80];
+            snprintf(v, sizeof v, "%s[%.12f, %.12f]", c ? ", " : "", ref[0], ref[1]);
+            strncat(poly, v, sizeof poly - strlen(poly) - 1);
+        }
+        strncat(poly, "]\n", sizeof poly - strlen(poly) - 1);
+        char tmp[1200];
+        REQUIRE(!scn_variant(SRC, dir, "geo_deg0.yaml", "guidance_rate_hz: 5\n",
+                             "guidance_rate_hz: 5\norigin: {lat_deg: 1.25, lon_deg: 103.8}\n",
+                             tmp, sizeof tmp),
+                "origin variant");
+        REQUIRE(!scn_variant(tmp, dir, "geo_deg.yaml",
+                             "polygon_m: [[0, 0], [200, 0], [200, 120], [0, 120]]\n", poly, var,
+                             sizeof var),
+                "polygon_deg variant");
+        sum = scn_run_summary(dir, var, extra);
+        REQUIRE(sum, "the run with polygon_deg succeeds");
+        json_t *gr = json_array_get(json_object_get(sum, "missions"), 0);
+        CHECK_ABS(scn_num(gr, "area_m2"), 24000.0, 0.01, "polygon_deg's area, m2");
+        json_decref(sum);
+        /* Without an origin, degrees mean nothing. */
+        REQUIRE(!scn_variant(SRC, dir, "geo_deg_noorigin.yaml",
+                             "polygon_m: [[0, 0], [200, 0], [200, 120], [0, 120]]\n", poly, var,
+                             sizeof var),
+                "polygon_deg without origin");
+        const char *a2[] = {"run", var, "-o", out, "--no-plots", NULL};
+        CHECK(scn_run(dir, "noorigin", a2) == 1, "polygon_deg without an origin: exit 1");
+        char ep2[1300];
+        snprintf(ep2, sizeof ep2, "%s/noorigin.err", dir);
+        char *m2 = scn_slurp(ep2);
+        CHECK(m2 && strstr(m2, "geo_deg_noorigin.yaml:") && strstr(m2, "needs the scenario's origin"),
+              "the message names the file and says why");
+        if (m2) printf("  %s", m2);
+        free(m2);
+    }
+
+    /* 4. Two different origins. */
     REQUIRE(!scn_variant(SRC, dir, "geo_two.yaml", "  resolution_m: 2.0\n",
                          "  resolution_m: 2.0\n  origin: {lat_deg: -33.9, lon_deg: 151.3}\n"
                          "origin_placeholder\n",
