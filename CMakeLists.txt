@@ -94,7 +94,21 @@ add_library(shoal INTERFACE)
 target_link_libraries(shoal INTERFACE shoal_scenarios)
 
 file(GLOB SHOAL_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/cli/*.c)
-add_executable(shoal_cli ${SHOAL_CLI_SOURCES})
+# `shoal monitor --web`: civetweb serves the page and its WebSocket (one small C library with
+# WebSockets built in, Debian's libcivetweb-dev); the page (HTML, JS, CSS in scenarios/cli/web/)
+# is compiled into the program.
+find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
+find_library(CIVETWEB_LIB civetweb REQUIRED)
+set(SHOAL_WEB_FILES ${PROJECT_SOURCE_DIR}/scenarios/cli/web/index.html
+  ${PROJECT_SOURCE_DIR}/scenarios/cli/web/monitor.js ${PROJECT_SOURCE_DIR}/scenarios/cli/web/monitor.css)
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/web_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PROJECT_BINARY_DIR}/web_assets.c
+          "-DNAMES=shoal_web_index_html;shoal_web_monitor_js;shoal_web_monitor_css"
+          "-DFILES=${SHOAL_WEB_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${SHOAL_WEB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake VERBATIM)
+add_executable(shoal_cli ${SHOAL_CLI_SOURCES} ${PROJECT_BINARY_DIR}/web_assets.c)
+target_include_directories(shoal_cli PRIVATE ${CIVETWEB_INCLUDE_DIR})
+target_link_libraries(shoal_cli PRIVATE ${CIVETWEB_LIB})
 set_target_properties(shoal_cli PROPERTIES OUTPUT_NAME shoal)
 target_compile_options(shoal_cli PRIVATE ${SHOAL_C_FLAGS})
 target_link_libraries(shoal_cli PRIVATE shoal)

@@ -15,6 +15,8 @@ pkgs=(
   libproj-dev                        # world/: local NED <-> WGS-84 (PROJ)
   libgdal-dev                        # world/: geo-referenced bathymetry rasters (GDAL)
   geographiclib-tools                # tests: GeographicLib's CartConvert/GeodSolve check our geodesy
+  libcivetweb-dev                    # shoal monitor --web: HTTP + WebSocket server
+  chromium nodejs                    # tests: the live map in a real headless browser (CDP from node)
 )
 missing=()
 for p in "${pkgs[@]}"; do

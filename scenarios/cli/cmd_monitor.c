@@ -11,6 +11,10 @@
  *
  * The domain is created with shoal's loopback configuration unless CYCLONEDDS_URI is set or
  * --dds-config names a file (fleet/dds/shoal_dds.h).
+ *
+ * --web [ADDR:]PORT also serves a live map of the fleet at http://ADDR:PORT/ (monitor_web.c;
+ * 127.0.0.1 unless ADDR says otherwise; PORT 0 picks a free one, printed at start), fed from the
+ * same subscription; --scenario FILE gives it the vehicles' names, the missions and the seabed.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -24,6 +28,7 @@
 #include "../../fleet/dds/shoal_dds.h"
 #include "../../modules/shoal_doc.h"
 #include "../shoal_scenario.h"
+#include "monitor_web.h"
 #include "shoal_cli.h"
 
 #define MAX_IDS 1000000u
@@ -32,6 +37,7 @@
 typedef struct {
     shoal_dds_state s;
     uint64_t samples;
+    double t_recv;         /* wall time of its last state, s (monotonic) */
 } mon_entry;
 
 typedef struct {
@@ -45,6 +51,10 @@ typedef struct {
     shoal_dds_event recent[RECENT_EVENTS];
     FILE *csv;
     int oom;
+    double now;            /* wall time of the poll being read, s */
+    double period_s;       /* a vehicle's publishing period, smoothed (0 = unknown yet) */
+    shoal_web *web;        /* --web: the browser map, fed alongside the table */
+    const shoal_scn_def *scn; /* --scenario: names */
 } monitor;
 
 static double now_s(void) {
@@ -134,8 +144,13 @@ static void on_state(void *user, const shoal_dds_state *s) {
         m->oom = 1;
         return;
     }
+    if (e->samples > 0 && m->now > e->t_recv && s->time_s > e->s.time_s) {
+        const double dt = m->now - e->t_recv; /* this vehicle's publishing period, smoothed */
+        m->period_s = m->period_s > 0 ? 0.95 * m->period_s + 0.05 * dt : dt;
+    }
     e->s = *s;
     e->samples++;
+    e->t_recv = m->now;
 }
 
 static void on_event(void *user, const shoal_dds_event *ev) {
@@ -143,6 +158,12 @@ static void on_event(void *user, const shoal_dds_event *ev) {
     memmove(&m->recent[1], &m->recent[0], (RECENT_EVENTS - 1) * sizeof m->recent[0]);
     m->recent[0] = *ev;
     m->events++;
+    if (m->web) {
+        char name[SHOAL_SCN_NAME_MAX + 16] = "";
+        if (m->scn && ev->id < m->scn->nvehicles)
+            shoal_scn_vehicle_name(m->scn, ev->id, name, sizeof name);
+        shoal_web_event(m->web, ev, name);
+    }
 }
 
 static const char *mission_str(uint8_t k) {
@@ -282,6 +303,10 @@ static void monitor_usage(FILE *f) {
                "  --timeout S    --once: wait at most S seconds (default 10); live: stop after S\n"
                "  --reliable     reliable KEEP_ALL reader (logging; needs a reliable publisher)\n"
                "  --rows N       live table rows (default 40; --once prints all)\n"
+               "  --web [ADDR:]PORT  also serve a live map at http://ADDR:PORT/ (ADDR 127.0.0.1\n"
+               "                 unless given; PORT 0 = any free port; off loopback, steering\n"
+               "                 needs the token printed at start)\n"
+               "  --scenario FILE  the run's scenario: vehicle names, missions and seabed for --web\n"
                "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
             SHOAL_DDS_DOMAIN_MAX);
 }
@@ -289,6 +314,7 @@ static void monitor_usage(FILE *f) {
 int shoal_cmd_monitor(int argc, char **argv) {
     int once = 0, reliable = 0;
     const char *csv_path = NULL, *ids_arg = NULL, *config_file = NULL, *partition = NULL;
+    const char *web_arg = NULL, *scn_path = NULL;
     uint32_t domain = 0, rows = 40;
     double timeout = -1;
     for (int i = 1; i < argc; i++) {
@@ -309,6 +335,10 @@ int shoal_cmd_monitor(int argc, char **argv) {
             config_file = v, i++;
         } else if (v && !strcmp(a, "--partition")) {
             partition = v, i++;
+        } else if (v && !strcmp(a, "--web")) {
+            web_arg = v, i++;
+        } else if (v && !strcmp(a, "--scenario")) {
+            scn_path = v, i++;
         } else if (v && !strcmp(a, "--domain")) {
             if (parse_u32(v, SHOAL_DDS_DOMAIN_MAX, &domain)) {
                 fprintf(stderr, "shoal monitor: --domain must be an integer in [0, %u] (got '%s')\n",
@@ -335,6 +365,21 @@ int shoal_cmd_monitor(int argc, char **argv) {
         }
     }
     if (once && timeout < 0) timeout = 10;
+    char web_addr[128];
+    int web_port = 0;
+    if (web_arg && shoal_web_parse_listen(web_arg, web_addr, sizeof web_addr, &web_port)) {
+        fprintf(stderr, "shoal monitor: --web takes [ADDR:]PORT, PORT in [0, 65535] (got '%s')\n",
+                web_arg);
+        return 2;
+    }
+    if (web_arg && once) {
+        fprintf(stderr, "shoal monitor: --web serves a live map; it does not go with --once\n");
+        return 2;
+    }
+    if (scn_path && !web_arg) {
+        fprintf(stderr, "shoal monitor: --scenario goes with --web (it names the map's vehicles)\n");
+        return 2;
+    }
 
     uint32_t *ids = NULL;
     size_t nids = 0;
@@ -356,6 +401,27 @@ int shoal_cmd_monitor(int argc, char **argv) {
     shoal_error err;
     monitor m;
     memset(&m, 0, sizeof m);
+    shoal_scn_def *scn = NULL;
+    shoal_world *scn_world = NULL;
+    const shoal_dds_state **wv = NULL; /* --web: the snapshot's states and ages */
+    double *wage = NULL;
+    if (scn_path) { /* before DDS: a bad file is refused with nothing started */
+        scn = calloc(1, sizeof *scn);
+        if (!scn || shoal_scn_load(scn_path, scn, &err) != SHOAL_OK) {
+            if (scn) shoal_cli_error(&err);
+            free(scn);
+            free(ids);
+            return 1;
+        }
+        if (scn->world && shoal_world_create(scn->world, &scn_world, &err) != SHOAL_OK) {
+            shoal_cli_error(&err);
+            shoal_scn_free(scn);
+            free(scn);
+            free(ids);
+            return 1;
+        }
+        m.scn = scn;
+    }
     if (csv_path) {
         m.csv = fopen(csv_path, "w");
         if (!m.csv) {
@@ -389,12 +455,31 @@ int shoal_cmd_monitor(int argc, char **argv) {
         goto out_ctx;
     }
 
-    int tty = isatty(STDOUT_FILENO);
+    if (web_arg) {
+        shoal_web_def wdef = {web_addr, web_port, ctx};
+        if (shoal_web_start(&wdef, &m.web, &err) != SHOAL_OK) {
+            shoal_cli_error(&err);
+            goto out_sub;
+        }
+        shoal_web_set_scene(m.web, shoal_web_scene_json(scn, scn_world,
+                                                        shoal_web_token(m.web) != NULL));
+        printf("shoal monitor: live map at http://%s:%d/ (domain %u)\n",
+               strchr(web_addr, ':') ? "[::1]" : web_addr, shoal_web_port(m.web), domain);
+        if (shoal_web_token(m.web))
+            printf("shoal monitor: not on loopback: steering from the page needs the token %s\n",
+                   shoal_web_token(m.web));
+        fflush(stdout);
+    }
+    double last_web = 0;
+
+    int tty = isatty(STDOUT_FILENO) && !web_arg;
     double t0 = now_s(), last_print = t0, refresh = tty ? 0.5 : 2.0;
     uint64_t last_samples = 0;
     const struct timespec zero = {0, 0};
     for (;;) {
-        if (shoal_dds_sub_poll(sub, 0.1, on_state, on_event, &m, NULL, NULL, &err) != SHOAL_OK) {
+        m.now = now_s();
+        if (shoal_dds_sub_poll(sub, m.web ? 0.02 : 0.1, on_state, on_event, &m, NULL, NULL,
+                               &err) != SHOAL_OK) {
             shoal_cli_error(&err);
             goto out_sub;
         }
@@ -419,7 +504,28 @@ int shoal_cmd_monitor(int argc, char **argv) {
             }
             continue;
         }
-        if (t - last_print >= refresh || timed_out || stop) {
+        if (m.web && t - last_web >= 0.1) { /* the map: 10 snapshots a second */
+            last_web = t;
+            if (m.n > 0) {
+                const shoal_dds_state **nv = realloc(wv, m.n * sizeof *nv);
+                double *na = realloc(wage, m.n * sizeof *na);
+                if (nv) wv = nv;
+                if (na) wage = na;
+                if (!nv || !na) {
+                    fprintf(stderr, "shoal monitor: out of memory for the map\n");
+                    goto out_sub;
+                }
+                double newest = 0;
+                for (size_t i = 0; i < m.n; i++) {
+                    wv[i] = &m.e[i].s;
+                    wage[i] = t - m.e[i].t_recv;
+                    if (m.e[i].s.time_s > newest) newest = m.e[i].s.time_s;
+                }
+                const double stale = 3.0 * (m.period_s > 0.1 ? m.period_s : 0.1);
+                shoal_web_snapshot(m.web, wv, wage, m.n, stale, newest);
+            }
+        }
+        if (!m.web && (t - last_print >= refresh || timed_out || stop)) {
             double rate = (double)(m.samples - last_samples) / (t - last_print);
             if (tty) fputs("\033[H\033[J", stdout);
             print_table(&m, stdout, domain, expected, rate, rows);
@@ -434,6 +540,9 @@ int shoal_cmd_monitor(int argc, char **argv) {
     }
 
 out_sub:
+    shoal_web_stop(m.web);
+    free(wv);
+    free(wage);
     shoal_dds_sub_destroy(sub);
 out_ctx:
     shoal_dds_ctx_destroy(ctx);
@@ -447,5 +556,8 @@ out_csv:
     }
 out_ids:
     free(ids);
+    shoal_world_destroy(scn_world);
+    if (scn) shoal_scn_free(scn);
+    free(scn);
     return rc;
 }
