@@ -63,8 +63,8 @@ static void schedule_at(const shoal_ctrl_schedule *s, double t, shoal_ctrl_setpo
 void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
                               uint64_t step, double dt_s, unsigned control_every,
                               const double x[SHOAL_NSTATE], const shoal_actuators *act,
-                              double altitude_m, const double origin_m[2], int manual,
-                              shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                              const double nu_c[6], double altitude_m, const double origin_m[2],
+                              int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
                               shoal_ctrl_guidance *guid, shoal_actuators *cmd) {
     const unsigned every = control_every ? control_every : 1;
     if (step % every != 0) return;
@@ -83,7 +83,7 @@ void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_
             schedule_at(&mission->schedule, (double)step * dt_s, sp);
         }
     }
-    shoal_ctrl_step(&veh->design, &veh->v, ctrl, x, act, sp, dtc, cmd);
+    shoal_ctrl_step(&veh->design, &veh->v, ctrl, x, act, nu_c, sp, dtc, cmd);
 }
 
 int shoal_fleet_check(const shoal_fleet_vehicle *veh, const double x[SHOAL_NSTATE],
@@ -95,8 +95,8 @@ int shoal_fleet_check(const shoal_fleet_vehicle *veh, const double x[SHOAL_NSTAT
 void shoal_fleet_ref_step(shoal_fleet_ref *r) {
     if (r->status != SHOAL_FLEET_FROZEN) {
         shoal_fleet_lane_control(r->veh, r->mission, r->step, r->dt_s, r->control_every, r->x,
-                                 &r->act, r->altitude_m, r->origin_m, r->manual, &r->sp, &r->ctrl,
-                                 &r->guid, &r->cmd);
+                                 &r->act, r->nu_c, r->altitude_m, r->origin_m, r->manual, &r->sp,
+                                 &r->ctrl, &r->guid, &r->cmd);
         shoal_actuators_step(&r->veh->v, &r->act, &r->cmd, r->dt_s);
         shoal_vehicle_rk4(&r->veh->v, r->x, &r->act, r->nu_c, SHOAL_TERM_ALL, r->dt_s);
         const int why = shoal_fleet_check(r->veh, r->x, &r->act);

@@ -399,9 +399,11 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
             shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i],
                                       S->setpoint[2 * cap + i]};
             const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
+            double nu_c[6];
+            for (int k = 0; k < 6; k++) nu_c[k] = f->ln.nuc[(size_t)k * cap + i];
             shoal_fleet_lane_control(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s,
-                                     every, x, &act, f->ln.altitude[i], origin, S->manual[i], &sp,
-                                     &f->bl.ctrl[i], &f->bl.guid[i], &cmd);
+                                     every, x, &act, nu_c, f->ln.altitude[i], origin,
+                                     S->manual[i], &sp, &f->bl.ctrl[i], &f->bl.guid[i], &cmd);
             S->setpoint[i] = sp.u_m_s;
             S->setpoint[cap + i] = sp.z_m;
             S->setpoint[2 * cap + i] = sp.psi_rad;

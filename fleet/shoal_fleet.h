@@ -273,13 +273,14 @@ uint64_t shoal_fleet_hash(const shoal_fleet *f);
  * control_every: unless manual, new setpoints *sp (the schedule at t, or shoal_ctrl_guidance_step
  * on the position relative to origin_m for relative waypoints, with altitude_m as the world writes
  * it: +INFINITY or NaN = unknown, passed to guidance as −1, its "unknown"); then
- * shoal_ctrl_step(x, act, sp) over control_every·dt → *cmd. Otherwise nothing changes (commands
- * held). The fleet calls this per lane; so does the reference. */
+ * shoal_ctrl_step(x, act, nu_c, sp) over control_every·dt → *cmd, nu_c the lane's current hook
+ * (the speed setpoint is through the water). Otherwise nothing changes (commands held). The fleet
+ * calls this per lane; so does the reference. */
 void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
                               uint64_t step, double dt_s, unsigned control_every,
                               const double x[SHOAL_NSTATE], const shoal_actuators *act,
-                              double altitude_m, const double origin_m[2], int manual,
-                              shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                              const double nu_c[6], double altitude_m, const double origin_m[2],
+                              int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
                               shoal_ctrl_guidance *guid, shoal_actuators *cmd);
 
 /* Containment test of one state after a step (the fleet runs it per lane, so does the

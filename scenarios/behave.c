@@ -12,9 +12,11 @@
  *              along- and cross-track errors in the leader's frame
  *                e_a = (p_d − p)·[cos ψ_L, sin ψ_L],  e_c = (p_d − p)·[−sin ψ_L, cos ψ_L];
  *              heading ψ_d = ψ_L + atan2(e_c, Δ) (LOS on the line through p_d along ψ_L),
- *              speed U_d = |v_L| + k e_a, clamped to [U_min, U_max]; depth the leader's plus the
+ *              speed U_d = |v_L| − u_c + k e_a, clamped to [U_min, U_max] (u_c the current
+ *              along the follower's body x: U_d is through the water); depth the leader's plus the
  *              offset's down component (or the mission's own depth or altitude).
- *   rendezvous heading to the point, speed U_d = d / (T − t) clamped: arriving at the deadline.
+ *   rendezvous heading to the point, speed U_d = d / (T − t) − u_c clamped: arriving at the
+ *              deadline (d / (T − t) over ground, U_d through the water).
  *   search     the route of a lawnmower; the target is found when within sensor range.
  * Altitude (bottom following): z_d = z + (a − a_d), a the measured altitude (as guidance does
  * for altitude waypoints). Every depth setpoint then goes through the carrot of command().
@@ -182,8 +184,12 @@ static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
     const double ex = xd - x[0], ey = yd - x[1];
     const double along = ex * c + ey * sn, cross = -ex * sn + ey * c;
     const double psi = L->heading_rad + atan2(cross, m->lookahead_m);
+    /* |v_L| is over ground and the setpoint is through the water: less the current along the
+     * follower's own axis, u_c (its body-frame current; 0 in still water), the surge through the
+     * water that makes good the leader's ground speed when both steer alike. */
     const double UL = hypot(L->vel_m_s[0], L->vel_m_s[1]);
-    const double u = clamp(UL + m->speed_gain * along, m->speed_min_m_s, m->speed_max_m_s);
+    const double uc = shoal_fleet_current_body(s->fleet, 0)[i];
+    const double u = clamp(UL - uc + m->speed_gain * along, m->speed_min_m_s, m->speed_max_m_s);
     double z;
     if (m->altitude_m > 0 || m->depth_m >= 0)
         z = depth_for(s, i, x);
@@ -202,8 +208,11 @@ static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
         shoal_scn_finish(s, i, t <= m->time_s ? SCN_RES_ARRIVED : SCN_RES_LATE, t);
         return;
     }
+    /* d / (T − t) is the speed over ground that arrives on time; the setpoint is through the
+     * water: less u_c, the current along the vehicle's axis (0 in still water). */
     const double left = m->time_s - t;
-    const double u = clamp(left > 0 ? d / left : m->speed_max_m_s, m->speed_min_m_s,
+    const double uc = shoal_fleet_current_body(s->fleet, 0)[i];
+    const double u = clamp(left > 0 ? d / left - uc : m->speed_max_m_s, m->speed_min_m_s,
                            m->speed_max_m_s);
     command(s, i, x, u, depth_for(s, i, x), atan2(dy, dx));
 }

@@ -692,7 +692,8 @@ static void comms_tick(shoal_scn_sim *s, double t) {
             m.vel_m_s[0] = (1 - 2 * (b * b + c * c)) * u + 2 * (a * b - w * c) * vv + 2 * (a * c + w * b) * ww;
             m.vel_m_s[1] = 2 * (a * b + w * c) * u + (1 - 2 * (a * a + c * c)) * vv + 2 * (b * c - w * a) * ww;
             m.vel_m_s[2] = 2 * (a * c - w * b) * u + 2 * (b * c + w * a) * vv + (1 - 2 * (a * a + b * b)) * ww;
-            m.speed_m_s = u;
+            /* Surge through the water, u − u_c (the fleet's current hook; 0 in still water). */
+            m.speed_m_s = u - shoal_fleet_current_body(s->fleet, 0)[i];
         }
         m.heading_rad = e[2];
         m.done = V->state == SCN_DONE;

@@ -195,10 +195,12 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t expected, d
     fprintf(f, "  samples %llu  rate %.1f states/s  events %llu\n", (unsigned long long)m->samples,
             rate, (unsigned long long)m->events);
     fprintf(f, "%8s  %-20s %10s %10s %8s %7s %7s %7s  %-12s  %s\n", "id", "configuration",
-            "north m", "east m", "depth m", "alt m", "speed", "hdg deg", "mission", "health");
+            "north m", "east m", "depth m", "alt m", "sog m/s", "hdg deg", "mission", "health");
     size_t shown = rows && rows < m->n ? rows : m->n;
     for (size_t i = 0; i < shown; i++) {
         const shoal_dds_state *s = &m->e[i].s;
+        /* |ν₁|: speed over ground (VehicleState carries ν, not the current, so the speed
+         * through the water, which the speed loops hold, is not known here). */
         double speed = sqrt(s->nu[0] * s->nu[0] + s->nu[1] * s->nu[1] + s->nu[2] * s->nu[2]);
         double hdg = fmod(s->euler_rad[2] * 180.0 / pi, 360.0);
         if (hdg < 0) hdg += 360.0;

@@ -350,7 +350,7 @@ static void test_antiwindup(void) {
      * e = z − z_d = −5 and −K_ξ e > 0 push the same way: frozen. Heading 90° off: δr clamped at
      * −δ_max, −K_ξ e < 0: frozen too. Speed at the setpoint: not saturated, integrates e = 0. */
     shoal_ctrl_reset(&d, &s);
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(Kxd > 0.0 && Kxh < 0.0, "signs of K_xi (depth +, heading −) as the reasoning assumes");
     CHECK(cmd.delta_s_rad == d.delta_max_rad && cmd.delta_r_rad == -d.delta_max_rad,
           "both fins clamped");
@@ -364,7 +364,7 @@ static void test_antiwindup(void) {
     x[2] = 5.0 - 0.01;
     sp.psi_rad = 0.0;
     shoal_ctrl_reset(&d, &s);
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(fabs(cmd.delta_s_rad) < d.delta_max_rad, "not saturated near the setpoint");
     CHECK_BITS(s.lqr_int[SHOAL_CTRL_DEPTH], (x[2] - 5.0) * dt, "depth xi = e dt");
     CHECK(s.int_frozen[SHOAL_CTRL_DEPTH] == 0, "not frozen");
@@ -375,7 +375,7 @@ static void test_antiwindup(void) {
     x[2] = 5.0 + 0.01;
     shoal_ctrl_reset(&d, &s);
     s.lqr_int[SHOAL_CTRL_DEPTH] = -100.0;
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(cmd.delta_s_rad == d.delta_max_rad, "saturated by xi");
     CHECK_BITS(s.lqr_int[SHOAL_CTRL_DEPTH], -100.0 + (x[2] - 5.0) * dt, "unwinding xi integrates");
     CHECK(s.int_frozen[SHOAL_CTRL_DEPTH] == 0, "unwinding is not frozen");
@@ -386,7 +386,7 @@ static void test_antiwindup(void) {
     x[7] = 0.5;
     shoal_ctrl_reset(&d, &s);
     s.lqr_int[SHOAL_CTRL_SPEED] = -1e4;
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(s.saturated[SHOAL_CTRL_SPEED] == 1, "thrust saturated");
     CHECK(s.lqr_int[SHOAL_CTRL_SPEED] == -1e4 && s.int_frozen[SHOAL_CTRL_SPEED] == 1,
           "speed xi frozen while the thrust saturates");

@@ -2,8 +2,11 @@
  * linearisation; MODEL.md §10), designed from the vehicle's own model, stepped without
  * allocation.
  *
- * Tracking laws (the loops' outputs are a thrust demand and two fin angles):
- *   LQR speed    T  = T_trim(u_d) − K_u (u − u_d),  T_trim(u_d) = −X_u|u| u_d|u_d|: the
+ * Tracking laws (the loops' outputs are a thrust demand and two fin angles). u in the speed
+ * laws is the surge through the water, u_r = u − u_c (u_c the current's body-x component): the
+ * setpoint is a speed through the water, as an AUV's rpm/speed map gives it, and the drag the
+ * trim balances and the propeller's advance speed are relative to the water (MODEL.md §9).
+ *   LQR speed    T  = T_trim(u_d) − K_u (u_r − u_d),  T_trim(u_d) = −X_u|u| u_d|u_d|: the
  *                linearised model's input is the thrust deviation about the trim that holds u_d
  *   LQR depth    δs = −K_d [q, z − z_d, θ]ᵀ       (Fig. 6.5: plain state feedback, z integrates)
  *   LQR heading  δr = −K_h [r, wrap(ψ − ψ_d)]ᵀ
@@ -12,7 +15,8 @@
  *                frozen (anti-windup) while the actuator saturates and the step of ξ would push
  *                the command further past its limit: the sign of −K_ξ e equals that of the excess
  *   PID, FL      pid.c, fl.c
- * The thrust becomes a propeller rate through the propeller model (thrust.c). Fin commands beyond
+ * The thrust becomes a propeller rate at u_r through the propeller model (thrust.c). Fin
+ * commands beyond
  * ±δ_max and thrust outside what the propeller gives are clamped, counted and timed per loop.
  */
 #include <math.h>
@@ -127,11 +131,12 @@ static double clamp_fin(double d, double lim, int *sat) {
 
 void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
                      const double x[SHOAL_NSTATE], const shoal_actuators *act,
-                     const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd) {
+                     const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
+                     shoal_actuators *cmd) {
     double eul[3];
     shoal_quat_to_euler(x + 3, eul);
     const double z = x[2], th = eul[1], psi = eul[2];
-    const double u = x[7], q = x[11], r = x[12];
+    const double u = nu_c ? x[7] - nu_c[0] : x[7], q = x[11], r = x[12]; /* u: through water */
     const double dmax = d->delta_max_rad;
     const double Xuu = v->c.Xuu;
     int sat = 0, noauth = 0;
@@ -148,7 +153,9 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
         else
             T = -Xuu * sp->u_m_s * fabs(sp->u_m_s) - d->lqr.K_speed * (u - sp->u_m_s);
         break;
-    case SHOAL_CTRL_FL: T = shoal_ctrl_fl_speed(v, x, act, &d->cfg.fl, sp->u_m_s, &noauth); break;
+    case SHOAL_CTRL_FL:
+        T = shoal_ctrl_fl_speed(v, x, act, nu_c, &d->cfg.fl, sp->u_m_s, &noauth);
+        break;
     default: T = -Xuu * sp->u_m_s * fabs(sp->u_m_s); break;
     }
     double n = 0.0;
@@ -177,7 +184,9 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
             ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - sp->z_m) +
                    d->lqr.K_depth[2] * th);
         break;
-    case SHOAL_CTRL_FL: ds = shoal_ctrl_fl_depth(v, x, act, &d->cfg.fl, sp->z_m, &noauth); break;
+    case SHOAL_CTRL_FL:
+        ds = shoal_ctrl_fl_depth(v, x, act, nu_c, &d->cfg.fl, sp->z_m, &noauth);
+        break;
     default: break;
     }
     double ds_c = clamp_fin(ds, dmax, &sat);
@@ -201,7 +210,7 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
                    d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - sp->psi_rad));
         break;
     case SHOAL_CTRL_FL:
-        dr = shoal_ctrl_fl_heading(v, x, act, &d->cfg.fl, sp->psi_rad, &noauth);
+        dr = shoal_ctrl_fl_heading(v, x, act, nu_c, &d->cfg.fl, sp->psi_rad, &noauth);
         break;
     default: break;
     }

@@ -5,7 +5,7 @@
  * taken from shoal_vehicle_deriv itself (so h, the couplings and the mass terms are exactly the
  * ones the dynamics integrates, M⁻¹ and all). The law picks the input that makes the tracked
  * output obey the published linear error dynamics:
- *   speed    ė + λ₁ e = 0                       e = u − u_d
+ *   speed    ė + λ₁ e = 0                       e = u_r − u_d, u_r = u − u_c through the water
  *   depth    e⃛ + λ₂₁ ë + λ₂₂ ė + λ₂₃ e = 0      e = z − z_d
  *   heading  ë + λ₃₁ ė + λ₃₂ e = 0               e = wrap(ψ − ψ_d)
  * Kinematic chains (what is neglected, to second order at small angles and small w, v):
@@ -32,45 +32,48 @@ void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g) {
     g->lambda32 = 0.36;
 }
 
-/* ν̇ at x under act with the given term mask. */
+/* ν̇ at x under act in the current nu_c (NULL = still water) with the given term mask. */
 static void nudot(const shoal_vehicle *v, const double x[SHOAL_NSTATE], const shoal_actuators *a,
-                  unsigned terms, double out[6]) {
+                  const double nu_c[6], unsigned terms, double out[6]) {
     double xd[SHOAL_NSTATE];
-    shoal_vehicle_deriv(v, x, a, NULL, terms, xd);
+    shoal_vehicle_deriv(v, x, a, nu_c, terms, xd);
     memcpy(out, xd + 7, 6 * sizeof(double));
 }
 
 double shoal_ctrl_fl_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
-                           int *no_authority) {
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double u_d, int *no_authority) {
     /* u̇ = a_u + (M⁻¹)₁₁ T: thrust enters τ only in X (the disc is on the axis, terms/thrust.h);
      * its roll reaction reaches u̇ only through (M⁻¹)₁₄, zero unless y_G ≠ 0, and is left out. */
     double a[6];
-    nudot(v, x, act, SHOAL_TERM_ALL & ~SHOAL_TERM_THRUST, a);
+    nudot(v, x, act, nu_c, SHOAL_TERM_ALL & ~SHOAL_TERM_THRUST, a);
     const double b = v->mass_inverse[0];
     *no_authority = !(fabs(b) > SHOAL_CTRL_FL_MIN_AUTHORITY);
     if (*no_authority) return 0.0;
-    const double udot_d = -g->lambda1 * (x[7] - u_d);
+    /* The error is on the surge through the water (shoal_ctrl_step). */
+    const double u_r = nu_c ? x[7] - nu_c[0] : x[7];
+    const double udot_d = -g->lambda1 * (u_r - u_d);
     return (udot_d - a[0]) / b;
 }
 
 double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
-                           int *no_authority) {
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double z_d, int *no_authority) {
     double eul[3];
     shoal_quat_to_euler(x + 3, eul);
     const double th = eul[1], u = x[7], q = x[11];
-    /* ż measured: the NED rate from the kinematics. */
+    /* ż measured: the NED rate from the kinematics. The chain's u is over ground (z is a
+     * position); a_q and b_q see ν_r (lift and drag are relative to the water). */
     double xd[SHOAL_NSTATE];
     shoal_actuators a0 = *act;
     a0.delta_s_rad = 0.0;
-    shoal_vehicle_deriv(v, x, &a0, NULL, SHOAL_TERM_ALL, xd);
+    shoal_vehicle_deriv(v, x, &a0, nu_c, SHOAL_TERM_ALL, xd);
     const double zdot = xd[2];
     const double aq = xd[11];
     shoal_actuators a1 = a0;
     a1.delta_s_rad = 1.0;
     double n1[6];
-    nudot(v, x, &a1, SHOAL_TERM_ALL, n1);
+    nudot(v, x, &a1, nu_c, SHOAL_TERM_ALL, n1);
     const double bq = n1[4] - aq; /* exact: δs enters τ linearly (terms/lift.h) */
     const double uc = u * cos(th);
     *no_authority = !(fabs(bq) > SHOAL_CTRL_FL_MIN_AUTHORITY) || !(fabs(uc) > 1e-6);
@@ -82,8 +85,8 @@ double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
 }
 
 double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                             const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
-                             double psi_d, int *no_authority) {
+                             const shoal_actuators *act, const double nu_c[6],
+                             const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority) {
     double eul[3];
     shoal_quat_to_euler(x + 3, eul);
     const double ph = eul[0], th = eul[1], psi = eul[2], q = x[11], r = x[12];
@@ -92,8 +95,8 @@ double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE
     a1 = a0;
     a1.delta_r_rad = 1.0;
     double n0[6], n1[6];
-    nudot(v, x, &a0, SHOAL_TERM_ALL, n0);
-    nudot(v, x, &a1, SHOAL_TERM_ALL, n1);
+    nudot(v, x, &a0, nu_c, SHOAL_TERM_ALL, n0);
+    nudot(v, x, &a1, nu_c, SHOAL_TERM_ALL, n1);
     const double ar = n0[5], br = n1[5] - n0[5];
     const double k = cos(ph) / cos(th); /* ψ̈ ≈ k ṙ */
     *no_authority = !(fabs(br * k) > SHOAL_CTRL_FL_MIN_AUTHORITY);

@@ -5,6 +5,10 @@
  * its commands over dt (saturation, slew, propeller lag), then x advances by one RK4 step with the
  * actuators held. A state that turns non-finite or pitches past the limit stops the run and is
  * reported as diverged (STYLE.md §7).
+ *
+ * A uniform current v_c (NED, r->current_ned_m_s) reaches the controller and the dynamics as the
+ * fleet's world hook does: ν_c = [Rᵀ(q) v_c, 0, 0, 0] from the state at the start of the step,
+ * held over it (fleet/shoal_fleet.h). Zero: still water, ν_c = NULL exactly as before.
  */
 #include <math.h>
 #include <string.h>
@@ -29,9 +33,24 @@ static void setpoint_at(const shoal_ctrl_schedule *s, double t, shoal_ctrl_setpo
     *sp = s->sp[k];
 }
 
+/* ν_c = Rᵀ(q) v_c, rotation rates 0 (the head of this file; fleet_world.c's expression). */
+static void body_current(const double q[4], const double vc[3], double nu_c[6]) {
+    const double a = q[0], b = q[1], c = q[2], d = q[3];
+    const double R00 = 1.0 - 2.0 * (c * c + d * d), R01 = 2.0 * (b * c - a * d),
+                 R02 = 2.0 * (b * d + a * c);
+    const double R10 = 2.0 * (b * c + a * d), R11 = 1.0 - 2.0 * (b * b + d * d),
+                 R12 = 2.0 * (c * d - a * b);
+    const double R20 = 2.0 * (b * d - a * c), R21 = 2.0 * (c * d + a * b),
+                 R22 = 1.0 - 2.0 * (b * b + c * c);
+    nu_c[0] = R00 * vc[0] + R10 * vc[1] + R20 * vc[2];
+    nu_c[1] = R01 * vc[0] + R11 * vc[1] + R21 * vc[2];
+    nu_c[2] = R02 * vc[0] + R12 * vc[1] + R22 * vc[2];
+    nu_c[3] = nu_c[4] = nu_c[5] = 0.0;
+}
+
 static void sample(const shoal_vehicle *v, double t, const double x[SHOAL_NSTATE],
                    const shoal_actuators *act, const shoal_actuators *cmd,
-                   const shoal_ctrl_setpoint *sp, shoal_ctrl_sample *o) {
+                   const shoal_ctrl_setpoint *sp, const double *nu_c, shoal_ctrl_sample *o) {
     o->t_s = t;
     memcpy(o->pos_m, x, 3 * sizeof(double));
     shoal_quat_to_euler(x + 3, o->euler_rad);
@@ -39,10 +58,11 @@ static void sample(const shoal_vehicle *v, double t, const double x[SHOAL_NSTATE
     o->act = *act;
     o->cmd = *cmd;
     o->sp = *sp;
+    o->u_r_m_s = nu_c ? x[7] - nu_c[0] : x[7];
     double T = 0.0;
     for (int k = 0; k < v->nprop && k < 2; k++) {
         double tk, qk;
-        shoal_propeller_force(&v->prop[k], v->rho_kg_m3, x[7], act->n_rps, &tk, &qk);
+        shoal_propeller_force(&v->prop[k], v->rho_kg_m3, o->u_r_m_s, act->n_rps, &tk, &qk);
         T += tk;
     }
     o->thrust_N = T;
@@ -74,6 +94,10 @@ static shoal_status run_loop(const shoal_vehicle *v, const shoal_ctrl_design *d,
     const long nsteps = lround(r->duration_s / r->dt_s);
     const int every = r->log_every > 0 ? r->log_every : 1;
     shoal_ctrl_setpoint sp = {0};
+    const double *vc = r->current_ned_m_s;
+    const int moving_water = vc[0] != 0.0 || vc[1] != 0.0 || vc[2] != 0.0;
+    double nu_c_buf[6];
+    const double *nu_c = moving_water ? nu_c_buf : NULL;
     if (pv->mission) {
         double e[3];
         shoal_quat_to_euler(x + 3, e);
@@ -87,12 +111,14 @@ static shoal_status run_loop(const shoal_vehicle *v, const shoal_ctrl_design *d,
         else
             shoal_ctrl_guidance_step(pv->mission, pv->g, x, -1.0, !res->diverged,
                                      k ? r->dt_s : 0.0, &sp);
-        shoal_ctrl_step(d, v, &res->ctrl, x, &act, &sp, r->dt_s, &cmd);
-        if (k % every == 0 && res->nlog < cap) sample(v, t, x, &act, &cmd, &sp, &log[res->nlog++]);
+        if (moving_water) body_current(x + 3, vc, nu_c_buf);
+        shoal_ctrl_step(d, v, &res->ctrl, x, &act, nu_c, &sp, r->dt_s, &cmd);
+        if (k % every == 0 && res->nlog < cap)
+            sample(v, t, x, &act, &cmd, &sp, nu_c, &log[res->nlog++]);
         if (k == nsteps) break;
         if (pv->mission && pv->g->status != SHOAL_MISSION_ACTIVE) break;
         shoal_actuators_step(v, &act, &cmd, r->dt_s);
-        shoal_vehicle_rk4(v, x, &act, NULL, SHOAL_TERM_ALL, r->dt_s);
+        shoal_vehicle_rk4(v, x, &act, nu_c, SHOAL_TERM_ALL, r->dt_s);
         int bad = 0;
         for (int i = 0; i < SHOAL_NSTATE; i++) bad |= !isfinite(x[i]);
         double e[3];

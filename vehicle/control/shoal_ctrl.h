@@ -256,13 +256,14 @@ double shoal_ctrl_wrap_pi(double a_rad);
 /* ---- thrust → propeller rate (thrust.c) ---- */
 
 /* The propeller rate n ∈ [0, n_max] (rev/s, every propeller at the same rate, n_max the smallest
- * max_rpm/60) whose total thrust at surge u equals T_N, through shoal_propeller_force
+ * max_rpm/60) whose total thrust at surge u equals T_N (u the surge through the water,
+ * u_r = u − u_c: the propeller's advance speed is relative to the water, MODEL.md §9), through shoal_propeller_force
  * (MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Safeguarded Newton in a
  * shrinking bracket (4–6 propeller evaluations, n to ~1 ulp; no allocation, cannot fail: usable
  * in a step). Returns 1 if T_N was outside
  * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
  * has no propeller (n = 0). */
-int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps);
+int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_r_m_s, double T_N, double *n_rps);
 
 
 /* ---- feedback linearisation (fl.c) ---- */
@@ -278,22 +279,25 @@ void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g);
 
 /* Each law returns the command the linearisation asks for, unclamped (the caller saturates and
  * reports); ν̇'s dependence on the input is taken from shoal_vehicle_deriv at the state x
- * (13-state) with the actuators act, so h and the mass terms are the vehicle's own.
- *   speed    u̇ = a_u + b_u T (a_u: thrust off, b_u = (M⁻¹)₁₁):  T = (−λ₁(u − u_d) − a_u)/b_u
+ * (13-state) with the actuators act and the body-frame current nu_c (6, NULL = still water), so
+ * h, the mass terms and the relative velocity ν_r = ν − ν_c they see are the vehicle's own.
+ *   speed    u̇ = a_u + b_u T (a_u: thrust off, b_u = (M⁻¹)₁₁):  T = (−λ₁(u_r − u_d) − a_u)/b_u,
+ *            u_r = u − u_c the surge through the water (u̇_r = u̇ for a current steady in the
+ *            body frame)
  *   depth    z chain ż ≈ −u sθ, z̈ ≈ −u cθ q, z⃛ ≈ −u cθ q̇ + u sθ q² (w and u̇ neglected),
  *            z⃛_d = −λ₂₁ z̈ − λ₂₂ ż − λ₂₃ (z − z_d) with ż measured;
  *            q̇_d = (u sθ q² − z⃛_d)/(u cθ);  q̇ = a_q + b_q δs  →  δs = (q̇_d − a_q)/b_q
  *   heading  ψ̈ ≈ ṙ cφ/cθ; ψ̈_d = −λ₃₁ ψ̇ − λ₃₂ wrap(ψ − ψ_d);  ṙ = a_r + b_r δr
  * A law whose input has no authority (|b| ≈ 0, e.g. at rest) returns 0 and sets *no_authority. */
 double shoal_ctrl_fl_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
-                           int *no_authority);
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double u_d, int *no_authority);
 double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
-                           int *no_authority);
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double z_d, int *no_authority);
 double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                             const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
-                             double psi_d, int *no_authority);
+                             const shoal_actuators *act, const double nu_c[6],
+                             const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority);
 
 /* ---- one controller (ctrl.c) ---- */
 
@@ -331,7 +335,8 @@ shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_con
                                     shoal_ctrl_design *out, shoal_error *err);
 
 typedef struct shoal_ctrl_setpoint {
-    double u_m_s;    /* surge speed */
+    double u_m_s;    /* surge speed through the water, u_r = u − u_c (what an AUV's rpm/speed
+                        map gives; over ground it is u_r plus the current's surge component) */
     double z_m;      /* depth (NED, positive down) */
     double psi_rad;  /* heading */
 } shoal_ctrl_setpoint;
@@ -352,12 +357,16 @@ typedef struct shoal_ctrl_state {
 } shoal_ctrl_state;
 void shoal_ctrl_reset(const shoal_ctrl_design *d, shoal_ctrl_state *s);
 
-/* One control step: from the vehicle's state x (13) and actuator state act, commands for the
- * fins (rad, clamped to ±δ_max) and the propeller (rev/s, through shoal_ctrl_thrust_to_rate).
- * Neither allocates nor fails. */
+/* One control step: from the vehicle's state x (13, ν over ground), actuator state act and the
+ * water current in the body frame nu_c (6, as the dynamics takes it; NULL = still water),
+ * commands for the fins (rad, clamped to ±δ_max) and the propeller (rev/s, through
+ * shoal_ctrl_thrust_to_rate). Every speed loop tracks the surge through the water
+ * u_r = u − nu_c[0] and the thrust is inverted at u_r, the advance speed the propeller and the
+ * drag see; in still water u_r = u exactly. Neither allocates nor fails. */
 void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
                      const double x[SHOAL_NSTATE], const shoal_actuators *act,
-                     const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd);
+                     const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
+                     shoal_actuators *cmd);
 
 
 /* ---- closed-loop runs and metrics (run.c) ---- */
@@ -380,7 +389,8 @@ typedef struct shoal_ctrl_sample {
     shoal_actuators act;      /* actuator state (rad, rad, rev/s) */
     shoal_actuators cmd;      /* commands */
     shoal_ctrl_setpoint sp;
-    double thrust_N;          /* total thrust at this sample */
+    double u_r_m_s;           /* surge through the water, u − u_c (= nu[0] in still water) */
+    double thrust_N;          /* total thrust at this sample (at u_r) */
 } shoal_ctrl_sample;
 
 typedef struct shoal_ctrl_run_def {
@@ -390,6 +400,8 @@ typedef struct shoal_ctrl_run_def {
     shoal_actuators act0;     /* initial actuator state */
     int log_every;            /* log one sample every k steps (≥ 1) */
     double theta_limit_rad;   /* |θ| beyond this = diverged (default 80°) */
+    double current_ned_m_s[3]; /* uniform water current, NED (default 0: still water); the
+                                  controller and the dynamics get ν_c = Rᵀ(q) v_c each step */
 } shoal_ctrl_run_def;
 void shoal_ctrl_run_def_default(shoal_ctrl_run_def *r); /* at rest at the surface, level */
 
