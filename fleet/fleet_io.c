@@ -21,7 +21,8 @@ static void join_path(char *out, size_t n, const char *base_dir, const char *rel
         snprintf(out, n, "%s/%s", base_dir, rel);
 }
 
-/* control: lqr | {speed: S, depth: S, heading: S, U_op: m/s} (schemes pid, lqr, fl, off). */
+/* control: lqr | {speed: S, depth: S, heading: S, U_op: m/s, shaping: bool | map} (schemes pid,
+ * lqr, fl, off; shaping: vehicle/control's reference shaping, shoal_ctrl_shaping_parse). */
 static shoal_status parse_control(const shoal_doc *doc, const shoal_node *n, shoal_ctrl_config *c,
                                   shoal_error *err) {
     if (shoal_node_kind(n) == SHOAL_NODE_SCALAR) {
@@ -33,7 +34,7 @@ static shoal_status parse_control(const shoal_doc *doc, const shoal_node *n, sho
         for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) c->scheme[i] = (shoal_ctrl_scheme)s;
         return SHOAL_OK;
     }
-    static const char *const keys[] = {"speed", "depth", "heading", "U_op", NULL};
+    static const char *const keys[] = {"speed", "depth", "heading", "U_op", "shaping", NULL};
     shoal_status st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "control", err);
     if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
     for (int i = 0; !st && i < SHOAL_CTRL_NLOOP; i++) {
@@ -50,6 +51,8 @@ static shoal_status parse_control(const shoal_doc *doc, const shoal_node *n, sho
     if (!st)
         st = shoal_doc_num(doc, n, "U_op", 0, c->U_op_m_s, SHOAL_INTERVAL, 0.1, 5.0, &c->U_op_m_s,
                            NULL, err);
+    if (!st && shoal_node_get(n, "shaping"))
+        st = shoal_ctrl_shaping_parse(doc, shoal_node_get(n, "shaping"), &c->shaping, err);
     return st;
 }
 

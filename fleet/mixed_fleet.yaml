@@ -37,6 +37,9 @@ entries:
     count: 30
     start: {origin: [0, 200, 3], heading: 90, speed: 1.5}
     control: {speed: lqr, depth: lqr, heading: pid, U_op: 1.5}   # a scheme per loop; U_op m/s
+    # Reference shaping of depth and heading steps (vehicle/control), on by default with
+    # {depth_rate_m_s: 0.4, pitch_max_deg: 20, turn_rate_deg_s: 8}; `shaping: false` = raw
+    # steps, e.g. control: {speed: lqr, shaping: {turn_rate_deg_s: 5}}
     waypoints:
       relative: true        # points relative to each vehicle's start (default false: absolute)
       speed: 1.5            # m/s on every leg unless a point says otherwise (default 1.5)

@@ -19,7 +19,7 @@
  *              deadline (d / (T − t) over ground, U_d through the water).
  *   search     the route of a lawnmower; the target is found when within sensor range.
  * Altitude (bottom following): z_d = z + (a − a_d), a the measured altitude (as guidance does
- * for altitude waypoints). Every depth setpoint then goes through the carrot of command().
+ * for altitude waypoints). The controllers shape every depth and heading setpoint (command()).
  */
 #include <math.h>
 #include <string.h>
@@ -28,20 +28,18 @@
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
-/* Setpoints to the fleet. A large depth change must become a dive at a bounded pitch: with the
- * LQR depth law δs = −(K_q q + K_z (z − z_d) + K_θ θ) the steady dive angle is about
- * θ ≈ K_z (z − z_d) / −K_θ (0.36 rad per metre for the StarFish designs), so a 30 m step would
- * pitch the vehicle past the model's range. The reference z_ref therefore ramps toward the
- * target at depth_rate_m_s (an integrator, when the loop has one, follows a ramp without
- * winding up), and the setpoint sent stays within depth_carrot_m of the vehicle's depth (the
- * bound when the vehicle lags the ramp). */
+/* Setpoints to the fleet. A large depth or heading change must become a dive at a bounded pitch
+ * and a turn at a bounded rate: the fleet's controllers do that themselves (vehicle/control's
+ * reference shaping, the group's control.shaping: the depth reference ramps at depth_rate_m_s
+ * and stays within the pitch limit's reach of the vehicle, the heading reference turns at
+ * turn_rate), the same in shoal control, shoal fleet and here; this sends the targets. x is the
+ * vehicle's state (unused: the shaping reads it inside the controller). */
 static void command(shoal_scn_sim *s, size_t i, const double *x, double u, double z, double psi) {
+    (void)x;
     scn_vehicle *V = &s->veh[i];
-    const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
-    const double step = m->depth_rate_m_s * s->tick_dt, c = m->depth_carrot_m;
-    V->z_ref_m = clamp(z, V->z_ref_m - step, V->z_ref_m + step);
+    V->z_ref_m = clamp(z, 0.0, 1000.0);
     V->sp[0] = clamp(u, 0.0, 5.0);
-    V->sp[1] = clamp(clamp(V->z_ref_m, x[2] - c, x[2] + c), 0.0, 1000.0);
+    V->sp[1] = V->z_ref_m;
     V->sp[2] = shoal_ctrl_wrap_pi(psi);
     shoal_error err;
     shoal_fleet_command(s->fleet, i, SHOAL_FLEET_SET_SPEED | SHOAL_FLEET_SET_DEPTH |

@@ -288,10 +288,11 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
 }
 
 /* control: {scheme: lqr | pid | fl | off (every loop), speed:, depth:, heading: (one loop),
- * design_speed_m_s, integrators} over vehicle/control's defaults (the published gains). */
+ * design_speed_m_s, integrators, shaping} over vehicle/control's defaults (the published gains,
+ * reference shaping on; shaping: shoal_ctrl_shaping_parse). */
 static shoal_status load_control(ld *L, const shoal_node *cn, shoal_ctrl_config *c) {
     static const char *const ck[] = {"scheme", "speed", "depth", "heading", "design_speed_m_s",
-                                     "integrators", NULL};
+                                     "integrators", "shaping", NULL};
     static const char *const loops[] = {"speed", "depth", "heading"};
     shoal_status st;
     char name[16];
@@ -312,7 +313,8 @@ static shoal_status load_control(ld *L, const shoal_node *cn, shoal_ctrl_config 
             if (k < 0 || j == k) c->scheme[j] = (shoal_ctrl_scheme)sc;
     }
     for (int j = 0; j < SHOAL_CTRL_NLOOP; j++) c->lqr.integrator[j] = integ;
-    return SHOAL_OK;
+    const shoal_node *sh = shoal_node_get(cn, "shaping");
+    return sh ? shoal_ctrl_shaping_parse(L->doc, sh, &c->shaping, L->err) : SHOAL_OK;
 }
 
 /* ---------------------------------------------------------------- missions */
@@ -389,7 +391,7 @@ static shoal_status load_legs(ld *L, const shoal_node *m, shoal_scn_mission_def 
 static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g) {
     static const char *const common[] = {"type", "speed_m_s", "depth_m", "altitude_m",
                                          "lookahead_m", "accept_m", "timeout_s",
-                                         "depth_rate_m_s", "depth_carrot_m"};
+                                         "depth_rate_m_s"};
     static const char *const extra[][12] = {
         [SHOAL_SCN_IDLE] = {NULL},
         [SHOAL_SCN_WAYPOINTS] = {"waypoints", "relative", NULL},
@@ -432,8 +434,9 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         (st = num(L, m, "lookahead_m", 0, 10.0, SHOAL_INTERVAL, 0.5, 1000, &md->lookahead_m)) ||
         (st = num(L, m, "accept_m", 0, 5.0, SHOAL_INTERVAL, 0.1, 1000, &md->accept_m)) ||
         (st = num(L, m, "timeout_s", 0, 0, SHOAL_NONNEG, 0, 0, &md->timeout_s)) ||
-        (st = num(L, m, "depth_rate_m_s", 0, 0.4, SHOAL_INTERVAL, 0.01, 10, &md->depth_rate_m_s)) ||
-        (st = num(L, m, "depth_carrot_m", 0, 1.5, SHOAL_INTERVAL, 0.1, 100, &md->depth_carrot_m)))
+        /* The depth ramp is the controller's reference shaping; the mission may set its rate. */
+        (st = num(L, m, "depth_rate_m_s", 0, g->control.shaping.depth_rate_m_s, SHOAL_INTERVAL,
+                  0.01, SHOAL_CTRL_DEPTH_RATE_MAX_M_S, &g->control.shaping.depth_rate_m_s)))
         return st;
     if (!shoal_node_get(m, "depth_m")) md->depth_m = -1.0;
     if (shoal_node_get(m, "depth_m") && shoal_node_get(m, "altitude_m"))
@@ -652,8 +655,6 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
     g->mission.speed_m_s = g->speed_m_s > 0 ? g->speed_m_s : 1.5;
     g->mission.lookahead_m = 10;
     g->mission.accept_m = 5;
-    g->mission.depth_rate_m_s = 0.4;
-    g->mission.depth_carrot_m = 1.5;
     if (mn && (st = load_mission(L, mn, g))) return st;
     return SHOAL_OK;
 }

@@ -55,9 +55,9 @@ typedef struct scn_vehicle {
     double contact_m[3];         /* first hull contact, NED */
     double z_hold_m;             /* depth of an idle / depth-less mission (the start depth) */
     double depth_m;              /* commanded depth of its mission (rendezvous: its level) */
-    double sp[3];                /* setpoints sent: speed m/s, depth m (after the carrot),
+    double sp[3];                /* setpoints sent: speed m/s (through the water), depth m,
                                     heading rad */
-    double z_ref_m;              /* depth reference ramping toward the target (command()) */
+    double z_ref_m;              /* depth target last sent (command()); the controller ramps */
     double start_m[2];           /* where it started (relative waypoints), NED x, y */
     uint8_t started;             /* its route's guidance has been reset */
     shoal_ctrl_guidance guid;    /* route following (vehicle/control's LOS guidance state) */

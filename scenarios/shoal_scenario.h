@@ -28,8 +28,9 @@
  *   behave    each active vehicle's behaviour turns what it knows (its own state, sensors, and
  *             the messages it received — never another vehicle's true state) into setpoints
  *             speed, depth, heading for the fleet's controllers (routes through vehicle/control's
- *             LOS guidance); the depth setpoint ramps at depth_rate_m_s and stays within
- *             depth_carrot_m of the vehicle
+ *             LOS guidance); depth and heading steps are shaped by the controllers
+ *             themselves (vehicle/control's reference shaping: depth rate, pitch limit, turn
+ *             rate; the group's control.shaping, the mission's depth_rate_m_s)
  *   log       the state log at its rate
  *   step      the fleet advances every vehicle by the tick's dt steps (guidance → control →
  *             actuators → RK4 inside the fleet)
@@ -86,10 +87,6 @@ typedef struct shoal_scn_mission_def {
     double lookahead_m;        /* LOS lookahead Δ, default 10 m */
     double accept_m;           /* acceptance radius, default 5 m */
     double timeout_s;          /* the mission fails past this time; 0 = none */
-    double depth_rate_m_s;     /* the depth reference moves toward its target at most this
-                                  fast, m/s; default 0.4 (1.5 m/s at a 15° dive) */
-    double depth_carrot_m;     /* and the setpoint stays within this of the vehicle's depth, m;
-                                  default 1.5 (a dive of about 30° with the LQR depth gains) */
     /* waypoints: x, y (m) and a per-waypoint depth or altitude (NaN = the mission's) */
     size_t nwp;
     double wp_m[SHOAL_SCN_MAX_WAYPOINTS][3];

@@ -383,7 +383,7 @@ static shoal_status parse_control(const shoal_doc *doc, const shoal_node *root, 
     static const char *const keys[] = {"name", "experiment", "description", "vehicle", "scheme",
                                        "operating_speed", "duration", "dt", "initial",
                                        "setpoints", "waypoints", "step", "pid", "lqr", "fl",
-                                       NULL};
+                                       "shaping", NULL};
     shoal_status st = shoal_doc_expect(doc, root, SHOAL_NODE_MAP, "control file", err);
     if (!st) st = shoal_doc_check_keys(doc, root, keys, err);
     if (st) return st;
@@ -418,6 +418,8 @@ static shoal_status parse_control(const shoal_doc *doc, const shoal_node *root, 
     if (n && (st = parse_initial(doc, n, f, err))) return st;
     if (!n) f->rpm_trim = 0;
     if ((st = parse_gains(doc, root, f, err))) return st;
+    n = shoal_node_get(root, "shaping");
+    if (n && (st = shoal_ctrl_shaping_parse(doc, n, &f->cfg.shaping, err))) return st;
     const shoal_node *sp = shoal_node_get(root, "setpoints"), *wp = shoal_node_get(root, "waypoints");
     if ((sp != NULL) == (wp != NULL))
         return shoal_doc_error(doc, root, err, SHOAL_ERR_INVALID,
@@ -871,7 +873,7 @@ static int compare_list(const char *path, char (*out)[1024], shoal_error *err) {
 
 static void usage(FILE *f) {
     fprintf(f,
-            "usage: shoal control CONTROL.yaml [-o run.csv] [--plot resp.png]\n"
+            "usage: shoal control CONTROL.yaml [-o run.csv] [--plot resp.png] [--raw]\n"
             "  Runs one vehicle under closed-loop speed, depth and heading control (PID, LQR or\n"
             "  feedback linearisation per loop) on the full nonlinear model and prints rise time,\n"
             "  2 %% settling time, overshoot, steady-state error, largest fin angles and pitch,\n"
@@ -879,12 +881,28 @@ static void usage(FILE *f) {
             "  A file with a 'compare:' list runs every control file it names and prints one\n"
             "  table; --plot then writes one figure per experiment (resp_<experiment>.png).\n"
             "  -o FILE      write the run as CSV (angles in degrees; not with compare)\n"
-            "  --plot FILE  draw the response to PNG (gnuplot, pngcairo)\n");
+            "  --plot FILE  draw the response to PNG (gnuplot, pngcairo)\n"
+            "  --raw        raw setpoint steps: reference shaping off in every run (the files'\n"
+            "               'shaping:' otherwise; on by default: depth rate, pitch, turn rate)\n");
 }
 
 int shoal_cmd_control(int argc, char **argv) {
     const char *path = NULL, *csv_path = NULL, *png_path = NULL;
-    int rc_args = shoal_cli_file_args(argc, argv, "control", usage, &path, &csv_path, &png_path);
+    /* --raw is taken out here; the shared parser sees the rest. */
+    int raw = 0, nargs = 0;
+    char **args = calloc((size_t)argc + 1, sizeof *args);
+    if (!args) {
+        fprintf(stderr, "shoal control: out of memory\n");
+        return 1;
+    }
+    for (int i = 0; i < argc; i++) {
+        if (i > 0 && !strcmp(argv[i], "--raw"))
+            raw = 1;
+        else
+            args[nargs++] = argv[i];
+    }
+    int rc_args = shoal_cli_file_args(nargs, args, "control", usage, &path, &csv_path, &png_path);
+    free(args);
     if (rc_args >= 0) return rc_args;
     shoal_error err = {0};
     static char files[CC_MAX_RUNS][1024];
@@ -913,6 +931,7 @@ int shoal_cmd_control(int argc, char **argv) {
     int rc = 0;
     for (int i = 0; i < nfile && !rc; i++) {
         shoal_status st = load_control(files[i], &runs[i].f, &err);
+        if (!st && raw) runs[i].f.cfg.shaping.enabled = 0;
         if (!st) st = run_one(&runs[i], &err);
         if (st) {
             shoal_cli_error(&err);

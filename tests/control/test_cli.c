@@ -39,6 +39,28 @@ int main(void) {
     CHECK(strstr(out, "bangbang") != NULL, "names the value");
     remove(bad);
 
+    /* Reference shaping out of range: exit 1 at the value (line 5, column 47). */
+    f = fopen(bad, "w");
+    REQUIRE(f != NULL, "write temp file");
+    fprintf(f, "vehicle: %s/vehicle/starfish_ctd.yaml\nscheme: lqr\n"
+               "setpoints:\n  - {t: 0, speed: 1.5, depth: 5}\n"
+               "shaping: {depth_rate_m_s: 0.4, pitch_max_deg: 90}\n",
+            getenv("PWD") ? getenv("PWD") : ".");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s control %s 2>&1", cli, bad);
+    CHECK(run(cmd, out, sizeof out) == 1, "pitch limit 90 deg: exit 1");
+    CHECK(strstr(out, "shoal_test_control_bad.yaml:5:47") != NULL, "file:line:column of the value");
+    CHECK(strstr(out, "pitch_max_deg") != NULL, "names the field");
+    remove(bad);
+    /* The shipped dive is shaped (stern within 13.6 deg); --raw gives the raw step back (the
+     * stern saturates: "saturation, depth" is printed). */
+    snprintf(cmd, sizeof cmd, "%s control scenarios/control/dive5_lqr.yaml 2>&1", cli);
+    CHECK(run(cmd, out, sizeof out) == 0, "dive5_lqr runs");
+    CHECK(strstr(out, "saturation, depth") == NULL, "shaped: the stern never saturates");
+    snprintf(cmd, sizeof cmd, "%s control scenarios/control/dive5_lqr.yaml --raw 2>&1", cli);
+    CHECK(run(cmd, out, sizeof out) == 0, "dive5_lqr --raw runs");
+    CHECK(strstr(out, "saturation, depth") != NULL, "raw: the stern saturates");
+
     snprintf(cmd, sizeof cmd, "%s control 2>&1", cli);
     CHECK(run(cmd, out, sizeof out) == 2, "no file: exit 2");
     return shoal_test_finish("control_test_cli");

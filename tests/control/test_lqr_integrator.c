@@ -97,6 +97,9 @@ static void test_default_off(void) {
     shoal_ctrl_config c;
     shoal_ctrl_config_default(&c);
     for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) CHECK(c.lqr.integrator[i] == 0, "config: off");
+    /* The records below predate reference shaping (on by default since): they are the raw-step
+     * form, which shaping off must reproduce bit for bit. */
+    c.shaping.enabled = 0;
 
     /* Recorded with %a from the tree at commit 7d5761a (before the integrator), this machine's
      * Debian 12 SLICOT/LAPACK/BLAS, by the same calls (design_make on the default config, then
@@ -335,6 +338,7 @@ static void test_augmented(void) {
 static void test_antiwindup(void) {
     shoal_ctrl_config c;
     all_integrators(&c);
+    c.shaping.enabled = 0; /* raw setpoint steps: the laws see the 5 m and 90° errors at once */
     shoal_ctrl_design d;
     REQUIRE(shoal_ctrl_design_make(&sf, &c, &d, NULL) == SHOAL_OK, "design");
     const double dt = 0.01, Kxd = d.lqr.K_depth_aug[3], Kxh = d.lqr.K_heading_aug[2];

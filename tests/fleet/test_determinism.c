@@ -17,13 +17,16 @@
  * hash property does not depend on the rate. The committed hashes were re-recorded when thrust →
  * propeller rate became a safeguarded Newton iteration (the rate moves by ~1 ulp, which the
  * chaotic closed loop carries into every bit of the hash); before that they were
- * 0x43b5caa0918786ee (300 steps) and 0xd3ef07eff54c6f0f (1 000).
+ * 0x43b5caa0918786ee (300 steps) and 0xd3ef07eff54c6f0f (1 000). They were re-recorded again
+ * when vehicle/control gained reference shaping, on by default (the 2 → 5 m dive now ramps at
+ * 0.4 m/s and the 90° turn at 8°/s, and shoal_ctrl_state, hashed whole, holds the two shaped
+ * references): before that 0x8a8c89ccc6ddf953 (300) and 0xc1e2ec9263bf385e (1 000).
  */
 #include "fleet_fixture.h"
 
 /* After 300 and after 1 000 steps. */
-#define COMMITTED_HASH_300 0x8a8c89ccc6ddf953ULL
-#define COMMITTED_HASH 0xc1e2ec9263bf385eULL
+#define COMMITTED_HASH_300 0xcf90091d7bc567b0ULL
+#define COMMITTED_HASH 0xcb7e362921c1a9aeULL
 
 /* Under the sanitizers GCC does not vectorise the kernel and instruments every access (~10×
  * slower): there the comparison stops at 300 steps, checked against the 300-step hash, so the

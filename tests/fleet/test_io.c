@@ -107,6 +107,13 @@ static void test_bad(void) {
     snprintf(t, sizeof t, "fleet: bad\nblock: 12\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n", cwd);
     bad(t, SHOAL_ERR_RANGE, 2, "multiple of 8");
     bad("fleet: bad\nentries:\n  - count: 3\n", SHOAL_ERR_MISSING, 3, "vehicle");
+    /* Reference shaping (vehicle/control's shoal_ctrl_shaping_parse): ranges and form. */
+    snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n"
+                          "    control: {speed: lqr, shaping: {turn_rate_deg_s: 0}}\n", cwd);
+    bad(t, SHOAL_ERR_RANGE, 4, "turn_rate_deg_s");
+    snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n"
+                          "    control: {shaping: sometimes}\n", cwd);
+    bad(t, SHOAL_ERR_INVALID, 4, "shaping");
 }
 
 int main(void) {

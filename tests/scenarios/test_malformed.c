@@ -41,6 +41,9 @@ static const bad cases[] = {
     {"dds_enabled", 3, 41, "expected true or false (got 'maybe')"},
     {"dds_rate_above_ticks", 4, 40, "snapshots go out on ticks, at most guidance_rate_hz = 1 Hz (got 10)"},
     {"nan_speed", 6, 65, "expected a finite number (got '.nan')"},
+    {"shaping_pitch", 6, 53, "'pitch_max_deg': must be in [1, "},
+    {"shaping_form", 6, 37, "field 'shaping': true, false or a map"},
+    {"depth_carrot", 6, 27, "unknown field 'depth_carrot_m'"},
     {"yaml_syntax", 7, 1, "did not find expected ',' or ']'"},
 };
 

@@ -16,13 +16,16 @@
  *                the command further past its limit: the sign of −K_ξ e equals that of the excess
  *   PID, FL      pid.c, fl.c
  * The thrust becomes a propeller rate at u_r through the propeller model (thrust.c). Fin
- * commands beyond
- * ±δ_max and thrust outside what the propeller gives are clamped, counted and timed per loop.
+ * commands beyond ±δ_max and thrust outside what the propeller gives are clamped, counted and
+ * timed per loop. z_d and ψ_d are the shaped references when reference shaping is on (the
+ * default; shoal_ctrl_shaping in shoal_ctrl.h), the raw setpoints otherwise.
  */
 #include <math.h>
 #include <string.h>
 
 #include "shoal_ctrl.h"
+
+#define SHOAL_CTRL_PI 3.14159265358979323846
 
 static const char *const scheme_names[] = {"off", "pid", "lqr", "fl"};
 static const char *const loop_names[] = {"speed", "depth", "heading"};
@@ -43,6 +46,19 @@ const char *shoal_ctrl_loop_name(int loop) {
     return (loop >= 0 && loop < SHOAL_CTRL_NLOOP) ? loop_names[loop] : "?";
 }
 
+void shoal_ctrl_shaping_default(shoal_ctrl_shaping *s) {
+    s->enabled = 1;
+    /* Not published. 0.4 m/s: a 15.5° dive at 1.5 m/s (the missions' ramp since they had one). */
+    s->depth_rate_m_s = 0.4;
+    /* 20°: above that steady dive, below the published FL dive's 27° and well inside the
+     * model's range (80°). */
+    s->pitch_max_rad = 20.0 * SHOAL_CTRL_PI / 180.0;
+    /* 8°/s: starfish_ctd's LQR holds a steady 8°/s turn at 1.5 m/s with ≈ 6° of rudder; at
+     * 10°/s it needs 13° (the ±13.6° limit), so the published 180° in ≈ 15 s (12°/s on
+     * average) is beyond it (scenarios/control/RESULTS.md). */
+    s->turn_rate_rad_s = 8.0 * SHOAL_CTRL_PI / 180.0;
+}
+
 void shoal_ctrl_config_default(shoal_ctrl_config *c) {
     memset(c, 0, sizeof *c);
     for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) c->scheme[i] = SHOAL_CTRL_LQR;
@@ -50,6 +66,28 @@ void shoal_ctrl_config_default(shoal_ctrl_config *c) {
     shoal_ctrl_pid_gains_default(&c->pid);
     shoal_ctrl_lqr_weights_default(&c->lqr);
     shoal_ctrl_fl_gains_default(&c->fl);
+    shoal_ctrl_shaping_default(&c->shaping);
+}
+
+/* The shaping's e_max (shoal_ctrl.h): the depth error at which the depth law settles to the
+ * pitch limit. */
+static double depth_lead_max(const shoal_ctrl_design *d) {
+    const shoal_ctrl_config *c = &d->cfg;
+    const double th = c->shaping.pitch_max_rad;
+    switch (c->scheme[SHOAL_CTRL_DEPTH]) {
+    case SHOAL_CTRL_LQR: {
+        const int aug = d->lqr.integrator[SHOAL_CTRL_DEPTH];
+        const double Kz = aug ? d->lqr.K_depth_aug[1] : d->lqr.K_depth[1];
+        const double Kth = aug ? d->lqr.K_depth_aug[2] : d->lqr.K_depth[2];
+        return Kz != 0.0 ? fabs(Kth / Kz) * th : HUGE_VAL;
+    }
+    case SHOAL_CTRL_PID:
+        return c->pid.depth_kp1 != 0.0 ? th / fabs(c->pid.depth_kp1) : HUGE_VAL;
+    case SHOAL_CTRL_FL:
+        return c->fl.lambda23 > 0.0 ? c->fl.lambda22 / c->fl.lambda23 * c->U_op_m_s * sin(th)
+                                    : HUGE_VAL;
+    default: return HUGE_VAL;
+    }
 }
 
 shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_config *cfg,
@@ -73,6 +111,21 @@ shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_con
         return shoal_error_set(err, SHOAL_ERR_INVALID, NULL, 0, 0,
                                "control: vehicle '%s' has no propeller but the speed loop is on",
                                v->name);
+    const shoal_ctrl_shaping *sh = &cfg->shaping;
+    if (sh->enabled &&
+        (!(sh->depth_rate_m_s > 0.0 && sh->depth_rate_m_s <= SHOAL_CTRL_DEPTH_RATE_MAX_M_S) ||
+         !(sh->pitch_max_rad >= SHOAL_CTRL_PITCH_MIN_DEG * SHOAL_CTRL_PI / 180.0 &&
+           sh->pitch_max_rad <= SHOAL_CTRL_PITCH_MAX_DEG * SHOAL_CTRL_PI / 180.0) ||
+         !(sh->turn_rate_rad_s >= SHOAL_CTRL_TURN_RATE_MIN_DEG_S * SHOAL_CTRL_PI / 180.0 &&
+           sh->turn_rate_rad_s <= SHOAL_CTRL_TURN_RATE_MAX_DEG_S * SHOAL_CTRL_PI / 180.0)))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "control: shaping out of range (depth rate %g m/s in (0, %g], "
+                               "pitch %g deg in [%g, %g], turn rate %g deg/s in [%g, %g])",
+                               sh->depth_rate_m_s, SHOAL_CTRL_DEPTH_RATE_MAX_M_S,
+                               sh->pitch_max_rad * 180.0 / SHOAL_CTRL_PI, SHOAL_CTRL_PITCH_MIN_DEG,
+                               SHOAL_CTRL_PITCH_MAX_DEG,
+                               sh->turn_rate_rad_s * 180.0 / SHOAL_CTRL_PI,
+                               SHOAL_CTRL_TURN_RATE_MIN_DEG_S, SHOAL_CTRL_TURN_RATE_MAX_DEG_S);
     shoal_status st = shoal_ctrl_linearise(v, cfg->U_op_m_s, &d.lin, err);
     if (st != SHOAL_OK) return st;
     int any_lqr = 0;
@@ -92,6 +145,9 @@ shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_con
         tmax += T;
     }
     d.thrust_max_N = tmax;
+    d.depth_lead_max_m = sh->enabled ? depth_lead_max(&d) : HUGE_VAL;
+    if (sh->enabled && d.cfg.pid.theta_max_rad > sh->pitch_max_rad)
+        d.cfg.pid.theta_max_rad = sh->pitch_max_rad; /* the PID outer loop's own θ_d limit */
     *out = d;
     return SHOAL_OK;
 }
@@ -124,6 +180,38 @@ static void integrate(shoal_ctrl_state *s, int loop, double k_xi, double e, doub
     s->lqr_int[loop] += e * dt_s;
 }
 
+/* x moved toward target by at most step (step ≥ 0): exactly target once within reach. */
+static double toward(double x, double target, double step) {
+    const double e = target - x;
+    return fabs(e) <= step ? target : (e > 0.0 ? x + step : x - step);
+}
+
+/* The shaped depth and heading references (shoal_ctrl_shaping); the raw setpoints when off. */
+static void shape(const shoal_ctrl_design *d, shoal_ctrl_state *s, double z, double psi,
+                  const shoal_ctrl_setpoint *sp, double dt_s, double *z_d, double *psi_d) {
+    const shoal_ctrl_shaping *sh = &d->cfg.shaping;
+    if (!sh->enabled) {
+        *z_d = sp->z_m;
+        *psi_d = sp->psi_rad;
+        return;
+    }
+    if (!s->ref_started) {
+        s->ref_z_m = z;
+        s->ref_psi_rad = psi;
+        s->ref_started = 1;
+    }
+    s->ref_z_m = toward(s->ref_z_m, sp->z_m, sh->depth_rate_m_s * dt_s);
+    /* −wrap(ψ_ref − ψ_d): the way the heading laws turn for wrap(ψ − ψ_d), ties (exactly 180°)
+     * included (wrap to [−π, π) gives −π, so both turn toward increasing ψ). */
+    const double dpsi = -shoal_ctrl_wrap_pi(s->ref_psi_rad - sp->psi_rad);
+    const double step = sh->turn_rate_rad_s * dt_s;
+    s->ref_psi_rad = fabs(dpsi) <= step ? sp->psi_rad
+                                        : shoal_ctrl_wrap_pi(s->ref_psi_rad + (dpsi > 0 ? step : -step));
+    const double e = d->depth_lead_max_m;
+    *z_d = s->ref_z_m < z - e ? z - e : (s->ref_z_m > z + e ? z + e : s->ref_z_m);
+    *psi_d = s->ref_psi_rad;
+}
+
 static double clamp_fin(double d, double lim, int *sat) {
     *sat = fabs(d) > lim;
     return d > lim ? lim : (d < -lim ? -lim : d);
@@ -140,6 +228,8 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     const double dmax = d->delta_max_rad;
     const double Xuu = v->c.Xuu;
     int sat = 0, noauth = 0;
+    double z_d, psi_d; /* the depth and heading the laws track: shaped, or the raw setpoints */
+    shape(d, s, z, psi, sp, dt_s, &z_d, &psi_d);
 
     /* speed → thrust → rate */
     double T = 0.0;
@@ -172,20 +262,20 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     double ds = 0.0;
     switch (d->cfg.scheme[SHOAL_CTRL_DEPTH]) {
     case SHOAL_CTRL_PID:
-        ds = shoal_ctrl_pid_depth(&s->pid, z, th, q, sp->z_m, dt_s);
+        ds = shoal_ctrl_pid_depth(&s->pid, z, th, q, z_d, dt_s);
         sat = s->pid.s_depth.saturated;
         break;
     case SHOAL_CTRL_LQR:
         if (d->lqr.integrator[SHOAL_CTRL_DEPTH])
-            ds = -(d->lqr.K_depth_aug[0] * q + d->lqr.K_depth_aug[1] * (z - sp->z_m) +
+            ds = -(d->lqr.K_depth_aug[0] * q + d->lqr.K_depth_aug[1] * (z - z_d) +
                    d->lqr.K_depth_aug[2] * th +
                    d->lqr.K_depth_aug[3] * s->lqr_int[SHOAL_CTRL_DEPTH]);
         else
-            ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - sp->z_m) +
+            ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - z_d) +
                    d->lqr.K_depth[2] * th);
         break;
     case SHOAL_CTRL_FL:
-        ds = shoal_ctrl_fl_depth(v, x, act, nu_c, &d->cfg.fl, sp->z_m, &noauth);
+        ds = shoal_ctrl_fl_depth(v, x, act, nu_c, &d->cfg.fl, z_d, &noauth);
         break;
     default: break;
     }
@@ -194,23 +284,23 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
                                           s->pid.s_depth.saturated));
     cmd->delta_s_rad = ds_c;
     if (d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_DEPTH])
-        integrate(s, SHOAL_CTRL_DEPTH, d->lqr.K_depth_aug[3], z - sp->z_m, ds - ds_c, dt_s);
+        integrate(s, SHOAL_CTRL_DEPTH, d->lqr.K_depth_aug[3], z - z_d, ds - ds_c, dt_s);
 
     /* heading → δr */
     double dr = 0.0;
     switch (d->cfg.scheme[SHOAL_CTRL_HEADING]) {
-    case SHOAL_CTRL_PID: dr = shoal_ctrl_pid_heading(&s->pid, psi, r, sp->psi_rad, dt_s); break;
+    case SHOAL_CTRL_PID: dr = shoal_ctrl_pid_heading(&s->pid, psi, r, psi_d, dt_s); break;
     case SHOAL_CTRL_LQR:
         if (d->lqr.integrator[SHOAL_CTRL_HEADING])
             dr = -(d->lqr.K_heading_aug[0] * r +
-                   d->lqr.K_heading_aug[1] * shoal_ctrl_wrap_pi(psi - sp->psi_rad) +
+                   d->lqr.K_heading_aug[1] * shoal_ctrl_wrap_pi(psi - psi_d) +
                    d->lqr.K_heading_aug[2] * s->lqr_int[SHOAL_CTRL_HEADING]);
         else
             dr = -(d->lqr.K_heading[0] * r +
-                   d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - sp->psi_rad));
+                   d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - psi_d));
         break;
     case SHOAL_CTRL_FL:
-        dr = shoal_ctrl_fl_heading(v, x, act, nu_c, &d->cfg.fl, sp->psi_rad, &noauth);
+        dr = shoal_ctrl_fl_heading(v, x, act, nu_c, &d->cfg.fl, psi_d, &noauth);
         break;
     default: break;
     }
@@ -221,7 +311,7 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     if (d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_LQR &&
         d->lqr.integrator[SHOAL_CTRL_HEADING])
         integrate(s, SHOAL_CTRL_HEADING, d->lqr.K_heading_aug[2],
-                  shoal_ctrl_wrap_pi(psi - sp->psi_rad), dr - dr_c, dt_s);
+                  shoal_ctrl_wrap_pi(psi - psi_d), dr - dr_c, dt_s);
 
     s->t_s += dt_s;
     s->steps++;

@@ -10,7 +10,9 @@
  *   pid.c       PI(D) with anti-windup and derivative on measurement; the published loops
  *   thrust.c    thrust demand → propeller rate through the vehicle's propeller model
  *   fl.c        feedback linearisation of the three loops on the vehicle's own model
- *   ctrl.c      one controller for one vehicle: a scheme per loop, designed from the vehicle
+ *   ctrl.c      one controller for one vehicle: a scheme per loop, designed from the vehicle,
+ *               with reference shaping (depth rate, pitch and turn-rate limits)
+ *   shaping.c   the `shaping:` option of the front ends' files
  *   guidance.c  line-of-sight waypoint following, acceptance radius, mission status
  *   run.c       a closed-loop run on the full nonlinear model, and step-response metrics
  *
@@ -313,14 +315,57 @@ int shoal_ctrl_scheme_parse(const char *name);            /* −1 if unknown */
 /* The loop indices (SHOAL_CTRL_SPEED, _DEPTH, _HEADING, _NLOOP) are declared at the top. */
 const char *shoal_ctrl_loop_name(int loop); /* "speed", "depth", "heading" */
 
+/* Reference shaping (ctrl.c): what keeps a setpoint step inside the vehicle's envelope, in every
+ * front end (shoal control, shoal fleet, scenarios), for every scheme. When enabled, each control
+ * step the loops track shaped references instead of the raw setpoints:
+ *   depth    z_ref moves toward z_d at most depth_rate·dt (a ramp; from the vehicle's depth at
+ *            the first step), and the depth the law is given stays within e_max of the vehicle,
+ *            z_cmd = clamp(z_ref, z ± e_max), e_max the depth error at which the scheme's law
+ *            settles to the pitch limit (design.depth_lead_max_m):
+ *              LQR  δs = 0, q = 0 in δs = −K·[q, z − z_d, θ]: θ = −K_z e/K_θ, so
+ *                   e_max = |K_θ/K_z| θ_max (the augmented gains when the loop has ξ)
+ *              PID  θ_d = K_p1 e: e_max = θ_max/|K_p1| (its own θ_d limit is also min'd with it)
+ *              FL   steady descent, ë = e⃛ = 0: λ₂₂ ż + λ₂₃ e = 0, ż = −U sin θ:
+ *                   e_max = (λ₂₂/λ₂₃) U_op sin θ_max
+ *            A steady dive at the ramp's rate pitches asin(depth_rate/u) (15.5° at 0.4 m/s and
+ *            1.5 m/s), inside the default pitch limit, which binds when the vehicle lags.
+ *   heading  ψ_ref turns toward ψ_d (the short way, wrapped) at most turn_rate·dt, from the
+ *            vehicle's heading at the first step.
+ * The speed setpoint is not shaped. Disabled, the laws get the raw setpoints (a raw step). */
+typedef struct shoal_ctrl_shaping {
+    int enabled;               /* 1 (default) shapes; 0 = raw steps */
+    double depth_rate_m_s;     /* default 0.4 m/s, in (0, 5] */
+    double pitch_max_rad;      /* default 20°, in [1°, 80°] */
+    double turn_rate_rad_s;    /* default 8°/s, in [0.5°, 90°]/s */
+} shoal_ctrl_shaping;
+void shoal_ctrl_shaping_default(shoal_ctrl_shaping *s);
+
+/* Bounds of the shaping values (the loaders' and shoal_ctrl_design_make's check). */
+#define SHOAL_CTRL_DEPTH_RATE_MAX_M_S 5.0
+#define SHOAL_CTRL_PITCH_MIN_DEG 1.0
+#define SHOAL_CTRL_PITCH_MAX_DEG 80.0
+#define SHOAL_CTRL_TURN_RATE_MIN_DEG_S 0.5
+#define SHOAL_CTRL_TURN_RATE_MAX_DEG_S 90.0
+
+typedef struct shoal_doc shoal_doc;   /* modules/shoal_doc.h */
+typedef struct shoal_node shoal_node;
+/* A `shaping:` value of a front end's file (shaping.c): true / false (on with the defaults /
+ * raw steps), or a map {enabled: bool, depth_rate_m_s, pitch_max_deg, turn_rate_deg_s} over
+ * *out's current values. Every value range-checked; the error names file:line:column and the
+ * field. *out is untouched on failure. */
+shoal_status shoal_ctrl_shaping_parse(const shoal_doc *doc, const shoal_node *n,
+                                      shoal_ctrl_shaping *out, shoal_error *err);
+
 typedef struct shoal_ctrl_config {
     shoal_ctrl_scheme scheme[SHOAL_CTRL_NLOOP];
     double U_op_m_s;             /* operating speed of the linearisation, default 1.5 */
     shoal_ctrl_pid_gains pid;
     shoal_ctrl_lqr_weights lqr;
     shoal_ctrl_fl_gains fl;
+    shoal_ctrl_shaping shaping;  /* reference shaping, on by default */
 } shoal_ctrl_config;
-void shoal_ctrl_config_default(shoal_ctrl_config *c); /* LQR on every loop, published gains */
+/* LQR on every loop, published gains, reference shaping on with its defaults. */
+void shoal_ctrl_config_default(shoal_ctrl_config *c);
 
 /* What a controller is designed from one vehicle: const while it runs. Re-make it after a
  * reassembly or a change of operating speed (the LQR gains depend on both). */
@@ -330,6 +375,7 @@ typedef struct shoal_ctrl_design {
     shoal_ctrl_lqr_gains lqr;
     double delta_max_rad;        /* fin limit the loops saturate at */
     double thrust_max_N;         /* thrust at the propeller's max rate at U_op */
+    double depth_lead_max_m;     /* shaping's e_max for the depth scheme (HUGE_VAL: unbounded) */
 } shoal_ctrl_design;
 shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_config *cfg,
                                     shoal_ctrl_design *out, shoal_error *err);
@@ -354,6 +400,10 @@ typedef struct shoal_ctrl_state {
      * integrator, and the steps on which ξ was frozen because the actuator saturated. */
     double lqr_int[SHOAL_CTRL_NLOOP];
     unsigned long int_frozen[SHOAL_CTRL_NLOOP];
+    /* Reference shaping (shoal_ctrl_shaping): the depth and heading references, set from the
+     * vehicle at the first step after a reset (ref_started). */
+    int ref_started;
+    double ref_z_m, ref_psi_rad;
 } shoal_ctrl_state;
 void shoal_ctrl_reset(const shoal_ctrl_design *d, shoal_ctrl_state *s);
 
