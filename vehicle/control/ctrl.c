@@ -283,7 +283,12 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     note(s, SHOAL_CTRL_DEPTH, ds, sat || (d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_PID &&
                                           s->pid.s_depth.saturated));
     cmd->delta_s_rad = ds_c;
-    if (d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_DEPTH])
+    /* ξ integrates only once the shaped reference stands at the setpoint within the pitch
+     * limit's reach: a ramp's lag is not a steady error, and ξ's term, outside e_max's bound,
+     * would pitch the vehicle past the limit. */
+    const int depth_moving = d->cfg.shaping.enabled && (s->ref_z_m != sp->z_m || z_d != s->ref_z_m);
+    if (d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_DEPTH] &&
+        !depth_moving)
         integrate(s, SHOAL_CTRL_DEPTH, d->lqr.K_depth_aug[3], z - z_d, ds - ds_c, dt_s);
 
     /* heading → δr */
@@ -309,7 +314,8 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
                                             s->pid.s_heading.saturated));
     cmd->delta_r_rad = dr_c;
     if (d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_LQR &&
-        d->lqr.integrator[SHOAL_CTRL_HEADING])
+        d->lqr.integrator[SHOAL_CTRL_HEADING] &&
+        !(d->cfg.shaping.enabled && s->ref_psi_rad != sp->psi_rad)) /* as depth: not mid-turn */
         integrate(s, SHOAL_CTRL_HEADING, d->lqr.K_heading_aug[2],
                   shoal_ctrl_wrap_pi(psi - psi_d), dr - dr_c, dt_s);
 
