@@ -8,7 +8,7 @@
  * shoal_scn_dds_commands takes what arrived without waiting (at most CMD_TAKE a tick; the rest
  * wait for the next one). A valid command makes its vehicle leave its mission (command_apply
  * says how: hold setpoints, follow a commanded route, surface on abort; resume goes back); its
- * setpoints reach the fleet through behave.c, by the same depth ramp and carrot as a mission.
+ * setpoints reach the fleet through behave.c, shaped by the controllers as a mission's are.
  * Invalid ones are refused by the reader's check, which counts them and publishes
  * COMMAND_REJECTED; they are also logged here as 'command_rejected'.
  */

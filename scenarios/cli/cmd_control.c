@@ -383,7 +383,7 @@ static shoal_status parse_control(const shoal_doc *doc, const shoal_node *root, 
     static const char *const keys[] = {"name", "experiment", "description", "vehicle", "scheme",
                                        "operating_speed", "duration", "dt", "initial",
                                        "setpoints", "waypoints", "step", "pid", "lqr", "fl",
-                                       "shaping", NULL};
+                                       "shaping", "current", NULL};
     shoal_status st = shoal_doc_expect(doc, root, SHOAL_NODE_MAP, "control file", err);
     if (!st) st = shoal_doc_check_keys(doc, root, keys, err);
     if (st) return st;
@@ -420,6 +420,17 @@ static shoal_status parse_control(const shoal_doc *doc, const shoal_node *root, 
     if ((st = parse_gains(doc, root, f, err))) return st;
     n = shoal_node_get(root, "shaping");
     if (n && (st = shoal_ctrl_shaping_parse(doc, n, &f->cfg.shaping, err))) return st;
+    /* current: [north, east, down] m/s, a uniform water current (run.c); speeds are then
+     * through the water, positions over ground. */
+    if (shoal_node_get(root, "current")) {
+        st = shoal_doc_num_list(doc, root, "current", 1, 3, 3, f->run.current_ned_m_s, NULL, err);
+        for (int i = 0; !st && i < 3; i++)
+            if (!(fabs(f->run.current_ned_m_s[i]) <= 5.0))
+                st = shoal_doc_error(doc, shoal_node_get(root, "current"), err, SHOAL_ERR_RANGE,
+                                     "field 'current': each component in [-5, 5] m/s (got %g)",
+                                     f->run.current_ned_m_s[i]);
+        if (st) return st;
+    }
     const shoal_node *sp = shoal_node_get(root, "setpoints"), *wp = shoal_node_get(root, "waypoints");
     if ((sp != NULL) == (wp != NULL))
         return shoal_doc_error(doc, root, err, SHOAL_ERR_INVALID,
@@ -457,7 +468,7 @@ static shoal_status load_control(const char *path, cc_file *f, shoal_error *err)
 /* ---- running ---- */
 
 static double loop_value(const shoal_ctrl_sample *s, int loop, double ref) {
-    if (loop == SHOAL_CTRL_SPEED) return s->nu[0];
+    if (loop == SHOAL_CTRL_SPEED) return s->u_r_m_s; /* through the water, as the setpoint */
     if (loop == SHOAL_CTRL_DEPTH) return s->pos_m[2];
     /* heading, unwrapped about the reference so a 180° turn reads 0 → 180 */
     return ref + shoal_ctrl_wrap_pi(s->euler_rad[2] - ref);
@@ -476,10 +487,16 @@ static shoal_status run_one(cc_run *r, shoal_error *err) {
         if (!err->file[0]) cc_fmt(err->file, sizeof err->file, "%s", r->f.path);
         return st;
     }
-    if (r->f.rpm_trim)
-        shoal_ctrl_thrust_to_rate(&r->v, r->f.run.x0[7],
-                                  -r->v.c.Xuu * r->f.run.x0[7] * fabs(r->f.run.x0[7]),
-                                  &r->f.run.act0.n_rps);
+    if (r->f.rpm_trim) {
+        /* The rate that holds u₀ through the water, u_r = u₀ − u_c (the current's body-x part at
+         * the initial attitude; u₀ itself in still water). */
+        const double *q = r->f.run.x0 + 3, *vc = r->f.run.current_ned_m_s;
+        const double a = q[0], b = q[1], c = q[2], e = q[3];
+        const double uc = (1.0 - 2.0 * (c * c + e * e)) * vc[0] + 2.0 * (b * c + a * e) * vc[1] +
+                          2.0 * (b * e - a * c) * vc[2];
+        const double ur = r->f.run.x0[7] - uc;
+        shoal_ctrl_thrust_to_rate(&r->v, ur, -r->v.c.Xuu * ur * fabs(ur), &r->f.run.act0.n_rps);
+    }
     r->cap = (size_t)lround(r->f.run.duration_s / r->f.run.dt_s) + 2;
     r->log = malloc(r->cap * sizeof *r->log);
     if (!r->log) return shoal_error_set(err, SHOAL_ERR_NOMEM, r->f.path, 0, 0, "out of memory");

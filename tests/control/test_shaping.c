@@ -11,6 +11,10 @@
  * the 3 N net buoyancy, 0.0192 m, RESULTS.md; 0.03 m allows for it). The same for a 10 m dive
  * (raw: 74° of pitch). A 180° turn shaped keeps the rudder inside ±δ_max.
  *
+ * One controller, every front end: a fleet lane (what `shoal fleet` and scenarios step) given the
+ * same dive as a schedule ends the 60 s bit for bit where shoal_ctrl_run (`shoal control`) does:
+ * the shaping lives in shoal_ctrl_step and its state, which both call.
+ *
  * Closed forms checked on single steps: the depth reference moves by depth_rate·dt per step from
  * the vehicle's depth and the heading reference by turn_rate·dt, the short way, until they reach
  * the setpoint exactly; the LQR's depth lead bound is e_max = |K_θ/K_z|·θ_max (the depth error at
@@ -18,6 +22,7 @@
  */
 #include "shoal_test.h"
 
+#include "fleet/shoal_fleet.h"
 #include "vehicle/control/shoal_ctrl.h"
 
 #define PI 3.14159265358979323846
@@ -117,6 +122,36 @@ int main(void) {
     CHECK(shaped.sat_heading == 0, "turn180 shaped: the rudder command is never clamped");
     CHECK(shaped.demand_heading_deg <= dmax_deg, "turn180 shaped: rudder demand within delta_max");
     CHECK_ABS(fabs(shaped.psi_end) / DEG, 180.0, 0.5, "turn180 shaped: at 180 deg after 60 s");
+
+    /* The same shaped dive as a fleet lane: bit-identical to shoal_ctrl_run's. */
+    {
+        run(&v, 1, 0.0, 5.0, 0.0, &shaped);
+        double want[SHOAL_NSTATE];
+        memcpy(want, samples[6000].pos_m, 3 * sizeof(double));
+        shoal_fleet_entry e;
+        shoal_fleet_entry_default(&e);
+        e.vehicle = def;
+        e.start.speed_m_s = 1.5;
+        e.mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, 0.0};
+        shoal_fleet_def fd;
+        shoal_fleet_def_default(&fd);
+        fd.threads = 1;
+        fd.entries = &e;
+        fd.nentries = 1;
+        shoal_fleet *f = NULL;
+        REQUIRE(shoal_fleet_create(&fd, &f, &err) == SHOAL_OK, "fleet of one");
+        shoal_fleet_step(f, 6000);
+        double x[SHOAL_NSTATE];
+        shoal_fleet_get_lane(f, 0, x, NULL);
+        double eul[3];
+        shoal_quat_to_euler(x + 3, eul);
+        fprintf(stderr, "fleet lane at 60 s: z %.17g (shoal_ctrl_run %.17g), theta %.17g (%.17g)\n",
+                x[2], want[2], eul[1], samples[6000].euler_rad[1]);
+        CHECK(memcmp(x, want, 3 * sizeof(double)) == 0 && eul[1] == samples[6000].euler_rad[1] &&
+                  x[7] == samples[6000].nu[0],
+              "fleet lane = shoal_ctrl_run, bit for bit (position, pitch, u at 60 s)");
+        shoal_fleet_destroy(f);
+    }
 
     /* Single steps: the references' ramps and the LQR's e_max. */
     shoal_ctrl_config cfg;
