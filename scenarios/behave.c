@@ -12,12 +12,14 @@
  *              along- and cross-track errors in the leader's frame
  *                e_a = (p_d − p)·[cos ψ_L, sin ψ_L],  e_c = (p_d − p)·[−sin ψ_L, cos ψ_L];
  *              heading ψ_d = ψ_L + atan2(e_c, Δ) (LOS on the line through p_d along ψ_L),
- *              speed U_d = |v_L| + k e_a, clamped to [U_min, U_max]; depth the leader's plus the
+ *              speed U_d = |v_L| − u_c + k e_a, clamped to [U_min, U_max] (u_c the current
+ *              along the follower's body x: U_d is through the water); depth the leader's plus the
  *              offset's down component (or the mission's own depth or altitude).
- *   rendezvous heading to the point, speed U_d = d / (T − t) clamped: arriving at the deadline.
+ *   rendezvous heading to the point, speed U_d = d / (T − t) − u_c clamped: arriving at the
+ *              deadline (d / (T − t) over ground, U_d through the water).
  *   search     the route of a lawnmower; the target is found when within sensor range.
  * Altitude (bottom following): z_d = z + (a − a_d), a the measured altitude (as guidance does
- * for altitude waypoints). Every depth setpoint then goes through the carrot of command().
+ * for altitude waypoints). The controllers shape every depth and heading setpoint (command()).
  */
 #include <math.h>
 #include <string.h>
@@ -26,20 +28,18 @@
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
-/* Setpoints to the fleet. A large depth change must become a dive at a bounded pitch: with the
- * LQR depth law δs = −(K_q q + K_z (z − z_d) + K_θ θ) the steady dive angle is about
- * θ ≈ K_z (z − z_d) / −K_θ (0.36 rad per metre for the StarFish designs), so a 30 m step would
- * pitch the vehicle past the model's range. The reference z_ref therefore ramps toward the
- * target at depth_rate_m_s (an integrator, when the loop has one, follows a ramp without
- * winding up), and the setpoint sent stays within depth_carrot_m of the vehicle's depth (the
- * bound when the vehicle lags the ramp). */
+/* Setpoints to the fleet. A large depth or heading change must become a dive at a bounded pitch
+ * and a turn at a bounded rate: the fleet's controllers do that themselves (vehicle/control's
+ * reference shaping, the group's control.shaping: the depth reference ramps at depth_rate_m_s
+ * and stays within the pitch limit's reach of the vehicle, the heading reference turns at
+ * turn_rate), the same in shoal control, shoal fleet and here; this sends the targets. x is the
+ * vehicle's state (unused: the shaping reads it inside the controller). */
 static void command(shoal_scn_sim *s, size_t i, const double *x, double u, double z, double psi) {
+    (void)x;
     scn_vehicle *V = &s->veh[i];
-    const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
-    const double step = m->depth_rate_m_s * s->tick_dt, c = m->depth_carrot_m;
-    V->z_ref_m = clamp(z, V->z_ref_m - step, V->z_ref_m + step);
+    V->z_ref_m = clamp(z, 0.0, 1000.0);
     V->sp[0] = clamp(u, 0.0, 5.0);
-    V->sp[1] = clamp(clamp(V->z_ref_m, x[2] - c, x[2] + c), 0.0, 1000.0);
+    V->sp[1] = V->z_ref_m;
     V->sp[2] = shoal_ctrl_wrap_pi(psi);
     shoal_error err;
     shoal_fleet_command(s->fleet, i, SHOAL_FLEET_SET_SPEED | SHOAL_FLEET_SET_DEPTH |
@@ -182,8 +182,12 @@ static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
     const double ex = xd - x[0], ey = yd - x[1];
     const double along = ex * c + ey * sn, cross = -ex * sn + ey * c;
     const double psi = L->heading_rad + atan2(cross, m->lookahead_m);
+    /* |v_L| is over ground and the setpoint is through the water: less the current along the
+     * follower's own axis, u_c (its body-frame current; 0 in still water), the surge through the
+     * water that makes good the leader's ground speed when both steer alike. */
     const double UL = hypot(L->vel_m_s[0], L->vel_m_s[1]);
-    const double u = clamp(UL + m->speed_gain * along, m->speed_min_m_s, m->speed_max_m_s);
+    const double uc = shoal_fleet_current_body(s->fleet, 0)[i];
+    const double u = clamp(UL - uc + m->speed_gain * along, m->speed_min_m_s, m->speed_max_m_s);
     double z;
     if (m->altitude_m > 0 || m->depth_m >= 0)
         z = depth_for(s, i, x);
@@ -202,8 +206,11 @@ static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
         shoal_scn_finish(s, i, t <= m->time_s ? SCN_RES_ARRIVED : SCN_RES_LATE, t);
         return;
     }
+    /* d / (T − t) is the speed over ground that arrives on time; the setpoint is through the
+     * water: less u_c, the current along the vehicle's axis (0 in still water). */
     const double left = m->time_s - t;
-    const double u = clamp(left > 0 ? d / left : m->speed_max_m_s, m->speed_min_m_s,
+    const double uc = shoal_fleet_current_body(s->fleet, 0)[i];
+    const double u = clamp(left > 0 ? d / left - uc : m->speed_max_m_s, m->speed_min_m_s,
                            m->speed_max_m_s);
     command(s, i, x, u, depth_for(s, i, x), atan2(dy, dx));
 }

@@ -97,6 +97,9 @@ static void test_default_off(void) {
     shoal_ctrl_config c;
     shoal_ctrl_config_default(&c);
     for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) CHECK(c.lqr.integrator[i] == 0, "config: off");
+    /* The records below predate reference shaping (on by default since): they are the raw-step
+     * form, which shaping off must reproduce bit for bit. */
+    c.shaping.enabled = 0;
 
     /* Recorded with %a from the tree at commit 7d5761a (before the integrator), this machine's
      * Debian 12 SLICOT/LAPACK/BLAS, by the same calls (design_make on the default config, then
@@ -335,6 +338,7 @@ static void test_augmented(void) {
 static void test_antiwindup(void) {
     shoal_ctrl_config c;
     all_integrators(&c);
+    c.shaping.enabled = 0; /* raw setpoint steps: the laws see the 5 m and 90° errors at once */
     shoal_ctrl_design d;
     REQUIRE(shoal_ctrl_design_make(&sf, &c, &d, NULL) == SHOAL_OK, "design");
     const double dt = 0.01, Kxd = d.lqr.K_depth_aug[3], Kxh = d.lqr.K_heading_aug[2];
@@ -350,7 +354,7 @@ static void test_antiwindup(void) {
      * e = z − z_d = −5 and −K_ξ e > 0 push the same way: frozen. Heading 90° off: δr clamped at
      * −δ_max, −K_ξ e < 0: frozen too. Speed at the setpoint: not saturated, integrates e = 0. */
     shoal_ctrl_reset(&d, &s);
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(Kxd > 0.0 && Kxh < 0.0, "signs of K_xi (depth +, heading −) as the reasoning assumes");
     CHECK(cmd.delta_s_rad == d.delta_max_rad && cmd.delta_r_rad == -d.delta_max_rad,
           "both fins clamped");
@@ -364,7 +368,7 @@ static void test_antiwindup(void) {
     x[2] = 5.0 - 0.01;
     sp.psi_rad = 0.0;
     shoal_ctrl_reset(&d, &s);
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(fabs(cmd.delta_s_rad) < d.delta_max_rad, "not saturated near the setpoint");
     CHECK_BITS(s.lqr_int[SHOAL_CTRL_DEPTH], (x[2] - 5.0) * dt, "depth xi = e dt");
     CHECK(s.int_frozen[SHOAL_CTRL_DEPTH] == 0, "not frozen");
@@ -375,7 +379,7 @@ static void test_antiwindup(void) {
     x[2] = 5.0 + 0.01;
     shoal_ctrl_reset(&d, &s);
     s.lqr_int[SHOAL_CTRL_DEPTH] = -100.0;
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(cmd.delta_s_rad == d.delta_max_rad, "saturated by xi");
     CHECK_BITS(s.lqr_int[SHOAL_CTRL_DEPTH], -100.0 + (x[2] - 5.0) * dt, "unwinding xi integrates");
     CHECK(s.int_frozen[SHOAL_CTRL_DEPTH] == 0, "unwinding is not frozen");
@@ -386,7 +390,7 @@ static void test_antiwindup(void) {
     x[7] = 0.5;
     shoal_ctrl_reset(&d, &s);
     s.lqr_int[SHOAL_CTRL_SPEED] = -1e4;
-    shoal_ctrl_step(&d, &sf, &s, x, &act, &sp, dt, &cmd);
+    shoal_ctrl_step(&d, &sf, &s, x, &act, NULL, &sp, dt, &cmd);
     CHECK(s.saturated[SHOAL_CTRL_SPEED] == 1, "thrust saturated");
     CHECK(s.lqr_int[SHOAL_CTRL_SPEED] == -1e4 && s.int_frozen[SHOAL_CTRL_SPEED] == 1,
           "speed xi frozen while the thrust saturates");

@@ -10,7 +10,9 @@
  *   pid.c       PI(D) with anti-windup and derivative on measurement; the published loops
  *   thrust.c    thrust demand → propeller rate through the vehicle's propeller model
  *   fl.c        feedback linearisation of the three loops on the vehicle's own model
- *   ctrl.c      one controller for one vehicle: a scheme per loop, designed from the vehicle
+ *   ctrl.c      one controller for one vehicle: a scheme per loop, designed from the vehicle,
+ *               with reference shaping (depth rate, pitch and turn-rate limits)
+ *   shaping.c   the `shaping:` option of the front ends' files
  *   guidance.c  line-of-sight waypoint following, acceptance radius, mission status
  *   run.c       a closed-loop run on the full nonlinear model, and step-response metrics
  *
@@ -256,13 +258,14 @@ double shoal_ctrl_wrap_pi(double a_rad);
 /* ---- thrust → propeller rate (thrust.c) ---- */
 
 /* The propeller rate n ∈ [0, n_max] (rev/s, every propeller at the same rate, n_max the smallest
- * max_rpm/60) whose total thrust at surge u equals T_N, through shoal_propeller_force
+ * max_rpm/60) whose total thrust at surge u equals T_N (u the surge through the water,
+ * u_r = u − u_c: the propeller's advance speed is relative to the water, MODEL.md §9), through shoal_propeller_force
  * (MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Safeguarded Newton in a
  * shrinking bracket (4–6 propeller evaluations, n to ~1 ulp; no allocation, cannot fail: usable
  * in a step). Returns 1 if T_N was outside
  * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
  * has no propeller (n = 0). */
-int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps);
+int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_r_m_s, double T_N, double *n_rps);
 
 
 /* ---- feedback linearisation (fl.c) ---- */
@@ -278,22 +281,25 @@ void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g);
 
 /* Each law returns the command the linearisation asks for, unclamped (the caller saturates and
  * reports); ν̇'s dependence on the input is taken from shoal_vehicle_deriv at the state x
- * (13-state) with the actuators act, so h and the mass terms are the vehicle's own.
- *   speed    u̇ = a_u + b_u T (a_u: thrust off, b_u = (M⁻¹)₁₁):  T = (−λ₁(u − u_d) − a_u)/b_u
+ * (13-state) with the actuators act and the body-frame current nu_c (6, NULL = still water), so
+ * h, the mass terms and the relative velocity ν_r = ν − ν_c they see are the vehicle's own.
+ *   speed    u̇ = a_u + b_u T (a_u: thrust off, b_u = (M⁻¹)₁₁):  T = (−λ₁(u_r − u_d) − a_u)/b_u,
+ *            u_r = u − u_c the surge through the water (u̇_r = u̇ for a current steady in the
+ *            body frame)
  *   depth    z chain ż ≈ −u sθ, z̈ ≈ −u cθ q, z⃛ ≈ −u cθ q̇ + u sθ q² (w and u̇ neglected),
  *            z⃛_d = −λ₂₁ z̈ − λ₂₂ ż − λ₂₃ (z − z_d) with ż measured;
  *            q̇_d = (u sθ q² − z⃛_d)/(u cθ);  q̇ = a_q + b_q δs  →  δs = (q̇_d − a_q)/b_q
  *   heading  ψ̈ ≈ ṙ cφ/cθ; ψ̈_d = −λ₃₁ ψ̇ − λ₃₂ wrap(ψ − ψ_d);  ṙ = a_r + b_r δr
  * A law whose input has no authority (|b| ≈ 0, e.g. at rest) returns 0 and sets *no_authority. */
 double shoal_ctrl_fl_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
-                           int *no_authority);
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double u_d, int *no_authority);
 double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
-                           int *no_authority);
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double z_d, int *no_authority);
 double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                             const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
-                             double psi_d, int *no_authority);
+                             const shoal_actuators *act, const double nu_c[6],
+                             const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority);
 
 /* ---- one controller (ctrl.c) ---- */
 
@@ -309,14 +315,57 @@ int shoal_ctrl_scheme_parse(const char *name);            /* −1 if unknown */
 /* The loop indices (SHOAL_CTRL_SPEED, _DEPTH, _HEADING, _NLOOP) are declared at the top. */
 const char *shoal_ctrl_loop_name(int loop); /* "speed", "depth", "heading" */
 
+/* Reference shaping (ctrl.c): what keeps a setpoint step inside the vehicle's envelope, in every
+ * front end (shoal control, shoal fleet, scenarios), for every scheme. When enabled, each control
+ * step the loops track shaped references instead of the raw setpoints:
+ *   depth    z_ref moves toward z_d at most depth_rate·dt (a ramp; from the vehicle's depth at
+ *            the first step), and the depth the law is given stays within e_max of the vehicle,
+ *            z_cmd = clamp(z_ref, z ± e_max), e_max the depth error at which the scheme's law
+ *            settles to the pitch limit (design.depth_lead_max_m):
+ *              LQR  δs = 0, q = 0 in δs = −K·[q, z − z_d, θ]: θ = −K_z e/K_θ, so
+ *                   e_max = |K_θ/K_z| θ_max (the augmented gains when the loop has ξ)
+ *              PID  θ_d = K_p1 e: e_max = θ_max/|K_p1| (its own θ_d limit is also min'd with it)
+ *              FL   steady descent, ë = e⃛ = 0: λ₂₂ ż + λ₂₃ e = 0, ż = −U sin θ:
+ *                   e_max = (λ₂₂/λ₂₃) U_op sin θ_max
+ *            A steady dive at the ramp's rate pitches asin(depth_rate/u) (15.5° at 0.4 m/s and
+ *            1.5 m/s), inside the default pitch limit, which binds when the vehicle lags.
+ *   heading  ψ_ref turns toward ψ_d (the short way, wrapped) at most turn_rate·dt, from the
+ *            vehicle's heading at the first step.
+ * The speed setpoint is not shaped. Disabled, the laws get the raw setpoints (a raw step). */
+typedef struct shoal_ctrl_shaping {
+    int enabled;               /* 1 (default) shapes; 0 = raw steps */
+    double depth_rate_m_s;     /* default 0.4 m/s, in (0, 5] */
+    double pitch_max_rad;      /* default 20°, in [1°, 80°] */
+    double turn_rate_rad_s;    /* default 8°/s, in [0.5°, 90°]/s */
+} shoal_ctrl_shaping;
+void shoal_ctrl_shaping_default(shoal_ctrl_shaping *s);
+
+/* Bounds of the shaping values (the loaders' and shoal_ctrl_design_make's check). */
+#define SHOAL_CTRL_DEPTH_RATE_MAX_M_S 5.0
+#define SHOAL_CTRL_PITCH_MIN_DEG 1.0
+#define SHOAL_CTRL_PITCH_MAX_DEG 80.0
+#define SHOAL_CTRL_TURN_RATE_MIN_DEG_S 0.5
+#define SHOAL_CTRL_TURN_RATE_MAX_DEG_S 90.0
+
+typedef struct shoal_doc shoal_doc;   /* modules/shoal_doc.h */
+typedef struct shoal_node shoal_node;
+/* A `shaping:` value of a front end's file (shaping.c): true / false (on with the defaults /
+ * raw steps), or a map {enabled: bool, depth_rate_m_s, pitch_max_deg, turn_rate_deg_s} over
+ * *out's current values. Every value range-checked; the error names file:line:column and the
+ * field. *out is untouched on failure. */
+shoal_status shoal_ctrl_shaping_parse(const shoal_doc *doc, const shoal_node *n,
+                                      shoal_ctrl_shaping *out, shoal_error *err);
+
 typedef struct shoal_ctrl_config {
     shoal_ctrl_scheme scheme[SHOAL_CTRL_NLOOP];
     double U_op_m_s;             /* operating speed of the linearisation, default 1.5 */
     shoal_ctrl_pid_gains pid;
     shoal_ctrl_lqr_weights lqr;
     shoal_ctrl_fl_gains fl;
+    shoal_ctrl_shaping shaping;  /* reference shaping, on by default */
 } shoal_ctrl_config;
-void shoal_ctrl_config_default(shoal_ctrl_config *c); /* LQR on every loop, published gains */
+/* LQR on every loop, published gains, reference shaping on with its defaults. */
+void shoal_ctrl_config_default(shoal_ctrl_config *c);
 
 /* What a controller is designed from one vehicle: const while it runs. Re-make it after a
  * reassembly or a change of operating speed (the LQR gains depend on both). */
@@ -326,12 +375,14 @@ typedef struct shoal_ctrl_design {
     shoal_ctrl_lqr_gains lqr;
     double delta_max_rad;        /* fin limit the loops saturate at */
     double thrust_max_N;         /* thrust at the propeller's max rate at U_op */
+    double depth_lead_max_m;     /* shaping's e_max for the depth scheme (HUGE_VAL: unbounded) */
 } shoal_ctrl_design;
 shoal_status shoal_ctrl_design_make(const shoal_vehicle *v, const shoal_ctrl_config *cfg,
                                     shoal_ctrl_design *out, shoal_error *err);
 
 typedef struct shoal_ctrl_setpoint {
-    double u_m_s;    /* surge speed */
+    double u_m_s;    /* surge speed through the water, u_r = u − u_c (what an AUV's rpm/speed
+                        map gives; over ground it is u_r plus the current's surge component) */
     double z_m;      /* depth (NED, positive down) */
     double psi_rad;  /* heading */
 } shoal_ctrl_setpoint;
@@ -349,15 +400,23 @@ typedef struct shoal_ctrl_state {
      * integrator, and the steps on which ξ was frozen because the actuator saturated. */
     double lqr_int[SHOAL_CTRL_NLOOP];
     unsigned long int_frozen[SHOAL_CTRL_NLOOP];
+    /* Reference shaping (shoal_ctrl_shaping): the depth and heading references, set from the
+     * vehicle at the first step after a reset (ref_started). */
+    int ref_started;
+    double ref_z_m, ref_psi_rad;
 } shoal_ctrl_state;
 void shoal_ctrl_reset(const shoal_ctrl_design *d, shoal_ctrl_state *s);
 
-/* One control step: from the vehicle's state x (13) and actuator state act, commands for the
- * fins (rad, clamped to ±δ_max) and the propeller (rev/s, through shoal_ctrl_thrust_to_rate).
- * Neither allocates nor fails. */
+/* One control step: from the vehicle's state x (13, ν over ground), actuator state act and the
+ * water current in the body frame nu_c (6, as the dynamics takes it; NULL = still water),
+ * commands for the fins (rad, clamped to ±δ_max) and the propeller (rev/s, through
+ * shoal_ctrl_thrust_to_rate). Every speed loop tracks the surge through the water
+ * u_r = u − nu_c[0] and the thrust is inverted at u_r, the advance speed the propeller and the
+ * drag see; in still water u_r = u exactly. Neither allocates nor fails. */
 void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
                      const double x[SHOAL_NSTATE], const shoal_actuators *act,
-                     const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd);
+                     const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
+                     shoal_actuators *cmd);
 
 
 /* ---- closed-loop runs and metrics (run.c) ---- */
@@ -380,7 +439,8 @@ typedef struct shoal_ctrl_sample {
     shoal_actuators act;      /* actuator state (rad, rad, rev/s) */
     shoal_actuators cmd;      /* commands */
     shoal_ctrl_setpoint sp;
-    double thrust_N;          /* total thrust at this sample */
+    double u_r_m_s;           /* surge through the water, u − u_c (= nu[0] in still water) */
+    double thrust_N;          /* total thrust at this sample (at u_r) */
 } shoal_ctrl_sample;
 
 typedef struct shoal_ctrl_run_def {
@@ -390,6 +450,8 @@ typedef struct shoal_ctrl_run_def {
     shoal_actuators act0;     /* initial actuator state */
     int log_every;            /* log one sample every k steps (≥ 1) */
     double theta_limit_rad;   /* |θ| beyond this = diverged (default 80°) */
+    double current_ned_m_s[3]; /* uniform water current, NED (default 0: still water); the
+                                  controller and the dynamics get ν_c = Rᵀ(q) v_c each step */
 } shoal_ctrl_run_def;
 void shoal_ctrl_run_def_default(shoal_ctrl_run_def *r); /* at rest at the surface, level */
 
