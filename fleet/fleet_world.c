@@ -16,6 +16,11 @@
  * fin tips at x_fin, a_fin above the centreline; each grown by margin_m. Stations between nose and
  * tail: ns = ⌈l_max/res⌉ − 1, so their spacing l/(ns + 1) is at most one voxel.
  *
+ * A lane whose hull went through the seabed's fill between two queries (its contact is below the
+ * surface and in no occupied voxel) is lifted straight up onto the surface
+ * (shoal_world_hull_below), so a collision leaves no vehicle under the ground; the lane's
+ * position is the one state column this file writes, and only for a lane it freezes.
+ *
  * The fleet's own files are not touched: the freeze goes through shoal_fleet_freeze, and only the
  * reason it records (EXTERNAL) is then overwritten with COLLISION through fleet_internal.h.
  */
@@ -284,6 +289,25 @@ static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i
             fw->surfaced[i] = up;
             if (up && isnan(fw->t_surfaced[i])) fw->t_surfaced[i] = t_s;
             if (hit[k]) {
+                /* A contact under the seabed's fill (solid only because it is below the
+                 * surface) means the hull went through the fill since the last query, up to
+                 * every·dt of travel: it is frozen where it met the surface, the pose lifted
+                 * straight up by the depth of its deepest point below it (x, y and attitude
+                 * kept). A contact in an occupied voxel (the fill, an obstacle) was found in
+                 * the act, and the lane is frozen where it is, as ever. */
+                unsigned char in_voxel = 1;
+                shoal_world_occupied(w, 1, fw->contact[0] + i, fw->contact[1] + i,
+                                     fw->contact[2] + i, &in_voxel);
+                if (!in_voxel) {
+                    const shoal_world_hull one = {fw->nose_x + i,  fw->tail_x + i,
+                                                  fw->radius + i,  fw->fin_x + i,
+                                                  fw->fin_tip + i, fw->stations};
+                    double below = 0.0;
+                    shoal_world_hull_below(w, &one, 1, x + k, y + k, z + k, qw + k, qx + k,
+                                           qy + k, qz + k, &below);
+                    fw->f->st.pos[2 * fw->f->cap + i] -= below;
+                    fw->contact[2][i] -= below;
+                }
                 /* Lanes are disjoint across threads: these writes touch lane i only. */
                 shoal_fleet_freeze(fw->f, i);
                 fw->f->st.reason[i] = SHOAL_FLEET_REASON_COLLISION;

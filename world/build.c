@@ -169,9 +169,11 @@ static shoal_status check_procedural(const shoal_world_def *def, shoal_error *er
     return SHOAL_OK;
 }
 
-/* Sample the seabed surface depth D at every column centre, and fill the columns. */
-static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree *tree, double res,
+/* Sample the seabed surface depth D at every column centre, fill the columns, and keep the
+ * surface (w->sb_*: the top face of each column's top voxel). */
+static shoal_status build_seabed(const shoal_world_def *def, shoal_world *w, double res,
                                  shoal_error *err) {
+    shoal_world_octree *tree = w->tree;
     const double inv = 1.0 / res;
     const char *src = src_of(def);
     shoal_status st = SHOAL_OK;
@@ -265,6 +267,19 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree 
         }
         kt[c] = (int32_t)kf;
     }
+    w->sb_top_m = malloc(nx * ny * sizeof *w->sb_top_m);
+    if (!w->sb_top_m) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0,
+                             "out of memory for %zu x %zu seabed columns", nx, ny);
+        goto done;
+    }
+    w->sb_j0 = j0;
+    w->sb_i0 = i0;
+    w->sb_nx = nx;
+    w->sb_ny = ny;
+    /* Voxel k spans depths (−(k + 1)·res, −k·res]: the top voxel's top face is −(k_top + 1)·res. */
+    for (size_t c = 0; c < nx * ny; c++)
+        w->sb_top_m[c] = kt[c] == EMPTY_K ? NAN : (float)(-((double)kt[c] + 1.0) * res);
     for (size_t a = 0; a < nx; a++)
         for (size_t b = 0; b < ny; b++) {
             int32_t top = kt[a * ny + b];
@@ -603,6 +618,45 @@ done:
     return st;
 }
 
+/* The seabed surface of a world read from a .bt, which says nothing of what is seabed and what
+ * an obstacle: each column's lowest occupied run is its seabed (an arch's roof, a box on the
+ * bottom are above it), its top face the surface; an empty column has none. Columns without an
+ * overhang hold one run, whose top is the grid's; the others are walked up from their lowest
+ * voxel. */
+static shoal_status seabed_from_tree(shoal_world *w, shoal_error *err) {
+    const size_t nx = w->gnx, ny = w->gny;
+    if (nx == 0) return SHOAL_OK;
+    w->sb_top_m = malloc(nx * ny * sizeof *w->sb_top_m);
+    if (!w->sb_top_m)
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                               "out of memory for the %zu x %zu seabed surface", nx, ny);
+    w->sb_j0 = w->j0;
+    w->sb_i0 = w->i0;
+    w->sb_nx = nx;
+    w->sb_ny = ny;
+    const double res = w->res_m;
+    const int32_t kbot = (int32_t)llround(-w->bottom_m / res); /* the deepest voxel's k */
+    for (size_t a = 0; a < nx; a++)
+        for (size_t b = 0; b < ny; b++) {
+            const size_t q = a * ny + b;
+            if (w->flag[q] & SHOAL_WORLD_F_EMPTY) {
+                w->sb_top_m[q] = NAN;
+                continue;
+            }
+            if (!(w->flag[q] & SHOAL_WORLD_F_OVERHANG)) {
+                w->sb_top_m[q] = w->top_m[q];
+                continue;
+            }
+            const double X = (w->i0 + (double)b + 0.5) * res, Y = (w->j0 + (double)a + 0.5) * res;
+            const double ktop = -(double)w->top_m[q] / res - 1.0;
+            double k = kbot;
+            while (k <= ktop && !shoal_world_octree_occupied(w->tree, X, Y, (k + 0.5) * res)) k++;
+            while (k <= ktop && shoal_world_octree_occupied(w->tree, X, Y, (k + 0.5) * res)) k++;
+            w->sb_top_m[q] = (float)(-k * res);
+        }
+    return SHOAL_OK;
+}
+
 /* ---- create / destroy ---- */
 
 void shoal_world_destroy(shoal_world *w) {
@@ -611,6 +665,7 @@ void shoal_world_destroy(shoal_world *w) {
     free(w->top_m);
     free(w->flag);
     free(w->block_top_m);
+    free(w->sb_top_m);
     shoal_world_current_free(w->current);
     free(w);
 }
@@ -649,7 +704,7 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
     w->res_m = shoal_world_octree_resolution(w->tree);
     w->inv_res = 1.0 / w->res_m;
     if (def->seabed == SHOAL_WORLD_SEABED_PROCEDURAL || def->seabed == SHOAL_WORLD_SEABED_GRID) {
-        if ((st = build_seabed(def, w->tree, w->res_m, err))) goto fail;
+        if ((st = build_seabed(def, w, w->res_m, err))) goto fail;
     } else if (def->seabed != SHOAL_WORLD_SEABED_NONE && !from_file) {
         st = shoal_error_set(err, SHOAL_ERR_UNKNOWN, src, 0, 0, "unknown seabed kind %d",
                              (int)def->seabed);
@@ -659,6 +714,7 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
         if ((st = build_obstacle(def, &def->obstacles[k], k, w->tree, w->res_m, err))) goto fail;
     if ((st = shoal_world_octree_finish(w->tree, err))) goto fail;
     if ((st = shoal_world_derive_grids(w, err))) goto fail;
+    if (from_file && (st = seabed_from_tree(w, err))) goto fail;
     *out = w;
     return SHOAL_OK;
 fail:

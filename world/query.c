@@ -108,14 +108,57 @@ static void quat_matrix(double qw, double qx, double qy, double qz, double R[9])
     R[6] = s * (qx * qz - qw * qy), R[7] = s * (qy * qz + qw * qx), R[8] = 1 - s * (qx * qx + qy * qy);
 }
 
-/* Is the body point b (body frame) of a vehicle at p with rotation R in an occupied voxel?
- * Fills e with its earth position. */
+/* The seabed surface in the column of (x, y): the depth of its top voxel's top face, m; NaN where
+ * the column has no seabed. */
+static double seabed_top(const shoal_world *w, double x, double y) {
+    if (!w->sb_top_m) return NAN;
+    const double a = floor(x * w->inv_res) - w->sb_j0, b = floor(y * w->inv_res) - w->sb_i0;
+    if (!(a >= 0 && a < (double)w->sb_nx && b >= 0 && b < (double)w->sb_ny)) return NAN;
+    return w->sb_top_m[(size_t)a * w->sb_ny + (size_t)b];
+}
+
+void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *restrict x,
+                              const double *restrict y, double *restrict depth_m) {
+    for (size_t i = 0; i < n; i++) depth_m[i] = seabed_top(w, x[i], y[i]);
+}
+
+/* Below the top face of its column's seabed (z > top; NaN, no seabed, compares false). Voxel k
+ * holds depths (−(k + 1)·res, −k·res], so this is every depth the top voxel and the column
+ * under it hold, filled or not. */
+static int below_seabed(const shoal_world *w, const double e[3]) {
+    return e[2] > seabed_top(w, e[0], e[1]);
+}
+
+void shoal_world_solid(const shoal_world *w, size_t n, const double *restrict x,
+                       const double *restrict y, const double *restrict z,
+                       unsigned char *restrict solid) {
+    for (size_t i = 0; i < n; i++) {
+        const double e[3] = {x[i], y[i], z[i]};
+        solid[i] = (unsigned char)(below_seabed(w, e) ||
+                                   shoal_world_octree_occupied(w->tree, y[i], x[i], -z[i]));
+    }
+}
+
+/* Is the body point b (body frame) of a vehicle at p with rotation R solid: below the seabed
+ * surface of its column, or in an occupied voxel (an obstacle, the seabed's fill)? Fills e with
+ * its earth position. */
 static int hull_point(const shoal_world *w, const double p[3], const double R[9], double bx,
                       double by, double bz, double e[3]) {
     e[0] = p[0] + R[0] * bx + R[1] * by + R[2] * bz;
     e[1] = p[1] + R[3] * bx + R[4] * by + R[5] * bz;
     e[2] = p[2] + R[6] * bx + R[7] * by + R[8] * bz;
-    return shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]);
+    return below_seabed(w, e) || shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]);
+}
+
+/* How far the body point b is below its column's seabed surface, m (0 when above it or there is
+ * no seabed). */
+static double point_below(const shoal_world *w, const double p[3], const double R[9], double bx,
+                          double by, double bz) {
+    const double e[3] = {p[0] + R[0] * bx + R[1] * by + R[2] * bz,
+                         p[1] + R[3] * bx + R[4] * by + R[5] * bz,
+                         p[2] + R[6] * bx + R[7] * by + R[8] * bz};
+    const double d = e[2] - seabed_top(w, e[0], e[1]);
+    return d > 0 ? d : 0.0;
 }
 
 /* The shallowest seabed top within the 3×3 hull blocks around (x, y), m; FLT_MAX when none. */
@@ -168,6 +211,32 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
             if (cy) cy[i] = e[1];
             if (cz) cz[i] = e[2];
         }
+    }
+}
+
+void shoal_world_hull_below(const shoal_world *w, const shoal_world_hull *hull, size_t n,
+                            const double *restrict x, const double *restrict y,
+                            const double *restrict z, const double *restrict qw,
+                            const double *restrict qx, const double *restrict qy,
+                            const double *restrict qz, double *restrict below_m) {
+    const int ns = hull->stations > 0 ? hull->stations : 0;
+    for (size_t i = 0; i < n; i++) {
+        const double xn = hull->nose_x_m[i], xt = hull->tail_x_m[i], r = hull->radius_m[i];
+        const int fins = hull->fin_x_m && hull->fin_tip_m && hull->fin_tip_m[i] > 0;
+        const double xf = fins ? hull->fin_x_m[i] : 0.0, ft = fins ? hull->fin_tip_m[i] : 0.0;
+        double R[9];
+        quat_matrix(qw[i], qx[i], qy[i], qz[i], R);
+        const double p[3] = {x[i], y[i], z[i]};
+        double d = fmax(point_below(w, p, R, xn, 0, 0), point_below(w, p, R, xt, 0, 0));
+        for (int k = 1; k <= ns; k++) {
+            const double xs = xn + (xt - xn) * (double)k / (double)(ns + 1);
+            d = fmax(d, fmax(fmax(point_below(w, p, R, xs, r, 0), point_below(w, p, R, xs, -r, 0)),
+                             fmax(point_below(w, p, R, xs, 0, r), point_below(w, p, R, xs, 0, -r))));
+        }
+        if (fins)
+            d = fmax(d, fmax(fmax(point_below(w, p, R, xf, ft, 0), point_below(w, p, R, xf, -ft, 0)),
+                             fmax(point_below(w, p, R, xf, 0, ft), point_below(w, p, R, xf, 0, -ft))));
+        below_m[i] = d;
     }
 }
 

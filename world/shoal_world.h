@@ -33,7 +33,11 @@
  *     then be off by more than a cell). Both paths measure to a top voxel face, so they agree to
  *     one cell wherever the grid is used.
  *   collision: hull points (nose tip, tail tip, stations along the axis at the hull radius, fin
- *     tips) against occupied voxels, after a cheap reject against the shallowest seabed around.
+ *     tips) against occupied voxels and against the seabed surface (everything below a column's
+ *     surface is solid, filled or not, so a hull that crossed the thickness_m-deep fill between
+ *     two queries is still found), after a cheap reject against the shallowest seabed around.
+ *   seabed surface: per column, the top face of the seabed's own top voxel (obstacles do not
+ *     count; a .bt world's seabed is each column's lowest occupied run); NaN where none.
  *   range: the distance along body x to the first occupied voxel, by castRay.
  * "Nothing there" is +INFINITY (no seabed below, no obstacle within range).
  */
@@ -249,6 +253,17 @@ void shoal_world_occupied(const shoal_world *w, size_t n, const double *restrict
                           const double *restrict y, const double *restrict z,
                           unsigned char *restrict occ);
 
+/* Depth of the seabed surface in the column of each (x north, y east), m: the top face of the
+ * seabed's top voxel there (obstacles do not count); NaN where the column has no seabed (outside
+ * the seabed's extent, next to a no-data node, an open-water world). */
+void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *restrict x,
+                              const double *restrict y, double *restrict depth_m);
+
+/* 1 where the point is solid: below its column's seabed surface, or in an occupied voxel. */
+void shoal_world_solid(const shoal_world *w, size_t n, const double *restrict x,
+                       const double *restrict y, const double *restrict z,
+                       unsigned char *restrict solid);
+
 /* Hull geometry per vehicle (arrays of n, body frame, m). Points tested: the nose tip (nose_x,
  * 0, 0), the tail tip (tail_x, 0, 0), `stations` evenly spaced stations strictly between them,
  * each with four points at the hull radius (±y, ±z), and, where fin_tip_m[i] > 0, four fin
@@ -263,7 +278,8 @@ typedef struct shoal_world_hull {
     int stations;
 } shoal_world_hull;
 
-/* Collision of each hull with occupied voxels: hit[i] = 1 and the first occupied hull point
+/* Collision of each hull with solid ground (shoal_world_solid: below the seabed surface, or an
+ * occupied voxel): hit[i] = 1 and the first solid hull point
  * (nose tip first, then stations nose to tail, tail tip, fins) in (cx, cy, cz), NED; else hit 0
  * and NaN contact. The contact arrays may be NULL. */
 void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
@@ -272,6 +288,14 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
                          const double *restrict qx, const double *restrict qy,
                          const double *restrict qz, unsigned char *restrict hit,
                          double *restrict cx, double *restrict cy, double *restrict cz);
+
+/* How deep the deepest hull point (the points shoal_world_collide tests) is below its column's
+ * seabed surface, m; 0 when every point is at or above it. */
+void shoal_world_hull_below(const shoal_world *w, const shoal_world_hull *hull, size_t n,
+                            const double *restrict x, const double *restrict y,
+                            const double *restrict z, const double *restrict qw,
+                            const double *restrict qx, const double *restrict qy,
+                            const double *restrict qz, double *restrict below_m);
 
 /* Distance from each point along its body x axis to the first occupied voxel, m, up to
  * max_range_m (> 0); +INFINITY when nothing is within range. */

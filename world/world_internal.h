@@ -46,6 +46,15 @@ struct shoal_world {
     double min_m[3], max_m[3];
     double margin_m;
     size_t columns_ray, columns_overhang;
+    /* The seabed surface alone (no obstacles): column (a, b) is the voxel column j = sb_j0 + a
+     * (north), i = sb_i0 + b (east). sb_top_m holds the depth of the top face of the seabed's
+     * top voxel, NaN where the column has no seabed. Procedural and grid seabeds: the surface
+     * the columns were filled from; a .bt: the top of each column's lowest occupied run. NULL
+     * when the world has no seabed (open water). Everything below a column's surface is solid,
+     * whether or not it was filled (the fill is only thickness_m deep). */
+    int32_t sb_j0, sb_i0;
+    size_t sb_nx, sb_ny;
+    float *sb_top_m;
     shoal_world_current *current;
 };
 
