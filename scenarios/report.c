@@ -24,12 +24,24 @@ static const char *state_name(int s) {
     return s == SCN_ACTIVE ? "active" : s == SCN_DONE ? "done" : s == SCN_FROZEN ? "frozen" : "?";
 }
 
+/* Percentage of the polygon's coverage cells with no seabed under them (never covered). */
+static double no_seabed_pct(const shoal_scn_sim *s, size_t g) {
+    const scn_group_rt *R = &s->grt[g];
+    if (!s->grid[g] || !R->cells_inside) return NAN;
+    uint64_t c = 0;
+    const size_t nc = (size_t)R->gnx * R->gny;
+    for (size_t k = 0; k < nc; k++)
+        c += (s->inside[g][k] & (SCN_CELL_IN | SCN_CELL_NO_SEABED)) ==
+             (SCN_CELL_IN | SCN_CELL_NO_SEABED);
+    return 100.0 * (double)c / (double)R->cells_inside;
+}
+
 static double coverage_pct(const shoal_scn_sim *s, size_t g) {
     const scn_group_rt *R = &s->grt[g];
     if (!s->grid[g] || !R->cells_inside) return NAN;
     uint64_t c = 0;
     const size_t nc = (size_t)R->gnx * R->gny;
-    for (size_t k = 0; k < nc; k++) c += s->grid[g][k] & s->inside[g][k];
+    for (size_t k = 0; k < nc; k++) c += s->grid[g][k] & s->inside[g][k] & SCN_CELL_IN;
     return 100.0 * (double)c / (double)R->cells_inside;
 }
 
@@ -94,6 +106,9 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(root, "active", json_integer((json_int_t)cnt[SCN_ACTIVE]));
     json_object_set_new(root, "done", json_integer((json_int_t)cnt[SCN_DONE]));
     json_object_set_new(root, "frozen", json_integer((json_int_t)cnt[SCN_FROZEN]));
+    json_t *wa = json_array();
+    for (size_t k = 0; k < s->nwarnings; k++) json_array_append_new(wa, json_string(s->warnings[k]));
+    json_object_set_new(root, "warnings", wa);
 
     /* vehicles */
     json_t *va = json_array();
@@ -143,6 +158,8 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         json_object_set_new(o, "depth_error_rms_m",
                             jnum(V->depth_err_n > 0 ? sqrt(V->depth_err_sum2 / V->depth_err_n) : NAN));
         json_object_set_new(o, "altitude_min_m", jnum(V->alt_min_m));
+        json_object_set_new(o, "altitude_unknown_s", s->seabed ? json_real(V->alt_unknown_s)
+                                                                : json_null());
         if (V->wp_count) {
             const shoal_ctrl_guidance *gd = &V->guid;
             json_object_set_new(o, "waypoints", json_integer(V->wp_count));
@@ -244,6 +261,7 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         case SHOAL_SCN_SURVEY:
         case SHOAL_SCN_SEARCH:
             json_object_set_new(o, "coverage_pct", jnum(coverage_pct(s, g)));
+            json_object_set_new(o, "area_no_seabed_pct", jnum(no_seabed_pct(s, g)));
             json_object_set_new(o, "lanes", json_integer(R->nlanes));
             json_object_set_new(o, "swath_m", json_real(G->mission.swath_m));
             json_object_set_new(o, "area_m2", json_real(shoal_scn_polygon_area(
@@ -353,6 +371,11 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
         else if (V->wp_count)
             snprintf(notes, sizeof notes, "%u waypoints, %zu passed wide, cross-track max %.1f m",
                      V->wp_count, V->guid.missed, V->guid.max_xtrack_m);
+        if (s->seabed && V->alt_unknown_s > 0) {
+            size_t l = strlen(notes);
+            snprintf(notes + l, sizeof notes - l, "%saltitude unknown %.1f s", l ? "; " : "",
+                     V->alt_unknown_s);
+        }
         if (V->nreconfig) {
             size_t l = strlen(notes);
             snprintf(notes + l, sizeof notes - l, "%s%u reconfiguration%s", l ? "; " : "",
@@ -373,10 +396,13 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
         const scn_group_rt *R = &s->grt[g];
         switch (G->mission.kind) {
         case SHOAL_SCN_SURVEY:
-            fprintf(out, "  survey %-12s coverage %.1f %% of %.0f m2 (%u lanes, swath %.0f m)\n",
+            fprintf(out, "  survey %-12s coverage %.1f %% of %.0f m2 (%u lanes, swath %.0f m)",
                     G->name, coverage_pct(s, g),
                     shoal_scn_polygon_area(G->mission.npoly, (const double(*)[2])G->mission.poly_m),
                     R->nlanes, G->mission.swath_m);
+            if (no_seabed_pct(s, g) > 0)
+                fprintf(out, "; %.1f %% of the area has no seabed", no_seabed_pct(s, g));
+            fprintf(out, "\n");
             break;
         case SHOAL_SCN_SEARCH: {
             char who[SHOAL_SCN_NAME_MAX + 16] = "-";

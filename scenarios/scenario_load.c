@@ -218,7 +218,7 @@ static shoal_status load_vehicle(ld *L, const shoal_node *vn, shoal_scn_vdef *g)
 
 /* ---------------------------------------------------------------- placement, control */
 
-static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
+static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed, const char *group,
                                    shoal_scn_placement *p) {
     static const char *const kinds[] = {"at", "line", "grid", "random", NULL};
     shoal_status st;
@@ -236,10 +236,9 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
         double v[3];
         if ((st = point(L, m, "at", 0, v))) return st;
         memcpy(p->origin_m, v, sizeof v);
-        return SHOAL_OK;
-    }
-    if ((st = expect(L, m, SHOAL_NODE_MAP, kinds[k]))) return st;
-    if (k == SHOAL_SCN_PLACE_LINE) {
+    } else if ((st = expect(L, m, SHOAL_NODE_MAP, kinds[k]))) {
+        return st;
+    } else if (k == SHOAL_SCN_PLACE_LINE) {
         static const char *const lk[] = {"origin_m", "spacing_m", "bearing_deg", NULL};
         double b = 90.0;
         if ((st = keys(L, m, lk)) ||
@@ -282,8 +281,10 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
     }
     if (p->origin_m[2] < 0 || p->origin_m[2] > 1000)
         return shoal_doc_error(L->doc, m, L->err, SHOAL_ERR_RANGE,
-                               "%s: the start depth must be in [0, 1000] m (got %g)", kinds[k],
-                               p->origin_m[2]);
+                               "%s: the start depth must be in [0, 1000] m (got %g: group '%s' "
+                               "would start %s)",
+                               kinds[k], p->origin_m[2], group,
+                               p->origin_m[2] < 0 ? "above the sea surface" : "too deep");
     return SHOAL_OK;
 }
 
@@ -629,12 +630,14 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
     const shoal_node *pn = shoal_node_get(gn, "placement");
     if (pn) {
         if ((st = expect(L, pn, SHOAL_NODE_MAP, "placement")) ||
-            (st = load_placement(L, pn, seed, &g->placement)))
+            (st = load_placement(L, pn, seed, g->name, &g->placement)))
             return st;
     } else {
         memset(&g->placement, 0, sizeof g->placement);
         g->placement.seed = seed;
     }
+    g->placement.line = shoal_node_line(pn ? pn : gn);
+    g->placement.column = shoal_node_column(pn ? pn : gn);
     if (g->placement.kind == SHOAL_SCN_PLACE_AT && g->count > 1)
         return shoal_doc_error(L->doc, pn ? pn : gn, L->err, SHOAL_ERR_INVALID,
                                "placement: %u vehicles cannot start at one point (use line, grid "

@@ -75,6 +75,7 @@ typedef struct scn_vehicle {
     double depth_err_max_m;      /* largest |z − z_d| after the first 60 s on a depth mission */
     double depth_err_sum2, depth_err_n;
     double alt_min_m;            /* lowest altitude seen (+inf: never above a seabed) */
+    double alt_unknown_s;        /* time active with no seabed below it (altitude unknown), s */
     uint32_t nreconfig;
     /* a DDS command (dds_out.c): the vehicle left its mission (commanded = SCN_CMD_*) and holds
      * these setpoints, follows the commanded route (sim's cmd_route[lane], guidance cmd_guid),
@@ -100,6 +101,14 @@ typedef struct scn_reconfig {
     double exc_after_m;          /* max |z − z_d| over the window after it */
     double window_s;
 } scn_reconfig;
+
+/* A coverage cell (shoal_scn_sim.inside): inside the polygon; no seabed under its centre (a
+ * world with a seabed only: such a cell is never covered). */
+enum { SCN_CELL_IN = 1, SCN_CELL_NO_SEABED = 2 };
+
+/* Warnings the run found at the start (shoal_scn_run hands each to opts.warn; summary.json). */
+#define SCN_MAX_WARNINGS 32
+#define SCN_WARNING_MAX 320
 
 /* A group's run state: the measures of its mission (checkpointed; the coverage grid too). */
 typedef struct scn_group_rt {
@@ -131,7 +140,11 @@ typedef struct shoal_scn_sim {
     scn_wp *wp;                  /* pool */
     size_t nwp;
     uint8_t **grid;              /* per group: coverage cells (1 covered), NULL if none */
-    uint8_t **inside;            /* per group: 1 where the cell centre is inside the polygon */
+    uint8_t **inside;            /* per group: SCN_CELL_* of each cell (its centre inside the
+                                    polygon, no seabed under it) */
+    int seabed;                  /* the world has a seabed: altitudes and coverage need it */
+    size_t nwarnings;
+    char warnings[SCN_MAX_WARNINGS][SCN_WARNING_MAX];
     /* state */
     scn_vehicle *veh;            /* n */
     scn_group_rt *grt;           /* ngroups */

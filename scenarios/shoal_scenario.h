@@ -148,6 +148,7 @@ typedef struct shoal_scn_placement {
     double depth_m;            /* random: depth */
     double min_separation_m;   /* random: redraw a vehicle closer than this to another */
     uint64_t seed;             /* random: default derived from the scenario seed */
+    int line, column;          /* where the placement is in the file (the group's when absent) */
 } shoal_scn_placement;
 
 /* One vehicle configuration of a group, as its file (or inline map) gave it. */
@@ -351,6 +352,10 @@ typedef struct shoal_scn_run_opts {
     const volatile sig_atomic_t *stop; /* set (by a signal handler) to stop after this tick */
     shoal_scn_progress_fn progress;    /* called about every progress_every_s of wall time */
     void *user;
+    /* Called with each warning about the scenario found at the start (a mission leaving the
+     * seabed's extent, ...), before the run; NULL: they go only into summary.json. The library
+     * prints nothing of them itself (the command line prints them on stderr). */
+    void (*warn)(void *user, const char *message);
     double progress_every_s;
     /* Draws one gnuplot script into its PNG (the command line's shoal_cli_gnuplot); NULL: the
      * scripts and their data are written to DIR/plot/ but not drawn. */

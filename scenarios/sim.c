@@ -196,7 +196,10 @@ static shoal_status plan_grid(shoal_scn_sim *s, size_t g, shoal_error *err) {
         for (uint32_t b = 0; b < R->gny; b++) {
             const double cx = x0 + ((double)a + 0.5) * cell, cy = y0 + ((double)b + 0.5) * cell;
             const int in = shoal_scn_point_in_polygon(m->npoly, (const double(*)[2])m->poly_m, cx, cy);
-            s->inside[g][(size_t)a * R->gny + b] = (uint8_t)in;
+            double D = 0.0;
+            if (s->seabed) shoal_world_seabed_depth(s->world, 1, &cx, &cy, &D);
+            s->inside[g][(size_t)a * R->gny + b] =
+                (uint8_t)((in ? SCN_CELL_IN : 0) | (isnan(D) ? SCN_CELL_NO_SEABED : 0));
             R->cells_inside += (uint64_t)in;
         }
     return SHOAL_OK;
@@ -252,6 +255,138 @@ static shoal_status plan(shoal_scn_sim *s, double (*start)[3], shoal_error *err)
 
 static void sim_destroy(shoal_scn_sim *s);
 
+/* A vehicle cannot start inside solid ground: below the seabed surface of its column (at any
+ * depth, not only in the thickness_m of fill) or in an obstacle. (A start above the sea surface
+ * is refused by the loader: start depths are in [0, 1000] m.) */
+static shoal_status check_starts(const shoal_scn_sim *s, const double (*start)[3],
+                                 shoal_error *err) {
+    const shoal_scn_def *d = s->def;
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const size_t first = shoal_scn_group_first(d, g);
+        for (size_t k = 0; k < G->count; k++) {
+            const double *p = start[first + k];
+            unsigned char solid = 0;
+            double D;
+            shoal_world_solid(s->world, 1, &p[0], &p[1], &p[2], &solid);
+            if (!solid) continue;
+            shoal_world_seabed_depth(s->world, 1, &p[0], &p[1], &D);
+            char name[SHOAL_SCN_NAME_MAX + 16], sea[64];
+            shoal_scn_vehicle_name(d, first + k, name, sizeof name);
+            if (isnan(D))
+                snprintf(sea, sizeof sea, "there is no seabed there");
+            else
+                snprintf(sea, sizeof sea, "the seabed there is at %.2f m depth", D);
+            return shoal_error_set(err, SHOAL_ERR_RANGE, d->source, G->placement.line,
+                                   G->placement.column,
+                                   "placement: vehicle '%s' starts at (%.2f, %.2f, %.2f) m %s "
+                                   "(%s)",
+                                   name, p[0], p[1], p[2],
+                                   !isnan(D) && p[2] > D ? "inside the seabed" : "inside an obstacle",
+                                   sea);
+        }
+    }
+    return SHOAL_OK;
+}
+
+/* The fraction of the segment a → b over no seabed, sampled at the centres of 1 m pieces (at
+ * least one); *len gets its length. */
+static double leg_off_seabed(const shoal_scn_sim *s, const double a[2], const double b[2],
+                             double *len) {
+    *len = hypot(b[0] - a[0], b[1] - a[1]);
+    const size_t n = *len > 1.0 ? (size_t)ceil(*len) : 1;
+    size_t off = 0;
+    for (size_t j = 0; j < n; j++) {
+        const double f = ((double)j + 0.5) / (double)n;
+        const double x = a[0] + f * (b[0] - a[0]), y = a[1] + f * (b[1] - a[1]);
+        double D;
+        shoal_world_seabed_depth(s->world, 1, &x, &y, &D);
+        off += isnan(D);
+    }
+    return (double)off / (double)n;
+}
+
+/* Record a warning and hand it to opts.warn. */
+static void warn(shoal_scn_sim *s, const shoal_scn_run_opts *o, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static void warn(shoal_scn_sim *s, const shoal_scn_run_opts *o, const char *fmt, ...) {
+    char buf[SCN_WARNING_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    if (s->nwarnings < SCN_MAX_WARNINGS) memcpy(s->warnings[s->nwarnings++], buf, sizeof buf);
+    if (o->warn) o->warn(o->user, buf);
+}
+
+/* Missions that leave the world's seabed: altitude is unknown there (the vehicles hold their
+ * depth, coverage does not count). The fraction of a survey's or search's polygon (its coverage
+ * cells), a route's length (from each vehicle's start through its waypoints) or a meeting point
+ * over no seabed: a warning naming the group and the fraction; refused for a bottom-following
+ * mission, which cannot hold an altitude there. */
+static shoal_status check_extent(shoal_scn_sim *s, const shoal_scn_run_opts *o,
+                                 const double (*start)[3], shoal_error *err) {
+    const shoal_scn_def *d = s->def;
+    if (!s->seabed) return SHOAL_OK;
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        const shoal_scn_mission_def *m = &G->mission;
+        const size_t first = shoal_scn_group_first(d, g);
+        double frac = 0.0;
+        const char *what = NULL;
+        if (m->kind == SHOAL_SCN_SURVEY || m->kind == SHOAL_SCN_SEARCH) {
+            const scn_group_rt *R = &s->grt[g];
+            const size_t nc = (size_t)R->gnx * R->gny;
+            uint64_t off = 0;
+            for (size_t q = 0; q < nc; q++)
+                off += (s->inside[g][q] & (SCN_CELL_IN | SCN_CELL_NO_SEABED)) ==
+                       (SCN_CELL_IN | SCN_CELL_NO_SEABED);
+            frac = R->cells_inside ? (double)off / (double)R->cells_inside : 0.0;
+            what = m->kind == SHOAL_SCN_SURVEY ? "survey area" : "search area";
+        } else if (m->kind == SHOAL_SCN_WAYPOINTS) {
+            double off = 0.0, total = 0.0;
+            for (size_t k = 0; k < G->count; k++) {
+                const double *p0 = start[first + k];
+                double a[2] = {p0[0], p0[1]};
+                for (size_t q = 0; q < m->nwp; q++) {
+                    const double b[2] = {m->wp_m[q][0] + (m->relative ? p0[0] : 0.0),
+                                         m->wp_m[q][1] + (m->relative ? p0[1] : 0.0)};
+                    double len;
+                    const double f = leg_off_seabed(s, a, b, &len);
+                    off += f * len;
+                    total += len;
+                    a[0] = b[0], a[1] = b[1];
+                }
+            }
+            frac = total > 0 ? off / total : 0.0;
+            what = "route";
+        } else if (m->kind == SHOAL_SCN_RENDEZVOUS) {
+            double D;
+            shoal_world_seabed_depth(s->world, 1, &m->point_m[0], &m->point_m[1], &D);
+            frac = isnan(D) ? 1.0 : 0.0;
+            what = "meeting point";
+        }
+        if (!(frac > 0.0)) continue;
+        if (m->altitude_m > 0)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, d->source, m->line, m->column,
+                                   "group '%s': %.1f %% of its %s is outside the world's seabed, "
+                                   "where a bottom-following mission (altitude_m %g) has no "
+                                   "altitude to hold",
+                                   G->name, 100.0 * frac, what, m->altitude_m);
+        warn(s, o,
+             "%s:%d:%d: group '%s': %.1f %% of its %s is outside the world's seabed: the altitude "
+             "is unknown there and%s",
+             d->source, m->line, m->column, G->name, 100.0 * frac, what,
+             m->kind == SHOAL_SCN_SURVEY || m->kind == SHOAL_SCN_SEARCH
+                 ? " coverage is not counted there"
+                 : " the vehicles hold their depth");
+    }
+    return SHOAL_OK;
+}
+
 /* One fleet entry per group, or per vehicle when the group lists different vehicles. */
 static int entry_per_vehicle(const shoal_scn_group *G) { return G->ndefs > 1; }
 
@@ -289,6 +424,12 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
         goto fail;
     }
 
+    /* The world first: starts and plans are checked against it. */
+    if (d->has_world) {
+        if ((st = shoal_world_create(d->world, &s->world, err))) goto fail;
+        s->seabed = d->world->seabed != SHOAL_WORLD_SEABED_NONE;
+    }
+
     /* Start positions and vehicle records, then the plan (routes, lanes, coverage grids). */
     for (size_t g = 0; g < d->ngroups; g++) {
         const size_t first = shoal_scn_group_first(d, g);
@@ -311,7 +452,9 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
             V->sp[2] = d->groups[g].heading_rad;
         }
     }
+    if (s->world && (st = check_starts(s, (const double(*)[3])start, err))) goto fail;
     if ((st = plan(s, start, err))) goto fail;
+    if ((st = check_extent(s, o, (const double(*)[3])start, err))) goto fail;
 
     /* The fleet. */
     shoal_scn_copy(fd.name, sizeof fd.name, d->name);
@@ -386,8 +529,7 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
     /* The world, attached to the fleet (fleet/fleet_world.c): altitude and body-frame current
      * into the fleet's hooks, hull collisions freezing a lane, the surfaced flag, once per tick
      * (every tick_steps steps, at the end of each chunk of steps). */
-    if (d->has_world) {
-        if ((st = shoal_world_create(d->world, &s->world, err))) goto fail;
+    if (s->world) {
         shoal_fleet_world_opts wo;
         shoal_fleet_world_opts_default(&wo);
         wo.every = d->tick_steps;
@@ -533,9 +675,22 @@ static void stamp(shoal_scn_sim *s, size_t g, double x, double y, double r) {
         const double dx = R->gx0 + ((double)a + 0.5) * c - x;
         for (long b = b0; b <= b1; b++) {
             const double dy = R->gy0 + ((double)b + 0.5) * c - y;
-            if (dx * dx + dy * dy <= r2) grid[(size_t)a * R->gny + (size_t)b] = 1;
+            const size_t q = (size_t)a * R->gny + (size_t)b;
+            if (dx * dx + dy * dy <= r2 && !(s->inside[g][q] & SCN_CELL_NO_SEABED)) grid[q] = 1;
         }
     }
+}
+
+/* Does vehicle i's swath count for coverage now, on a mission commanding altitude_m (≤ 0: a
+ * depth mission)? In open water (no seabed in the scenario) the swath is counted as flown. Over
+ * a seabed only where the seabed below is known, and on a bottom-following mission only within
+ * ±25 % of the commanded altitude (a swath sensor's footprint scales with its altitude: flown
+ * higher or lower it is not the swath planned). */
+static int swath_counts(const shoal_scn_sim *s, size_t i, double altitude_m) {
+    if (!s->seabed) return 1;
+    const double a = s->alt[i];
+    if (!isfinite(a)) return 0;
+    return !(altitude_m > 0) || fabs(a - altitude_m) <= 0.25 * altitude_m;
 }
 
 /* On a lane of its route: the leg it steers along ends at a lane waypoint. */
@@ -616,6 +771,7 @@ static void measure(shoal_scn_sim *s, double t) {
         V->has_last = 1;
         if (V->state != SCN_ACTIVE) continue;
         if (isfinite(s->alt[i]) && s->alt[i] < V->alt_min_m) V->alt_min_m = s->alt[i];
+        if (s->seabed && !isfinite(s->alt[i])) V->alt_unknown_s += s->tick_dt;
         /* Depth tracking after the first minute (the dive from the start is not an error). */
         if (t >= 60.0 && G->mission.kind != SHOAL_SCN_LEGS) {
             const double e = fabs(p[2] - V->sp[1]);
@@ -625,7 +781,7 @@ static void measure(shoal_scn_sim *s, double t) {
         }
         /* Coverage: a disc of the swath's half-width, stamped while on a lane. */
         if ((G->mission.kind == SHOAL_SCN_SURVEY || G->mission.kind == SHOAL_SCN_SEARCH) &&
-            on_lane(s, &v, i))
+            on_lane(s, &v, i) && swath_counts(s, i, G->mission.altitude_m))
             stamp(s, V->group, p[0], p[1], 0.5 * G->mission.sensor_swath_m);
         if (G->mission.kind == SHOAL_SCN_FOLLOW) {
             const long L = shoal_scn_find_vehicle(d, G->mission.leader);
@@ -646,7 +802,8 @@ static void measure(shoal_scn_sim *s, double t) {
                 V->form_n += 1.0;
                 if (err > V->form_max) V->form_max = err;
             }
-            if (G->mission.follower_cover && on_lane(s, &v, (size_t)L))
+            if (G->mission.follower_cover && on_lane(s, &v, (size_t)L) &&
+                swath_counts(s, i, d->groups[LV->group].mission.altitude_m))
                 stamp(s, LV->group, p[0], p[1], 0.5 * G->mission.swath_m);
         }
     }

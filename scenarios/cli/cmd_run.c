@@ -21,6 +21,12 @@
 /* The one piece of mutable global state: a signal handler can only reach a global. */
 static volatile sig_atomic_t run_stop = 0;
 
+/* A warning about the scenario (shoal_scn_run_opts.warn): on stderr, as errors are. */
+static void on_warning(void *user, const char *message) {
+    (void)user;
+    fprintf(stderr, "shoal: warning: %s\n", message);
+}
+
 static void on_sigint(int sig) {
     (void)sig;
     run_stop = 1;
@@ -214,6 +220,7 @@ int shoal_cmd_run(int argc, char **argv) {
     o.user = &ps;
     o.progress_every_s = ps.tty ? 0.25 : 0.0; /* off a terminal: every tick, printed per tenth */
     o.draw = shoal_cli_gnuplot;
+    o.warn = on_warning;
     printf("shoal run: %s -> %s/\n", resume ? "(resumed)" : path, out);
     fflush(stdout);
 
