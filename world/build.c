@@ -255,6 +255,7 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world *w, dou
      * top voxel is k_top = floor(−D/res − 1/2). */
     int nth = (int)llround(def->thickness_m * inv);
     if (nth < 1) nth = 1;
+    w->fill_m = (double)nth * res;
     for (size_t c = 0; c < nx * ny; c++) {
         if (isnan(D[c])) {
             kt[c] = EMPTY_K;

@@ -140,14 +140,15 @@ void shoal_world_solid(const shoal_world *w, size_t n, const double *restrict x,
 }
 
 /* Is the body point b (body frame) of a vehicle at p with rotation R solid: below the seabed
- * surface of its column, or in an occupied voxel (an obstacle, the seabed's fill)? Fills e with
- * its earth position. */
+ * surface of its column (tested when ground is set), or in an occupied voxel (an obstacle, the
+ * seabed's fill)? Fills e with its earth position. */
 static int hull_point(const shoal_world *w, const double p[3], const double R[9], double bx,
-                      double by, double bz, double e[3]) {
+                      double by, double bz, int ground, double e[3]) {
     e[0] = p[0] + R[0] * bx + R[1] * by + R[2] * bz;
     e[1] = p[1] + R[3] * bx + R[4] * by + R[5] * bz;
     e[2] = p[2] + R[6] * bx + R[7] * by + R[8] * bz;
-    return below_seabed(w, e) || shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]);
+    return (ground && below_seabed(w, e)) ||
+           shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]);
 }
 
 /* How far the body point b is below its column's seabed surface, m (0 when above it or there is
@@ -191,20 +192,30 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
         if (fins) L = fmax(L, fabs(xf));
         const double Rb = sqrt(L * L + rr * rr);
         /* Cheap reject: shallower than every seabed top nearby means in open water. */
-        if (Rb <= reach_max && z[i] + Rb < block_top(w, x[i], y[i])) continue;
+        const double top = block_top(w, x[i], y[i]);
+        if (Rb <= reach_max && z[i] + Rb < top) continue;
+        /* Every seabed column is occupied from its surface (at or below top) down fill_m: a
+         * hull point no deeper than top + fill_m is below its column's surface only inside the
+         * fill, where the voxel test finds it. Deeper, the surface is tested too (1 mm covers
+         * the single-precision top). */
+        const int ground = !(Rb <= reach_max && z[i] + Rb + 1e-3 < top + w->fill_m);
         double R[9], e[3];
         quat_matrix(qw[i], qx[i], qy[i], qz[i], R);
         const double p[3] = {x[i], y[i], z[i]};
-        int found = hull_point(w, p, R, xn, 0, 0, e);
+        int found = hull_point(w, p, R, xn, 0, 0, ground, e);
         for (int k = 1; k <= ns && !found; k++) {
             double xs = xn + (xt - xn) * (double)k / (double)(ns + 1);
-            found = hull_point(w, p, R, xs, r, 0, e) || hull_point(w, p, R, xs, -r, 0, e) ||
-                    hull_point(w, p, R, xs, 0, r, e) || hull_point(w, p, R, xs, 0, -r, e);
+            found = hull_point(w, p, R, xs, r, 0, ground, e) ||
+                    hull_point(w, p, R, xs, -r, 0, ground, e) ||
+                    hull_point(w, p, R, xs, 0, r, ground, e) ||
+                    hull_point(w, p, R, xs, 0, -r, ground, e);
         }
-        if (!found) found = hull_point(w, p, R, xt, 0, 0, e);
+        if (!found) found = hull_point(w, p, R, xt, 0, 0, ground, e);
         if (!found && fins)
-            found = hull_point(w, p, R, xf, ft, 0, e) || hull_point(w, p, R, xf, -ft, 0, e) ||
-                    hull_point(w, p, R, xf, 0, ft, e) || hull_point(w, p, R, xf, 0, -ft, e);
+            found = hull_point(w, p, R, xf, ft, 0, ground, e) ||
+                    hull_point(w, p, R, xf, -ft, 0, ground, e) ||
+                    hull_point(w, p, R, xf, 0, ft, ground, e) ||
+                    hull_point(w, p, R, xf, 0, -ft, ground, e);
         if (found) {
             hit[i] = 1;
             if (cx) cx[i] = e[0];
