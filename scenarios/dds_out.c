@@ -11,6 +11,12 @@
  * setpoints reach the fleet through behave.c, by the same depth ramp and carrot as a mission.
  * Invalid ones are refused by the reader's check, which counts them and publishes
  * COMMAND_REJECTED; they are also logged here as 'command_rejected'.
+ *
+ * Every state, event and command carries the fleet's name (s->dds_fleet: --fleet, else the
+ * scenario's), so two runs on one domain stay apart and the reader takes only this fleet's
+ * commands. On a user's DDS configuration (--dds-config, CYCLONEDDS_URI) it refuses them all,
+ * as NOT_ACCEPTED, unless the run was given --accept-commands: the domain is then as open as
+ * the user's network.
  */
 #include <jansson.h>
 #include <math.h>
@@ -36,7 +42,10 @@ enum { CMD_TAKE = 16 };
 /* summary.json keys of the reader's reasons (shoal_dds_reject). */
 static const char *const reject_key[SHOAL_DDS_REJECT_COUNT] = {
     "none", "unknown_id", "nonfinite", "depth", "altitude", "speed", "waypoint_count",
-    "waypoint", "fields"}; /* commands taken per tick (each holds 128 waypoints: 3 kB) */
+    "waypoint", "fields", "not_accepted"};
+_Static_assert(sizeof reject_key / sizeof reject_key[0] == 10 && SHOAL_DDS_REJECT_COUNT == 10,
+               "a summary key for every reason");
+_Static_assert(sizeof ((shoal_scn_sim *)0)->dds_fleet == SHOAL_DDS_FLEET_MAX, "fleet name");
 
 uint8_t shoal_scn_dds_mission(const scn_vehicle *V) {
     if (V->commanded == SCN_CMD_ABORT || V->result == SCN_RES_ABORTED)
@@ -77,6 +86,7 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     shoal_dds_ctx_def cd;
     shoal_dds_ctx_def_default(&cd);
     cd.domain_id = s->def->output.dds_domain;
+    cd.config_file = s->dds_config;
     cd.env_uri = getenv("CYCLONEDDS_URI");
     shoal_status st = shoal_dds_ctx_create(&cd, &D->ctx, err);
     if (st) goto fail;
@@ -87,6 +97,7 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     pd.mode = s->n <= 1024 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH;
     pd.source = shoal_scn_shard_index(s); /* batch keys and events: one source per shard */
     pd.only_when_read = 1; /* no monitor, no snapshot: nothing is lost (volatile writers) */
+    pd.fleet = s->dds_fleet;
     if ((st = shoal_dds_pub_create(D->ctx, &pd, &D->pub, err))) goto fail;
     D->ids = malloc(s->n * sizeof *D->ids);
     D->cmd = malloc(CMD_TAKE * sizeof *D->cmd);
@@ -101,6 +112,8 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     shoal_dds_cmdr_def_default(&rd);
     rd.ids = D->ids;
     rd.nids = nids;
+    rd.fleet = s->dds_fleet;
+    rd.accept_any_config = s->dds_accept_commands;
     if ((st = shoal_dds_cmdr_create(D->ctx, &rd, D->pub, &D->cmdr, err))) goto fail;
     s->dds = D;
     return SHOAL_OK;
@@ -340,7 +353,13 @@ void shoal_scn_dds_summary(shoal_scn_sim *s, struct json_t *root) {
     memset(&cs, 0, sizeof cs);
     if (D->cmdr) shoal_dds_cmdr_stats_get(D->cmdr, &cs);
     json_t *o = json_object(), *by = json_object();
+    static const char *const config_name[] = {"loopback", "file", "CYCLONEDDS_URI"};
+    const shoal_dds_config_source src = shoal_dds_ctx_config_source(D->ctx);
     json_object_set_new(o, "domain", json_integer((json_int_t)shoal_dds_ctx_domain(D->ctx)));
+    json_object_set_new(o, "fleet", json_string(s->dds_fleet));
+    json_object_set_new(o, "config", json_string(config_name[src]));
+    json_object_set_new(o, "accepts_commands", json_boolean(src == SHOAL_DDS_CONFIG_EMBEDDED ||
+                                                          s->dds_accept_commands));
     json_object_set_new(o, "snapshots_offered", json_integer((json_int_t)ps.offered));
     json_object_set_new(o, "snapshots_published", json_integer((json_int_t)ps.published));
     json_object_set_new(o, "events_published", json_integer((json_int_t)ps.events));
@@ -349,6 +368,7 @@ void shoal_scn_dds_summary(shoal_scn_sim *s, struct json_t *root) {
     json_object_set_new(o, "commands_applied", json_integer((json_int_t)D->applied));
     json_object_set_new(o, "commands_inactive", json_integer((json_int_t)D->inactive));
     json_object_set_new(o, "commands_rejected", json_integer((json_int_t)cs.rejected));
+    json_object_set_new(o, "commands_other_fleet", json_integer((json_int_t)cs.other_fleet));
     for (int r = 1; r < SHOAL_DDS_REJECT_COUNT; r++)
         if (cs.by_reason[r])
             json_object_set_new(by, reject_key[r],

@@ -155,6 +155,10 @@ typedef struct shoal_scn_sim {
     size_t max_vehicles;
     double duration_s;
     void *dds;                   /* shoal_dds state when output.dds (dds_out.c) */
+    char dds_fleet[32];          /* the fleet's name on DDS (SHOAL_DDS_FLEET_MAX): --fleet, else
+                                    the scenario's name (checked by shoal_scn_run) */
+    const char *dds_config;      /* --dds-config FILE (opts'), or NULL */
+    int dds_accept_commands;     /* --accept-commands */
     shoal_ctrl_mission **cmd_route; /* n, NULL until a DDS command sent routes: each lane's
                                        commanded route, or NULL (dds_out.c; checkpointed) */
     void *shard;                 /* --shard K/N state (shard.c), NULL when unsharded */

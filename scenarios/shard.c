@@ -2,8 +2,8 @@
  * slice of the lanes, [K·n/N, (K+1)·n/N), and keeps every other vehicle as a replica. At the top
  * of every tick (state at t, before anything of the tick ran) it
  *   1. publishes its own lanes' states at t over DDS (keyed VehicleState, reliable, KEEP_ALL, on
- *      its own domain and partition "shoal_shard"), and waits until the publisher thread wrote
- *      them;
+ *      its own domain and the partition "shoal_shard.FLEET" of its fleet's name, so the shards of
+ *      two fleets on one domain never match), and waits until the publisher thread wrote them;
  *   2. waits, bounded by the timeout, for the state at t of every remote lane one of its own
  *      lanes listens to (a follower's leader, a search team's mates), and writes it into the
  *      replica (position, attitude, ν, actuators; a remote mission that ended ends here too).
@@ -165,9 +165,12 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
         if (S->needed[i]) S->need[S->nneed++] = (uint32_t)i;
     shoal_dds_ctx_def cd;
     shoal_dds_ctx_def_default(&cd);
+    char partition[sizeof "shoal_shard." + sizeof s->dds_fleet];
+    snprintf(partition, sizeof partition, "shoal_shard.%s", s->dds_fleet);
     cd.domain_id = domain;
+    cd.config_file = s->dds_config;
     cd.env_uri = getenv("CYCLONEDDS_URI");
-    cd.partition = "shoal_shard";
+    cd.partition = partition;
     if ((st = shoal_dds_ctx_create(&cd, &S->ctx, err))) goto done;
     shoal_dds_pub_def pd;
     shoal_dds_pub_def_default(&pd);
@@ -177,6 +180,7 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
     pd.reliable = 1;
     pd.keep_all = 1;
     pd.source = k;
+    pd.fleet = s->dds_fleet;
     if ((st = shoal_dds_pub_create(S->ctx, &pd, &S->pub, err))) goto done;
     int want_readers = 0, want_writers = 0;
     if (S->nneed) {
@@ -184,6 +188,7 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
         shoal_dds_sub_def_default(&sd);
         sd.ids = S->need;
         sd.nids = S->nneed;
+        sd.fleet = s->dds_fleet;
         sd.reliable = 1;
         sd.events = 0;
         if ((st = shoal_dds_sub_create(S->ctx, &sd, &S->sub, err))) goto done;

@@ -365,6 +365,15 @@ typedef struct shoal_scn_run_opts {
      * (> 0) overrides output.dds.rate_hz (at most guidance_rate_hz). */
     int dds_domain;
     double dds_rate_hz;
+    /* --fleet NAME: the fleet's name in every state, event and command on DDS (output.dds and
+     * the shards; letters, digits, '_', '-', at most 31); NULL: the scenario's name.
+     * --dds-config FILE: the Cyclone configuration of both (NULL: CYCLONEDDS_URI when set, else
+     * the embedded loopback one). --accept-commands: apply commands even when the configuration
+     * is not the embedded loopback one (otherwise each is refused, counted and reported). Each
+     * needs DDS on (output.dds, --dds or --shard). */
+    const char *fleet;
+    const char *dds_config;
+    int accept_commands;
 } shoal_scn_run_opts;
 void shoal_scn_run_opts_default(shoal_scn_run_opts *o);
 

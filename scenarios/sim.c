@@ -901,6 +901,24 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         }
         def.output.dds_rate_hz = opts.dds_rate_hz;
     }
+    /* The fleet's name and the DDS configuration, checked before anything is written. */
+    const int uses_dds = def.output.dds || opts.shard_n > 0;
+    if (!uses_dds && (opts.fleet || opts.dds_config || opts.accept_commands)) {
+        shoal_scn_free(&def);
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                               "--fleet, --dds-config and --accept-commands are for a run on DDS: "
+                               "give --dds D (or output.dds in the scenario, or --shard K/N)");
+    }
+    const char *fleet = opts.fleet ? opts.fleet : def.name;
+    if (uses_dds &&
+        ((st = shoal_dds_fleet_check(fleet, opts.fleet ? "--fleet"
+                                                       : "the scenario's name, the fleet's on "
+                                                         "DDS unless --fleet NAME",
+                                     err)) ||
+         (opts.dds_config && (st = shoal_dds_config_check(opts.dds_config, err))))) {
+        shoal_scn_free(&def);
+        return st;
+    }
     if ((st = make_dir(opts.out_dir, err))) {
         shoal_scn_free(&def);
         return st;
@@ -912,6 +930,9 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     }
     snprintf(s->out_dir, sizeof s->out_dir, "%s", opts.out_dir);
     s->draw = opts.draw;
+    shoal_scn_copy(s->dds_fleet, sizeof s->dds_fleet, fleet); /* checked: at most 31 */
+    s->dds_config = opts.dds_config;
+    s->dds_accept_commands = opts.accept_commands;
     if (res) memset(res, 0, sizeof *res);
     s->state_log_bytes = s->events_log_bytes = -1;
     if (opts.resume && (st = shoal_scn_checkpoint_read(s, err))) goto out;

@@ -5,6 +5,12 @@
  * throttles the sender, not us), a take never waits and takes at most what the caller has room
  * for, sequences longer than the IDL bound never reach us (Cyclone refuses them while
  * deserialising), and every number is checked before it is handed on.
+ *
+ * A command names its fleet: a reader drops (and counts) the ones for other fleets before
+ * anything else, so one fleet's commands never touch another's vehicles. A reader on a domain
+ * made from a user's configuration refuses every command for its fleet unless its definition
+ * says accept_any_config: on the embedded loopback configuration only the machine's own
+ * processes can reach it; on any other, whoever can reach the network can.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -27,6 +33,7 @@ const char *shoal_dds_reject_str(shoal_dds_reject r) {
     case SHOAL_DDS_REJECT_WAYPOINT_COUNT: return "too many waypoints";
     case SHOAL_DDS_REJECT_WAYPOINT: return "waypoint out of range";
     case SHOAL_DDS_REJECT_FIELDS: return "bad field set";
+    case SHOAL_DDS_REJECT_NOT_ACCEPTED: return "commands not accepted on a user DDS configuration";
     case SHOAL_DDS_REJECT_COUNT: break;
     }
     return "unknown reason";
@@ -129,6 +136,8 @@ struct shoal_dds_cmdr {
     shoal_dds_pub *events;
     uint32_t *ids; /* sorted */
     size_t nids;
+    char fleet[SHOAL_DDS_FLEET_MAX];
+    int accepting; /* 0: every command for this fleet is refused (NOT_ACCEPTED) */
     dds_entity_t reader;
     shoal_dds_cmdr_stats stats;
 };
@@ -136,6 +145,7 @@ struct shoal_dds_cmdr {
 void shoal_dds_cmdr_def_default(shoal_dds_cmdr_def *def) {
     memset(def, 0, sizeof *def);
     def->history = 1024;
+    def->fleet = SHOAL_DDS_FLEET_DEFAULT;
 }
 
 shoal_status shoal_dds_cmdr_create(shoal_dds_ctx *ctx, const shoal_dds_cmdr_def *def,
@@ -145,10 +155,13 @@ shoal_status shoal_dds_cmdr_create(shoal_dds_ctx *ctx, const shoal_dds_cmdr_def 
     if (def->history < 1 || def->history > INT32_MAX)
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "command history must be >= 1 (got %zu)", def->history);
+    if ((st = shoal_dds_fleet_check(def->fleet, "command reader fleet", err))) return st;
     shoal_dds_cmdr *r = calloc(1, sizeof *r);
     if (!r) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "DDS command reader");
     r->ctx = ctx;
     r->events = events;
+    shoal_dds_copy_str(r->fleet, sizeof r->fleet, def->fleet);
+    r->accepting = def->accept_any_config || ctx->source == SHOAL_DDS_CONFIG_EMBEDDED;
     if (def->nids) {
         if (!def->ids) {
             st = shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "NULL ids with nids %zu", def->nids);
@@ -164,6 +177,7 @@ shoal_status shoal_dds_cmdr_create(shoal_dds_ctx *ctx, const shoal_dds_cmdr_def 
         r->nids = def->nids;
     }
     dds_qos_t *q = shoal_dds_qos_command_reader(def->history);
+    shoal_dds_qos_fleet(q, r->fleet); /* `shoal command` finds the fleets from discovery */
     r->reader = dds_create_reader(ctx->subscriber, ctx->t_command, q, NULL);
     dds_delete_qos(q);
     if (r->reader < 0) {
@@ -187,6 +201,7 @@ void shoal_dds_cmdr_destroy(shoal_dds_cmdr *cmdr) {
 }
 
 static void command_from_msg(const shoal_msg_dds__VehicleCommand_ *m, shoal_dds_command *c) {
+    shoal_dds_copy_str(c->fleet, sizeof c->fleet, m->fleet);
     c->id = m->id;
     c->seq = m->seq;
     c->fields = m->fields;
@@ -225,10 +240,18 @@ shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, s
         for (dds_return_t i = 0; i < n; i++) {
             if (!info[i].valid_data) continue; /* a dispose or unregister: nothing to apply */
             command_from_msg(ptrs[i], &c);
+            if (strcmp(c.fleet, cmdr->fleet)) { /* another fleet's: not ours to judge */
+                cmdr->stats.other_fleet++;
+                continue;
+            }
             double bad = 0;
             char why[80]; /* fits the event text after the prefix below */
             shoal_dds_reject r;
-            if (c.nwaypoints > SHOAL_DDS_WAYPOINTS_WIRE) {
+            if (!cmdr->accepting) {
+                r = SHOAL_DDS_REJECT_NOT_ACCEPTED;
+                snprintf(why, sizeof why, "this fleet's DDS configuration is not loopback: "
+                                          "--accept-commands");
+            } else if (c.nwaypoints > SHOAL_DDS_WAYPOINTS_WIRE) {
                 r = SHOAL_DDS_REJECT_WAYPOINT_COUNT;
                 bad = (double)c.nwaypoints;
                 snprintf(why, sizeof why, "waypoints: at most %u accepted (got %zu)",
@@ -269,6 +292,68 @@ void shoal_dds_cmdr_stats_get(const shoal_dds_cmdr *cmdr, shoal_dds_cmdr_stats *
 
 /* ---- the sender ---- */
 
+/* A command writer and a waitset woken when its matches change. */
+static shoal_status sender_open(shoal_dds_ctx *ctx, dds_entity_t *w, dds_entity_t *ws,
+                                shoal_error *err) {
+    dds_qos_t *q = shoal_dds_qos_command_writer();
+    *w = dds_create_writer(ctx->publisher, ctx->t_command, q, NULL);
+    dds_delete_qos(q);
+    if (*w < 0) return shoal_dds_fail(err, "dds_create_writer (command)", *w);
+    *ws = dds_create_waitset(ctx->participant);
+    dds_return_t rc = *ws < 0 ? *ws : dds_set_status_mask(*w, DDS_PUBLICATION_MATCHED_STATUS);
+    if (rc >= 0) rc = dds_waitset_attach(*ws, *w, *w);
+    if (rc < 0) {
+        if (*ws > 0) dds_delete(*ws);
+        dds_delete(*w);
+        return shoal_dds_fail(err, "dds_create_waitset / dds_waitset_attach", rc);
+    }
+    return SHOAL_OK;
+}
+
+/* Wait until a reader of `fleet` (NULL: any reader) is matched, or the deadline. *found 1 if one
+ * is; names[0..*n) the fleets matched when it returns. */
+static shoal_status sender_wait(dds_entity_t w, dds_entity_t ws, const char *fleet,
+                                dds_time_t deadline, char (*names)[SHOAL_DDS_FLEET_MAX],
+                                size_t max, size_t *n, int *found, shoal_error *err) {
+    *found = 0;
+    for (;;) {
+        dds_publication_matched_status_t ms; /* reading it re-arms the waitset */
+        dds_return_t rc = dds_get_publication_matched_status(w, &ms);
+        if (rc < 0) return shoal_dds_fail(err, "dds_get_publication_matched_status", rc);
+        *n = 0;
+        shoal_status st = shoal_dds_matched_fleets(w, 0, names, max, n, err);
+        if (st) return st;
+        for (size_t k = 0; k < *n && !*found; k++) *found = !fleet || !strcmp(names[k], fleet);
+        if (*found || dds_time() >= deadline) return SHOAL_OK;
+        (void)dds_waitset_wait_until(ws, NULL, 0, deadline);
+    }
+}
+
+shoal_status shoal_dds_command_fleets(shoal_dds_ctx *ctx, double timeout_s, double settle_s,
+                                      char (*names)[SHOAL_DDS_FLEET_MAX], size_t max, size_t *n,
+                                      shoal_error *err) {
+    dds_entity_t w, ws;
+    int found;
+    *n = 0;
+    shoal_status st = sender_open(ctx, &w, &ws, err);
+    if (st) return st;
+    const dds_time_t now = dds_time();
+    st = sender_wait(w, ws, NULL, now + (dds_duration_t)(timeout_s > 0 ? timeout_s * 1e9 : 0),
+                     names, max, n, &found, err);
+    if (!st && found && settle_s > 0) {
+        /* Sleep out the settling time (match changes wake the waitset early), then list. */
+        const dds_time_t until = dds_time() + (dds_duration_t)(settle_s * 1e9);
+        dds_publication_matched_status_t ms;
+        while (dds_time() < until && dds_get_publication_matched_status(w, &ms) >= 0)
+            (void)dds_waitset_wait_until(ws, NULL, 0, until);
+        *n = 0;
+        st = shoal_dds_matched_fleets(w, 0, names, max, n, err);
+    }
+    dds_delete(ws);
+    dds_delete(w);
+    return st;
+}
+
 shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
                                     double timeout_s, shoal_error *err) {
     shoal_status st = SHOAL_OK;
@@ -277,42 +362,32 @@ shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command 
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "waypoints: at most %u fit in a command (got %zu)",
                                SHOAL_DDS_WAYPOINTS_WIRE, c->nwaypoints);
-    dds_qos_t *q = shoal_dds_qos_command_writer();
-    dds_entity_t w = dds_create_writer(ctx->publisher, ctx->t_command, q, NULL);
-    dds_delete_qos(q);
-    if (w < 0) return shoal_dds_fail(err, "dds_create_writer (command)", w);
-    dds_entity_t ws = dds_create_waitset(ctx->participant);
-    if (ws < 0) {
-        st = shoal_dds_fail(err, "dds_create_waitset", ws);
-        goto fail_writer;
-    }
-    rc = dds_set_status_mask(w, DDS_PUBLICATION_MATCHED_STATUS);
-    if (rc >= 0) rc = dds_waitset_attach(ws, w, w);
-    if (rc < 0) {
-        st = shoal_dds_fail(err, "dds_waitset_attach", rc);
-        goto fail_waitset;
-    }
+    if ((st = shoal_dds_fleet_check(c->fleet, "command fleet", err))) return st;
+    dds_entity_t w, ws;
+    if ((st = sender_open(ctx, &w, &ws, err))) return st;
     dds_time_t deadline = dds_time() + (dds_duration_t)(timeout_s > 0 ? timeout_s * 1e9 : 0);
-    for (;;) {
-        dds_publication_matched_status_t s;
-        rc = dds_get_publication_matched_status(w, &s);
-        if (rc < 0) {
-            st = shoal_dds_fail(err, "dds_get_publication_matched_status", rc);
-            goto fail_waitset;
+    char seen[8][SHOAL_DDS_FLEET_MAX];
+    size_t nseen = 0;
+    int found = 0;
+    if ((st = sender_wait(w, ws, c->fleet, deadline, seen, 8, &nseen, &found, err)))
+        goto fail_waitset;
+    if (!found) {
+        char list[8 * (SHOAL_DDS_FLEET_MAX + 2)] = "";
+        for (size_t k = 0; k < nseen; k++) {
+            strcat(list, k ? ", " : "");
+            strcat(list, seen[k]);
         }
-        if (s.current_count > 0) break;
-        if (dds_time() >= deadline) {
-            st = shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
-                                 "no fleet is reading commands on DDS domain %u (waited %g s)",
-                                 ctx->domain_id, timeout_s);
-            goto fail_waitset;
-        }
-        (void)dds_waitset_wait_until(ws, NULL, 0, deadline);
+        st = shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                             "no fleet '%s' is reading commands on DDS domain %u (waited %g s; "
+                             "fleets seen: %s)",
+                             c->fleet, ctx->domain_id, timeout_s, nseen ? list : "none");
+        goto fail_waitset;
     }
 
     shoal_msg_dds__VehicleCommand_ m;
     shoal_msg_dds__Waypoint_ wp[SHOAL_DDS_WAYPOINTS_WIRE];
     memset(&m, 0, sizeof m);
+    memcpy(m.fleet, c->fleet, sizeof m.fleet); /* checked above: NUL-terminated, fits */
     m.id = c->id;
     m.seq = c->seq;
     m.fields = c->fields;
@@ -345,7 +420,6 @@ shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command 
 
 fail_waitset:
     dds_delete(ws);
-fail_writer:
     dds_delete(w);
     return st;
 }

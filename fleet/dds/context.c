@@ -6,9 +6,12 @@
  * falls back to its default (external interface, multicast off the machine).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "dds_internal.h"
 
@@ -35,6 +38,67 @@ static const char shoal_dds_loopback_xml[] =
 
 const char *shoal_dds_config_default(void) { return shoal_dds_loopback_xml; }
 
+shoal_status shoal_dds_fleet_check(const char *name, const char *what, shoal_error *err) {
+    if (!what) what = "fleet";
+    if (!name || !name[0])
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "%s: a fleet name is needed (got none)", what);
+    size_t n = 0;
+    for (const char *c = name; *c; c++, n++) {
+        if (n == SHOAL_DDS_FLEET_MAX - 1)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                                   "%s: a fleet name has at most %d characters (got %zu, '%.40s...')",
+                                   what, SHOAL_DDS_FLEET_MAX - 1, strlen(name), name);
+        if (!(isalnum((unsigned char)*c) || *c == '_' || *c == '-'))
+            return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                                   "%s: a fleet name holds letters, digits, '_' and '-' only "
+                                   "(got '%.40s')",
+                                   what, name);
+    }
+    return SHOAL_OK;
+}
+
+shoal_status shoal_dds_config_check(const char *config_file, shoal_error *err) {
+    struct stat sb;
+    if (!config_file || !config_file[0])
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "--dds-config: no file named");
+    if (stat(config_file, &sb) != 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, config_file, 0, 0,
+                               "cannot read the DDS configuration (--dds-config): %s",
+                               strerror(errno));
+    if (!S_ISREG(sb.st_mode))
+        return shoal_error_set(err, SHOAL_ERR_IO, config_file, 0, 0,
+                               "the DDS configuration (--dds-config) must be a regular file, not "
+                               "a folder, FIFO or device");
+    if (sb.st_size > (off_t)SHOAL_DDS_CONFIG_MAX_BYTES)
+        return shoal_error_set(err, SHOAL_ERR_INVALID, config_file, 0, 0,
+                               "the DDS configuration (--dds-config) is %lld bytes, more than the "
+                               "%u a Cyclone XML file needs",
+                               (long long)sb.st_size, SHOAL_DDS_CONFIG_MAX_BYTES);
+    FILE *f = fopen(config_file, "r");
+    if (!f)
+        return shoal_error_set(err, SHOAL_ERR_IO, config_file, 0, 0,
+                               "cannot read the DDS configuration (--dds-config): %s",
+                               strerror(errno));
+    int c;
+    while ((c = fgetc(f)) != EOF && isspace(c)) {}
+    const int failed = ferror(f);
+    fclose(f);
+    if (failed)
+        return shoal_error_set(err, SHOAL_ERR_IO, config_file, 0, 0,
+                               "cannot read the DDS configuration (--dds-config)");
+    if (c == EOF)
+        return shoal_error_set(err, SHOAL_ERR_INVALID, config_file, 0, 0,
+                               "the DDS configuration (--dds-config) is empty: Cyclone would use "
+                               "its own default (external interface, multicast)");
+    if (c != '<')
+        return shoal_error_set(err, SHOAL_ERR_INVALID, config_file, 1, 0,
+                               "the DDS configuration (--dds-config) is not XML: it must start "
+                               "with '<' (got '%c')",
+                               isprint(c) ? c : '?');
+    return SHOAL_OK;
+}
+
 shoal_status shoal_dds_config_select(const char *config_file, const char *env_uri, char *buf,
                                      size_t bufsize, shoal_dds_config_source *src,
                                      shoal_error *err) {
@@ -42,11 +106,8 @@ shoal_status shoal_dds_config_select(const char *config_file, const char *env_ur
     shoal_dds_config_source s;
     char tmp[4200]; /* "file://" + a path */
     if (config_file && config_file[0]) {
-        FILE *f = fopen(config_file, "r");
-        if (!f)
-            return shoal_error_set(err, SHOAL_ERR_IO, config_file, 0, 0,
-                                   "cannot read the DDS configuration (--dds-config)");
-        fclose(f);
+        shoal_status st = shoal_dds_config_check(config_file, err);
+        if (st) return st;
         /* Cyclone reads "file://" URIs itself; a path containing ',' would split the list. */
         if (strchr(config_file, ','))
             return shoal_error_set(err, SHOAL_ERR_RANGE, config_file, 0, 0,
@@ -119,6 +180,11 @@ _Static_assert(SHOAL_DDS_NO_VEHICLE == shoal_msg_dds__FleetEvent_Constants_NONE,
 _Static_assert(sizeof(((shoal_msg_dds__VehicleState_ *)0)->configuration) == SHOAL_DDS_NAME_MAX,
                "configuration bound");
 _Static_assert(sizeof(((shoal_msg_dds__FleetEvent_ *)0)->text) == SHOAL_DDS_TEXT_MAX, "text bound");
+_Static_assert(sizeof(((shoal_msg_dds__VehicleState_ *)0)->fleet) == SHOAL_DDS_FLEET_MAX, "fleet");
+_Static_assert(sizeof(((shoal_msg_dds__VehicleStateBatch_ *)0)->fleet) == SHOAL_DDS_FLEET_MAX,
+               "fleet");
+_Static_assert(sizeof(((shoal_msg_dds__VehicleCommand_ *)0)->fleet) == SHOAL_DDS_FLEET_MAX, "fleet");
+_Static_assert(sizeof(((shoal_msg_dds__FleetEvent_ *)0)->fleet) == SHOAL_DDS_FLEET_MAX, "fleet");
 
 void shoal_dds_ctx_def_default(shoal_dds_ctx_def *def) {
     memset(def, 0, sizeof *def);
@@ -159,6 +225,13 @@ shoal_status shoal_dds_ctx_create(const shoal_dds_ctx_def *def, shoal_dds_ctx **
         st = shoal_error_set(err, SHOAL_ERR_INVALID, NULL, 0, 0,
                              "DDS domain %u already exists in this process: share its context",
                              def->domain_id);
+        goto fail_domain;
+    }
+    if (c->domain < 0 && src == SHOAL_DDS_CONFIG_FILE) {
+        st = shoal_error_set(err, SHOAL_ERR_INVALID, def->config_file, 0, 0,
+                             "Cyclone DDS refused this configuration (--dds-config; its reason "
+                             "is printed above): %s",
+                             dds_strretcode(c->domain));
         goto fail_domain;
     }
     if (c->domain < 0) {
@@ -216,6 +289,53 @@ shoal_dds_config_source shoal_dds_ctx_config_source(const shoal_dds_ctx *ctx) {
 }
 
 uint32_t shoal_dds_ctx_domain(const shoal_dds_ctx *ctx) { return ctx->domain_id; }
+
+/* ---- fleets in USER_DATA ---- */
+
+void shoal_dds_qos_fleet(dds_qos_t *q, const char *fleet) {
+    char ud[sizeof SHOAL_DDS_USERDATA_PREFIX + SHOAL_DDS_FLEET_MAX];
+    int k = snprintf(ud, sizeof ud, "%s%s", SHOAL_DDS_USERDATA_PREFIX, fleet);
+    if (k > 0) dds_qset_userdata(q, ud, (size_t)k < sizeof ud ? (size_t)k : sizeof ud - 1);
+}
+
+/* The fleet in an endpoint's USER_DATA into out; 0 if it has none of shoal's. */
+static int userdata_fleet(const dds_qos_t *q, char out[SHOAL_DDS_FLEET_MAX]) {
+    void *v = NULL;
+    size_t sz = 0;
+    const size_t pre = sizeof SHOAL_DDS_USERDATA_PREFIX - 1;
+    int ok = 0;
+    if (q && dds_qget_userdata(q, &v, &sz) && v && sz > pre && sz - pre < SHOAL_DDS_FLEET_MAX &&
+        !memcmp(v, SHOAL_DDS_USERDATA_PREFIX, pre)) {
+        memcpy(out, (const char *)v + pre, sz - pre);
+        out[sz - pre] = '\0';
+        ok = shoal_dds_fleet_check(out, NULL, NULL) == SHOAL_OK; /* a peer's bytes: checked */
+    }
+    dds_free(v);
+    return ok;
+}
+
+shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,
+                                      char (*names)[SHOAL_DDS_FLEET_MAX], size_t max, size_t *n,
+                                      shoal_error *err) {
+    dds_instance_handle_t h[256];
+    dds_return_t m = is_reader ? dds_get_matched_publications(e, h, 256)
+                               : dds_get_matched_subscriptions(e, h, 256);
+    if (m < 0) return shoal_dds_fail(err, "dds_get_matched_publications/subscriptions", m);
+    if (m > 256) m = 256; /* a domain of more than 256 matched peers lists the first 256 */
+    for (dds_return_t i = 0; i < m; i++) {
+        dds_builtintopic_endpoint_t *ep = is_reader ? dds_get_matched_publication_data(e, h[i])
+                                                    : dds_get_matched_subscription_data(e, h[i]);
+        if (!ep) continue; /* it left since the list was made */
+        char f[SHOAL_DDS_FLEET_MAX];
+        if (userdata_fleet(ep->qos, f)) {
+            size_t k = 0;
+            while (k < *n && strcmp(names[k], f)) k++;
+            if (k == *n && *n < max) memcpy(names[(*n)++], f, sizeof f);
+        }
+        dds_builtintopic_free_endpoint(ep);
+    }
+    return SHOAL_OK;
+}
 
 /* ---- QoS recipes ---- */
 

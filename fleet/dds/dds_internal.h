@@ -30,6 +30,16 @@ dds_qos_t *shoal_dds_qos_event_reader(void);
 dds_qos_t *shoal_dds_qos_command_writer(void);
 dds_qos_t *shoal_dds_qos_command_reader(size_t history);
 
+/* USER_DATA of shoal's fleet endpoints (state writers, command readers): the prefix, then the
+ * fleet's name, no NUL. */
+#define SHOAL_DDS_USERDATA_PREFIX "shoal.fleet="
+void shoal_dds_qos_fleet(dds_qos_t *q, const char *fleet);
+/* Append to names[0..*n) (at most max) the fleets, not yet there, of the endpoints matched with
+ * e: a reader's matched writers (is_reader 1) or a writer's matched readers (0). */
+shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,
+                                      char (*names)[SHOAL_DDS_FLEET_MAX], size_t max, size_t *n,
+                                      shoal_error *err);
+
 /* A bounded string from the wire into a NUL-terminated buffer of n bytes. */
 static inline void shoal_dds_copy_str(char *dst, size_t n, const char *src) {
     size_t i = 0;
@@ -37,8 +47,10 @@ static inline void shoal_dds_copy_str(char *dst, size_t n, const char *src) {
     dst[i] = '\0';
 }
 
+/* fleet: the publisher's own (its fleet[] already NUL-terminated and bounded). */
 static inline void shoal_dds_state_to_msg(const shoal_dds_state *s, uint32_t fleet_size,
-                                          shoal_msg_dds__VehicleState_ *m) {
+                                          const char *fleet, shoal_msg_dds__VehicleState_ *m) {
+    memcpy(m->fleet, fleet, sizeof m->fleet);
     m->id = s->id;
     m->fleet_size = fleet_size;
     m->time_s = s->time_s;
@@ -71,9 +83,11 @@ static inline void shoal_dds_state_from_msg(const shoal_msg_dds__VehicleState_ *
     s->result = m->mission_result;
     s->health = m->health;
     shoal_dds_copy_str(s->config, sizeof s->config, m->configuration);
+    shoal_dds_copy_str(s->fleet, sizeof s->fleet, m->fleet);
 }
 
 static inline void shoal_dds_event_to_msg(const shoal_dds_event *e, shoal_msg_dds__FleetEvent_ *m) {
+    shoal_dds_copy_str(m->fleet, sizeof m->fleet, e->fleet);
     m->source = e->source;
     m->seq = e->seq;
     m->time_s = e->time_s;
@@ -86,6 +100,7 @@ static inline void shoal_dds_event_to_msg(const shoal_dds_event *e, shoal_msg_dd
 }
 
 static inline void shoal_dds_event_from_msg(const shoal_msg_dds__FleetEvent_ *m, shoal_dds_event *e) {
+    shoal_dds_copy_str(e->fleet, sizeof e->fleet, m->fleet);
     e->source = m->source;
     e->seq = m->seq;
     e->time_s = m->time_s;

@@ -25,7 +25,8 @@
 
 struct shoal_dds_pub {
     shoal_dds_ctx *ctx;
-    shoal_dds_pub_def def;
+    shoal_dds_pub_def def;     /* def.fleet points to fleet below */
+    char fleet[SHOAL_DDS_FLEET_MAX];
     dds_entity_t w_state;   /* keyed mode */
     dds_entity_t w_batch;   /* batch mode */
     dds_entity_t w_event;
@@ -71,6 +72,7 @@ void shoal_dds_pub_def_default(shoal_dds_pub_def *def) {
     def->capacity = 1024;
     def->reliable = 1;
     def->source = 0;
+    def->fleet = SHOAL_DDS_FLEET_DEFAULT;
     def->event_queue = 1024;
     def->event_history = 1024;
 }
@@ -94,7 +96,7 @@ static uint64_t write_snapshot(shoal_dds_pub *p, size_t n, double t_s, uint64_t 
     uint32_t fleet = (uint32_t)n;
     if (p->def.mode == SHOAL_DDS_MODE_KEYED) {
         for (size_t i = 0; i < n && !atomic_load_explicit(&p->give_up, memory_order_relaxed); i++) {
-            shoal_dds_state_to_msg(&p->working[i], fleet, &p->msgs[0]);
+            shoal_dds_state_to_msg(&p->working[i], fleet, p->fleet, &p->msgs[0]);
             if (dds_write(p->w_state, &p->msgs[0]) < 0)
                 (*errors)++;
             else
@@ -106,9 +108,11 @@ static uint64_t write_snapshot(shoal_dds_pub *p, size_t n, double t_s, uint64_t 
     p->snapshot_seq++;
     for (size_t c = 0; c < nchunks && !atomic_load_explicit(&p->give_up, memory_order_relaxed); c++) {
         size_t lo = c * chunk, m = n - lo < chunk ? n - lo : chunk;
-        for (size_t i = 0; i < m; i++) shoal_dds_state_to_msg(&p->working[lo + i], fleet, &p->msgs[i]);
+        for (size_t i = 0; i < m; i++)
+            shoal_dds_state_to_msg(&p->working[lo + i], fleet, p->fleet, &p->msgs[i]);
         shoal_msg_dds__VehicleStateBatch_ b;
         memset(&b, 0, sizeof b);
+        memcpy(b.fleet, p->fleet, sizeof b.fleet);
         b.source = p->def.source;
         b.chunk = (uint32_t)c;
         b.chunks = (uint32_t)nchunks;
@@ -206,11 +210,15 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "publisher event_queue and event_history must be >= 1 (got %zu, %zu)",
                                def->event_queue, def->event_history);
+    shoal_status fst = shoal_dds_fleet_check(def->fleet, "publisher fleet", err);
+    if (fst) return fst;
 
     shoal_dds_pub *p = calloc(1, sizeof *p);
     if (!p) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "DDS publisher");
     p->ctx = ctx;
     p->def = *def;
+    shoal_dds_copy_str(p->fleet, sizeof p->fleet, def->fleet); /* checked: it fits */
+    p->def.fleet = p->fleet;
     atomic_init(&p->give_up, 0);
     size_t nmsg = def->mode == SHOAL_DDS_MODE_BATCH ? def->chunk : 1;
     p->fill = calloc(def->capacity, sizeof *p->fill);
@@ -225,6 +233,7 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
     }
 
     dds_qos_t *qs = shoal_dds_qos_state_writer(def->reliable, def->keep_all);
+    shoal_dds_qos_fleet(qs, p->fleet); /* a monitor lists the fleets from discovery */
     if (def->mode == SHOAL_DDS_MODE_KEYED)
         p->w_state = dds_create_writer(ctx->publisher, ctx->t_state, qs, NULL);
     else
@@ -421,6 +430,7 @@ shoal_status shoal_dds_pub_event(shoal_dds_pub *pub, const shoal_dds_event *ev, 
         shoal_dds_event *slot = &pub->queue[(pub->qhead + pub->qcount) % pub->def.event_queue];
         *slot = *ev;
         slot->text[SHOAL_DDS_TEXT_MAX - 1] = '\0';
+        memcpy(slot->fleet, pub->fleet, sizeof slot->fleet);
         slot->source = pub->def.source;
         slot->seq = ++pub->event_seq;
         pub->qcount++;

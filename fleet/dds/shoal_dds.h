@@ -12,10 +12,23 @@
  * Cyclone itself reads CYCLONEDDS_URI only when a participant creates its domain implicitly,
  * which shoal never lets happen.
  *
+ * Trust. Any process that can reach the domain can read every state and send any command: the
+ * domain is the trust boundary. So a command reader accepts commands only while its context runs
+ * on the embedded loopback configuration (the machine's own processes), unless its definition
+ * says accept_any_config (`shoal run --accept-commands`); otherwise every command for its fleet
+ * is refused, counted and reported (SHOAL_DDS_REJECT_NOT_ACCEPTED).
+ *
+ * Fleets. Every state, batch, command and event carries its fleet's name (the publishing run:
+ * shoal_dds_fleet_check says what a name may be), and the keys include it, so two runs on one
+ * domain, which both number their vehicles from 0, stay apart: a subscriber can keep to one
+ * fleet, a command names its fleet and a command reader ignores the others'. Publishers and
+ * command readers also put "shoal.fleet=NAME" in their endpoint's USER_DATA, so a peer can list
+ * the fleets on a domain from discovery alone (shoal_dds_sub_fleets, shoal_dds_command_fleets).
+ *
  * Topics and types (ROS 2 naming, see shoal.idl for the mapping):
- *   "rt/shoal/state"        shoal::msg::dds_::VehicleState_       keyed by vehicle id
- *   "rt/shoal/state_batch"  shoal::msg::dds_::VehicleStateBatch_  keyed by (source, chunk)
- *   "rt/shoal/command"      shoal::msg::dds_::VehicleCommand_     keyed by vehicle id
+ *   "rt/shoal/state"        shoal::msg::dds_::VehicleState_       keyed by (fleet, vehicle id)
+ *   "rt/shoal/state_batch"  shoal::msg::dds_::VehicleStateBatch_  keyed by (fleet, source, chunk)
+ *   "rt/shoal/command"      shoal::msg::dds_::VehicleCommand_     keyed by (fleet, vehicle id)
  *   "rt/shoal/event"        shoal::msg::dds_::FleetEvent_
  * QoS:
  *   state, state_batch  writer reliable (default) or best-effort, KEEP_LAST 1 per instance,
@@ -57,6 +70,8 @@ extern "C" {
 /* Cyclone's ports are 7400 + 250·domain + 10 + 2·index: ids above ~230 overflow 16 bits. */
 #define SHOAL_DDS_DOMAIN_MAX 230u
 #define SHOAL_DDS_NAME_MAX 32        /* configuration name with its NUL (IDL string<31>) */
+#define SHOAL_DDS_FLEET_MAX 32       /* fleet name with its NUL (IDL string<31>) */
+#define SHOAL_DDS_FLEET_DEFAULT "shoal" /* the fleet of a publisher or reader that names none */
 #define SHOAL_DDS_TEXT_MAX 128       /* event text with its NUL (IDL string<127>) */
 #define SHOAL_DDS_CHUNK_MAX 16384u   /* states per batch sample (IDL sequence bound) */
 #define SHOAL_DDS_WAYPOINTS_MAX 64u  /* waypoints a command may carry and be accepted */
@@ -98,7 +113,14 @@ typedef struct shoal_dds_state {
                                   mission_result; 0 running) */
     uint32_t health;           /* SHOAL_DDS_HEALTH_* bits */
     char config[SHOAL_DDS_NAME_MAX]; /* configuration name, NUL-terminated */
+    char fleet[SHOAL_DDS_FLEET_MAX]; /* the fleet, NUL-terminated: a publisher writes its own
+                                        (shoal_dds_pub_def.fleet) whatever is here */
 } shoal_dds_state;
+
+/* 0 if name can be a fleet's: 1..31 characters, letters, digits, '_' and '-' (what a scenario's
+ * name may hold, and nothing DDS partitions or a table would read as special). Otherwise
+ * SHOAL_ERR_RANGE with a message naming `what` (e.g. "--fleet") and the name. */
+shoal_status shoal_dds_fleet_check(const char *name, const char *what, shoal_error *err);
 
 /* ---- events ---- */
 
@@ -111,6 +133,7 @@ typedef enum shoal_dds_event_kind {
 } shoal_dds_event_kind;
 
 typedef struct shoal_dds_event {
+    char fleet[SHOAL_DDS_FLEET_MAX]; /* the publisher's fleet (filled by the publisher) */
     uint32_t source;           /* publisher id (filled by the publisher) */
     uint64_t seq;              /* event counter of that publisher, from 1 (filled by it) */
     double time_s;             /* simulated time, s */
@@ -138,6 +161,7 @@ enum {
 };
 
 typedef struct shoal_dds_command {
+    char fleet[SHOAL_DDS_FLEET_MAX]; /* the fleet the command is for (the sender must name it) */
     uint32_t id;
     uint32_t seq;
     uint32_t fields;           /* SHOAL_DDS_CMD_* bits: what to apply */
@@ -162,12 +186,15 @@ typedef enum shoal_dds_reject {
     SHOAL_DDS_REJECT_WAYPOINT = 7,      /* a waypoint's depth outside [0, 1000] m */
     SHOAL_DDS_REJECT_FIELDS = 8,        /* no field, unknown bits, depth and altitude together, or
                                            abort / resume with anything else */
-    SHOAL_DDS_REJECT_COUNT = 9
+    SHOAL_DDS_REJECT_NOT_ACCEPTED = 9,  /* the reader takes no commands: its domain runs on a user
+                                           configuration and accept_any_config is off */
+    SHOAL_DDS_REJECT_COUNT = 10
 } shoal_dds_reject;
 
 const char *shoal_dds_reject_str(shoal_dds_reject r);
 
-/* Check every field of c. ids (sorted ascending, nids of them) are the vehicles the fleet has;
+/* Check every field of c but its fleet (the reader's business). ids (sorted ascending, nids of
+ * them) are the vehicles the fleet has;
  * ids == NULL skips that check (a sender checking before it sends). On acceptance c's heading is
  * wrapped to (-π, π]. why (may be NULL) gets one line naming the field and the value. Pure. */
 shoal_dds_reject shoal_dds_command_check(shoal_dds_command *c, const uint32_t *ids, size_t nids,
@@ -184,11 +211,19 @@ typedef enum shoal_dds_config_source {
 /* The embedded loopback configuration (XML). Static storage. */
 const char *shoal_dds_config_default(void);
 
+/* What can be told about a --dds-config FILE before Cyclone reads it: a regular file (not a
+ * folder, FIFO or device), readable, at most SHOAL_DDS_CONFIG_MAX_BYTES, not blank (Cyclone
+ * would take an empty file for its own default: the external interface, multicast), and its
+ * first character after spaces is '<' (XML). SHOAL_ERR_IO or SHOAL_ERR_INVALID with the file
+ * named. The XML itself is Cyclone's to judge, when the domain is created. */
+#define SHOAL_DDS_CONFIG_MAX_BYTES (1u << 20)
+shoal_status shoal_dds_config_check(const char *config_file, shoal_error *err);
+
 /* The configuration string shoal hands to dds_create_domain(). config_file: --dds-config FILE or
  * NULL; env_uri: the caller's getenv("CYCLONEDDS_URI") (NULL or "" = unset; passed in so the
  * choice is testable without touching the environment). Writes the string into buf; src (may be
- * NULL) says which source was used. SHOAL_ERR_IO if config_file cannot be read, SHOAL_ERR_RANGE if
- * buf is too small. Opens no participant. */
+ * NULL) says which source was used. config_file must pass shoal_dds_config_check; SHOAL_ERR_RANGE
+ * if buf is too small. Opens no participant. */
 shoal_status shoal_dds_config_select(const char *config_file, const char *env_uri, char *buf,
                                      size_t bufsize, shoal_dds_config_source *src,
                                      shoal_error *err);
@@ -208,7 +243,8 @@ void shoal_dds_ctx_def_default(shoal_dds_ctx_def *def);
 
 /* Create the domain with the selected configuration, a participant and the topics. Fails with
  * SHOAL_ERR_INVALID if this process already has that domain (its configuration could not be
- * vouched for); share one context between the endpoints of a process instead. */
+ * vouched for); share one context between the endpoints of a process instead. A config_file
+ * Cyclone refuses fails with SHOAL_ERR_INVALID naming the file (Cyclone prints why on stderr). */
 shoal_status shoal_dds_ctx_create(const shoal_dds_ctx_def *def, shoal_dds_ctx **out,
                                   shoal_error *err);
 void shoal_dds_ctx_destroy(shoal_dds_ctx *ctx); /* endpoints made from ctx must be gone first */
@@ -239,6 +275,8 @@ typedef struct shoal_dds_pub_def {
                                   nobody listening the stepper skips the build and the thread
                                   the write. 0 */
     uint32_t source;           /* publisher (shard) id, in batch keys and events. 0 */
+    const char *fleet;         /* the fleet in every state, batch and event, and in the state
+                                  writer's USER_DATA (shoal_dds_fleet_check). SHOAL_DDS_FLEET_DEFAULT */
     size_t event_queue;        /* events buffered for the thread; more are dropped. 1024 */
     size_t event_history;      /* events kept for late-joining readers. 1024 */
 } shoal_dds_pub_def;
@@ -300,6 +338,7 @@ int shoal_dds_pub_matched(shoal_dds_pub *pub);
 typedef struct shoal_dds_sub_def {
     const uint32_t *ids;       /* only these vehicles (copied), or NULL for all */
     size_t nids;
+    const char *fleet;         /* only this fleet's states and events (copied), or NULL for all */
     int reliable;              /* reliable KEEP_ALL (a logger; needs a reliable publisher) or
                                   best-effort KEEP_LAST 1 (a live view). 0 */
     int events;                /* also read events (transient-local: recent ones arrive too). 1 */
@@ -322,6 +361,11 @@ shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_
                                 size_t *nevents, shoal_error *err);
 /* Writers currently matched (state + batch). */
 int shoal_dds_sub_matched(shoal_dds_sub *sub);
+/* The distinct fleets of the state (and batch) writers currently matched, from their USER_DATA
+ * (writers without one are not counted), in no particular order: at most max names into names
+ * (further ones are not listed), their number in *n. */
+shoal_status shoal_dds_sub_fleets(shoal_dds_sub *sub, char (*names)[SHOAL_DDS_FLEET_MAX],
+                                  size_t max, size_t *n, shoal_error *err);
 
 /* ---- command reader (the fleet side) and sender (shoal command) ---- */
 
@@ -329,6 +373,11 @@ typedef struct shoal_dds_cmdr_def {
     const uint32_t *ids;       /* the fleet's vehicle ids (copied, any order) */
     size_t nids;
     size_t history;            /* commands a peer can queue before the reader refuses more. 1024 */
+    const char *fleet;         /* the fleet whose commands are taken (shoal_dds_fleet_check);
+                                  commands for any other are ignored. SHOAL_DDS_FLEET_DEFAULT */
+    int accept_any_config;     /* 0: accept commands only while the context runs on the embedded
+                                  loopback configuration, refuse them (NOT_ACCEPTED) on a user's
+                                  (--dds-config, CYCLONEDDS_URI); 1: on any. 0 */
 } shoal_dds_cmdr_def;
 
 void shoal_dds_cmdr_def_default(shoal_dds_cmdr_def *def);
@@ -336,6 +385,7 @@ void shoal_dds_cmdr_def_default(shoal_dds_cmdr_def *def);
 typedef struct shoal_dds_cmdr_stats {
     uint64_t accepted;
     uint64_t rejected;
+    uint64_t other_fleet;      /* commands for another fleet, ignored (no event) */
     uint64_t by_reason[SHOAL_DDS_REJECT_COUNT];
 } shoal_dds_cmdr_stats;
 
@@ -345,17 +395,26 @@ typedef struct shoal_dds_cmdr shoal_dds_cmdr;
 shoal_status shoal_dds_cmdr_create(shoal_dds_ctx *ctx, const shoal_dds_cmdr_def *def,
                                    shoal_dds_pub *events, shoal_dds_cmdr **out, shoal_error *err);
 void shoal_dds_cmdr_destroy(shoal_dds_cmdr *cmdr);
-/* Take the commands that arrived, without waiting: valid ones into out (at most max, the rest
- * stay for the next call), rejected ones counted and reported (time_s stamps their events). */
+/* Take the commands that arrived, without waiting: valid ones for this fleet into out (at most
+ * max, the rest stay for the next call), rejected ones counted and reported (time_s stamps their
+ * events), other fleets' counted and dropped. */
 shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, size_t max,
                                  size_t *nout, double time_s, shoal_error *err);
 void shoal_dds_cmdr_stats_get(const shoal_dds_cmdr *cmdr, shoal_dds_cmdr_stats *out);
 
-/* Publish one command as is (no check: the receiver checks) once a command reader is matched,
- * waiting at most timeout_s for the match and then for its acknowledgement. SHOAL_ERR_IO if no
- * reader matched or acknowledged in time. */
+/* Publish one command as is (no check: the receiver checks) once a command reader of c->fleet
+ * is matched (by its USER_DATA), waiting at most timeout_s for the match and then for the
+ * acknowledgement. SHOAL_ERR_RANGE if c->fleet is not a fleet name, SHOAL_ERR_IO if no reader of
+ * that fleet matched or acknowledged in time. */
 shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
                                     double timeout_s, shoal_error *err);
+/* The fleets reading commands on the domain: waits at most timeout_s for a first command reader
+ * to match, then settle_s more for the others to be discovered (readers of a domain appear
+ * within some hundred ms of each other on loopback), and lists the distinct fleets of the
+ * matched readers' USER_DATA as shoal_dds_sub_fleets does. *n = 0 after the timeout. */
+shoal_status shoal_dds_command_fleets(shoal_dds_ctx *ctx, double timeout_s, double settle_s,
+                                      char (*names)[SHOAL_DDS_FLEET_MAX], size_t max, size_t *n,
+                                      shoal_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
-/* subscriber.c — what a monitor reads: states (keyed and batched, filtered by id) and events. */
+/* subscriber.c — what a monitor reads: states (keyed and batched, filtered by fleet and id) and
+ * events (filtered by fleet). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,8 @@ struct shoal_dds_sub {
     shoal_dds_ctx *ctx;
     uint32_t *ids; /* sorted */
     size_t nids;
+    int by_fleet;  /* keep only fleet's states and events */
+    char fleet[SHOAL_DDS_FLEET_MAX];
     dds_entity_t r_state, r_batch, r_event;
     dds_entity_t ws;
 };
@@ -35,6 +38,11 @@ shoal_status shoal_dds_sub_create(shoal_dds_ctx *ctx, const shoal_dds_sub_def *d
     shoal_dds_sub *s = calloc(1, sizeof *s);
     if (!s) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "DDS subscriber");
     s->ctx = ctx;
+    if (def->fleet) {
+        if ((st = shoal_dds_fleet_check(def->fleet, "subscriber fleet", err))) goto fail_alloc;
+        shoal_dds_copy_str(s->fleet, sizeof s->fleet, def->fleet);
+        s->by_fleet = 1;
+    }
     if (def->ids && def->nids) {
         s->ids = malloc(def->nids * sizeof *s->ids);
         if (!s->ids) {
@@ -105,8 +113,13 @@ void shoal_dds_sub_destroy(shoal_dds_sub *sub) {
     free(sub);
 }
 
-static int wanted(const shoal_dds_sub *s, uint32_t id) {
-    return !s->ids || bsearch(&id, s->ids, s->nids, sizeof id, cmp_u32) != NULL;
+static int wanted_fleet(const shoal_dds_sub *s, const char *fleet) {
+    return !s->by_fleet || !strncmp(fleet, s->fleet, SHOAL_DDS_FLEET_MAX);
+}
+
+static int wanted(const shoal_dds_sub *s, const char *fleet, uint32_t id) {
+    return wanted_fleet(s, fleet) &&
+           (!s->ids || bsearch(&id, s->ids, s->nids, sizeof id, cmp_u32) != NULL);
 }
 
 shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_state_fn on_state,
@@ -130,7 +143,7 @@ shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_
         for (dds_return_t i = 0; i < n; i++) {
             if (!info[i].valid_data) continue;
             const shoal_msg_dds__VehicleState_ *m = ptrs[i];
-            if (!wanted(sub, m->id)) continue;
+            if (!wanted(sub, m->fleet, m->id)) continue;
             shoal_dds_state_from_msg(m, &st);
             ns++;
             if (on_state) on_state(user, &st);
@@ -148,7 +161,7 @@ shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_
             const shoal_msg_dds__VehicleStateBatch_ *b = ptrs[i];
             for (uint32_t k = 0; k < b->states._length; k++) {
                 const shoal_msg_dds__VehicleState_ *m = &b->states._buffer[k];
-                if (!wanted(sub, m->id)) continue;
+                if (!wanted(sub, m->fleet, m->id)) continue;
                 shoal_dds_state_from_msg(m, &st);
                 ns++;
                 if (on_state) on_state(user, &st);
@@ -166,6 +179,7 @@ shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_
             if (n == 0) break;
             for (dds_return_t i = 0; i < n; i++) {
                 if (!info[i].valid_data) continue;
+                if (!wanted_fleet(sub, ((const shoal_msg_dds__FleetEvent_ *)ptrs[i])->fleet)) continue;
                 shoal_dds_event_from_msg(ptrs[i], &ev);
                 ne++;
                 if (on_event) on_event(user, &ev);
@@ -185,4 +199,12 @@ int shoal_dds_sub_matched(shoal_dds_sub *sub) {
     if (dds_get_subscription_matched_status(sub->r_state, &a) >= 0) n += (int)a.current_count;
     if (dds_get_subscription_matched_status(sub->r_batch, &b) >= 0) n += (int)b.current_count;
     return n;
+}
+
+shoal_status shoal_dds_sub_fleets(shoal_dds_sub *sub, char (*names)[SHOAL_DDS_FLEET_MAX],
+                                  size_t max, size_t *n, shoal_error *err) {
+    *n = 0;
+    shoal_status st = shoal_dds_matched_fleets(sub->r_state, 1, names, max, n, err);
+    if (!st) st = shoal_dds_matched_fleets(sub->r_batch, 1, names, max, n, err);
+    return st;
 }

@@ -2,7 +2,8 @@
  *
  *   shoal command --id N [--depth M | --altitude M] [--speed V] [--heading DEG]
  *                 [--waypoints "N,E,D;N,E,D;..."] [--abort | --resume] [--seq K]
- *                 [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]
+ *                 [--fleet NAME] [--domain N] [--timeout S] [--partition NAME]
+ *                 [--dds-config FILE]
  *
  * Waits (at most --timeout, default 5 s) for the fleet's command reader to match, writes one
  * VehicleCommand and waits for its acknowledgement, then exits: 0 delivered, 1 no fleet listening
@@ -10,6 +11,10 @@
  * finite numbers, waypoint count); whether the id exists only the fleet knows: it answers a
  * refused command with a COMMAND_REJECTED event (see `shoal monitor`).
  * Heading is in degrees here (a person types it) and radians on the wire.
+ * A command names its fleet (--fleet NAME: the run's --fleet, or its scenario's name). Without
+ * --fleet it goes to the one fleet reading commands on the domain: it waits for a first one,
+ * then FLEETS_SETTLE_S more for the others to be discovered, and with two or more refuses to
+ * guess (exit 2, naming them).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -22,10 +27,14 @@
 #include "../../modules/shoal_doc.h"
 #include "shoal_cli.h"
 
+#define FLEETS_SETTLE_S 0.5 /* loopback discovery of a domain's readers: well under this */
+#define FLEETS_LISTED 16
+
 static void command_usage(FILE *f) {
     fprintf(f, "usage: shoal command --id N [--depth M | --altitude M] [--speed V] [--heading DEG]\n"
                "                     [--waypoints \"N,E,D;N,E,D;...\"] [--abort | --resume] [--seq K]\n"
-               "                     [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]\n"
+               "                     [--fleet NAME] [--domain N] [--timeout S] [--partition NAME]\n"
+               "                     [--dds-config FILE]\n"
                "  --depth M        depth setpoint, m, [0, %g]\n"
                "  --altitude M     altitude-above-seabed setpoint, m, [0, %g]\n"
                "  --speed V        speed setpoint, m/s, [0, %g]\n"
@@ -34,6 +43,8 @@ static void command_usage(FILE *f) {
                "                   waypoints, at most %u (\"\" clears the list)\n"
                "  --abort          abort the mission: surface (alone)\n"
                "  --resume         back to the mission the commands replaced (alone)\n"
+               "  --fleet NAME     the fleet the vehicle is in (shoal run's --fleet, else its scenario's\n"
+               "                   name); without it, the only fleet on the domain (two or more: exit 2)\n"
                "  --timeout S      wait at most S seconds for the fleet (default 5)\n"
                "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
             SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_SPEED_MAX_M_S,
@@ -85,7 +96,7 @@ int shoal_cmd_command(int argc, char **argv) {
     memset(&c, 0, sizeof c);
     c.seq = (uint32_t)time(NULL);
     int have_id = 0;
-    const char *config_file = NULL, *partition = NULL;
+    const char *config_file = NULL, *partition = NULL, *fleet = NULL;
     uint32_t domain = 0;
     double timeout = 5;
     for (int i = 1; i < argc; i++) {
@@ -134,6 +145,13 @@ int shoal_cmd_command(int argc, char **argv) {
             }
             if (w != 0) goto bad_value;
             c.fields |= SHOAL_DDS_CMD_WAYPOINTS, i++;
+        } else if (v && !strcmp(a, "--fleet")) {
+            shoal_error fe;
+            if (shoal_dds_fleet_check(v, "--fleet", &fe)) {
+                fprintf(stderr, "shoal command: %s\n", fe.msg);
+                return 2;
+            }
+            fleet = v, i++;
         } else if (v && !strcmp(a, "--dds-config")) {
             config_file = v, i++;
         } else if (v && !strcmp(a, "--partition")) {
@@ -175,12 +193,38 @@ int shoal_cmd_command(int argc, char **argv) {
         return 1;
     }
     int rc = 0;
+    if (!fleet) { /* the one fleet on the domain, if there is one */
+        char names[FLEETS_LISTED][SHOAL_DDS_FLEET_MAX];
+        size_t n = 0;
+        if (shoal_dds_command_fleets(ctx, timeout, FLEETS_SETTLE_S, names, FLEETS_LISTED, &n,
+                                     &err) != SHOAL_OK) {
+            shoal_cli_error(&err);
+            rc = 1;
+        } else if (n == 0) {
+            fprintf(stderr, "shoal command: no fleet is reading commands on DDS domain %u "
+                            "(waited %g s)\n", domain, timeout);
+            rc = 1;
+        } else if (n > 1) {
+            fprintf(stderr, "shoal command: %zu fleets read commands on DDS domain %u (", n, domain);
+            for (size_t k = 0; k < n; k++) fprintf(stderr, "%s%s", k ? ", " : "", names[k]);
+            fprintf(stderr, "): name one with --fleet NAME\n");
+            rc = 2;
+        } else {
+            memcpy(checked.fleet, names[0], sizeof checked.fleet);
+        }
+        if (rc) {
+            shoal_dds_ctx_destroy(ctx);
+            return rc;
+        }
+    } else {
+        memcpy(checked.fleet, fleet, strlen(fleet) + 1); /* checked: fits */
+    }
     if (shoal_dds_command_send(ctx, &checked, timeout, &err) != SHOAL_OK) {
         shoal_cli_error(&err);
         rc = 1;
     } else {
-        printf("shoal command: command %u to vehicle %u delivered on domain %u\n", checked.seq,
-               checked.id, domain);
+        printf("shoal command: command %u to vehicle %u of fleet %s delivered on domain %u\n",
+               checked.seq, checked.id, checked.fleet, domain);
     }
     shoal_dds_ctx_destroy(ctx);
     return rc;

@@ -1,13 +1,16 @@
 /* cmd_monitor.c — `shoal monitor`: watch a running fleet over DDS.
  *
- *   shoal monitor [--once] [--csv FILE] [--ids LIST] [--domain N] [--timeout S]
+ *   shoal monitor [--once] [--csv FILE] [--ids LIST] [--fleet NAME] [--domain N] [--timeout S]
  *                 [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]
  *
  * A live table refreshed in place (id, configuration, position, depth, altitude, speed, heading,
- * mission status, health; fleet totals and message rate) until Ctrl-C or --timeout. --once waits
- * for the first full set (every id of --ids, or as many vehicles as the publisher says it holds)
- * or --timeout (default 10 s), prints one table and exits: 0 with a full set, 1 without.
- * --csv logs every state sample received, at full precision.
+ * mission status, health; fleet totals and message rate) until Ctrl-C or --timeout, one section
+ * per fleet: two runs on one domain number their vehicles alike, so a vehicle is (fleet, id).
+ * --fleet keeps to one fleet. --once waits for the first full set of every fleet on the domain
+ * (every id of --ids, or as many vehicles as the fleet's publisher says it holds; the fleets are
+ * those whose states arrived and those whose state writers discovery shows) or --timeout
+ * (default 10 s), prints one table and exits: 0 with a full set, 1 without.
+ * --csv logs every state sample received, at full precision, with its fleet.
  *
  * The domain is created with shoal's loopback configuration unless CYCLONEDDS_URI is set or
  * --dds-config names a file (fleet/dds/shoal_dds.h).
@@ -28,18 +31,29 @@
 
 #define MAX_IDS 1000000u
 #define RECENT_EVENTS 8
+#define MAX_FLEETS 256     /* fleets tabled; states of further ones are counted, not tabled */
 
 typedef struct {
     shoal_dds_state s;
+    uint32_t fleet;        /* index into monitor.fleets */
     uint64_t samples;
 } mon_entry;
 
 typedef struct {
+    char name[SHOAL_DDS_FLEET_MAX];
+    uint32_t fleet_size;   /* largest fleet_size seen in its states */
+    size_t n;              /* its vehicles seen */
+} mon_fleet;
+
+typedef struct {
     mon_entry *e;          /* one per vehicle seen */
     size_t n, cap;
-    uint32_t *slot;        /* open-addressing id -> index + 1 (0 = empty), size nslot */
+    uint32_t *slot;        /* open-addressing (fleet, id) -> index + 1 (0 = empty), size nslot */
     size_t nslot;
-    uint32_t fleet_size;   /* largest fleet_size seen */
+    mon_fleet fleets[MAX_FLEETS];
+    size_t nfleets;
+    size_t last_fleet;     /* the fleet of the last state: states come in runs of one fleet */
+    uint64_t untabled;     /* states of fleets past MAX_FLEETS */
     uint64_t samples;      /* state samples received */
     uint64_t events;
     shoal_dds_event recent[RECENT_EVENTS];
@@ -62,6 +76,22 @@ static size_t hash_u32(uint32_t x) {
     return x;
 }
 
+/* A vehicle's slot hash: its fleet's index and its id. */
+static size_t hash_key(uint32_t fleet, uint32_t id) { return hash_u32(id ^ hash_u32(fleet + 1)); }
+
+/* The index of fleet `name`, added if new and insert; -1 if absent or the table is full. */
+static long mon_fleet_find(monitor *m, const char *name, int insert) {
+    if (m->last_fleet < m->nfleets && !strcmp(m->fleets[m->last_fleet].name, name))
+        return (long)m->last_fleet;
+    for (size_t k = 0; k < m->nfleets; k++)
+        if (!strcmp(m->fleets[k].name, name)) return (long)(m->last_fleet = k);
+    if (!insert || m->nfleets == MAX_FLEETS) return -1;
+    mon_fleet *f = &m->fleets[m->nfleets];
+    memset(f, 0, sizeof *f);
+    snprintf(f->name, sizeof f->name, "%s", name);
+    return (long)(m->last_fleet = m->nfleets++);
+}
+
 static int mon_grow(monitor *m) {
     size_t cap = m->cap ? 2 * m->cap : 256;
     mon_entry *e = realloc(m->e, cap * sizeof *e);
@@ -75,61 +105,76 @@ static int mon_grow(monitor *m) {
     m->slot = slot;
     m->nslot = nslot;
     for (size_t i = 0; i < m->n; i++) {
-        size_t h = hash_u32(m->e[i].s.id) & (nslot - 1);
+        size_t h = hash_key(m->e[i].fleet, m->e[i].s.id) & (nslot - 1);
         while (slot[h]) h = (h + 1) & (nslot - 1);
         slot[h] = (uint32_t)(i + 1);
     }
     return 0;
 }
 
-static mon_entry *mon_find(monitor *m, uint32_t id, int insert) {
+static mon_entry *mon_find(monitor *m, uint32_t fleet, uint32_t id, int insert) {
     if (m->nslot) {
-        size_t h = hash_u32(id) & (m->nslot - 1);
+        size_t h = hash_key(fleet, id) & (m->nslot - 1);
         while (m->slot[h]) {
             mon_entry *e = &m->e[m->slot[h] - 1];
-            if (e->s.id == id) return e;
+            if (e->s.id == id && e->fleet == fleet) return e;
             h = (h + 1) & (m->nslot - 1);
         }
     }
     if (!insert) return NULL;
     if (m->n == m->cap && mon_grow(m) != 0) return NULL;
-    size_t h = hash_u32(id) & (m->nslot - 1);
+    size_t h = hash_key(fleet, id) & (m->nslot - 1);
     while (m->slot[h]) h = (h + 1) & (m->nslot - 1);
     m->slot[h] = (uint32_t)(m->n + 1);
     mon_entry *e = &m->e[m->n++];
     memset(e, 0, sizeof *e);
     e->s.id = id;
+    e->fleet = fleet;
+    m->fleets[fleet].n++;
     return e;
 }
 
 static void csv_header(FILE *f) {
     fprintf(f, "time_s,id,configuration,x_m,y_m,z_m,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,"
                "u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s,delta_r_rad,delta_s_rad,prop_rps,"
-               "altitude_m,mission,health,fleet_size,result\n");
+               "altitude_m,mission,health,fleet_size,result,fleet\n");
 }
 
-static void csv_row(FILE *f, const shoal_dds_state *s) {
-    /* The name goes in quotes with quotes doubled, so commas in it cannot shift columns. */
-    fprintf(f, "%.17g,%u,\"", s->time_s, s->id);
-    for (const char *c = s->config; *c; c++) {
+/* A peer's string in quotes with quotes doubled, so commas in it cannot shift columns. */
+static void csv_quoted(FILE *f, const char *t) {
+    fputc('"', f);
+    for (const char *c = t; *c; c++) {
         if (*c == '"') fputc('"', f);
         fputc(*c == '\n' || *c == '\r' ? ' ' : *c, f);
     }
-    fprintf(f, "\"");
+    fputc('"', f);
+}
+
+static void csv_row(FILE *f, const shoal_dds_state *s) {
+    fprintf(f, "%.17g,%u,", s->time_s, s->id);
+    csv_quoted(f, s->config);
     const double *v[] = {s->pos_m, s->quat, s->euler_rad, s->nu, s->fin_rad};
     const int w[] = {3, 4, 3, 6, 2};
     for (int k = 0; k < 5; k++)
         for (int i = 0; i < w[k]; i++) fprintf(f, ",%.17g", v[k][i]);
-    fprintf(f, ",%.17g,%.17g,%u,%u,%u,%u\n", s->prop_rps, s->altitude_m, (unsigned)s->mission,
+    fprintf(f, ",%.17g,%.17g,%u,%u,%u,%u,", s->prop_rps, s->altitude_m, (unsigned)s->mission,
             s->health, s->fleet_size, (unsigned)s->result);
+    csv_quoted(f, s->fleet);
+    fputc('\n', f);
 }
 
 static void on_state(void *user, const shoal_dds_state *s) {
     monitor *m = user;
     m->samples++;
-    if (s->fleet_size > m->fleet_size) m->fleet_size = s->fleet_size;
     if (m->csv) csv_row(m->csv, s);
-    mon_entry *e = mon_find(m, s->id, 1);
+    const long fi = mon_fleet_find(m, s->fleet, 1);
+    if (fi < 0) {
+        m->untabled++;
+        return;
+    }
+    mon_fleet *F = &m->fleets[fi];
+    if (s->fleet_size > F->fleet_size) F->fleet_size = s->fleet_size;
+    mon_entry *e = mon_find(m, (uint32_t)fi, s->id, 1);
     if (!e) {
         m->oom = 1;
         return;
@@ -174,31 +219,70 @@ static const char *health_str(uint32_t h, char *buf, size_t n) {
     return buf;
 }
 
+/* By fleet name, then id: each fleet's vehicles together, in id order. */
 static int cmp_entry(const void *a, const void *b) {
-    uint32_t x = ((const mon_entry *)a)->s.id, y = ((const mon_entry *)b)->s.id;
-    return (x > y) - (x < y);
+    const mon_entry *p = a, *q = b;
+    int c = strcmp(p->s.fleet, q->s.fleet);
+    if (c) return c;
+    return (p->s.id > q->s.id) - (p->s.id < q->s.id);
 }
 
-static void print_table(monitor *m, FILE *f, uint32_t domain, size_t expected, double rate,
+/* The vehicles fleet k should have: every --ids id, else its publisher's fleet_size. */
+static size_t fleet_expected(const monitor *m, size_t k, size_t nids) {
+    return nids ? nids : m->fleets[k].fleet_size;
+}
+
+/* Every fleet known has its full set (and there is one). */
+static int all_full(const monitor *m, size_t nids) {
+    if (m->nfleets == 0) return 0;
+    for (size_t k = 0; k < m->nfleets; k++) {
+        const size_t want = fleet_expected(m, k, nids);
+        if (m->fleets[k].n == 0 || m->fleets[k].n < want) return 0;
+    }
+    return 1;
+}
+
+static void print_table(monitor *m, FILE *f, uint32_t domain, size_t nids, double rate,
                         size_t rows) {
     const double pi = 3.14159265358979323846;
     /* Sorting moves entries: rebuild the index after. */
     qsort(m->e, m->n, sizeof *m->e, cmp_entry);
     memset(m->slot, 0, m->nslot * sizeof *m->slot);
     for (size_t i = 0; i < m->n; i++) {
-        size_t h = hash_u32(m->e[i].s.id) & (m->nslot - 1);
+        size_t h = hash_key(m->e[i].fleet, m->e[i].s.id) & (m->nslot - 1);
         while (m->slot[h]) h = (h + 1) & (m->nslot - 1);
         m->slot[h] = (uint32_t)(i + 1);
     }
-    fprintf(f, "shoal monitor  domain %u  vehicles %zu", domain, m->n);
+    /* The fleets in name order (the entries' order), those with no vehicle yet among them. */
+    size_t order[MAX_FLEETS], expected = 0;
+    for (size_t k = 0; k < m->nfleets; k++) {
+        size_t j = k;
+        while (j > 0 && strcmp(m->fleets[order[j - 1]].name, m->fleets[k].name) > 0) {
+            order[j] = order[j - 1];
+            j--;
+        }
+        order[j] = k;
+        expected += fleet_expected(m, k, nids);
+    }
+    fprintf(f, "shoal monitor  domain %u  fleets %zu  vehicles %zu", domain, m->nfleets, m->n);
     if (expected) fprintf(f, "/%zu", expected);
     fprintf(f, "  samples %llu  rate %.1f states/s  events %llu\n", (unsigned long long)m->samples,
             rate, (unsigned long long)m->events);
+    if (m->untabled)
+        fprintf(f, "  %llu states of fleets past the first %d not tabled\n",
+                (unsigned long long)m->untabled, MAX_FLEETS);
     fprintf(f, "%8s  %-20s %10s %10s %8s %7s %7s %7s  %-12s  %s\n", "id", "configuration",
             "north m", "east m", "depth m", "alt m", "speed", "hdg deg", "mission", "health");
-    size_t shown = rows && rows < m->n ? rows : m->n;
-    for (size_t i = 0; i < shown; i++) {
-        const shoal_dds_state *s = &m->e[i].s;
+    size_t shown = rows && rows < m->n ? rows : m->n, i = 0;
+    for (size_t o = 0; o < m->nfleets; o++) {
+        const size_t k = order[o];
+        if (i >= shown && m->fleets[k].n) continue; /* past --rows: only the count below */
+        fprintf(f, "fleet %s  vehicles %zu", m->fleets[k].name[0] ? m->fleets[k].name : "(unnamed)",
+                m->fleets[k].n);
+        if (fleet_expected(m, k, nids)) fprintf(f, "/%zu", fleet_expected(m, k, nids));
+        fputc('\n', f);
+        for (; i < shown && m->e[i].fleet == k; i++) {
+            const shoal_dds_state *s = &m->e[i].s;
         double speed = sqrt(s->nu[0] * s->nu[0] + s->nu[1] * s->nu[1] + s->nu[2] * s->nu[2]);
         double hdg = fmod(s->euler_rad[2] * 180.0 / pi, 360.0);
         if (hdg < 0) hdg += 360.0;
@@ -210,13 +294,16 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t expected, d
         fprintf(f, "%8u  %-20.20s %10.2f %10.2f %8.2f %s %7.2f %7.1f  %-12s  %s\n", s->id,
                 s->config, s->pos_m[0], s->pos_m[1], s->pos_m[2], alt, speed, hdg,
                 outcome_str(s), health_str(s->health, hb, sizeof hb));
+        }
+        while (i < m->n && m->e[i].fleet == k) i++; /* this fleet's rows past --rows */
     }
     if (shown < m->n) fprintf(f, "  ... %zu more (--rows)\n", m->n - shown);
     size_t nev = m->events < RECENT_EVENTS ? (size_t)m->events : RECENT_EVENTS;
     if (nev) fprintf(f, "recent events (newest first):\n");
     for (size_t i = 0; i < nev; i++) {
         const shoal_dds_event *e = &m->recent[i];
-        fprintf(f, "  t=%.2f s  %-12s id %u", e->time_s, shoal_dds_event_kind_str(e->kind), e->id);
+        fprintf(f, "  t=%.2f s  %-12s fleet %s id %u", e->time_s, shoal_dds_event_kind_str(e->kind),
+                e->fleet[0] ? e->fleet : "(unnamed)", e->id);
         if (e->other_id != SHOAL_DDS_NO_VEHICLE) fprintf(f, " other %u", e->other_id);
         fprintf(f, "  code %d  %s\n", (int)e->code, e->text);
     }
@@ -272,12 +359,14 @@ fail:
 }
 
 static void monitor_usage(FILE *f) {
-    fprintf(f, "usage: shoal monitor [--once] [--csv FILE] [--ids LIST] [--domain N] [--timeout S]\n"
-               "                     [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]\n"
-               "  --once         print one table after the first full set (or --timeout) and exit:\n"
-               "                 0 with a full set, 1 without\n"
+    fprintf(f, "usage: shoal monitor [--once] [--csv FILE] [--ids LIST] [--fleet NAME] [--domain N]\n"
+               "                     [--timeout S] [--reliable] [--rows N] [--partition NAME]\n"
+               "                     [--dds-config FILE]\n"
+               "  --once         print one table after the first full set of every fleet (or\n"
+               "                 --timeout) and exit: 0 with a full set, 1 without\n"
                "  --csv FILE     log every state sample received\n"
                "  --ids LIST     only these vehicles, e.g. 1,2,10-19 (a full set is all of them)\n"
+               "  --fleet NAME   only this fleet (shoal run's --fleet, else its scenario's name)\n"
                "  --domain N     DDS domain id, 0..%u (default 0)\n"
                "  --timeout S    --once: wait at most S seconds (default 10); live: stop after S\n"
                "  --reliable     reliable KEEP_ALL reader (logging; needs a reliable publisher)\n"
@@ -288,7 +377,8 @@ static void monitor_usage(FILE *f) {
 
 int shoal_cmd_monitor(int argc, char **argv) {
     int once = 0, reliable = 0;
-    const char *csv_path = NULL, *ids_arg = NULL, *config_file = NULL, *partition = NULL;
+    const char *csv_path = NULL, *ids_arg = NULL, *config_file = NULL, *partition = NULL,
+               *fleet = NULL;
     uint32_t domain = 0, rows = 40;
     double timeout = -1;
     for (int i = 1; i < argc; i++) {
@@ -305,6 +395,13 @@ int shoal_cmd_monitor(int argc, char **argv) {
             csv_path = v, i++;
         } else if (v && !strcmp(a, "--ids")) {
             ids_arg = v, i++;
+        } else if (v && !strcmp(a, "--fleet")) {
+            shoal_error fe;
+            if (shoal_dds_fleet_check(v, "--fleet", &fe)) {
+                fprintf(stderr, "shoal monitor: %s\n", fe.msg);
+                return 2;
+            }
+            fleet = v, i++;
         } else if (v && !strcmp(a, "--dds-config")) {
             config_file = v, i++;
         } else if (v && !strcmp(a, "--partition")) {
@@ -382,6 +479,7 @@ int shoal_cmd_monitor(int argc, char **argv) {
     shoal_dds_sub_def_default(&sdef);
     sdef.ids = ids;
     sdef.nids = nids;
+    sdef.fleet = fleet;
     sdef.reliable = reliable;
     shoal_dds_sub *sub = NULL;
     if (shoal_dds_sub_create(ctx, &sdef, &sub, &err) != SHOAL_OK) {
@@ -402,18 +500,30 @@ int shoal_cmd_monitor(int argc, char **argv) {
             fprintf(stderr, "shoal monitor: out of memory for the vehicle table\n");
             goto out_sub;
         }
+        /* The fleets discovery shows (their state writers' USER_DATA), data or not yet. */
+        char names[64][SHOAL_DDS_FLEET_MAX];
+        size_t nnames = 0;
+        if (shoal_dds_sub_fleets(sub, names, 64, &nnames, &err) != SHOAL_OK) {
+            shoal_cli_error(&err);
+            goto out_sub;
+        }
+        for (size_t k = 0; k < nnames; k++)
+            if (!fleet || !strcmp(names[k], fleet)) (void)mon_fleet_find(&m, names[k], 1);
         double t = now_s();
-        size_t expected = nids ? nids : m.fleet_size;
-        int full = m.n > 0 && m.n >= expected;
+        int full = all_full(&m, nids);
         int timed_out = timeout >= 0 && t - t0 >= timeout;
         int stop = sigtimedwait(&stop_sigs, NULL, &zero) > 0;
         if (once) {
             if (full || timed_out || stop) {
                 double rate = t > t0 ? (double)m.samples / (t - t0) : 0;
-                print_table(&m, stdout, domain, expected, rate, 0);
-                if (!full)
-                    fprintf(stderr, "shoal monitor: %zu of %zu vehicles after %.1f s on domain %u\n",
-                            m.n, expected, t - t0, domain);
+                print_table(&m, stdout, domain, nids, rate, 0);
+                if (!full) {
+                    size_t expected = 0;
+                    for (size_t k = 0; k < m.nfleets; k++) expected += fleet_expected(&m, k, nids);
+                    fprintf(stderr, "shoal monitor: %zu of %zu vehicles (%zu fleets) after %.1f s on "
+                                    "domain %u\n",
+                            m.n, expected, m.nfleets, t - t0, domain);
+                }
                 rc = full ? 0 : 1;
                 break;
             }
@@ -422,7 +532,7 @@ int shoal_cmd_monitor(int argc, char **argv) {
         if (t - last_print >= refresh || timed_out || stop) {
             double rate = (double)(m.samples - last_samples) / (t - last_print);
             if (tty) fputs("\033[H\033[J", stdout);
-            print_table(&m, stdout, domain, expected, rate, rows);
+            print_table(&m, stdout, domain, nids, rate, rows);
             if (!tty) fputc('\n', stdout);
             last_print = t;
             last_samples = m.samples;

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../../fleet/dds/shoal_dds.h"
 #include "../shoal_scenario.h"
 #include "shoal_cli.h"
 
@@ -60,7 +61,8 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: shoal run [SCENARIO.yaml] [-o DIR] [--checkpoint-every S] [--duration S]\n"
             "                 [--max-vehicles N] [--threads N] [--rate X] [--no-plots]\n"
-            "                 [--dds D [--dds-rate HZ]] [--shard K/N ...]\n"
+            "                 [--dds D [--dds-rate HZ]] [--shard K/N ...] [--fleet NAME]\n"
+            "                 [--dds-config FILE] [--accept-commands]\n"
             "       shoal run --resume DIR\n"
             "  SCENARIO.yaml        the scenario (default: scenarios/starfish_survey.yaml)\n"
             "  -o DIR               output folder (default: runs/<scenario name>)\n"
@@ -74,6 +76,12 @@ static void usage(FILE *f) {
             "  --dds D              publish states and events, take commands, on DDS domain D\n"
             "                       (loopback unless CYCLONEDDS_URI); --dds-rate HZ (the\n"
             "                       scenario's output.dds.rate_hz, 2, at most guidance_rate_hz)\n"
+            "  --fleet NAME         the fleet's name on DDS, in every state, event and command\n"
+            "                       (default: the scenario's name)\n"
+            "  --dds-config FILE    a Cyclone DDS XML configuration instead of the loopback one\n"
+            "  --accept-commands    apply DDS commands on a user configuration (--dds-config,\n"
+            "                       CYCLONEDDS_URI) too; without it they are refused: whoever\n"
+            "                       reaches the domain could command the fleet\n"
             "  --shard K/N          run the K-th of N slices of the fleet, the others' states over\n"
             "                       DDS (loopback unless CYCLONEDDS_URI); --shard-domain D (0),\n"
             "                       --shard-timeout S (30) bounds every wait\n"
@@ -171,6 +179,17 @@ int shoal_cmd_run(int argc, char **argv) {
                 return 2;
             }
             o.dds_rate_hz = v;
+        } else if (!strcmp(a, "--fleet") && i + 1 < argc) {
+            shoal_error fe;
+            if (shoal_dds_fleet_check(argv[++i], "--fleet", &fe)) {
+                fprintf(stderr, "shoal run: %s\n", fe.msg);
+                return 2;
+            }
+            o.fleet = argv[i];
+        } else if (!strcmp(a, "--dds-config") && i + 1 < argc) {
+            o.dds_config = argv[++i];
+        } else if (!strcmp(a, "--accept-commands")) {
+            o.accept_commands = 1;
         } else if (!strcmp(a, "--no-plots")) {
             o.plots = 0;
         } else if (a[0] == '-' || path) {

@@ -35,6 +35,7 @@ static void apply(setpoint *sp, const shoal_dds_command *c) {
 static shoal_dds_command base(uint32_t id) {
     shoal_dds_command c;
     memset(&c, 0, sizeof c);
+    strcpy(c.fleet, SHOAL_DDS_FLEET_DEFAULT); /* the command reader's fleet, by default */
     c.id = id;
     c.seq = 7;
     c.fields = SHOAL_DDS_CMD_DEPTH;

@@ -6,11 +6,15 @@
  * The wanted elements are those of the configuration measured on these machines
  * (shared/dds/cyclonedds-lo.xml, issue 7): NetworkInterface lo, AllowMulticast false,
  * unicast discovery to the local host, MaxAutoParticipantIndex 32, a 4 MB receive buffer.
+ * Also: what a --dds-config FILE must be before Cyclone reads it (a non-blank regular file
+ * starting with '<': an empty one would give Cyclone's own default, multicast on the external
+ * interface), and what a fleet name may be.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "fleet/dds/shoal_dds.h"
@@ -69,6 +73,8 @@ int main(void) {
     char path[] = "/tmp/shoal_dds_cfg_XXXXXX";
     int fd = mkstemp(path);
     REQUIRE(fd >= 0, "temporary file");
+    const char *xml = shoal_dds_config_default();
+    REQUIRE(write(fd, xml, strlen(xml)) == (ssize_t)strlen(xml), "the loopback XML in a file");
     close(fd);
     CHECK(shoal_dds_config_select(path, user, buf, sizeof buf, &src, &err) == SHOAL_OK,
           "select with --dds-config");
@@ -83,6 +89,58 @@ int main(void) {
     CHECK(!strcmp(err.file, path), "the error names the file");
     CHECK(shoal_dds_config_select(NULL, NULL, buf, 16, &src, &err) == SHOAL_ERR_RANGE,
           "buffer too small");
+
+    /* 4b. What a --dds-config file must be, each refusal naming the file. */
+    struct {
+        const char *what, *text; /* text NULL: a folder; "|": a FIFO */
+        shoal_status want;
+    } bad[] = {
+        {"an empty file (Cyclone's own default: multicast)", "", SHOAL_ERR_INVALID},
+        {"a blank file", " \n\t\n", SHOAL_ERR_INVALID},
+        {"not XML", "Interfaces: lo\n", SHOAL_ERR_INVALID},
+        {"a folder", NULL, SHOAL_ERR_IO},
+        {"a FIFO", "|", SHOAL_ERR_IO},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        char p[64];
+        snprintf(p, sizeof p, "/tmp/shoal_dds_bad_%d_%zu", (int)getpid(), k);
+        int made;
+        if (!bad[k].text) {
+            made = mkdir(p, 0700) == 0;
+        } else if (!strcmp(bad[k].text, "|")) {
+            made = mkfifo(p, 0600) == 0;
+        } else {
+            FILE *f = fopen(p, "w");
+            made = f && fputs(bad[k].text, f) >= 0;
+            if (f) fclose(f);
+        }
+        REQUIRE(made, "make the bad configuration");
+        memset(&err, 0, sizeof err);
+        const shoal_status got = shoal_dds_config_check(p, &err);
+        if (got != bad[k].want) fprintf(stderr, "  %s: got %d, want %d\n", bad[k].what, got, bad[k].want);
+        CHECK(got == bad[k].want, bad[k].what);
+        CHECK(!strcmp(err.file, p), "the refusal names the file");
+        CHECK(shoal_dds_config_select(p, NULL, buf, sizeof buf, &src, &err) == bad[k].want,
+              "and select refuses it the same way");
+        if (!bad[k].text) rmdir(p);
+        else unlink(p);
+    }
+    CHECK(shoal_dds_config_check(path, &err) == SHOAL_ERR_IO, "a missing file: I/O error");
+
+    /* 4c. Fleet names: a scenario's name (letters, digits, '_', '-'), 1..31 characters. */
+    CHECK(shoal_dds_fleet_check("survey_a", "--fleet", &err) == SHOAL_OK, "survey_a");
+    CHECK(shoal_dds_fleet_check("B-2", "--fleet", &err) == SHOAL_OK, "B-2");
+    CHECK(shoal_dds_fleet_check("abcdefghijklmnopqrstuvwxyz01234", "--fleet", &err) == SHOAL_OK,
+          "31 characters");
+    CHECK(shoal_dds_fleet_check("abcdefghijklmnopqrstuvwxyz012345", "--fleet", &err) ==
+              SHOAL_ERR_RANGE, "32 characters refused");
+    CHECK(strstr(err.msg, "--fleet") && strstr(err.msg, "at most 31"), "and the message says so");
+    CHECK(shoal_dds_fleet_check("", "--fleet", &err) == SHOAL_ERR_RANGE, "empty refused");
+    CHECK(shoal_dds_fleet_check(NULL, "--fleet", &err) == SHOAL_ERR_RANGE, "none refused");
+    CHECK(shoal_dds_fleet_check("a b", "--fleet", &err) == SHOAL_ERR_RANGE, "a space refused");
+    CHECK(shoal_dds_fleet_check("a*", "--fleet", &err) == SHOAL_ERR_RANGE,
+          "'*' refused (a DDS partition wildcard)");
+    CHECK(shoal_dds_fleet_check("a.b", "--fleet", &err) == SHOAL_ERR_RANGE, "'.' refused");
 
     /* 5. A domain id whose ports would overflow is refused before anything is created. */
     shoal_dds_ctx_def def;

@@ -56,6 +56,7 @@ int main(void) {
     static shoal_dds_command bad[8];
     memset(bad, 0, sizeof bad);
     for (int k = 0; k < 8; k++) {
+        strcpy(bad[k].fleet, "dds_command"); /* the fleet: the scenario's name */
         bad[k].id = 1;
         bad[k].seq = (uint32_t)(100 + k);
         bad[k].fields = SHOAL_DDS_CMD_DEPTH;
@@ -79,6 +80,7 @@ int main(void) {
     for (int k = 0; k < 8; k++) sent += shoal_dds_command_send(ctx, &bad[k], 8.0, &err) == SHOAL_OK;
     shoal_dds_command none;
     memset(&none, 0, sizeof none);
+    strcpy(none.fleet, "dds_command");
     none.id = 1;
     none.seq = 108;                                   /* no field at all */
     sent += shoal_dds_command_send(ctx, &none, 8.0, &err) == SHOAL_OK;
