@@ -1,7 +1,7 @@
 /* cmd_monitor.c — `shoal monitor`: watch a running fleet over DDS.
  *
- *   shoal monitor [--once] [--csv FILE] [--ids LIST] [--fleet NAME] [--domain N] [--timeout S]
- *                 [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]
+ *   shoal monitor [--once [--fleets N]] [--csv FILE] [--ids LIST] [--fleet NAME] [--domain N]
+ *                 [--timeout S] [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]
  *
  * A live table refreshed in place (id, configuration, position, depth, altitude, speed, heading,
  * mission status, health; fleet totals and message rate) until Ctrl-C or --timeout, one section
@@ -9,7 +9,9 @@
  * --fleet keeps to one fleet. --once waits for the first full set of every fleet on the domain
  * (every id of --ids, or as many vehicles as the fleet's publisher says it holds; the fleets are
  * those whose states arrived and those whose state writers discovery shows) or --timeout
- * (default 10 s), prints one table and exits: 0 with a full set, 1 without.
+ * (default 10 s), prints one table and exits: 0 with a full set, 1 without. Fleets are
+ * discovered one by one, so it keeps watching ONCE_SETTLE_S after the first full set for fleets
+ * not yet seen; --fleets N instead waits for N fleets' full sets and prints at once.
  * --csv logs every state sample received, at full precision, with its fleet.
  *
  * The domain is created with shoal's loopback configuration unless CYCLONEDDS_URI is set or
@@ -32,6 +34,7 @@
 #define MAX_IDS 1000000u
 #define RECENT_EVENTS 8
 #define MAX_FLEETS 256     /* fleets tabled; states of further ones are counted, not tabled */
+#define ONCE_SETTLE_S 0.5  /* --once: loopback discovery of a domain's writers, well within this */
 
 typedef struct {
     shoal_dds_state s;
@@ -359,11 +362,13 @@ fail:
 }
 
 static void monitor_usage(FILE *f) {
-    fprintf(f, "usage: shoal monitor [--once] [--csv FILE] [--ids LIST] [--fleet NAME] [--domain N]\n"
-               "                     [--timeout S] [--reliable] [--rows N] [--partition NAME]\n"
-               "                     [--dds-config FILE]\n"
-               "  --once         print one table after the first full set of every fleet (or\n"
-               "                 --timeout) and exit: 0 with a full set, 1 without\n"
+    fprintf(f, "usage: shoal monitor [--once [--fleets N]] [--csv FILE] [--ids LIST] [--fleet NAME]\n"
+               "                     [--domain N] [--timeout S] [--reliable] [--rows N]\n"
+               "                     [--partition NAME] [--dds-config FILE]\n"
+               "  --once         print one table after the first full set of every fleet (and %g s\n"
+               "                 more for fleets still being discovered), or --timeout, and exit:\n"
+               "                 0 with a full set, 1 without\n"
+               "  --fleets N     --once: wait for the full sets of N fleets, then print at once\n"
                "  --csv FILE     log every state sample received\n"
                "  --ids LIST     only these vehicles, e.g. 1,2,10-19 (a full set is all of them)\n"
                "  --fleet NAME   only this fleet (shoal run's --fleet, else its scenario's name)\n"
@@ -372,14 +377,14 @@ static void monitor_usage(FILE *f) {
                "  --reliable     reliable KEEP_ALL reader (logging; needs a reliable publisher)\n"
                "  --rows N       live table rows (default 40; --once prints all)\n"
                "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
-            SHOAL_DDS_DOMAIN_MAX);
+            ONCE_SETTLE_S, SHOAL_DDS_DOMAIN_MAX);
 }
 
 int shoal_cmd_monitor(int argc, char **argv) {
     int once = 0, reliable = 0;
     const char *csv_path = NULL, *ids_arg = NULL, *config_file = NULL, *partition = NULL,
                *fleet = NULL;
-    uint32_t domain = 0, rows = 40;
+    uint32_t domain = 0, rows = 40, want_fleets = 0;
     double timeout = -1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -410,6 +415,13 @@ int shoal_cmd_monitor(int argc, char **argv) {
             if (parse_u32(v, SHOAL_DDS_DOMAIN_MAX, &domain)) {
                 fprintf(stderr, "shoal monitor: --domain must be an integer in [0, %u] (got '%s')\n",
                         SHOAL_DDS_DOMAIN_MAX, v);
+                return 2;
+            }
+            i++;
+        } else if (v && !strcmp(a, "--fleets")) {
+            if (parse_u32(v, MAX_FLEETS, &want_fleets) || want_fleets < 1) {
+                fprintf(stderr, "shoal monitor: --fleets must be an integer in [1, %d] (got '%s')\n",
+                        MAX_FLEETS, v);
                 return 2;
             }
             i++;
@@ -488,7 +500,7 @@ int shoal_cmd_monitor(int argc, char **argv) {
     }
 
     int tty = isatty(STDOUT_FILENO);
-    double t0 = now_s(), last_print = t0, refresh = tty ? 0.5 : 2.0;
+    double t0 = now_s(), last_print = t0, refresh = tty ? 0.5 : 2.0, full_since = -1;
     uint64_t last_samples = 0;
     const struct timespec zero = {0, 0};
     for (;;) {
@@ -510,11 +522,16 @@ int shoal_cmd_monitor(int argc, char **argv) {
         for (size_t k = 0; k < nnames; k++)
             if (!fleet || !strcmp(names[k], fleet)) (void)mon_fleet_find(&m, names[k], 1);
         double t = now_s();
-        int full = all_full(&m, nids);
+        int full = all_full(&m, nids) && m.nfleets >= want_fleets;
+        /* Without --fleets, full once every fleet known has been full for ONCE_SETTLE_S: a
+         * fleet discovered meanwhile empties it until its own set is in. */
+        if (!full) full_since = -1;
+        else if (full_since < 0) full_since = t;
+        const int settled = full && (want_fleets || t - full_since >= ONCE_SETTLE_S);
         int timed_out = timeout >= 0 && t - t0 >= timeout;
         int stop = sigtimedwait(&stop_sigs, NULL, &zero) > 0;
         if (once) {
-            if (full || timed_out || stop) {
+            if (settled || timed_out || stop) {
                 double rate = t > t0 ? (double)m.samples / (t - t0) : 0;
                 print_table(&m, stdout, domain, nids, rate, 0);
                 if (!full) {

@@ -4,6 +4,8 @@
  *   2. over DDS (domain 154): a valid command arrives with its values; each malformed kind is
  *      rejected, counted, reported as a COMMAND_REJECTED event with its reason, and changes
  *      nothing (the setpoint table the caller applies commands to stays as it was);
+ *      A command for another fleet is ignored (counted, no event) and taken by that fleet's
+ *      reader;
  *   3. `shoal command` in another process (domain 154): a valid one is applied, an unknown id
  *      rejected with an event, a bad value refused by the CLI itself (exit 2).
  * The fleet's dive after a depth command is tested with shoal run: tests/scenarios/test_dds_command.c. */
@@ -266,6 +268,56 @@ int main(void) {
         char want_prefix[64];
         snprintf(want_prefix, sizeof want_prefix, "command %u for %u rejected: ", 100 + k, b[k].c.id);
         CHECK(!strncmp(e->text, want_prefix, strlen(want_prefix)), "event text names command and vehicle");
+    }
+
+    /* Another fleet's command: a second reader, of fleet "other", on the same domain takes it;
+     * this fleet's reader ignores it (counted, no event, nothing taken), even for a vehicle it
+     * has and with valid values. */
+    {
+        shoal_dds_cmdr_def od;
+        shoal_dds_cmdr_def_default(&od);
+        od.ids = ids;
+        od.nids = NVEH;
+        od.fleet = "other";
+        shoal_dds_cmdr *other = NULL;
+        REQUIRE(shoal_dds_cmdr_create(ctx, &od, NULL, &other, &err) == SHOAL_OK,
+                "a command reader of fleet 'other'");
+        shoal_dds_cmdr_stats s0, s1, o1;
+        shoal_dds_cmdr_stats_get(cmdr, &s0);
+        shoal_dds_pub_stats e0, e1;
+        CHECK(shoal_dds_pub_flush(pub, 3.0, &err) == SHOAL_OK, "events written before");
+        shoal_dds_pub_stats_get(pub, &e0);
+        shoal_dds_command oc = base(1003);
+        strcpy(oc.fleet, "other");
+        oc.depth_m = 20.0;
+        CHECK(shoal_dds_command_send(ctx, &oc, 3.0, &err) == SHOAL_OK, "a command for 'other' sent");
+        size_t mine = 0, theirs = 0;
+        for (double t0 = fx_now_s(); fx_now_s() - t0 < 3.0;) {
+            size_t k = 0;
+            shoal_dds_cmdr_take(cmdr, got, 256, &k, 42.0, NULL);
+            mine += k;
+            shoal_dds_cmdr_take(other, got + 128, 128, &k, 42.0, NULL);
+            theirs += k;
+            shoal_dds_cmdr_stats_get(cmdr, &s1);
+            if (theirs == 1 && s1.other_fleet == s0.other_fleet + 1) break;
+            fx_sleep_s(0.01);
+        }
+        shoal_dds_cmdr_stats_get(cmdr, &s1);
+        shoal_dds_cmdr_stats_get(other, &o1);
+        CHECK(theirs == 1 && o1.accepted == 1, "fleet 'other' took its command");
+        CHECK(mine == 0, "this fleet took nothing");
+        CHECK(s1.other_fleet == s0.other_fleet + 1, "and counted one other fleet's command");
+        CHECK(s1.accepted == s0.accepted && s1.rejected == s0.rejected,
+              "neither accepted nor rejected here");
+        CHECK(shoal_dds_pub_flush(pub, 3.0, &err) == SHOAL_OK, "events written after");
+        shoal_dds_pub_stats_get(pub, &e1);
+        CHECK(e1.events == e0.events, "no event for another fleet's command");
+        /* A command that names no fleet is refused by the sender. */
+        shoal_dds_command nf = base(1003);
+        nf.fleet[0] = '\0';
+        CHECK(shoal_dds_command_send(ctx, &nf, 0.5, &err) == SHOAL_ERR_RANGE,
+              "a command naming no fleet: not sent");
+        shoal_dds_cmdr_destroy(other);
     }
 
     /* A flood: 300 bad commands from one writer burst; each take returns promptly, at most

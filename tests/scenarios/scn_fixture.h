@@ -43,7 +43,8 @@ static inline void scn_tmpdir(char *dir, size_t n, const char *tag) {
 }
 
 /* Start `shoal ARGS...` (NULL-terminated) with stdout and stderr into DIR/NAME.out, .err; returns
- * the pid. */
+ * the pid. CYCLONEDDS_URI is unset for it: a run on DDS uses the embedded loopback configuration
+ * (or the --dds-config the test gives), as the tests' own monitors do. */
 static inline pid_t scn_spawn(const char *dir, const char *name, const char *const *args) {
     char out[1200], errf[1200];
     snprintf(out, sizeof out, "%s/%s.out", dir, name);
@@ -60,6 +61,7 @@ static inline pid_t scn_spawn(const char *dir, const char *name, const char *con
         if (fo < 0 || fe < 0) _exit(126);
         dup2(fo, 1);
         dup2(fe, 2);
+        unsetenv("CYCLONEDDS_URI");
         const char *argv[40];
         size_t k = 0;
         argv[k++] = scn_cli();
