@@ -249,7 +249,7 @@ shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, s
             shoal_dds_reject r;
             if (!cmdr->accepting) {
                 r = SHOAL_DDS_REJECT_NOT_ACCEPTED;
-                snprintf(why, sizeof why, "this fleet's DDS configuration is not loopback: "
+                snprintf(why, sizeof why, "a user DDS configuration: commands need shoal run "
                                           "--accept-commands");
             } else if (c.nwaypoints > SHOAL_DDS_WAYPOINTS_WIRE) {
                 r = SHOAL_DDS_REJECT_WAYPOINT_COUNT;
