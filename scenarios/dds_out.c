@@ -38,6 +38,7 @@ typedef struct scn_dds {
 } scn_dds;
 
 enum { CMD_TAKE = 16 };
+#define FLEET_SETTLE_S 0.5 /* discovery of the domain's command readers on loopback: well within */
 
 /* summary.json keys of the reader's reasons (shoal_dds_reject). */
 static const char *const reject_key[SHOAL_DDS_REJECT_COUNT] = {
@@ -115,6 +116,20 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     rd.fleet = s->dds_fleet;
     rd.accept_any_config = s->dds_accept_commands;
     if ((st = shoal_dds_cmdr_create(D->ctx, &rd, D->pub, &D->cmdr, err))) goto fail;
+    /* A second run under a name already on the domain would take its commands and merge with it
+     * in every monitor: refused. The shards of one run share their fleet's name (not checked). */
+    int in_use = 0;
+    if (!s->shard &&
+        (st = shoal_dds_fleet_in_use(D->ctx, s->dds_fleet, FLEET_SETTLE_S, &in_use, err)))
+        goto fail;
+    if (in_use) {
+        st = shoal_error_set(err, SHOAL_ERR_INVALID, NULL, 0, 0,
+                             "fleet '%s' is already on DDS domain %u (another run of it, or one "
+                             "that ended without closing DDS in the last ~10 s): give this run "
+                             "its own --fleet NAME",
+                             s->dds_fleet, s->def->output.dds_domain);
+        goto fail;
+    }
     s->dds = D;
     return SHOAL_OK;
 fail:

@@ -354,6 +354,35 @@ shoal_status shoal_dds_command_fleets(shoal_dds_ctx *ctx, double timeout_s, doub
     return st;
 }
 
+shoal_status shoal_dds_fleet_in_use(shoal_dds_ctx *ctx, const char *fleet, double settle_s,
+                                    int *in_use, shoal_error *err) {
+    dds_entity_t w, ws;
+    dds_guid_t mine;
+    *in_use = 0;
+    dds_return_t rc = dds_get_guid(ctx->participant, &mine);
+    if (rc < 0) return shoal_dds_fail(err, "dds_get_guid", rc);
+    shoal_status st = sender_open(ctx, &w, &ws, err);
+    if (st) return st;
+    const dds_time_t until = dds_time() + (dds_duration_t)(settle_s > 0 ? settle_s * 1e9 : 0);
+    dds_publication_matched_status_t ms;
+    while (dds_time() < until && dds_get_publication_matched_status(w, &ms) >= 0)
+        (void)dds_waitset_wait_until(ws, NULL, 0, until);
+    dds_instance_handle_t h[256];
+    dds_return_t m = dds_get_matched_subscriptions(w, h, 256);
+    if (m < 0) st = shoal_dds_fail(err, "dds_get_matched_subscriptions", m);
+    for (dds_return_t i = 0; i < m && i < 256 && !*in_use; i++) {
+        dds_builtintopic_endpoint_t *ep = dds_get_matched_subscription_data(w, h[i]);
+        if (!ep) continue;
+        char f[SHOAL_DDS_FLEET_MAX];
+        *in_use = shoal_dds_endpoint_fleet(ep->qos, f) && !strcmp(f, fleet) &&
+                  memcmp(&ep->participant_key, &mine, sizeof mine) != 0;
+        dds_builtintopic_free_endpoint(ep);
+    }
+    dds_delete(ws);
+    dds_delete(w);
+    return st;
+}
+
 shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
                                     double timeout_s, shoal_error *err) {
     shoal_status st = SHOAL_OK;

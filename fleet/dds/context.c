@@ -298,8 +298,7 @@ void shoal_dds_qos_fleet(dds_qos_t *q, const char *fleet) {
     if (k > 0) dds_qset_userdata(q, ud, (size_t)k < sizeof ud ? (size_t)k : sizeof ud - 1);
 }
 
-/* The fleet in an endpoint's USER_DATA into out; 0 if it has none of shoal's. */
-static int userdata_fleet(const dds_qos_t *q, char out[SHOAL_DDS_FLEET_MAX]) {
+int shoal_dds_endpoint_fleet(const dds_qos_t *q, char out[SHOAL_DDS_FLEET_MAX]) {
     void *v = NULL;
     size_t sz = 0;
     const size_t pre = sizeof SHOAL_DDS_USERDATA_PREFIX - 1;
@@ -327,7 +326,7 @@ shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,
                                                     : dds_get_matched_subscription_data(e, h[i]);
         if (!ep) continue; /* it left since the list was made */
         char f[SHOAL_DDS_FLEET_MAX];
-        if (userdata_fleet(ep->qos, f)) {
+        if (shoal_dds_endpoint_fleet(ep->qos, f)) {
             size_t k = 0;
             while (k < *n && strcmp(names[k], f)) k++;
             if (k == *n && *n < max) memcpy(names[(*n)++], f, sizeof f);

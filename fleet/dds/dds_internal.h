@@ -34,6 +34,9 @@ dds_qos_t *shoal_dds_qos_command_reader(size_t history);
  * fleet's name, no NUL. */
 #define SHOAL_DDS_USERDATA_PREFIX "shoal.fleet="
 void shoal_dds_qos_fleet(dds_qos_t *q, const char *fleet);
+/* The fleet in an endpoint's USER_DATA into out; 0 if it has none of shoal's (a peer's bytes:
+ * checked as a fleet name). */
+int shoal_dds_endpoint_fleet(const dds_qos_t *q, char out[SHOAL_DDS_FLEET_MAX]);
 /* Append to names[0..*n) (at most max) the fleets, not yet there, of the endpoints matched with
  * e: a reader's matched writers (is_reader 1) or a writer's matched readers (0). */
 shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,

@@ -415,6 +415,12 @@ shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command 
 shoal_status shoal_dds_command_fleets(shoal_dds_ctx *ctx, double timeout_s, double settle_s,
                                       char (*names)[SHOAL_DDS_FLEET_MAX], size_t max, size_t *n,
                                       shoal_error *err);
+/* Whether another participant on the domain already reads commands as `fleet` (a second run
+ * under the same name would take its commands and merge with it in every monitor): watches
+ * discovery for settle_s, then *in_use = 1 if a matched command reader of another participant
+ * has that fleet in its USER_DATA. Readers not yet discovered by then are missed. */
+shoal_status shoal_dds_fleet_in_use(shoal_dds_ctx *ctx, const char *fleet, double settle_s,
+                                    int *in_use, shoal_error *err);
 
 #ifdef __cplusplus
 }

@@ -4,6 +4,7 @@
  *   1. `shoal monitor --once --fleets 2` shows both, each in its own section with its three
  *      vehicles (--fleets: the monitor may discover one fleet's writer before the other's);
  *      `--fleet bravo` shows bravo's alone;
+ *      a third run as "alpha" is refused: the name is taken on the domain;
  *   2. `shoal command --id 1 --abort` without --fleet refuses to guess between the two (exit 2,
  *      naming both); with --fleet alpha it is delivered; for a fleet nobody runs (charlie) it
  *      finds no reader and exits 1;
@@ -139,6 +140,20 @@ int main(void) {
     table_rows(t, rows);
     CHECK(t && strstr(t, "fleets 1  vehicles 3/3") && rows[0] == 0 && rows[1] == 3,
           "--fleet bravo: bravo's three vehicles only");
+    free(t);
+
+    /* A third run under a name already on the domain is refused (it would take alpha's
+     * commands and merge with alpha in every monitor), before it publishes anything. */
+    char oc[400];
+    snprintf(oc, sizeof oc, "%s/alpha2", dir);
+    const char *c_args[] = {"run", path, "-o", oc, "--no-plots", "--rate", "10", "--dds", "201",
+                            "--fleet", "alpha", NULL};
+    CHECK_ABS(scn_run(dir, "alpha2", c_args), 1, 0, "a second run as fleet alpha: exit 1");
+    snprintf(p1, sizeof p1, "%s/alpha2.err", dir);
+    t = scn_slurp(p1);
+    CHECK(t && strstr(t, "fleet 'alpha' is already on DDS domain 201") && strstr(t, "--fleet"),
+          "and it says the name is taken and how to give another");
+    if (!t || !strstr(t, "already on")) scn_show(dir, "alpha2");
     free(t);
 
     /* 2. A command names its fleet. */
