@@ -298,13 +298,13 @@ void shoal_world_occupied(const shoal_world *w, size_t n, const double *SHOAL_RE
 /* Depth of the seabed surface in the column of each (x north, y east), m: the top face of the
  * seabed's top voxel there (obstacles do not count); NaN where the column has no seabed (outside
  * the seabed's extent, next to a no-data node, an open-water world). */
-void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *restrict x,
-                              const double *restrict y, double *restrict depth_m);
+void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                              const double *SHOAL_RESTRICT y, double *SHOAL_RESTRICT depth_m);
 
 /* 1 where the point is solid: below its column's seabed surface, or in an occupied voxel. */
-void shoal_world_solid(const shoal_world *w, size_t n, const double *restrict x,
-                       const double *restrict y, const double *restrict z,
-                       unsigned char *restrict solid);
+void shoal_world_solid(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                       const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
+                       unsigned char *SHOAL_RESTRICT solid);
 
 /* Hull geometry per vehicle (arrays of n, body frame, m). Points tested: the nose tip (nose_x,
  * 0, 0), the tail tip (tail_x, 0, 0), `stations` evenly spaced stations strictly between them,
@@ -335,10 +335,10 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
 /* How deep the deepest hull point (the points shoal_world_collide tests) is below its column's
  * seabed surface, m; 0 when every point is at or above it. */
 void shoal_world_hull_below(const shoal_world *w, const shoal_world_hull *hull, size_t n,
-                            const double *restrict x, const double *restrict y,
-                            const double *restrict z, const double *restrict qw,
-                            const double *restrict qx, const double *restrict qy,
-                            const double *restrict qz, double *restrict below_m);
+                            const double *SHOAL_RESTRICT x, const double *SHOAL_RESTRICT y,
+                            const double *SHOAL_RESTRICT z, const double *SHOAL_RESTRICT qw,
+                            const double *SHOAL_RESTRICT qx, const double *SHOAL_RESTRICT qy,
+                            const double *SHOAL_RESTRICT qz, double *SHOAL_RESTRICT below_m);
 
 /* Distance from each point along its body x axis to the first occupied voxel, m, up to
  * max_range_m (> 0); +INFINITY when nothing is within range. */
