@@ -383,8 +383,8 @@ static shoal_status load_polygon(ld *L, const shoal_node *m, shoal_scn_mission_d
                       "field 'polygon_deg': give the polygon once, polygon_m or polygon_deg%s%s",
                       "", "");
     if (!pn)
-        return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s",
-                      "polygon_m (or polygon_deg)", "");
+        return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s", "polygon_m",
+                      " (or polygon_deg, in degrees)");
     if ((st = expect(L, pn, SHOAL_NODE_SEQ, deg ? "polygon_deg" : "polygon_m"))) return st;
     const size_t n = shoal_node_size(pn);
     if (n < 3 || n > SHOAL_SCN_MAX_POLY)
@@ -541,8 +541,8 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
                           "waypoints_deg%s%s",
                           "", "");
         if (!wn)
-            return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s",
-                          "waypoints (or waypoints_deg)", "");
+            return err_at(L, m, SHOAL_ERR_MISSING, "missing required field '%s'%s", "waypoints",
+                          " (or waypoints_deg, in degrees)");
         if ((st = expect(L, wn, SHOAL_NODE_SEQ, deg ? "waypoints_deg" : "waypoints"))) return st;
         const size_t n = shoal_node_size(wn);
         if (n < 1 || n > SHOAL_SCN_MAX_WAYPOINTS)
