@@ -46,7 +46,7 @@ static double profile_length(const shoal_module *m) {
 
 /* MODEL.md §1 (4.1, 4.2), ξ aft from the module's front face:
  *   nose   R = d/2 · [1 − ((ξ + a_off − a)/a)²]^(1/n),   ξ ∈ [0, a − a_off]
- *   middle R = d/2,                                     ξ ∈ [0, b]
+ *   middle R = d/2 + (d_aft − d)/2 · ξ/b  (d_aft = d unless it tapers),  ξ ∈ [0, b]
  *   tail   R = d/2 − (3d/(2c²) − tanθ_t/c)ξ² + (d/c³ − tanθ_t/c²)ξ³,   ξ ∈ [0, c − c_off]
  * 0 outside the module. */
 double shoal_module_radius(const shoal_module *m, double xi_m) {
@@ -60,7 +60,9 @@ double shoal_module_radius(const shoal_module *m, double xi_m) {
         if (w <= 0.0) return 0.0;
         return 0.5 * p->d_m * pow(w, 1.0 / p->n);
     }
-    case SHOAL_MODULE_MIDDLE: return 0.5 * p->d_m;
+    case SHOAL_MODULE_MIDDLE:
+        if (p->d_aft_m > 0.0) return 0.5 * (p->d_m + (p->d_aft_m - p->d_m) * xi_m / p->b_m);
+        return 0.5 * p->d_m;
     case SHOAL_MODULE_TAIL: {
         double c = p->c_m, d = p->d_m, t = tan(p->theta_t_rad);
         double c2 = (3.0 * d / (2.0 * c * c) - t / c);
@@ -71,6 +73,23 @@ double shoal_module_radius(const shoal_module *m, double xi_m) {
     case SHOAL_MODULE_PROPELLER: return 0.0;
     }
     return 0.0;
+}
+
+double shoal_module_front_diameter(const shoal_module *m) {
+    switch (m->kind) {
+    case SHOAL_MODULE_MIDDLE:
+    case SHOAL_MODULE_TAIL: return m->profile.d_m;
+    default: return 0.0;
+    }
+}
+
+double shoal_module_aft_diameter(const shoal_module *m) {
+    switch (m->kind) {
+    case SHOAL_MODULE_NOSE: return m->profile.d_m;
+    case SHOAL_MODULE_MIDDLE: return m->profile.d_aft_m > 0.0 ? m->profile.d_aft_m : m->profile.d_m;
+    case SHOAL_MODULE_TAIL: return 2.0 * shoal_module_radius(m, m->length_m);
+    default: return 0.0;
+    }
 }
 
 static int in_finned_span(const shoal_module *m, double xi_m) {
@@ -250,8 +269,9 @@ shoal_status shoal_module_compute(shoal_module *m, shoal_error *err) {
     geo_fn fn = {&r, GEO_R, 0, 0, 0.0};
 
     r.length_m = len;
-    r.diameter_m = r.profile.d_m;
-    r.af_m2 = M_PI * 0.25 * r.profile.d_m * r.profile.d_m; /* A_f = π(d/2)² */
+    /* d_i is the largest diameter: a tapered middle's larger end. */
+    r.diameter_m = r.profile.d_aft_m > r.profile.d_m ? r.profile.d_aft_m : r.profile.d_m;
+    r.af_m2 = M_PI * 0.25 * r.diameter_m * r.diameter_m; /* A_f = π(d/2)² */
 
     /* S1..S4 = ∫ξ^k R dξ (4.4); A_p = ∫2R dξ = 2·S1. */
     fn.what = GEO_R;

@@ -3,7 +3,7 @@
  * One map per module:
  *   name, kind (nose|middle|tail|propeller), description (opt), mass (kg, > 0)
  *   nose:      a, a_off (default 0), n, d                    (m; MODEL.md §1)
- *   middle:    length (= b), d
+ *   middle:    length (= b), d, d_aft (optional: a taper from d at the front to d_aft aft)
  *   tail:      c, c_off (default 0), theta_t_deg, d, fins (inline map or a fin-set name)
  *   propeller: diameter, wake_fraction, kt: [..], kq: [..]  (K_T, K_Q polynomials in J), or
  *              x_prop (N), k_prop (N·m), rated_rpm; max_rpm, tau (s), handedness (±1),
@@ -136,7 +136,7 @@ static shoal_status fins_from_node(const shoal_doc *doc, const shoal_node *map, 
 static const char *const nose_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "a", "a_off", "n", "d", NULL};
 static const char *const middle_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
-                                          "volume", "essential", "length", "d", NULL};
+                                          "volume", "essential", "length", "d", "d_aft", NULL};
 static const char *const tail_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "c", "c_off", "theta_t_deg", "d",
                                         "fins", NULL};
@@ -388,6 +388,9 @@ static shoal_status module_parse(const shoal_doc *doc, const shoal_node *map,
     case SHOAL_MODULE_MIDDLE:
         st = shoal_doc_num(doc, map, "length", 1, 0, SHOAL_POSITIVE, 0, 0, &m.profile.b_m, NULL, err);
         if (!st) st = shoal_doc_num(doc, map, "d", 1, 0, SHOAL_POSITIVE, 0, 0, &m.profile.d_m, NULL, err);
+        /* d_aft: a tapered section (a frustum from d at its front to d_aft at its aft face), the
+         * one way modules of different diameters are joined. */
+        if (!st) st = shoal_doc_num(doc, map, "d_aft", 0, 0, SHOAL_POSITIVE, 0, 0, &m.profile.d_aft_m, NULL, err);
         break;
     case SHOAL_MODULE_TAIL: st = parse_tail(doc, map, cat, &m, err); break;
     case SHOAL_MODULE_PROPELLER: st = parse_prop(doc, map, &m, err); break;
@@ -593,6 +596,7 @@ shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_er
     case SHOAL_MODULE_MIDDLE:
         sb_key_num(&b, "", "length", p->b_m);
         sb_key_num(&b, "", "d", p->d_m);
+        if (p->d_aft_m > 0) sb_key_num(&b, "", "d_aft", p->d_aft_m);
         break;
     case SHOAL_MODULE_TAIL:
         sb_key_num(&b, "", "c", p->c_m);

@@ -31,14 +31,18 @@ typedef enum shoal_module_kind {
 const char *shoal_module_kind_name(shoal_module_kind k); /* "nose", "middle", ... */
 
 /* Myring profile parameters (MODEL.md §1). Lengths in m, n dimensionless, theta_t in rad.
- * A nose uses a, a_off, n, d; a middle uses b, d; a tail uses c, c_off, theta_t, d. */
+ * A nose uses a, a_off, n, d; a middle uses b, d (and d_aft when it tapers); a tail uses c,
+ * c_off, theta_t, d. A nose meets the next module at d, a tail the one before at d; a middle
+ * meets the one before at d and the one behind at d_aft (a conical frustum between), or at d
+ * when d_aft is 0 (a cylinder). */
 typedef struct shoal_profile {
     double a_m, a_off_m; /* nose length incl. offset, nose offset */
     double b_m;          /* middle (cylinder) length */
     double c_m, c_off_m; /* tail length incl. offset, tail offset */
     double n;            /* nose exponent */
     double theta_t_rad;  /* tail half-angle */
-    double d_m;          /* diameter */
+    double d_m;          /* diameter (a tapered middle: at its front face) */
+    double d_aft_m;      /* a tapered middle's diameter at its aft face; 0 = a cylinder of d */
 } shoal_profile;
 
 /* A set of identical fins in a cruciform on the tail (MODEL.md §2, Table 4.1). Positions are
@@ -103,6 +107,12 @@ typedef struct shoal_module {
     int has_prop;
     shoal_propeller prop;
 } shoal_module;
+
+/* Diameter of the hull where the module meets the module in front of it / behind it, m: a
+ * nose's front is its tip (0), a tail's aft face ends the hull (its d at ξ = c − c_off, which
+ * nothing mates), a propeller has no hull (0 both ways). */
+double shoal_module_front_diameter(const shoal_module *m);
+double shoal_module_aft_diameter(const shoal_module *m);
 
 /* Hull radius R(ξ) of the module's profile, m (0 for a propeller). */
 double shoal_module_radius(const shoal_module *m, double xi_m);

@@ -114,7 +114,8 @@ static double prim_x2_absx(double x) { return x * x * x * fabs(x) / 4.0; }
 
 /* ∫x|x|R dx and ∫x²|x|R dx over one module whose front face is at body x0 (x = x0 − ξ). A module
  * entirely on one side of the origin uses its S1..S4 (MODEL.md §5); one the origin cuts is split
- * at x = 0: closed form for a cylinder, quadrature of the profile otherwise. */
+ * at x = 0: closed form for a cylinder, quadrature of the profile otherwise (a tapered middle
+ * too). */
 static shoal_status module_abs_strips(const shoal_module *m, double x0, double *i1, double *i2,
                                       shoal_error *err) {
     const double *S = m->S;
@@ -125,7 +126,7 @@ static shoal_status module_abs_strips(const shoal_module *m, double x0, double *
         *i2 = sgn * (x0 * x0 * x0 * S[0] - 3.0 * x0 * x0 * S[1] + 3.0 * x0 * S[2] - S[3]);
         return SHOAL_OK;
     }
-    if (m->kind == SHOAL_MODULE_MIDDLE) {
+    if (m->kind == SHOAL_MODULE_MIDDLE && !(m->profile.d_aft_m > 0.0)) {
         double R = 0.5 * m->profile.d_m;
         *i1 = R * (prim_x_absx(x0) - prim_x_absx(xe));
         *i2 = R * (prim_x2_absx(x0) - prim_x2_absx(xe));
@@ -192,6 +193,31 @@ static shoal_status check_order(const shoal_vehicle_def *def, shoal_error *err) 
     return SHOAL_OK;
 }
 
+/* Adjacent hull modules meet at one diameter: the aft diameter of each (a nose's d, a middle's
+ * d or d_aft) equals the front diameter of the next (a middle's or a tail's d) within
+ * SHOAL_JOINT_TOL_M. A step in the hull is no vehicle the strip theory describes (and none that
+ * could be built without an adapter); a change of diameter is a tapered middle (d_aft). */
+shoal_status shoal_vehicle_def_check_joints(const shoal_vehicle_def *def, size_t *at,
+                                            shoal_error *err) {
+    const char *f = def->source[0] ? def->source : NULL;
+    for (size_t i = 0; i + 1 < def->nmod; i++) {
+        const shoal_module *a = &def->mods[i], *b = &def->mods[i + 1];
+        if (!is_hull(a) || !is_hull(b)) continue;
+        const double da = shoal_module_aft_diameter(a), db = shoal_module_front_diameter(b);
+        if (fabs(da - db) <= SHOAL_JOINT_TOL_M) continue;
+        if (at) *at = i + 1;
+        return shoal_error_set(err, SHOAL_ERR_INVALID, f, 0, 0,
+                               "vehicle '%s': %s '%s' (position %zu) ends at diameter %.4g m but "
+                               "%s '%s' (position %zu) begins at %.4g m: adjacent modules must "
+                               "meet within %.0f mm (declare a taper with d_aft on a middle "
+                               "module)",
+                               def->name, shoal_module_kind_name(a->kind), a->name, i + 1, da,
+                               shoal_module_kind_name(b->kind), b->name, i + 2, db,
+                               SHOAL_JOINT_TOL_M * 1e3);
+    }
+    return SHOAL_OK;
+}
+
 static void note(shoal_vehicle *v, const char *text) {
     size_t n = strlen(v->warnings);
     snprintf(v->warnings + n, sizeof v->warnings - n, "%s%s", n ? "; " : "", text);
@@ -202,6 +228,7 @@ static void note(shoal_vehicle *v, const char *text) {
 shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle *out,
                                     shoal_error *err) {
     shoal_status st = check_order(def, err);
+    if (!st) st = shoal_vehicle_def_check_joints(def, NULL, err);
     if (st) return st;
     if (!(def->rho_kg_m3 > 0) || !(def->g_m_s2 > 0) || !(def->k_cf > 0) || !(def->c_dc >= 0))
         return shoal_error_set(err, SHOAL_ERR_RANGE, def->source, 0, 0,

@@ -162,6 +162,16 @@ shoal_status shoal_vehicle_def_insert(shoal_vehicle_def *def, size_t index,
                                       const shoal_module *m, shoal_error *err);
 shoal_status shoal_vehicle_def_remove(shoal_vehicle_def *def, size_t index, shoal_error *err);
 
+/* Largest step in diameter two adjacent hull modules may meet with, m. */
+#define SHOAL_JOINT_TOL_M 1e-3
+
+/* Every joint of the hull: the aft diameter of each module equals the front diameter of the next
+ * (shoal_module_aft_diameter / shoal_module_front_diameter) within SHOAL_JOINT_TOL_M; a change of
+ * diameter is declared by a tapered middle (d_aft). On a mismatch, *at (may be NULL) is the
+ * index of the later module of the pair and the message names both. Assembly calls it. */
+shoal_status shoal_vehicle_def_check_joints(const shoal_vehicle_def *def, size_t *at,
+                                            shoal_error *err);
+
 /* Load a vehicle YAML file: modules by catalogue name or inline, overrides. */
 shoal_status shoal_vehicle_def_load(const char *path, shoal_vehicle_def *def, shoal_error *err);
 /* Same from an already parsed map node (scenario files embed vehicles). base_dir resolves

@@ -225,7 +225,15 @@ shoal_status shoal_vehicle_def_from_node(const shoal_doc *doc, const shoal_node 
         st = shoal_vehicle_assemble(def, probe, &e2);
         free(probe);
         if (st) {
-            shoal_doc_error(doc, mods, err, st, "%s", e2.msg);
+            /* A joint that does not meet is reported at the later module's entry; the order
+             * checks (which assembly makes first) at the modules list. */
+            size_t at = 0;
+            shoal_error e3;
+            const shoal_node *where = mods;
+            if (shoal_vehicle_def_check_joints(def, &at, &e3) && !strcmp(e3.msg, e2.msg) &&
+                at < shoal_node_size(mods))
+                where = shoal_node_at(mods, at);
+            shoal_doc_error(doc, where, err, st, "%s", e2.msg);
             goto fail;
         }
     }

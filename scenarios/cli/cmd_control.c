@@ -469,6 +469,7 @@ static shoal_status run_one(cc_run *r, shoal_error *err) {
     static shoal_vehicle_def def;
     shoal_status st = shoal_vehicle_def_load(r->f.vehicle_path, &def, err);
     if (!st) st = shoal_vehicle_assemble(&def, &r->v, err);
+    if (!st) shoal_cli_stability_warn("control", &r->v);
     if (!st) st = shoal_ctrl_design_make(&r->v, &r->f.cfg, &r->d, err);
     if (st) {
         if (!err->file[0]) cc_fmt(err->file, sizeof err->file, "%s", r->f.path);

@@ -157,6 +157,7 @@ int shoal_cmd_fleet(int argc, char **argv) {
         shoal_cli_error(&err);
         return 1;
     }
+    for (size_t k = 0; k < def.nentries; k++) shoal_cli_stability_warn_def("fleet", &def.entries[k].vehicle);
     if (duration >= 0) def.duration_s = duration;
     if (threads > 0) def.threads = (unsigned)threads;
     if (every > 0) def.control_every = (unsigned)every;

@@ -613,6 +613,7 @@ int shoal_cmd_maneuver(int argc, char **argv) {
     /* Buoyancy as the manoeuvre states it (the mass matrix does not depend on B). */
     if (m->neutral) v->buoyancy_N = v->weight_N;
     if (m->has_buoyancy) v->buoyancy_N = m->buoyancy_N;
+    shoal_cli_stability_warn("maneuver", v); /* with the buoyancy it flies with */
 
     double x[SHOAL_NSTATE];
     memset(x, 0, sizeof x);

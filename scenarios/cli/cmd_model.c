@@ -12,7 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "../../vehicle/shoal_vehicle.h"
+#include "../../vehicle/control/shoal_ctrl.h"
 #include "shoal_cli.h"
 
 static const char *const crossflow_names[8] = {
@@ -21,7 +21,64 @@ static const char *const crossflow_names[8] = {
 #undef NAME
 };
 
-static void print_report(const shoal_vehicle_def *def, const shoal_vehicle *v) {
+#define MODEL_DEG (180.0 / 3.14159265358979323846)
+
+/* The static-stability block (vehicle/control/stability.c) of the text report. */
+static void print_stability(const shoal_vehicle *v, const shoal_ctrl_stability *s) {
+    printf("\nStatic stability (open loop at U = %.2f m/s)\n", s->U_m_s);
+    printf("  B - W  %+.4g N  (%+.3f %% of W)\n", s->net_buoyancy_N, 100.0 * s->net_ratio);
+    printf("  BG     %.5f m  (z_G - z_B; > 0: CG below CB)\n", s->bg_m);
+    printf("  trim at rest: pitch %+.3f deg, roll %+.3f deg\n", s->trim_pitch_rad * MODEL_DEG,
+           s->trim_roll_rad * MODEL_DEG);
+    printf("  depth [q z theta]: %s\n", s->depth_stable ? "stable" : "UNSTABLE");
+    for (int i = 0; i < 3; i++)
+        printf("    lambda %+11.5g %+11.5gi 1/s  %s\n", s->depth_re[i], s->depth_im[i],
+               shoal_ctrl_eig_class_name(shoal_ctrl_eig_class(s->depth_re[i], s->depth_im[i])));
+    printf("  heading [r psi]: %s\n", s->heading_stable ? "stable" : "UNSTABLE");
+    for (int i = 0; i < 2; i++)
+        printf("    lambda %+11.5g %+11.5gi 1/s  %s\n", s->heading_re[i], s->heading_im[i],
+               shoal_ctrl_eig_class_name(shoal_ctrl_eig_class(s->heading_re[i], s->heading_im[i])));
+    printf("  (neutral: the z and psi integrators, an offset in depth or heading stays)\n");
+    char line[1024];
+    if (shoal_ctrl_stability_warnings(v, s, line, sizeof line)) printf("  WARNING: %s\n", line);
+}
+
+static json_t *eig_json(int n, const double *re, const double *im) {
+    json_t *a = json_array();
+    for (int i = 0; i < n; i++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "re", json_real(re[i]));
+        json_object_set_new(e, "im", json_real(im[i]));
+        json_object_set_new(e, "class",
+                            json_string(shoal_ctrl_eig_class_name(shoal_ctrl_eig_class(re[i], im[i]))));
+        json_array_append_new(a, e);
+    }
+    return a;
+}
+
+static json_t *stability_json(const shoal_vehicle *v, const shoal_ctrl_stability *s) {
+    json_t *o = json_object();
+    json_object_set_new(o, "U", json_real(s->U_m_s));
+    json_object_set_new(o, "B_minus_W", json_real(s->net_buoyancy_N));
+    json_object_set_new(o, "B_minus_W_ratio", json_real(s->net_ratio));
+    json_object_set_new(o, "BG", json_real(s->bg_m));
+    json_object_set_new(o, "trim_pitch", json_real(s->trim_pitch_rad));
+    json_object_set_new(o, "trim_roll", json_real(s->trim_roll_rad));
+    json_object_set_new(o, "depth_eigenvalues", eig_json(3, s->depth_re, s->depth_im));
+    json_object_set_new(o, "depth_stable", json_boolean(s->depth_stable));
+    json_object_set_new(o, "heading_eigenvalues", eig_json(2, s->heading_re, s->heading_im));
+    json_object_set_new(o, "heading_stable", json_boolean(s->heading_stable));
+    json_t *w = json_array();
+    if (s->warn & SHOAL_STAB_WARN_NET) json_array_append_new(w, json_string("net_buoyancy"));
+    if (s->warn & SHOAL_STAB_WARN_CG_HIGH) json_array_append_new(w, json_string("cg_not_below_cb"));
+    if (s->warn & SHOAL_STAB_WARN_NO_PROP) json_array_append_new(w, json_string("no_propeller"));
+    json_object_set_new(o, "warnings", w);
+    (void)v;
+    return o;
+}
+
+static void print_report(const shoal_vehicle_def *def, const shoal_vehicle *v,
+                         const shoal_ctrl_stability *stab) {
     printf("shoal model: %s (%s)\n\n", v->name, def->source);
     printf("Modules (essential data, module-local xi aft of each front face)\n");
     printf("  %-3s %-18s %-9s %8s %8s %7s %10s %8s %8s %9s %9s\n", "#", "name", "kind", "s0 m",
@@ -90,10 +147,11 @@ static void print_report(const shoal_vehicle_def *def, const shoal_vehicle *v) {
             printf("\nPropeller %d: D %.3f m, w_t %.2f, K_T(J), K_Q(J) polynomials of degree %d, %d\n",
                    i + 1, p->diameter_m, p->wake_fraction, p->nkt - 1, p->nkq - 1);
     }
+    print_stability(v, stab);
     if (v->warnings[0]) printf("\nNotes: %s\n", v->warnings);
 }
 
-static int print_json(const shoal_vehicle *v) {
+static int print_json(const shoal_vehicle *v, const shoal_ctrl_stability *stab) {
     json_t *root = json_object();
     json_object_set_new(root, "vehicle", json_string(v->name));
     json_t *mass = json_object();
@@ -135,6 +193,7 @@ static int print_json(const shoal_vehicle *v) {
     for (int i = 0; i < SHOAL_NCOEFF; i++)
         if (v->overridden[i]) json_array_append_new(ov, json_string(shoal_coeff_name(i)));
     json_object_set_new(root, "overridden", ov);
+    json_object_set_new(root, "stability", stability_json(v, stab));
     char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     json_decref(root);
     if (!text) {
@@ -213,7 +272,13 @@ int shoal_cmd_model(int argc, char **argv) {
         shoal_cli_error(&err);
         goto done;
     }
-    rc = json ? print_json(v) : (print_report(def, v), 0);
+    shoal_ctrl_stability stab;
+    if (shoal_ctrl_stability_at(v, 1.5, &stab, &err)) { /* 1.5 m/s: the published speed */
+        shoal_cli_error(&err);
+        goto done;
+    }
+    shoal_cli_stability_warn("model", v);
+    rc = json ? print_json(v, &stab) : (print_report(def, v, &stab), 0);
     if (rc == 0 && save_dir) rc = save_modules(def, save_dir);
 done:
     free(def);

@@ -196,16 +196,22 @@ int shoal_cmd_run(int argc, char **argv) {
     if (resume) {
         out = resume;
         o.resume = 1;
-    } else if (!out) {
-        /* runs/<scenario name>: the name is the file's `scenario:` key. */
+    } else {
+        /* runs/<scenario name>: the name is the file's `scenario:` key. Each configuration of
+         * every group is checked for static stability here, before the run. */
         shoal_scn_def def;
         if (shoal_scn_load(path, &def, &err)) {
             shoal_cli_error(&err);
             return 1;
         }
-        snprintf(def_out, sizeof def_out, "runs/%s", def.name);
+        for (size_t g = 0; g < def.ngroups; g++)
+            for (size_t k = 0; k < def.groups[g].ndefs; k++)
+                shoal_cli_stability_warn_def("run", &def.groups[g].defs[k].def);
+        if (!out) {
+            snprintf(def_out, sizeof def_out, "runs/%s", def.name);
+            out = def_out;
+        }
         shoal_scn_free(&def);
-        out = def_out;
     }
     o.out_dir = out;
     o.stop = &run_stop;

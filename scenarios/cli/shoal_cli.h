@@ -26,6 +26,15 @@ shoal_status shoal_cli_gnuplot(const char *script, shoal_error *err);
 int shoal_cli_file_args(int argc, char **argv, const char *name, void (*usage)(FILE *),
                         const char **path, const char **csv, const char **png);
 
+/* Print v's static-stability warnings (|B − W| > 2 % of W, CG not below the CB, no propeller) to
+ * stderr as "shoal CMD: warning: ...", or nothing (warn.c). */
+struct shoal_vehicle;
+void shoal_cli_stability_warn(const char *cmd, const struct shoal_vehicle *v);
+/* The same for a definition, assembled here (a definition that does not assemble: nothing; the
+ * command reports that itself). */
+struct shoal_vehicle_def;
+void shoal_cli_stability_warn_def(const char *cmd, const struct shoal_vehicle_def *def);
+
 /* Print an error record to stderr as "shoal: file:line:col: msg". */
 void shoal_cli_error(const shoal_error *err);
 

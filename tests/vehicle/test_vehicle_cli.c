@@ -58,6 +58,7 @@ static const bad_case cases[] = {
     {"unknown_coefficient", "6:3:", "unknown coefficient 'Yvvv'"},
     {"bad_inertia", "5:12:", "field 'inertia'"},
     {"syntax_error", "4:5:", "did not find expected"},
+    {"diameter_mismatch", "5:5:", "nose 'nose_plain' (position 1) ends at diameter 0.2 m but middle 'fat_section'"},
 };
 
 static void test_bad_files(void) {

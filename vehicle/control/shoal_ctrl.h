@@ -13,6 +13,7 @@
  *   ctrl.c      one controller for one vehicle: a scheme per loop, designed from the vehicle
  *   guidance.c  line-of-sight waypoint following, acceptance radius, mission status
  *   run.c       a closed-loop run on the full nonlinear model, and step-response metrics
+ *   stability.c static stability: B − W, BG, the trim at rest, open-loop eigenvalues
  *
  * Conventions (STYLE.md §5, MODEL.md §0): SI units, radians, NED earth frame, body x forward /
  * y starboard / z down, ν = [u v w p q r]. Matrices are row-major double arrays.
@@ -83,6 +84,44 @@ int shoal_ctrl_rank_obsv(int n, int p, const double *A, const double *C);
 shoal_status shoal_ctrl_closed_loop_poles(int n, int m, const double *A, const double *B,
                                           const double *K, double *re, double *im,
                                           shoal_error *err);
+
+/* ---- static stability (stability.c) ---- */
+
+/* An eigenvalue's class: real part < 0, > 0, or 0 (the z and ψ integrators), to 1e-9 relative. */
+enum { SHOAL_EIG_STABLE = 0, SHOAL_EIG_NEUTRAL = 1, SHOAL_EIG_UNSTABLE = 2 };
+int shoal_ctrl_eig_class(double re, double im);
+const char *shoal_ctrl_eig_class_name(int c); /* "stable", "neutral", "unstable" */
+
+/* |B − W| above this fraction of W is a warning. */
+#define SHOAL_STAB_NET_MAX 0.02
+enum {
+    SHOAL_STAB_WARN_NET = 1u << 0,     /* |B − W| > SHOAL_STAB_NET_MAX · W */
+    SHOAL_STAB_WARN_CG_HIGH = 1u << 1, /* BG ≤ 0: the CG is not below the CB */
+    SHOAL_STAB_WARN_NO_PROP = 1u << 2  /* no propeller: no thrust to make way with */
+};
+
+/* Static stability of v (stability.c gives the closed forms):
+ *   B − W (N) and (B − W)/W; BG = z_G − z_B (m, > 0 CG below CB); the trim at rest
+ *   φ = atan2(y_G, z_G), θ = atan2(−x_G, √(y_G² + z_G²)) (rad); the open-loop eigenvalues of
+ *   the depth [q z θ] (3) and heading [r ψ] (2) subsystems at U_m_s (sorted by real part), each
+ *   subsystem stable (1) unless an eigenvalue has a positive real part; warn: SHOAL_STAB_WARN_*.
+ * out is untouched on failure (U_m_s ≤ 0, dgeev). */
+typedef struct shoal_ctrl_stability {
+    double U_m_s;
+    double net_buoyancy_N, net_ratio;
+    double bg_m;
+    double trim_pitch_rad, trim_roll_rad;
+    double depth_re[3], depth_im[3];
+    double heading_re[2], heading_im[2];
+    int depth_stable, heading_stable;
+    unsigned warn;
+} shoal_ctrl_stability;
+shoal_status shoal_ctrl_stability_at(const shoal_vehicle *v, double U_m_s,
+                                     shoal_ctrl_stability *out, shoal_error *err);
+/* The warnings of s as one line for people ("; " between them) into buf; returns its length
+ * (0: nothing to warn about). */
+size_t shoal_ctrl_stability_warnings(const shoal_vehicle *v, const shoal_ctrl_stability *s,
+                                     char *buf, size_t n);
 
 /* ---- numerical Jacobian of the full model (jacobian.c) ---- */
 
