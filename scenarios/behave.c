@@ -210,7 +210,7 @@ static void rendezvous(shoal_scn_sim *s, size_t i, double t, const double *x) {
 
 /* A vehicle under a DDS command (dds_out.c's command_apply): it holds the commanded setpoints,
  * follows the commanded route (LOS guidance; each waypoint entered is an event; past the last it
- * holds that leg), or surfaces on an abort and ends its mission there. */
+ * loiters around it), or surfaces on an abort and ends its mission there. */
 static void commanded(shoal_scn_sim *s, size_t i, double t, const double *x) {
     scn_vehicle *V = &s->veh[i];
     if (V->commanded == SCN_CMD_ABORT && x[2] <= SCN_ABORT_SURFACE_M) {
@@ -235,18 +235,44 @@ static void commanded(shoal_scn_sim *s, size_t i, double t, const double *x) {
             command(s, i, x, sp.u_m_s, sp.z_m, sp.psi_rad);
             return;
         }
-        /* Past the last waypoint: hold its leg's heading, the speed and its depth. */
-        V->commanded = SCN_CMD_HOLD;
+        /* Past the last waypoint: loiter around it at the group's radius, the route's speed
+         * and the last waypoint's depth (it does not drive off holding the last heading). */
+        const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
+        V->commanded = SCN_CMD_LOITER;
         V->cmd_altitude = 0;
         V->cmd_u_m_s = m->speed_m_s;
         V->cmd_z_m = m->wp[m->n - 1].z_m;
-        V->cmd_psi_rad = V->cmd_guid.psi_hold_rad;
+        V->cmd_loiter_m[0] = m->wp[m->n - 1].x_m;
+        V->cmd_loiter_m[1] = m->wp[m->n - 1].y_m;
+        V->cmd_loiter_m[2] = md->loiter_radius_m > 0 ? md->loiter_radius_m : SHOAL_SCN_LOITER_RADIUS_M;
+        V->cmd_loiter_int = 0.0;
         shoal_scn_event_log(s, i, "command_route_done",
-                            "%s; holding heading %.1f deg at %.1f m depth",
+                            "%s; loitering %.1f m around x %.1f y %.1f at %.1f m depth",
                             V->cmd_guid.status == SHOAL_MISSION_REACHED
                                 ? "every commanded waypoint reached"
                                 : "the commanded route ended with waypoints missed",
-                            V->cmd_psi_rad / SCN_DEG, V->cmd_z_m);
+                            V->cmd_loiter_m[2], V->cmd_loiter_m[0], V->cmd_loiter_m[1], V->cmd_z_m);
+    }
+    if (V->commanded == SCN_CMD_LOITER) {
+        /* A circle of radius R about c, clockwise seen from above (NED: the bearing from the
+         * centre β = atan2(y − y_c, x − x_c) grows):
+         *   ψ_d = β + π/2 + atan((e + I/T)/Δ),  e = d − R,  İ = e (near the circle, |e| < R/2)
+         * d the distance to c, Δ the lookahead. On the circle ψ_d is the tangent; far outside it
+         * tends to β + π (straight at the centre); at the centre, outward and round. The heading
+         * loop lags a turning setpoint (starfish_long's LQR loop by ~12° at 1.5 m/s on a 20 m
+         * circle), which alone would settle the vehicle Δ·tan(lag) ≈ 2.5 m outside R: the
+         * integral of e removes that offset over T = SCN_LOITER_T_S, several times the radial
+         * time constant Δ/U (≈ 7 s), so it does not overshoot; |I/T| ≤ Δ caps it at ±45°. */
+        const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
+        const double dx = x[0] - V->cmd_loiter_m[0], dy = x[1] - V->cmd_loiter_m[1];
+        const double d = hypot(dx, dy), beta = atan2(dy, dx), R = V->cmd_loiter_m[2];
+        const double look = md->lookahead_m > 0 ? md->lookahead_m : 10.0, e = d - R;
+        if (fabs(e) < 0.5 * R) V->cmd_loiter_int += e * s->tick_dt;
+        const double imax = look * SCN_LOITER_T_S;
+        if (V->cmd_loiter_int > imax) V->cmd_loiter_int = imax;
+        if (V->cmd_loiter_int < -imax) V->cmd_loiter_int = -imax;
+        V->cmd_psi_rad = shoal_ctrl_wrap_pi(
+            beta + 0.5 * SCN_PI + atan((e + V->cmd_loiter_int / SCN_LOITER_T_S) / look));
     }
     const double a = s->alt[i];
     const double z = !V->cmd_altitude ? V->cmd_z_m

@@ -29,6 +29,7 @@ typedef struct scn_dds {
     shoal_dds_command *cmd;     /* CMD_TAKE */
     uint64_t rejected_seen[SHOAL_DDS_REJECT_COUNT];
     uint64_t applied, inactive;
+    char why[SHOAL_DDS_TEXT_MAX]; /* the last ignored command's reason, for its answer */
 } scn_dds;
 
 enum { CMD_TAKE = 16 };
@@ -41,6 +42,7 @@ static const char *const reject_key[SHOAL_DDS_REJECT_COUNT] = {
 uint8_t shoal_scn_dds_mission(const scn_vehicle *V) {
     if (V->commanded == SCN_CMD_ABORT || V->result == SCN_RES_ABORTED)
         return SHOAL_DDS_MISSION_ABORTED;
+    if (V->state == SCN_ACTIVE && V->commanded == SCN_CMD_LOITER) return SHOAL_DDS_MISSION_LOITERING;
     return V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
            : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
                                   : SHOAL_DDS_MISSION_FAILED;
@@ -210,7 +212,8 @@ static shoal_status route_set(shoal_scn_sim *s, size_t lane, const shoal_dds_com
  *   abort       leave the mission and surface: depth 0 at the speed it had, heading held; the
  *               mission ends (aborted) above SCN_ABORT_SURFACE_M;
  *   waypoints   leave the mission and follow the route (LOS guidance); past its last waypoint
- *               it holds that leg's heading, its speed and the last depth, as commanded;
+ *               it loiters around it (behave.c) at the group's loiter_radius_m, published as
+ *               LOITERING;
  *               an empty list ends a commanded route (it holds where it is);
  *   depth / altitude / speed / heading   hold each given value, and for the others the
  *               setpoint it had (a route's speed applies to the route; depth or heading ends
@@ -220,6 +223,8 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
     scn_vehicle *V = &s->veh[lane];
     if (V->state != SCN_ACTIVE) {
         D->inactive++;
+        snprintf(D->why, sizeof D->why, "the vehicle is no longer active (%s)",
+                 shoal_scn_result_name(V->result));
         shoal_scn_event_log(s, lane, "command_ignored", "command %u: the vehicle is no longer "
                             "active (%s)", c->seq, shoal_scn_result_name(V->result));
         return;
@@ -227,6 +232,7 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
     if (c->fields & SHOAL_DDS_CMD_RESUME) { /* alone (the reader's check) */
         if (!V->commanded) {
             D->inactive++;
+            snprintf(D->why, sizeof D->why, "resume, but it is on its mission");
             shoal_scn_event_log(s, lane, "command_ignored",
                                 "command %u: resume, but it is on its mission", c->seq);
             return;
@@ -256,6 +262,7 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
     }
     if (V->commanded == SCN_CMD_ABORT) { /* an abort is final until a resume */
         D->inactive++;
+        snprintf(D->why, sizeof D->why, "the vehicle is aborting (resume first)");
         shoal_scn_event_log(s, lane, "command_ignored",
                             "command %u: the vehicle is aborting (resume first)", c->seq);
         return;
@@ -269,6 +276,7 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
         } else {
             if (route_set(s, lane, c, V->cmd_u_m_s) != SHOAL_OK) {
                 D->inactive++;
+                snprintf(D->why, sizeof D->why, "out of memory for its route");
                 shoal_scn_event_log(s, lane, "command_ignored",
                                     "command %u: out of memory for its route", c->seq);
                 return;
@@ -288,6 +296,8 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
             V->cmd_z_m = V->z_ref_m;
             V->cmd_psi_rad = V->sp[2];
         }
+        if (V->commanded == SCN_CMD_LOITER && (c->fields & SHOAL_DDS_CMD_HEADING))
+            V->commanded = SCN_CMD_HOLD; /* a heading of its own ends the loiter */
         if (c->fields & SHOAL_DDS_CMD_HEADING) V->cmd_psi_rad = c->heading_rad;
         if (c->fields & SHOAL_DDS_CMD_DEPTH) {
             V->cmd_altitude = 0;
@@ -313,13 +323,27 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
                             V->cmd_u_m_s, V->cmd_psi_rad / SCN_DEG);
 }
 
+/* The fleet's answer to a valid command, the FleetEvent its sender waits for (`shoal command`
+ * exits on it): COMMAND_APPLIED, or COMMAND_IGNORED with the reason (a resume after the abort
+ * ended the mission, any command to a vehicle no longer active). Refused commands were answered
+ * by the reader (COMMAND_REJECTED). */
+static void command_answer(scn_dds *D, const shoal_dds_command *c, int applied, double t) {
+    shoal_error err;
+    (void)shoal_dds_command_answer(D->pub, c, applied, D->why, t, &err); /* full queue: a drop */
+}
+
 void shoal_scn_dds_commands(shoal_scn_sim *s, double t) {
     scn_dds *D = s->dds;
     if (!D || !D->cmdr) return;
     size_t n = 0;
     shoal_error err;
     if (shoal_dds_cmdr_take(D->cmdr, D->cmd, CMD_TAKE, &n, t, &err) == SHOAL_OK)
-        for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k]);
+        for (size_t k = 0; k < n; k++) {
+            const uint64_t applied = D->applied, inactive = D->inactive;
+            command_apply(s, D, &D->cmd[k]);
+            if (D->applied != applied || D->inactive != inactive)
+                command_answer(D, &D->cmd[k], D->applied != applied, t);
+        }
     shoal_dds_cmdr_stats cs;
     shoal_dds_cmdr_stats_get(D->cmdr, &cs);
     for (int r = 1; r < SHOAL_DDS_REJECT_COUNT; r++) {

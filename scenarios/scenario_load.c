@@ -389,7 +389,7 @@ static shoal_status load_legs(ld *L, const shoal_node *m, shoal_scn_mission_def 
 static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g) {
     static const char *const common[] = {"type", "speed_m_s", "depth_m", "altitude_m",
                                          "lookahead_m", "accept_m", "timeout_s",
-                                         "depth_rate_m_s", "depth_carrot_m"};
+                                         "depth_rate_m_s", "depth_carrot_m", "loiter_radius_m"};
     static const char *const extra[][12] = {
         [SHOAL_SCN_IDLE] = {NULL},
         [SHOAL_SCN_WAYPOINTS] = {"waypoints", "relative", NULL},
@@ -433,7 +433,9 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         (st = num(L, m, "accept_m", 0, 5.0, SHOAL_INTERVAL, 0.1, 1000, &md->accept_m)) ||
         (st = num(L, m, "timeout_s", 0, 0, SHOAL_NONNEG, 0, 0, &md->timeout_s)) ||
         (st = num(L, m, "depth_rate_m_s", 0, 0.4, SHOAL_INTERVAL, 0.01, 10, &md->depth_rate_m_s)) ||
-        (st = num(L, m, "depth_carrot_m", 0, 1.5, SHOAL_INTERVAL, 0.1, 100, &md->depth_carrot_m)))
+        (st = num(L, m, "depth_carrot_m", 0, 1.5, SHOAL_INTERVAL, 0.1, 100, &md->depth_carrot_m)) ||
+        (st = num(L, m, "loiter_radius_m", 0, SHOAL_SCN_LOITER_RADIUS_M, SHOAL_INTERVAL, 1, 10000,
+                  &md->loiter_radius_m)))
         return st;
     if (!shoal_node_get(m, "depth_m")) md->depth_m = -1.0;
     if (shoal_node_get(m, "depth_m") && shoal_node_get(m, "altitude_m"))

@@ -81,13 +81,17 @@ typedef struct scn_vehicle {
      * or surfaces (abort) */
     uint8_t commanded, cmd_altitude; /* cmd_altitude: cmd_z_m is an altitude above the seabed */
     double cmd_u_m_s, cmd_z_m, cmd_psi_rad;
+    double cmd_loiter_m[3];      /* SCN_CMD_LOITER: centre (NED x, y) and radius, m */
+    double cmd_loiter_int;       /* and the integral of its radial error, m·s (behave.c) */
     shoal_ctrl_guidance cmd_guid;
 } scn_vehicle;
 
 /* What a commanded vehicle does (scn_vehicle.commanded; 0 = its mission). */
-enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3 };
+enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3, SCN_CMD_LOITER = 4 };
 /* An aborting vehicle's mission ends (result aborted) above this depth, m. */
 #define SCN_ABORT_SURFACE_M 0.5
+/* A loitering vehicle's radial-error integral acts over this time, s (behave.c). */
+#define SCN_LOITER_T_S 30.0
 
 /* One reconfiguration as it happened (checkpointed). */
 typedef struct scn_reconfig {

@@ -78,6 +78,7 @@ const char *shoal_scn_result_name(int r);
 
 /* What a group of vehicles does. Depth or altitude: altitude_m > 0 follows the seabed at that
  * altitude, else depth_m (< 0 = hold the start depth). */
+#define SHOAL_SCN_LOITER_RADIUS_M 20.0
 typedef struct shoal_scn_mission_def {
     shoal_scn_mission_kind kind;
     double speed_m_s;          /* cruise speed; default the group's speed_m_s */
@@ -86,6 +87,8 @@ typedef struct shoal_scn_mission_def {
     double lookahead_m;        /* LOS lookahead Δ, default 10 m */
     double accept_m;           /* acceptance radius, default 5 m */
     double timeout_s;          /* the mission fails past this time; 0 = none */
+    double loiter_radius_m;    /* past a DDS-commanded route's last waypoint the vehicle circles
+                                  it at this radius, m; default SHOAL_SCN_LOITER_RADIUS_M */
     double depth_rate_m_s;     /* the depth reference moves toward its target at most this
                                   fast, m/s; default 0.4 (1.5 m/s at a 15° dive) */
     double depth_carrot_m;     /* and the setpoint stays within this of the vehicle's depth, m;

@@ -252,6 +252,7 @@ shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, s
                 ev.other_id = SHOAL_DDS_NO_VEHICLE;
                 ev.code = (int32_t)r;
                 ev.value = bad;
+                ev.command_seq = c.seq;
                 snprintf(ev.text, sizeof ev.text, "command %u for %u rejected: %s", c.seq, c.id, why);
                 (void)shoal_dds_pub_event(cmdr->events, &ev, NULL); /* a full queue counts a drop */
             }
@@ -269,8 +270,34 @@ void shoal_dds_cmdr_stats_get(const shoal_dds_cmdr *cmdr, shoal_dds_cmdr_stats *
 
 /* ---- the sender ---- */
 
-shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
-                                    double timeout_s, shoal_error *err) {
+static void command_to_msg(const shoal_dds_command *c, shoal_msg_dds__VehicleCommand_ *m,
+                           shoal_msg_dds__Waypoint_ *wp) {
+    memset(m, 0, sizeof *m);
+    m->id = c->id;
+    m->seq = c->seq;
+    m->fields = c->fields;
+    m->speed_m_s = c->speed_m_s;
+    m->depth_m = c->depth_m;
+    m->altitude_m = c->altitude_m;
+    m->heading_rad = c->heading_rad;
+    for (size_t i = 0; i < c->nwaypoints; i++) {
+        wp[i].north_m = c->waypoints_m[i][0];
+        wp[i].east_m = c->waypoints_m[i][1];
+        wp[i].down_m = c->waypoints_m[i][2];
+    }
+    m->waypoints._maximum = (uint32_t)c->nwaypoints;
+    m->waypoints._length = (uint32_t)c->nwaypoints;
+    m->waypoints._buffer = c->nwaypoints ? wp : NULL;
+    m->waypoints._release = false;
+    m->abort = c->abort != 0;
+}
+
+/* Write c on a new command writer once a command reader is matched (and, with answers > 0, once
+ * the fleet's event writer is matched with it too, so its answer cannot be missed), then wait
+ * for the acknowledgement. All by the deadline. */
+static shoal_status send_matched(shoal_dds_ctx *ctx, const shoal_dds_command *c,
+                                 double timeout_s, dds_time_t deadline, dds_entity_t answers,
+                                 shoal_error *err) {
     shoal_status st = SHOAL_OK;
     dds_return_t rc;
     if (c->nwaypoints > SHOAL_DDS_WAYPOINTS_WIRE)
@@ -288,22 +315,29 @@ shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command 
     }
     rc = dds_set_status_mask(w, DDS_PUBLICATION_MATCHED_STATUS);
     if (rc >= 0) rc = dds_waitset_attach(ws, w, w);
+    if (rc >= 0 && answers > 0) rc = dds_set_status_mask(answers, DDS_SUBSCRIPTION_MATCHED_STATUS);
+    if (rc >= 0 && answers > 0) rc = dds_waitset_attach(ws, answers, answers);
     if (rc < 0) {
         st = shoal_dds_fail(err, "dds_waitset_attach", rc);
         goto fail_waitset;
     }
-    dds_time_t deadline = dds_time() + (dds_duration_t)(timeout_s > 0 ? timeout_s * 1e9 : 0);
     for (;;) {
         dds_publication_matched_status_t s;
+        dds_subscription_matched_status_t a;
+        a.current_count = 1;
         rc = dds_get_publication_matched_status(w, &s);
+        if (rc >= 0 && answers > 0) rc = dds_get_subscription_matched_status(answers, &a);
         if (rc < 0) {
-            st = shoal_dds_fail(err, "dds_get_publication_matched_status", rc);
+            st = shoal_dds_fail(err, "dds_get_*_matched_status", rc);
             goto fail_waitset;
         }
-        if (s.current_count > 0) break;
+        if (s.current_count > 0 && a.current_count > 0) break;
         if (dds_time() >= deadline) {
             st = shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
-                                 "no fleet is reading commands on DDS domain %u (waited %g s)",
+                                 s.current_count > 0
+                                     ? "the fleet on DDS domain %u reads commands but publishes no "
+                                       "events to answer with (waited %g s)"
+                                     : "no fleet is reading commands on DDS domain %u (waited %g s)",
                                  ctx->domain_id, timeout_s);
             goto fail_waitset;
         }
@@ -312,24 +346,7 @@ shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command 
 
     shoal_msg_dds__VehicleCommand_ m;
     shoal_msg_dds__Waypoint_ wp[SHOAL_DDS_WAYPOINTS_WIRE];
-    memset(&m, 0, sizeof m);
-    m.id = c->id;
-    m.seq = c->seq;
-    m.fields = c->fields;
-    m.speed_m_s = c->speed_m_s;
-    m.depth_m = c->depth_m;
-    m.altitude_m = c->altitude_m;
-    m.heading_rad = c->heading_rad;
-    for (size_t i = 0; i < c->nwaypoints; i++) {
-        wp[i].north_m = c->waypoints_m[i][0];
-        wp[i].east_m = c->waypoints_m[i][1];
-        wp[i].down_m = c->waypoints_m[i][2];
-    }
-    m.waypoints._maximum = (uint32_t)c->nwaypoints;
-    m.waypoints._length = (uint32_t)c->nwaypoints;
-    m.waypoints._buffer = c->nwaypoints ? wp : NULL;
-    m.waypoints._release = false;
-    m.abort = c->abort != 0;
+    command_to_msg(c, &m, wp);
     rc = dds_write(w, &m);
     if (rc < 0) {
         st = shoal_dds_fail(err, "dds_write (command)", rc);
@@ -344,8 +361,124 @@ shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command 
                              dds_strretcode(rc));
 
 fail_waitset:
+    if (answers > 0) (void)dds_waitset_detach(ws, answers);
     dds_delete(ws);
 fail_writer:
     dds_delete(w);
     return st;
+}
+
+static dds_time_t deadline_after(double timeout_s) {
+    return dds_time() + (dds_duration_t)(timeout_s > 0 ? timeout_s * 1e9 : 0);
+}
+
+shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
+                                    double timeout_s, shoal_error *err) {
+    return send_matched(ctx, c, timeout_s, deadline_after(timeout_s), 0, err);
+}
+
+/* An answer to c: an event about c->id carrying c->seq, of a command kind. */
+static int answers_command(const shoal_dds_event *e, const shoal_dds_command *c) {
+    return e->id == c->id && e->command_seq == c->seq &&
+           (e->kind == SHOAL_DDS_EVENT_COMMAND_APPLIED || e->kind == SHOAL_DDS_EVENT_COMMAND_IGNORED ||
+            e->kind == SHOAL_DDS_EVENT_COMMAND_REJECTED);
+}
+
+shoal_status shoal_dds_command_request(shoal_dds_ctx *ctx, const shoal_dds_command *c,
+                                       double timeout_s, shoal_dds_answer *out,
+                                       shoal_error *err) {
+    shoal_status st = SHOAL_OK;
+    const dds_time_t deadline = deadline_after(timeout_s);
+    /* Volatile: only events written after it matched, so an answer to an earlier command with
+     * the same seq (kept by the fleet's transient-local writer) is never taken for this one's. */
+    dds_qos_t *q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    dds_entity_t r = dds_create_reader(ctx->subscriber, ctx->t_event, q, NULL);
+    dds_delete_qos(q);
+    if (r < 0) return shoal_dds_fail(err, "dds_create_reader (answers)", r);
+    st = send_matched(ctx, c, timeout_s, deadline, r, err);
+    if (st) goto done_reader;
+
+    dds_entity_t ws = dds_create_waitset(ctx->participant);
+    dds_entity_t rcond = dds_create_readcondition(r, DDS_ANY_STATE);
+    dds_return_t rc = ws < 0 ? ws : rcond < 0 ? rcond : dds_waitset_attach(ws, rcond, r);
+    if (rc < 0) {
+        st = shoal_dds_fail(err, "answer waitset", rc);
+        goto done_waitset;
+    }
+    /* A shard that does not own the id rejects it as unknown while its owner applies it: an
+     * unknown-id rejection is final only if nothing better arrives by the deadline. */
+    shoal_dds_answer ans, unknown;
+    int have_unknown = 0;
+    for (;;) {
+        void *ptrs[16] = {NULL};
+        dds_sample_info_t info[16];
+        dds_return_t n = dds_take(r, ptrs, info, 16, 16);
+        if (n < 0) {
+            st = shoal_dds_fail(err, "dds_take (answers)", n);
+            goto done_waitset;
+        }
+        int final = 0;
+        for (dds_return_t i = 0; i < n && !final; i++) {
+            if (!info[i].valid_data) continue;
+            shoal_dds_event e;
+            shoal_dds_event_from_msg(ptrs[i], &e);
+            if (!answers_command(&e, c)) continue;
+            memset(&ans, 0, sizeof ans);
+            ans.kind = e.kind;
+            ans.code = e.code;
+            ans.source = e.source;
+            memcpy(ans.text, e.text, sizeof ans.text);
+            if (e.kind == SHOAL_DDS_EVENT_COMMAND_REJECTED && e.code == SHOAL_DDS_REJECT_UNKNOWN_ID) {
+                unknown = ans;
+                have_unknown = 1;
+            } else {
+                final = 1;
+            }
+        }
+        if (n > 0) dds_return_loan(r, ptrs, n);
+        if (final) {
+            *out = ans;
+            break;
+        }
+        if (n == 16) continue;
+        if (dds_time() >= deadline) {
+            if (have_unknown) {
+                *out = unknown;
+                break;
+            }
+            st = shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                                 "command %u to vehicle %u was delivered but the fleet did not "
+                                 "answer within %g s",
+                                 c->seq, c->id, timeout_s);
+            break;
+        }
+        (void)dds_waitset_wait_until(ws, NULL, 0, deadline);
+    }
+done_waitset:
+    if (rcond > 0) dds_delete(rcond);
+    if (ws > 0) dds_delete(ws);
+done_reader:
+    dds_delete(r);
+    return st;
+}
+
+shoal_status shoal_dds_command_answer(shoal_dds_pub *events, const shoal_dds_command *c,
+                                      int applied, const char *why, double time_s,
+                                      shoal_error *err) {
+    shoal_dds_event e;
+    memset(&e, 0, sizeof e);
+    e.kind = applied ? SHOAL_DDS_EVENT_COMMAND_APPLIED : SHOAL_DDS_EVENT_COMMAND_IGNORED;
+    e.time_s = time_s;
+    e.id = c->id;
+    e.other_id = SHOAL_DDS_NO_VEHICLE;
+    e.command_seq = c->seq;
+    if (applied)
+        snprintf(e.text, sizeof e.text, "command %u for %u applied", c->seq, c->id);
+    else
+        snprintf(e.text, sizeof e.text, "command %u for %u ignored: %.80s", c->seq, c->id,
+                 why ? why : "");
+    return shoal_dds_pub_event(events, &e, err);
 }

@@ -89,6 +89,8 @@ const char *shoal_dds_event_kind_str(shoal_dds_event_kind k) {
     case SHOAL_DDS_EVENT_WAYPOINT_REACHED: return "waypoint";
     case SHOAL_DDS_EVENT_RECONFIGURED: return "reconfigured";
     case SHOAL_DDS_EVENT_COMMAND_REJECTED: return "rejected";
+    case SHOAL_DDS_EVENT_COMMAND_APPLIED: return "applied";
+    case SHOAL_DDS_EVENT_COMMAND_IGNORED: return "ignored";
     }
     return "unknown";
 }
@@ -115,6 +117,10 @@ _Static_assert(SHOAL_DDS_EVENT_RECONFIGURED == shoal_msg_dds__FleetEvent_Constan
                "ev");
 _Static_assert(SHOAL_DDS_EVENT_COMMAND_REJECTED ==
                    shoal_msg_dds__FleetEvent_Constants_COMMAND_REJECTED, "ev");
+_Static_assert(SHOAL_DDS_EVENT_COMMAND_APPLIED ==
+                   shoal_msg_dds__FleetEvent_Constants_COMMAND_APPLIED, "ev");
+_Static_assert(SHOAL_DDS_EVENT_COMMAND_IGNORED ==
+                   shoal_msg_dds__FleetEvent_Constants_COMMAND_IGNORED, "ev");
 _Static_assert(SHOAL_DDS_NO_VEHICLE == shoal_msg_dds__FleetEvent_Constants_NONE, "none");
 _Static_assert(sizeof(((shoal_msg_dds__VehicleState_ *)0)->configuration) == SHOAL_DDS_NAME_MAX,
                "configuration bound");

@@ -82,6 +82,7 @@ static inline void shoal_dds_event_to_msg(const shoal_dds_event *e, shoal_msg_dd
     m->other_id = e->other_id;
     m->code = e->code;
     m->value = e->value;
+    m->command_seq = e->command_seq;
     shoal_dds_copy_str(m->text, sizeof m->text, e->text);
 }
 
@@ -94,6 +95,7 @@ static inline void shoal_dds_event_from_msg(const shoal_msg_dds__FleetEvent_ *m,
     e->other_id = m->other_id;
     e->code = m->code;
     e->value = m->value;
+    e->command_seq = m->command_seq;
     shoal_dds_copy_str(e->text, sizeof e->text, m->text);
 }
 

@@ -72,7 +72,8 @@ typedef enum shoal_dds_mission {
     SHOAL_DDS_MISSION_RUNNING = 1,
     SHOAL_DDS_MISSION_COMPLETE = 2,
     SHOAL_DDS_MISSION_ABORTED = 3,
-    SHOAL_DDS_MISSION_FAILED = 4
+    SHOAL_DDS_MISSION_FAILED = 4,
+    SHOAL_DDS_MISSION_LOITERING = 5   /* past a commanded route's end, circling its last waypoint */
 } shoal_dds_mission;
 
 /* Health bit flags (0 = healthy). A flagged vehicle is frozen by the stepper (STYLE.md §7). */
@@ -107,7 +108,9 @@ typedef enum shoal_dds_event_kind {
     SHOAL_DDS_EVENT_DIVERGED = 1,
     SHOAL_DDS_EVENT_WAYPOINT_REACHED = 2,
     SHOAL_DDS_EVENT_RECONFIGURED = 3,
-    SHOAL_DDS_EVENT_COMMAND_REJECTED = 4
+    SHOAL_DDS_EVENT_COMMAND_REJECTED = 4, /* refused by the reader's check; code = shoal_dds_reject */
+    SHOAL_DDS_EVENT_COMMAND_APPLIED = 5,  /* the fleet applied it */
+    SHOAL_DDS_EVENT_COMMAND_IGNORED = 6   /* valid, but nothing to apply it to (text says why) */
 } shoal_dds_event_kind;
 
 typedef struct shoal_dds_event {
@@ -119,6 +122,7 @@ typedef struct shoal_dds_event {
     uint32_t other_id;         /* other vehicle, or SHOAL_DDS_NO_VEHICLE */
     int32_t code;              /* waypoint number, or shoal_dds_reject */
     double value;              /* offending value of a rejected command, or 0 */
+    uint32_t command_seq;      /* the command's seq for the COMMAND_* kinds, else 0 */
     char text[SHOAL_DDS_TEXT_MAX];
 } shoal_dds_event;
 
@@ -356,6 +360,29 @@ void shoal_dds_cmdr_stats_get(const shoal_dds_cmdr *cmdr, shoal_dds_cmdr_stats *
  * reader matched or acknowledged in time. */
 shoal_status shoal_dds_command_send(shoal_dds_ctx *ctx, const shoal_dds_command *c,
                                     double timeout_s, shoal_error *err);
+
+/* The fleet's answer to one command (a FleetEvent about its id carrying its seq). */
+typedef struct shoal_dds_answer {
+    shoal_dds_event_kind kind; /* COMMAND_APPLIED, COMMAND_IGNORED or COMMAND_REJECTED */
+    int32_t code;              /* COMMAND_REJECTED: the shoal_dds_reject reason */
+    uint32_t source;           /* the publisher (shard) that answered */
+    char text[SHOAL_DDS_TEXT_MAX]; /* the fleet's reason, one line */
+} shoal_dds_answer;
+
+/* Send c as shoal_dds_command_send does, then wait (all within timeout_s) for the fleet's
+ * answer: *out filled and SHOAL_OK when one arrived, whichever it says (applied, ignored,
+ * rejected); SHOAL_ERR_IO when no fleet was matched, the command was not acknowledged, or no
+ * answer came. An unknown-id rejection (from a shard that does not own the id) stands only if no
+ * other answer arrives in time. Answers come from the scenario layer (scenarios/dds_out.c) and
+ * the reader's check; a bare command reader answers only what it rejects. */
+shoal_status shoal_dds_command_request(shoal_dds_ctx *ctx, const shoal_dds_command *c,
+                                       double timeout_s, shoal_dds_answer *out,
+                                       shoal_error *err);
+/* The answer a fleet publishes for a valid command it applied (applied = 1) or had nothing to
+ * apply to (0, why: the reason), as a COMMAND_APPLIED / COMMAND_IGNORED event on events. */
+shoal_status shoal_dds_command_answer(shoal_dds_pub *events, const shoal_dds_command *c,
+                                      int applied, const char *why, double time_s,
+                                      shoal_error *err);
 
 #ifdef __cplusplus
 }

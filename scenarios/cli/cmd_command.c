@@ -4,11 +4,14 @@
  *                 [--waypoints "N,E,D;N,E,D;..."] [--abort | --resume] [--seq K]
  *                 [--domain N] [--timeout S] [--partition NAME] [--dds-config FILE]
  *
- * Waits (at most --timeout, default 5 s) for the fleet's command reader to match, writes one
- * VehicleCommand and waits for its acknowledgement, then exits: 0 delivered, 1 no fleet listening
- * or not acknowledged, 2 bad use. Values are checked here as the fleet will check them (ranges,
- * finite numbers, waypoint count); whether the id exists only the fleet knows: it answers a
- * refused command with a COMMAND_REJECTED event (see `shoal monitor`).
+ * Waits (at most --timeout, default 5 s, for all of it) for the fleet's command reader to match,
+ * writes one VehicleCommand, and waits for the fleet's answer, a FleetEvent about the vehicle
+ * carrying the command's seq: exit 0 when the fleet applied it (COMMAND_APPLIED); 1 when it
+ * refused it (COMMAND_REJECTED: unknown id, a bad value), ignored it (COMMAND_IGNORED: e.g. a
+ * resume after the abort ended the mission, any command to a vehicle no longer active), or no
+ * fleet answered in time, with the fleet's reason on stderr; 2 bad use. Values are checked here
+ * as the fleet will check them (ranges, finite numbers, waypoint count); whether the id exists
+ * and whether the command applies only the fleet knows.
  * Heading is in degrees here (a person types it) and radians on the wire.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -34,7 +37,9 @@ static void command_usage(FILE *f) {
                "                   waypoints, at most %u (\"\" clears the list)\n"
                "  --abort          abort the mission: surface (alone)\n"
                "  --resume         back to the mission the commands replaced (alone)\n"
-               "  --timeout S      wait at most S seconds for the fleet (default 5)\n"
+               "  --timeout S      wait at most S seconds for the fleet's answer (default 5)\n"
+               "Exits 0 when the fleet applied the command, 1 when it refused or ignored it (its\n"
+               "reason on stderr) or did not answer in time, 2 on bad use.\n"
                "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
             SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_DEPTH_MAX_M, SHOAL_DDS_SPEED_MAX_M_S,
             SHOAL_DDS_WAYPOINTS_MAX);
@@ -174,13 +179,18 @@ int shoal_cmd_command(int argc, char **argv) {
         shoal_cli_error(&err);
         return 1;
     }
-    int rc = 0;
-    if (shoal_dds_command_send(ctx, &checked, timeout, &err) != SHOAL_OK) {
+    int rc = 1;
+    shoal_dds_answer ans;
+    if (shoal_dds_command_request(ctx, &checked, timeout, &ans, &err) != SHOAL_OK) {
         shoal_cli_error(&err);
-        rc = 1;
-    } else {
-        printf("shoal command: command %u to vehicle %u delivered on domain %u\n", checked.seq,
+    } else if (ans.kind == SHOAL_DDS_EVENT_COMMAND_APPLIED) {
+        printf("shoal command: command %u to vehicle %u applied (domain %u)\n", checked.seq,
                checked.id, domain);
+        rc = 0;
+    } else {
+        fprintf(stderr, "shoal command: command %u to vehicle %u %s by the fleet: %s\n",
+                checked.seq, checked.id,
+                ans.kind == SHOAL_DDS_EVENT_COMMAND_IGNORED ? "ignored" : "refused", ans.text);
     }
     shoal_dds_ctx_destroy(ctx);
     return rc;

@@ -152,6 +152,7 @@ static const char *mission_str(uint8_t k) {
     case SHOAL_DDS_MISSION_COMPLETE: return "complete";
     case SHOAL_DDS_MISSION_ABORTED: return "aborted";
     case SHOAL_DDS_MISSION_FAILED: return "failed";
+    case SHOAL_DDS_MISSION_LOITERING: return "loitering";
     }
     return "?";
 }
