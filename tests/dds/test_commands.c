@@ -4,12 +4,15 @@
  *   2. over DDS (domain 154): a valid command arrives with its values; each malformed kind is
  *      rejected, counted, reported as a COMMAND_REJECTED event with its reason, and changes
  *      nothing (the setpoint table the caller applies commands to stays as it was);
- *   3. `shoal command` in another process (domain 154): a valid one is applied, an unknown id
- *      rejected with an event, a bad value refused by the CLI itself (exit 2).
+ *   3. `shoal command` in another process (domain 154) waits for the fleet's answer: a valid
+ *      one is applied and answered COMMAND_APPLIED (exit 0), an unknown id rejected with an
+ *      event (exit 1), a bad value refused by the CLI itself (exit 2).
  * The fleet's dive after a depth command is tested with shoal run: tests/scenarios/test_dds_command.c. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "dds_fixture.h"
 
@@ -297,35 +300,65 @@ int main(void) {
         int exit_code;
     } runs[] = {
         {"--id 1007 --depth 25 --heading 180", 0}, /* applied: depth 25 m, ψ = π */
-        {"--id 999 --depth 10", 0},                /* delivered, then rejected by the fleet */
+        {"--id 999 --depth 10", 1},                /* rejected by the fleet: exit 1 */
         {"--id 1007 --depth 5000", 2},             /* refused by the CLI: never sent */
         {"--id 1007 --speed nan", 2},
         {"--id 1007 --waypoints 1,2", 2},
     };
     memset(&log, 0, sizeof log);
-    shoal_dds_cmdr_stats c0;
-    shoal_dds_cmdr_stats_get(cmdr, &c0);
+    n = 0;
     for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
         char cmd[256];
         snprintf(cmd, sizeof cmd,
                  "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command %s --domain 154 --timeout 5 "
                  ">/dev/null 2>&1",
                  runs[k].args);
-        int status = system(cmd);
+        /* The CLI waits for the fleet's answer: this process plays the fleet meanwhile, taking
+         * what arrives (the reader answers what it rejects) and answering what it applies. */
+        const pid_t child = fork();
+        REQUIRE(child >= 0, "fork");
+        if (child == 0) {
+            execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+            _exit(127);
+        }
+        int status = 0;
+        const double t0 = fx_now_s();
+        for (;;) {
+            size_t m = 0;
+            CHECK(shoal_dds_cmdr_take(cmdr, got + n, 256 - n, &m, 42.0, &err) == SHOAL_OK, "take");
+            for (size_t i = n; i < n + m; i++) {
+                apply(sp, &got[i]);
+                CHECK(shoal_dds_command_answer(pub, &got[i], 1, NULL, 42.0, &err) == SHOAL_OK,
+                      "the answer is queued");
+            }
+            n += m;
+            if (waitpid(child, &status, WNOHANG) == child) break;
+            if (fx_now_s() - t0 > 20.0) { /* bounded: the CLI's own timeout is 5 s */
+                kill(child, SIGKILL);
+                waitpid(child, &status, 0);
+                break;
+            }
+            fx_sleep_s(0.01);
+        }
         int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         if (code != runs[k].exit_code) fprintf(stderr, "  shoal command %s: exit %d\n", runs[k].args, code);
         CHECK(code == runs[k].exit_code, "shoal command exit code");
     }
-    n = take_until(cmdr, got, 256, c0.accepted + c0.rejected, 2);
-    for (size_t i = 0; i < n; i++) apply(sp, &got[i]);
     CHECK(n == 1, "one command from the CLI accepted");
     CHECK_ABS(sp[7].depth_m, 25.0, 0, "vehicle 1007's depth setpoint is 25 m");
     /* 180° = π rad; wrapped to (-π, π] it stays π (within 1 ulp of the degree conversion). */
     CHECK_ABS(sp[7].heading_rad, PI, 4.5e-16, "vehicle 1007's heading setpoint is π");
     shoal_dds_pub_flush(pub, 3.0, NULL);
-    wait_events(sub, &log, 1);
-    CHECK(log.n == 1 && log.ev[0].id == 999 && log.ev[0].code == SHOAL_DDS_REJECT_UNKNOWN_ID,
-          "the CLI's unknown id reported as an event");
+    wait_events(sub, &log, 2);
+    int applied = 0, unknown = 0;
+    for (int k = 0; k < log.n && k < 64; k++) {
+        applied += log.ev[k].kind == SHOAL_DDS_EVENT_COMMAND_APPLIED && log.ev[k].id == 1007 &&
+                   log.ev[k].command_seq == got[0].seq;
+        unknown += log.ev[k].kind == SHOAL_DDS_EVENT_COMMAND_REJECTED && log.ev[k].id == 999 &&
+                   log.ev[k].code == SHOAL_DDS_REJECT_UNKNOWN_ID;
+    }
+    CHECK(log.n == 2 && applied == 1 && unknown == 1,
+          "two events: the applied answer (with its command's seq) and the unknown id's rejection");
 
     /* With no fleet listening, `shoal command` gives up after its timeout (exit 1). */
     double t0 = fx_now_s();

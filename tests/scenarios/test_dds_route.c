@@ -175,7 +175,7 @@ int main(void) {
     CHECK(scn_state_rows(out, 2, c2, &lo2, &zd2) > 20, "state.csv has vehicle 2's rows");
     {
         double t_done = -1, dmin, dmax, dfar;
-        const char *l = strstr(evt, ",0,trio,command_route_done,");
+        const char *l = strstr(evt, ",0,trio.0,command_route_done,");
         if (l) {
             while (l > evt && l[-1] != '\n') l--;
             t_done = strtod(l, NULL);
