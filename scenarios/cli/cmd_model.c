@@ -2,7 +2,9 @@
  *
  * The report is what a designer reads after changing a module: each module's essential data,
  * the assembled mass properties, and every coefficient with its SNAME name and unit (like
- * Prestero's Appendix B), overridden values marked and the calibration named.
+ * Prestero's Appendix B), overridden values marked and the calibration named; last, the static
+ * stability (vehicle/control/stability.c) at the published operating speed, 1.5 m/s, whose
+ * warnings also go to stderr.
  */
 #include <errno.h>
 #include <jansson.h>
@@ -225,7 +227,9 @@ static int save_modules(const shoal_vehicle_def *def, const char *dir) {
 
 static void usage(FILE *f) {
     fprintf(f, "usage: shoal model VEHICLE.yaml [--json] [--save-modules DIR]\n"
-               "  Assemble the vehicle from its modules and print the model report.\n"
+               "  Assemble the vehicle from its modules and print the model report (with its static\n"
+               "  stability at 1.5 m/s; |B - W| > 2 %% of W, a CG not below the CB or no propeller\n"
+               "  is also a warning on stderr).\n"
                "  --json               one JSON object instead of the report\n"
                "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n");
 }

@@ -2,8 +2,9 @@
  * vehicle: `shoal model`, `maneuver`, `control`, `fleet` and `run`, each given the 261 N heavy
  * starfish_ctd (tests/data/vehicle/heavy_261N.yaml: W 678 N, B 417 N, |B − W| = 38.5 % of W,
  * above the 2 % limit); `shoal model` of the shipped starfish_ctd (B − W = +0.75 % of W, CG below
- * CB) warns nothing. `shoal model --json` carries the stability block. Each run is 1-2 s of
- * simulated time. */
+ * CB) warns nothing. `shoal model --json` carries the stability block. A vehicle without a
+ * propeller is warned about and refused by a scenario (its speed loop needs thrust). Each run is
+ * 1-2 s of simulated time. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
@@ -99,6 +100,20 @@ int main(void) {
              veh);
     write_file("s.yaml", text);
     expect_warning("run", "run s.yaml -o out --no-plots");
+
+    /* No propeller: a warning, and the scenario refuses it (its speed loop needs thrust). */
+    snprintf(text, sizeof text,
+             "scenario: np\nseed: 1\nduration_s: 2\n"
+             "groups:\n  - name: one\n    vehicle: %s/tests/data/vehicle/no_propeller.yaml\n"
+             "    count: 1\n"
+             "    placement: {line: {origin_m: [0, 0, 5], spacing_m: 30, bearing_deg: 90}}\n"
+             "    mission: {type: waypoints, relative: true, waypoints: [[200, 0]], depth_m: 5}\n",
+             cwd);
+    write_file("np.yaml", text);
+    CHECK_ABS(run("run np.yaml -o npout --no-plots", 0), 1, 0, "a scenario refuses a vehicle without a propeller");
+    CHECK(strstr(out, "shoal run: warning: vehicle 'no_propeller' has no propeller") != NULL,
+          "after warning about it");
+    CHECK(strstr(out, "has no propeller but the speed loop is on") != NULL, "and says why it refuses");
 
     char rm[400];
     snprintf(rm, sizeof rm, "rm -rf '%s'", dir);
