@@ -1,10 +1,11 @@
-/* cmd_model.c — `shoal model VEHICLE.yaml [--json] [--save-modules DIR]`: the model report.
+/* cmd_model.c — `shoal model VEHICLE.yaml [--json] [--speed V] [--save-modules DIR]`: the model
+ * report.
  *
  * The report is what a designer reads after changing a module: each module's essential data,
  * the assembled mass properties, and every coefficient with its SNAME name and unit (like
  * Prestero's Appendix B), overridden values marked and the calibration named; last, the static
- * stability (vehicle/control/stability.c) at the published operating speed, 1.5 m/s, whose
- * warnings also go to stderr.
+ * stability (vehicle/control/stability.c) at --speed (default the published operating speed,
+ * 1.5 m/s), whose warnings also go to stderr.
  */
 #include <errno.h>
 #include <jansson.h>
@@ -14,6 +15,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "../../modules/shoal_doc.h"
 #include "../../vehicle/control/shoal_ctrl.h"
 #include "shoal_cli.h"
 
@@ -226,17 +228,19 @@ static int save_modules(const shoal_vehicle_def *def, const char *dir) {
 }
 
 static void usage(FILE *f) {
-    fprintf(f, "usage: shoal model VEHICLE.yaml [--json] [--save-modules DIR]\n"
+    fprintf(f, "usage: shoal model VEHICLE.yaml [--json] [--speed V] [--save-modules DIR]\n"
                "  Assemble the vehicle from its modules and print the model report (with its static\n"
-               "  stability at 1.5 m/s; |B - W| > 2 %% of W, a CG not below the CB or no propeller\n"
+               "  stability at --speed; |B - W| > 2 %% of W, a CG not below the CB or no propeller\n"
                "  is also a warning on stderr).\n"
                "  --json               one JSON object instead of the report\n"
+               "  --speed V            operating speed of the stability block, m/s (default 1.5)\n"
                "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n");
 }
 
 int shoal_cmd_model(int argc, char **argv) {
     const char *path = NULL, *save_dir = NULL;
     int json = 0;
+    double speed = 1.5; /* m/s: the published operating speed (MODEL.md §10) */
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--json")) {
             json = 1;
@@ -246,6 +250,14 @@ int shoal_cmd_model(int argc, char **argv) {
                 return 2;
             }
             save_dir = argv[++i];
+        } else if (!strcmp(argv[i], "--speed")) {
+            if (i + 1 >= argc || shoal_parse_double(argv[i + 1], &speed) != 0 || !(speed > 0) ||
+                speed > 10) {
+                fprintf(stderr, "shoal model: --speed needs a speed in (0, 10] m/s (got '%s')\n",
+                        i + 1 < argc ? argv[i + 1] : "");
+                return 2;
+            }
+            i++;
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
             return 0;
@@ -277,7 +289,7 @@ int shoal_cmd_model(int argc, char **argv) {
         goto done;
     }
     shoal_ctrl_stability stab;
-    if (shoal_ctrl_stability_at(v, 1.5, &stab, &err)) { /* 1.5 m/s: the published speed */
+    if (shoal_ctrl_stability_at(v, speed, &stab, &err)) {
         shoal_cli_error(&err);
         goto done;
     }
