@@ -79,6 +79,7 @@ const char *shoal_scn_result_name(int r);
 
 /* What a group of vehicles does. Depth or altitude: altitude_m > 0 follows the seabed at that
  * altitude, else depth_m (< 0 = hold the start depth). */
+#define SHOAL_SCN_LOITER_RADIUS_M 20.0
 typedef struct shoal_scn_mission_def {
     shoal_scn_mission_kind kind;
     double speed_m_s;          /* cruise speed; default the group's speed_m_s */
@@ -87,6 +88,8 @@ typedef struct shoal_scn_mission_def {
     double lookahead_m;        /* LOS lookahead Δ, default 10 m */
     double accept_m;           /* acceptance radius, default 5 m */
     double timeout_s;          /* the mission fails past this time; 0 = none */
+    double loiter_radius_m;    /* past a DDS-commanded route's last waypoint the vehicle circles
+                                  it at this radius, m; default SHOAL_SCN_LOITER_RADIUS_M */
     /* waypoints: x, y (m) and a per-waypoint depth or altitude (NaN = the mission's) */
     size_t nwp;
     double wp_m[SHOAL_SCN_MAX_WAYPOINTS][3];
