@@ -74,6 +74,11 @@ static size_t layout(struct shoal_fleet *f, char *mem) {
     off += align_up(sizeof(type) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, unit, what, col)                                                         \
+    if (mem) f->en.name = (double *)(mem + off);                                              \
+    off += align_up(sizeof(double) * cap, SHOAL_FLEET_ALIGN);
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
 #define SHOAL_X(name, type, what)                                                              \
     if (mem) f->bl.name = (type *)(mem + off);                                                \
     off += align_up(sizeof(type) * cap, SHOAL_FLEET_ALIGN);
@@ -102,6 +107,9 @@ static void reset_all(struct shoal_fleet *f) {
     for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->st.name[i_] = (type)(reset);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, unit, what, col) memset(f->en.name, 0, sizeof(double) * cap);
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
 #define SHOAL_X(name, width, unit, what)                                                       \
     for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->md.name[i_] = 0.0;
     SHOAL_FLEET_MODEL_TABLE(SHOAL_X)
@@ -125,6 +133,8 @@ void shoal_fleet_pack_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_ve
     for (int k = 0; k < 36; k++) M->minv[k * cap + i] = v->mass_inverse[k];
     M->env_sin_pitch[i] = veh->sin_pitch_max;
     M->env_speed[i] = veh->speed_limit_m_s;
+    M->E_cap[i] = v->energy_J;
+    M->P_hotel[i] = v->hotel_W;
 #define SHOAL_X(name, width, unit, what) M->name[i] = c->name;
     SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
 #undef SHOAL_X
@@ -522,6 +532,38 @@ uint64_t shoal_fleet_hash_lanes(const shoal_fleet *f, size_t first, size_t count
 }
 
 uint64_t shoal_fleet_hash(const shoal_fleet *f) { return shoal_fleet_hash_lanes(f, 0, f->n); }
+
+uint64_t shoal_fleet_energy_hash(const shoal_fleet *f) {
+    uint64_t h = 14695981039346656037ULL;
+#define SHOAL_X(name, unit, what, col) h = fnv1a(h, f->en.name, f->n * sizeof(double));
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+    return h;
+}
+
+void shoal_fleet_get_energy(const shoal_fleet *f, size_t lane, shoal_fleet_energy *out) {
+    memset(out, 0, sizeof *out);
+    if (lane >= f->n) return;
+    out->capacity_J = f->md.E_cap[lane];
+    out->hotel_W = f->md.P_hotel[lane];
+    out->prop_J = f->en.e_prop[lane];
+    out->hotel_J = f->en.e_hotel[lane];
+    out->extra_J = f->en.e_extra[lane];
+    const double used = out->prop_J + out->hotel_J + out->extra_J;
+    out->left_J = out->capacity_J > 0.0 ? fmax(0.0, out->capacity_J - used) : INFINITY;
+}
+
+void shoal_fleet_charge_energy(shoal_fleet *f, size_t lane, double J) {
+    if (lane < f->n && J > 0.0 && isfinite(J)) f->en.e_extra[lane] += J;
+}
+
+void shoal_fleet_set_energy(shoal_fleet *f, size_t lane, double prop_J, double hotel_J,
+                            double extra_J) {
+    if (lane >= f->n) return;
+    f->en.e_prop[lane] = prop_J;
+    f->en.e_hotel[lane] = hotel_J;
+    f->en.e_extra[lane] = extra_J;
+}
 
 /* ---------------------------------------------------------------- the reference */
 

@@ -12,6 +12,8 @@
  *   altitude  (cap) altitude above the seabed, m; +INFINITY (the world's "nothing there") by
  *             default. Waypoint guidance reads it for altitude waypoints (a non-finite value is
  *             passed as −1, vehicle/control's "unknown", which holds the depth).
+ *   p_start   (cap) the propellers' electrical power at the start of the current step, W
+ *             (written after the actuators move, read by the energy pass after the RK4).
  */
 #ifndef SHOAL_FLEET_INTERNAL_H
 #define SHOAL_FLEET_INTERNAL_H
@@ -37,6 +39,19 @@
     X(manual, uint8_t, 1, "-", "-", 0, "manual")                                               \
     X(t_frozen, double, 1, "s", "-", NAN, "t_frozen_s")
 
+/* Energy state, integrated each step (fleet_step.c's block_energy): X(name, unit, what, CSV
+ * column). Reset to 0, logged, checkpointed and hashed by shoal_fleet_energy_hash, but kept out of
+ * shoal_fleet_hash: that hash is of the trajectory (position, attitude, velocity, actuators,
+ * controllers), which energy bookkeeping does not change, and its committed values stay valid.
+ *   e_prop   (cap) electrical energy drawn by the propellers, ∫ Σ P_shaft/η dt, J
+ *   e_hotel  (cap) electrical energy drawn by the hotel load, ∫ P_hotel dt, J
+ *   e_extra  (cap) energy charged from outside the step (the modem's messages), J
+ * Energy left = E_cap − (e_prop + e_hotel + e_extra). */
+#define SHOAL_FLEET_ENERGY_TABLE(X)                                                            \
+    X(e_prop, "J", "propulsion energy used", "e_prop_J")                                       \
+    X(e_hotel, "J", "hotel energy used", "e_hotel_J")                                          \
+    X(e_extra, "J", "energy charged from outside (messages)", "e_extra_J")
+
 /* State kept whole per lane, one struct per lane: X(name, C type, what). The controller's and the
  * guidance's states are vehicle/control's own structs (integrators, saturation counters, the
  * waypoint leg, cross-track statistics), so they stay exactly what shoal_ctrl_step and
@@ -54,7 +69,9 @@
     X(inertia, 9, "kg m^2", "inertia about the origin (CB), row-major")                        \
     X(minv, 36, "SI", "(M_RB + M_A)^-1, row-major, nu order")                                  \
     X(env_sin_pitch, 1, "1", "envelope: sin of the largest pitch, sin 80 deg")                 \
-    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")
+    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")                                 \
+    X(E_cap, 1, "J", "usable battery energy (0: no battery, no energy limit)")                 \
+    X(P_hotel, 1, "W", "hotel load, every module's power x duty")
 /* and the coefficients the step uses, each the shoal_coeffs field of the same name: */
 #define SHOAL_FLEET_COEFF_TABLE(X)                                                             \
     X(Xuu, 1, "kg/m", "X_u|u|") X(Yvv, 1, "kg/m", "Y_v|v|") X(Yrr, 1, "kg m", "Y_r|r|")        \
@@ -80,13 +97,20 @@
     X(entry, uint32_t, 1, 0)                                                                   \
     X(origin, double, 2, 0.0)                                                                  \
     X(nuc, double, 6, 0.0)                                                                     \
-    X(altitude, double, 1, INFINITY)
+    X(altitude, double, 1, INFINITY)                                                           \
+    X(p_start, double, 1, 0.0)
 
 typedef struct shoal_fleet_state_soa {
 #define SHOAL_X(name, type, width, unit, frame, reset, cols) type *name;
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
 } shoal_fleet_state_soa;
+
+typedef struct shoal_fleet_energy_soa {
+#define SHOAL_X(name, unit, what, col) double *name;
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_energy_soa;
 
 typedef struct shoal_fleet_blob_soa {
 #define SHOAL_X(name, type, what) type *name;
@@ -155,6 +179,7 @@ struct shoal_fleet {
     shoal_fleet_rk4_fn rk4;
 
     shoal_fleet_state_soa st;
+    shoal_fleet_energy_soa en;
     shoal_fleet_blob_soa bl;
     shoal_fleet_model_soa md;
     shoal_fleet_lane_soa ln;

@@ -23,6 +23,7 @@ const char *shoal_fleet_reason_name(int reason) {
     case SHOAL_FLEET_REASON_SPEED: return "speed above 5x operating speed";
     case SHOAL_FLEET_REASON_EXTERNAL: return "frozen from outside";
     case SHOAL_FLEET_REASON_COLLISION: return "collision";
+    case SHOAL_FLEET_REASON_BATTERY: return "battery";
     }
     return "?";
 }

@@ -3,7 +3,8 @@
  *
  * Columns: t_s, lane, config (index), entry, then every scalar state column's components with
  * their units in the names (x_m … t_frozen_s), then the guidance's leg and mission status
- * (0 active, 1 reached, 2 failed, 3 diverged). Read it with any CSV reader:
+ * (0 active, 1 reached, 2 failed, 3 diverged), then the energy used (e_prop_J, e_hotel_J,
+ * e_extra_J: the energy table's columns). Read it with any CSV reader:
  *   pandas.read_csv("log.csv")  or  numpy.genfromtxt("log.csv", delimiter=",", names=True)
  */
 #include <stdio.h>
@@ -27,7 +28,11 @@ int shoal_fleet_log_header(FILE *fp, const shoal_fleet *f) {
 #define SHOAL_X(name, type, width, unit, frame, reset, cols) put_names(fp, cols);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
-    fprintf(fp, ",leg,mission\n");
+    fprintf(fp, ",leg,mission");
+#define SHOAL_X(name, unit, what, col) fprintf(fp, "," col);
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+    fprintf(fp, "\n");
     return ferror(fp) ? -1 : 0;
 }
 
@@ -47,7 +52,11 @@ int shoal_fleet_log_rows(FILE *fp, const shoal_fleet *f, size_t stride, size_t m
     for (size_t k_ = 0; k_ < (size_t)(width); k_++) SHOAL_PUT(fp, f->st.name[k_ * cap + i]);
         SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
-        fprintf(fp, ",%zu,%d\n", f->bl.guid[i].leg, f->bl.guid[i].status);
+        fprintf(fp, ",%zu,%d", f->bl.guid[i].leg, f->bl.guid[i].status);
+#define SHOAL_X(name, unit, what, col) put_value_d(fp, f->en.name[i]);
+        SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+        fprintf(fp, "\n");
     }
     return ferror(fp) ? -1 : 0;
 }

@@ -1,4 +1,5 @@
-/* fleet_step.c — one step of every lane: guidance → control → actuators → RK4 → containment.
+/* fleet_step.c — one step of every lane: guidance → control → actuators → RK4 → containment →
+ * energy.
  *
  * The RK4 of a block of B lanes runs stage by stage, as shoal_vehicle_rk4 does per vehicle:
  *   k1 = f(x), k2 = f(x + h/2 k1), k3 = f(x + h/2 k2), k4 = f(x + h k3),
@@ -413,6 +414,32 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
         S->fin[i] = act.delta_r_rad;
         S->fin[cap + i] = act.delta_s_rad;
         S->prop[i] = act.n_rps;
+        f->ln.p_start[i] = shoal_vehicle_prop_power(&cf->veh.v, S->nu[i] - f->ln.nuc[i], act.n_rps);
+    }
+}
+
+/* The battery over the step just taken (scalar; compiled once, so the same bits for every
+ * kernel): E_prop += h/2 (P(u_0, n) + P(u_1, n)), the trapezoid with the rate held as the RK4
+ * holds it, u_r = u − u_c at the step's start (p_start) and end; E_hotel += P_hotel h. A lane
+ * with a battery whose used energy reaches the capacity is frozen (reason battery) at the end of
+ * this step. Lanes frozen before or during this step draw nothing. */
+static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
+    const double h = f->dt_s;
+    shoal_fleet_state_soa *S = &f->st;
+    shoal_fleet_energy_soa *E = &f->en;
+    for (size_t i = b0; i < b0 + nb; i++) {
+        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
+        const shoal_vehicle *v = &f->configs[f->ln.config[i]]->veh.v;
+        const double p1 = shoal_vehicle_prop_power(v, S->nu[i] - f->ln.nuc[i], S->prop[i]);
+        E->e_prop[i] += 0.5 * h * (f->ln.p_start[i] + p1);
+        E->e_hotel[i] += f->md.P_hotel[i] * h;
+        const double cap_J = f->md.E_cap[i];
+        if (cap_J > 0.0 && E->e_prop[i] + E->e_hotel[i] + E->e_extra[i] >= cap_J) {
+            S->status[i] = SHOAL_FLEET_FROZEN;
+            S->reason[i] = SHOAL_FLEET_REASON_BATTERY;
+            S->t_frozen[i] = (double)(step + 1) * f->dt_s;
+            f->bl.guid[i].status = SHOAL_MISSION_FAILED;
+        }
     }
 }
 
@@ -429,6 +456,7 @@ static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nst
         const uint64_t step = f->step + s;
         block_control(f, b0, nb, step);
         f->rk4(f, scr, b0, nb, step);
+        block_energy(f, b0, nb, step);
     }
 }
 

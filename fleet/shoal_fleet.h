@@ -152,7 +152,9 @@ enum {
     SHOAL_FLEET_REASON_NONFINITE = 1, /* a state, fin or propeller value is NaN or ±inf */
     SHOAL_FLEET_REASON_PITCH = 2,     /* |θ| > 80°: outside the model's valid range */
     SHOAL_FLEET_REASON_SPEED = 3,     /* |ν₁| > 5 × the operating speed */
-    SHOAL_FLEET_REASON_EXTERNAL = 4   /* frozen by shoal_fleet_freeze (collision, abort, …) */
+    SHOAL_FLEET_REASON_EXTERNAL = 4,  /* frozen by shoal_fleet_freeze (collision, abort, …) */
+    /* 5 is SHOAL_FLEET_REASON_COLLISION (the world's, below) */
+    SHOAL_FLEET_REASON_BATTERY = 6    /* its battery's usable energy is spent */
 };
 const char *shoal_fleet_reason_name(int reason);
 
@@ -219,6 +221,27 @@ typedef struct shoal_fleet_view {
     const uint32_t *entry;     /* index of the entry the lane came from */
 } shoal_fleet_view;
 void shoal_fleet_get_view(const shoal_fleet *f, shoal_fleet_view *out);
+
+/* A lane's energy (fleet_internal.h's energy table and its model's battery and hotel load).
+ * The fleet integrates it every step: the propellers' electrical power Σ P_shaft/η by the
+ * trapezoid over the step (u at both ends, n held), the hotel load exactly. A lane whose used
+ * energy reaches its capacity is frozen, reason SHOAL_FLEET_REASON_BATTERY. A lane without a
+ * battery (capacity 0) keeps count but has no limit (left = +inf). Reconfiguration changes
+ * capacity and hotel load at that instant; the energy used carries on. */
+typedef struct shoal_fleet_energy {
+    double capacity_J, hotel_W;         /* the lane's configuration's */
+    double prop_J, hotel_J, extra_J;    /* used: propulsion, hotel, charged (messages) */
+    double left_J;                      /* capacity − used, ≥ 0; +inf without a battery */
+} shoal_fleet_energy;
+void shoal_fleet_get_energy(const shoal_fleet *f, size_t lane, shoal_fleet_energy *out);
+/* Charge J joules spent outside the step (a modem's message) to a lane, between steps. */
+void shoal_fleet_charge_energy(shoal_fleet *f, size_t lane, double J);
+/* Overwrite a lane's energy used (checkpoints, shard replicas), between steps. */
+void shoal_fleet_set_energy(shoal_fleet *f, size_t lane, double prop_J, double hotel_J,
+                            double extra_J);
+/* FNV-1a of every lane's energy columns: the same for any thread count and ISA, like
+ * shoal_fleet_hash, which does not include them. */
+uint64_t shoal_fleet_energy_hash(const shoal_fleet *f);
 
 /* The configuration of a lane (what it was built from / reconfigured to). */
 const shoal_fleet_vehicle *shoal_fleet_lane_vehicle(const shoal_fleet *f, size_t lane);

@@ -8,6 +8,9 @@
  *   propeller: diameter, wake_fraction, kt: [..], kq: [..]  (K_T, K_Q polynomials in J), or
  *              x_prop (N), k_prop (N·m), rated_rpm; max_rpm, tau (s), handedness (±1),
  *              position (ξ, default 0), length (default 0)
+ *   electrical (any kind): battery: {capacity_wh (> 0), usable_fraction (0, 1], chemistry},
+ *              hotel_w (W, mean while on), duty (0, 1], modem_tx_j (J per message sent);
+ *              propeller: motor_efficiency, drive_efficiency (0, 1], 1 when not given
  *   any:       cg: [xi, y, z], inertia: [Ixx, Iyy, Izz] or 9 numbers (kg·m², about the CG),
  *              volume (m³)
  *   saved:     essential: {rho, volume, length, diameter, ap, af, xi_b, S: [7], cg: [3],
@@ -134,17 +137,21 @@ static shoal_status fins_from_node(const shoal_doc *doc, const shoal_node *map, 
 /* ---- modules ----------------------------------------------------------------------------- */
 
 static const char *const nose_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
-                                        "volume", "essential", "a", "a_off", "n", "d", NULL};
+                                        "volume", "essential", "a", "a_off", "n", "d", "battery",
+                                        "hotel_w", "duty", "modem_tx_j", NULL};
 static const char *const middle_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
-                                          "volume", "essential", "length", "d", NULL};
+                                          "volume", "essential", "length", "d", "battery",
+                                          "hotel_w", "duty", "modem_tx_j", NULL};
 static const char *const tail_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "c", "c_off", "theta_t_deg", "d",
-                                        "fins", NULL};
+                                        "fins", "battery", "hotel_w", "duty", "modem_tx_j",
+                                        NULL};
 static const char *const prop_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "length", "diameter",
                                         "wake_fraction", "kt", "kq", "x_prop", "k_prop",
                                         "rated_rpm", "max_rpm", "tau", "handedness", "position",
-                                        NULL};
+                                        "motor_efficiency", "drive_efficiency", "battery",
+                                        "hotel_w", "duty", "modem_tx_j", NULL};
 
 static shoal_status parse_kind(const shoal_doc *doc, const shoal_node *map, shoal_module_kind *k,
                                shoal_error *err) {
@@ -231,6 +238,51 @@ static shoal_status parse_tail(const shoal_doc *doc, const shoal_node *map,
     return SHOAL_OK;
 }
 
+/* map[key] as an efficiency in (0, 1], 1 when absent. */
+static shoal_status get_efficiency(const shoal_doc *doc, const shoal_node *map, const char *key,
+                                   double *out, shoal_error *err) {
+    shoal_status st = shoal_doc_num(doc, map, key, 0, 1.0, SHOAL_INTERVAL, 0, 1, out, NULL, err);
+    if (!st && !(*out > 0.0))
+        st = shoal_doc_error(doc, shoal_node_get(map, key), err, SHOAL_ERR_RANGE,
+                             "field '%s': an efficiency must be in (0, 1] (got %g)", key, *out);
+    return st;
+}
+
+/* The electrical side of any module: battery: {capacity_wh, usable_fraction}, hotel_w (W),
+ * duty (0, 1], modem_tx_j (J per message). */
+static shoal_status parse_electrical(const shoal_doc *doc, const shoal_node *map,
+                                     shoal_electrical *e, shoal_error *err) {
+    static const char *const bkeys[] = {"capacity_wh", "usable_fraction", "chemistry", NULL};
+    memset(e, 0, sizeof *e);
+    shoal_status st = SHOAL_OK;
+    const shoal_node *b = shoal_node_get(map, "battery");
+    if (b) {
+        st = shoal_doc_expect(doc, b, SHOAL_NODE_MAP, "battery", err);
+        if (!st) st = shoal_doc_check_keys(doc, b, bkeys, err);
+        if (!st && !shoal_node_get(b, "capacity_wh"))
+            st = shoal_doc_error(doc, b, err, SHOAL_ERR_MISSING,
+                                 "field 'battery': a battery needs 'capacity_wh' (its nominal "
+                                 "capacity, Wh)");
+        if (!st) st = shoal_doc_num(doc, b, "capacity_wh", 1, 0, SHOAL_POSITIVE, 0, 0, &e->capacity_Wh, NULL, err);
+        if (!st) st = get_efficiency(doc, b, "usable_fraction", &e->usable_fraction, err);
+        if (st) return st;
+        e->has_battery = 1;
+    }
+    st = shoal_doc_num(doc, map, "hotel_w", 0, 0, SHOAL_NONNEG, 0, 0, &e->hotel_power_W, NULL, err);
+    if (!st) st = get_efficiency(doc, map, "duty", &e->hotel_duty, err);
+    if (!st) st = shoal_doc_num(doc, map, "modem_tx_j", 0, 0, SHOAL_NONNEG, 0, 0, &e->tx_J, NULL, err);
+    return st;
+}
+
+double shoal_module_energy_J(const shoal_module *m) {
+    return m->elec.has_battery ? m->elec.capacity_Wh * m->elec.usable_fraction * 3600.0 : 0.0;
+}
+
+double shoal_module_hotel_W(const shoal_module *m) {
+    /* a module built in code without a duty is on all the time */
+    return m->elec.hotel_power_W * (m->elec.hotel_duty > 0.0 ? m->elec.hotel_duty : 1.0);
+}
+
 static shoal_status parse_prop(const shoal_doc *doc, const shoal_node *map, shoal_module *m,
                                shoal_error *err) {
     shoal_propeller *p = &m->prop;
@@ -266,6 +318,8 @@ static shoal_status parse_prop(const shoal_doc *doc, const shoal_node *map, shoa
                              "field 'handedness': +1 (right-handed) or -1 (got 0)");
     if (!st) st = shoal_doc_num(doc, map, "position", 0, 0, SHOAL_NONNEG, 0, 0, &p->xi_m, NULL, err);
     if (!st) st = shoal_doc_num(doc, map, "length", 0, 0, SHOAL_NONNEG, 0, 0, &m->length_m, NULL, err);
+    if (!st) st = get_efficiency(doc, map, "motor_efficiency", &p->motor_efficiency, err);
+    if (!st) st = get_efficiency(doc, map, "drive_efficiency", &p->drive_efficiency, err);
     if (st) return st;
     m->has_prop = 1;
     return SHOAL_OK;
@@ -393,6 +447,7 @@ static shoal_status module_parse(const shoal_doc *doc, const shoal_node *map,
     case SHOAL_MODULE_PROPELLER: st = parse_prop(doc, map, &m, err); break;
     }
     if (!st) st = parse_given(doc, map, &m, err);
+    if (!st) st = parse_electrical(doc, map, &m.elec, err);
     if (st) return st;
 
     const shoal_node *es = shoal_node_get(map, "essential");
@@ -617,6 +672,8 @@ shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_er
         sb_key_num(&b, "", "tau", q->tau_s);
         sb_printf(&b, "handedness: %d\n", q->handedness);
         sb_key_num(&b, "", "position", q->xi_m);
+        sb_key_num(&b, "", "motor_efficiency", q->motor_efficiency);
+        sb_key_num(&b, "", "drive_efficiency", q->drive_efficiency);
         break;
     }
     }
@@ -640,6 +697,14 @@ shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_er
         sb_key_num(&b, "  ", "delta_max_deg", f->delta_max_rad / DEG_TO_RAD);
         sb_key_num(&b, "  ", "rate_max_deg_s", f->rate_max_rad_s / DEG_TO_RAD);
     }
+    if (m->elec.has_battery) {
+        sb_printf(&b, "battery:\n");
+        sb_key_num(&b, "  ", "capacity_wh", m->elec.capacity_Wh);
+        sb_key_num(&b, "  ", "usable_fraction", m->elec.usable_fraction);
+    }
+    sb_key_num(&b, "", "hotel_w", m->elec.hotel_power_W);
+    sb_key_num(&b, "", "duty", m->elec.hotel_duty);
+    sb_key_num(&b, "", "modem_tx_j", m->elec.tx_J);
     if (m->cg_given) sb_key_list(&b, "", "cg", m->cg_m, 3);
     if (m->inertia_given) sb_key_list(&b, "", "inertia", m->inertia_kgm2, 9);
     if (m->volume_given) sb_key_num(&b, "", "volume", m->volume_m3);

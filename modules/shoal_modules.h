@@ -76,7 +76,28 @@ typedef struct shoal_propeller {
     double tau_s;              /* first-order time constant of the rate */
     int handedness;            /* +1 right-handed (roll reaction K = -Q), -1 left-handed */
     double xi_m;               /* disc position, module-local ξ (0 = the module's front face) */
+    /* electrical side: shaft power P = 2π n Q is drawn from the battery as P / (η_m η_d) */
+    double motor_efficiency;   /* η_m, (0, 1]; 1 when not given */
+    double drive_efficiency;   /* η_d (motor controller), (0, 1]; 1 when not given */
 } shoal_propeller;
+
+/* A module's electrical side (every kind). A battery section stores capacity_Wh·usable_fraction
+ * of usable energy; every module draws a hotel load power_W·duty for the whole mission; an
+ * acoustic modem spends tx_J per message it sends. */
+typedef struct shoal_electrical {
+    int has_battery;
+    double capacity_Wh;        /* nominal capacity of the battery, Wh */
+    double usable_fraction;    /* of it the chemistry allows to be drawn, (0, 1] */
+    double hotel_power_W;      /* electrical power while on, W */
+    double hotel_duty;         /* fraction of the time on, (0, 1]; 1 when not given */
+    double tx_J;               /* energy per transmitted message (modem), J */
+} shoal_electrical;
+
+struct shoal_module;
+/* Usable energy of a module's battery, J (0 without one): capacity_Wh · usable_fraction · 3600. */
+double shoal_module_energy_J(const struct shoal_module *m);
+/* Mean hotel load of a module, W: hotel_power_W · hotel_duty. */
+double shoal_module_hotel_W(const struct shoal_module *m);
 
 /* One module and its essential data (MODEL.md §2), in module-local coordinates. */
 typedef struct shoal_module {
@@ -102,6 +123,7 @@ typedef struct shoal_module {
     shoal_fin_set fins;
     int has_prop;
     shoal_propeller prop;
+    shoal_electrical elec;
 } shoal_module;
 
 /* Hull radius R(ξ) of the module's profile, m (0 for a propeller). */

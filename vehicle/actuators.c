@@ -53,3 +53,10 @@ void shoal_propeller_force(const shoal_propeller *p, double rho, double u_m_s, d
                            double *thrust_N, double *torque_Nm) {
     shoal_term_propeller(p, rho, u_m_s, n_rps, thrust_N, torque_Nm);
 }
+
+double shoal_vehicle_prop_power(const shoal_vehicle *v, double u_r_m_s, double n_rps) {
+    double P = 0.0;
+    for (int k = 0; k < v->nprop && k < 2; k++)
+        P += shoal_term_prop_power(&v->prop[k], v->rho_kg_m3, u_r_m_s, n_rps);
+    return P;
+}

@@ -437,6 +437,14 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
         v.x_prop_m[v.nprop] = sB - (v.s0_m[i] + m->prop.xi_m);
         v.nprop++;
     }
+    /* Energy: the batteries' usable energy and every module's hotel load. */
+    for (size_t i = 0; i < def->nmod; i++) {
+        const shoal_module *m = &def->mods[i];
+        v.energy_J += shoal_module_energy_J(m);
+        v.hotel_W += shoal_module_hotel_W(m);
+        v.tx_J += m->elec.tx_J;
+        v.nbattery += m->elec.has_battery;
+    }
 
     st = shoal_vehicle_mass_matrix(&v, err);
     if (st) return st;

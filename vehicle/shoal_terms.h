@@ -22,12 +22,14 @@
  *   rigid body (3.40)    terms/rigid_body.h     SHOAL_TERM_RIGID_BODY
  *   kinematics (3.2–3.9) terms/kinematics.h     (always)
  *   combined u-products  terms/uprod.h          split between LIFT and ADDED_MASS_VEL
+ *   electrical power     terms/power.h          (no force: the battery's drain)
  */
 #ifndef SHOAL_TERMS_H
 #define SHOAL_TERMS_H
 
 #include "shoal_vehicle.h"
 #include "terms/added_mass.h"
+#include "terms/power.h"
 #include "terms/drag.h"
 #include "terms/kinematics.h"
 #include "terms/lift.h"

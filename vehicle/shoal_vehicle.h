@@ -199,6 +199,11 @@ typedef struct shoal_vehicle {
     int nprop;
     shoal_propeller prop[2];
     double x_prop_m[2];            /* body x of each disc */
+    /* energy: sums over the modules (shoal_module_energy_J, shoal_module_hotel_W) */
+    double energy_J;               /* usable battery energy, J (0: no battery, no energy model) */
+    double hotel_W;                /* hotel load, W */
+    double tx_J;                   /* energy per message sent (the modems'), J */
+    int nbattery;                  /* battery modules */
 
     double mass_matrix[36];        /* M_RB + M_A, row-major, ν order */
     double mass_inverse[36];       /* its inverse, computed once here */
@@ -260,6 +265,10 @@ void shoal_actuators_step_with(const shoal_vehicle *v, shoal_actuators *state,
 /* Euler angles (φ, θ, ψ) of a unit quaternion (w, x, y, z), rad. */
 void shoal_quat_to_euler(const double q[4], double euler[3]);
 void shoal_euler_to_quat(const double euler[3], double q[4]);
+
+/* Electrical power (W) the propellers draw at relative surge u_r and rate n: Σ P_shaft/η
+ * (vehicle/terms/power.h). */
+double shoal_vehicle_prop_power(const shoal_vehicle *v, double u_r_m_s, double n_rps);
 
 /* Propeller thrust (N) and torque reaction on the body (N·m) at surge u and rate n. */
 void shoal_propeller_force(const shoal_propeller *p, double rho, double u_m_s, double n_rps,
