@@ -5,7 +5,7 @@
  * What is saved: the scenario file's path and hash (a resumed run must read the same file),
  * the overrides it ran with, the step counters, the fleet's state (every column of
  * fleet_internal.h's state table and every per-lane struct of its blob table — controller and
- * guidance states — so what is added there is saved too), the run's plain-data
+ * guidance states — and its energy table — so what is added there is saved too), the run's plain-data
  * arrays (vehicles, groups, reconfigurations, coverage grids), the acoustic channel (schedule,
  * messages in flight, counters; its loss draws are a function of the seed), the routes DDS
  * commands gave, and the byte lengths of the two logs. What is rebuilt: the
@@ -51,6 +51,9 @@ static void layout_sizes(uint32_t out[6]) {
 #undef SHOAL_X
 #define SHOAL_X(name, type, what) cols += (uint32_t)sizeof(type);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, unit, what, c) cols += (uint32_t)sizeof(double);
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     out[0] = (uint32_t)sizeof(scn_vehicle);
     out[1] = (uint32_t)sizeof(scn_group_rt);
@@ -99,6 +102,9 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
 #undef SHOAL_X
 #define SHOAL_X(name, type, what) ok = ok && wr(f, fl->bl.name, sizeof(type) * s->n);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, unit, what, c) ok = ok && wr(f, fl->en.name, sizeof(double) * s->n);
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     ok = ok && wr(f, s->veh, s->n * sizeof *s->veh) &&
          wr(f, s->grt, d->ngroups * sizeof *s->grt) && wr(f, s->rec, d->nevents * sizeof *s->rec);
@@ -200,6 +206,9 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, type, what) bytes += sizeof(type) * s->n;
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, unit, what, c) bytes += sizeof(double) * s->n;
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
     saved = malloc(bytes ? bytes : 1);
     veh = malloc(s->n * sizeof *veh);
     grt = malloc((d->ngroups ? d->ngroups : 1) * sizeof *grt);
@@ -258,6 +267,11 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     memcpy(fl->bl.name, p, sizeof(type) * s->n);                                              \
     p += sizeof(type) * s->n;
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, unit, what, c)                                                           \
+    memcpy(fl->en.name, p, sizeof(double) * s->n);                                            \
+    p += sizeof(double) * s->n;
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     free(saved);
     fl->step = h.fleet_step;

@@ -50,6 +50,11 @@ modules:
     kind: middle
     description: "REMUS 100 cylindrical mid-body"
     mass: 18.5             # estimate, see above
+    battery:
+      chemistry: "Li-ion"
+      capacity_wh: 1000    # Hydroid REMUS 100 datasheet: 1 kWh rechargeable Li-ion
+      usable_fraction: 1.0 # the published figure taken as usable
+    hotel_w: 15.0          # ASSUMPTION: computer, navigation, DVL, sensors
     length: 0.654
     d: 0.191
 
@@ -72,4 +77,6 @@ modules:
     rated_rpm: 1500
     max_rpm: 2000          # ASSUMPTION (not in Prestero)
     tau: 0.1               # s, ASSUMPTION (not in Prestero)
+    motor_efficiency: 0.85 # ASSUMPTION
+    drive_efficiency: 0.95 # ASSUMPTION
     handedness: 1

@@ -14,6 +14,22 @@
 #   Each module's CG is 2-10 mm below the axis (dense parts - batteries, electronics - mount low),
 #   so the assembled CG is below the CB and the vehicle is statically stable in roll and pitch.
 #   Inertias are left to shoal's default (uniform solid of revolution of the module's mass).
+#
+# Electrical side (design values in the range of small-AUV datasheets, not StarFish data):
+#   battery   1000 Wh nominal of Li-ion cells (a 0.4 m x 0.2 m section holds ~4 kg of 18650
+#             cells at ~250 Wh/kg), usable_fraction 0.8: the pack is cycled to 80 % depth of
+#             discharge, as Li-ion packs are for cycle life -> 800 Wh usable
+#   hotel_w   mean electrical load of each module while on; duty = fraction of the time on:
+#             nose altimeter 1 W; forward-looking sonar 15 W (multibeam imaging heads draw
+#             10-20 W); navigation section 12 W (computer 5 W, IMU/INS 2 W, DVL ~5 W while
+#             pinging); CTD 3 W (pumped CTDs 2-4 W); side-scan 18 W (small dual-frequency
+#             side-scans 15-30 W); modem 1 W listening plus modem_tx_j = 40 J per message sent
+#             (~40 W of transmit power for a ~1 s packet, Micro-Modem class); battery BMS 0.5 W;
+#             four fin servos 2 W mean
+#   propeller a small brushless DC motor, motor_efficiency 0.8, its controller drive_efficiency
+#             0.95: the battery gives P_shaft / 0.76
+# With nose_plain + nav_dvl + battery + ctd_payload + tail_finned + prop_starfish the hotel load
+# is 18.5 W and `shoal model` gives the range-speed curve from these numbers.
 catalogue: starfish
 source: "shoal StarFish-style design catalogue: plausible values, reasoning in the comments"
 water_density: 1030
@@ -51,6 +67,7 @@ modules:
     # that with the tail, its motor and the propeller aft, the assembled CG sits over the CB (a
     # vehicle whose CG is 3.5 mm aft of the CB and 5 mm below it trims 35 deg nose-up).
     cg: [0.085, 0, 0.003]
+    hotel_w: 1.0           # altimeter
 
   - name: nose_sonar
     kind: nose
@@ -61,6 +78,7 @@ modules:
     n: 2
     d: 0.2
     cg: [0.163, 0, 0.004]  # centroid 0.1875 m; the transducer head and trim lead pull the CG forward
+    hotel_w: 15.0          # forward-looking imaging sonar, pinging all the time
 
   # --- middles: cylinders, rho*V = 32.36 kg/m * length.
   - name: nav_dvl
@@ -70,6 +88,7 @@ modules:
     length: 0.30
     d: 0.2
     cg: [0.15, 0, 0.007]
+    hotel_w: 12.0          # computer 5 W + IMU 2 W + DVL ~5 W, all on for the whole mission
 
   - name: battery
     kind: middle
@@ -78,6 +97,11 @@ modules:
     length: 0.40
     d: 0.2
     cg: [0.20, 0, 0.010]   # cells packed low: the main righting moment of the vehicle
+    battery:
+      chemistry: "Li-ion"
+      capacity_wh: 1000    # nominal
+      usable_fraction: 0.8 # 80 % depth of discharge -> 800 Wh usable
+    hotel_w: 0.5           # battery management system
 
   - name: ctd_payload
     kind: middle
@@ -86,6 +110,7 @@ modules:
     length: 0.25
     d: 0.2
     cg: [0.125, 0, 0.007]
+    hotel_w: 3.0           # pumped CTD and its sensors
 
   - name: sidescan_payload
     kind: middle
@@ -94,6 +119,7 @@ modules:
     length: 0.35
     d: 0.2
     cg: [0.175, 0, 0.008]
+    hotel_w: 18.0          # dual-frequency side-scan sonar, pinging for the whole mission
 
   - name: acoustic_modem
     kind: middle
@@ -102,6 +128,8 @@ modules:
     length: 0.20
     d: 0.2
     cg: [0.10, 0, 0.006]
+    hotel_w: 1.0           # modem listening
+    modem_tx_j: 40         # per message sent: ~40 W for a ~1 s packet
 
   # --- tail: Myring tail c = 0.45 m cut at c_off = 0.045 m (length 0.405 m, end radius 16 mm for
   # the propeller shaft), 20 deg half-angle. V = 7.033 L, rho*V = 7.244 kg, centroid xi 0.134 m.
@@ -115,6 +143,7 @@ modules:
     d: 0.2
     fins: starfish_fins
     cg: [0.14, 0, 0.002]
+    hotel_w: 2.0           # four fin servos, mean
 
   # --- propeller: open-water curve of a small 3-blade AUV propeller, K_T = 0.4 - 0.3 J - 0.1 J^2
   # (zero thrust at J = 1), K_Q = 0.06 - 0.04 J - 0.01 J^2; efficiency J K_T / (2 pi K_Q) = 0.48
@@ -135,3 +164,5 @@ modules:
     tau: 0.2
     handedness: 1
     position: 0.02         # disc 2 cm behind the tail's end face
+    motor_efficiency: 0.8  # small brushless DC motor
+    drive_efficiency: 0.95 # its motor controller

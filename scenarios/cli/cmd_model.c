@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "../../vehicle/shoal_energy.h"
 #include "../../vehicle/shoal_vehicle.h"
 #include "shoal_cli.h"
 
@@ -93,7 +94,9 @@ static void print_report(const shoal_vehicle_def *def, const shoal_vehicle *v) {
     if (v->warnings[0]) printf("\nNotes: %s\n", v->warnings);
 }
 
-static int print_json(const shoal_vehicle *v) {
+static json_t *json_energy(const shoal_vehicle *v, double U_design);
+
+static int print_json(const shoal_vehicle *v, double U_design) {
     json_t *root = json_object();
     json_object_set_new(root, "vehicle", json_string(v->name));
     json_t *mass = json_object();
@@ -135,6 +138,7 @@ static int print_json(const shoal_vehicle *v) {
     for (int i = 0; i < SHOAL_NCOEFF; i++)
         if (v->overridden[i]) json_array_append_new(ov, json_string(shoal_coeff_name(i)));
     json_object_set_new(root, "overridden", ov);
+    json_object_set_new(root, "energy", json_energy(v, U_design));
     char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     json_decref(root);
     if (!text) {
@@ -143,6 +147,133 @@ static int print_json(const shoal_vehicle *v) {
     }
     puts(text);
     free(text);
+    return 0;
+}
+
+/* ---- energy: battery, hotel load, the range-speed curve (vehicle/shoal_energy.h) ---- */
+
+#define RANGE_POINTS 60
+#define RANGE_U_MAX 3.0 /* m/s: the curve's upper end unless the propeller stops short of it */
+
+static void print_energy(const shoal_vehicle_def *def, const shoal_vehicle *v, double U_design) {
+    printf("\nEnergy\n");
+    for (size_t i = 0; i < def->nmod; i++) {
+        const shoal_module *m = &def->mods[i];
+        const double h = shoal_module_hotel_W(m);
+        if (!m->elec.has_battery && h == 0.0 && m->elec.tx_J == 0.0 && !m->has_prop) continue;
+        printf("  %-3zu %-18s", i + 1, m->name);
+        if (m->elec.has_battery)
+            printf(" battery %.0f Wh x %.2f usable = %.1f Wh", m->elec.capacity_Wh,
+                   m->elec.usable_fraction, shoal_module_energy_J(m) / 3600.0);
+        if (h > 0.0) printf("  hotel %.2f W", h);
+        if (m->elec.tx_J > 0.0) printf("  %.1f J per message", m->elec.tx_J);
+        if (m->has_prop)
+            printf("  motor x drive efficiency %.3f", m->prop.motor_efficiency * m->prop.drive_efficiency);
+        printf("\n");
+    }
+    printf("  usable energy %.1f Wh (%d battery module%s), hotel load %.2f W\n", v->energy_J / 3600.0,
+           v->nbattery, v->nbattery == 1 ? "" : "s", v->hotel_W);
+    shoal_range_curve c;
+    shoal_error err;
+    if (shoal_energy_range_curve(v, RANGE_U_MAX, RANGE_POINTS, U_design, &c, &err)) {
+        printf("  no range-speed curve: %s\n", err.msg);
+        return;
+    }
+    printf("  range-speed curve, steady straight-and-level trim (T = -X_u|u| U^2):\n");
+    printf("    %8s %8s %8s %10s %11s %10s\n", "U m/s", "rpm", "T N", "P_prop W", "endur. h",
+           "range km");
+    for (size_t i = 4; i < c.n; i += 5)
+        printf("    %8.3f %8.1f %8.3f %10.3f %11.3f %10.3f\n", c.pt[i].U_m_s, c.pt[i].n_rps * 60.0,
+               c.pt[i].thrust_N, c.pt[i].P_prop_W, c.pt[i].endurance_s / 3600.0,
+               c.pt[i].range_m / 1000.0);
+    printf("  best-range speed %.3f m/s: range %.2f km, endurance %.2f h, P_prop %.2f W\n",
+           c.best.U_m_s, c.best.range_m / 1000.0, c.best.endurance_s / 3600.0, c.best.P_prop_W);
+    printf("  at the design speed %.3f m/s%s: endurance %.2f h, range %.2f km, P_prop %.2f W\n",
+           c.design.U_m_s, c.design_reached ? "" : " (the propeller's limit, short of the design speed)",
+           c.design.endurance_s / 3600.0, c.design.range_m / 1000.0, c.design.P_prop_W);
+    if (c.U_reach_m_s < RANGE_U_MAX)
+        printf("  fastest trim at max rpm: %.3f m/s\n", c.U_reach_m_s);
+}
+
+static json_t *json_energy(const shoal_vehicle *v, double U_design) {
+    json_t *e = json_object();
+    json_object_set_new(e, "energy_Wh", json_real(v->energy_J / 3600.0));
+    json_object_set_new(e, "hotel_W", json_real(v->hotel_W));
+    json_object_set_new(e, "batteries", json_integer(v->nbattery));
+    json_object_set_new(e, "tx_J_per_message", json_real(v->tx_J));
+    shoal_range_curve c;
+    shoal_error err;
+    if (shoal_energy_range_curve(v, RANGE_U_MAX, RANGE_POINTS, U_design, &c, &err)) {
+        json_object_set_new(e, "curve", json_null());
+        json_object_set_new(e, "note", json_string(err.msg));
+        return e;
+    }
+    json_t *arr = json_array();
+    for (size_t i = 0; i < c.n; i++) {
+        json_t *p = json_object();
+        json_object_set_new(p, "U_m_s", json_real(c.pt[i].U_m_s));
+        json_object_set_new(p, "n_rps", json_real(c.pt[i].n_rps));
+        json_object_set_new(p, "thrust_N", json_real(c.pt[i].thrust_N));
+        json_object_set_new(p, "P_prop_W", json_real(c.pt[i].P_prop_W));
+        json_object_set_new(p, "endurance_s", json_real(c.pt[i].endurance_s));
+        json_object_set_new(p, "range_m", json_real(c.pt[i].range_m));
+        json_array_append_new(arr, p);
+    }
+    json_object_set_new(e, "curve", arr);
+    json_object_set_new(e, "U_reach_m_s", json_real(c.U_reach_m_s));
+    json_object_set_new(e, "best_U_m_s", json_real(c.best.U_m_s));
+    json_object_set_new(e, "best_range_m", json_real(c.best.range_m));
+    json_object_set_new(e, "best_endurance_s", json_real(c.best.endurance_s));
+    json_object_set_new(e, "design_U_m_s", json_real(c.design.U_m_s));
+    json_object_set_new(e, "design_reached", json_boolean(c.design_reached));
+    json_object_set_new(e, "design_endurance_s", json_real(c.design.endurance_s));
+    json_object_set_new(e, "design_range_m", json_real(c.design.range_m));
+    return e;
+}
+
+/* The range-speed curve as a PNG (gnuplot): range (km) against speed, the best-range and design
+ * speeds marked. */
+static int plot_energy(const shoal_vehicle *v, double U_design, const char *png) {
+    shoal_range_curve c;
+    shoal_error err;
+    if (shoal_energy_range_curve(v, RANGE_U_MAX, RANGE_POINTS, U_design, &c, &err)) {
+        fprintf(stderr, "shoal model: --range-plot: %s\n", err.msg);
+        return 1;
+    }
+    char dat[1100], gp[1100];
+    snprintf(dat, sizeof dat, "%s.dat", png);
+    snprintf(gp, sizeof gp, "%s.gp", png);
+    FILE *f = fopen(dat, "w"), *g = f ? fopen(gp, "w") : NULL;
+    if (!f || !g) {
+        fprintf(stderr, "shoal model: cannot write %s: %s\n", f ? gp : dat, strerror(errno));
+        if (f) fclose(f);
+        return 1;
+    }
+    for (size_t i = 0; i < c.n; i++)
+        fprintf(f, "%.6f %.6f %.6f\n", c.pt[i].U_m_s, c.pt[i].range_m / 1000.0,
+                c.pt[i].endurance_s / 3600.0);
+    fclose(f);
+    fprintf(g, "set terminal pngcairo size 800,500\nset output '%s'\n", png);
+    fprintf(g, "set title \"%s: %.0f Wh usable, hotel %.1f W\"\n", v->name, v->energy_J / 3600.0,
+            v->hotel_W);
+    fprintf(g, "set xlabel 'speed U (m/s)'\nset ylabel 'range R (km)'\nset y2label 'endurance (h)'\n"
+               "set y2tics\nset ytics nomirror\nset grid\nset key top right\n");
+    fprintf(g, "set arrow from %.6f, graph 0 to %.6f, graph 1 nohead dt 2 lc rgb 'dark-green'\n",
+            c.best.U_m_s, c.best.U_m_s);
+    fprintf(g, "set arrow from %.6f, graph 0 to %.6f, graph 1 nohead dt 3 lc rgb 'gray40'\n",
+            c.design.U_m_s, c.design.U_m_s);
+    fprintf(g, "plot '%s' u 1:2 w l lw 2 t sprintf('range (best %%.2f km at %%.2f m/s)', %.6f, %.6f), "
+               "'' u 1:3 axes x1y2 w l lw 1 dt 4 t sprintf('endurance (%%.1f h at the design %%.2f m/s)', %.6f, %.6f)\n",
+            dat, c.best.range_m / 1000.0, c.best.U_m_s, c.design.endurance_s / 3600.0, c.design.U_m_s);
+    fclose(g);
+    shoal_status st = shoal_cli_gnuplot(gp, &err);
+    remove(gp);
+    remove(dat);
+    if (st) {
+        shoal_cli_error(&err);
+        return 1;
+    }
+    fprintf(stderr, "shoal model: wrote %s\n", png);
     return 0;
 }
 
@@ -165,15 +296,19 @@ static int save_modules(const shoal_vehicle_def *def, const char *dir) {
 }
 
 static void usage(FILE *f) {
-    fprintf(f, "usage: shoal model VEHICLE.yaml [--json] [--save-modules DIR]\n"
+    fprintf(f, "usage: shoal model VEHICLE.yaml [--json] [--save-modules DIR] [--design-speed U]\n"
+               "                   [--range-plot PNG]\n"
                "  Assemble the vehicle from its modules and print the model report.\n"
                "  --json               one JSON object instead of the report\n"
-               "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n");
+               "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n"
+               "  --design-speed U     speed (m/s) the endurance is reported at; 1.5\n"
+               "  --range-plot PNG     draw the range-speed curve (gnuplot)\n");
 }
 
 int shoal_cmd_model(int argc, char **argv) {
-    const char *path = NULL, *save_dir = NULL;
+    const char *path = NULL, *save_dir = NULL, *range_png = NULL;
     int json = 0;
+    double U_design = 1.5;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--json")) {
             json = 1;
@@ -183,6 +318,20 @@ int shoal_cmd_model(int argc, char **argv) {
                 return 2;
             }
             save_dir = argv[++i];
+        } else if (!strcmp(argv[i], "--range-plot")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "shoal model: --range-plot needs a PNG path\n");
+                return 2;
+            }
+            range_png = argv[++i];
+        } else if (!strcmp(argv[i], "--design-speed")) {
+            char *end = NULL;
+            if (i + 1 < argc) U_design = strtod(argv[i + 1], &end);
+            if (i + 1 >= argc || !end || *end || !(U_design > 0.0) || !isfinite(U_design)) {
+                fprintf(stderr, "shoal model: --design-speed needs a speed > 0 m/s\n");
+                return 2;
+            }
+            i++;
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
             return 0;
@@ -213,7 +362,14 @@ int shoal_cmd_model(int argc, char **argv) {
         shoal_cli_error(&err);
         goto done;
     }
-    rc = json ? print_json(v) : (print_report(def, v), 0);
+    if (json) {
+        rc = print_json(v, U_design);
+    } else {
+        print_report(def, v);
+        print_energy(def, v, U_design);
+        rc = 0;
+    }
+    if (rc == 0 && range_png) rc = plot_energy(v, U_design, range_png);
     if (rc == 0 && save_dir) rc = save_modules(def, save_dir);
 done:
     free(def);
