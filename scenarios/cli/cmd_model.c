@@ -231,46 +231,63 @@ static json_t *json_energy(const shoal_vehicle *v, double U_design) {
     return e;
 }
 
-/* The range-speed curve as a PNG (gnuplot): range (km) against speed, the best-range and design
- * speeds marked. */
-static int plot_energy(const shoal_vehicle *v, double U_design, const char *png) {
-    shoal_range_curve c;
+/* The range-speed curves of one or two configurations as a PNG (gnuplot): range (km, solid)
+ * and endurance (h, dashed, right axis) against speed, each best-range speed marked. */
+static int plot_energy(const shoal_vehicle *const *v, int nv, double U_design, const char *png) {
+    static const char *const colour[2] = {"dark-violet", "dark-orange"};
+    shoal_range_curve c[2];
     shoal_error err;
-    if (shoal_energy_range_curve(v, RANGE_U_MAX, RANGE_POINTS, U_design, &c, &err)) {
-        fprintf(stderr, "shoal model: --range-plot: %s\n", err.msg);
-        return 1;
-    }
-    char dat[1100], gp[1100];
-    snprintf(dat, sizeof dat, "%s.dat", png);
+    for (int k = 0; k < nv; k++)
+        if (shoal_energy_range_curve(v[k], RANGE_U_MAX, RANGE_POINTS, U_design, &c[k], &err)) {
+            fprintf(stderr, "shoal model: --range-plot: %s\n", err.msg);
+            return 1;
+        }
+    char dat[2][1100], gp[1100];
     snprintf(gp, sizeof gp, "%s.gp", png);
-    FILE *f = fopen(dat, "w"), *g = f ? fopen(gp, "w") : NULL;
-    if (!f || !g) {
-        fprintf(stderr, "shoal model: cannot write %s: %s\n", f ? gp : dat, strerror(errno));
-        if (f) fclose(f);
+    int ok = 1;
+    for (int k = 0; k < nv && ok; k++) {
+        snprintf(dat[k], sizeof dat[k], "%s.%d.dat", png, k);
+        FILE *f = fopen(dat[k], "w");
+        if (!f) {
+            fprintf(stderr, "shoal model: cannot write %s: %s\n", dat[k], strerror(errno));
+            ok = 0;
+            break;
+        }
+        for (size_t i = 0; i < c[k].n; i++)
+            fprintf(f, "%.6f %.6f %.6f\n", c[k].pt[i].U_m_s, c[k].pt[i].range_m / 1000.0,
+                    c[k].pt[i].endurance_s / 3600.0);
+        if (fclose(f) != 0) ok = 0;
+    }
+    FILE *g = ok ? fopen(gp, "w") : NULL;
+    if (!g) {
+        if (ok) fprintf(stderr, "shoal model: cannot write %s: %s\n", gp, strerror(errno));
+        for (int k = 0; k < nv; k++) remove(dat[k]);
         return 1;
     }
-    for (size_t i = 0; i < c.n; i++)
-        fprintf(f, "%.6f %.6f %.6f\n", c.pt[i].U_m_s, c.pt[i].range_m / 1000.0,
-                c.pt[i].endurance_s / 3600.0);
-    fclose(f);
-    fprintf(g, "set terminal pngcairo size 800,500\nset output '%s'\n", png);
-    fprintf(g, "set title \"%s: %.0f Wh usable, hotel %.1f W\"\n", v->name, v->energy_J / 3600.0,
-            v->hotel_W);
-    fprintf(g, "set xlabel 'speed U (m/s)'\nset ylabel 'range R (km)'\nset y2label 'endurance (h)'\n"
-               "set y2tics\nset ytics nomirror\nset grid\nset key top right\n");
-    fprintf(g, "set arrow from %.6f, graph 0 to %.6f, graph 1 nohead dt 2 lc rgb 'dark-green'\n",
-            c.best.U_m_s, c.best.U_m_s);
-    fprintf(g, "set arrow from %.6f, graph 0 to %.6f, graph 1 nohead dt 3 lc rgb 'gray40'\n",
-            c.design.U_m_s, c.design.U_m_s);
-    fprintf(g, "plot '%s' u 1:2 w l lw 2 t sprintf('range (best %%.2f km at %%.2f m/s)', %.6f, %.6f), "
-               "'' u 1:3 axes x1y2 w l lw 1 dt 4 t sprintf('endurance (%%.1f h at the design %%.2f m/s)', %.6f, %.6f)\n",
-            dat, c.best.range_m / 1000.0, c.best.U_m_s, c.design.endurance_s / 3600.0, c.design.U_m_s);
-    fclose(g);
-    shoal_status st = shoal_cli_gnuplot(gp, &err);
+    fprintf(g, "set terminal pngcairo size 860,600 noenhanced\nset output '%s'\n", png);
+    fprintf(g, "set title 'range-speed curve, steady straight-and-level trim (design speed %.2f m/s)'\n",
+            U_design);
+    fprintf(g, "set xlabel 'speed U (m/s)'\nset ylabel 'range R (km), solid'\n"
+               "set y2label 'endurance (h), dashed'\nset y2tics\nset ytics nomirror\nset grid\n"
+               "set key below\n");
+    for (int k = 0; k < nv; k++)
+        fprintf(g, "set arrow from %.6f, graph 0 to %.6f, graph 1 nohead dt 3 lc rgb '%s'\n",
+                c[k].best.U_m_s, c[k].best.U_m_s, colour[k]);
+    fprintf(g, "plot ");
+    for (int k = 0; k < nv; k++)
+        fprintf(g, "%s'%s' u 1:2 w l lw 2 lc rgb '%s' t '%s: %.0f Wh, hotel %.1f W, best %.1f km at %.2f m/s', "
+                   "'' u 1:3 axes x1y2 w l lw 1 dt 2 lc rgb '%s' t '%s: %.1f h at %.2f m/s'",
+                k ? ", " : "", dat[k], colour[k], v[k]->name, v[k]->energy_J / 3600.0,
+                v[k]->hotel_W, c[k].best.range_m / 1000.0, c[k].best.U_m_s, colour[k],
+                v[k]->name, c[k].design.endurance_s / 3600.0, c[k].design.U_m_s);
+    fprintf(g, "\n");
+    ok = fclose(g) == 0;
+    shoal_status st = ok ? shoal_cli_gnuplot(gp, &err) : SHOAL_ERR_IO;
     remove(gp);
-    remove(dat);
+    for (int k = 0; k < nv; k++) remove(dat[k]);
     if (st) {
-        shoal_cli_error(&err);
+        if (ok) shoal_cli_error(&err);
+        else fprintf(stderr, "shoal model: cannot write %s\n", gp);
         return 1;
     }
     fprintf(stderr, "shoal model: wrote %s\n", png);
@@ -302,11 +319,12 @@ static void usage(FILE *f) {
                "  --json               one JSON object instead of the report\n"
                "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n"
                "  --design-speed U     speed (m/s) the endurance is reported at; 1.5\n"
-               "  --range-plot PNG     draw the range-speed curve (gnuplot)\n");
+               "  --range-plot PNG     draw the range-speed curve (gnuplot)\n"
+               "  --compare VEHICLE2   with --range-plot: draw VEHICLE2's curve on the same plot\n");
 }
 
 int shoal_cmd_model(int argc, char **argv) {
-    const char *path = NULL, *save_dir = NULL, *range_png = NULL;
+    const char *path = NULL, *save_dir = NULL, *range_png = NULL, *compare = NULL;
     int json = 0;
     double U_design = 1.5;
     for (int i = 1; i < argc; i++) {
@@ -324,6 +342,12 @@ int shoal_cmd_model(int argc, char **argv) {
                 return 2;
             }
             range_png = argv[++i];
+        } else if (!strcmp(argv[i], "--compare")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "shoal model: --compare needs a vehicle file\n");
+                return 2;
+            }
+            compare = argv[++i];
         } else if (!strcmp(argv[i], "--design-speed")) {
             char *end = NULL;
             if (i + 1 < argc) U_design = strtod(argv[i + 1], &end);
@@ -350,15 +374,24 @@ int shoal_cmd_model(int argc, char **argv) {
         usage(stderr);
         return 2;
     }
+    if (compare && !range_png) {
+        fprintf(stderr, "shoal model: --compare draws on --range-plot's PNG; give --range-plot\n");
+        return 2;
+    }
     int rc = 1;
     shoal_vehicle_def *def = malloc(sizeof *def);
-    shoal_vehicle *v = malloc(sizeof *v);
+    shoal_vehicle *v = malloc(sizeof *v), *v2 = compare ? malloc(sizeof *v2) : NULL;
     shoal_error err;
-    if (!def || !v) {
+    if (!def || !v || (compare && !v2)) {
         fprintf(stderr, "shoal model: out of memory\n");
         goto done;
     }
     if (shoal_vehicle_def_load(path, def, &err) || shoal_vehicle_assemble(def, v, &err)) {
+        shoal_cli_error(&err);
+        goto done;
+    }
+    if (compare && (shoal_vehicle_def_load(compare, def, &err) || shoal_vehicle_assemble(def, v2, &err) ||
+                    shoal_vehicle_def_load(path, def, &err))) {
         shoal_cli_error(&err);
         goto done;
     }
@@ -369,10 +402,14 @@ int shoal_cmd_model(int argc, char **argv) {
         print_energy(def, v, U_design);
         rc = 0;
     }
-    if (rc == 0 && range_png) rc = plot_energy(v, U_design, range_png);
+    if (rc == 0 && range_png) {
+        const shoal_vehicle *vs[2] = {v, v2};
+        rc = plot_energy(vs, compare ? 2 : 1, U_design, range_png);
+    }
     if (rc == 0 && save_dir) rc = save_modules(def, save_dir);
 done:
     free(def);
     free(v);
+    free(v2);
     return rc;
 }
