@@ -217,6 +217,24 @@ static void commanded(shoal_scn_sim *s, size_t i, double t, const double *x) {
         shoal_scn_finish(s, i, SCN_RES_ABORTED, t);
         return;
     }
+    if (V->commanded == SCN_CMD_RESERVE) {
+        const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
+        if (!m->has_recovery) { /* surface where it is, holding speed and heading */
+            if (x[2] <= SCN_ABORT_SURFACE_M) {
+                shoal_scn_finish(s, i, SCN_RES_RESERVE, t);
+                return;
+            }
+        } else { /* to the recovery point at the surface */
+            const double dx = m->recovery_m[0] - x[0], dy = m->recovery_m[1] - x[1];
+            if (hypot(dx, dy) <= m->accept_m) {
+                shoal_scn_event_log(s, i, "recovery_reached", "at x %.1f y %.1f m",
+                                    m->recovery_m[0], m->recovery_m[1]);
+                shoal_scn_finish(s, i, SCN_RES_RESERVE, t);
+                return;
+            }
+            V->cmd_psi_rad = atan2(dy, dx);
+        }
+    }
     if (V->commanded == SCN_CMD_ROUTE) {
         const shoal_ctrl_mission *m = s->cmd_route[i];
         const size_t leg = V->cmd_guid.leg, missed = V->cmd_guid.missed;
@@ -255,6 +273,30 @@ static void commanded(shoal_scn_sim *s, size_t i, double t, const double *x) {
     command(s, i, x, V->cmd_u_m_s, z, V->cmd_psi_rad);
 }
 
+/* The energy reserve: once the battery's usable energy left falls to energy_reserve_frac of
+ * its capacity, the vehicle leaves its mission (whatever it was doing, a DDS command included)
+ * and surfaces where it is, or heads for the recovery point at the surface. */
+static void reserve_check(shoal_scn_sim *s, size_t i, const double *x) {
+    scn_vehicle *V = &s->veh[i];
+    const shoal_scn_mission_def *m = &s->def->groups[V->group].mission;
+    shoal_fleet_energy e;
+    shoal_fleet_get_energy(s->fleet, i, &e);
+    if (!(e.capacity_J > 0.0) || e.left_J > m->energy_reserve_frac * e.capacity_J) return;
+    V->commanded = SCN_CMD_RESERVE;
+    V->cmd_altitude = 0;
+    V->cmd_u_m_s = m->speed_m_s;
+    V->cmd_z_m = 0.0;
+    double eul[3];
+    shoal_quat_to_euler(x + 3, eul);
+    V->cmd_psi_rad = m->has_recovery ? atan2(m->recovery_m[1] - x[1], m->recovery_m[0] - x[0])
+                                     : eul[2];
+    shoal_scn_event_log(s, i, "energy_reserve",
+                        "%.1f of %.1f Wh left (reserve %.0f %%): mission abandoned, %s",
+                        e.left_J / 3600.0, e.capacity_J / 3600.0,
+                        100.0 * m->energy_reserve_frac,
+                        m->has_recovery ? "to the recovery point at the surface" : "surfacing");
+}
+
 void shoal_scn_behave(shoal_scn_sim *s, double t) {
     const shoal_scn_def *d = s->def;
     shoal_fleet_view v;
@@ -267,7 +309,9 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
         const shoal_scn_mission_def *m = &G->mission;
         double x[SHOAL_NSTATE];
         shoal_fleet_get_lane(s->fleet, i, x, NULL);
-        if (V->commanded) { /* a DDS command replaced its mission (dds_out.c) */
+        if (V->commanded != SCN_CMD_RESERVE && m->energy_reserve_frac > 0)
+            reserve_check(s, i, x);
+        if (V->commanded) { /* a DDS command or the reserve replaced its mission */
             commanded(s, i, t, x);
             continue;
         }

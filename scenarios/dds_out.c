@@ -41,6 +41,7 @@ static const char *const reject_key[SHOAL_DDS_REJECT_COUNT] = {
 uint8_t shoal_scn_dds_mission(const scn_vehicle *V) {
     if (V->commanded == SCN_CMD_ABORT || V->result == SCN_RES_ABORTED)
         return SHOAL_DDS_MISSION_ABORTED;
+    if (V->result == SCN_RES_RESERVE) return SHOAL_DDS_MISSION_FAILED; /* left incomplete */
     return V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
            : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
                                   : SHOAL_DDS_MISSION_FAILED;
@@ -254,10 +255,12 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
                             V->cmd_u_m_s, V->cmd_psi_rad / SCN_DEG);
         return;
     }
-    if (V->commanded == SCN_CMD_ABORT) { /* an abort is final until a resume */
+    if (V->commanded == SCN_CMD_ABORT || V->commanded == SCN_CMD_RESERVE) {
+        /* an abort is final until a resume; so is the energy reserve's surfacing */
         D->inactive++;
-        shoal_scn_event_log(s, lane, "command_ignored",
-                            "command %u: the vehicle is aborting (resume first)", c->seq);
+        shoal_scn_event_log(s, lane, "command_ignored", "command %u: the vehicle is %s", c->seq,
+                            V->commanded == SCN_CMD_ABORT ? "aborting (resume first)"
+                                                          : "at its energy reserve, surfacing");
         return;
     }
     if (c->fields & SHOAL_DDS_CMD_SPEED) V->cmd_u_m_s = c->speed_m_s;

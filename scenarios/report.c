@@ -61,6 +61,24 @@ static int final_result(const scn_vehicle *V, const shoal_scn_group *G) {
 
 static json_t *jnum(double x) { return isfinite(x) ? json_real(x) : json_null(); }
 
+/* A vehicle's battery (the fleet's energy table): capacity, used by propulsion, hotel load and
+ * messages, and left, in Wh; capacity and left are null for a configuration without a battery. */
+static json_t *energy_json(const shoal_scn_sim *s, size_t lane) {
+    shoal_fleet_energy e;
+    shoal_fleet_get_energy(s->fleet, lane, &e);
+    const int has = e.capacity_J > 0.0;
+    json_t *o = json_object();
+    json_object_set_new(o, "capacity_Wh", has ? json_real(e.capacity_J / 3600.0) : json_null());
+    json_object_set_new(o, "hotel_W", json_real(e.hotel_W));
+    json_object_set_new(o, "propulsion_Wh", json_real(e.prop_J / 3600.0));
+    json_object_set_new(o, "hotel_Wh", json_real(e.hotel_J / 3600.0));
+    json_object_set_new(o, "messages_Wh", json_real(e.extra_J / 3600.0));
+    json_object_set_new(o, "used_Wh", json_real((e.prop_J + e.hotel_J + e.extra_J) / 3600.0));
+    json_object_set_new(o, "left_Wh", has ? json_real(e.left_J / 3600.0) : json_null());
+    json_object_set_new(o, "left_frac", has ? json_real(e.left_J / e.capacity_J) : json_null());
+    return o;
+}
+
 static json_t *modules_json(const shoal_vehicle_def *d) {
     json_t *a = json_array();
     for (size_t k = 0; k < d->nmod; k++) json_array_append_new(a, json_string(d->mods[k].name));
@@ -130,7 +148,8 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         json_object_set_new(o, "state", json_string(state_name(V->state)));
         json_object_set_new(o, "t_end_s", jnum(V->t_end_s >= 0 ? V->t_end_s : NAN));
         json_object_set_new(o, "distance_m", json_real(V->distance_m));
-        json_object_set_new(o, "energy_J", json_real(V->energy_J));
+        json_object_set_new(o, "thrust_work_J", json_real(V->energy_J));
+        json_object_set_new(o, "energy", energy_json(s, i));
         json_object_set_new(o, "collisions", json_integer(V->collided));
         if (V->collided) {
             json_t *c = json_array();
@@ -234,10 +253,10 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         json_object_set_new(o, "group", json_string(G->name));
         json_object_set_new(o, "type", json_string(shoal_scn_mission_name(G->mission.kind)));
         json_object_set_new(o, "vehicles", json_integer(G->count));
-        size_t res[SCN_RES_ABORTED + 1] = {0};
+        size_t res[SCN_RES_LAST + 1] = {0};
         for (size_t k = 0; k < G->count; k++) res[final_result(&s->veh[first + k], G)]++;
         json_t *ro = json_object();
-        for (int r = 0; r <= SCN_RES_ABORTED; r++)
+        for (int r = 0; r <= SCN_RES_LAST; r++)
             if (res[r]) json_object_set_new(ro, shoal_scn_result_name(r), json_integer((json_int_t)res[r]));
         json_object_set_new(o, "results", ro);
         switch (G->mission.kind) {
@@ -335,8 +354,9 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
             t_end, s->duration_s, s->wall_s, s->wall_s > 0 ? t_end / s->wall_s : 0.0, s->n,
             (unsigned long long)shoal_fleet_hash(s->fleet));
     const size_t show = s->n <= 40 ? s->n : 40;
-    fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %10s %5s  %s\n", "vehicle", "configuration",
-            "mass", "mission", "result", "dist m", "energy kJ", "coll", "notes");
+    fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %8s %6s %5s  %s\n", "vehicle",
+            "configuration", "mass", "mission", "result", "dist m", "used Wh", "left", "coll",
+            "notes");
     for (size_t i = 0; i < show; i++) {
         const scn_vehicle *V = &s->veh[i];
         const shoal_scn_group *G = &d->groups[V->group];
@@ -358,11 +378,15 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
             snprintf(notes + l, sizeof notes - l, "%s%u reconfiguration%s", l ? "; " : "",
                      V->nreconfig, V->nreconfig > 1 ? "s" : "");
         }
-        fprintf(out, "  %-14s %-18s %6.2f %-10s %-12s %9.1f %10.2f %5d  %s\n", name,
+        shoal_fleet_energy e;
+        shoal_fleet_get_energy(s->fleet, i, &e);
+        char left[16] = "-";
+        if (e.capacity_J > 0.0) snprintf(left, sizeof left, "%.1f%%", 100.0 * e.left_J / e.capacity_J);
+        fprintf(out, "  %-14s %-18s %6.2f %-10s %-12s %9.1f %8.2f %6s %5d  %s\n", name,
                 shoal_fleet_lane_def(s->fleet, i)->name, vv->mass_kg,
                 shoal_scn_mission_name(G->mission.kind),
-                shoal_scn_result_name(final_result(V, G)), V->distance_m, V->energy_J / 1000.0,
-                V->collided, notes);
+                shoal_scn_result_name(final_result(V, G)), V->distance_m,
+                (e.prop_J + e.hotel_J + e.extra_J) / 3600.0, left, V->collided, notes);
     }
     if (show < s->n)
         fprintf(out, "  ... %zu more (summary.json lists the first %zu)\n", s->n - show,

@@ -389,7 +389,8 @@ static shoal_status load_legs(ld *L, const shoal_node *m, shoal_scn_mission_def 
 static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g) {
     static const char *const common[] = {"type", "speed_m_s", "depth_m", "altitude_m",
                                          "lookahead_m", "accept_m", "timeout_s",
-                                         "depth_rate_m_s", "depth_carrot_m"};
+                                         "depth_rate_m_s", "depth_carrot_m",
+                                         "energy_reserve_frac", "recovery_m"};
     static const char *const extra[][12] = {
         [SHOAL_SCN_IDLE] = {NULL},
         [SHOAL_SCN_WAYPOINTS] = {"waypoints", "relative", NULL},
@@ -433,8 +434,25 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         (st = num(L, m, "accept_m", 0, 5.0, SHOAL_INTERVAL, 0.1, 1000, &md->accept_m)) ||
         (st = num(L, m, "timeout_s", 0, 0, SHOAL_NONNEG, 0, 0, &md->timeout_s)) ||
         (st = num(L, m, "depth_rate_m_s", 0, 0.4, SHOAL_INTERVAL, 0.01, 10, &md->depth_rate_m_s)) ||
-        (st = num(L, m, "depth_carrot_m", 0, 1.5, SHOAL_INTERVAL, 0.1, 100, &md->depth_carrot_m)))
+        (st = num(L, m, "depth_carrot_m", 0, 1.5, SHOAL_INTERVAL, 0.1, 100, &md->depth_carrot_m)) ||
+        (st = num(L, m, "energy_reserve_frac", 0, 0, SHOAL_INTERVAL, 0, 0.99, &md->energy_reserve_frac)))
         return st;
+    const shoal_node *rn = shoal_node_get(m, "recovery_m");
+    if (rn) {
+        double p[3];
+        if ((st = point(L, rn, "recovery_m", 1, p))) return st;
+        if (!isnan(p[2]))
+            return err_at(L, rn, SHOAL_ERR_RANGE,
+                          "field 'recovery_m': the recovery point is [x, y] (reached at the "
+                          "surface)%s%s", "", "");
+        if (!(md->energy_reserve_frac > 0))
+            return err_at(L, rn, SHOAL_ERR_INVALID,
+                          "field 'recovery_m': a recovery point needs energy_reserve_frac > 0%s%s",
+                          "", "");
+        md->has_recovery = 1;
+        md->recovery_m[0] = p[0];
+        md->recovery_m[1] = p[1];
+    }
     if (!shoal_node_get(m, "depth_m")) md->depth_m = -1.0;
     if (shoal_node_get(m, "depth_m") && shoal_node_get(m, "altitude_m"))
         return err_at(L, shoal_node_get(m, "altitude_m"), SHOAL_ERR_INVALID,

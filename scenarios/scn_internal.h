@@ -33,8 +33,12 @@ enum {
     SCN_RES_COLLISION = 9,   /* frozen by a hull collision */
     SCN_RES_CONTAINED = 10,  /* frozen by the fleet (non-finite state, pitch, speed) */
     SCN_RES_IDLE = 11,       /* idle mission: held its course */
-    SCN_RES_ABORTED = 12     /* a DDS abort command: it surfaced and stopped */
+    SCN_RES_ABORTED = 12,    /* a DDS abort command: it surfaced and stopped */
+    SCN_RES_RESERVE = 13,    /* its battery reached the group's energy reserve: it left the
+                                mission incomplete and surfaced (or reached the recovery point) */
+    SCN_RES_BATTERY = 14     /* frozen by the fleet: its battery's usable energy is spent */
 };
+#define SCN_RES_LAST SCN_RES_BATTERY
 
 /* One waypoint of a vehicle's planned route; lane = 1 when the leg ending here is a survey or
  * search lane (coverage counts there). */
@@ -68,7 +72,8 @@ typedef struct scn_vehicle {
     /* rendezvous */
     double t_arrive_s;
     /* measures (truth) */
-    double distance_m, energy_J;
+    double distance_m, energy_J; /* energy_J: the thrust work ∫T·u_r dt (a proxy, not the
+                                    battery's; the fleet's energy table holds that) */
     double last_pos[3], last_power_W;
     uint8_t has_last;
     double form_sum2, form_n, form_max, form_last; /* follow: error after settling, m */
@@ -85,7 +90,8 @@ typedef struct scn_vehicle {
 } scn_vehicle;
 
 /* What a commanded vehicle does (scn_vehicle.commanded; 0 = its mission). */
-enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3 };
+enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3,
+       SCN_CMD_RESERVE = 4 /* not a DDS command: the energy reserve (behave.c) */ };
 /* An aborting vehicle's mission ends (result aborted) above this depth, m. */
 #define SCN_ABORT_SURFACE_M 0.5
 

@@ -229,8 +229,10 @@ done:
  * to log. */
 static void replica_end(shoal_scn_sim *s, size_t lane, const shoal_dds_state *in, double t) {
     scn_vehicle *V = &s->veh[lane];
-    V->state = in->result == SCN_RES_COLLISION || in->result == SCN_RES_CONTAINED ? SCN_FROZEN
-                                                                                 : SCN_DONE;
+    V->state = in->result == SCN_RES_COLLISION || in->result == SCN_RES_CONTAINED ||
+                       in->result == SCN_RES_BATTERY
+                   ? SCN_FROZEN
+                   : SCN_DONE;
     V->result = in->result;
     V->found = in->result == SCN_RES_FOUND;
     V->reported = in->result == SCN_RES_REPORTED;

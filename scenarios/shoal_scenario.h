@@ -86,6 +86,11 @@ typedef struct shoal_scn_mission_def {
     double lookahead_m;        /* LOS lookahead Δ, default 10 m */
     double accept_m;           /* acceptance radius, default 5 m */
     double timeout_s;          /* the mission fails past this time; 0 = none */
+    double energy_reserve_frac;/* with this fraction of its battery left a vehicle abandons the
+                                  mission (result "reserve") and surfaces, or goes to recovery_m;
+                                  0 = none */
+    int has_recovery;          /* recovery_m given */
+    double recovery_m[2];      /* x, y: where a vehicle at its reserve goes, at the surface */
     double depth_rate_m_s;     /* the depth reference moves toward its target at most this
                                   fast, m/s; default 0.4 (1.5 m/s at a 15° dive) */
     double depth_carrot_m;     /* and the setpoint stays within this of the vehicle's depth, m;

@@ -23,10 +23,11 @@
 
 static const char *const result_names[] = {
     "running",  "complete",  "timeout",     "arrived",   "late",      "found_target",
-    "reported", "not_found", "lost_leader", "collision", "contained", "idle", "aborted"};
+    "reported", "not_found", "lost_leader", "collision", "contained", "idle", "aborted",
+    "reserve",  "battery"};
 
 const char *shoal_scn_result_name(int r) {
-    return (r >= 0 && r <= SCN_RES_ABORTED) ? result_names[r] : "?";
+    return (r >= 0 && r <= SCN_RES_LAST) ? result_names[r] : "?";
 }
 
 void shoal_scn_run_opts_default(shoal_scn_run_opts *o) {
@@ -506,7 +507,8 @@ static void sense(shoal_scn_sim *s, double t) {
         scn_vehicle *V = &s->veh[i];
         if (V->state == SCN_ACTIVE && v.status[i] == SHOAL_FLEET_FROZEN) {
             V->state = SCN_FROZEN;
-            V->result = SCN_RES_CONTAINED;
+            V->result = v.reason[i] == SHOAL_FLEET_REASON_BATTERY ? SCN_RES_BATTERY
+                                                                  : SCN_RES_CONTAINED;
             V->frozen_reason = v.reason[i];
             V->t_end_s = t;
             shoal_scn_event_log(s, i, "frozen", "%s at %.2f s", shoal_fleet_reason_name(v.reason[i]),
@@ -699,6 +701,8 @@ static void comms_tick(shoal_scn_sim *s, double t) {
         m.found = V->found || V->reported;
         if (m.found) memcpy(m.target_m, s->def->groups[V->group].mission.target_m, sizeof m.target_m);
         shoal_scn_comms_broadcast(s->comms, &m, pos);
+        /* the modem's transmit energy, from the battery (vehicle/shoal_vehicle.h tx_J) */
+        shoal_fleet_charge_energy(s->fleet, i, shoal_fleet_lane_vehicle(s->fleet, i)->v.tx_J);
     }
 }
 
