@@ -368,6 +368,12 @@ static void test_bad_files(void) {
         {"tests/data/modules/no_modules.yaml", SHOAL_ERR_MISSING, "modules", 2},
         {"tests/data/modules/bad_density.yaml", SHOAL_ERR_RANGE, "water_density", 3},
         {"tests/data/modules/no_such_file.yaml", SHOAL_ERR_IO, "", 0},
+        /* the electrical side */
+        {"tests/data/modules/negative_capacity.yaml", SHOAL_ERR_RANGE, "capacity_wh", 11},
+        {"tests/data/modules/efficiency_above_one.yaml", SHOAL_ERR_RANGE, "motor_efficiency", 14},
+        {"tests/data/modules/efficiency_zero.yaml", SHOAL_ERR_RANGE, "drive_efficiency", 14},
+        {"tests/data/modules/battery_no_capacity.yaml", SHOAL_ERR_MISSING, "capacity_wh", 11},
+        {"tests/data/modules/usable_fraction_zero.yaml", SHOAL_ERR_RANGE, "usable_fraction", 10},
     };
     shoal_catalogue c;
     shoal_catalogue_init(&c);
