@@ -34,15 +34,16 @@ int main(void) {
         CHECK(scn_num(v, "distance_m") >= 480.0, "distance at least two lanes");
         CHECK(scn_num(v, "thrust_work_J") > 0, "thrust work (the old energy proxy) positive");
         /* the battery: starfish_ctd's 1000 Wh x 0.8 usable (modules/catalogue/starfish.yaml),
-         * used = propulsion + hotel + messages, left = capacity - used */
+         * used = propulsion + hotel + messages, left = capacity - used; summary.json prints 10
+         * significant digits, so each term is off by up to 5e-10 of itself */
         json_t *e = json_object_get(v, "energy");
         REQUIRE(e, "the vehicle's energy");
         CHECK_ABS(scn_num(e, "capacity_Wh"), 800.0, 1e-9, "usable capacity 800 Wh");
         CHECK(scn_num(e, "propulsion_Wh") > 0 && scn_num(e, "hotel_Wh") > 0, "energy drawn");
         CHECK_REL(scn_num(e, "used_Wh"),
                   scn_num(e, "propulsion_Wh") + scn_num(e, "hotel_Wh") + scn_num(e, "messages_Wh"),
-                  1e-12, "used = propulsion + hotel + messages");
-        CHECK_REL(scn_num(e, "left_Wh"), 800.0 - scn_num(e, "used_Wh"), 1e-12, "left = capacity - used");
+                  2e-9, "used = propulsion + hotel + messages");
+        CHECK_REL(scn_num(e, "left_Wh"), 800.0 - scn_num(e, "used_Wh"), 2e-9, "left = capacity - used");
     }
     const double w0 = scn_num(scn_find(j, "vehicles", "name", "lawn.0"), "waypoints");
     const double w1 = scn_num(scn_find(j, "vehicles", "name", "lawn.1"), "waypoints");
