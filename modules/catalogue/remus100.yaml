@@ -13,6 +13,15 @@
 # split below is an ESTIMATE (plausible for an aluminium nose with electronics, a hull section with
 # the battery, a tail cone with fin actuators and a small propeller) that adds up to 30.48 kg. A
 # vehicle file should impose the measured mass properties (W, B, CG, inertia) over the sum.
+#
+# Electrical side: the battery is Hydroid's published figure for the REMUS 100, a 1 kWh
+# rechargeable Li-ion pack, taken as usable (usable_fraction 1). The hotel load (15 W for
+# computer, navigation, DVL and sensors) and the motor and drive efficiencies (0.85, 0.95) are
+# ASSUMPTIONS: neither Prestero nor this file's other sources give them. Prestero's rated torque
+# (K_prop = -0.543 N m at 1500 rpm) makes the shaft power 2 pi (25 rev/s)(0.543 N m) = 85 W at
+# 1.54 m/s against a thrust power of 3.86 N x 1.54 m/s = 5.9 W (7 % propulsive efficiency): the
+# range `shoal model` reports follows from that torque and is not checked against a published
+# REMUS 100 endurance.
 catalogue: remus100
 source: "Prestero 2001 (MIT/WHOI S.M. thesis), Tables 2.1, 2.2, A.1, A.5 and sec. 4.6"
 water_density: 1030
