@@ -105,6 +105,8 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(root, "interrupted", json_boolean(s->interrupted));
     json_object_set_new(root, "resumed_at_s", jnum(s->resumed_at_s >= 0 ? s->resumed_at_s : NAN));
     json_object_set_new(root, "state_hash", json_string(hash));
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)shoal_fleet_energy_hash(s->fleet));
+    json_object_set_new(root, "energy_hash", json_string(hash));
     json_object_set_new(root, "active", json_integer(0));
     size_t cnt[3] = {0, 0, 0};
     for (size_t i = 0; i < s->n; i++) /* a shard counts its own vehicles */

@@ -55,7 +55,7 @@ int main(void) {
     REQUIRE(scn_run(dir, "a", a_args) == 0, "uninterrupted run");
     json_t *ja = scn_summary(out_a);
     REQUIRE(ja, "summary of the uninterrupted run");
-    const char *hash_a = scn_str(ja, "state_hash");
+    const char *hash_a = scn_str(ja, "state_hash"), *ehash_a = scn_str(ja, "energy_hash");
     CHECK(strlen(hash_a) == 16, "a 64-bit state hash");
 
     /* B: the same run, checkpointing every 10 s, held to 40x real time (120 s in 3 s) so that
@@ -94,6 +94,9 @@ int main(void) {
     jb = scn_summary(out_b);
     REQUIRE(jb, "summary of the resumed run");
     CHECK(!strcmp(scn_str(jb, "state_hash"), hash_a), "resumed run ends in the uninterrupted state hash");
+    /* the batteries too: the energy table is checkpointed, not restarted at the resume */
+    CHECK(strlen(ehash_a) == 16 && !strcmp(scn_str(jb, "energy_hash"), ehash_a),
+          "resumed run ends with the uninterrupted energy used");
     fprintf(stderr, "  state hash: uninterrupted %s, resumed %s (stopped at %.1f s, resumed at %.1f s)\n",
             hash_a, scn_str(jb, "state_hash"), t_stop, scn_num(jb, "resumed_at_s"));
     CHECK_ABS(scn_num(jb, "t_end_s"), 120.0, 1e-9, "resumed run reaches the end");
