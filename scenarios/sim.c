@@ -701,8 +701,10 @@ static void comms_tick(shoal_scn_sim *s, double t) {
         m.found = V->found || V->reported;
         if (m.found) memcpy(m.target_m, s->def->groups[V->group].mission.target_m, sizeof m.target_m);
         shoal_scn_comms_broadcast(s->comms, &m, pos);
-        /* the modem's transmit energy, from the battery (vehicle/shoal_vehicle.h tx_J) */
-        shoal_fleet_charge_energy(s->fleet, i, shoal_fleet_lane_vehicle(s->fleet, i)->v.tx_J);
+        /* the modem's transmit energy (vehicle/shoal_vehicle.h tx_J), from the battery while the
+         * mission runs (a parked vehicle's broadcasts, like its hotel load, are not counted) */
+        if (V->state == SCN_ACTIVE)
+            shoal_fleet_charge_energy(s->fleet, i, shoal_fleet_lane_vehicle(s->fleet, i)->v.tx_J);
     }
 }
 
