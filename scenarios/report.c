@@ -215,6 +215,10 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
             json_object_set_new(c, "weight_minus_buoyancy_after_N", json_real(R->wb_after_N));
             json_object_set_new(c, "length_before_m", json_real(R->length_before_m));
             json_object_set_new(c, "length_after_m", json_real(R->length_after_m));
+            json_object_set_new(c, "battery_before_Wh", json_real(R->energy_before_J / 3600.0));
+            json_object_set_new(c, "battery_after_Wh", json_real(R->energy_after_J / 3600.0));
+            json_object_set_new(c, "hotel_before_W", json_real(R->hotel_before_W));
+            json_object_set_new(c, "hotel_after_W", json_real(R->hotel_after_W));
             json_t *rb = json_array(), *ra = json_array();
             for (int k = 0; k < 3; k++) {
                 json_array_append_new(rb, json_real(R->rg_before_m[k]));

@@ -102,6 +102,7 @@ typedef struct scn_reconfig {
     double mass_before_kg, mass_after_kg, wb_before_N, wb_after_N; /* mass, W − B */
     double length_before_m, length_after_m;
     double rg_before_m[3], rg_after_m[3];
+    double energy_before_J, energy_after_J, hotel_before_W, hotel_after_W; /* usable, hotel */
     double exc_before_m;         /* max |z − z_d| over the window before the event */
     double exc_after_m;          /* max |z − z_d| over the window after it */
     double window_s;

@@ -722,6 +722,8 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     R->wb_before_N = before->weight_N - before->buoyancy_N;
     R->length_before_m = before->length_m;
     memcpy(R->rg_before_m, before->rg_m, sizeof R->rg_before_m);
+    R->energy_before_J = before->energy_J;
+    R->hotel_before_W = before->hotel_W;
     int mi = -1;
     for (size_t k = 0; k < work->nmod && mi < 0; k++)
         if (!strcmp(work->mods[k].name, E->module)) mi = (int)k;
@@ -745,16 +747,20 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     R->wb_after_N = after->weight_N - after->buoyancy_N;
     R->length_after_m = after->length_m;
     memcpy(R->rg_after_m, after->rg_m, sizeof R->rg_after_m);
+    R->energy_after_J = after->energy_J;
+    R->hotel_after_W = after->hotel_W;
     s->veh[lane].nreconfig++; /* the world attachment takes the new hull at its next query */
     if (log)
         shoal_scn_event_log(s, lane, "reconfigured",
                             "%s %s%s%s: mass %.3f -> %.3f kg, W-B %+.3f -> %+.3f N, length %.3f "
-                            "-> %.3f m; controllers re-designed",
+                            "-> %.3f m, battery %.1f -> %.1f Wh, hotel %.2f -> %.2f W; "
+                            "controllers re-designed",
                             E->kind == SHOAL_SCN_EVENT_DROP ? "dropped" : "swapped", E->module,
                             E->kind == SHOAL_SCN_EVENT_SWAP ? " for " : "",
                             E->kind == SHOAL_SCN_EVENT_SWAP ? E->with.name : "", R->mass_before_kg,
                             R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->length_before_m,
-                            R->length_after_m);
+                            R->length_after_m, R->energy_before_J / 3600.0,
+                            R->energy_after_J / 3600.0, R->hotel_before_W, R->hotel_after_W);
     return SHOAL_OK;
 }
 

@@ -30,6 +30,13 @@ int main(void) {
     CHECK_ABS(scn_num(c, "weight_minus_buoyancy_after_N") - scn_num(c, "weight_minus_buoyancy_before_N"),
               (1030.0 * 3.14159265358979 * 0.01 * 0.25 - 8.02) * 9.81, 0.01,
               "W - B changes by the section's net buoyancy");
+    /* The electrical side changes at that instant too: the CTD's 3 W hotel load goes with it
+     * (37 -> 34 W), the two batteries' 2 x 800 Wh stay (modules/catalogue/starfish.yaml). */
+    CHECK_ABS(scn_num(c, "hotel_before_W"), 37.0, 1e-12, "hotel load before: 37 W");
+    CHECK_ABS(scn_num(c, "hotel_after_W"), 34.0, 1e-12, "hotel load after: 34 W");
+    CHECK_ABS(scn_num(c, "battery_after_Wh"), 1600.0, 1e-9, "both batteries still aboard");
+    CHECK_ABS(scn_num(json_object_get(v, "energy"), "hotel_W"), 34.0, 1e-12,
+              "the fleet draws the new hotel load");
     CHECK(!strcmp(scn_str(v, "configuration"), "starfish_long"), "vehicle keeps its name");
     CHECK_ABS(scn_num(v, "mass_kg"), 66.24 - 8.02, 1e-9, "final mass in the summary");
     /* The bar: the depth excursion after the event under 1 m. */
