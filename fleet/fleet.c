@@ -74,7 +74,7 @@ static size_t layout(struct shoal_fleet *f, char *mem) {
     off += align_up(sizeof(type) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, unit, what, col)                                                         \
+#define SHOAL_X(name, unit, what, col, reset)                                                         \
     if (mem) f->en.name = (double *)(mem + off);                                              \
     off += align_up(sizeof(double) * cap, SHOAL_FLEET_ALIGN);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
@@ -107,7 +107,8 @@ static void reset_all(struct shoal_fleet *f) {
     for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->st.name[i_] = (type)(reset);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, unit, what, col) memset(f->en.name, 0, sizeof(double) * cap);
+#define SHOAL_X(name, unit, what, col, reset)                                                  \
+    for (size_t i_ = 0; i_ < cap; i_++) f->en.name[i_] = (reset);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
 #define SHOAL_X(name, width, unit, what)                                                       \
@@ -535,7 +536,7 @@ uint64_t shoal_fleet_hash(const shoal_fleet *f) { return shoal_fleet_hash_lanes(
 
 uint64_t shoal_fleet_energy_hash(const shoal_fleet *f) {
     uint64_t h = 14695981039346656037ULL;
-#define SHOAL_X(name, unit, what, col) h = fnv1a(h, f->en.name, f->n * sizeof(double));
+#define SHOAL_X(name, unit, what, col, reset) h = fnv1a(h, f->en.name, f->n * sizeof(double));
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     return h;
@@ -563,6 +564,7 @@ void shoal_fleet_set_energy(shoal_fleet *f, size_t lane, double prop_J, double h
     f->en.e_prop[lane] = prop_J;
     f->en.e_hotel[lane] = hotel_J;
     f->en.e_extra[lane] = extra_J;
+    f->en.p_prop[lane] = NAN;
 }
 
 /* ---------------------------------------------------------------- the reference */

@@ -12,8 +12,6 @@
  *   altitude  (cap) altitude above the seabed, m; +INFINITY (the world's "nothing there") by
  *             default. Waypoint guidance reads it for altitude waypoints (a non-finite value is
  *             passed as −1, vehicle/control's "unknown", which holds the depth).
- *   p_start   (cap) the propellers' electrical power at the start of the current step, W
- *             (written after the actuators move, read by the energy pass after the RK4).
  */
 #ifndef SHOAL_FLEET_INTERNAL_H
 #define SHOAL_FLEET_INTERNAL_H
@@ -40,17 +38,20 @@
     X(t_frozen, double, 1, "s", "-", NAN, "t_frozen_s")
 
 /* Energy state, integrated each step (fleet_step.c's block_energy): X(name, unit, what, CSV
- * column). Reset to 0, logged, checkpointed and hashed by shoal_fleet_energy_hash, but kept out of
- * shoal_fleet_hash: that hash is of the trajectory (position, attitude, velocity, actuators,
+ * column, reset value). Logged, checkpointed and hashed by shoal_fleet_energy_hash, but kept out
+ * of shoal_fleet_hash: that hash is of the trajectory (position, attitude, velocity, actuators,
  * controllers), which energy bookkeeping does not change, and its committed values stay valid.
  *   e_prop   (cap) electrical energy drawn by the propellers, ∫ Σ P_shaft/η dt, J
  *   e_hotel  (cap) electrical energy drawn by the hotel load, ∫ P_hotel dt, J
  *   e_extra  (cap) energy charged from outside the step (the modem's messages), J
+ *   p_prop   (cap) the propellers' electrical power at the end of the last step, W (NaN before
+ *            the first step): the trapezoid's left end for the next one
  * Energy left = E_cap − (e_prop + e_hotel + e_extra). */
 #define SHOAL_FLEET_ENERGY_TABLE(X)                                                            \
-    X(e_prop, "J", "propulsion energy used", "e_prop_J")                                       \
-    X(e_hotel, "J", "hotel energy used", "e_hotel_J")                                          \
-    X(e_extra, "J", "energy charged from outside (messages)", "e_extra_J")
+    X(e_prop, "J", "propulsion energy used", "e_prop_J", 0.0)                                  \
+    X(e_hotel, "J", "hotel energy used", "e_hotel_J", 0.0)                                     \
+    X(e_extra, "J", "energy charged from outside (messages)", "e_extra_J", 0.0)                \
+    X(p_prop, "W", "propellers' electrical power", "p_prop_W", NAN)
 
 /* State kept whole per lane, one struct per lane: X(name, C type, what). The controller's and the
  * guidance's states are vehicle/control's own structs (integrators, saturation counters, the
@@ -97,8 +98,7 @@
     X(entry, uint32_t, 1, 0)                                                                   \
     X(origin, double, 2, 0.0)                                                                  \
     X(nuc, double, 6, 0.0)                                                                     \
-    X(altitude, double, 1, INFINITY)                                                           \
-    X(p_start, double, 1, 0.0)
+    X(altitude, double, 1, INFINITY)
 
 typedef struct shoal_fleet_state_soa {
 #define SHOAL_X(name, type, width, unit, frame, reset, cols) type *name;
@@ -107,7 +107,7 @@ typedef struct shoal_fleet_state_soa {
 } shoal_fleet_state_soa;
 
 typedef struct shoal_fleet_energy_soa {
-#define SHOAL_X(name, unit, what, col) double *name;
+#define SHOAL_X(name, unit, what, col, reset) double *name;
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
 } shoal_fleet_energy_soa;

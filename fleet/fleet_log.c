@@ -3,8 +3,8 @@
  *
  * Columns: t_s, lane, config (index), entry, then every scalar state column's components with
  * their units in the names (x_m … t_frozen_s), then the guidance's leg and mission status
- * (0 active, 1 reached, 2 failed, 3 diverged), then the energy used (e_prop_J, e_hotel_J,
- * e_extra_J: the energy table's columns). Read it with any CSV reader:
+ * (0 active, 1 reached, 2 failed, 3 diverged), then the energy table's columns (energy used
+ * e_prop_J, e_hotel_J, e_extra_J, and the propellers' power p_prop_W). Read it with any CSV reader:
  *   pandas.read_csv("log.csv")  or  numpy.genfromtxt("log.csv", delimiter=",", names=True)
  */
 #include <stdio.h>
@@ -29,7 +29,7 @@ int shoal_fleet_log_header(FILE *fp, const shoal_fleet *f) {
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
     fprintf(fp, ",leg,mission");
-#define SHOAL_X(name, unit, what, col) fprintf(fp, "," col);
+#define SHOAL_X(name, unit, what, col, reset) fprintf(fp, "," col);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     fprintf(fp, "\n");
@@ -53,7 +53,7 @@ int shoal_fleet_log_rows(FILE *fp, const shoal_fleet *f, size_t stride, size_t m
         SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
         fprintf(fp, ",%zu,%d", f->bl.guid[i].leg, f->bl.guid[i].status);
-#define SHOAL_X(name, unit, what, col) put_value_d(fp, f->en.name[i]);
+#define SHOAL_X(name, unit, what, col, reset) put_value_d(fp, f->en.name[i]);
         SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
         fprintf(fp, "\n");

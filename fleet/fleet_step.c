@@ -414,15 +414,17 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
         S->fin[i] = act.delta_r_rad;
         S->fin[cap + i] = act.delta_s_rad;
         S->prop[i] = act.n_rps;
-        f->ln.p_start[i] = shoal_vehicle_prop_power(&cf->veh.v, S->nu[i] - f->ln.nuc[i], act.n_rps);
     }
 }
 
 /* The battery over the step just taken (scalar; compiled once, so the same bits for every
- * kernel): E_prop += h/2 (P(u_0, n) + P(u_1, n)), the trapezoid with the rate held as the RK4
- * holds it, u_r = u − u_c at the step's start (p_start) and end; E_hotel += P_hotel h. A lane
- * with a battery whose used energy reaches the capacity is frozen (reason battery) at the end of
- * this step. Lanes frozen before or during this step draw nothing. */
+ * kernel): E_prop += h/2 (P_0 + P_1), the trapezoid between the power at the end of the last
+ * step (p_prop: u_r = u − u_c and n then) and now, P_1 = P(u_r, n) (one propeller evaluation a
+ * step; the first step takes P_0 = P_1); E_hotel += P_hotel h. Against the rate held over the
+ * step, as the RK4 holds it, the left end lags the actuator by one step: O(h Δn), nothing at
+ * a constant rate. A lane with a battery whose used energy reaches the capacity is frozen
+ * (reason battery) at the end of this step. Lanes frozen before or during this step draw
+ * nothing. */
 static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
     const double h = f->dt_s;
     shoal_fleet_state_soa *S = &f->st;
@@ -431,7 +433,9 @@ static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t s
         if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
         const shoal_vehicle *v = &f->configs[f->ln.config[i]]->veh.v;
         const double p1 = shoal_vehicle_prop_power(v, S->nu[i] - f->ln.nuc[i], S->prop[i]);
-        E->e_prop[i] += 0.5 * h * (f->ln.p_start[i] + p1);
+        const double p0 = isnan(E->p_prop[i]) ? p1 : E->p_prop[i];
+        E->e_prop[i] += 0.5 * h * (p0 + p1);
+        E->p_prop[i] = p1;
         E->e_hotel[i] += f->md.P_hotel[i] * h;
         const double cap_J = f->md.E_cap[i];
         if (cap_J > 0.0 && E->e_prop[i] + E->e_hotel[i] + E->e_extra[i] >= cap_J) {

@@ -224,7 +224,7 @@ void shoal_fleet_get_view(const shoal_fleet *f, shoal_fleet_view *out);
 
 /* A lane's energy (fleet_internal.h's energy table and its model's battery and hotel load).
  * The fleet integrates it every step: the propellers' electrical power Σ P_shaft/η by the
- * trapezoid over the step (u at both ends, n held), the hotel load exactly. A lane whose used
+ * trapezoid between the ends of consecutive steps, the hotel load exactly. A lane whose used
  * energy reaches its capacity is frozen, reason SHOAL_FLEET_REASON_BATTERY. A lane without a
  * battery (capacity 0) keeps count but has no limit (left = +inf). Reconfiguration changes
  * capacity and hotel load at that instant; the energy used carries on. */

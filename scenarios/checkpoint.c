@@ -52,7 +52,7 @@ static void layout_sizes(uint32_t out[6]) {
 #define SHOAL_X(name, type, what) cols += (uint32_t)sizeof(type);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, unit, what, c) cols += (uint32_t)sizeof(double);
+#define SHOAL_X(name, unit, what, c, reset) cols += (uint32_t)sizeof(double);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     out[0] = (uint32_t)sizeof(scn_vehicle);
@@ -103,7 +103,7 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, type, what) ok = ok && wr(f, fl->bl.name, sizeof(type) * s->n);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, unit, what, c) ok = ok && wr(f, fl->en.name, sizeof(double) * s->n);
+#define SHOAL_X(name, unit, what, c, reset) ok = ok && wr(f, fl->en.name, sizeof(double) * s->n);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     ok = ok && wr(f, s->veh, s->n * sizeof *s->veh) &&
@@ -206,7 +206,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, type, what) bytes += sizeof(type) * s->n;
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, unit, what, c) bytes += sizeof(double) * s->n;
+#define SHOAL_X(name, unit, what, c, reset) bytes += sizeof(double) * s->n;
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
     saved = malloc(bytes ? bytes : 1);
@@ -268,7 +268,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     p += sizeof(type) * s->n;
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, unit, what, c)                                                           \
+#define SHOAL_X(name, unit, what, c, reset)                                                           \
     memcpy(fl->en.name, p, sizeof(double) * s->n);                                            \
     p += sizeof(double) * s->n;
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)

@@ -49,10 +49,10 @@ int main(void) {
     while (fgets(line, sizeof line, fp)) rows++;
     fclose(fp);
     remove(log);
-    /* t, lane, config, entry, 25 state columns, leg, mission, and the three energy columns */
-    CHECK(cols == 35, "35 log columns");
+    /* t, lane, config, entry, 25 state columns, leg, mission, and the four energy columns */
+    CHECK(cols == 36, "36 log columns");
     CHECK(rows == 258, "6 samples x 43 vehicles");
-    if (rows != 258 || cols != 35) fprintf(stderr, "got %zu rows, %d columns\n", rows, cols);
+    if (rows != 258 || cols != 36) fprintf(stderr, "got %zu rows, %d columns\n", rows, cols);
 
     snprintf(cmd, sizeof cmd, "%s fleet 2>&1", cli);
     CHECK(run(cmd, out, sizeof out) == 2, "no file: exit 2");

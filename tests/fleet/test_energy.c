@@ -2,9 +2,8 @@
  * block_energy), against sums formed here from the lanes' logged state:
  *   - a straight run at constant rpm: the propulsion energy equals the trapezoid ∫ P dt of
  *     P = 2π ρ D⁵ K_Q(J) |n|³ / η, J recovered from the logged thrust through K_T(J), within 0.1 %
- *     (the fleet holds the rate over a step and takes u at both ends; the samples here take each
- *     sample's own rate: the two agree exactly while the rate is constant, and differ by O(dt)
- *     only over the first second's spin-up);
+ *     (the fleet's trapezoid and the one formed here take the same samples, the power from the
+ *     torque curve there, from the thrust curve here);
  *   - the hotel load alone: a battery of E runs out after E / P_hotel, to the step, and the lane
  *     is frozen with reason battery;
  *   - reconfiguration changes capacity and hotel load at that instant, the energy used carries on;
