@@ -558,15 +558,6 @@ void shoal_fleet_charge_energy(shoal_fleet *f, size_t lane, double J) {
     if (lane < f->n && J > 0.0 && isfinite(J)) f->en.e_extra[lane] += J;
 }
 
-void shoal_fleet_set_energy(shoal_fleet *f, size_t lane, double prop_J, double hotel_J,
-                            double extra_J) {
-    if (lane >= f->n) return;
-    f->en.e_prop[lane] = prop_J;
-    f->en.e_hotel[lane] = hotel_J;
-    f->en.e_extra[lane] = extra_J;
-    f->en.p_prop[lane] = NAN;
-}
-
 /* ---------------------------------------------------------------- the reference */
 
 void shoal_fleet_ref_from_lane(const shoal_fleet *f, size_t i, shoal_fleet_ref *r) {

@@ -236,9 +236,6 @@ typedef struct shoal_fleet_energy {
 void shoal_fleet_get_energy(const shoal_fleet *f, size_t lane, shoal_fleet_energy *out);
 /* Charge J joules spent outside the step (a modem's message) to a lane, between steps. */
 void shoal_fleet_charge_energy(shoal_fleet *f, size_t lane, double J);
-/* Overwrite a lane's energy used (checkpoints, shard replicas), between steps. */
-void shoal_fleet_set_energy(shoal_fleet *f, size_t lane, double prop_J, double hotel_J,
-                            double extra_J);
 /* FNV-1a of every lane's energy columns: the same for any thread count and ISA, like
  * shoal_fleet_hash, which does not include them. */
 uint64_t shoal_fleet_energy_hash(const shoal_fleet *f);
