@@ -37,6 +37,22 @@
     X(manual, uint8_t, 1, "-", "-", 0, "manual")                                               \
     X(t_frozen, double, 1, "s", "-", NAN, "t_frozen_s")
 
+/* Energy state, integrated each step (fleet_step.c's block_energy): X(name, unit, what, CSV
+ * column, reset value). Logged, checkpointed and hashed by shoal_fleet_energy_hash, but kept out
+ * of shoal_fleet_hash: that hash is of the trajectory (position, attitude, velocity, actuators,
+ * controllers), which energy bookkeeping does not change, and its committed values stay valid.
+ *   e_prop   (cap) electrical energy drawn by the propellers, ∫ Σ P_shaft/η dt, J
+ *   e_hotel  (cap) electrical energy drawn by the hotel load, ∫ P_hotel dt, J
+ *   e_extra  (cap) energy charged from outside the step (the modem's messages), J
+ *   p_prop   (cap) the propellers' electrical power at the end of the last step, W (NaN before
+ *            the first step): the trapezoid's left end for the next one
+ * Energy left = E_cap − (e_prop + e_hotel + e_extra). */
+#define SHOAL_FLEET_ENERGY_TABLE(X)                                                            \
+    X(e_prop, "J", "propulsion energy used", "e_prop_J", 0.0)                                  \
+    X(e_hotel, "J", "hotel energy used", "e_hotel_J", 0.0)                                     \
+    X(e_extra, "J", "energy charged from outside (messages)", "e_extra_J", 0.0)                \
+    X(p_prop, "W", "propellers' electrical power", "p_prop_W", NAN)
+
 /* State kept whole per lane, one struct per lane: X(name, C type, what). The controller's and the
  * guidance's states are vehicle/control's own structs (integrators, saturation counters, the
  * waypoint leg, cross-track statistics), so they stay exactly what shoal_ctrl_step and
@@ -54,7 +70,9 @@
     X(inertia, 9, "kg m^2", "inertia about the origin (CB), row-major")                        \
     X(minv, 36, "SI", "(M_RB + M_A)^-1, row-major, nu order")                                  \
     X(env_sin_pitch, 1, "1", "envelope: sin of the largest pitch, sin 80 deg")                 \
-    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")
+    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")                                 \
+    X(E_cap, 1, "J", "usable battery energy (0: no battery, no energy limit)")                 \
+    X(P_hotel, 1, "W", "hotel load, every module's power x duty")
 /* and the coefficients the step uses, each the shoal_coeffs field of the same name: */
 #define SHOAL_FLEET_COEFF_TABLE(X)                                                             \
     X(Xuu, 1, "kg/m", "X_u|u|") X(Yvv, 1, "kg/m", "Y_v|v|") X(Yrr, 1, "kg m", "Y_r|r|")        \
@@ -87,6 +105,12 @@ typedef struct shoal_fleet_state_soa {
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
 } shoal_fleet_state_soa;
+
+typedef struct shoal_fleet_energy_soa {
+#define SHOAL_X(name, unit, what, col, reset) double *name;
+    SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_energy_soa;
 
 typedef struct shoal_fleet_blob_soa {
 #define SHOAL_X(name, type, what) type *name;
@@ -155,6 +179,7 @@ struct shoal_fleet {
     shoal_fleet_rk4_fn rk4;
 
     shoal_fleet_state_soa st;
+    shoal_fleet_energy_soa en;
     shoal_fleet_blob_soa bl;
     shoal_fleet_model_soa md;
     shoal_fleet_lane_soa ln;

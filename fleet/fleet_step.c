@@ -1,4 +1,5 @@
-/* fleet_step.c — one step of every lane: guidance → control → actuators → RK4 → containment.
+/* fleet_step.c — one step of every lane: guidance → control → actuators → RK4 → containment →
+ * energy.
  *
  * The RK4 of a block of B lanes runs stage by stage, as shoal_vehicle_rk4 does per vehicle:
  *   k1 = f(x), k2 = f(x + h/2 k1), k3 = f(x + h/2 k2), k4 = f(x + h k3),
@@ -429,6 +430,36 @@ static int block_asleep(const struct shoal_fleet *f, size_t b0, size_t nb) {
     return 1;
 }
 
+/* The battery over the step just taken (scalar; compiled once, so the same bits for every
+ * kernel): E_prop += h/2 (P_0 + P_1), the trapezoid between the power at the end of the last
+ * step (p_prop: u_r = u − u_c and n then) and now, P_1 = P(u_r, n) (one propeller evaluation a
+ * step; the first step takes P_0 = P_1); E_hotel += P_hotel h. Against the rate held over the
+ * step, as the RK4 holds it, the left end lags the actuator by one step: O(h Δn), nothing at
+ * a constant rate. A lane with a battery whose used energy reaches the capacity is frozen
+ * (reason battery) at the end of this step. Lanes frozen before or during this step draw
+ * nothing. */
+static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
+    const double h = f->dt_s;
+    shoal_fleet_state_soa *S = &f->st;
+    shoal_fleet_energy_soa *E = &f->en;
+    for (size_t i = b0; i < b0 + nb; i++) {
+        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
+        const shoal_vehicle *v = &f->configs[f->ln.config[i]]->veh.v;
+        const double p1 = shoal_vehicle_prop_power(v, S->nu[i] - f->ln.nuc[i], S->prop[i]);
+        const double p0 = isnan(E->p_prop[i]) ? p1 : E->p_prop[i];
+        E->e_prop[i] += 0.5 * h * (p0 + p1);
+        E->p_prop[i] = p1;
+        E->e_hotel[i] += f->md.P_hotel[i] * h;
+        const double cap_J = f->md.E_cap[i];
+        if (cap_J > 0.0 && E->e_prop[i] + E->e_hotel[i] + E->e_extra[i] >= cap_J) {
+            S->status[i] = SHOAL_FLEET_FROZEN;
+            S->reason[i] = SHOAL_FLEET_REASON_BATTERY;
+            S->t_frozen[i] = (double)(step + 1) * f->dt_s;
+            f->bl.guid[i].status = SHOAL_MISSION_FAILED;
+        }
+    }
+}
+
 /* Block b, clipped to the step range: lanes [max(b·B, first), min((b+1)·B, end)). A lane's
  * arithmetic does not depend on where in a block it sits, so a clipped block gives its lanes
  * the same bits as the whole one. */
@@ -443,6 +474,7 @@ static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nst
         const uint64_t step = f->step + s;
         block_control(f, b0, nb, step);
         f->rk4(f, scr, b0, nb, step);
+        block_energy(f, b0, nb, step);
     }
 }
 

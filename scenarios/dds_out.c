@@ -53,6 +53,7 @@ uint8_t shoal_scn_dds_mission(const scn_vehicle *V) {
     if (V->commanded == SCN_CMD_ABORT || V->result == SCN_RES_ABORTED)
         return SHOAL_DDS_MISSION_ABORTED;
     if (V->state == SCN_ACTIVE && V->commanded == SCN_CMD_LOITER) return SHOAL_DDS_MISSION_LOITERING;
+    if (V->result == SCN_RES_RESERVE) return SHOAL_DDS_MISSION_FAILED; /* left incomplete */
     return V->state == SCN_ACTIVE ? SHOAL_DDS_MISSION_RUNNING
            : V->state == SCN_DONE ? SHOAL_DDS_MISSION_COMPLETE
                                   : SHOAL_DDS_MISSION_FAILED;
@@ -288,11 +289,14 @@ static void command_apply(shoal_scn_sim *s, scn_dds *D, const shoal_dds_command 
                             V->cmd_u_m_s, V->cmd_psi_rad / SCN_DEG);
         return;
     }
-    if (V->commanded == SCN_CMD_ABORT) { /* an abort is final until a resume */
+    if (V->commanded == SCN_CMD_ABORT || V->commanded == SCN_CMD_RESERVE) {
+        /* an abort is final until a resume; so is the energy reserve's surfacing */
         D->inactive++;
-        snprintf(D->why, sizeof D->why, "the vehicle is aborting (resume first)");
-        shoal_scn_event_log(s, lane, "command_ignored",
-                            "command %u: the vehicle is aborting (resume first)", c->seq);
+        const char *why = V->commanded == SCN_CMD_ABORT ? "aborting (resume first)"
+                                                        : "at its energy reserve, surfacing";
+        snprintf(D->why, sizeof D->why, "the vehicle is %s", why);
+        shoal_scn_event_log(s, lane, "command_ignored", "command %u: the vehicle is %s", c->seq,
+                            why);
         return;
     }
     if (c->fields & SHOAL_DDS_CMD_SPEED) V->cmd_u_m_s = c->speed_m_s;

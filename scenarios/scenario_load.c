@@ -455,7 +455,8 @@ static shoal_status load_legs(ld *L, const shoal_node *m, shoal_scn_mission_def 
 static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g) {
     static const char *const common[] = {"type", "speed_m_s", "depth_m", "altitude_m",
                                          "lookahead_m", "accept_m", "timeout_s",
-                                         "depth_rate_m_s", "loiter_radius_m"};
+                                         "depth_rate_m_s", "loiter_radius_m",
+                                         "energy_reserve_frac", "recovery_m"};
     static const char *const extra[][12] = {
         [SHOAL_SCN_IDLE] = {NULL},
         [SHOAL_SCN_WAYPOINTS] = {"waypoints", "waypoints_deg", "relative", NULL},
@@ -502,8 +503,26 @@ static shoal_status load_mission(ld *L, const shoal_node *m, shoal_scn_group *g)
         (st = num(L, m, "depth_rate_m_s", 0, g->control.shaping.depth_rate_m_s, SHOAL_INTERVAL,
                   0.01, SHOAL_CTRL_DEPTH_RATE_MAX_M_S, &g->control.shaping.depth_rate_m_s)) ||
         (st = num(L, m, "loiter_radius_m", 0, SHOAL_SCN_LOITER_RADIUS_M, SHOAL_INTERVAL, 1, 10000,
-                  &md->loiter_radius_m)))
+                  &md->loiter_radius_m)) ||
+        (st = num(L, m, "energy_reserve_frac", 0, 0, SHOAL_INTERVAL, 0, 0.99,
+                  &md->energy_reserve_frac)))
         return st;
+    const shoal_node *rn = shoal_node_get(m, "recovery_m");
+    if (rn) {
+        double p[3];
+        if ((st = point(L, rn, "recovery_m", 1, p))) return st;
+        if (!isnan(p[2]))
+            return err_at(L, rn, SHOAL_ERR_RANGE,
+                          "field 'recovery_m': the recovery point is [x, y] (reached at the "
+                          "surface)%s%s", "", "");
+        if (!(md->energy_reserve_frac > 0))
+            return err_at(L, rn, SHOAL_ERR_INVALID,
+                          "field 'recovery_m': a recovery point needs energy_reserve_frac > 0%s%s",
+                          "", "");
+        md->has_recovery = 1;
+        md->recovery_m[0] = p[0];
+        md->recovery_m[1] = p[1];
+    }
     if (!shoal_node_get(m, "depth_m")) md->depth_m = -1.0;
     if (shoal_node_get(m, "depth_m") && shoal_node_get(m, "altitude_m"))
         return err_at(L, shoal_node_get(m, "altitude_m"), SHOAL_ERR_INVALID,

@@ -33,8 +33,12 @@ enum {
     SCN_RES_COLLISION = 9,   /* frozen by a hull collision */
     SCN_RES_CONTAINED = 10,  /* frozen by the fleet (non-finite state, pitch, speed) */
     SCN_RES_IDLE = 11,       /* idle mission: held its course */
-    SCN_RES_ABORTED = 12     /* a DDS abort command: it surfaced and stopped */
+    SCN_RES_ABORTED = 12,    /* a DDS abort command: it surfaced and stopped */
+    SCN_RES_RESERVE = 13,    /* its battery reached the group's energy reserve: it left the
+                                mission incomplete and surfaced (or reached the recovery point) */
+    SCN_RES_BATTERY = 14     /* frozen by the fleet: its battery's usable energy is spent */
 };
+#define SCN_RES_LAST SCN_RES_BATTERY
 
 /* One waypoint of a vehicle's planned route; lane = 1 when the leg ending here is a survey or
  * search lane (coverage counts there). */
@@ -68,7 +72,8 @@ typedef struct scn_vehicle {
     /* rendezvous */
     double t_arrive_s;
     /* measures (truth) */
-    double distance_m, energy_J;
+    double distance_m, energy_J; /* energy_J: the thrust work ∫T·u_r dt (a proxy, not the
+                                    battery's; the fleet's energy table holds that) */
     double last_pos[3], last_power_W;
     uint8_t has_last;
     double form_sum2, form_n, form_max, form_last; /* follow: error after settling, m */
@@ -88,7 +93,8 @@ typedef struct scn_vehicle {
 } scn_vehicle;
 
 /* What a commanded vehicle does (scn_vehicle.commanded; 0 = its mission). */
-enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3, SCN_CMD_LOITER = 4 };
+enum { SCN_CMD_NONE = 0, SCN_CMD_HOLD = 1, SCN_CMD_ROUTE = 2, SCN_CMD_ABORT = 3, SCN_CMD_LOITER = 4,
+       SCN_CMD_RESERVE = 5 /* not a DDS command: the energy reserve (behave.c) */ };
 /* An aborting vehicle's mission ends (result aborted) above this depth, m. */
 #define SCN_ABORT_SURFACE_M 0.5
 /* A loitering vehicle's radial-error integral acts over this time, s (behave.c). */
@@ -101,6 +107,7 @@ typedef struct scn_reconfig {
     double mass_before_kg, mass_after_kg, wb_before_N, wb_after_N; /* mass, W − B */
     double length_before_m, length_after_m;
     double rg_before_m[3], rg_after_m[3];
+    double energy_before_J, energy_after_J, hotel_before_W, hotel_after_W; /* usable, hotel */
     double exc_before_m;         /* max |z − z_d| over the window before the event */
     double exc_after_m;          /* max |z − z_d| over the window after it */
     double window_s;

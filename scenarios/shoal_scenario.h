@@ -90,6 +90,11 @@ typedef struct shoal_scn_mission_def {
     double timeout_s;          /* the mission fails past this time; 0 = none */
     double loiter_radius_m;    /* past a DDS-commanded route's last waypoint the vehicle circles
                                   it at this radius, m; default SHOAL_SCN_LOITER_RADIUS_M */
+    double energy_reserve_frac;/* with this fraction of its battery left a vehicle abandons the
+                                  mission (result "reserve") and surfaces, or goes to recovery_m;
+                                  0 = none */
+    int has_recovery;          /* recovery_m given */
+    double recovery_m[2];      /* x, y: where a vehicle at its reserve goes, at the surface */
     /* waypoints: x, y (m) and a per-waypoint depth or altitude (NaN = the mission's) */
     size_t nwp;
     double wp_m[SHOAL_SCN_MAX_WAYPOINTS][3];

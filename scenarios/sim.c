@@ -23,10 +23,11 @@
 
 static const char *const result_names[] = {
     "running",  "complete",  "timeout",     "arrived",   "late",      "found_target",
-    "reported", "not_found", "lost_leader", "collision", "contained", "idle", "aborted"};
+    "reported", "not_found", "lost_leader", "collision", "contained", "idle", "aborted",
+    "reserve",  "battery"};
 
 const char *shoal_scn_result_name(int r) {
-    return (r >= 0 && r <= SCN_RES_ABORTED) ? result_names[r] : "?";
+    return (r >= 0 && r <= SCN_RES_LAST) ? result_names[r] : "?";
 }
 
 void shoal_scn_run_opts_default(shoal_scn_run_opts *o) {
@@ -650,7 +651,8 @@ static void sense(shoal_scn_sim *s, double t) {
         scn_vehicle *V = &s->veh[i];
         if (V->state == SCN_ACTIVE && v.status[i] == SHOAL_FLEET_FROZEN) {
             V->state = SCN_FROZEN;
-            V->result = SCN_RES_CONTAINED;
+            V->result = v.reason[i] == SHOAL_FLEET_REASON_BATTERY ? SCN_RES_BATTERY
+                                                                  : SCN_RES_CONTAINED;
             V->frozen_reason = v.reason[i];
             V->t_end_s = t;
             shoal_scn_event_log(s, i, "frozen", "%s at %.2f s", shoal_fleet_reason_name(v.reason[i]),
@@ -859,6 +861,10 @@ static void comms_tick(shoal_scn_sim *s, double t) {
         m.found = V->found || V->reported;
         if (m.found) memcpy(m.target_m, s->def->groups[V->group].mission.target_m, sizeof m.target_m);
         shoal_scn_comms_broadcast(s->comms, &m, pos);
+        /* the modem's transmit energy (vehicle/shoal_vehicle.h tx_J), from the battery while the
+         * mission runs (a parked vehicle's broadcasts, like its hotel load, are not counted) */
+        if (V->state == SCN_ACTIVE)
+            shoal_fleet_charge_energy(s->fleet, i, shoal_fleet_lane_vehicle(s->fleet, i)->v.tx_J);
     }
 }
 
@@ -876,6 +882,8 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     R->wb_before_N = before->weight_N - before->buoyancy_N;
     R->length_before_m = before->length_m;
     memcpy(R->rg_before_m, before->rg_m, sizeof R->rg_before_m);
+    R->energy_before_J = before->energy_J;
+    R->hotel_before_W = before->hotel_W;
     int mi = -1;
     for (size_t k = 0; k < work->nmod && mi < 0; k++)
         if (!strcmp(work->mods[k].name, E->module)) mi = (int)k;
@@ -899,16 +907,20 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     R->wb_after_N = after->weight_N - after->buoyancy_N;
     R->length_after_m = after->length_m;
     memcpy(R->rg_after_m, after->rg_m, sizeof R->rg_after_m);
+    R->energy_after_J = after->energy_J;
+    R->hotel_after_W = after->hotel_W;
     s->veh[lane].nreconfig++; /* the world attachment takes the new hull at its next query */
     if (log)
         shoal_scn_event_log(s, lane, "reconfigured",
                             "%s %s%s%s: mass %.3f -> %.3f kg, W-B %+.3f -> %+.3f N, length %.3f "
-                            "-> %.3f m; controllers re-designed",
+                            "-> %.3f m, battery %.1f -> %.1f Wh, hotel %.2f -> %.2f W; "
+                            "controllers re-designed",
                             E->kind == SHOAL_SCN_EVENT_DROP ? "dropped" : "swapped", E->module,
                             E->kind == SHOAL_SCN_EVENT_SWAP ? " for " : "",
                             E->kind == SHOAL_SCN_EVENT_SWAP ? E->with.name : "", R->mass_before_kg,
                             R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->length_before_m,
-                            R->length_after_m);
+                            R->length_after_m, R->energy_before_J / 3600.0,
+                            R->energy_after_J / 3600.0, R->hotel_before_W, R->hotel_after_W);
     return SHOAL_OK;
 }
 

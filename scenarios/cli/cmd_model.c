@@ -17,6 +17,8 @@
 
 #include "../../modules/shoal_doc.h"
 #include "../../vehicle/control/shoal_ctrl.h"
+#include "../../vehicle/shoal_energy.h"
+#include "../../vehicle/shoal_vehicle.h"
 #include "shoal_cli.h"
 
 static const char *const crossflow_names[8] = {
@@ -155,7 +157,9 @@ static void print_report(const shoal_vehicle_def *def, const shoal_vehicle *v,
     if (v->warnings[0]) printf("\nNotes: %s\n", v->warnings);
 }
 
-static int print_json(const shoal_vehicle *v, const shoal_ctrl_stability *stab) {
+static json_t *json_energy(const shoal_vehicle *v, double U_design);
+
+static int print_json(const shoal_vehicle *v, const shoal_ctrl_stability *stab, double U_design) {
     json_t *root = json_object();
     json_object_set_new(root, "vehicle", json_string(v->name));
     json_t *mass = json_object();
@@ -198,6 +202,7 @@ static int print_json(const shoal_vehicle *v, const shoal_ctrl_stability *stab) 
         if (v->overridden[i]) json_array_append_new(ov, json_string(shoal_coeff_name(i)));
     json_object_set_new(root, "overridden", ov);
     json_object_set_new(root, "stability", stability_json(v, stab));
+    json_object_set_new(root, "energy", json_energy(v, U_design));
     char *text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     json_decref(root);
     if (!text) {
@@ -206,6 +211,150 @@ static int print_json(const shoal_vehicle *v, const shoal_ctrl_stability *stab) 
     }
     puts(text);
     free(text);
+    return 0;
+}
+
+/* ---- energy: battery, hotel load, the range-speed curve (vehicle/shoal_energy.h) ---- */
+
+#define RANGE_POINTS 60
+#define RANGE_U_MAX 3.0 /* m/s: the curve's upper end unless the propeller stops short of it */
+
+static void print_energy(const shoal_vehicle_def *def, const shoal_vehicle *v, double U_design) {
+    printf("\nEnergy\n");
+    for (size_t i = 0; i < def->nmod; i++) {
+        const shoal_module *m = &def->mods[i];
+        const double h = shoal_module_hotel_W(m);
+        if (!m->elec.has_battery && h == 0.0 && m->elec.tx_J == 0.0 && !m->has_prop) continue;
+        printf("  %-3zu %-18s", i + 1, m->name);
+        if (m->elec.has_battery)
+            printf(" battery %.0f Wh x %.2f usable = %.1f Wh", m->elec.capacity_Wh,
+                   m->elec.usable_fraction, shoal_module_energy_J(m) / 3600.0);
+        if (h > 0.0) printf("  hotel %.2f W", h);
+        if (m->elec.tx_J > 0.0) printf("  %.1f J per message", m->elec.tx_J);
+        if (m->has_prop)
+            printf("  motor x drive efficiency %.3f", m->prop.motor_efficiency * m->prop.drive_efficiency);
+        printf("\n");
+    }
+    printf("  usable energy %.1f Wh (%d battery module%s), hotel load %.2f W\n", v->energy_J / 3600.0,
+           v->nbattery, v->nbattery == 1 ? "" : "s", v->hotel_W);
+    shoal_range_curve c;
+    shoal_error err;
+    if (shoal_energy_range_curve(v, RANGE_U_MAX, RANGE_POINTS, U_design, &c, &err)) {
+        printf("  no range-speed curve: %s\n", err.msg);
+        return;
+    }
+    printf("  range-speed curve, steady straight-and-level trim (T = -X_u|u| U^2):\n");
+    printf("    %8s %8s %8s %10s %11s %10s\n", "U m/s", "rpm", "T N", "P_prop W", "endur. h",
+           "range km");
+    for (size_t i = 4; i < c.n; i += 5)
+        printf("    %8.3f %8.1f %8.3f %10.3f %11.3f %10.3f\n", c.pt[i].U_m_s, c.pt[i].n_rps * 60.0,
+               c.pt[i].thrust_N, c.pt[i].P_prop_W, c.pt[i].endurance_s / 3600.0,
+               c.pt[i].range_m / 1000.0);
+    printf("  best-range speed %.3f m/s: range %.2f km, endurance %.2f h, P_prop %.2f W\n",
+           c.best.U_m_s, c.best.range_m / 1000.0, c.best.endurance_s / 3600.0, c.best.P_prop_W);
+    printf("  at the design speed %.3f m/s%s: endurance %.2f h, range %.2f km, P_prop %.2f W\n",
+           c.design.U_m_s, c.design_reached ? "" : " (the propeller's limit, short of the design speed)",
+           c.design.endurance_s / 3600.0, c.design.range_m / 1000.0, c.design.P_prop_W);
+    if (c.U_reach_m_s < RANGE_U_MAX)
+        printf("  fastest trim at max rpm: %.3f m/s\n", c.U_reach_m_s);
+}
+
+static json_t *json_energy(const shoal_vehicle *v, double U_design) {
+    json_t *e = json_object();
+    json_object_set_new(e, "energy_Wh", json_real(v->energy_J / 3600.0));
+    json_object_set_new(e, "hotel_W", json_real(v->hotel_W));
+    json_object_set_new(e, "batteries", json_integer(v->nbattery));
+    json_object_set_new(e, "tx_J_per_message", json_real(v->tx_J));
+    shoal_range_curve c;
+    shoal_error err;
+    if (shoal_energy_range_curve(v, RANGE_U_MAX, RANGE_POINTS, U_design, &c, &err)) {
+        json_object_set_new(e, "curve", json_null());
+        json_object_set_new(e, "note", json_string(err.msg));
+        return e;
+    }
+    json_t *arr = json_array();
+    for (size_t i = 0; i < c.n; i++) {
+        json_t *p = json_object();
+        json_object_set_new(p, "U_m_s", json_real(c.pt[i].U_m_s));
+        json_object_set_new(p, "n_rps", json_real(c.pt[i].n_rps));
+        json_object_set_new(p, "thrust_N", json_real(c.pt[i].thrust_N));
+        json_object_set_new(p, "P_prop_W", json_real(c.pt[i].P_prop_W));
+        json_object_set_new(p, "endurance_s", json_real(c.pt[i].endurance_s));
+        json_object_set_new(p, "range_m", json_real(c.pt[i].range_m));
+        json_array_append_new(arr, p);
+    }
+    json_object_set_new(e, "curve", arr);
+    json_object_set_new(e, "U_reach_m_s", json_real(c.U_reach_m_s));
+    json_object_set_new(e, "best_U_m_s", json_real(c.best.U_m_s));
+    json_object_set_new(e, "best_range_m", json_real(c.best.range_m));
+    json_object_set_new(e, "best_endurance_s", json_real(c.best.endurance_s));
+    json_object_set_new(e, "design_U_m_s", json_real(c.design.U_m_s));
+    json_object_set_new(e, "design_reached", json_boolean(c.design_reached));
+    json_object_set_new(e, "design_endurance_s", json_real(c.design.endurance_s));
+    json_object_set_new(e, "design_range_m", json_real(c.design.range_m));
+    return e;
+}
+
+/* The range-speed curves of one or two configurations as a PNG (gnuplot): range (km, solid)
+ * and endurance (h, dashed, right axis) against speed, each best-range speed marked. */
+static int plot_energy(const shoal_vehicle *const *v, int nv, double U_design, const char *png) {
+    static const char *const colour[2] = {"dark-violet", "dark-orange"};
+    shoal_range_curve c[2];
+    shoal_error err;
+    for (int k = 0; k < nv; k++)
+        if (shoal_energy_range_curve(v[k], RANGE_U_MAX, RANGE_POINTS, U_design, &c[k], &err)) {
+            fprintf(stderr, "shoal model: --range-plot: %s\n", err.msg);
+            return 1;
+        }
+    char dat[2][1100], gp[1100];
+    snprintf(gp, sizeof gp, "%s.gp", png);
+    int ok = 1;
+    for (int k = 0; k < nv && ok; k++) {
+        snprintf(dat[k], sizeof dat[k], "%s.%d.dat", png, k);
+        FILE *f = fopen(dat[k], "w");
+        if (!f) {
+            fprintf(stderr, "shoal model: cannot write %s: %s\n", dat[k], strerror(errno));
+            ok = 0;
+            break;
+        }
+        for (size_t i = 0; i < c[k].n; i++)
+            fprintf(f, "%.6f %.6f %.6f\n", c[k].pt[i].U_m_s, c[k].pt[i].range_m / 1000.0,
+                    c[k].pt[i].endurance_s / 3600.0);
+        if (fclose(f) != 0) ok = 0;
+    }
+    FILE *g = ok ? fopen(gp, "w") : NULL;
+    if (!g) {
+        if (ok) fprintf(stderr, "shoal model: cannot write %s: %s\n", gp, strerror(errno));
+        for (int k = 0; k < nv; k++) remove(dat[k]);
+        return 1;
+    }
+    fprintf(g, "set terminal pngcairo size 860,600 noenhanced\nset output '%s'\n", png);
+    fprintf(g, "set title 'range-speed curve, steady straight-and-level trim (design speed %.2f m/s)'\n",
+            U_design);
+    fprintf(g, "set xlabel 'speed U (m/s)'\nset ylabel 'range R (km), solid'\n"
+               "set y2label 'endurance (h), dashed'\nset y2tics\nset ytics nomirror\nset grid\n"
+               "set key below\n");
+    for (int k = 0; k < nv; k++)
+        fprintf(g, "set arrow from %.6f, graph 0 to %.6f, graph 1 nohead dt 3 lc rgb '%s'\n",
+                c[k].best.U_m_s, c[k].best.U_m_s, colour[k]);
+    fprintf(g, "plot ");
+    for (int k = 0; k < nv; k++)
+        fprintf(g, "%s'%s' u 1:2 w l lw 2 lc rgb '%s' t '%s: %.0f Wh, hotel %.1f W, best %.1f km at %.2f m/s', "
+                   "'' u 1:3 axes x1y2 w l lw 1 dt 2 lc rgb '%s' t '%s: %.1f h at %.2f m/s'",
+                k ? ", " : "", dat[k], colour[k], v[k]->name, v[k]->energy_J / 3600.0,
+                v[k]->hotel_W, c[k].best.range_m / 1000.0, c[k].best.U_m_s, colour[k],
+                v[k]->name, c[k].design.endurance_s / 3600.0, c[k].design.U_m_s);
+    fprintf(g, "\n");
+    ok = fclose(g) == 0;
+    shoal_status st = ok ? shoal_cli_gnuplot(gp, &err) : SHOAL_ERR_IO;
+    remove(gp);
+    for (int k = 0; k < nv; k++) remove(dat[k]);
+    if (st) {
+        if (ok) shoal_cli_error(&err);
+        else fprintf(stderr, "shoal model: cannot write %s\n", gp);
+        return 1;
+    }
+    fprintf(stderr, "shoal model: wrote %s\n", png);
     return 0;
 }
 
@@ -229,18 +378,23 @@ static int save_modules(const shoal_vehicle_def *def, const char *dir) {
 
 static void usage(FILE *f) {
     fprintf(f, "usage: shoal model VEHICLE.yaml [--json] [--speed V] [--save-modules DIR]\n"
+               "                   [--design-speed U] [--range-plot PNG [--compare VEHICLE2]]\n"
                "  Assemble the vehicle from its modules and print the model report (with its static\n"
                "  stability at --speed; |B - W| > 2 %% of W, a CG not below the CB or no propeller\n"
-               "  is also a warning on stderr).\n"
+               "  is also a warning on stderr) and its energy (battery, hotel load, range-speed).\n"
                "  --json               one JSON object instead of the report\n"
                "  --speed V            operating speed of the stability block, m/s (default 1.5)\n"
-               "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n");
+               "  --save-modules DIR   also write each module's essential data to DIR/NAME.yaml\n"
+               "  --design-speed U     speed (m/s) the endurance is reported at; 1.5\n"
+               "  --range-plot PNG     draw the range-speed curve (gnuplot)\n"
+               "  --compare VEHICLE2   with --range-plot: draw VEHICLE2's curve on the same plot\n");
 }
 
 int shoal_cmd_model(int argc, char **argv) {
-    const char *path = NULL, *save_dir = NULL;
+    const char *path = NULL, *save_dir = NULL, *range_png = NULL, *compare = NULL;
     int json = 0;
     double speed = 1.5; /* m/s: the published operating speed (MODEL.md §10) */
+    double U_design = 1.5;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--json")) {
             json = 1;
@@ -255,6 +409,26 @@ int shoal_cmd_model(int argc, char **argv) {
                 speed > 10) {
                 fprintf(stderr, "shoal model: --speed needs a speed in (0, 10] m/s (got '%s')\n",
                         i + 1 < argc ? argv[i + 1] : "");
+                return 2;
+            }
+            i++;
+        } else if (!strcmp(argv[i], "--range-plot")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "shoal model: --range-plot needs a PNG path\n");
+                return 2;
+            }
+            range_png = argv[++i];
+        } else if (!strcmp(argv[i], "--compare")) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "shoal model: --compare needs a vehicle file\n");
+                return 2;
+            }
+            compare = argv[++i];
+        } else if (!strcmp(argv[i], "--design-speed")) {
+            char *end = NULL;
+            if (i + 1 < argc) U_design = strtod(argv[i + 1], &end);
+            if (i + 1 >= argc || !end || *end || !(U_design > 0.0) || !isfinite(U_design)) {
+                fprintf(stderr, "shoal model: --design-speed needs a speed > 0 m/s\n");
                 return 2;
             }
             i++;
@@ -276,11 +450,15 @@ int shoal_cmd_model(int argc, char **argv) {
         usage(stderr);
         return 2;
     }
+    if (compare && !range_png) {
+        fprintf(stderr, "shoal model: --compare draws on --range-plot's PNG; give --range-plot\n");
+        return 2;
+    }
     int rc = 1;
     shoal_vehicle_def *def = malloc(sizeof *def);
-    shoal_vehicle *v = malloc(sizeof *v);
+    shoal_vehicle *v = malloc(sizeof *v), *v2 = compare ? malloc(sizeof *v2) : NULL;
     shoal_error err;
-    if (!def || !v) {
+    if (!def || !v || (compare && !v2)) {
         fprintf(stderr, "shoal model: out of memory\n");
         goto done;
     }
@@ -294,10 +472,26 @@ int shoal_cmd_model(int argc, char **argv) {
         goto done;
     }
     shoal_cli_stability_warn("model", v);
-    rc = json ? print_json(v, &stab) : (print_report(def, v, &stab), 0);
+    if (compare && (shoal_vehicle_def_load(compare, def, &err) || shoal_vehicle_assemble(def, v2, &err) ||
+                    shoal_vehicle_def_load(path, def, &err))) {
+        shoal_cli_error(&err);
+        goto done;
+    }
+    if (json) {
+        rc = print_json(v, &stab, U_design);
+    } else {
+        print_report(def, v, &stab);
+        print_energy(def, v, U_design);
+        rc = 0;
+    }
+    if (rc == 0 && range_png) {
+        const shoal_vehicle *vs[2] = {v, v2};
+        rc = plot_energy(vs, compare ? 2 : 1, U_design, range_png);
+    }
     if (rc == 0 && save_dir) rc = save_modules(def, save_dir);
 done:
     free(def);
     free(v);
+    free(v2);
     return rc;
 }
