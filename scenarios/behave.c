@@ -145,7 +145,16 @@ static void route(shoal_scn_sim *s, size_t i, double t, const double *x) {
     }
     shoal_ctrl_setpoint sp;
     const double a = isfinite(s->alt[i]) ? s->alt[i] : -1.0;
+    const size_t leg = V->guid.leg, missed = V->guid.missed;
     shoal_ctrl_guidance_step(&m, &V->guid, pos, a, 1, s->tick_dt, &sp);
+    /* The waypoints left behind this tick, as for a commanded route (those passed outside the
+     * acceptance radius are the last of them): the operator's log of a mission's progress. */
+    const size_t passed = V->guid.leg - leg + (V->guid.status != SHOAL_MISSION_ACTIVE);
+    const size_t wide = V->guid.missed - missed;
+    for (size_t q = leg; q < leg + passed && q < m.n; q++)
+        shoal_scn_event_log(s, i, q - leg < passed - wide ? "waypoint_reached" : "waypoint_missed",
+                            "waypoint %zu of %zu (x %.1f y %.1f z %.1f m)", q + 1, m.n,
+                            m.wp[q].x_m, m.wp[q].y_m, m.wp[q].z_m);
     if (V->guid.status != SHOAL_MISSION_ACTIVE) {
         shoal_scn_finish(s, i, md->kind == SHOAL_SCN_SEARCH ? SCN_RES_NOT_FOUND : SCN_RES_COMPLETE, t);
         return;

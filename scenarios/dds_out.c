@@ -180,12 +180,15 @@ void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const 
         e.kind = SHOAL_DDS_EVENT_RECONFIGURED;
     else if (!strcmp(kind, "frozen"))
         e.kind = SHOAL_DDS_EVENT_DIVERGED;
-    else if (!strcmp(kind, "waypoint_reached")) {
-        e.kind = SHOAL_DDS_EVENT_WAYPOINT_REACHED;
+    else if (!strcmp(kind, "waypoint_reached") || !strcmp(kind, "waypoint_missed")) {
+        e.kind = kind[9] == 'r' ? SHOAL_DDS_EVENT_WAYPOINT_REACHED : SHOAL_DDS_EVENT_WAYPOINT_MISSED;
         int q = 0; /* the waypoint's number, from behave.c's text */
-        if (sscanf(text, "commanded waypoint %d", &q) == 1) e.code = q;
-    }
-    else
+        if (sscanf(text, "commanded waypoint %d", &q) == 1 || sscanf(text, "waypoint %d", &q) == 1)
+            e.code = q;
+    } else if (!strcmp(kind, "mission_end")) {
+        e.kind = SHOAL_DDS_EVENT_MISSION_END;
+        e.code = s->veh[lane].result; /* shoal_scn_result_name's code */
+    } else
         return;
     e.time_s = (double)s->step * s->def->dt_s;
     e.id = (uint32_t)lane;

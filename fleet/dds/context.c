@@ -152,6 +152,8 @@ const char *shoal_dds_event_kind_str(shoal_dds_event_kind k) {
     case SHOAL_DDS_EVENT_COMMAND_REJECTED: return "rejected";
     case SHOAL_DDS_EVENT_COMMAND_APPLIED: return "applied";
     case SHOAL_DDS_EVENT_COMMAND_IGNORED: return "ignored";
+    case SHOAL_DDS_EVENT_WAYPOINT_MISSED: return "waypoint_missed";
+    case SHOAL_DDS_EVENT_MISSION_END: return "mission_end";
     }
     return "unknown";
 }
@@ -182,6 +184,10 @@ _Static_assert(SHOAL_DDS_EVENT_COMMAND_APPLIED ==
                    shoal_msg_dds__FleetEvent_Constants_COMMAND_APPLIED, "ev");
 _Static_assert(SHOAL_DDS_EVENT_COMMAND_IGNORED ==
                    shoal_msg_dds__FleetEvent_Constants_COMMAND_IGNORED, "ev");
+_Static_assert(SHOAL_DDS_EVENT_WAYPOINT_MISSED ==
+                   shoal_msg_dds__FleetEvent_Constants_WAYPOINT_MISSED, "ev");
+_Static_assert(SHOAL_DDS_EVENT_MISSION_END == shoal_msg_dds__FleetEvent_Constants_MISSION_END,
+               "ev");
 _Static_assert(SHOAL_DDS_NO_VEHICLE == shoal_msg_dds__FleetEvent_Constants_NONE, "none");
 _Static_assert(sizeof(((shoal_msg_dds__VehicleState_ *)0)->configuration) == SHOAL_DDS_NAME_MAX,
                "configuration bound");

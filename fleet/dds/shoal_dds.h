@@ -132,7 +132,9 @@ typedef enum shoal_dds_event_kind {
     SHOAL_DDS_EVENT_RECONFIGURED = 3,
     SHOAL_DDS_EVENT_COMMAND_REJECTED = 4, /* refused by the reader's check; code = shoal_dds_reject */
     SHOAL_DDS_EVENT_COMMAND_APPLIED = 5,  /* the fleet applied it */
-    SHOAL_DDS_EVENT_COMMAND_IGNORED = 6   /* valid, but nothing to apply it to (text says why) */
+    SHOAL_DDS_EVENT_COMMAND_IGNORED = 6,  /* valid, but nothing to apply it to (text says why) */
+    SHOAL_DDS_EVENT_WAYPOINT_MISSED = 7,  /* passed outside its acceptance radius; code = number */
+    SHOAL_DDS_EVENT_MISSION_END = 8       /* the mission ended; code = shoal run's result code */
 } shoal_dds_event_kind;
 
 typedef struct shoal_dds_event {

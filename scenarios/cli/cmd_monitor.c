@@ -208,7 +208,8 @@ static void on_event(void *user, const shoal_dds_event *ev) {
     m->events++;
     if (m->web) {
         char name[SHOAL_SCN_NAME_MAX + 16] = "";
-        if (m->scn && ev->id < m->scn->nvehicles)
+        if (m->scn && ev->id < m->scn->nvehicles &&
+            (!strcmp(ev->fleet, m->scn->name) || m->nfleets <= 1))
             shoal_scn_vehicle_name(m->scn, ev->id, name, sizeof name);
         shoal_web_event(m->web, ev, name);
     }

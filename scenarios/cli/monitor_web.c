@@ -12,11 +12,13 @@
  *     {"type":"event", "t":s, "kind":"...", "id":N, "name":"...", "code":K, "text":"..."}
  *     {"type":"reply", "ok":true|false, "id":N, "seq":K, "text":"..."}   to a command
  *   server → page, binary: a snapshot, little-endian:
- *     u32 magic 0x31574853 ("SHW1"), u32 n, f64 time_s, f64 newest age_s, then n records of
- *     8 f32: id, north m, east m, depth m, heading rad, speed through the water m/s (u),
- *     altitude m (< 0 unknown), status (mission + 8·result + 256·health + 65536·stale)
+ *     u32 magic 0x32574853 ("SHW2"), u32 n, f64 time_s, f64 newest age_s, then n records of
+ *     9 f32: id, fleet (index into the last "fleets" list), north m, east m, depth m, heading
+ *     rad, surge u m/s (body frame, over the ground), altitude m (< 0 unknown), status
+ *     (mission + 8·result + 256·health + 65536·stale)
+ *   server → page, text: {"type":"fleets", "names":[...]} whenever a fleet appears
  *   page → server, text (JSON):
- *     {"type":"command", "token":"...", "id":N, "waypoints":[[n,e,d],...] | "depth":m |
+ *     {"type":"command", "token":"...", "fleet":"...", "id":N, "waypoints":[[n,e,d],...] | "depth":m |
  *      "altitude":m | "speed":m/s | "heading_deg":deg | "abort":true | "resume":true}
  *
  * A command from the page goes through exactly `shoal command`'s path: the same parse into a
@@ -45,8 +47,9 @@
 #include "monitor_web.h"
 
 #define WEB_MAX_CLIENTS 16
-#define WEB_REC_FLOATS 8
-#define WEB_MAGIC 0x31574853u
+#define WEB_REC_FLOATS 9
+#define WEB_MAX_FLEETS 64
+#define WEB_MAGIC 0x32574853u
 
 /* The page, compiled in by CMake from scenarios/cli/web/ (web_assets.c). */
 extern const unsigned char shoal_web_index_html[], shoal_web_monitor_js[], shoal_web_monitor_css[];
@@ -59,6 +62,8 @@ struct shoal_web {
     struct mg_connection *clients[WEB_MAX_CLIENTS];
     size_t nclients;
     char *scene;                     /* the scene JSON sent on connect */
+    char fleets[WEB_MAX_FLEETS][SHOAL_DDS_FLEET_MAX]; /* fleet index -> name, as the page has it */
+    size_t nfleets;
     int need_token;
     char token[33];
     uint32_t seq;
@@ -128,14 +133,26 @@ static int on_ws_connect(const struct mg_connection *c, void *user) {
     return full ? 1 : 0; /* non-zero refuses */
 }
 
+static char *fleets_json_locked(const shoal_web *w) {
+    json_t *a = json_array();
+    for (size_t k = 0; k < w->nfleets; k++) json_array_append_new(a, json_string(w->fleets[k]));
+    json_t *o = json_pack("{s:s, s:o}", "type", "fleets", "names", a);
+    char *t = o ? json_dumps(o, JSON_COMPACT) : NULL;
+    json_decref(o);
+    return t;
+}
+
 static void on_ws_ready(struct mg_connection *c, void *user) {
     shoal_web *w = user;
     pthread_mutex_lock(&w->lock);
     if (w->nclients < WEB_MAX_CLIENTS) w->clients[w->nclients++] = c;
     char *scene = w->scene ? strdup(w->scene) : NULL;
+    char *fleets = fleets_json_locked(w);
     pthread_mutex_unlock(&w->lock);
     if (scene) ws_send_locked(c, MG_WEBSOCKET_OPCODE_TEXT, scene, strlen(scene));
+    if (fleets) ws_send_locked(c, MG_WEBSOCKET_OPCODE_TEXT, fleets, strlen(fleets));
     free(scene);
+    free(fleets);
 }
 
 static void on_ws_close(const struct mg_connection *c, void *user) {
@@ -176,6 +193,13 @@ static int parse_command(json_t *o, shoal_dds_command *c, char *why, size_t n) {
         return -1;
     }
     c->id = (uint32_t)json_integer_value(id);
+    const char *fleet = json_string_value(json_object_get(o, "fleet"));
+    shoal_error fe;
+    if (!fleet || shoal_dds_fleet_check(fleet, "fleet", &fe) != SHOAL_OK) {
+        snprintf(why, n, "fleet: the vehicle's fleet name (%.100s)", fleet ? fe.msg : "missing");
+        return -1;
+    }
+    memcpy(c->fleet, fleet, strlen(fleet) + 1); /* checked: fits */
     double v;
     int r;
     if ((r = num_field(o, "speed", &v))) {
@@ -417,27 +441,44 @@ void shoal_web_snapshot(shoal_web *w, const shoal_dds_state *const *s, const dou
     memcpy(buf + 8, &time_s, 8);
     memcpy(buf + 16, &newest, 8);
     float *r = (float *)(buf + 24);
+    size_t last = 0;
+    int grew = 0;
+    pthread_mutex_lock(&w->lock);
     for (size_t i = 0; i < n; i++, r += WEB_REC_FLOATS) {
         const shoal_dds_state *v = s[i];
         const int stale = age_s[i] > stale_after_s;
+        /* The fleet's index (states come in runs of one fleet: try the last one first). */
+        size_t f = last < w->nfleets && !strcmp(w->fleets[last], v->fleet) ? last : w->nfleets;
+        for (size_t k = 0; f == w->nfleets && k < w->nfleets; k++)
+            if (!strcmp(w->fleets[k], v->fleet)) f = k;
+        if (f == w->nfleets && w->nfleets < WEB_MAX_FLEETS) {
+            memcpy(w->fleets[w->nfleets++], v->fleet, SHOAL_DDS_FLEET_MAX);
+            grew = 1;
+        }
+        last = f;
         r[0] = (float)v->id;
-        r[1] = (float)v->pos_m[0];
-        r[2] = (float)v->pos_m[1];
-        r[3] = (float)v->pos_m[2];
-        r[4] = (float)v->euler_rad[2];
-        r[5] = (float)v->nu[0];
-        r[6] = (float)v->altitude_m;
-        r[7] = (float)(v->mission + 8u * v->result + 256u * (v->health & 0xffu) +
+        r[1] = (float)f;
+        r[2] = (float)v->pos_m[0];
+        r[3] = (float)v->pos_m[1];
+        r[4] = (float)v->pos_m[2];
+        r[5] = (float)v->euler_rad[2];
+        r[6] = (float)v->nu[0];
+        r[7] = (float)v->altitude_m;
+        r[8] = (float)(v->mission + 8u * v->result + 256u * (v->health & 0xffu) +
                        65536u * (unsigned)stale);
     }
+    char *fleets = grew ? fleets_json_locked(w) : NULL;
+    pthread_mutex_unlock(&w->lock);
+    if (fleets) broadcast(w, MG_WEBSOCKET_OPCODE_TEXT, fleets, strlen(fleets));
+    free(fleets);
     broadcast(w, MG_WEBSOCKET_OPCODE_BINARY, buf, bytes);
     free(buf);
 }
 
 void shoal_web_event(shoal_web *w, const shoal_dds_event *e, const char *name) {
-    json_t *o = json_pack("{s:s, s:f, s:s, s:I, s:s, s:i, s:f, s:s}", "type", "event", "t",
-                          e->time_s, "kind", shoal_dds_event_kind_str(e->kind), "id",
-                          (json_int_t)e->id, "name", name ? name : "", "code", (int)e->code,
+    json_t *o = json_pack("{s:s, s:f, s:s, s:s, s:I, s:s, s:i, s:f, s:s}", "type", "event", "t",
+                          e->time_s, "fleet", e->fleet, "kind", shoal_dds_event_kind_str(e->kind),
+                          "id", (json_int_t)e->id, "name", name ? name : "", "code", (int)e->code,
                           "value", isfinite(e->value) ? e->value : 0.0, "text", e->text);
     if (!o) return;
     char *t = json_dumps(o, JSON_COMPACT);

@@ -160,7 +160,7 @@ int main(void) {
     snprintf(ev, sizeof ev, "%s/events.csv", out);
     char *evt = scn_slurp(ev);
     REQUIRE(evt != NULL, "events.csv written");
-    CHECK_ABS(scn_count_lines(evt, ",waypoint_reached,", ",0,"), 2, 0,
+    CHECK_ABS(scn_count_lines(evt, ",waypoint_reached,\"commanded waypoint", ",0,"), 2, 0,
               "vehicle 0 reached both commanded waypoints");
     CHECK_ABS(scn_count_lines(evt, ",command_route_done,", ",0,"), 1, 0,
               "vehicle 0's route ended once, every waypoint reached");

@@ -3,8 +3,10 @@
 // at the top of scenarios/cli/monitor_web.c. Plain browser JavaScript, no library.
 'use strict';
 (function () {
-  const REC = 8;                 // floats per vehicle in a snapshot
-  const MAGIC = 0x31574853;      // "SHW1"
+  const REC = 9;                 // floats per vehicle in a snapshot
+  const MAGIC = 0x32574853;      // "SHW2"
+  const FLEET_KEY = 1048576;     // a vehicle's key: fleet index × this + id (ids < 2^20 here)
+  // record: 0 id, 1 fleet, 2 north, 3 east, 4 depth, 5 heading, 6 u, 7 altitude, 8 status
   const TRACK_MAX = 400;         // points kept per track
   const TRACKED_MAX = 2000;      // vehicles with a track (and the selected one)
   const MISSION = ['idle', 'running', 'complete', 'aborted', 'failed', 'loitering'];
@@ -13,7 +15,7 @@
   const ctx = canvas.getContext('2d');
 
   const S = {
-    scene: null, names: [], snap: null, n: 0, time: 0, index: new Map(),
+    scene: null, names: [], fleets: [], snap: null, n: 0, time: 0, index: new Map(),
     tracks: new Map(), selected: -1, route: [], routing: false,
     view: { n: 0, e: 0, scale: 1, fitted: false }, dirty: true,
     events: [], answers: [], token: null, snapshots: 0, bytes: 0, lastSnapWall: 0,
@@ -33,6 +35,7 @@
     if (o.type === 'scene') onScene(o);
     else if (o.type === 'event') onEvent(o);
     else if (o.type === 'reply') onReply(o);
+    else if (o.type === 'fleets') { S.fleets = o.names; S.dirty = true; }
   }
 
   function onScene(o) {
@@ -44,7 +47,15 @@
     S.dirty = true;
   }
 
-  function nameOf(id) { return S.names[id] || ('id ' + id); }
+  // The scenario's names belong to the fleet that runs it (its name is the scenario's unless
+  // the run was given --fleet), or to the only fleet there is.
+  function nameOf(key) {
+    const f = Math.floor(key / FLEET_KEY), id = key % FLEET_KEY, fl = S.fleets[f] || '';
+    const mine = S.scene && (fl === S.scene.scenario || S.fleets.length <= 1);
+    const base = (mine && S.names[id]) || ('id ' + id);
+    return S.fleets.length > 1 ? fl + ':' + base : base;
+  }
+  function keyOf(fleetName, id) { const f = S.fleets.indexOf(fleetName); return (f < 0 ? 0 : f) * FLEET_KEY + id; }
 
   function onSnapshot(buf) {
     const dv = new DataView(buf);
@@ -60,10 +71,10 @@
     S.index.clear();
     let stale = 0;
     for (let i = 0; i < n; i++) {
-      const r = i * REC, id = S.snap[r];
+      const r = i * REC, id = S.snap[r + 1] * FLEET_KEY + S.snap[r];
       S.index.set(id, i);
-      if (S.snap[r + 7] >= 65536) stale++;
-      if (id < TRACKED_MAX || id === S.selected) pushTrack(id, S.snap[r + 1], S.snap[r + 2]);
+      if (S.snap[r + 8] >= 65536) stale++;
+      if (i < TRACKED_MAX || id === S.selected) pushTrack(id, S.snap[r + 2], S.snap[r + 3]);
     }
     if (!S.view.fitted) fit();
     setStatus(stale === n && n > 0 ? 'STALE: the fleet stopped publishing' : 't = ' + S.time.toFixed(1) + ' s',
@@ -83,9 +94,10 @@
   }
 
   function onEvent(o) {
+    o.key = keyOf(o.fleet, o.id);
     S.events.unshift(o);
     if (S.events.length > 1000) S.events.length = 1000;
-    if (o.id === S.selected && /command/.test(o.kind)) showAnswer(o.kind + ': ' + o.text, !/reject|ignor/.test(o.kind));
+    if (o.key === S.selected && /command/.test(o.kind)) showAnswer(o.kind + ': ' + o.text, !/reject|ignor/.test(o.kind));
     renderEvents();
   }
 
@@ -108,8 +120,8 @@
     const w = S.scene && S.scene.world;
     if (w) { n0 = w.north_m; e0 = w.east_m; n1 = n0 + w.rows * w.cell_m; e1 = e0 + w.cols * w.cell_m; }
     for (let i = 0; i < S.n; i++) {
-      const r = i * REC; n0 = Math.min(n0, S.snap[r + 1]); n1 = Math.max(n1, S.snap[r + 1]);
-      e0 = Math.min(e0, S.snap[r + 2]); e1 = Math.max(e1, S.snap[r + 2]);
+      const r = i * REC; n0 = Math.min(n0, S.snap[r + 2]); n1 = Math.max(n1, S.snap[r + 2]);
+      e0 = Math.min(e0, S.snap[r + 3]); e1 = Math.max(e1, S.snap[r + 3]);
     }
     if (!isFinite(n0)) return;
     const W = canvas.width / S.dpr, H = canvas.height / S.dpr, span = Math.max(n1 - n0, e1 - e0, 10);
@@ -208,11 +220,11 @@
     const size = many ? 1.5 : 7;
     const byColour = new Map();
     for (let i = 0; i < S.n; i++) {
-      const r = i * REC, [x, y] = toScreen(S.snap[r + 1], S.snap[r + 2]);
+      const r = i * REC, [x, y] = toScreen(S.snap[r + 2], S.snap[r + 3]);
       if (x < -10 || y < -10 || x > W + 10 || y > H + 10) continue;
-      const c = colour(S.snap[r + 7]);
+      const c = colour(S.snap[r + 8]);
       let l = byColour.get(c); if (!l) { l = []; byColour.set(c, l); }
-      l.push(x, y, S.snap[r + 4]);
+      l.push(x, y, S.snap[r + 5]);
     }
     for (const [c, l] of byColour) {
       ctx.fillStyle = c; ctx.beginPath();
@@ -232,13 +244,13 @@
     if (!many && S.n <= 200) {
       ctx.fillStyle = '#d6dde6';
       for (let i = 0; i < S.n; i++) {
-        const r = i * REC, [x, y] = toScreen(S.snap[r + 1], S.snap[r + 2]);
-        ctx.fillText(nameOf(S.snap[r]), x + 9, y + 3);
+        const r = i * REC, [x, y] = toScreen(S.snap[r + 2], S.snap[r + 3]);
+        ctx.fillText(nameOf(S.snap[r + 1] * FLEET_KEY + S.snap[r]), x + 9, y + 3);
       }
     }
     const i = S.index.get(S.selected);
     if (i !== undefined) {
-      const r = i * REC, [x, y] = toScreen(S.snap[r + 1], S.snap[r + 2]);
+      const r = i * REC, [x, y] = toScreen(S.snap[r + 2], S.snap[r + 3]);
       ctx.strokeStyle = '#ffffff'; ctx.lineWidth = 2; ctx.beginPath(); ctx.arc(x, y, 12, 0, 2 * Math.PI); ctx.stroke();
     }
   }
@@ -247,7 +259,7 @@
     if (!S.route.length) return;
     ctx.strokeStyle = '#e3b341'; ctx.lineWidth = 1.5; ctx.setLineDash([3, 3]); ctx.beginPath();
     const i = S.index.get(S.selected);
-    if (i !== undefined) { const [x, y] = toScreen(S.snap[i * REC + 1], S.snap[i * REC + 2]); ctx.moveTo(x, y); }
+    if (i !== undefined) { const [x, y] = toScreen(S.snap[i * REC + 2], S.snap[i * REC + 3]); ctx.moveTo(x, y); }
     S.route.forEach((p, k) => { const [x, y] = toScreen(p[0], p[1]); (k || i !== undefined) ? ctx.lineTo(x, y) : ctx.moveTo(x, y); });
     ctx.stroke(); ctx.setLineDash([]);
     ctx.fillStyle = '#e3b341';
@@ -275,10 +287,11 @@
 
   // ------------------------------------------------------------------ table and events
   function rowText(i) {
-    const r = i * REC, s = S.snap, st = s[r + 7];
+    const r = i * REC, s = S.snap, st = s[r + 8];
     const mission = MISSION[st & 7] || String(st & 7), health = (st >> 8) & 255;
-    return [nameOf(s[r]), '', mission, s[r + 3].toFixed(1), s[r + 6] < 0 ? '—' : s[r + 6].toFixed(1),
-            s[r + 5].toFixed(2), ((s[r + 4] * 180 / Math.PI + 360) % 360).toFixed(0),
+    return [nameOf(s[r + 1] * FLEET_KEY + s[r]), S.fleets[s[r + 1]] || '', mission, s[r + 4].toFixed(1),
+            s[r + 7] < 0 ? '—' : s[r + 7].toFixed(1),
+            s[r + 6].toFixed(2), ((s[r + 5] * 180 / Math.PI + 360) % 360).toFixed(0),
             health ? 'FLAG ' + health : 'ok', st >= 65536 ? 'STALE' : ''];
   }
 
@@ -295,15 +308,15 @@
     }
     body.textContent = '';
     for (const [i, t] of rows) {
-      const tr = document.createElement('tr'), id = S.snap[i * REC];
+      const tr = document.createElement('tr'), id = S.snap[i * REC + 1] * FLEET_KEY + S.snap[i * REC];
       tr.dataset.id = id;
       if (id === S.selected) tr.className = 'sel';
-      if (S.snap[i * REC + 7] >= 65536) tr.classList.add('stale');
+      if (S.snap[i * REC + 8] >= 65536) tr.classList.add('stale');
       for (const c of t) { const td = document.createElement('td'); td.textContent = c; tr.appendChild(td); }
       body.appendChild(tr);
     }
     const counts = {};
-    for (let i = 0; i < S.n; i++) { const m = MISSION[S.snap[i * REC + 7] & 7]; counts[m] = (counts[m] || 0) + 1; }
+    for (let i = 0; i < S.n; i++) { const m = MISSION[S.snap[i * REC + 8] & 7]; counts[m] = (counts[m] || 0) + 1; }
     $('counts').textContent = S.n + ' vehicles · ' + Object.entries(counts).map(([k, v]) => v + ' ' + k).join(' · ');
     $('tablefoot').textContent = match > shown ? 'showing ' + shown + ' of ' + match + ' (filter to narrow)' : match + ' shown';
   }
@@ -313,11 +326,11 @@
     body.textContent = '';
     let k = 0;
     for (const e of S.events) {
-      const who = e.name || nameOf(e.id);
+      const who = e.name || nameOf(e.key);
       const line = e.t.toFixed(1) + ' s  ' + who + '  ' + e.kind + (e.text ? ': ' + e.text : '');
       if (f && !line.toLowerCase().includes(f)) continue;
       const tr = document.createElement('tr'), td = document.createElement('td');
-      td.textContent = line; tr.dataset.id = e.id; tr.appendChild(td); body.appendChild(tr);
+      td.textContent = line; tr.dataset.id = e.key; tr.appendChild(td); body.appendChild(tr);
       if (++k >= 300) break;
     }
   }
@@ -325,7 +338,7 @@
   // ------------------------------------------------------------------ selection and steering
   function select(id) {
     S.selected = id; S.route = []; updateRouteInfo();
-    $('selname').textContent = id >= 0 ? nameOf(id) + ' (id ' + id + ')' : '(select a vehicle)';
+    $('selname').textContent = id >= 0 ? nameOf(id) + ' (id ' + (id % FLEET_KEY) + ')' : '(select a vehicle)';
     if (id >= 0 && !S.tracks.has(id)) S.tracks.set(id, { p: new Float32Array(2 * TRACK_MAX), k: 0, len: 0 });
     S.dirty = true; renderTable();
   }
@@ -333,8 +346,8 @@
   function nearest(x, y) {
     let best = -1, bd = 10;
     for (let i = 0; i < S.n; i++) {
-      const r = i * REC, [sx, sy] = toScreen(S.snap[r + 1], S.snap[r + 2]), d = Math.hypot(sx - x, sy - y);
-      if (d < bd) { bd = d; best = S.snap[r]; }
+      const r = i * REC, [sx, sy] = toScreen(S.snap[r + 2], S.snap[r + 3]), d = Math.hypot(sx - x, sy - y);
+      if (d < bd) { bd = d; best = S.snap[r + 1] * FLEET_KEY + S.snap[r]; }
     }
     return best;
   }
@@ -346,7 +359,8 @@
     if (S.scene && S.scene.steer === 'token' && !S.token) {
       S.token = window.prompt('This map is served off loopback: the steering token shoal monitor printed') || '';
     }
-    const msg = Object.assign({ type: 'command', id: S.selected }, fields);
+    const msg = Object.assign({ type: 'command', fleet: S.fleets[Math.floor(S.selected / FLEET_KEY)] || '',
+                                id: S.selected % FLEET_KEY }, fields);
     if (S.token) msg.token = S.token;
     S.ws.send(JSON.stringify(msg));
     showAnswer('sent…', true);
@@ -366,7 +380,7 @@
     const d = numberIn('depth');
     if (isFinite(d)) return d;
     const i = S.index.get(S.selected);
-    return i === undefined ? 5 : Math.max(0, S.snap[i * REC + 3]);
+    return i === undefined ? 5 : Math.max(0, S.snap[i * REC + 4]);
   }
 
   // ------------------------------------------------------------------ input
@@ -431,9 +445,11 @@
   window.shoalMon = {
     state: S, toScreen, toWorld, select, nameOf,
     fps: () => (S.fpsWindow.length > 1 ? (S.fpsWindow.length - 1) * 1000 / (S.fpsWindow[S.fpsWindow.length - 1] - S.fpsWindow[0]) : 0),
-    vehicle: (id) => { const i = S.index.get(id); if (i === undefined) return null; const r = i * REC;
-      return { id, name: nameOf(id), north: S.snap[r + 1], east: S.snap[r + 2], depth: S.snap[r + 3], status: S.snap[r + 7],
-               screen: toScreen(S.snap[r + 1], S.snap[r + 2]) }; },
+    keyOf,
+    vehicle: (key) => { const i = S.index.get(key); if (i === undefined) return null; const r = i * REC;
+      return { key, id: S.snap[r], fleet: S.fleets[S.snap[r + 1]], name: nameOf(key), north: S.snap[r + 2],
+               east: S.snap[r + 3], depth: S.snap[r + 4], status: S.snap[r + 8], screen: toScreen(S.snap[r + 2], S.snap[r + 3]) }; },
+    keys: () => Array.from(S.index.keys()),
   };
 
   resize();
