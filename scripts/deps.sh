@@ -16,7 +16,7 @@ pkgs=(
   libgdal-dev                        # world/: geo-referenced bathymetry rasters (GDAL)
   geographiclib-tools                # tests: GeographicLib's CartConvert/GeodSolve check our geodesy
   libcivetweb-dev                    # shoal monitor --web: HTTP + WebSocket server
-  chromium nodejs                    # tests: the live map in a real headless browser (CDP from node)
+  chromium python3                   # tests: the live map in a real headless browser (tests/web)
 )
 missing=()
 for p in "${pkgs[@]}"; do

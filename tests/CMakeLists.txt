@@ -36,3 +36,15 @@ add_test(NAME install_test_embed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} "${SHOAL_EMBED_CFLAGS}")
 set_tests_properties(install_test_embed PROPERTIES TIMEOUT 300)
+
+# The live map in a real browser: Debian's headless Chromium driven over its DevTools protocol
+# (tests/web/cdp.py, standard-library Python), in a network namespace of its own when root.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME web_test_map
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/test_web_map.py
+            ${CMAKE_CURRENT_BINARY_DIR}/web_map.png
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(web_test_map PROPERTIES TIMEOUT 180
+    ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>" RUN_SERIAL TRUE)
+endif()

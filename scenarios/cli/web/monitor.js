@@ -97,7 +97,7 @@
     o.key = keyOf(o.fleet, o.id);
     S.events.unshift(o);
     if (S.events.length > 1000) S.events.length = 1000;
-    if (o.key === S.selected && /command/.test(o.kind)) showAnswer(o.kind + ': ' + o.text, !/reject|ignor/.test(o.kind));
+    if (o.key === S.selected && /^(applied|ignored|rejected)$/.test(o.kind)) showAnswer(o.kind + ': ' + o.text, o.kind === 'applied');
     renderEvents();
   }
 
