@@ -47,6 +47,7 @@ endif()
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
 idlc_generate(TARGET shoal_dds_idl FILES ${PROJECT_SOURCE_DIR}/fleet/dds/shoal.idl
+  ${PROJECT_SOURCE_DIR}/fleet/dds/ros2.idl
   BASE_DIR ${PROJECT_SOURCE_DIR})
 get_target_property(SHOAL_DDS_IDL_SOURCES shoal_dds_idl INTERFACE_SOURCES)
 add_library(shoal_dds_types STATIC ${SHOAL_DDS_IDL_SOURCES})
@@ -116,7 +117,7 @@ file(GLOB SHOAL_TERM_HEADERS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR
 list(APPEND SHOAL_vehicle_HEADERS ${SHOAL_TERM_HEADERS})
 set(SHOAL_world_HEADERS world/shoal_world.h)
 set(SHOAL_fleet_HEADERS fleet/shoal_fleet.h)
-set(SHOAL_dds_HEADERS fleet/dds/shoal_dds.h)
+set(SHOAL_dds_HEADERS fleet/dds/shoal_dds.h fleet/dds/shoal_ros2.h)
 set(SHOAL_scenarios_HEADERS scenarios/shoal_scenario.h)
 install(TARGETS shoal_dds_types EXPORT shoal_ddsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${PROJECT_BINARY_DIR}/fleet/dds/shoal.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shoal/fleet/dds)

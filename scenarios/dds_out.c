@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "../fleet/dds/shoal_dds.h"
+#include "../fleet/dds/shoal_ros2.h"
 #include "scn_internal.h"
 
 typedef struct scn_dds {
@@ -29,6 +30,12 @@ typedef struct scn_dds {
     shoal_dds_command *cmd;     /* CMD_TAKE */
     uint64_t rejected_seen[SHOAL_DDS_REJECT_COUNT];
     uint64_t applied, inactive;
+    /* The ROS 2 topics (fleet/dds/shoal_ros2.h), unless output.dds.ros2 is false or the run is
+     * sharded (a shard holds part of the fleet; one node per fleet would need a merge). */
+    shoal_ros2 *ros2;
+    shoal_dds_state *r2_states; /* n */
+    double (*r2_llh)[3];        /* n, with an origin */
+    double r2_next_s;
 } scn_dds;
 
 enum { CMD_TAKE = 16 };
@@ -71,6 +78,67 @@ void shoal_scn_dds_state(const shoal_scn_sim *s, const shoal_fleet_view *v, size
     o->config[sizeof o->config - 1] = '\0';
 }
 
+static void ros2_close(scn_dds *D) {
+    shoal_ros2_destroy(D->ros2);
+    free(D->r2_states);
+    free(D->r2_llh);
+    D->ros2 = NULL;
+    D->r2_states = NULL;
+    D->r2_llh = NULL;
+}
+
+static shoal_status ros2_open(shoal_scn_sim *s, scn_dds *D, shoal_error *err) {
+    shoal_status st = SHOAL_OK;
+    char (*names)[SHOAL_NAME_MAX + 24] = calloc(s->n, sizeof *names);
+    const char **np = calloc(s->n, sizeof *np);
+    D->r2_states = malloc(s->n * sizeof *D->r2_states);
+    if (s->geo) D->r2_llh = malloc(s->n * sizeof *D->r2_llh);
+    if (!names || !np || !D->r2_states || (s->geo && !D->r2_llh)) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto out;
+    }
+    for (size_t i = 0; i < s->n; i++) {
+        shoal_scn_vehicle_name(s->def, i, names[i], sizeof names[i]);
+        np[i] = names[i];
+    }
+    shoal_ros2_def rd;
+    shoal_ros2_def_default(&rd);
+    rd.capacity = s->n;
+    rd.max_vehicles = s->def->output.dds_ros2_max_vehicles;
+    rd.names = np;
+    rd.geo = s->geo != NULL;
+    if ((st = shoal_ros2_create(D->ctx, &rd, &D->ros2, err))) goto out;
+    shoal_ros2_attach(D->ros2, D->cmdr);
+out:
+    free(names);
+    free(np);
+    return st;
+}
+
+/* The ROS 2 snapshot, at output.dds.rate_hz of simulated time on the grid k / rate (as the
+ * keyed publisher), when a ROS 2 reader is matched. On the stepper's thread: its writers are
+ * KEEP_LAST, so a slow reader costs it samples, never a wait. */
+static void ros2_tick(shoal_scn_sim *s, scn_dds *D, double t) {
+    const double rate = s->def->output.dds_rate_hz;
+    if (!D->ros2 || (rate > 0 && t < D->r2_next_s - 1e-9)) return;
+    if (rate > 0) D->r2_next_s = (floor(t * rate + 1e-9) + 1.0) / rate;
+    if (!shoal_ros2_matched(D->ros2)) return;
+    shoal_fleet_view v;
+    shoal_fleet_get_view(s->fleet, &v);
+    for (size_t i = 0; i < s->n; i++) {
+        shoal_scn_dds_state(s, &v, i, t, &D->r2_states[i]);
+        D->r2_states[i].fleet_size = (uint32_t)s->n;
+        if (D->r2_llh) {
+            const double ned[3] = {v.pos[0][i], v.pos[1][i], v.pos[2][i]};
+            double *g = D->r2_llh[i];
+            g[0] = g[1] = g[2] = NAN;
+            shoal_geo_to_wgs84(s->geo, ned, &g[0], &g[1], &g[2], NULL);
+        }
+    }
+    shoal_error err;
+    (void)shoal_ros2_publish(D->ros2, D->r2_states, (const double(*)[3])D->r2_llh, s->n, t, &err);
+}
+
 shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     scn_dds *D = calloc(1, sizeof *D);
     if (!D) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
@@ -102,9 +170,11 @@ shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err) {
     rd.ids = D->ids;
     rd.nids = nids;
     if ((st = shoal_dds_cmdr_create(D->ctx, &rd, D->pub, &D->cmdr, err))) goto fail;
+    if (s->def->output.dds_ros2 && nids == s->n && (st = ros2_open(s, D, err))) goto fail;
     s->dds = D;
     return SHOAL_OK;
 fail:
+    ros2_close(D);
     shoal_dds_cmdr_destroy(D->cmdr);
     shoal_dds_pub_destroy(D->pub);
     shoal_dds_ctx_destroy(D->ctx);
@@ -120,6 +190,7 @@ fail:
  * (fleet/dds/README.md, "Benchmark"). A shard publishes its own lanes, a contiguous range. */
 void shoal_scn_dds_tick(shoal_scn_sim *s, double t) {
     scn_dds *D = s->dds;
+    if (D) ros2_tick(s, D, t);
     if (!D || !shoal_dds_pub_due(D->pub, t)) return;
     size_t first, end;
     uint64_t applied;
@@ -162,6 +233,7 @@ void shoal_scn_dds_event(shoal_scn_sim *s, size_t lane, const char *kind, const 
     shoal_scn_copy(e.text, sizeof e.text, text);
     shoal_error err;
     shoal_dds_pub_event(D->pub, &e, &err);
+    if (D->ros2) shoal_ros2_event(D->ros2, &e);
 }
 
 void shoal_scn_dds_close(shoal_scn_sim *s) {
@@ -169,6 +241,7 @@ void shoal_scn_dds_close(shoal_scn_sim *s) {
     if (!D) return;
     shoal_error err;
     shoal_dds_pub_flush(D->pub, 1.0, &err);
+    ros2_close(D);
     shoal_dds_cmdr_destroy(D->cmdr);
     shoal_dds_pub_destroy(D->pub);
     shoal_dds_ctx_destroy(D->ctx);
@@ -319,6 +392,10 @@ void shoal_scn_dds_commands(shoal_scn_sim *s, double t) {
     size_t n = 0;
     shoal_error err;
     if (shoal_dds_cmdr_take(D->cmdr, D->cmd, CMD_TAKE, &n, t, &err) == SHOAL_OK)
+        for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k]);
+    /* ROS 2's /shoal/command: through the same reader's check, counters and rejection events. */
+    if (D->ros2 && shoal_ros2_take_commands(D->ros2, D->cmdr, D->cmd, CMD_TAKE, &n, t, &err) ==
+                       SHOAL_OK)
         for (size_t k = 0; k < n; k++) command_apply(s, D, &D->cmd[k]);
     shoal_dds_cmdr_stats cs;
     shoal_dds_cmdr_stats_get(D->cmdr, &cs);

@@ -992,6 +992,8 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
     d->output.plots = 1;
     d->output.plot_vehicles = 50;
     d->output.dds_rate_hz = 2.0;
+    d->output.dds_ros2 = 1;
+    d->output.dds_ros2_max_vehicles = 64;
     const shoal_node *on = shoal_node_get(root, "output");
     if (on) {
         static const char *const okk[] = {"log_rate_hz", "log_vehicles", "plots", "plot_vehicles",
@@ -1008,15 +1010,19 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
         d->output.plot_vehicles = (unsigned)pv;
         const shoal_node *dn = shoal_node_get(on, "dds");
         if (dn) {
-            static const char *const dk[] = {"enabled", "rate_hz", "domain", NULL};
-            double dom;
+            static const char *const dk[] = {"enabled", "rate_hz", "domain", "ros2",
+                                             "ros2_max_vehicles", NULL};
+            double dom, rmax;
             if ((st = expect(&L, dn, SHOAL_NODE_MAP, "dds")) || (st = keys(&L, dn, dk)) ||
                 (st = shoal_doc_bool(doc, dn, "enabled", 0, 1, &d->output.dds, err)) ||
                 (st = num(&L, dn, "rate_hz", 0, 2.0, SHOAL_INTERVAL, 0.01, 1000,
                           &d->output.dds_rate_hz)) ||
-                (st = whole(&L, dn, "domain", 0, 0, 0, 230, &dom)))
+                (st = whole(&L, dn, "domain", 0, 0, 0, 230, &dom)) ||
+                (st = shoal_doc_bool(doc, dn, "ros2", 0, 1, &d->output.dds_ros2, err)) ||
+                (st = whole(&L, dn, "ros2_max_vehicles", 0, 64, 0, 4096, &rmax)))
                 goto fail;
             d->output.dds_domain = (unsigned)dom;
+            d->output.dds_ros2_max_vehicles = (unsigned)rmax;
             /* Snapshots go out between ticks: more than one a tick cannot be. */
             if (d->output.dds_rate_hz > d->guidance_rate_hz * (1.0 + 1e-12)) {
                 char msg[160];

@@ -202,6 +202,8 @@ typedef struct shoal_scn_output_def {
     int dds;                   /* publish states and events over DDS, default 0 */
     double dds_rate_hz;        /* default 2 */
     unsigned dds_domain;       /* default 0 */
+    int dds_ros2;              /* with dds: the ROS 2 topics too (fleet/dds/shoal_ros2.h), default 1 */
+    unsigned dds_ros2_max_vehicles; /* vehicles with their own odom / fix / tf, default 64 */
 } shoal_scn_output_def;
 
 typedef struct shoal_scn_def {

@@ -131,7 +131,15 @@ struct shoal_dds_cmdr {
     size_t nids;
     dds_entity_t reader;
     shoal_dds_cmdr_stats stats;
+    void (*on_reject)(void *user, const shoal_dds_event *e); /* ros2.c's /shoal/events */
+    void *on_reject_user;
 };
+
+void shoal_dds_cmdr_on_reject(shoal_dds_cmdr *cmdr, void (*fn)(void *, const shoal_dds_event *),
+                              void *user) {
+    cmdr->on_reject = fn;
+    cmdr->on_reject_user = user;
+}
 
 void shoal_dds_cmdr_def_default(shoal_dds_cmdr_def *def) {
     memset(def, 0, sizeof *def);
@@ -206,6 +214,40 @@ static void command_from_msg(const shoal_msg_dds__VehicleCommand_ *m, shoal_dds_
     c->abort = m->abort ? 1 : 0;
 }
 
+/* Every command, from either topic: the wire bound, the check, the counters, and a refusal's
+ * COMMAND_REJECTED event. */
+int shoal_dds_cmdr_judge(shoal_dds_cmdr *cmdr, shoal_dds_command *c, double time_s) {
+    double bad = 0;
+    char why[80]; /* fits the event text after the prefix below */
+    shoal_dds_reject r;
+    if (c->nwaypoints > SHOAL_DDS_WAYPOINTS_WIRE) {
+        r = SHOAL_DDS_REJECT_WAYPOINT_COUNT;
+        bad = (double)c->nwaypoints;
+        snprintf(why, sizeof why, "waypoints: at most %u accepted (got %zu)",
+                 SHOAL_DDS_WAYPOINTS_MAX, c->nwaypoints);
+    } else {
+        r = shoal_dds_command_check(c, cmdr->ids, cmdr->nids, &bad, why, sizeof why);
+    }
+    if (r == SHOAL_DDS_REJECT_NONE) {
+        cmdr->stats.accepted++;
+        return 1;
+    }
+    cmdr->stats.rejected++;
+    cmdr->stats.by_reason[r]++;
+    shoal_dds_event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.time_s = time_s;
+    ev.kind = SHOAL_DDS_EVENT_COMMAND_REJECTED;
+    ev.id = c->id;
+    ev.other_id = SHOAL_DDS_NO_VEHICLE;
+    ev.code = (int32_t)r;
+    ev.value = bad;
+    snprintf(ev.text, sizeof ev.text, "command %u for %u rejected: %s", c->seq, c->id, why);
+    if (cmdr->events) (void)shoal_dds_pub_event(cmdr->events, &ev, NULL); /* a full queue counts a drop */
+    if (cmdr->on_reject) cmdr->on_reject(cmdr->on_reject_user, &ev);
+    return 0;
+}
+
 shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, size_t max,
                                  size_t *nout, double time_s, shoal_error *err) {
     size_t got = 0;
@@ -225,36 +267,7 @@ shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, s
         for (dds_return_t i = 0; i < n; i++) {
             if (!info[i].valid_data) continue; /* a dispose or unregister: nothing to apply */
             command_from_msg(ptrs[i], &c);
-            double bad = 0;
-            char why[80]; /* fits the event text after the prefix below */
-            shoal_dds_reject r;
-            if (c.nwaypoints > SHOAL_DDS_WAYPOINTS_WIRE) {
-                r = SHOAL_DDS_REJECT_WAYPOINT_COUNT;
-                bad = (double)c.nwaypoints;
-                snprintf(why, sizeof why, "waypoints: at most %u accepted (got %zu)",
-                         SHOAL_DDS_WAYPOINTS_MAX, c.nwaypoints);
-            } else {
-                r = shoal_dds_command_check(&c, cmdr->ids, cmdr->nids, &bad, why, sizeof why);
-            }
-            if (r == SHOAL_DDS_REJECT_NONE) {
-                out[got++] = c;
-                cmdr->stats.accepted++;
-                continue;
-            }
-            cmdr->stats.rejected++;
-            cmdr->stats.by_reason[r]++;
-            if (cmdr->events) {
-                shoal_dds_event ev;
-                memset(&ev, 0, sizeof ev);
-                ev.time_s = time_s;
-                ev.kind = SHOAL_DDS_EVENT_COMMAND_REJECTED;
-                ev.id = c.id;
-                ev.other_id = SHOAL_DDS_NO_VEHICLE;
-                ev.code = (int32_t)r;
-                ev.value = bad;
-                snprintf(ev.text, sizeof ev.text, "command %u for %u rejected: %s", c.seq, c.id, why);
-                (void)shoal_dds_pub_event(cmdr->events, &ev, NULL); /* a full queue counts a drop */
-            }
+            if (shoal_dds_cmdr_judge(cmdr, &c, time_s)) out[got++] = c;
         }
         dds_return_loan(cmdr->reader, ptrs, n);
         if ((size_t)n < k) break;

@@ -30,6 +30,13 @@ dds_qos_t *shoal_dds_qos_event_reader(void);
 dds_qos_t *shoal_dds_qos_command_writer(void);
 dds_qos_t *shoal_dds_qos_command_reader(size_t history);
 
+/* command.c: judge one command from either command topic (shoal's own or ROS 2's): the check
+ * with the fleet's ids, the counters and, for a refusal, the COMMAND_REJECTED event (to the
+ * events publisher and on_reject). 1 if accepted (c is then as checked: heading wrapped). */
+int shoal_dds_cmdr_judge(shoal_dds_cmdr *cmdr, shoal_dds_command *c, double time_s);
+void shoal_dds_cmdr_on_reject(shoal_dds_cmdr *cmdr, void (*fn)(void *, const shoal_dds_event *),
+                              void *user);
+
 /* A bounded string from the wire into a NUL-terminated buffer of n bytes. */
 static inline void shoal_dds_copy_str(char *dst, size_t n, const char *src) {
     size_t i = 0;

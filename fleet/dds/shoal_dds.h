@@ -12,11 +12,12 @@
  * Cyclone itself reads CYCLONEDDS_URI only when a participant creates its domain implicitly,
  * which shoal never lets happen.
  *
- * Topics and types (ROS 2 naming, see shoal.idl for the mapping):
- *   "rt/shoal/state"        shoal::msg::dds_::VehicleState_       keyed by vehicle id
- *   "rt/shoal/state_batch"  shoal::msg::dds_::VehicleStateBatch_  keyed by (source, chunk)
- *   "rt/shoal/command"      shoal::msg::dds_::VehicleCommand_     keyed by vehicle id
- *   "rt/shoal/event"        shoal::msg::dds_::FleetEvent_
+ * Topics and types (shoal's own, keyed: outside ROS 2's "rt/" prefix, so no ROS 2 topic can
+ * share their names; the keyless ROS 2 topics are shoal_ros2.h's):
+ *   "shoal/state"        shoal::msg::dds_::VehicleState_       keyed by vehicle id
+ *   "shoal/state_batch"  shoal::msg::dds_::VehicleStateBatch_  keyed by (source, chunk)
+ *   "shoal/command"      shoal::msg::dds_::VehicleCommand_     keyed by vehicle id
+ *   "shoal/event"        shoal::msg::dds_::FleetEvent_
  * QoS:
  *   state, state_batch  writer reliable (default) or best-effort, KEEP_LAST 1 per instance,
  *                       volatile: "the latest state" (or KEEP_ALL, keep_all, for loggers
@@ -49,10 +50,10 @@
 extern "C" {
 #endif
 
-#define SHOAL_DDS_TOPIC_STATE "rt/shoal/state"
-#define SHOAL_DDS_TOPIC_STATE_BATCH "rt/shoal/state_batch"
-#define SHOAL_DDS_TOPIC_COMMAND "rt/shoal/command"
-#define SHOAL_DDS_TOPIC_EVENT "rt/shoal/event"
+#define SHOAL_DDS_TOPIC_STATE "shoal/state"
+#define SHOAL_DDS_TOPIC_STATE_BATCH "shoal/state_batch"
+#define SHOAL_DDS_TOPIC_COMMAND "shoal/command"
+#define SHOAL_DDS_TOPIC_EVENT "shoal/event"
 
 /* Cyclone's ports are 7400 + 250·domain + 10 + 2·index: ids above ~230 overflow 16 bits. */
 #define SHOAL_DDS_DOMAIN_MAX 230u
