@@ -15,6 +15,7 @@ pkgs=(
   libproj-dev                        # world/: local NED <-> WGS-84 (PROJ)
   libgdal-dev                        # world/: geo-referenced bathymetry rasters (GDAL)
   geographiclib-tools                # tests: GeographicLib's CartConvert/GeodSolve check our geodesy
+  libfastrtps-dev fastddsgen         # tests: Fast DDS (ROS 2's default middleware) reads shoal's ROS 2 topics
 )
 missing=()
 for p in "${pkgs[@]}"; do

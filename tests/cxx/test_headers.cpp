@@ -14,6 +14,7 @@
 #include "world/shoal_world.h"
 #include "fleet/shoal_fleet.h"
 #include "fleet/dds/shoal_dds.h"
+#include "fleet/dds/shoal_ros2.h"
 #include "scenarios/shoal_scenario.h"
 
 #include <cstdio>
@@ -37,6 +38,9 @@ int main() {
 
     check(shoal_scn_result_name(0) != nullptr, "shoal_scn_result_name (scenarios)");
     check(std::strlen(shoal_dds_config_default()) > 0, "shoal_dds_config_default (dds)");
+    char ros2_name[SHOAL_ROS2_NAME_MAX];
+    shoal_ros2_name("survey.0", ros2_name, sizeof ros2_name);
+    check(std::strcmp(ros2_name, "survey_0") == 0, "shoal_ros2_name (dds, ROS 2 boundary)");
 
     shoal_error err;
     std::unique_ptr<shoal_vehicle_def> def(new shoal_vehicle_def);

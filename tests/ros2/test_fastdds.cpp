@@ -6,7 +6,8 @@
 // with a geographic origin publishes on domain 203 (used by no other test). This program:
 //   1. receives rt/shoal/poses (geometry_msgs/PoseArray, best-effort reader as rviz2's),
 //      rt/shoal/pair_0/odom (nav_msgs/Odometry), rt/shoal/pair_1/fix (sensor_msgs/NavSatFix) and
-//      rt/shoal/state (shoal_msgs/FleetState), reliable readers as ROS 2's default subscription;
+//      rt/shoal/state (shoal_msgs/FleetState), rt/tf (tf2_msgs/TFMessage) and rt/clock
+//      (rosgraph_msgs/Clock), reliable readers as ROS 2's default subscription;
 //      after the run every received position is checked against state.csv at the same stamp:
 //      ENU = (y, x, −z) of the logged NED, to the log's 3 decimals (±0.5 mm), latitude and
 //      longitude to its 8 decimals (±5e-9°);
@@ -17,11 +18,12 @@
 //      time = 24 s simulated at --rate 8 of 70 s; vehicle 1 stays within 1 m of its 5 m) and
 //      rejects the second with a COMMAND_REJECTED event (kind 4, code 3 = depth out of range,
 //      value 5000) that this program receives on rt/shoal/events.
-// Loopback only: Fast DDS is configured in code with its built-in transports off and one UDPv4
-// transport whitelisted to 127.0.0.1, unicast metatraffic on 127.0.0.1 and 127.0.0.1 as the
-// initial peer (ports of participants 0..32: 7400 + 250·domain + 10 + 2·index, Cyclone's loopback
-// scheme), no multicast locator, data sharing off. Bounded: the run lasts 70 / 8 ≈ 9 s of wall
-// time; the test gives up after 60 s and kills it.
+// Loopback only: the participant comes from tests/ros2/fastdds_loopback.xml (checked after
+// loading): built-in transports off, one UDPv4 transport allowed on 127.0.0.1 alone, unicast
+// metatraffic on 127.0.0.1 and 127.0.0.1 as the initial peer over participant indices 0..32
+// (7400 + 250·domain + 10 + 2·index, as shoal's Cyclone loopback configuration), no multicast
+// locator; data sharing off on every endpoint. Bounded: the run lasts 70 / 8 ≈ 9 s of wall time;
+// the test gives up after 60 s and kills it.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -161,31 +163,40 @@ int main() {
           << kDomain << "}}\n";
     }
 
-    // ---- Fast DDS, loopback only ----
-    DomainParticipantQos pq = PARTICIPANT_QOS_DEFAULT;
+    // ---- Fast DDS, loopback only: tests/ros2/fastdds_loopback.xml ----
+    const std::string xml = std::string(cwd) + "/tests/ros2/fastdds_loopback.xml";
+    auto *factory = DomainParticipantFactory::get_instance();
+    REQUIRE(factory->load_XML_profiles_file(xml) == ReturnCode_t::RETCODE_OK,
+            "load tests/ros2/fastdds_loopback.xml");
+    DomainParticipantQos pq;
+    REQUIRE(factory->get_participant_qos_from_profile("shoal_loopback", pq) ==
+                ReturnCode_t::RETCODE_OK, "the shoal_loopback participant profile");
+    // What the profile must have said, or nothing here is known to stay on loopback.
+    REQUIRE(!pq.transport().use_builtin_transports && pq.transport().user_transports.size() == 1,
+            "built-in transports off, one user transport");
+    {
+        auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+            pq.transport().user_transports[0]);
+        REQUIRE(udp && udp->interfaceWhiteList.size() == 1 &&
+                    udp->interfaceWhiteList[0] == "127.0.0.1" && udp->maxInitialPeersRange == 33,
+                "UDPv4 on 127.0.0.1 only, initial peers over participant indices 0..32");
+        const auto &b = pq.wire_protocol().builtin;
+        REQUIRE(b.metatrafficMulticastLocatorList.empty() && b.avoid_builtin_multicast &&
+                    b.metatrafficUnicastLocatorList.size() == 1 && b.initialPeersList.size() == 1,
+                "unicast discovery, no multicast locator");
+        for (const auto &l : b.initialPeersList)
+            REQUIRE(rtps::IPLocator::toIPv4string(l) == "127.0.0.1", "initial peer 127.0.0.1");
+    }
     pq.name("shoal_fastdds_test");
-    pq.transport().use_builtin_transports = false;
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->interfaceWhiteList.push_back("127.0.0.1");
-    udp->maxInitialPeersRange = 33; // initial peers: participant indices 0..32, as Cyclone's
-    pq.transport().user_transports.push_back(udp);
-    rtps::Locator_t lo;
-    lo.kind = LOCATOR_KIND_UDPv4;
-    rtps::IPLocator::setIPv4(lo, 127, 0, 0, 1);
-    lo.port = 0; // Fast DDS fills the well-known ports (participant index 0..maxInitialPeersRange)
-    pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(lo);
-    pq.wire_protocol().default_unicast_locator_list.push_back(lo);
-    pq.wire_protocol().builtin.initialPeersList.push_back(lo);
-    pq.wire_protocol().builtin.avoid_builtin_multicast = true;
-    pq.wire_protocol().builtin.discovery_config.initial_announcements.count = 10;
-    pq.wire_protocol().builtin.discovery_config.initial_announcements.period = {0, 200000000};
-    DomainParticipant *dp = DomainParticipantFactory::get_instance()->create_participant(kDomain, pq);
+    DomainParticipant *dp = factory->create_participant(kDomain, pq);
     REQUIRE(dp != nullptr, "a Fast DDS participant on loopback");
 
     TypeSupport t_poses(new gm::PoseArray_PubSubType()), t_odom(new nav_msgs::msg::dds_::Odometry_PubSubType()),
         t_fix(new sensor_msgs::msg::dds_::NavSatFix_PubSubType()), t_state(new sm::FleetState_PubSubType()),
-        t_event(new sm::FleetEvent_PubSubType()), t_cmd(new sm::VehicleCommand_PubSubType());
-    for (TypeSupport *t : {&t_poses, &t_odom, &t_fix, &t_state, &t_event, &t_cmd})
+        t_event(new sm::FleetEvent_PubSubType()), t_cmd(new sm::VehicleCommand_PubSubType()),
+        t_tf(new tf2_msgs::msg::dds_::TFMessage_PubSubType()),
+        t_clock(new rosgraph_msgs::msg::dds_::Clock_PubSubType());
+    for (TypeSupport *t : {&t_poses, &t_odom, &t_fix, &t_state, &t_event, &t_cmd, &t_tf, &t_clock})
         REQUIRE(t->register_type(dp) == ReturnCode_t::RETCODE_OK, "register a type");
     check(t_poses.get_type_name() == "geometry_msgs::msg::dds_::PoseArray_", "ROS 2's DDS type name");
     Topic *tp_poses = dp->create_topic("rt/shoal/poses", t_poses.get_type_name(), TOPIC_QOS_DEFAULT);
@@ -194,7 +205,10 @@ int main() {
     Topic *tp_state = dp->create_topic("rt/shoal/state", t_state.get_type_name(), TOPIC_QOS_DEFAULT);
     Topic *tp_event = dp->create_topic("rt/shoal/events", t_event.get_type_name(), TOPIC_QOS_DEFAULT);
     Topic *tp_cmd = dp->create_topic("rt/shoal/command", t_cmd.get_type_name(), TOPIC_QOS_DEFAULT);
-    REQUIRE(tp_poses && tp_odom && tp_fix && tp_state && tp_event && tp_cmd, "the topics");
+    Topic *tp_tf = dp->create_topic("rt/tf", t_tf.get_type_name(), TOPIC_QOS_DEFAULT);
+    Topic *tp_clock = dp->create_topic("rt/clock", t_clock.get_type_name(), TOPIC_QOS_DEFAULT);
+    REQUIRE(tp_poses && tp_odom && tp_fix && tp_state && tp_event && tp_cmd && tp_tf && tp_clock,
+            "the topics");
     Subscriber *sub = dp->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
     Publisher *pub = dp->create_publisher(PUBLISHER_QOS_DEFAULT);
     REQUIRE(sub && pub, "a subscriber and a publisher");
@@ -212,6 +226,8 @@ int main() {
     DataReader *r_odom = sub->create_datareader(tp_odom, rq);
     DataReader *r_fix = sub->create_datareader(tp_fix, rq);
     DataReader *r_state = sub->create_datareader(tp_state, rq);
+    DataReader *r_tf = sub->create_datareader(tp_tf, rq);
+    DataReader *r_clock = sub->create_datareader(tp_clock, rq);
     DataReaderQos eq = rq;
     eq.history().depth = 100;
     DataReader *r_event = sub->create_datareader(tp_event, eq);
@@ -222,7 +238,8 @@ int main() {
     wq.history().depth = 10;
     wq.data_sharing().off();
     DataWriter *w_cmd = pub->create_datawriter(tp_cmd, wq);
-    REQUIRE(r_poses && r_odom && r_fix && r_state && r_event && w_cmd, "the readers and the writer");
+    REQUIRE(r_poses && r_odom && r_fix && r_state && r_event && r_tf && r_clock && w_cmd,
+            "the readers and the writer");
 
     // ---- the run ----
     const std::string out_f = dir + "/run.out", err_f = dir + "/run.err";
@@ -246,6 +263,8 @@ int main() {
     std::vector<sensor_msgs::msg::dds_::NavSatFix_> fixes;
     std::vector<sm::FleetState_> states;
     std::vector<sm::FleetEvent_> events;
+    std::vector<tf2_msgs::msg::dds_::TFMessage_> tfs;
+    std::vector<double> clocks;
     bool sent = false;
     std::optional<std::chrono::steady_clock::time_point> t_match;
     int status = -1;
@@ -267,6 +286,12 @@ int main() {
         sm::FleetEvent_ ev;
         while (r_event->take_next_sample(&ev, &info) == ReturnCode_t::RETCODE_OK)
             if (info.valid_data) events.push_back(ev);
+        tf2_msgs::msg::dds_::TFMessage_ tf;
+        while (r_tf->take_next_sample(&tf, &info) == ReturnCode_t::RETCODE_OK)
+            if (info.valid_data) tfs.push_back(tf);
+        rosgraph_msgs::msg::dds_::Clock_ ck;
+        while (r_clock->take_next_sample(&ck, &info) == ReturnCode_t::RETCODE_OK)
+            if (info.valid_data) clocks.push_back(stamp_s(ck.clock()));
 
         PublicationMatchedStatus ms;
         w_cmd->get_publication_matched_status(ms);
@@ -321,7 +346,7 @@ int main() {
     const auto rows = read_states(out + "/state.csv");
     REQUIRE(!rows.empty(), "state.csv with t_s, id, x_m, y_m, z_m, lat_deg, lon_deg");
     const double tol_m = 0.5e-3 + 1e-9, tol_deg = 0.5e-8 + 1e-12; // half the log's last digit
-    size_t npa = 0, nod = 0, nfs = 0, nfx = 0;
+    size_t npa = 0, nod = 0, nfs = 0, nfx = 0, ntf = 0;
     for (const auto &pa : poses) {
         const long k = key_of(stamp_s(pa.header().stamp()));
         check(pa.header().frame_id() == "map", "PoseArray frame map");
@@ -364,6 +389,32 @@ int main() {
         const double rho2 = r.x * r.x + r.y * r.y;
         check_abs(fx.altitude(), -r.z + rho2 / (2 * 6.37e6), tol_m + 1e-4, "NavSatFix altitude");
     }
+    for (const auto &tf : tfs) {
+        check(tf.transforms().size() == 2, "one transform per vehicle on /tf");
+        for (unsigned i = 0; i < tf.transforms().size() && i < 2; i++) {
+            const auto &T = tf.transforms()[i];
+            const long k = key_of(stamp_s(T.header().stamp()));
+            check(T.header().frame_id() == "map", "/tf parent frame map");
+            check(T.child_frame_id() == "pair_" + std::to_string(i) + "/base_link",
+                  "/tf child frame <name>/base_link");
+            if (!rows.count({k, i})) continue;
+            ntf += i == 0;
+            const Row &r = rows.at({k, i});
+            check_abs(T.transform().translation().x(), r.y, tol_m, "/tf x = east");
+            check_abs(T.transform().translation().y(), r.x, tol_m, "/tf y = north");
+            check_abs(T.transform().translation().z(), -r.z, tol_m, "/tf z = up");
+        }
+    }
+    // /clock: the simulated time of each snapshot. Snapshots go out on ticks (guidance_rate_hz
+    // 5: multiples of 0.2 s), at the first tick at or after each point k / rate_hz of the 2 Hz
+    // grid: t − ⌊2t⌋/2 < 0.2 s, and none is skipped: steps of 0.4 or 0.6 s.
+    for (size_t k = 0; k < clocks.size(); k++) {
+        const double t = clocks[k];
+        check_abs(t / 0.2, std::round(t / 0.2), 1e-6, "/clock on a tick (multiple of 0.2 s)");
+        check(t - std::floor(2 * t + 1e-9) / 2 < 0.2 - 1e-9, "/clock at the first tick of its 2 Hz grid point");
+        if (k) check(clocks[k] > clocks[k - 1] && clocks[k] - clocks[k - 1] < 0.6 + 1e-9,
+                     "/clock increases, no snapshot skipped");
+    }
     for (const auto &fs : states) {
         const long k = key_of(stamp_s(fs.stamp()));
         check(fs.states().size() == 2, "FleetState holds both vehicles");
@@ -382,12 +433,15 @@ int main() {
     }
     // 2 Hz over 70 s of simulated time: 141 snapshots; the readers join within the first
     // seconds of wall time (8 simulated seconds each), so at least half of them arrive.
-    std::printf("received: %zu PoseArray, %zu Odometry, %zu NavSatFix, %zu FleetState matched to "
-                "state.csv; %zu events\n", npa, nod, nfx, nfs, events.size());
+    std::printf("received: %zu PoseArray, %zu Odometry, %zu NavSatFix, %zu FleetState, %zu TFMessage "
+                "matched to state.csv; %zu clocks, %zu events\n", npa, nod, nfx, nfs, ntf,
+                clocks.size(), events.size());
     check(npa >= 70, "PoseArray samples checked against state.csv (>= 70)");
     check(nod >= 70, "Odometry samples checked against state.csv (>= 70)");
     check(nfx >= 70, "NavSatFix samples checked against state.csv (>= 70)");
     check(nfs >= 70, "FleetState samples checked against state.csv (>= 70)");
+    check(ntf >= 70, "TFMessage samples checked against state.csv (>= 70)");
+    check(clocks.size() >= 70, "/clock samples (>= 70)");
 
     // ---- the commands ----
     bool rejected = false;
