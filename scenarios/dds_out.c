@@ -11,6 +11,10 @@
  * setpoints reach the fleet through behave.c, by the same depth ramp and carrot as a mission.
  * Invalid ones are refused by the reader's check, which counts them and publishes
  * COMMAND_REJECTED; they are also logged here as 'command_rejected'.
+ *
+ * ROS 2 (output.dds.ros2, on by default; fleet/dds/shoal_ros2.h): the same snapshot grid goes out
+ * on the keyless ROS 2 topics while a ROS 2 reader is matched, events go to /shoal/events too, and
+ * commands from /shoal/command pass the same reader's check and are applied here like the rest.
  */
 #include <jansson.h>
 #include <math.h>
