@@ -59,8 +59,14 @@ if(fastcdr_FOUND AND fastrtps_FOUND AND SHOAL_FASTDDSGEN)
   target_link_libraries(ros2_test_fastdds PRIVATE fastrtps fastcdr)
   add_dependencies(ros2_test_fastdds shoal_cli)
   add_test(NAME ros2_test_fastdds COMMAND ros2_test_fastdds WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(ros2_test_fastdds PROPERTIES
-    ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>" TIMEOUT 120)
+  # Debian's libfastrtps 2.9 frees its statistics reader with a sized delete of the wrong size
+  # (allocated in StatisticsReaderImpl, freed in ~RTPSReader, both inside the library, when the
+  # participant is torn down): under SHOAL_SANITIZE only that one ASan check is off, for this test.
+  set(ros2_env "SHOAL_CLI=$<TARGET_FILE:shoal_cli>")
+  if(SHOAL_SANITIZE)
+    list(APPEND ros2_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
+  endif()
+  set_tests_properties(ros2_test_fastdds PROPERTIES ENVIRONMENT "${ros2_env}" TIMEOUT 120)
 else()
   message(STATUS "shoal: Fast DDS (libfastrtps-dev, fastddsgen) not found: ros2_test_fastdds not built")
 endif()
