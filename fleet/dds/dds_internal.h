@@ -42,6 +42,13 @@ int shoal_dds_endpoint_fleet(const dds_qos_t *q, char out[SHOAL_DDS_FLEET_MAX]);
 shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,
                                       char (*names)[SHOAL_DDS_FLEET_MAX], size_t max, size_t *n,
                                       shoal_error *err);
+/* command.c: judge one command of this fleet from either command topic (shoal's own or ROS
+ * 2's): refused on a user configuration without accept_any_config, then the check with the
+ * fleet's ids, the counters and, for a refusal, the COMMAND_REJECTED event (to the
+ * events publisher and on_reject). 1 if accepted (c is then as checked: heading wrapped). */
+int shoal_dds_cmdr_judge(shoal_dds_cmdr *cmdr, shoal_dds_command *c, double time_s);
+void shoal_dds_cmdr_on_reject(shoal_dds_cmdr *cmdr, void (*fn)(void *, const shoal_dds_event *),
+                              void *user);
 
 /* A bounded string from the wire into a NUL-terminated buffer of n bytes. */
 static inline void shoal_dds_copy_str(char *dst, size_t n, const char *src) {

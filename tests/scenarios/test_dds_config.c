@@ -1,6 +1,6 @@
 /* test_dds_config.c — `--dds-config FILE` on every DDS command, and commands on a user's
  * configuration. The file is the project's own loopback configuration (shoal_dds_config_default)
- * written out, so nothing leaves the machine; loopback domains 202 and 203 (used by no other
+ * written out, so nothing leaves the machine; loopback domains 202 and 205 (used by no other
  * test).
  *   1. refusals, before anything runs (README's exit codes: 1 a bad input file, 2 a bad command
  *      line): a missing file for `run` (no output folder made), `monitor` and `command`; an
@@ -11,7 +11,7 @@
  *      sees every vehicle), but a user configuration takes no commands: a valid depth command
  *      is refused, published as a COMMAND_REJECTED event (reason NOT_ACCEPTED, the fleet named),
  *      logged as command_rejected and counted in summary.json, and the vehicle keeps its mission;
- *   3. the same with --accept-commands (domain 203): `shoal command --dds-config FILE` is applied.
+ *   3. the same with --accept-commands (domain 205): `shoal command --dds-config FILE` is applied.
  * Each run lasts 60 s simulated at --rate 10 (6 s of wall time); both are killed after 60 s. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -143,7 +143,7 @@ int main(void) {
 
     const char *a1[] = {"run", path, "-o", o1, "--no-plots", "--rate", "10", "--dds", "202",
                         "--dds-config", cfg, NULL};
-    const char *a2[] = {"run", path, "-o", o2, "--no-plots", "--rate", "10", "--dds", "203",
+    const char *a2[] = {"run", path, "-o", o2, "--no-plots", "--rate", "10", "--dds", "205",
                         "--dds-config", cfg, "--accept-commands", NULL};
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -177,7 +177,7 @@ int main(void) {
     /* The same command through `shoal command --dds-config FILE` to the run that accepts. */
     char cmd[1600];
     snprintf(cmd, sizeof cmd,
-             "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command --id 0 --depth 10 --domain 203 "
+             "unset CYCLONEDDS_URI; exec \"$SHOAL_CLI\" command --id 0 --depth 10 --domain 205 "
              "--timeout 8 --dds-config '%s' >&2",
              cfg);
     const int st = system(cmd);
