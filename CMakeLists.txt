@@ -19,6 +19,8 @@ include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+# Checkpoints end with an XXH64 checksum of their bytes (scenarios/checkpoint.c).
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(LAPACK REQUIRED)
@@ -69,6 +71,7 @@ target_include_directories(shoal PUBLIC
 target_link_libraries(shoal PUBLIC PkgConfig::YAML PkgConfig::JANSSON GSL::gsl OpenMP::OpenMP_C
   ${SLICOT_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} m)
 target_link_libraries(shoal PRIVATE octomap octomath)
+target_link_libraries(shoal PRIVATE PkgConfig::XXHASH)
 target_link_libraries(shoal PUBLIC shoal_dds_types Threads::Threads)
 # Where the shipped data (module catalogue, vehicle files, scenarios) live, for default paths.
 target_compile_definitions(shoal PUBLIC

@@ -14,8 +14,17 @@
  * the saved columns overwrite the state. The bytes are this build's in-memory layout: a
  * checkpoint is resumed by the same shoal binary (the layout sizes are checked).
  *
- * The world attachment's hooks (altitude, current) are not saved: the resumed run queries the
- * world on the restored state, as the uninterrupted run did at the end of its chunk.
+ * The world hooks (altitude, body-frame current) are saved too: the resumed run queries the
+ * world again, but only for the lanes the fleet still steps; a parked or frozen lane keeps the
+ * answer of its last query, which only the checkpoint still has.
+ *
+ * Integrity (format 2): the file is built in memory and ends with the XXH64 of every byte before
+ * it (libxxhash, Debian's libxxhash-dev); a file whose checksum does not match is refused before
+ * any of it is used. A file that matches is still read with every count and index checked against
+ * the scenario's plan and the buffer's length (a hand-made file must not crash or hang the run):
+ * the plan's own fields (groups, routes, grids) must equal the rebuilt plan's, states and results
+ * must be known values, lanes must exist, the step must lie in the run. Format 1 (no checksum)
+ * is refused with its version named.
  * The fleet's state is read through fleet/fleet_internal.h: shoal_fleet.h has no call that
  * restores controller integrators, commands and the step counter. This is the one place
  * scenarios/ reaches inside the fleet; a shoal_fleet_state_save/restore pair in fleet/ would
@@ -23,18 +32,26 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <xxhash.h>
 
 #include "../fleet/fleet_internal.h"
 #include "scn_internal.h"
 
-static const char magic[8] = {'S', 'H', 'O', 'A', 'L', 'C', 'K', '1'};
+/* "SHOALCK" and the format digit. */
+static const char magic[8] = {'S', 'H', 'O', 'A', 'L', 'C', 'K', '2'};
+enum { CK_FORMAT = 2, CK_SUM_BYTES = 8 };
 
 typedef struct ck_header {
     char magic[8];
-    uint32_t sizes[6];          /* layout check */
+    uint32_t sizes[7];          /* layout check */
     uint64_t source_hash;
     double duration_s;
     uint64_t max_vehicles;
@@ -44,7 +61,10 @@ typedef struct ck_header {
     uint32_t path_len;
 } ck_header;
 
-static void layout_sizes(uint32_t out[6]) {
+/* The world hooks a checkpoint keeps (fleet_internal.h's lane table): nuc (6), altitude (1). */
+enum { CK_HOOK_DOUBLES = 7 };
+
+static void layout_sizes(uint32_t out[7]) {
     uint32_t cols = 0;
 #define SHOAL_X(name, type, width, unit, frame, reset, c) cols += (uint32_t)(sizeof(type) * (width));
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
@@ -58,18 +78,85 @@ static void layout_sizes(uint32_t out[6]) {
     out[3] = cols;
     out[4] = (uint32_t)sizeof(shoal_scn_msg);
     out[5] = (uint32_t)sizeof(ck_header);
+    out[6] = (uint32_t)sizeof(shoal_ctrl_mission);
 }
 
-static int wr(FILE *f, const void *p, size_t n) { return n == 0 || fwrite(p, 1, n, f) == n; }
-static int rd(FILE *f, void *p, size_t n) { return n == 0 || fread(p, 1, n, f) == n; }
+/* ---------------------------------------------------------------- bytes in memory */
+
+int shoal_scn_bytes_put(shoal_scn_bytes *b, const void *p, size_t n) {
+    if (b->failed) return 0;
+    if (n > b->cap - b->len) {
+        size_t cap = b->cap ? b->cap : 4096;
+        while (n > cap - b->len) {
+            if (cap > SIZE_MAX / 2) {
+                b->failed = 1;
+                return 0;
+            }
+            cap *= 2;
+        }
+        unsigned char *q = realloc(b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return 0;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+    if (n) memcpy(b->p + b->len, p, n);
+    b->len += n;
+    return 1;
+}
+
+int shoal_scn_bytes_get(shoal_scn_bytes *b, void *p, size_t n) {
+    if (b->failed || n > b->len - b->off) {
+        b->failed = 1;
+        return 0;
+    }
+    if (n) memcpy(p, b->p + b->off, n);
+    b->off += n;
+    return 1;
+}
+
+/* n items of size bytes fit in what is left (a count read from the file is checked with this
+ * before anything is allocated for it). */
+static int fits(const shoal_scn_bytes *b, uint64_t n, size_t size) {
+    return size == 0 || n <= (uint64_t)((b->len - b->off) / size);
+}
+
+/* ---------------------------------------------------------------- write */
+
+/* Write the n bytes at p to path through path.tmp, renamed over path once written, flushed to
+ * the disk and closed: a failure at any point leaves the previous file as it was. */
+static shoal_status write_replace(const char *path, const unsigned char *p, size_t n,
+                                  shoal_error *err) {
+    char tmp[SHOAL_SCN_PATH_MAX + 40];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "wb");
+    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, tmp, 0, 0, "cannot write: %s", strerror(errno));
+    const char *what = "write";
+    int e = 0;
+    if (fwrite(p, 1, n, f) != n) what = "write", e = errno ? errno : EIO;
+    else if (fflush(f) != 0) what = "write", e = errno;
+    else if (fsync(fileno(f)) != 0) what = "flush", e = errno;
+    if (fclose(f) != 0 && !e) what = "close", e = errno;
+    if (!e && rename(tmp, path) != 0) what = "replace", e = errno;
+    if (e) {
+        remove(tmp);
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                               "cannot %s the checkpoint: %s (the previous checkpoint, if any, is "
+                               "kept)",
+                               what, strerror(e));
+    }
+    return SHOAL_OK;
+}
 
 shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
     const shoal_scn_def *d = s->def;
-    char path[SHOAL_SCN_PATH_MAX + 32], tmp[SHOAL_SCN_PATH_MAX + 40];
+    char path[SHOAL_SCN_PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/checkpoint.bin", s->out_dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    if (s->state_log) fflush(s->state_log);
-    if (s->events_log) fflush(s->events_log);
+    /* The logs' lengths are those of rows that reached the file. */
+    shoal_status st = shoal_scn_logs_flush(s, err);
+    if (st) return st;
     ck_header h;
     memset(&h, 0, sizeof h);
     memcpy(h.magic, magic, sizeof magic);
@@ -88,95 +175,208 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
     h.state_log_bytes = s->state_log ? ftell(s->state_log) : -1;
     h.events_log_bytes = s->events_log ? ftell(s->events_log) : -1;
     h.path_len = (uint32_t)strlen(d->source);
-    FILE *f = fopen(tmp, "wb");
-    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-    int ok = wr(f, &h, sizeof h) && wr(f, d->source, h.path_len);
+    shoal_scn_bytes b;
+    memset(&b, 0, sizeof b);
+    shoal_scn_bytes_put(&b, &h, sizeof h);
+    shoal_scn_bytes_put(&b, d->source, h.path_len);
     const struct shoal_fleet *fl = s->fleet;
 #define SHOAL_X(name, type, width, unit, frame, reset, c)                                      \
-    for (size_t k_ = 0; k_ < (size_t)(width) && ok; k_++)                                     \
-        ok = wr(f, fl->st.name + k_ * fl->cap, sizeof(type) * s->n);
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++)                                            \
+        shoal_scn_bytes_put(&b, fl->st.name + k_ * fl->cap, sizeof(type) * s->n);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, type, what) ok = ok && wr(f, fl->bl.name, sizeof(type) * s->n);
+#define SHOAL_X(name, type, what) shoal_scn_bytes_put(&b, fl->bl.name, sizeof(type) * s->n);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
-    ok = ok && wr(f, s->veh, s->n * sizeof *s->veh) &&
-         wr(f, s->grt, d->ngroups * sizeof *s->grt) && wr(f, s->rec, d->nevents * sizeof *s->rec);
-    for (size_t g = 0; g < d->ngroups && ok; g++)
-        if (s->grid[g]) ok = wr(f, s->grid[g], (size_t)s->grt[g].gnx * s->grt[g].gny);
-    shoal_status st = SHOAL_OK;
-    if (ok) st = shoal_scn_comms_save(s->comms, f, err);
+    for (size_t k = 0; k < 6; k++) shoal_scn_bytes_put(&b, fl->ln.nuc + k * fl->cap, sizeof(double) * s->n);
+    shoal_scn_bytes_put(&b, fl->ln.altitude, sizeof(double) * s->n);
+    shoal_scn_bytes_put(&b, s->veh, s->n * sizeof *s->veh);
+    shoal_scn_bytes_put(&b, s->grt, d->ngroups * sizeof *s->grt);
+    shoal_scn_bytes_put(&b, s->rec, d->nevents * sizeof *s->rec);
+    for (size_t g = 0; g < d->ngroups; g++)
+        if (s->grid[g]) shoal_scn_bytes_put(&b, s->grid[g], (size_t)s->grt[g].gnx * s->grt[g].gny);
+    shoal_scn_comms_save(s->comms, &b);
     /* Routes DDS commands gave (dds_out.c): their count, then each lane and route. */
     uint64_t nroutes = 0;
     for (size_t i = 0; i < s->n && s->cmd_route; i++)
         nroutes += s->cmd_route[i] && s->veh[i].commanded == SCN_CMD_ROUTE;
-    ok = ok && !st && wr(f, &nroutes, sizeof nroutes);
-    for (size_t i = 0; i < s->n && s->cmd_route && ok; i++) {
+    shoal_scn_bytes_put(&b, &nroutes, sizeof nroutes);
+    for (size_t i = 0; i < s->n && s->cmd_route; i++) {
         if (!s->cmd_route[i] || s->veh[i].commanded != SCN_CMD_ROUTE) continue;
         const uint64_t lane = i;
-        ok = wr(f, &lane, sizeof lane) && wr(f, s->cmd_route[i], sizeof *s->cmd_route[i]);
+        shoal_scn_bytes_put(&b, &lane, sizeof lane);
+        shoal_scn_bytes_put(&b, s->cmd_route[i], sizeof *s->cmd_route[i]);
     }
-    ok = ok && !st && wr(f, magic, sizeof magic);
-    if (fclose(f) != 0) ok = 0;
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
-        return st ? st : shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write the checkpoint");
+    shoal_scn_bytes_put(&b, magic, sizeof magic);
+    if (!b.failed) {
+        /* The checksum of everything before it, little-endian. */
+        const uint64_t sum = XXH64(b.p, b.len, 0);
+        unsigned char le[CK_SUM_BYTES];
+        for (int k = 0; k < CK_SUM_BYTES; k++) le[k] = (unsigned char)(sum >> (8 * k));
+        shoal_scn_bytes_put(&b, le, sizeof le);
     }
-    shoal_scn_event_log(s, (size_t)-1, "checkpoint", "state at %.2f s in %s",
-                        (double)s->step * d->dt_s, path);
-    return SHOAL_OK;
+    if (b.failed) {
+        free(b.p);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0,
+                               "out of memory building the checkpoint");
+    }
+    st = write_replace(path, b.p, b.len, err);
+    free(b.p);
+    return st;
 }
 
-static shoal_status read_header(const char *dir, FILE **fo, ck_header *h, char *scenario, size_t n,
-                                shoal_error *err) {
+/* ---------------------------------------------------------------- read */
+
+/* The whole of DIR/checkpoint.bin in b, its format and checksum verified, its header in h and
+ * the scenario path in scenario (n bytes). b->off is past the path. */
+static shoal_status load_file(const char *dir, shoal_scn_bytes *b, ck_header *h, char *scenario,
+                              size_t n, shoal_error *err) {
     char path[SHOAL_SCN_PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/checkpoint.bin", dir);
+    memset(b, 0, sizeof *b);
     FILE *f = fopen(path, "rb");
     if (!f)
         return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
                                "cannot read: %s (was the run started with --checkpoint-every?)",
                                strerror(errno));
-    uint32_t sizes[6];
+    struct stat sb;
+    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        fclose(f);
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "not a regular file");
+    }
+    const size_t len = (size_t)sb.st_size;
+    if ((off_t)len != sb.st_size || len < sizeof *h + CK_SUM_BYTES) {
+        fclose(f);
+        return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                               "%lld bytes: too short for a shoal checkpoint (a header is %zu)",
+                               (long long)sb.st_size, sizeof *h + CK_SUM_BYTES);
+    }
+    b->p = malloc(len);
+    if (!b->p) {
+        fclose(f);
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory (%zu bytes)", len);
+    }
+    b->len = b->cap = len;
+    const int got = fread(b->p, 1, len, f) == len;
+    fclose(f);
+    shoal_status st = SHOAL_OK;
+    if (!got) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot read: %s", strerror(errno));
+        goto fail;
+    }
+    if (memcmp(b->p, magic, 7) != 0) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0, "not a shoal checkpoint");
+        goto fail;
+    }
+    if (b->p[7] != '0' + CK_FORMAT) {
+        st = b->p[7] == '1'
+                 ? shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
+                                   "checkpoint format 1, written by an older shoal without a "
+                                   "checksum: this shoal reads format %d only (run the scenario "
+                                   "again to checkpoint it)",
+                                   CK_FORMAT)
+                 : shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
+                                   "checkpoint format '%c' is unknown (this shoal reads format %d)",
+                                   b->p[7], CK_FORMAT);
+        goto fail;
+    }
+    uint64_t stored = 0;
+    for (int k = 0; k < CK_SUM_BYTES; k++)
+        stored |= (uint64_t)b->p[len - CK_SUM_BYTES + (size_t)k] << (8 * k);
+    const uint64_t sum = XXH64(b->p, len - CK_SUM_BYTES, 0);
+    if (sum != stored) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                             "corrupt checkpoint: checksum %016llx, the file says %016llx (the "
+                             "file was damaged or cut short)",
+                             (unsigned long long)sum, (unsigned long long)stored);
+        goto fail;
+    }
+    b->len = len - CK_SUM_BYTES; /* the reads below stop before the checksum */
+    shoal_scn_bytes_get(b, h, sizeof *h);
+    uint32_t sizes[7];
     layout_sizes(sizes);
-    if (!rd(f, h, sizeof *h) || memcmp(h->magic, magic, sizeof magic) != 0) {
-        fclose(f);
-        return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0, "not a shoal checkpoint");
-    }
     if (memcmp(h->sizes, sizes, sizeof sizes) != 0) {
-        fclose(f);
-        return shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
-                               "written by a different build of shoal (layout differs): resume "
-                               "with the binary that wrote it");
+        st = shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
+                             "written by a different build of shoal (layout differs): resume "
+                             "with the binary that wrote it");
+        goto fail;
     }
-    if (h->path_len == 0 || h->path_len >= n || !rd(f, scenario, h->path_len)) {
-        fclose(f);
-        return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0, "truncated checkpoint");
+    if (h->path_len == 0 || h->path_len >= n || !shoal_scn_bytes_get(b, scenario, h->path_len) ||
+        memchr(scenario, 0, h->path_len)) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                             "corrupt checkpoint: scenario path of %u bytes (1 to %zu)",
+                             h->path_len, n - 1);
+        goto fail;
     }
     scenario[h->path_len] = 0;
-    *fo = f;
+    if (!(isfinite(h->duration_s) && h->duration_s > 0) || !(isfinite(h->wall_s) && h->wall_s >= 0)) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                             "corrupt checkpoint: duration %g s, wall time %g s", h->duration_s,
+                             h->wall_s);
+        goto fail;
+    }
     return SHOAL_OK;
+fail:
+    free(b->p);
+    memset(b, 0, sizeof *b);
+    return st;
 }
 
 shoal_status shoal_scn_checkpoint_peek(const char *dir, char *scenario, size_t n,
                                        uint64_t *source_hash, double *duration_s,
                                        uint64_t *max_vehicles, shoal_error *err) {
-    FILE *f = NULL;
+    shoal_scn_bytes b;
     ck_header h;
-    shoal_status st = read_header(dir, &f, &h, scenario, n, err);
+    shoal_status st = load_file(dir, &b, &h, scenario, n, err);
     if (st) return st;
-    fclose(f);
+    free(b.p);
     *source_hash = h.source_hash;
     *duration_s = h.duration_s;
     *max_vehicles = h.max_vehicles;
     return SHOAL_OK;
 }
 
+#define BAD(...)                                                                                \
+    do {                                                                                        \
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0, "corrupt checkpoint: " __VA_ARGS__); \
+        goto out;                                                                               \
+    } while (0)
+
+/* A vehicle record read from the file against the one the plan built (fresh): the plan's fields
+ * equal, every index and enumeration in range. NULL if it holds, else what is wrong. */
+static const char *vehicle_bad(const scn_vehicle *V, const scn_vehicle *fresh, size_t n,
+                               size_t nevents, const shoal_ctrl_mission *route) {
+    if (V->group != fresh->group || V->k != fresh->k) return "group or index in the group";
+    if (V->wp_first != fresh->wp_first || V->wp_count != fresh->wp_count) return "route";
+    if (memcmp(&V->z_hold_m, &fresh->z_hold_m, sizeof V->z_hold_m) ||
+        memcmp(&V->depth_m, &fresh->depth_m, sizeof V->depth_m) ||
+        memcmp(V->start_m, fresh->start_m, sizeof V->start_m))
+        return "start or mission depth";
+    if (V->state > SCN_FROZEN || V->result > SCN_RES_ABORTED) return "state or result";
+    if (V->collided > 1 || V->lost > 1 || V->have_leader > 1 || V->found > 1 || V->reported > 1 ||
+        V->surfaced > 1 || V->started > 1 || V->has_last > 1 || V->cmd_altitude > 1)
+        return "a flag";
+    if (V->frozen_reason > SHOAL_FLEET_REASON_COLLISION) return "frozen reason";
+    if (V->reported && V->reported_by >= n) return "reporting vehicle";
+    if (V->have_leader && V->leader_msg.sender >= n) return "leader message";
+    if (V->guid.leg > V->wp_count || V->guid.status < SHOAL_MISSION_ACTIVE ||
+        V->guid.status > SHOAL_MISSION_DIVERGED)
+        return "guidance leg or status";
+    if (V->nreconfig > nevents) return "reconfiguration count";
+    if (V->commanded > SCN_CMD_ABORT) return "command";
+    if (V->commanded == SCN_CMD_ROUTE &&
+        (!route || V->cmd_guid.leg > route->n || V->cmd_guid.status < SHOAL_MISSION_ACTIVE ||
+         V->cmd_guid.status > SHOAL_MISSION_DIVERGED))
+        return "commanded route";
+    return NULL;
+}
+
 shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     const shoal_scn_def *d = s->def;
     char scenario[SHOAL_SCN_PATH_MAX];
-    FILE *f = NULL;
+    shoal_scn_bytes b;
     ck_header h;
-    shoal_status st = read_header(s->out_dir, &f, &h, scenario, sizeof scenario, err);
+    shoal_status st = load_file(s->out_dir, &b, &h, scenario, sizeof scenario, err);
     if (st) return st;
     char path[SHOAL_SCN_PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/checkpoint.bin", s->out_dir);
@@ -184,15 +384,38 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     scn_vehicle *veh = NULL;
     scn_group_rt *grt = NULL;
     scn_reconfig *rec = NULL;
+    shoal_ctrl_mission **route = NULL;
+    char *saved = NULL;
+    uint8_t **grid = NULL;
     if (h.n != s->n) {
         st = shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
                              "the checkpoint has %llu vehicles, the scenario %zu",
                              (unsigned long long)h.n, s->n);
         goto out;
     }
-    /* The fleet's columns go straight in; the reconfigurations are replayed before them. */
-    int ok = 1;
-    double *saved = NULL;
+    /* The step counters: a checkpoint is taken at the top of a tick inside the run. */
+    const double dt = d->dt_s;
+    const uint64_t ts = d->tick_steps ? d->tick_steps : 1;
+    if (!(h.duration_s / dt < 9.0e15)) BAD("duration %g s is beyond the step counter", h.duration_s);
+    const uint64_t end_step = (uint64_t)floor(h.duration_s / dt + 0.5);
+    if (h.step > end_step + ts || h.step % ts != 0 || h.tick != h.step / ts || h.fleet_step != h.step)
+        BAD("step %llu, tick %llu, fleet step %llu (the run has %llu steps of %llu per tick)",
+            (unsigned long long)h.step, (unsigned long long)h.tick,
+            (unsigned long long)h.fleet_step, (unsigned long long)end_step,
+            (unsigned long long)ts);
+    if (h.next_event > d->nevents)
+        BAD("next reconfiguration %llu of %zu", (unsigned long long)h.next_event, d->nevents);
+    if (s->log_every_steps ? (h.next_log_step % s->log_every_steps != 0 ||
+                              h.next_log_step > h.step + s->log_every_steps)
+                           : h.next_log_step != 0)
+        BAD("next log step %llu at step %llu", (unsigned long long)h.next_log_step,
+            (unsigned long long)h.step);
+    if (h.state_log_bytes < 0 || h.events_log_bytes < 0 || h.state_log_bytes > LONG_MAX ||
+        h.events_log_bytes > LONG_MAX)
+        BAD("log lengths %lld, %lld bytes", (long long)h.state_log_bytes,
+            (long long)h.events_log_bytes);
+
+    /* The fleet's columns and hooks, read whole before anything is changed. */
     size_t bytes = 0;
 #define SHOAL_X(name, type, width, unit, frame, reset, c) bytes += sizeof(type) * (width) * s->n;
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
@@ -200,53 +423,108 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, type, what) bytes += sizeof(type) * s->n;
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
+    bytes += CK_HOOK_DOUBLES * sizeof(double) * s->n;
+    if (!fits(&b, 1, bytes)) BAD("cut short in the fleet's state");
     saved = malloc(bytes ? bytes : 1);
-    veh = malloc(s->n * sizeof *veh);
+    veh = malloc((s->n ? s->n : 1) * sizeof *veh);
     grt = malloc((d->ngroups ? d->ngroups : 1) * sizeof *grt);
     rec = malloc((d->nevents ? d->nevents : 1) * sizeof *rec);
-    if (!saved || !veh || !grt || !rec) {
-        free(saved);
+    grid = calloc(d->ngroups ? d->ngroups : 1, sizeof *grid);
+    route = calloc(s->n ? s->n : 1, sizeof *route);
+    if (!saved || !veh || !grt || !rec || !grid || !route) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto out;
     }
-    ok = rd(f, saved, bytes) && rd(f, veh, s->n * sizeof *veh) &&
-         rd(f, grt, d->ngroups * sizeof *grt) && rd(f, rec, d->nevents * sizeof *rec);
-    for (size_t g = 0; g < d->ngroups && ok; g++)
-        if (s->grid[g]) {
-            if (grt[g].gnx != s->grt[g].gnx || grt[g].gny != s->grt[g].gny)
-                ok = 0;
-            else
-                ok = rd(f, s->grid[g], (size_t)grt[g].gnx * grt[g].gny);
+    shoal_scn_bytes_get(&b, saved, bytes);
+    /* Lane status, reason and manual flag are enumerations; a stepped lane's state is finite. */
+    {
+        const char *p = saved;
+        const double *pos = NULL;
+        const uint8_t *status = NULL, *reason = NULL, *manual = NULL;
+#define SHOAL_X(name, type, width, unit, frame, reset, c)                                      \
+    if (!strcmp(#name, "pos")) pos = (const double *)(const void *)p;                          \
+    if (!strcmp(#name, "status")) status = (const uint8_t *)p;                                 \
+    if (!strcmp(#name, "reason")) reason = (const uint8_t *)p;                                 \
+    if (!strcmp(#name, "manual")) manual = (const uint8_t *)p;                                 \
+    p += sizeof(type) * (width) * s->n;
+        SHOAL_FLEET_STATE_TABLE(SHOAL_X)
+#undef SHOAL_X
+        for (size_t i = 0; i < s->n; i++) {
+            if (status[i] > SHOAL_FLEET_FROZEN || reason[i] > SHOAL_FLEET_REASON_COLLISION ||
+                manual[i] > 1)
+                BAD("vehicle %zu: fleet status %u, reason %u, manual %u", i, status[i], reason[i],
+                    manual[i]);
+            double x[3];
+            for (int k = 0; k < 3; k++) memcpy(&x[k], pos + (size_t)k * s->n + i, sizeof x[k]);
+            if (status[i] == SHOAL_FLEET_ACTIVE &&
+                !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])))
+                BAD("vehicle %zu: stepped with a non-finite position", i);
         }
-    if (ok && (st = shoal_scn_comms_restore(s->comms, f, err))) {
-        free(saved);
-        goto out;
+    }
+    if (!fits(&b, s->n, sizeof *veh)) BAD("cut short in the vehicles");
+    shoal_scn_bytes_get(&b, veh, s->n * sizeof *veh);
+    if (!fits(&b, d->ngroups, sizeof *grt)) BAD("cut short in the groups");
+    shoal_scn_bytes_get(&b, grt, d->ngroups * sizeof *grt);
+    if (!fits(&b, d->nevents, sizeof *rec)) BAD("cut short in the reconfigurations");
+    shoal_scn_bytes_get(&b, rec, d->nevents * sizeof *rec);
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const scn_group_rt *R = &grt[g], *F = &s->grt[g];
+        if (memcmp(&R->cell_m, &F->cell_m, sizeof R->cell_m) || memcmp(&R->gx0, &F->gx0, sizeof R->gx0) ||
+            memcmp(&R->gy0, &F->gy0, sizeof R->gy0) || R->gnx != F->gnx || R->gny != F->gny ||
+            R->cells_inside != F->cells_inside || R->nlanes != F->nlanes)
+            BAD("group %zu: its coverage grid or lanes differ from the scenario's", g);
+        if (R->measured > 1 || R->found > 1 || (R->found && R->found_by >= s->n))
+            BAD("group %zu: found by vehicle %u of %zu", g, R->found_by, s->n);
+        if (!s->grid[g]) continue;
+        const size_t nc = (size_t)F->gnx * F->gny;
+        if (!fits(&b, nc, 1)) BAD("cut short in the coverage grid of group %zu", g);
+        grid[g] = b.p + b.off;
+        b.off += nc;
+        for (size_t c = 0; c < nc; c++)
+            if (grid[g][c] > 1) BAD("group %zu: coverage cell %zu is %u", g, c, grid[g][c]);
+    }
+    for (size_t e = 0; e < d->nevents; e++)
+        if (rec[e].applied > 1 || rec[e].failed > 1 || (e >= h.next_event && (rec[e].applied || rec[e].failed)))
+            BAD("reconfiguration %zu: applied %u, failed %u (next is %llu)", e, rec[e].applied,
+                rec[e].failed, (unsigned long long)h.next_event);
+    if ((st = shoal_scn_comms_restore(s->comms, &b, (double)h.step * dt, err))) {
+        char buf[600];
+        shoal_error_format(err, buf, sizeof buf);
+        BAD("%s", buf);
     }
     uint64_t nroutes = 0;
-    ok = ok && rd(f, &nroutes, sizeof nroutes) && nroutes <= s->n;
-    if (ok && nroutes && !s->cmd_route && !(s->cmd_route = calloc(s->n, sizeof *s->cmd_route)))
-        ok = 0;
-    for (uint64_t r = 0; r < nroutes && ok; r++) {
+    if (!shoal_scn_bytes_get(&b, &nroutes, sizeof nroutes)) BAD("cut short before the routes");
+    if (nroutes > s->n || !fits(&b, nroutes, sizeof(uint64_t) + sizeof(shoal_ctrl_mission)))
+        BAD("%llu commanded routes for %zu vehicles", (unsigned long long)nroutes, s->n);
+    for (uint64_t r = 0; r < nroutes; r++) {
         uint64_t lane = 0;
-        ok = rd(f, &lane, sizeof lane) && lane < s->n && !s->cmd_route[lane] &&
-             (s->cmd_route[lane] = malloc(sizeof *s->cmd_route[lane])) != NULL &&
-             rd(f, s->cmd_route[lane], sizeof *s->cmd_route[lane]) &&
-             s->cmd_route[lane]->n >= 1 && s->cmd_route[lane]->n <= SHOAL_CTRL_MAX_WAYPOINTS;
-    }
-    char end[8];
-    if (!ok || !rd(f, end, sizeof end) || memcmp(end, magic, sizeof magic) != 0) {
-        free(saved);
-        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0, "truncated checkpoint");
-        goto out;
-    }
-    for (size_t e = 0; e < h.next_event && e < d->nevents; e++) {
-        if (!rec[e].applied) continue;
-        if ((st = shoal_scn_apply_event(s, e, rec[e].t_s, 0, err))) {
-            free(saved);
+        shoal_scn_bytes_get(&b, &lane, sizeof lane);
+        if (lane >= s->n || route[lane] || veh[lane].commanded != SCN_CMD_ROUTE)
+            BAD("commanded route %llu: lane %llu", (unsigned long long)r, (unsigned long long)lane);
+        if (!(route[lane] = malloc(sizeof *route[lane]))) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
             goto out;
         }
+        shoal_scn_bytes_get(&b, route[lane], sizeof *route[lane]);
+        if (route[lane]->n < 1 || route[lane]->n > SHOAL_CTRL_MAX_WAYPOINTS)
+            BAD("commanded route of vehicle %llu: %zu waypoints (1 to %d)",
+                (unsigned long long)lane, route[lane]->n, SHOAL_CTRL_MAX_WAYPOINTS);
     }
-    const char *p = (const char *)saved;
+    for (size_t i = 0; i < s->n; i++) {
+        const char *what = vehicle_bad(&veh[i], &s->veh[i], s->n, d->nevents, route[i]);
+        if (what) BAD("vehicle %zu: %s", i, what);
+    }
+    char end[8];
+    if (!shoal_scn_bytes_get(&b, end, sizeof end) || memcmp(end, magic, sizeof magic) != 0 ||
+        b.off != b.len)
+        BAD("the end mark is not where the contents end");
+
+    /* Everything checked: the reconfigurations are replayed, then the state goes in. */
+    for (size_t e = 0; e < h.next_event; e++) {
+        if (!rec[e].applied) continue;
+        if ((st = shoal_scn_apply_event(s, e, rec[e].t_s, 0, err))) goto out;
+    }
+    const char *p = saved;
 #define SHOAL_X(name, type, width, unit, frame, reset, c)                                      \
     for (size_t k_ = 0; k_ < (size_t)(width); k_++) {                                         \
         memcpy(fl->st.name + k_ * fl->cap, p, sizeof(type) * s->n);                           \
@@ -259,11 +537,28 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     p += sizeof(type) * s->n;
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
-    free(saved);
+    for (size_t k = 0; k < 6; k++) {
+        memcpy(fl->ln.nuc + k * fl->cap, p, sizeof(double) * s->n);
+        p += sizeof(double) * s->n;
+    }
+    memcpy(fl->ln.altitude, p, sizeof(double) * s->n);
     fl->step = h.fleet_step;
     memcpy(s->veh, veh, s->n * sizeof *veh);
     memcpy(s->grt, grt, d->ngroups * sizeof *grt);
     memcpy(s->rec, rec, d->nevents * sizeof *rec);
+    for (size_t g = 0; g < d->ngroups; g++)
+        if (s->grid[g]) memcpy(s->grid[g], grid[g], (size_t)s->grt[g].gnx * s->grt[g].gny);
+    if (nroutes) {
+        if (!s->cmd_route && !(s->cmd_route = calloc(s->n, sizeof *s->cmd_route))) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+            goto out;
+        }
+        for (size_t i = 0; i < s->n; i++) {
+            free(s->cmd_route[i]);
+            s->cmd_route[i] = route[i];
+            route[i] = NULL;
+        }
+    }
     s->step = h.step;
     s->tick = h.tick;
     s->next_log_step = h.next_log_step;
@@ -274,9 +569,14 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     s->events_log_bytes = (long)h.events_log_bytes;
     s->resumed_at_s = (double)h.step * d->dt_s;
 out:
+    if (route)
+        for (size_t i = 0; i < s->n; i++) free(route[i]);
+    free(route);
+    free(grid);
+    free(saved);
     free(veh);
     free(grt);
     free(rec);
-    fclose(f);
+    free(b.p);
     return st;
 }

@@ -198,31 +198,66 @@ void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *
 
 /* ---------------------------------------------------------------- checkpoint */
 
-shoal_status shoal_scn_comms_save(const shoal_scn_comms *c, void *file, shoal_error *err) {
-    FILE *f = file;
+void shoal_scn_comms_save(const shoal_scn_comms *c, shoal_scn_bytes *b) {
     const uint64_t nq = c->nq;
-    if (fwrite(&c->stats, sizeof c->stats, 1, f) != 1 ||
-        (c->n && fwrite(c->next_s, sizeof *c->next_s, c->n, f) != c->n) ||
-        fwrite(&nq, sizeof nq, 1, f) != 1 || (nq && fwrite(c->q, sizeof *c->q, nq, f) != nq))
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: cannot write comms");
-    return SHOAL_OK;
+    shoal_scn_bytes_put(b, &c->stats, sizeof c->stats);
+    shoal_scn_bytes_put(b, c->next_s, c->n * sizeof *c->next_s);
+    shoal_scn_bytes_put(b, &nq, sizeof nq);
+    shoal_scn_bytes_put(b, c->q, c->nq * sizeof *c->q);
 }
 
-shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, void *file, shoal_error *err) {
-    FILE *f = file;
+shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, shoal_scn_bytes *b, double t_s,
+                                     shoal_error *err) {
+    shoal_scn_comms_stats stats;
     uint64_t nq = 0;
-    if (fread(&c->stats, sizeof c->stats, 1, f) != 1 ||
-        (c->n && fread(c->next_s, sizeof *c->next_s, c->n, f) != c->n) ||
-        fread(&nq, sizeof nq, 1, f) != 1 || nq > 100000000ULL)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: comms truncated");
-    if (nq > c->capq) {
-        pending *q = realloc(c->q, nq * sizeof *q);
-        if (!q) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
-        c->q = q;
-        c->capq = nq;
+    double *next = malloc((c->n ? c->n : 1) * sizeof *next);
+    if (!next) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+    shoal_status st = SHOAL_OK;
+    if (!shoal_scn_bytes_get(b, &stats, sizeof stats) ||
+        !shoal_scn_bytes_get(b, next, c->n * sizeof *next) ||
+        !shoal_scn_bytes_get(b, &nq, sizeof nq)) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, NULL, 0, 0, "comms: cut short");
+        goto out;
     }
-    if (nq && fread(c->q, sizeof *c->q, nq, f) != nq)
-        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0, "checkpoint: comms truncated");
-    c->nq = nq;
-    return SHOAL_OK;
+    /* Each vehicle's next broadcast is after its last one (at most t) by at most a period. */
+    for (size_t i = 0; i < c->n; i++)
+        if (!(next[i] >= 0.0 && next[i] <= t_s + c->def.period_s)) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, NULL, 0, 0,
+                                 "comms: vehicle %zu's next broadcast at %g s (the run is at %g s, "
+                                 "the period %g s)",
+                                 i, next[i], t_s, c->def.period_s);
+            goto out;
+        }
+    if (nq > (b->len - b->off) / sizeof *c->q) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, NULL, 0, 0,
+                             "comms: %llu messages in flight, more than the file holds",
+                             (unsigned long long)nq);
+        goto out;
+    }
+    pending *q = malloc((nq ? nq : 1) * sizeof *q);
+    if (!q) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto out;
+    }
+    shoal_scn_bytes_get(b, q, nq * sizeof *q);
+    for (uint64_t k = 0; k < nq; k++)
+        if (q[k].receiver >= c->n || q[k].msg.sender >= c->n ||
+            !(q[k].msg.t_send_s >= 0.0 && q[k].msg.t_send_s <= t_s) ||
+            !(q[k].t_arrive >= q[k].msg.t_send_s && isfinite(q[k].t_arrive))) {
+            st = shoal_error_set(err, SHOAL_ERR_PARSE, NULL, 0, 0,
+                                 "comms: message %llu in flight: from %u to %u, sent %g s, "
+                                 "arriving %g s (%zu vehicles, the run at %g s)",
+                                 (unsigned long long)k, q[k].msg.sender, q[k].receiver,
+                                 q[k].msg.t_send_s, q[k].t_arrive, c->n, t_s);
+            free(q);
+            goto out;
+        }
+    free(c->q);
+    c->q = q;
+    c->nq = c->capq = nq;
+    memcpy(c->next_s, next, c->n * sizeof *next);
+    c->stats = stats;
+out:
+    free(next);
+    return st;
 }

@@ -72,7 +72,7 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_t *root = json_object();
     const double t_end = (double)s->step * d->dt_s;
     char hash[24];
-    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)shoal_fleet_hash(s->fleet));
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)shoal_scn_state_hash(s));
     json_object_set_new(root, "scenario", json_string(d->name));
     json_object_set_new(root, "description", json_string(d->description));
     json_object_set_new(root, "source", json_string(d->source));
@@ -333,7 +333,8 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
     fprintf(out, "  %.1f s of %.1f s simulated in %.1f s wall (%.3gx real time), %zu vehicles, "
                  "state hash %016llx\n",
             t_end, s->duration_s, s->wall_s, s->wall_s > 0 ? t_end / s->wall_s : 0.0, s->n,
-            (unsigned long long)shoal_fleet_hash(s->fleet));
+            (unsigned long long)shoal_scn_state_hash(s));
+    if (s->resumed_at_s >= 0) fprintf(out, "  resumed from the checkpoint at %.2f s\n", s->resumed_at_s);
     const size_t show = s->n <= 40 ? s->n : 40;
     fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %10s %5s  %s\n", "vehicle", "configuration",
             "mass", "mission", "result", "dist m", "energy kJ", "coll", "notes");

@@ -148,6 +148,9 @@ typedef struct shoal_scn_sim {
     /* output */
     FILE *state_log, *events_log;
     long state_log_bytes, events_log_bytes; /* resuming: the logs' lengths at the checkpoint */
+    int log_errno;               /* the first failed write to a log (its errno), 0: none; the
+                                    run stops at the end of the tick (shoal_scn_logs_flush) */
+    const char *log_failed;      /* "state.csv" or "events.csv" */
     char out_dir[SHOAL_SCN_PATH_MAX];
     double wall_s;               /* wall time of this and earlier (resumed) parts */
     double resumed_at_s;         /* −1: not resumed */
@@ -232,7 +235,22 @@ void shoal_scn_shard_close(shoal_scn_sim *s);
 int shoal_scn_shard_owns(const shoal_scn_sim *s, size_t lane);
 unsigned shoal_scn_shard_index(const shoal_scn_sim *s); /* K of --shard K/N, 0 unsharded */
 
-/* checkpoint.c */
+/* The state hash of the run (summary.json's state_hash): shoal_fleet_hash of the fleet's state
+ * chained with every column state.csv logs that is not a fleet state column (altitude, the
+ * setpoints sent, thrust, state, result), XXH64. */
+uint64_t shoal_scn_state_hash(const shoal_scn_sim *s);
+/* Flush both logs: SHOAL_ERR_IO naming the log if a write to it failed (now or earlier). */
+shoal_status shoal_scn_logs_flush(shoal_scn_sim *s, shoal_error *err);
+
+/* checkpoint.c: a checkpoint's bytes in memory, appended to (put) or read in order (get) with
+ * every read bounded by len; a failed allocation or a read past the end sets failed. */
+typedef struct shoal_scn_bytes {
+    unsigned char *p;
+    size_t len, cap, off;
+    int failed;
+} shoal_scn_bytes;
+int shoal_scn_bytes_put(shoal_scn_bytes *b, const void *p, size_t n);
+int shoal_scn_bytes_get(shoal_scn_bytes *b, void *p, size_t n);
 shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err);
 /* Read the header (scenario path, overrides) of DIR/checkpoint.bin. */
 shoal_status shoal_scn_checkpoint_peek(const char *dir, char *scenario, size_t n,

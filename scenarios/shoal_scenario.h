@@ -323,9 +323,13 @@ void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *
  * of the seed and those three (tests). */
 double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,
                            double t_send_s);
-/* Checkpoint: the whole state (schedule, messages in flight, stats) as bytes. */
-shoal_status shoal_scn_comms_save(const shoal_scn_comms *c, void *file, shoal_error *err);
-shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, void *file, shoal_error *err);
+/* Checkpoint: the whole state (schedule, messages in flight, stats) appended to b as bytes
+ * (checkpoint.c's buffer; a failed allocation marks b failed), and read back from b at the run
+ * time t_s with every count, lane and time checked (SHOAL_ERR_PARSE naming what is wrong). */
+struct shoal_scn_bytes;
+void shoal_scn_comms_save(const shoal_scn_comms *c, struct shoal_scn_bytes *b);
+shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, struct shoal_scn_bytes *b, double t_s,
+                                     shoal_error *err);
 
 /* ---------------------------------------------------------------- the run (sim.c) */
 
@@ -382,7 +386,8 @@ void shoal_scn_run_opts_default(shoal_scn_run_opts *o);
 typedef struct shoal_scn_result {
     int interrupted;           /* stopped by opts->stop */
     double t_end_s;            /* simulated time reached */
-    uint64_t state_hash;       /* shoal_fleet_hash of the final state */
+    uint64_t state_hash;       /* of the final state: the fleet's state (shoal_fleet_hash) and
+                                  every other column state.csv logs (shoal_scn_state_hash) */
     size_t active, done, frozen;
     int plotted;               /* the PNGs were drawn */
     char plot_error[512];      /* why not, when plots were asked for */

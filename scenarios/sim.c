@@ -18,6 +18,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <xxhash.h>
+
 #include "../fleet/dds/shoal_dds.h"
 #include "scn_internal.h"
 
@@ -44,6 +46,24 @@ static double wall_now(void) {
 
 /* ---------------------------------------------------------------- events log */
 
+/* The first write to a log that fails is kept (errno, which log); nothing more is written to
+ * that log, and the run stops at the end of the tick with the file named. */
+static void log_failed(shoal_scn_sim *s, const char *name) {
+    if (s->log_errno) return;
+    s->log_errno = errno ? errno : EIO;
+    s->log_failed = name;
+}
+
+shoal_status shoal_scn_logs_flush(shoal_scn_sim *s, shoal_error *err) {
+    if (!s->log_errno && s->state_log && fflush(s->state_log) != 0) log_failed(s, "state.csv");
+    if (!s->log_errno && s->events_log && fflush(s->events_log) != 0) log_failed(s, "events.csv");
+    if (!s->log_errno) return SHOAL_OK;
+    char path[SHOAL_SCN_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/%s", s->out_dir, s->log_failed);
+    return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s (run stopped)",
+                           strerror(s->log_errno));
+}
+
 void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const char *fmt, ...) {
     if (!s->events_log) return;
     char name[SHOAL_SCN_NAME_MAX + 16], detail[600];
@@ -57,9 +77,13 @@ void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const 
     va_end(ap);
     for (char *p = detail; *p; p++)
         if (*p == '"') *p = '\'';
-    fprintf(s->events_log, "%.2f,%ld,%s,%s,\"%s\"\n", (double)s->step * s->def->dt_s,
-            lane < s->n ? (long)lane : -1L, name, kind, detail);
-    fflush(s->events_log);
+    if (!s->log_errno) {
+        errno = 0;
+        if (fprintf(s->events_log, "%.2f,%ld,%s,%s,\"%s\"\n", (double)s->step * s->def->dt_s,
+                    lane < s->n ? (long)lane : -1L, name, kind, detail) < 0 ||
+            fflush(s->events_log) != 0)
+            log_failed(s, "events.csv");
+    }
     s->nevents_logged++;
     if (s->dds) shoal_scn_dds_event(s, lane, kind, detail);
 }
@@ -768,6 +792,7 @@ static void events_tick(shoal_scn_sim *s, double t) {
 
 static void log_tick(shoal_scn_sim *s, double t) {
     if (!s->state_log || !s->log_every_steps || s->step < s->next_log_step) return;
+    if (s->log_errno) return;
     s->next_log_step += s->log_every_steps;
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
@@ -777,16 +802,41 @@ static void log_tick(shoal_scn_sim *s, double t) {
         const double q[4] = {v.quat[0][i], v.quat[1][i], v.quat[2][i], v.quat[3][i]};
         shoal_quat_to_euler(q, e);
         const scn_vehicle *V = &s->veh[i];
-        fprintf(s->state_log,
+        errno = 0;
+        if (fprintf(s->state_log,
                 "%.2f,%zu,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.2f,%.2f,"
                 "%.1f,%.3f,%.3f,%.3f,%.2f,%.3f,%d,%d\n",
                 t, i, v.pos[0][i], v.pos[1][i], v.pos[2][i], e[0] / SCN_DEG, e[1] / SCN_DEG,
                 e[2] / SCN_DEG, v.nu[0][i], v.nu[1][i], v.nu[2][i], v.nu[3][i] / SCN_DEG,
                 v.nu[4][i] / SCN_DEG, v.nu[5][i] / SCN_DEG, v.fin[0][i] / SCN_DEG,
                 v.fin[1][i] / SCN_DEG, v.prop[i] * 60.0, isfinite(s->alt[i]) ? s->alt[i] : -1.0,
-                V->sp[0], V->sp[1], V->sp[2] / SCN_DEG, s->thrust[i], V->state, V->result);
+                V->sp[0], V->sp[1], V->sp[2] / SCN_DEG, s->thrust[i], V->state, V->result) < 0) {
+            log_failed(s, "state.csv");
+            return;
+        }
     }
-    fflush(s->state_log);
+    errno = 0;
+    if (fflush(s->state_log) != 0) log_failed(s, "state.csv");
+}
+
+uint64_t shoal_scn_state_hash(const shoal_scn_sim *s) {
+    uint64_t h = shoal_fleet_hash(s->fleet);
+    h = XXH64(&h, sizeof h, 0);
+    for (size_t i = 0; i < s->n; i++) {
+        const scn_vehicle *V = &s->veh[i];
+        struct {
+            double alt, sp[3], thrust;
+            uint8_t state, result;
+        } r;
+        memset(&r, 0, sizeof r); /* the padding too */
+        r.alt = s->alt[i];
+        memcpy(r.sp, V->sp, sizeof r.sp);
+        r.thrust = s->thrust[i];
+        r.state = V->state;
+        r.result = V->result;
+        h = XXH64(&r, sizeof r, h);
+    }
+    return h;
 }
 
 static const char state_header[] =
@@ -814,6 +864,29 @@ static shoal_status make_dir(const char *dir, shoal_error *err) {
     return SHOAL_OK;
 }
 
+/* Resuming: the log the checkpoint saw is still there, at least keep bytes long, and its first
+ * keep bytes end a row (nothing is changed here: both logs are checked before either is cut). */
+static shoal_status check_log(const char *dir, const char *name, const char *header, long keep,
+                              shoal_error *err) {
+    char path[SHOAL_SCN_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot read: %s", strerror(errno));
+    struct stat sb;
+    memset(&sb, 0, sizeof sb);
+    int c = EOF;
+    const int ok = fstat(fileno(f), &sb) == 0 && S_ISREG(sb.st_mode) && keep >= (long)strlen(header) &&
+                   sb.st_size >= (off_t)keep && fseek(f, keep - 1, SEEK_SET) == 0 &&
+                   (c = fgetc(f)) == '\n';
+    fclose(f);
+    if (!ok)
+        return shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
+                               "does not match the checkpoint (it holds %lld bytes, the checkpoint "
+                               "saw %ld ending a row): not resumed, the log is left as it is",
+                               (long long)sb.st_size, keep);
+    return SHOAL_OK;
+}
+
 /* A log opened fresh (keep < 0: header written) or, resuming, cut back to the keep bytes the
  * checkpoint saw and appended to: rows written after the checkpoint are dropped, so the log
  * reads as if the run had never stopped. */
@@ -833,8 +906,10 @@ static FILE *open_log(const char *dir, const char *name, const char *header, lon
             fclose(f);
             return NULL;
         }
-    } else {
-        fputs(header, f);
+    } else if (fputs(header, f) < 0 || fflush(f) != 0) {
+        shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        fclose(f);
+        return NULL;
     }
     return f;
 }
@@ -914,31 +989,34 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     s->draw = opts.draw;
     if (res) memset(res, 0, sizeof *res);
     s->state_log_bytes = s->events_log_bytes = -1;
-    if (opts.resume && (st = shoal_scn_checkpoint_read(s, err))) goto out;
+    if (opts.shard_n > 0 && (opts.resume || opts.checkpoint_every_s > 0)) {
+        st = shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                             "--shard cannot be combined with checkpoints or --resume");
+        goto out;
+    }
+    /* Resuming, the logs are cut back only once everything that can refuse the resume has
+     * (checkpoint, logs, shard, DDS): a failed resume leaves the folder as it was. */
+    if (opts.resume &&
+        ((st = shoal_scn_checkpoint_read(s, err)) ||
+         (st = check_log(s->out_dir, "state.csv", state_header, s->state_log_bytes, err)) ||
+         (st = check_log(s->out_dir, "events.csv", events_header, s->events_log_bytes, err))))
+        goto out;
+    if (opts.shard_n > 0 &&
+        (st = shoal_scn_shard_open(s, opts.shard_k, opts.shard_n, opts.shard_domain,
+                                   opts.shard_timeout_s, err)))
+        goto out;
+    /* After the shard: a shard publishes and takes commands for its own vehicles only. */
+    if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
     if (!(s->state_log = open_log(s->out_dir, "state.csv", state_header, s->state_log_bytes, err)) ||
         !(s->events_log = open_log(s->out_dir, "events.csv", events_header, s->events_log_bytes,
                                    err))) {
         st = SHOAL_ERR_IO;
         goto out;
     }
+    /* A resumed run adds no row of its own: its logs read as the uninterrupted run's. */
     if (!opts.resume)
         shoal_scn_event_log(s, (size_t)-1, "start", "%s: %zu vehicles, %zu groups, %g s", def.name,
                             s->n, def.ngroups, s->duration_s);
-    else
-        shoal_scn_event_log(s, (size_t)-1, "resume", "from the checkpoint at %.2f s",
-                            (double)s->step * def.dt_s);
-    if (opts.shard_n > 0) {
-        if (opts.resume || opts.checkpoint_every_s > 0) {
-            st = shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
-                                 "--shard cannot be combined with checkpoints or --resume");
-            goto out;
-        }
-        if ((st = shoal_scn_shard_open(s, opts.shard_k, opts.shard_n, opts.shard_domain,
-                                       opts.shard_timeout_s, err)))
-            goto out;
-    }
-    /* After the shard: a shard publishes and takes commands for its own vehicles only. */
-    if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
     /* The world's answers for the state the first tick starts from (a resumed run's too: the
      * uninterrupted run had them from the query that ended its previous chunk). */
     if (s->fw) shoal_fleet_world_query(s->fw);
@@ -959,6 +1037,11 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         if (ck_every && s->step != first_step && (s->step >= next_ck || stop)) {
             s->wall_s = wall_before + (wall_now() - wall0);
             if ((st = shoal_scn_checkpoint_write(s, err))) goto out;
+            if (s->dds) { /* not a row of events.csv: a resumed run's log must not differ */
+                char text[SHOAL_SCN_PATH_MAX + 64];
+                snprintf(text, sizeof text, "state at %.2f s in %s/checkpoint.bin", t, s->out_dir);
+                shoal_scn_dds_event(s, (size_t)-1, "checkpoint", text);
+            }
             next_ck = (s->step / ck_every + 1) * ck_every;
         }
         if (stop) {
@@ -974,6 +1057,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         if (s->dds) shoal_scn_dds_commands(s, t); /* between steps, before the behaviours */
         shoal_scn_behave(s, t);
         log_tick(s, t);
+        if (s->log_errno && (st = shoal_scn_logs_flush(s, err))) goto out;
         if (s->dds) shoal_scn_dds_tick(s, t);
         const size_t active = count_state(s, SCN_ACTIVE);
         const double wnow = wall_now();
@@ -1028,8 +1112,18 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     shoal_scn_event_log(s, (size_t)-1, "end", "at %.2f s: %zu active, %zu done, %zu frozen",
                         (double)s->step * dt, count_state(s, SCN_ACTIVE),
                         count_state(s, SCN_DONE), count_state(s, SCN_FROZEN));
-    fflush(s->state_log);
-    fflush(s->events_log);
+    if ((st = shoal_scn_logs_flush(s, err))) goto out;
+    {
+        /* Closed (and checked) before the summary says the run is complete. */
+        FILE *logs[2] = {s->state_log, s->events_log};
+        const char *names[2] = {"state.csv", "events.csv"};
+        s->state_log = s->events_log = NULL;
+        for (int k = 0; k < 2; k++) {
+            errno = 0;
+            if (fclose(logs[k]) != 0 && !s->log_errno) log_failed(s, names[k]);
+        }
+        if ((st = shoal_scn_logs_flush(s, err))) goto out;
+    }
     if ((st = shoal_scn_write_summary(s, err))) goto out;
     shoal_scn_print_summary(s, stdout);
     if (s->shard) {
@@ -1043,7 +1137,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     if (res) {
         res->interrupted = s->interrupted;
         res->t_end_s = (double)s->step * dt;
-        res->state_hash = shoal_fleet_hash(s->fleet);
+        res->state_hash = shoal_scn_state_hash(s);
         res->active = count_state(s, SCN_ACTIVE);
         res->done = count_state(s, SCN_DONE);
         res->frozen = count_state(s, SCN_FROZEN);

@@ -6,6 +6,7 @@ pkgs=(
   cmake make gcc libc6-dev pkgconf   # toolchain
   libyaml-dev                        # every input file (YAML)
   libjansson-dev                     # --json output
+  libxxhash-dev                      # the checksum that ends every checkpoint (XXH64)
   libgsl-dev                         # adaptive quadrature for module integrals
   liblapacke-dev liblapack-dev libblas-dev libslicot-dev  # linearisation, Riccati (LQR)
   gnuplot-nox                        # PNG plots (pngcairo)
