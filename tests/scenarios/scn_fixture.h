@@ -263,7 +263,8 @@ static inline int scn_cli_command(const char *args, unsigned domain) {
 /* rm -r of a test folder (only what the tests make: plain files and folders). */
 static inline void scn_rmtree(const char *dir) {
     char cmd[1300];
-    if (strncmp(dir, "/tmp/shoal-scn-", 15) != 0) return;
+    if (strncmp(dir, "/tmp/shoal-scn-", 15) != 0 && strncmp(dir, "/dev/shm/shoal-scn-", 19) != 0)
+        return;
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
