@@ -475,7 +475,26 @@ static void gp_quote(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
+/* Close a plot file: SHOAL_OK, or SHOAL_ERR_IO naming it when opening it (f NULL), a write to it
+ * or its close failed; *write_failed is then set (the run fails: a plot is a file like the
+ * others), unlike a missing or failing gnuplot. */
+static shoal_status plot_close(FILE *f, const char *path, int *write_failed, shoal_error *err) {
+    if (!f) {
+        *write_failed = 1;
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+    }
+    errno = 0;
+    const int failed = ferror(f);
+    if (fclose(f) != 0 || failed) {
+        *write_failed = 1;
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s",
+                               strerror(errno ? errno : EIO));
+    }
+    return SHOAL_OK;
+}
+
+shoal_status shoal_scn_plot(shoal_scn_sim *s, int *write_failed, shoal_error *err) {
+    *write_failed = 0;
     const shoal_scn_def *d = s->def;
     char dir[SHOAL_SCN_PATH_MAX + 16], path[SHOAL_SCN_PATH_MAX + 64];
     snprintf(dir, sizeof dir, "%s/plot", s->out_dir);
@@ -551,7 +570,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
     snprintf(path, sizeof path, "%s/tracks.dat", dir);
     FILE *df = fopen(path, "w");
     if (!df) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        st = plot_close(NULL, path, write_failed, err);
         goto out;
     }
     for (size_t k = 0; k < nt; k++) {
@@ -563,7 +582,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                     tr[k].a[j], tr[k].t[j]);
         fprintf(df, "\n\n");
     }
-    fclose(df);
+    if ((st = plot_close(df, path, write_failed, err))) goto out;
     /* Seabed depth straight down from the surface (obstacles standing on it included). */
     int have_bed = 0;
     if (s->world) {
@@ -596,12 +615,13 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                 }
                 fprintf(df, "\n");
             }
-            fclose(df);
         }
+        st = plot_close(df, path, write_failed, err);
         free(qx);
         free(qy);
         free(qz);
         free(qa);
+        if (st) goto out;
     }
     /* Polygons and points. */
     snprintf(path, sizeof path, "%s/areas.dat", dir);
@@ -616,8 +636,8 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
             fprintf(df, "\n\n");
             nareas++;
         }
-        fclose(df);
     }
+    if ((st = plot_close(df, path, write_failed, err))) goto out;
     snprintf(path, sizeof path, "%s/points.dat", dir);
     df = fopen(path, "w");
     size_t npts = 0;
@@ -633,14 +653,14 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                 npts++;
             }
         }
-        fclose(df);
     }
+    if ((st = plot_close(df, path, write_failed, err))) goto out;
 
     /* tracks.png */
     snprintf(path, sizeof path, "%s/tracks.gp", dir);
     FILE *gp = fopen(path, "w");
     if (!gp) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        st = plot_close(NULL, path, write_failed, err);
         goto out;
     }
     {
@@ -693,14 +713,14 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
         fprintf(gp, ", \\\n     'points.dat' using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#cc0000' "
                     "title 'target / meeting point'");
     fprintf(gp, "\n");
-    fclose(gp);
+    if ((st = plot_close(gp, path, write_failed, err))) goto out;
     if (s->draw && (st = s->draw(path, err))) goto out;
 
     /* profiles.png */
     snprintf(path, sizeof path, "%s/profiles.gp", dir);
     gp = fopen(path, "w");
     if (!gp) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        st = plot_close(NULL, path, write_failed, err);
         goto out;
     }
     fprintf(gp, "# shoal run: depth and altitude of %s. Redraw: gnuplot profiles.gp\n"
@@ -739,7 +759,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                     "plot 2 notitle lc rgb 'white'\n");
     }
     fprintf(gp, "unset multiplot\n");
-    fclose(gp);
+    if ((st = plot_close(gp, path, write_failed, err))) goto out;
     if (s->draw && (st = s->draw(path, err))) goto out;
 out:
     for (size_t k = 0; k < nt; k++) {

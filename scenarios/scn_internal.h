@@ -194,7 +194,8 @@ void shoal_scn_finish(shoal_scn_sim *s, size_t lane, int result, double t);
 /* report.c */
 shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err);
 void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out);
-shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err);
+/* The plots; *write_failed = 1 when the error is a file that could not be written (not gnuplot). */
+shoal_status shoal_scn_plot(shoal_scn_sim *s, int *write_failed, shoal_error *err);
 
 /* dds_out.c: states and events over DDS (output.dds) */
 shoal_status shoal_scn_dds_open(shoal_scn_sim *s, shoal_error *err);

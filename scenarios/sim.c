@@ -1145,7 +1145,13 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     const int plots = opts.plots >= 0 ? opts.plots : def.output.plots;
     if (plots && s->log_every_steps) {
         shoal_error perr;
-        if (shoal_scn_plot(s, &perr)) {
+        int write_failed = 0;
+        if (shoal_scn_plot(s, &write_failed, &perr)) {
+            if (write_failed) {
+                if (err) *err = perr;
+                st = SHOAL_ERR_IO;
+                goto out;
+            }
             if (res) shoal_error_format(&perr, res->plot_error, sizeof res->plot_error);
         } else if (res) {
             res->plotted = s->draw != NULL;

@@ -649,7 +649,8 @@ static shoal_status write_dat(const char *path, const cc_run *r, shoal_error *er
                 s->euler_rad[1] / CC_DEG, s->sp.u_m_s, s->sp.z_m,
                 (ref + shoal_ctrl_wrap_pi(s->sp.psi_rad - ref)) / CC_DEG, s->pos_m[0], s->pos_m[1]);
     }
-    if (fclose(f) != 0)
+    const int failed = ferror(f);
+    if (fclose(f) != 0 || failed)
         return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
     return SHOAL_OK;
 }
@@ -707,7 +708,8 @@ static shoal_status plot_runs(const char *dir, const char *png, const char *titl
         fprintf(f, "\n");
     }
     fprintf(f, "unset multiplot\n");
-    if (fclose(f) != 0)
+    const int failed = ferror(f);
+    if (fclose(f) != 0 || failed)
         return shoal_error_set(err, SHOAL_ERR_IO, script, 0, 0, "cannot write: %s", strerror(errno));
     return shoal_cli_gnuplot(script, err);
 }

@@ -4,6 +4,7 @@
  * of steps, with the log flushed and the summary printed.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -193,6 +194,7 @@ int shoal_cmd_fleet(int argc, char **argv) {
             fprintf(stderr, "shoal fleet: %s: cannot open for writing\n", out);
             goto done;
         }
+        errno = 0;
         if (shoal_fleet_log_header(log, f) || shoal_fleet_log_rows(log, f, stride, def.log_vehicles))
             goto write_fail;
     }
@@ -225,6 +227,7 @@ int shoal_cmd_fleet(int argc, char **argv) {
         const double c1 = wall_s();
         per_step = (c1 - c0) / (double)chunk;
         done_steps += chunk;
+        errno = 0;
         if (log && log_steps && done_steps % log_steps == 0 &&
             shoal_fleet_log_rows(log, f, stride, def.log_vehicles))
             goto write_fail;
@@ -242,7 +245,9 @@ int shoal_cmd_fleet(int argc, char **argv) {
     if (interrupted) fprintf(stderr, "shoal fleet: interrupted at t = %.2f s\n", shoal_fleet_time(f));
     summary(f, wall_s() - t0, done_steps);
     if (log) {
-        if (fclose(log)) {
+        errno = 0;
+        const int failed = fflush(log) != 0 || ferror(log);
+        if (fclose(log) || failed) {
             log = NULL;
             goto write_fail;
         }
@@ -254,7 +259,8 @@ int shoal_cmd_fleet(int argc, char **argv) {
     rc = interrupted ? 130 : 0;
     goto done;
 write_fail:
-    fprintf(stderr, "shoal fleet: %s: write failed\n", out);
+    fprintf(stderr, "shoal fleet: %s: cannot write: %s (stopped)\n", out,
+            strerror(errno ? errno : EIO));
     rc = 1;
 done:
     if (log) fclose(log);

@@ -141,8 +141,15 @@ static int print_json(const shoal_vehicle *v) {
         fprintf(stderr, "shoal model: could not encode JSON\n");
         return 1;
     }
-    puts(text);
+    errno = 0;
+    const int bad = puts(text) < 0 || fflush(stdout) != 0;
     free(text);
+    if (bad) {
+        fprintf(stderr, "shoal model: --json: cannot write the standard output: %s\n",
+                strerror(errno ? errno : EIO));
+        clearerr(stdout); /* reported: main's check of the standard output need not repeat it */
+        return 1;
+    }
     return 0;
 }
 

@@ -13,6 +13,7 @@
  * --dds-config names a file (fleet/dds/shoal_dds.h).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -365,6 +366,7 @@ int shoal_cmd_monitor(int argc, char **argv) {
         }
         csv_header(m.csv);
     }
+    errno = 0;
     if (mon_grow(&m) != 0) goto out_csv;
 
     shoal_dds_ctx_def cdef;
@@ -400,6 +402,13 @@ int shoal_cmd_monitor(int argc, char **argv) {
         }
         if (m.oom) {
             fprintf(stderr, "shoal monitor: out of memory for the vehicle table\n");
+            goto out_sub;
+        }
+        /* A write that failed ends the watch (a full disk would otherwise lose rows for good). */
+        if ((m.csv && ferror(m.csv)) || ferror(stdout)) {
+            fprintf(stderr, "shoal monitor: %s: cannot write: %s\n",
+                    m.csv && ferror(m.csv) ? csv_path : "the standard output",
+                    strerror(errno ? errno : EIO));
             goto out_sub;
         }
         double t = now_s();
@@ -441,9 +450,13 @@ out_table:
     free(m.slot);
     free(m.e);
 out_csv:
-    if (m.csv && fclose(m.csv) != 0) {
-        fprintf(stderr, "shoal monitor: error writing %s\n", csv_path);
-        rc = 1;
+    if (m.csv) {
+        const int failed = fflush(m.csv) != 0 || ferror(m.csv);
+        if (fclose(m.csv) != 0 || failed) {
+            fprintf(stderr, "shoal monitor: %s: cannot write: %s\n", csv_path,
+                    strerror(errno ? errno : EIO));
+            rc = 1;
+        }
     }
 out_ids:
     free(ids);

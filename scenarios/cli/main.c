@@ -1,4 +1,7 @@
-/* main.c — the `shoal` command: one program, one subcommand per job. */
+/* main.c — the `shoal` command: one program, one subcommand per job. Whatever the command, its
+ * standard output is flushed and closed at the end and a failure there (a full disk, /dev/full, a
+ * closed pipe) is the command's failure: exit 1 with the error, never 0 over a cut-off output. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -59,6 +62,25 @@ void shoal_cli_error(const shoal_error *err) {
     fprintf(stderr, "shoal: %s\n", shoal_error_format(err, buf, sizeof buf));
 }
 
+/* rc, or 1 when the standard output could not be written (ferror: an earlier write failed). */
+static int close_stdout(const char *name, int rc) {
+    errno = 0;
+    const int failed = ferror(stdout);
+    const int e = errno;
+    if (fflush(stdout) != 0 || failed) {
+        fprintf(stderr, "shoal%s%s: cannot write the standard output: %s\n", name ? " " : "",
+                name ? name : "", strerror(errno ? errno : e ? e : EIO));
+        fclose(stdout);
+        return rc ? rc : 1;
+    }
+    if (fclose(stdout) != 0) {
+        fprintf(stderr, "shoal%s%s: cannot close the standard output: %s\n", name ? " " : "",
+                name ? name : "", strerror(errno));
+        return rc ? rc : 1;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv) {
     if (argc < 2) {
         usage(stderr);
@@ -66,10 +88,11 @@ int main(int argc, char **argv) {
     }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         usage(stdout);
-        return 0;
+        return close_stdout(NULL, 0);
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+        if (!strcmp(argv[1], commands[i].name))
+            return close_stdout(commands[i].name, commands[i].run(argc - 1, argv + 1));
     fprintf(stderr, "shoal: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return 2;
