@@ -382,7 +382,11 @@ void shoal_scn_run_opts_default(shoal_scn_run_opts *o);
  * and print the readable summary to stdout. A stop request ends the run after the current tick
  * with every file flushed (and a checkpoint written when checkpointing).
  * With opts->resume, scenario_path is ignored: the checkpoint names the scenario file, which must
- * be unchanged. res (may be NULL) gets the outcome. */
+ * be unchanged; a corrupt checkpoint (checksum, or a field out of range) or logs that do not match
+ * it are refused with the folder left as it was, and the resumed logs continue byte for byte as
+ * the uninterrupted run's. A write that fails (any log, checkpoint, summary or plot file) stops
+ * the run with SHOAL_ERR_IO naming the file; the last checkpoint stays valid. res (may be NULL)
+ * gets the outcome. */
 typedef struct shoal_scn_result {
     int interrupted;           /* stopped by opts->stop */
     double t_end_s;            /* simulated time reached */
