@@ -387,6 +387,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     shoal_ctrl_mission **route = NULL;
     char *saved = NULL;
     uint8_t **grid = NULL;
+    uint8_t *lane_frozen = NULL; /* the fleet's status of each lane in the file: 1 frozen */
     if (h.n != s->n) {
         st = shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
                              "the checkpoint has %llu vehicles, the scenario %zu",
@@ -403,8 +404,16 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
             (unsigned long long)h.step, (unsigned long long)h.tick,
             (unsigned long long)h.fleet_step, (unsigned long long)end_step,
             (unsigned long long)ts);
-    if (h.next_event > d->nevents)
-        BAD("next reconfiguration %llu of %zu", (unsigned long long)h.next_event, d->nevents);
+    {
+        /* The reconfigurations due by the last tick before the checkpoint are the ones taken
+         * (events_tick's rule, at that tick's time). */
+        size_t due = 0;
+        const double t_prev = (double)(h.step - ts) * dt;
+        while (h.step >= ts && due < d->nevents && d->events[due].time_s <= t_prev + 1e-9) due++;
+        if (h.next_event != due)
+            BAD("next reconfiguration %llu of %zu, the schedule says %zu at %g s",
+                (unsigned long long)h.next_event, d->nevents, due, (double)h.step * dt);
+    }
     if (s->log_every_steps ? (h.next_log_step % s->log_every_steps != 0 ||
                               h.next_log_step > h.step + s->log_every_steps)
                            : h.next_log_step != 0)
@@ -431,7 +440,8 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     rec = malloc((d->nevents ? d->nevents : 1) * sizeof *rec);
     grid = calloc(d->ngroups ? d->ngroups : 1, sizeof *grid);
     route = calloc(s->n ? s->n : 1, sizeof *route);
-    if (!saved || !veh || !grt || !rec || !grid || !route) {
+    lane_frozen = calloc(s->n ? s->n : 1, 1);
+    if (!saved || !veh || !grt || !rec || !grid || !route || !lane_frozen) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto out;
     }
@@ -456,6 +466,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
                     manual[i]);
             double x[3];
             for (int k = 0; k < 3; k++) memcpy(&x[k], pos + (size_t)k * s->n + i, sizeof x[k]);
+            lane_frozen[i] = status[i] == SHOAL_FLEET_FROZEN;
             if (status[i] == SHOAL_FLEET_ACTIVE &&
                 !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])))
                 BAD("vehicle %zu: stepped with a non-finite position", i);
@@ -512,6 +523,8 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     }
     for (size_t i = 0; i < s->n; i++) {
         const char *what = vehicle_bad(&veh[i], &s->veh[i], s->n, d->nevents, route[i]);
+        if (!what && veh[i].state != SCN_ACTIVE && !lane_frozen[i])
+            what = "parked or frozen, but its lane is stepped";
         if (what) BAD("vehicle %zu: %s", i, what);
     }
     char end[8];
@@ -572,6 +585,7 @@ out:
     if (route)
         for (size_t i = 0; i < s->n; i++) free(route[i]);
     free(route);
+    free(lane_frozen);
     free(grid);
     free(saved);
     free(veh);
