@@ -2,9 +2,11 @@
  * and a refused resume leaves the logs as they were. In-process (shoal_scn_run with resume, the
  * library's reader), so thousands of resumes stay fast.
  *
- * The reference: tests/data/scenarios/checkpoint_mix.yaml run for 50 s, checkpointing every 45 s
- * (one checkpoint at 45 s, after the reconfiguration at 40 s, with a coverage grid, messages in
- * flight and LQR integrators in it). Then, on copies of that folder:
+ * The reference: tests/data/scenarios/checkpoint_mix.yaml with its seabed voxels 8 m instead of
+ * 2 m (building the OctoMap is most of a resume's cost, and phase 2 below builds ~800 runs), run
+ * for 50 s, checkpointing every 45 s (one checkpoint at 45 s, after the reconfiguration at 40 s,
+ * with a coverage grid, messages in flight and LQR integrators in it). Then, on copies of that
+ * folder:
  *   1. every byte of checkpoint.bin with one bit flipped (bit k mod 8 of byte k): each resume
  *      must refuse, leaving state.csv and events.csv byte for byte as they were, or end in the
  *      uninterrupted run's state.csv and events.csv;
@@ -20,6 +22,12 @@
 #include "scenarios/shoal_scenario.h"
 
 static const char *const SRC = "tests/data/scenarios/checkpoint_mix.yaml";
+
+static double cpu_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 typedef struct blob {
     unsigned char *p;
@@ -103,6 +111,10 @@ int main(void) {
     char tmp[256];
     snprintf(tmp, sizeof tmp, "/dev/shm/shoal-scn-ckcorrupt-XXXXXX");
     if (!mkdtemp(tmp)) scn_tmpdir(tmp, sizeof tmp, "ckcorrupt");
+    char src[1400];
+    REQUIRE(!scn_variant(SRC, tmp, "mix8.yaml", "resolution_m: 2.0", "resolution_m: 8.0", src,
+                         sizeof src),
+            "the coarse-seabed copy of the scenario");
     ref r;
     snprintf(r.dir, sizeof r.dir, "%s/a", tmp);
     shoal_error err;
@@ -113,7 +125,7 @@ int main(void) {
     o.checkpoint_every_s = 45.0;
     o.plots = 0;
     shoal_scn_result res;
-    REQUIRE(shoal_scn_run(SRC, &o, &res, &err) == SHOAL_OK, "the uninterrupted run");
+    REQUIRE(shoal_scn_run(src, &o, &res, &err) == SHOAL_OK, "the uninterrupted run");
     char p[1500];
     snprintf(p, sizeof p, "%s/checkpoint.bin", r.dir);
     r.ck = read_blob(p);
@@ -136,6 +148,7 @@ int main(void) {
     REQUIRE(m, "memory");
 
     /* 1. One bit flipped in every byte. */
+    double c0 = cpu_s();
     size_t refused = 0, resumed = 0, wrong = 0, touched = 0;
     for (size_t k = 0; k < r.ck.n; k++) {
         memcpy(m, r.ck.p, r.ck.n);
@@ -150,12 +163,13 @@ int main(void) {
         }
     }
     fprintf(stderr, "  one bit flipped in each of %zu bytes: %zu refused, %zu resumed (%zu to other "
-                    "logs), %zu refusals touched the logs\n",
-            r.ck.n, refused, resumed, wrong, touched);
+                    "logs), %zu refusals touched the logs (%.1f s of CPU)\n",
+            r.ck.n, refused, resumed, wrong, touched, cpu_s() - c0);
     CHECK_ABS((double)wrong, 0, 0, "no flipped bit resumes to logs other than the uninterrupted run's");
     CHECK_ABS((double)touched, 0, 0, "a refused resume leaves both logs as they were");
 
     /* 2. 0xFF words written by hand, the checksum made to match. */
+    c0 = cpu_s();
     refused = resumed = touched = 0;
     for (size_t k = 0; k + 8 <= r.ck.n - 8; k += 8) {
         memcpy(m, r.ck.p, r.ck.n);
@@ -170,15 +184,15 @@ int main(void) {
         }
     }
     fprintf(stderr, "  8 bytes of 0xFF at each of %zu offsets, checksum matching: %zu refused, %zu "
-                    "ran to the end, %zu refusals touched the logs\n",
-            refused + resumed, refused, resumed, touched);
+                    "ran to the end, %zu refusals touched the logs (%.1f s of CPU)\n",
+            refused + resumed, refused, resumed, touched, cpu_s() - c0);
     CHECK_ABS((double)touched, 0, 0, "a refused hand-made checkpoint leaves both logs as they were");
     CHECK(refused > 0, "hand-made indices and counts are refused");
 
     /* 3a. step = 2^62 (with a matching checksum): refused by name, not a hang. The step is the
      * header's one 64-bit word equal to 45 s / dt. */
     shoal_scn_def def;
-    REQUIRE(shoal_scn_load(SRC, &def, &err) == SHOAL_OK, "load the scenario");
+    REQUIRE(shoal_scn_load(src, &def, &err) == SHOAL_OK, "load the scenario");
     const uint64_t step = (uint64_t)floor(45.0 / def.dt_s + 0.5);
     shoal_scn_free(&def);
     size_t at = 0;
