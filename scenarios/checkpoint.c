@@ -175,6 +175,10 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
     h.state_log_bytes = s->state_log ? ftell(s->state_log) : -1;
     h.events_log_bytes = s->events_log ? ftell(s->events_log) : -1;
     h.path_len = (uint32_t)strlen(d->source);
+    if (h.state_log_bytes < 0 || h.events_log_bytes < 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                               "cannot checkpoint: the logs' lengths are unknown (%s)",
+                               strerror(errno));
     shoal_scn_bytes b;
     memset(&b, 0, sizeof b);
     shoal_scn_bytes_put(&b, &h, sizeof h);
