@@ -9,6 +9,7 @@
  * status is 130. A second Ctrl-C kills at once.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,7 +32,16 @@ typedef struct progress_state {
     int tty;
     double next_frac; /* non-tty: print when t / duration passes this */
     int printed;
+    int stdout_errno; /* a progress line could not be written: the run was asked to stop */
 } progress_state;
+
+/* A failed write of a progress line stops the run as Ctrl-C does (logs flushed, checkpoint
+ * written when checkpointing), and the command then fails naming the standard output. */
+static void progress_check(progress_state *ps) {
+    if (ps->stdout_errno || !ferror(stdout)) return;
+    ps->stdout_errno = errno ? errno : EIO;
+    run_stop = 1;
+}
 
 static void progress(void *user, const shoal_scn_progress *p) {
     progress_state *ps = user;
@@ -47,6 +57,7 @@ static void progress(void *user, const shoal_scn_progress *p) {
                p->t_s, p->duration_s, p->rtf, p->active, p->done, p->frozen, eta);
         fflush(stdout);
         ps->printed = 1;
+        progress_check(ps);
         return;
     }
     if (frac + 1e-9 < ps->next_frac && p->active > 0 && frac < 1.0) return;
@@ -54,6 +65,7 @@ static void progress(void *user, const shoal_scn_progress *p) {
     printf("  t %8.1f / %.0f s  %6.3gx real time  active %zu  done %zu  frozen %zu  ETA %s\n",
            p->t_s, p->duration_s, p->rtf, p->active, p->done, p->frozen, eta);
     fflush(stdout);
+    progress_check(ps);
 }
 
 static void usage(FILE *f) {
@@ -209,13 +221,19 @@ int shoal_cmd_run(int argc, char **argv) {
     }
     o.out_dir = out;
     o.stop = &run_stop;
-    progress_state ps = {isatty(STDOUT_FILENO), 0.1, 0};
+    progress_state ps = {isatty(STDOUT_FILENO), 0.1, 0, 0};
     o.progress = progress;
     o.user = &ps;
     o.progress_every_s = ps.tty ? 0.25 : 0.0; /* off a terminal: every tick, printed per tenth */
     o.draw = shoal_cli_gnuplot;
     printf("shoal run: %s -> %s/\n", resume ? "(resumed)" : path, out);
-    fflush(stdout);
+    errno = 0;
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "shoal run: cannot write the standard output: %s (not started)\n",
+                strerror(errno ? errno : EIO));
+        clearerr(stdout);
+        return 1;
+    }
 
     struct sigaction sa, old;
     memset(&sa, 0, sizeof sa);
@@ -228,6 +246,13 @@ int shoal_cmd_run(int argc, char **argv) {
     if (ps.tty && ps.printed) printf("\n");
     if (st) {
         shoal_cli_error(&err);
+        return 1;
+    }
+    if (ps.stdout_errno) {
+        fprintf(stderr, "shoal run: cannot write the standard output: %s (stopped at %.2f s%s)\n",
+                strerror(ps.stdout_errno), res.t_end_s,
+                o.checkpoint_every_s > 0 ? "; continue with shoal run --resume DIR" : "");
+        clearerr(stdout);
         return 1;
     }
     if (res.plotted)

@@ -119,8 +119,10 @@ int main(void) {
         snprintf(out, sizeof out, "%s/stdout_run", dir);
         const char *args[] = {"run", SRC, "-o", out, "--no-plots", "--duration", "10", NULL};
         CHECK_ABS(run_to(dir, "run_stdout", "/dev/full", args), 1, 0, "shoal run > /dev/full: exit 1");
-        const char *want[] = {"standard output", NULL};
+        const char *want[] = {"standard output", "No space left on device", NULL};
         CHECK(err_has(dir, "run_stdout", want), "the error names the standard output");
+        snprintf(p, sizeof p, "%s/summary.json", out);
+        CHECK(access(p, F_OK) != 0, "stopped at its first line: no run, no summary");
     }
 
     /* A small tmpfs that fills up in the middle of a checkpointed run. */
