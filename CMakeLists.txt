@@ -23,6 +23,8 @@ pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 # formulas), and geo-referenced bathymetry rasters (GeoTIFF, BAG, NetCDF) through GDAL.
 pkg_check_modules(PROJ REQUIRED IMPORTED_TARGET proj)
 pkg_check_modules(GDAL REQUIRED IMPORTED_TARGET gdal)
+# Checkpoints end with an XXH64 checksum of their bytes (scenarios/checkpoint.c).
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(LAPACK REQUIRED)
@@ -91,6 +93,7 @@ target_link_libraries(shoal_world PRIVATE octomap octomath PkgConfig::PROJ PkgCo
 target_link_libraries(shoal_fleet PUBLIC shoal_world shoal_vehicle OpenMP::OpenMP_C)
 target_link_libraries(shoal_dds PUBLIC shoal_vehicle shoal_dds_types Threads::Threads)
 target_link_libraries(shoal_scenarios PUBLIC shoal_fleet shoal_dds PkgConfig::JANSSON)
+target_link_libraries(shoal_scenarios PRIVATE PkgConfig::XXHASH)
 add_library(shoal INTERFACE)
 target_link_libraries(shoal INTERFACE shoal_scenarios)
 

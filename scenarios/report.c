@@ -102,7 +102,7 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_t *root = json_object();
     const double t_end = (double)s->step * d->dt_s;
     char hash[24];
-    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)shoal_fleet_hash(s->fleet));
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)shoal_scn_state_hash(s));
     json_object_set_new(root, "scenario", json_string(d->name));
     json_object_set_new(root, "description", json_string(d->description));
     json_object_set_new(root, "source", json_string(d->source));
@@ -396,7 +396,8 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
     fprintf(out, "  %.1f s of %.1f s simulated in %.1f s wall (%.3gx real time), %zu vehicles, "
                  "state hash %016llx\n",
             t_end, s->duration_s, s->wall_s, s->wall_s > 0 ? t_end / s->wall_s : 0.0, s->n,
-            (unsigned long long)shoal_fleet_hash(s->fleet));
+            (unsigned long long)shoal_scn_state_hash(s));
+    if (s->resumed_at_s >= 0) fprintf(out, "  resumed from the checkpoint at %.2f s\n", s->resumed_at_s);
     const size_t show = s->n <= 40 ? s->n : 40;
     fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %8s %6s %5s  %s\n", "vehicle",
             "configuration", "mass", "mission", "result", "dist m", "used Wh", "left", "coll",
@@ -565,7 +566,26 @@ static void gp_quote(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
+/* Close a plot file: SHOAL_OK, or SHOAL_ERR_IO naming it when opening it (f NULL), a write to it
+ * or its close failed; *write_failed is then set (the run fails: a plot is a file like the
+ * others), unlike a missing or failing gnuplot. */
+static shoal_status plot_close(FILE *f, const char *path, int *write_failed, shoal_error *err) {
+    if (!f) {
+        *write_failed = 1;
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+    }
+    errno = 0;
+    const int failed = ferror(f);
+    if (fclose(f) != 0 || failed) {
+        *write_failed = 1;
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s",
+                               strerror(errno ? errno : EIO));
+    }
+    return SHOAL_OK;
+}
+
+shoal_status shoal_scn_plot(shoal_scn_sim *s, int *write_failed, shoal_error *err) {
+    *write_failed = 0;
     const shoal_scn_def *d = s->def;
     char dir[SHOAL_SCN_PATH_MAX + 16], path[SHOAL_SCN_PATH_MAX + 64];
     snprintf(dir, sizeof dir, "%s/plot", s->out_dir);
@@ -641,7 +661,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
     snprintf(path, sizeof path, "%s/tracks.dat", dir);
     FILE *df = fopen(path, "w");
     if (!df) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        st = plot_close(NULL, path, write_failed, err);
         goto out;
     }
     for (size_t k = 0; k < nt; k++) {
@@ -653,7 +673,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                     tr[k].a[j], tr[k].t[j]);
         fprintf(df, "\n\n");
     }
-    fclose(df);
+    if ((st = plot_close(df, path, write_failed, err))) goto out;
     /* Seabed depth straight down from the surface (obstacles standing on it included). */
     int have_bed = 0;
     if (s->world) {
@@ -686,12 +706,13 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                 }
                 fprintf(df, "\n");
             }
-            fclose(df);
         }
+        st = plot_close(df, path, write_failed, err);
         free(qx);
         free(qy);
         free(qz);
         free(qa);
+        if (st) goto out;
     }
     /* Polygons and points. */
     snprintf(path, sizeof path, "%s/areas.dat", dir);
@@ -706,8 +727,8 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
             fprintf(df, "\n\n");
             nareas++;
         }
-        fclose(df);
     }
+    if ((st = plot_close(df, path, write_failed, err))) goto out;
     snprintf(path, sizeof path, "%s/points.dat", dir);
     df = fopen(path, "w");
     size_t npts = 0;
@@ -723,14 +744,14 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                 npts++;
             }
         }
-        fclose(df);
     }
+    if ((st = plot_close(df, path, write_failed, err))) goto out;
 
     /* tracks.png */
     snprintf(path, sizeof path, "%s/tracks.gp", dir);
     FILE *gp = fopen(path, "w");
     if (!gp) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        st = plot_close(NULL, path, write_failed, err);
         goto out;
     }
     {
@@ -783,14 +804,14 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
         fprintf(gp, ", \\\n     'points.dat' using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#cc0000' "
                     "title 'target / meeting point'");
     fprintf(gp, "\n");
-    fclose(gp);
+    if ((st = plot_close(gp, path, write_failed, err))) goto out;
     if (s->draw && (st = s->draw(path, err))) goto out;
 
     /* profiles.png */
     snprintf(path, sizeof path, "%s/profiles.gp", dir);
     gp = fopen(path, "w");
     if (!gp) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot write: %s", strerror(errno));
+        st = plot_close(NULL, path, write_failed, err);
         goto out;
     }
     fprintf(gp, "# shoal run: depth and altitude of %s. Redraw: gnuplot profiles.gp\n"
@@ -829,7 +850,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, shoal_error *err) {
                     "plot 2 notitle lc rgb 'white'\n");
     }
     fprintf(gp, "unset multiplot\n");
-    fclose(gp);
+    if ((st = plot_close(gp, path, write_failed, err))) goto out;
     if (s->draw && (st = s->draw(path, err))) goto out;
 out:
     for (size_t k = 0; k < nt; k++) {

@@ -22,6 +22,7 @@
  * same subscription; --scenario FILE gives it the vehicles' names, the missions and the seabed.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -544,6 +545,7 @@ int shoal_cmd_monitor(int argc, char **argv) {
         }
         csv_header(m.csv);
     }
+    errno = 0;
     if (mon_grow(&m) != 0) goto out_csv;
 
     shoal_dds_ctx_def cdef;
@@ -610,6 +612,13 @@ int shoal_cmd_monitor(int argc, char **argv) {
         }
         for (size_t k = 0; k < nnames; k++)
             if (!fleet || !strcmp(names[k], fleet)) (void)mon_fleet_find(&m, names[k], 1);
+        /* A write that failed ends the watch (a full disk would otherwise lose rows for good). */
+        if ((m.csv && ferror(m.csv)) || ferror(stdout)) {
+            fprintf(stderr, "shoal monitor: %s: cannot write: %s\n",
+                    m.csv && ferror(m.csv) ? csv_path : "the standard output",
+                    strerror(errno ? errno : EIO));
+            goto out_sub;
+        }
         double t = now_s();
         int full = all_full(&m, nids) && m.nfleets >= want_fleets;
         /* Without --fleets, full once every fleet known has been full for ONCE_SETTLE_S: a
@@ -681,9 +690,13 @@ out_table:
     free(m.slot);
     free(m.e);
 out_csv:
-    if (m.csv && fclose(m.csv) != 0) {
-        fprintf(stderr, "shoal monitor: error writing %s\n", csv_path);
-        rc = 1;
+    if (m.csv) {
+        const int failed = fflush(m.csv) != 0 || ferror(m.csv);
+        if (fclose(m.csv) != 0 || failed) {
+            fprintf(stderr, "shoal monitor: %s: cannot write: %s\n", csv_path,
+                    strerror(errno ? errno : EIO));
+            rc = 1;
+        }
     }
 out_ids:
     free(ids);
