@@ -9,7 +9,8 @@
  *   server → page, text (JSON):
  *     {"type":"scene", "names":[...], "configs":[...], "world":{...}, "missions":[...],
  *      "origin":{...}, "steer":"open"|"token"}        on connect
- *     {"type":"event", "t":s, "kind":"...", "id":N, "name":"...", "code":K, "text":"..."}
+ *     {"type":"event", "t":s, "fleet":"...", "kind":"...", "id":N, "name":"...", "code":K,
+ *      "value":x, "seq":K (the answered command's), "text":"..."}
  *     {"type":"reply", "ok":true|false, "id":N, "seq":K, "text":"..."}   to a command
  *   server → page, binary: a snapshot, little-endian:
  *     u32 magic 0x32574853 ("SHW2"), u32 n, f64 time_s, f64 newest age_s, then n records of
@@ -476,10 +477,12 @@ void shoal_web_snapshot(shoal_web *w, const shoal_dds_state *const *s, const dou
 }
 
 void shoal_web_event(shoal_web *w, const shoal_dds_event *e, const char *name) {
-    json_t *o = json_pack("{s:s, s:f, s:s, s:s, s:I, s:s, s:i, s:f, s:s}", "type", "event", "t",
-                          e->time_s, "fleet", e->fleet, "kind", shoal_dds_event_kind_str(e->kind),
-                          "id", (json_int_t)e->id, "name", name ? name : "", "code", (int)e->code,
-                          "value", isfinite(e->value) ? e->value : 0.0, "text", e->text);
+    json_t *o = json_pack("{s:s, s:f, s:s, s:s, s:I, s:s, s:i, s:f, s:I, s:s}", "type", "event",
+                          "t", e->time_s, "fleet", e->fleet, "kind",
+                          shoal_dds_event_kind_str(e->kind), "id", (json_int_t)e->id, "name",
+                          name ? name : "", "code", (int)e->code, "value",
+                          isfinite(e->value) ? e->value : 0.0, "seq", (json_int_t)e->command_seq,
+                          "text", e->text);
     if (!o) return;
     char *t = json_dumps(o, JSON_COMPACT);
     json_decref(o);

@@ -29,6 +29,7 @@ static const lib_case cases[] = {
     {"scenarios/starfish_rendezvous.yaml", "700", "600"},
     {"scenarios/reconfigure.yaml", "400", "250"},
     {"scenarios/large_fleet.yaml", "20", "15"},
+    {"scenarios/starfish_endurance.yaml", "600", "400"},
 };
 
 static int copy_file(const char *from, const char *to) {

@@ -18,7 +18,7 @@
     scene: null, names: [], fleets: [], snap: null, n: 0, time: 0, index: new Map(),
     tracks: new Map(), selected: -1, route: [], routing: false,
     view: { n: 0, e: 0, scale: 1, fitted: false }, dirty: true,
-    events: [], answers: [], token: null, snapshots: 0, bytes: 0, lastSnapWall: 0,
+    events: [], answers: [], answered: new Set(), token: null, snapshots: 0, bytes: 0, lastSnapWall: 0,
     frames: 0, drawMs: 0, fpsWindow: [], bench: /[?&]bench=1/.test(location.search),
   };
 
@@ -97,12 +97,17 @@
     o.key = keyOf(o.fleet, o.id);
     S.events.unshift(o);
     if (S.events.length > 1000) S.events.length = 1000;
-    if (o.key === S.selected && /^(applied|ignored|rejected)$/.test(o.kind)) showAnswer(o.kind + ': ' + o.text, o.kind === 'applied');
+    if (/^(applied|ignored|rejected)$/.test(o.kind)) {
+      S.answered.add(o.key + ':' + o.seq);  // the fleet's answer can overtake the server's reply
+      if (o.key === S.selected) showAnswer(o.kind + ': ' + o.text, o.kind === 'applied');
+    }
     renderEvents();
   }
 
   function onReply(o) {
     S.answers.push(o);
+    const key = S.selected >= 0 ? Math.floor(S.selected / FLEET_KEY) * FLEET_KEY + o.id : o.id;
+    if (o.ok && S.answered.has(key + ':' + o.seq)) return;  // the fleet answered already
     showAnswer(o.text, o.ok);
   }
 
