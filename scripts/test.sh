@@ -3,7 +3,7 @@
 # test twice: a Release build, and a Debug build with AddressSanitizer + UBSan (no recovery).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-"$here/scripts/deps.sh"
+"$here/scripts/deps.sh" --test
 mkdir -p "$here/build"
 jobs=$(nproc 2>/dev/null || echo 2)
 status=0
