@@ -14,8 +14,10 @@
 #define _POSIX_C_SOURCE 200809L /* mkstemp, fsync, fchmod */
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -216,11 +218,68 @@ fail:
     return st;
 }
 
+/* Finding a map's earlier key of the same text. A small map is searched linearly; once it has
+ * KEY_INDEX_FROM keys, an open-addressing table of key indices (at most half full, FNV-1a
+ * hashes, linear probing) makes the duplicate check O(1) per key instead of O(n). */
+#define KEY_INDEX_FROM 16
+typedef struct key_index {
+    size_t *slot; /* key index + 1; 0 = empty */
+    size_t cap;   /* a power of two, or 0 while the map is small */
+} key_index;
+
+static uint64_t key_hash(const char *s) {
+    uint64_t h = 14695981039346656037ULL;
+    for (; *s; s++) {
+        h ^= (unsigned char)*s;
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+static const shoal_node *key_index_find(const key_index *ki, const shoal_node *map,
+                                        const char *text) {
+    if (!ki->cap) {
+        for (size_t i = 0; i < map->n; i++)
+            if (strcmp(map->keys[i]->text, text) == 0) return map->keys[i];
+        return NULL;
+    }
+    for (size_t h = (size_t)key_hash(text) & (ki->cap - 1);; h = (h + 1) & (ki->cap - 1)) {
+        if (!ki->slot[h]) return NULL;
+        const shoal_node *k = map->keys[ki->slot[h] - 1];
+        if (strcmp(k->text, text) == 0) return k;
+    }
+}
+
+static void key_index_put(key_index *ki, const shoal_node *map, size_t i) {
+    size_t h = (size_t)key_hash(map->keys[i]->text) & (ki->cap - 1);
+    while (ki->slot[h]) h = (h + 1) & (ki->cap - 1);
+    ki->slot[h] = i + 1;
+}
+
+/* After the map's last key was appended: index it (building or doubling the table). */
+static int key_index_add(key_index *ki, const shoal_node *map) {
+    if (map->n < KEY_INDEX_FROM) return 0;
+    if (2 * map->n > ki->cap) {
+        size_t cap = 64;
+        while (cap < 4 * map->n) cap *= 2;
+        size_t *slot = calloc(cap, sizeof *slot);
+        if (!slot) return -1;
+        free(ki->slot);
+        ki->slot = slot;
+        ki->cap = cap;
+        for (size_t i = 0; i < map->n; i++) key_index_put(ki, map, i);
+        return 0;
+    }
+    key_index_put(ki, map, map->n - 1);
+    return 0;
+}
+
 static shoal_status parse_map(doc_ctx *c, yaml_event_t *ev, int depth, shoal_node **out) {
     shoal_status st = refuse_anchor(c, ev, ev->data.mapping_start.anchor);
     if (st) return st;
     shoal_node *n = node_new(SHOAL_NODE_MAP, ev->start_mark);
     if (!n) return ctx_error(c, ev->start_mark, SHOAL_ERR_NOMEM, "out of memory");
+    key_index ki = {NULL, 0};
     for (;;) {
         yaml_event_t e;
         st = next_event(c, &e);
@@ -239,15 +298,13 @@ static shoal_status parse_map(doc_ctx *c, yaml_event_t *ev, int depth, shoal_nod
         shoal_node *key = NULL;
         st = parse_node(c, &e, depth + 1, &key); /* deletes e; refuses an alias */
         if (st) goto fail;
-        for (size_t i = 0; i < n->n; i++) {
-            if (strcmp(n->keys[i]->text, key->text) == 0) {
-                st = ctx_error(c, (yaml_mark_t){0, (size_t)key->line - 1, (size_t)key->column - 1},
-                               SHOAL_ERR_PARSE,
-                               "duplicate field '%.*s' (first at line %d, column %d)",
-                               SHOAL_DOC_SHOW, key->text, n->keys[i]->line, n->keys[i]->column);
-                node_free(key);
-                goto fail;
-            }
+        const shoal_node *first = key_index_find(&ki, n, key->text);
+        if (first) {
+            st = ctx_error(c, (yaml_mark_t){0, (size_t)key->line - 1, (size_t)key->column - 1},
+                           SHOAL_ERR_PARSE, "duplicate field '%.*s' (first at line %d, column %d)",
+                           SHOAL_DOC_SHOW, key->text, first->line, first->column);
+            node_free(key);
+            goto fail;
         }
         shoal_node *value = NULL;
         st = next_event(c, &e);
@@ -262,10 +319,16 @@ static shoal_status parse_map(doc_ctx *c, yaml_event_t *ev, int depth, shoal_nod
             st = ctx_error(c, ev->start_mark, SHOAL_ERR_NOMEM, "out of memory");
             goto fail;
         }
+        if (key_index_add(&ki, n)) {
+            st = ctx_error(c, ev->start_mark, SHOAL_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
     }
+    free(ki.slot);
     *out = n;
     return SHOAL_OK;
 fail:
+    free(ki.slot);
     node_free(n);
     return st;
 }
@@ -380,40 +443,96 @@ fail_parser:
     return st;
 }
 
-shoal_status shoal_doc_load(const char *path, shoal_doc **out, shoal_error *err) {
-    if (!path || !out) return shoal_error_set(err, SHOAL_ERR_USAGE, path, 0, 0, "no path given");
+shoal_status shoal_read_input(const char *path, char **data, size_t *len, shoal_error *err) {
+    if (!path || !data || !len)
+        return shoal_error_set(err, SHOAL_ERR_USAGE, path, 0, 0, "no path given");
     shoal_status st;
-    FILE *f = fopen(path, "rb");
-    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
+    /* O_NONBLOCK so that opening a FIFO with no writer returns at once to be refused below;
+     * it has no effect on reading a regular file. */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
+    struct stat sb;
+    if (fstat(fd, &sb) != 0) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot stat: %s", strerror(errno));
+        goto fail_fd;
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                             "not a regular file (a %s); inputs must be regular files",
+                             S_ISDIR(sb.st_mode)    ? "directory"
+                             : S_ISFIFO(sb.st_mode) ? "FIFO"
+                             : S_ISCHR(sb.st_mode)  ? "character device"
+                             : S_ISBLK(sb.st_mode)  ? "block device"
+                             : S_ISSOCK(sb.st_mode) ? "socket"
+                                                    : "special file");
+        goto fail_fd;
+    }
+    if (sb.st_size < 0 || (unsigned long long)sb.st_size > SHOAL_INPUT_MAX_BYTES) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                             "file is %lld bytes, over the %zu-byte (64 MiB) input limit",
+                             (long long)sb.st_size, SHOAL_INPUT_MAX_BYTES);
+        goto fail_fd;
+    }
+    /* Read to the end, not just st_size bytes: a file that grows while read is still capped. */
+    size_t cap = (size_t)sb.st_size + 1, n = 0;
+    char *buf = malloc(cap + 1);
     if (!buf) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
-        goto fail_file;
+        goto fail_fd;
     }
     for (;;) {
-        if (len == cap) {
-            char *b = realloc(buf, 2 * cap);
+        if (n == cap) {
+            if (cap > SHOAL_INPUT_MAX_BYTES) {
+                st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                                     "file grew past the %zu-byte (64 MiB) input limit while read",
+                                     SHOAL_INPUT_MAX_BYTES);
+                goto fail_buf;
+            }
+            size_t ncap = 2 * cap > SHOAL_INPUT_MAX_BYTES + 1 ? SHOAL_INPUT_MAX_BYTES + 1 : 2 * cap;
+            char *b = realloc(buf, ncap + 1);
             if (!b) {
                 st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
                 goto fail_buf;
             }
             buf = b;
-            cap *= 2;
+            cap = ncap;
         }
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
+        ssize_t got = read(fd, buf + n, cap - n);
+        if (got < 0) {
+            if (errno == EINTR) continue;
+            st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot read: %s", strerror(errno));
+            goto fail_buf;
+        }
         if (got == 0) break;
+        n += (size_t)got;
     }
-    if (ferror(f)) {
-        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot read: %s", strerror(errno));
+    if (n > SHOAL_INPUT_MAX_BYTES) {
+        st = shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                             "file grew past the %zu-byte (64 MiB) input limit while read",
+                             SHOAL_INPUT_MAX_BYTES);
         goto fail_buf;
     }
-    st = shoal_doc_parse(buf, len, path, out, err);
+    close(fd);
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return SHOAL_OK;
 fail_buf:
     free(buf);
-fail_file:
-    fclose(f);
+fail_fd:
+    close(fd);
+    return st;
+}
+
+shoal_status shoal_doc_load(const char *path, shoal_doc **out, shoal_error *err) {
+    if (!path || !out) return shoal_error_set(err, SHOAL_ERR_USAGE, path, 0, 0, "no path given");
+    char *buf = NULL;
+    size_t len = 0;
+    shoal_status st = shoal_read_input(path, &buf, &len, err);
+    if (st) return st;
+    st = shoal_doc_parse(buf, len, path, out, err);
+    free(buf);
     return st;
 }
 
@@ -835,6 +954,20 @@ shoal_status shoal_write_file_atomic(const char *path, const char *data, size_t 
     if (!path || (!data && len))
         return shoal_error_set(err, SHOAL_ERR_USAGE, path, 0, 0, "no path or no data given");
     shoal_status st;
+    /* Replace only a regular file (or create a new name): renaming over a device node, a FIFO
+     * or a symlink would swap the node itself for our file (/dev/null replaced by a .bt). */
+    struct stat lb;
+    if (lstat(path, &lb) == 0 && !S_ISREG(lb.st_mode))
+        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0,
+                               "will not replace a %s with an output file (give a new name or a "
+                               "regular file)",
+                               S_ISLNK(lb.st_mode)    ? "symbolic link"
+                               : S_ISDIR(lb.st_mode)  ? "directory"
+                               : S_ISFIFO(lb.st_mode) ? "FIFO"
+                               : S_ISCHR(lb.st_mode)  ? "character device"
+                               : S_ISBLK(lb.st_mode)  ? "block device"
+                               : S_ISSOCK(lb.st_mode) ? "socket"
+                                                      : "special file");
     size_t plen = strlen(path);
     char *tmp = malloc(plen + sizeof ".tmp.XXXXXX");
     if (!tmp) return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");

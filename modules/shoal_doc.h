@@ -26,6 +26,16 @@ typedef enum shoal_node_type {
 typedef struct shoal_doc shoal_doc;
 typedef struct shoal_node shoal_node;
 
+/* The largest input file shoal reads (YAML, .asc, x y z, current grids, .bt): 64 MiB. A real
+ * survey grid at the 10^8-cell limit is larger as text, but far beyond what a simulation needs;
+ * the cap keeps `shoal model /dev/zero` or a runaway file from growing memory without bound. */
+#define SHOAL_INPUT_MAX_BYTES ((size_t)64 << 20)
+
+/* Read a whole input file into a malloc'd, NUL-terminated buffer (*len excludes the NUL).
+ * Refuses anything that is not a regular file (FIFOs, devices, directories) without blocking,
+ * and files over SHOAL_INPUT_MAX_BYTES. */
+shoal_status shoal_read_input(const char *path, char **data, size_t *len, shoal_error *err);
+
 /* Parse a YAML file (one document). An empty file is an error. */
 shoal_status shoal_doc_load(const char *path, shoal_doc **out, shoal_error *err);
 /* Parse YAML text; name is used as the file name in errors. */
@@ -99,7 +109,8 @@ shoal_status shoal_doc_num_list(const shoal_doc *doc, const shoal_node *map, con
 int shoal_parse_double(const char *s, double *out);
 
 /* Write a whole file atomically: data to PATH.tmp.XXXX then rename over path; on any failure
- * nothing at path changes. */
+ * nothing at path changes. Only a regular file or a new name is replaced: a symlink, device,
+ * FIFO, directory or socket at path is refused. */
 shoal_status shoal_write_file_atomic(const char *path, const char *data, size_t len,
                                      shoal_error *err);
 

@@ -23,39 +23,7 @@ typedef struct text_file {
 
 static shoal_status text_open(const char *path, text_file *t, shoal_error *err) {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "rb");
-    if (!f) return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap + 1);
-    if (!buf) {
-        fclose(f);
-        return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
-    }
-    for (;;) {
-        if (len == cap) {
-            char *nb = realloc(buf, 2 * cap + 1);
-            if (!nb) {
-                free(buf);
-                fclose(f);
-                return shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "read error");
-    }
-    buf[len] = '\0';
-    t->data = buf;
-    t->len = len;
-    return SHOAL_OK;
+    return shoal_read_input(path, &t->data, &t->len, err);
 }
 
 /* The next line (without its newline; '\r' dropped), or NULL at the end. */

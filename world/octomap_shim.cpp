@@ -2,15 +2,18 @@
 // catches every exception: nothing C++ crosses into C.
 #include <octomap/OcTree.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <locale>
 #include <new>
 #include <sstream>
 #include <string>
 
+#include "../modules/shoal_doc.h"
 #include "octomap_shim.h"
 
 struct shoal_world_octree {
@@ -60,6 +63,47 @@ double entry_distance(const double o[3], const double d[3], const double c[3], d
 
 extern "C" {
 
+// The tree bytes of a .bt (OccupancyOcTreeBase::readBinaryNode's format): a node is two bytes
+// holding 2 bits per child, children 0-3 in the first byte and 4-7 in the second, child i in
+// bits 2i (low) and 2i+1: 00 no child, 01 (low bit set) free leaf, 10 occupied leaf, 11 inner
+// child whose own two bytes follow, depth first in child order. The root is at depth 0 and
+// leaves of a 16-level tree at depth 16, so only nodes at depths 0..15 are read: an inner child
+// of a depth-15 node is refused. Walked with an explicit stack so no input can recurse.
+shoal_status shoal_world_bt_check_tree(const char *data, size_t len, size_t start, size_t *nodes,
+                                       const char *path, shoal_error *err) {
+    const int kMaxDepth = 16;
+    int pending[16]; // inner children of the node at each depth still to be read
+    int depth = 0;
+    size_t off = start, count = 1; // the root
+    for (;;) {
+        if (off > len || len - off < 2)
+            return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                                   "the tree data ends at byte %zu inside a node at depth %d "
+                                   "(truncated file)",
+                                   len, depth);
+        const unsigned b[2] = {(unsigned char)data[off], (unsigned char)data[off + 1]};
+        int inner = 0;
+        for (int c = 0; c < 8; c++) {
+            const unsigned code = (b[c / 4] >> (2 * (c % 4))) & 3u;
+            if (code) count++;
+            if (code == 3u) inner++;
+        }
+        if (inner > 0 && depth + 1 >= kMaxDepth)
+            return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                                   "the node at byte %zu (depth %d) has inner children, but an "
+                                   "OcTree is at most %d levels deep",
+                                   off, depth, kMaxDepth);
+        off += 2;
+        pending[depth] = inner;
+        while (depth >= 0 && pending[depth] == 0) depth--;
+        if (depth < 0) break;
+        pending[depth]--;
+        depth++;
+    }
+    *nodes = count;
+    return SHOAL_OK;
+}
+
 shoal_status shoal_world_octree_create(double resolution_m, shoal_world_octree **out,
                                        shoal_error *err) {
     if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
@@ -75,62 +119,116 @@ shoal_status shoal_world_octree_create(double resolution_m, shoal_world_octree *
 
 shoal_status shoal_world_octree_read_bt(const char *path, shoal_world_octree **out,
                                         shoal_error *err) {
+    char *data = nullptr;
+    size_t len = 0;
+    shoal_status st = shoal_read_input(path, &data, &len, err);
+    if (st) return st;
+    st = shoal_world_octree_parse_bt(data, len, path, out, err);
+    std::free(data);
+    return st;
+}
+
+shoal_status shoal_world_octree_parse_bt(const char *data, size_t len, const char *path,
+                                         shoal_world_octree **out, shoal_error *err) {
     shoal_world_octree *t = nullptr;
     try {
-        std::ifstream in(path, std::ios_base::in | std::ios_base::binary);
-        if (!in.is_open())
-            return shoal_error_set(err, SHOAL_ERR_IO, path, 0, 0, "cannot open the .bt file");
         // Check the header ourselves first so a wrong file gets a positioned message (OctoMap's
         // reader only prints to std::cerr). Lines: "# Octomap OcTree binary file", comments,
-        // "id OcTree", "size N", "res R", "data".
-        std::string line;
+        // "id OcTree", "size N", "res R", "data"; the tree's bytes follow the "data" line.
+        size_t pos = 0;
         int lineno = 0;
-        bool have_id = false, have_res = false;
-        if (!std::getline(in, line) || line.compare(0, 28, "# Octomap OcTree binary file") != 0)
-            return shoal_error_set(err, SHOAL_ERR_PARSE, path, 1, 1,
-                                   "not an OctoMap binary file (the first line must be "
-                                   "'# Octomap OcTree binary file')");
-        lineno = 1;
-        while (std::getline(in, line)) {
+        bool have_id = false, have_res = false, have_data = false;
+        unsigned long long size = 0;
+        while (pos < len && lineno < 64) {
+            const char *nl = static_cast<const char *>(std::memchr(data + pos, '\n', len - pos));
+            const size_t l = nl ? (size_t)(nl - (data + pos)) : len - pos;
+            const std::string line(data + pos, l);
+            pos += l + (nl ? 1 : 0);
             lineno++;
+            if (lineno == 1) {
+                if (line.compare(0, 28, "# Octomap OcTree binary file") != 0) break;
+                continue;
+            }
+            if (line.find('\0') != std::string::npos)
+                return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 1,
+                                       "a NUL byte in the .bt header");
             if (!line.empty() && line[0] == '#') continue;
             std::istringstream ls(line);
-            std::string token;
+            ls.imbue(std::locale::classic());
+            std::string token, extra;
             ls >> token;
+            // One keyword and at most one value per line, so that OctoMap's token reader
+            // finds the tree bytes where this one does.
+            const std::streampos after_token = ls.tellg();
+            {
+                std::string v1;
+                if (ls >> v1 && ls >> extra)
+                    return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 1,
+                                           "unexpected text after '%.20s %.20s' in the .bt header",
+                                           token.c_str(), v1.c_str());
+                ls.clear();
+                ls.seekg(after_token);
+            }
             if (token == "id") {
                 std::string id;
                 ls >> id;
                 if (id != "OcTree")
                     return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 4,
-                                           "octree type must be OcTree (got '%s')", id.c_str());
+                                           "octree type must be OcTree (got '%.60s')", id.c_str());
                 have_id = true;
             } else if (token == "res") {
                 double r = 0;
                 if (!(ls >> r) || !(r > 0) || !std::isfinite(r))
                     return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 5,
-                                           "resolution must be a number > 0 (got '%s')",
+                                           "resolution must be a number > 0 (got '%.60s')",
                                            line.c_str());
                 have_res = true;
             } else if (token == "data") {
+                if (ls >> extra)
+                    return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 6,
+                                           "unexpected text after 'data' in the .bt header");
+                have_data = true;
                 break;
             } else if (token == "size") {
-                continue;
+                std::string v;
+                ls >> v;
+                char *endp = nullptr;
+                errno = 0;
+                size = std::strtoull(v.c_str(), &endp, 10);
+                if (v.empty() || v[0] == '-' || *endp || errno)
+                    return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 6,
+                                           "size must be a whole number of nodes (got '%.60s')",
+                                           v.c_str());
             } else {
                 return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 1,
                                        "unexpected header line '%.60s'", line.c_str());
             }
-            if (lineno > 64) break;
         }
-        if (!have_id || !have_res)
+        if (lineno < 1 || std::string(data, len < 28 ? len : 28) != "# Octomap OcTree binary file")
+            return shoal_error_set(err, SHOAL_ERR_PARSE, path, 1, 1,
+                                   "not an OctoMap binary file (the first line must be "
+                                   "'# Octomap OcTree binary file')");
+        if (!have_id || !have_res || !have_data)
             return shoal_error_set(err, SHOAL_ERR_PARSE, path, lineno, 0,
-                                   "the .bt header lacks '%s'", have_id ? "res" : "id");
-        in.clear();
-        in.seekg(0);
+                                   "the .bt header lacks '%s'",
+                                   !have_id ? "id" : !have_res ? "res" : "data");
+        // The tree's bytes: check their structure before OctoMap's recursive reader sees them.
+        if (size > 0) {
+            size_t nodes = 0;
+            shoal_status st = shoal_world_bt_check_tree(data, len, pos, &nodes, path, err);
+            if (st) return st;
+            if (nodes != size)
+                return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
+                                       "the header says size %llu but the tree data at byte %zu "
+                                       "holds %zu nodes",
+                                       size, pos, nodes);
+        }
+        std::istringstream in(std::string(data, len), std::ios_base::in | std::ios_base::binary);
         t = new shoal_world_octree(0.1);
         if (!t->tree.readBinary(in)) {
             delete t;
             return shoal_error_set(err, SHOAL_ERR_PARSE, path, 0, 0,
-                                   "OctoMap could not read the tree data (truncated file?)");
+                                   "OctoMap could not read the tree data");
         }
         t->occ_log = t->tree.getClampingThresMaxLog();
         *out = t;

@@ -37,6 +37,16 @@ shoal_status shoal_world_octree_create(double resolution_m, shoal_world_octree *
 /* Read an OctoMap binary file (.bt, OcTree). Its resolution comes from the file. */
 shoal_status shoal_world_octree_read_bt(const char *path, shoal_world_octree **out,
                                         shoal_error *err);
+/* The same from the file's bytes (path names it in errors). The tree bytes are checked first
+ * (shoal_world_bt_check_tree), so a crafted file cannot make OctoMap's recursive reader run off
+ * the stack or the buffer. */
+shoal_status shoal_world_octree_parse_bt(const char *data, size_t len, const char *path,
+                                         shoal_world_octree **out, shoal_error *err);
+/* Walk the tree bytes of a .bt from data[start] with an explicit stack: every node complete
+ * within len, no inner node below depth 15 (an OcTree has 16 levels). *nodes gets the node
+ * count (root included). Errors give the byte offset. */
+shoal_status shoal_world_bt_check_tree(const char *data, size_t len, size_t start, size_t *nodes,
+                                       const char *path, shoal_error *err);
 void shoal_world_octree_destroy(shoal_world_octree *t); /* NULL is a no-op */
 
 /* Mark voxels (i, j, k0..k1) occupied (k0 <= k1; indices in range). Building only. */

@@ -163,7 +163,10 @@ int main(void) {
         snprintf(d->seabed_path, sizeof d->seabed_path, "%s", bad);
         st = shoal_world_create(d, &none, &err);
         shoal_error_format(&err, buf, sizeof buf);
-        CHECK(st == SHOAL_ERR_PARSE && none == NULL && strstr(buf, "could not read"), buf);
+        /* Cut in half: the structural check stops at the end of the bytes, and says where. */
+        CHECK(st == SHOAL_ERR_PARSE && none == NULL && strstr(buf, "truncated file") &&
+                  strstr(buf, "ends at byte"),
+              buf);
         /* A resolution that contradicts the file's. */
         snprintf(d->seabed_path, sizeof d->seabed_path, "%s", bt);
         d->resolution_m = 0.5;
