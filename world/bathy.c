@@ -23,7 +23,22 @@ typedef struct text_file {
 
 static shoal_status text_open(const char *path, text_file *t, shoal_error *err) {
     memset(t, 0, sizeof *t);
-    return shoal_read_input(path, &t->data, &t->len, err);
+    shoal_status st = shoal_read_input(path, &t->data, &t->len, err);
+    if (st) return st;
+    /* A NUL would end a token early for strtod ("4\0 1" read as 4): refuse it where it is. */
+    const char *nul = memchr(t->data, '\0', t->len);
+    if (nul) {
+        int line = 1, col = 1;
+        for (const char *q = t->data; q < nul; q++) {
+            if (*q == '\n') line++, col = 1;
+            else col++;
+        }
+        free(t->data);
+        memset(t, 0, sizeof *t);
+        return shoal_error_set(err, SHOAL_ERR_PARSE, path, line, col,
+                               "a NUL byte (text grids must not contain NUL bytes)");
+    }
+    return SHOAL_OK;
 }
 
 /* The next line (without its newline; '\r' dropped), or NULL at the end. */
@@ -441,7 +456,8 @@ shoal_status shoal_world_bathy_load_asc(const char *path, shoal_world_values val
         if ((key == ASC_NCOLS || key == ASC_NROWS) &&
             !(hv[key] >= 2 && hv[key] <= 1e8 && hv[key] == floor(hv[key]))) {
             st = shoal_error_set(err, SHOAL_ERR_RANGE, path, tf.lineno, (int)(vt - ln) + 1,
-                                 "%s must be a whole number >= 2 (got %g)", what, hv[key]);
+                                 "%s must be a whole number from 2 to 100000000 (got %g)", what,
+                                 hv[key]);
             goto fail;
         }
         if (key == ASC_CELL && !(hv[key] > 0)) {
@@ -458,6 +474,15 @@ shoal_status shoal_world_bathy_load_asc(const char *path, shoal_world_values val
         }
     const size_t ncols = (size_t)hv[ASC_NCOLS], nrows = (size_t)hv[ASC_NROWS];
     const double cs = hv[ASC_CELL];
+    /* Every value takes at least two bytes ("0 " or "0\n"): a header promising more cells than
+     * that is refused before its grid is allocated. */
+    if (hv[ASC_NCOLS] * hv[ASC_NROWS] > (double)(tf.len - tf.pos) / 2) {
+        st = shoal_error_set(err, SHOAL_ERR_PARSE, path, tf.lineno + 1, 0,
+                             "ncols x nrows = %.0f cells cannot fit in the %zu bytes left after "
+                             "the header (at least 2 bytes per value: truncated file?)",
+                             hv[ASC_NCOLS] * hv[ASC_NROWS], tf.len - tf.pos);
+        goto fail;
+    }
     depth = malloc(ncols * nrows * sizeof *depth);
     if (!depth) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory for %zu x %zu",

@@ -1,11 +1,14 @@
 /* build.c — building a world: the seabed surface sampled per voxel column, filled into the
  * OctoMap down to a thickness, obstacles voxelised on top, then the derived top-of-seabed grid,
  * its flags and the hull-reject blocks (shoal_world.h describes what they answer). */
+#define _POSIX_C_SOURCE 200809L /* sysconf, getrlimit */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "world_internal.h"
 
@@ -169,6 +172,21 @@ static shoal_status check_procedural(const shoal_world_def *def, shoal_error *er
     return SHOAL_OK;
 }
 
+/* The memory this process may use: physical memory, lowered by an address-space or data
+ * limit (ulimit -v, -d) when one is set. 0 when nothing is known. */
+static double machine_bytes(void) {
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    double m = pages > 0 && page > 0 ? (double)pages * (double)page : 0;
+    const int which[2] = {RLIMIT_AS, RLIMIT_DATA};
+    for (int k = 0; k < 2; k++) {
+        struct rlimit rl;
+        if (getrlimit(which[k], &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+            (m == 0 || (double)rl.rlim_cur < m))
+            m = (double)rl.rlim_cur;
+    }
+    return m;
+}
+
 /* Sample the seabed surface depth D at every column centre, and fill the columns. */
 static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree *tree, double res,
                                  shoal_error *err) {
@@ -213,6 +231,26 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree 
     }
     const int32_t j0 = (int32_t)c0[0], i0 = (int32_t)c0[1];
     const size_t nx = (size_t)(c1[0] - c0[0] + 1), ny = (size_t)(c1[1] - c0[1] + 1);
+    int nth = (int)llround(def->thickness_m * inv);
+    if (nth < 1) nth = 1;
+    {
+        /* Refuse up front a seabed that cannot fit, rather than fill memory until OctoMap's
+         * allocation fails: at least nth voxels per column in the tree, the depth and top
+         * arrays here, and the derived grids (top depth, flag) afterwards. */
+        const double cols = (double)nx * (double)ny;
+        const double need = cols * (double)nth * (double)shoal_world_octree_voxel_bytes() +
+                            cols * (double)(sizeof *D + sizeof *kt + sizeof(double) + 1);
+        const double have = machine_bytes();
+        if (have > 0 && need > have) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0,
+                                 "the seabed needs about %.1f GB (%zu x %zu columns, %d voxels "
+                                 "thick, about %zu bytes per voxel), more than the %.1f GB this "
+                                 "process may use; use a coarser resolution or a smaller extent",
+                                 need / 1e9, nx, ny, nth, shoal_world_octree_voxel_bytes(),
+                                 have / 1e9);
+            goto done;
+        }
+    }
     D = malloc(nx * ny * sizeof *D);
     kt = malloc(nx * ny * sizeof *kt);
     if (!D || !kt) {
@@ -251,8 +289,6 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world_octree 
     }
     /* A voxel is seabed when its centre is at or below the surface: (k + 1/2)·res <= −D, so the
      * top voxel is k_top = floor(−D/res − 1/2). */
-    int nth = (int)llround(def->thickness_m * inv);
-    if (nth < 1) nth = 1;
     for (size_t c = 0; c < nx * ny; c++) {
         if (isnan(D[c])) {
             kt[c] = EMPTY_K;

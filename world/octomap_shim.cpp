@@ -310,6 +310,15 @@ shoal_status shoal_world_octree_leaves(const shoal_world_octree *t, shoal_world_
     }
 }
 
+size_t shoal_world_octree_voxel_bytes(void) {
+    // glibc hands out chunks of (request + 8) rounded up to 16, at least 32 bytes.
+    auto chunk = [](size_t n) { return n + 8 < 32 ? (size_t)32 : (n + 8 + 15) / 16 * 16; };
+    const size_t leaf = chunk(sizeof(octomap::OcTreeNode));
+    const size_t inner = leaf + chunk(8 * sizeof(octomap::OcTreeNode *));
+    // Inner nodes are about a seventh of the leaves (1/8 + 1/64 + ...).
+    return leaf + (inner + 6) / 7;
+}
+
 double shoal_world_octree_resolution(const shoal_world_octree *t) {
     return t->tree.getResolution();
 }

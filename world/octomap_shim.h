@@ -65,6 +65,9 @@ shoal_status shoal_world_octree_leaves(const shoal_world_octree *t, shoal_world_
                                        void *ctx, shoal_error *err);
 
 double shoal_world_octree_resolution(const shoal_world_octree *t); /* m */
+/* Heap bytes one filled voxel costs before pruning (its leaf and its share of inner nodes,
+ * with the allocator's overhead): about 48 on 64-bit glibc, measured peak 49-52 (README). */
+size_t shoal_world_octree_voxel_bytes(void);
 size_t shoal_world_octree_memory(const shoal_world_octree *t);     /* bytes (OctoMap's estimate) */
 size_t shoal_world_octree_leaf_count(const shoal_world_octree *t);
 
