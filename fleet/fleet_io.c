@@ -14,13 +14,6 @@
 #define SHOAL_PI 3.14159265358979323846
 #define DEG (SHOAL_PI / 180.0)
 
-static void join_path(char *out, size_t n, const char *base_dir, const char *rel) {
-    if (rel[0] == '/' || !base_dir || !base_dir[0])
-        snprintf(out, n, "%s", rel);
-    else
-        snprintf(out, n, "%s/%s", base_dir, rel);
-}
-
 /* control: lqr | {speed: S, depth: S, heading: S, U_op: m/s} (schemes pid, lqr, fl, off). */
 static shoal_status parse_control(const shoal_doc *doc, const shoal_node *n, shoal_ctrl_config *c,
                                   shoal_error *err) {
@@ -199,8 +192,8 @@ static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const
     if (!vn) return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING, "entry: missing 'vehicle'");
     if (shoal_node_kind(vn) == SHOAL_NODE_SCALAR) {
         char path[1024];
-        join_path(path, sizeof path, base_dir, shoal_node_text(vn));
-        st = shoal_vehicle_def_load(path, &e->vehicle, err);
+        st = shoal_path_join(doc, vn, base_dir, shoal_node_text(vn), path, sizeof path, err);
+        if (!st) st = shoal_vehicle_def_load(path, &e->vehicle, err);
     } else {
         st = shoal_vehicle_def_from_node(doc, vn, base_dir, &e->vehicle, err);
     }
@@ -240,8 +233,11 @@ shoal_status shoal_fleet_def_load(const char *path, shoal_fleet_def *out, shoal_
     shoal_status st = shoal_doc_load(path, &doc, err);
     if (st) return st;
     char dir[1024];
-    snprintf(dir, sizeof dir, "%s", path);
-    const char *base_dir = dirname(dir);
+    if ((st = shoal_path_dir(path, dir, sizeof dir, err))) {
+        shoal_doc_free(doc);
+        return st;
+    }
+    const char *base_dir = dir;
     shoal_fleet_def def;
     shoal_fleet_def_default(&def);
     snprintf(def.source, sizeof def.source, "%s", path);

@@ -134,29 +134,30 @@ double shoal_scn_uniform(uint64_t *s) {
 
 /* ---------------------------------------------------------------- placements */
 
-void shoal_scn_place(const shoal_scn_group *g, double (*pos)[3]) {
+size_t shoal_scn_place(const shoal_scn_group *g, double (*pos)[3]) {
     const shoal_scn_placement *p = &g->placement;
     switch (p->kind) {
     case SHOAL_SCN_PLACE_AT:
     default:
         for (unsigned k = 0; k < g->count; k++) memcpy(pos[k], p->origin_m, sizeof pos[k]);
-        return;
+        return 0;
     case SHOAL_SCN_PLACE_LINE:
         for (unsigned k = 0; k < g->count; k++) {
             pos[k][0] = p->origin_m[0] + (double)k * p->spacing_m[0] * cos(p->bearing_rad);
             pos[k][1] = p->origin_m[1] + (double)k * p->spacing_m[0] * sin(p->bearing_rad);
             pos[k][2] = p->origin_m[2];
         }
-        return;
+        return 0;
     case SHOAL_SCN_PLACE_GRID:
         for (unsigned k = 0; k < g->count; k++) {
             pos[k][0] = p->origin_m[0] + (double)(k / p->columns) * p->spacing_m[0];
             pos[k][1] = p->origin_m[1] + (double)(k % p->columns) * p->spacing_m[1];
             pos[k][2] = p->origin_m[2];
         }
-        return;
+        return 0;
     case SHOAL_SCN_PLACE_RANDOM: {
         uint64_t s = p->seed;
+        size_t crowded = 0;
         const double sep2 = p->min_separation_m * p->min_separation_m;
         for (unsigned k = 0; k < g->count; k++) {
             /* Redraw (at most 100 times) a point closer than the separation to an earlier one;
@@ -171,9 +172,10 @@ void shoal_scn_place(const shoal_scn_group *g, double (*pos)[3]) {
                     ok = dx * dx + dy * dy >= sep2;
                 }
                 if (ok) break;
+                if (tries == 99) crowded++;
             }
         }
-        return;
+        return crowded;
     }
     }
 }

@@ -24,21 +24,6 @@ const char *shoal_scn_mission_name(shoal_scn_mission_kind k) {
     return (k >= SHOAL_SCN_IDLE && k <= SHOAL_SCN_LEGS) ? mission_names[k] : "?";
 }
 
-/* base_dir/rel (rel alone when absolute), cut to n bytes: a path that long fails to open. */
-static void join_path(char *out, size_t n, const char *base_dir, const char *rel) {
-    int w;
-    if (rel[0] == '/' || !base_dir || !base_dir[0])
-        w = snprintf(out, n, "%s", rel);
-    else
-        w = snprintf(out, n, "%s/%s", base_dir, rel);
-    if (w < 0) out[0] = '\0';
-}
-
-static void dir_of(const char *path, char *out, size_t n) {
-    char tmp[SHOAL_SCN_PATH_MAX];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    snprintf(out, n, "%s", dirname(tmp));
-}
 
 /* FNV-1a 64 of a file's bytes (0 if it cannot be read). */
 static uint64_t file_hash(const char *path) {
@@ -92,6 +77,21 @@ static shoal_status err_at(ld *L, const shoal_node *n, shoal_status code, const 
 }
 
 /* A point [x, y] or [x, y, z] (z NaN when absent). */
+/* How far north or east of the origin a scenario may place anything: 10 000 km, a quarter of
+ * the Earth's circumference; a flat local NED frame means nothing beyond. */
+#define SCN_HORIZONTAL_MAX_M 1e7
+
+/* Horizontal coordinates list[from..from+n) within ±SCN_HORIZONTAL_MAX_M. */
+static shoal_status horizontal(ld *L, const shoal_node *list, const char *what, const double *v,
+                               size_t n) {
+    for (size_t i = 0; i < n; i++)
+        if (!(fabs(v[i]) <= SCN_HORIZONTAL_MAX_M))
+            return shoal_doc_error(L->doc, shoal_node_at(list, i), L->err, SHOAL_ERR_RANGE,
+                                   "field '%s': must be within ±%g m of the origin (got %g)", what,
+                                   SCN_HORIZONTAL_MAX_M, v[i]);
+    return SHOAL_OK;
+}
+
 static shoal_status point(ld *L, const shoal_node *n, const char *what, int allow2, double out[3]) {
     shoal_status st = expect(L, n, SHOAL_NODE_SEQ, what);
     if (st) return st;
@@ -104,6 +104,11 @@ static shoal_status point(ld *L, const shoal_node *n, const char *what, int allo
     for (size_t i = 0; i < k; i++) {
         st = shoal_doc_number(L->doc, shoal_node_at(n, i), what, &out[i], L->err);
         if (st) return st;
+        if (i < 2 && !(fabs(out[i]) <= SCN_HORIZONTAL_MAX_M))
+            return shoal_doc_error(L->doc, shoal_node_at(n, i), L->err, SHOAL_ERR_RANGE,
+                                   "field '%s': %s must be within ±%g m of the origin (got %g)",
+                                   what, i ? "y (east)" : "x (north)", SCN_HORIZONTAL_MAX_M,
+                                   out[i]);
     }
     return SHOAL_OK;
 }
@@ -153,11 +158,16 @@ static shoal_status load_world(ld *L, const shoal_node *wn, shoal_scn_def *d) {
         char path[SHOAL_SCN_PATH_MAX];
         if (!shoal_node_text(wn)[0])
             return err_at(L, wn, SHOAL_ERR_RANGE, "field '%s': empty file name%s", "world", "");
-        join_path(path, sizeof path, L->dir, shoal_node_text(wn));
+        if ((st = shoal_path_join(L->doc, wn, L->dir, shoal_node_text(wn), path, sizeof path,
+                                  L->err)))
+            return st;
         if ((st = shoal_doc_load(path, &wdoc, L->err))) return file_error(L, wn, "world", st);
         doc = wdoc;
         map = shoal_doc_root(wdoc);
-        dir_of(path, wdir, sizeof wdir);
+        if ((st = shoal_path_dir(path, wdir, sizeof wdir, L->err))) {
+            shoal_doc_free(wdoc);
+            return st;
+        }
     } else if ((st = expect(L, wn, SHOAL_NODE_MAP, "world"))) {
         return st;
     }
@@ -178,19 +188,25 @@ out:
 /* ---------------------------------------------------------------- vehicle */
 
 /* The catalogue files a vehicle map names (scalar or list), resolved against dir. */
-static void vehicle_catalogues(const shoal_node *vmap, const char *dir, shoal_scn_vdef *g) {
+static shoal_status vehicle_catalogues(const shoal_doc *doc, const shoal_node *vmap,
+                                       const char *dir, shoal_scn_vdef *g, shoal_error *err) {
     const shoal_node *cn = shoal_node_get(vmap, "catalogue");
     g->ncatalogues = 0;
-    if (!cn) return;
+    if (!cn) return SHOAL_OK;
     if (shoal_node_kind(cn) == SHOAL_NODE_SCALAR) {
-        join_path(g->catalogues[0], sizeof g->catalogues[0], dir, shoal_node_text(cn));
         g->ncatalogues = 1;
-        return;
+        return shoal_path_join(doc, cn, dir, shoal_node_text(cn), g->catalogues[0],
+                               sizeof g->catalogues[0], err);
     }
     for (size_t i = 0; i < shoal_node_size(cn) && g->ncatalogues < SHOAL_SCN_MAX_CATALOGUES; i++) {
         const char *t = shoal_node_text(shoal_node_at(cn, i));
-        if (t) join_path(g->catalogues[g->ncatalogues++], sizeof g->catalogues[0], dir, t);
+        if (!t) continue;
+        shoal_status st = shoal_path_join(doc, shoal_node_at(cn, i), dir, t,
+                                          g->catalogues[g->ncatalogues++], sizeof g->catalogues[0],
+                                          err);
+        if (st) return st;
     }
+    return SHOAL_OK;
 }
 
 static shoal_status load_vehicle(ld *L, const shoal_node *vn, shoal_scn_vdef *g) {
@@ -199,19 +215,21 @@ static shoal_status load_vehicle(ld *L, const shoal_node *vn, shoal_scn_vdef *g)
         char path[SHOAL_SCN_PATH_MAX], vdir[SHOAL_SCN_PATH_MAX];
         if (!shoal_node_text(vn)[0])
             return err_at(L, vn, SHOAL_ERR_RANGE, "field '%s': empty file name%s", "vehicle", "");
-        join_path(path, sizeof path, L->dir, shoal_node_text(vn));
+        if ((st = shoal_path_join(L->doc, vn, L->dir, shoal_node_text(vn), path, sizeof path,
+                                  L->err)))
+            return st;
         shoal_doc *vdoc = NULL;
         if ((st = shoal_doc_load(path, &vdoc, L->err))) return file_error(L, vn, "vehicle", st);
-        dir_of(path, vdir, sizeof vdir);
-        st = shoal_vehicle_def_from_node(vdoc, shoal_doc_root(vdoc), vdir, &g->def, L->err);
-        if (!st) vehicle_catalogues(shoal_doc_root(vdoc), vdir, g);
+        st = shoal_path_dir(path, vdir, sizeof vdir, L->err);
+        if (!st) st = shoal_vehicle_def_from_node(vdoc, shoal_doc_root(vdoc), vdir, &g->def, L->err);
+        if (!st) st = vehicle_catalogues(vdoc, shoal_doc_root(vdoc), vdir, g, L->err);
         shoal_doc_free(vdoc);
         snprintf(g->source, sizeof g->source, "%s", path);
         return st;
     }
     if ((st = expect(L, vn, SHOAL_NODE_MAP, "vehicle"))) return st;
     if ((st = shoal_vehicle_def_from_node(L->doc, vn, L->dir, &g->def, L->err))) return st;
-    vehicle_catalogues(vn, L->dir, g);
+    if ((st = vehicle_catalogues(L->doc, vn, L->dir, g, L->err))) return st;
     snprintf(g->source, sizeof g->source, "inline");
     return SHOAL_OK;
 }
@@ -236,6 +254,9 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
         double v[3];
         if ((st = point(L, m, "at", 0, v))) return st;
         memcpy(p->origin_m, v, sizeof v);
+        if (!(v[2] >= 0 && v[2] <= 1000))
+            return shoal_doc_error(L->doc, m, L->err, SHOAL_ERR_RANGE,
+                                   "at: the start depth must be in [0, 1000] m (got %g)", v[2]);
         return SHOAL_OK;
     }
     if ((st = expect(L, m, SHOAL_NODE_MAP, kinds[k]))) return st;
@@ -245,8 +266,13 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
         if ((st = keys(L, m, lk)) ||
             (st = shoal_doc_num_list(L->doc, m, "origin_m", 1, 3, 3, p->origin_m, NULL, L->err)) ||
             (st = num(L, m, "spacing_m", 1, 0, SHOAL_POSITIVE, 0, 0, &p->spacing_m[0])) ||
-            (st = num(L, m, "bearing_deg", 0, 90.0, SHOAL_ANY, 0, 0, &b)))
+            (st = num(L, m, "bearing_deg", 0, 90.0, SHOAL_ANY, 0, 0, &b)) ||
+            (st = horizontal(L, shoal_node_get(m, "origin_m"), "origin_m", p->origin_m, 2)))
             return st;
+        if (!(p->spacing_m[0] <= SCN_HORIZONTAL_MAX_M))
+            return shoal_doc_error(L->doc, shoal_node_get(m, "spacing_m"), L->err, SHOAL_ERR_RANGE,
+                                   "field 'spacing_m': must be at most %g m (got %g)",
+                                   SCN_HORIZONTAL_MAX_M, p->spacing_m[0]);
         p->bearing_rad = b * SCN_DEG;
     } else if (k == SHOAL_SCN_PLACE_GRID) {
         static const char *const gk[] = {"origin_m", "spacing_m", "columns", NULL};
@@ -255,7 +281,9 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
             (st = shoal_doc_num_list(L->doc, m, "origin_m", 1, 3, 3, p->origin_m, NULL, L->err)) ||
             (st = shoal_doc_num_list(L->doc, m, "spacing_m", 1, 2, 2, p->spacing_m, NULL,
                                      L->err)) ||
-            (st = whole(L, m, "columns", 1, 0, 1, 1e7, &c)))
+            (st = whole(L, m, "columns", 1, 0, 1, 1e7, &c)) ||
+            (st = horizontal(L, shoal_node_get(m, "origin_m"), "origin_m", p->origin_m, 2)) ||
+            (st = horizontal(L, shoal_node_get(m, "spacing_m"), "spacing_m", p->spacing_m, 2)))
             return st;
         if (!(p->spacing_m[0] != 0 && p->spacing_m[1] != 0))
             return shoal_doc_error(L->doc, shoal_node_get(m, "spacing_m"), L->err, SHOAL_ERR_RANGE,
@@ -270,7 +298,8 @@ static shoal_status load_placement(ld *L, const shoal_node *pn, uint64_t seed,
             (st = shoal_doc_num_list(L->doc, m, "box_m", 1, 4, 4, p->box_m, NULL, L->err)) ||
             (st = num(L, m, "depth_m", 1, 0, SHOAL_INTERVAL, 0, 1000, &p->depth_m)) ||
             (st = num(L, m, "min_separation_m", 0, 0, SHOAL_NONNEG, 0, 0, &p->min_separation_m)) ||
-            (st = whole(L, m, "seed", 0, s, 0, 9007199254740992.0, &s)))
+            (st = whole(L, m, "seed", 0, s, 0, 9007199254740992.0, &s)) ||
+            (st = horizontal(L, shoal_node_get(m, "box_m"), "box_m", p->box_m, 4)))
             return st;
         if (!(p->box_m[1] > p->box_m[0] && p->box_m[3] > p->box_m[2]))
             return shoal_doc_error(L->doc, shoal_node_get(m, "box_m"), L->err, SHOAL_ERR_RANGE,
@@ -773,7 +802,9 @@ static shoal_status load_event(ld *L, const shoal_node *en, shoal_scn_def *d, sh
             char rel[SHOAL_SCN_PATH_MAX];
             if ((st = shoal_doc_str(L->doc, en, "catalogue", 1, NULL, rel, sizeof rel, L->err)))
                 return st;
-            join_path(own, sizeof own, L->dir, rel);
+            if ((st = shoal_path_join(L->doc, shoal_node_get(en, "catalogue"), L->dir, rel, own,
+                                      sizeof own, L->err)))
+                return st;
             cats[ncat++] = own;
         } else {
             for (size_t c = 0; c < g->ncatalogues; c++) cats[ncat++] = g->catalogues[c];
@@ -885,7 +916,10 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
     shoal_status st = shoal_doc_load(path, &doc, err);
     if (st) return st;
     char dir[SHOAL_SCN_PATH_MAX];
-    dir_of(path, dir, sizeof dir);
+    if ((st = shoal_path_dir(path, dir, sizeof dir, err))) {
+        shoal_doc_free(doc);
+        return st;
+    }
     ld L = {doc, dir, err};
     const shoal_node *root = shoal_doc_root(doc);
     shoal_scn_def *d = calloc(1, sizeof *d);
@@ -922,6 +956,12 @@ shoal_status shoal_scn_load(const char *path, shoal_scn_def *out, shoal_error *e
         (st = rate_steps(&L, root, "guidance_rate_hz", d->guidance_rate_hz, d->dt_s,
                          &d->tick_steps)))
         goto fail;
+    if (d->duration_s > SHOAL_SCN_DURATION_MAX_S) {
+        st = shoal_doc_error(doc, shoal_node_get(root, "duration_s"), err, SHOAL_ERR_RANGE,
+                             "field 'duration_s': must be at most %g s (got %g)",
+                             SHOAL_SCN_DURATION_MAX_S, d->duration_s);
+        goto fail;
+    }
     if (shoal_node_get(root, "water_density")) {
         if ((st = num(&L, root, "water_density", 1, 0, SHOAL_INTERVAL, 990, 1050,
                       &d->water_density_kg_m3)))

@@ -172,7 +172,9 @@ static inline void shoal_scn_copy(char *dst, size_t n, const char *src) {
 /* plan.c */
 uint64_t shoal_scn_splitmix64(uint64_t *s);
 double shoal_scn_uniform(uint64_t *s);
-void shoal_scn_place(const shoal_scn_group *g, double (*pos)[3]);
+/* Returns how many vehicles of a random placement could not be put min_separation_m from every
+ * earlier one in 100 draws (0 for the other placements). */
+size_t shoal_scn_place(const shoal_scn_group *g, double (*pos)[3]);
 
 /* sim.c */
 void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const char *fmt, ...)

@@ -55,6 +55,8 @@ extern "C" {
 
 #define SHOAL_SCN_NAME_MAX 64
 #define SHOAL_SCN_PATH_MAX 1024
+/* The longest run: 10^9 s (about 32 years), so that duration / dt stays an exact step count. */
+#define SHOAL_SCN_DURATION_MAX_S 1e9
 #define SHOAL_SCN_MAX_POLY 64       /* polygon vertices */
 #define SHOAL_SCN_MAX_WAYPOINTS 64  /* route waypoints of one group */
 #define SHOAL_SCN_MAX_CATALOGUES 4  /* catalogue files a vehicle names (for swap events) */

@@ -292,7 +292,17 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
     /* Start positions and vehicle records, then the plan (routes, lanes, coverage grids). */
     for (size_t g = 0; g < d->ngroups; g++) {
         const size_t first = shoal_scn_group_first(d, g);
-        shoal_scn_place(&d->groups[g], start + first);
+        const size_t crowded = shoal_scn_place(&d->groups[g], start + first);
+        if (crowded) {
+            const shoal_scn_placement *p = &d->groups[g].placement;
+            st = shoal_error_set(err, SHOAL_ERR_INVALID, d->source, 0, 0,
+                                 "group '%s': random placement cannot keep %u vehicles %g m apart "
+                                 "in the %g m x %g m box (%zu found no spot that far from the "
+                                 "others in 100 draws); enlarge box_m or lower min_separation_m",
+                                 d->groups[g].name, d->groups[g].count, p->min_separation_m,
+                                 p->box_m[1] - p->box_m[0], p->box_m[3] - p->box_m[2], crowded);
+            goto fail;
+        }
         for (size_t k = 0; k < d->groups[g].count; k++) {
             scn_vehicle *V = &s->veh[first + k];
             V->group = (uint32_t)g;
@@ -856,6 +866,14 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     uint64_t want_hash = 0;
     if (!opts.out_dir || !opts.out_dir[0])
         return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "no output folder");
+    if (opts.duration_s < 0 || opts.duration_s > SHOAL_SCN_DURATION_MAX_S || isnan(opts.duration_s))
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "duration must be in (0, %g] s (got %g)", SHOAL_SCN_DURATION_MAX_S,
+                               opts.duration_s);
+    if (strlen(opts.out_dir) >= SHOAL_SCN_PATH_MAX)
+        return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0,
+                               "the output folder name is %zu characters, over the limit of %d",
+                               strlen(opts.out_dir), SHOAL_SCN_PATH_MAX - 1);
     if (opts.resume) {
         double dur = 0;
         uint64_t maxv = 0;

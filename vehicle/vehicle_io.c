@@ -24,20 +24,14 @@
 
 #include "shoal_vehicle.h"
 
-static void join_path(char *out, size_t n, const char *base_dir, const char *rel) {
-    if (rel[0] == '/' || !base_dir || !base_dir[0])
-        snprintf(out, n, "%s", rel);
-    else
-        snprintf(out, n, "%s/%s", base_dir, rel);
-}
-
 static shoal_status load_catalogues(const shoal_doc *doc, const shoal_node *cn,
                                     const char *base_dir, shoal_catalogue *cat,
                                     shoal_error *err) {
     char path[1024];
     if (shoal_node_kind(cn) == SHOAL_NODE_SCALAR) {
-        join_path(path, sizeof path, base_dir, shoal_node_text(cn));
-        return shoal_catalogue_load(cat, path, err);
+        shoal_status st =
+            shoal_path_join(doc, cn, base_dir, shoal_node_text(cn), path, sizeof path, err);
+        return st ? st : shoal_catalogue_load(cat, path, err);
     }
     shoal_status st = shoal_doc_expect(doc, cn, SHOAL_NODE_SEQ, "catalogue", err);
     if (st) return st;
@@ -45,8 +39,8 @@ static shoal_status load_catalogues(const shoal_doc *doc, const shoal_node *cn,
         const shoal_node *it = shoal_node_at(cn, i);
         st = shoal_doc_expect(doc, it, SHOAL_NODE_SCALAR, "catalogue entry", err);
         if (st) return st;
-        join_path(path, sizeof path, base_dir, shoal_node_text(it));
-        st = shoal_catalogue_load(cat, path, err);
+        st = shoal_path_join(doc, it, base_dir, shoal_node_text(it), path, sizeof path, err);
+        if (!st) st = shoal_catalogue_load(cat, path, err);
         if (st) return st;
     }
     return SHOAL_OK;
@@ -189,8 +183,9 @@ shoal_status shoal_vehicle_def_from_node(const shoal_doc *doc, const shoal_node 
             st = shoal_doc_check_keys(doc, it, fkeys, err);
             if (!st) st = shoal_doc_str(doc, it, "file", 1, NULL, rel, sizeof rel, err);
             if (st) goto fail;
-            join_path(path, sizeof path, base_dir, rel);
-            st = shoal_module_load(path, m, err);
+            st = shoal_path_join(doc, shoal_node_get(it, "file"), base_dir, rel, path,
+                                 sizeof path, err);
+            if (!st) st = shoal_module_load(path, m, err);
             if (st) goto fail;
         } else if (shoal_node_kind(it) == SHOAL_NODE_MAP) {
             st = shoal_module_from_node(doc, it, &cat, m, err);
@@ -244,8 +239,8 @@ shoal_status shoal_vehicle_def_load(const char *path, shoal_vehicle_def *def, sh
     shoal_status st = shoal_doc_load(path, &doc, err);
     if (st) return st;
     char dir[1024];
-    snprintf(dir, sizeof dir, "%s", path);
-    st = shoal_vehicle_def_from_node(doc, shoal_doc_root(doc), dirname(dir), def, err);
+    st = shoal_path_dir(path, dir, sizeof dir, err);
+    if (!st) st = shoal_vehicle_def_from_node(doc, shoal_doc_root(doc), dir, def, err);
     shoal_doc_free(doc);
     return st;
 }

@@ -33,24 +33,16 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-static void join_path(char *out, size_t n, const char *base_dir, const char *rel) {
-    if (rel[0] == '/' || !base_dir || !base_dir[0])
-        snprintf(out, n, "%s", rel);
-    else
-        snprintf(out, n, "%s/%s", base_dir, rel);
-}
-
 /* A scalar file name at map[key] joined to base_dir. */
 static shoal_status path_at(const shoal_doc *doc, const shoal_node *map, const char *key,
                             const char *base_dir, char *out, size_t n, shoal_error *err) {
-    char rel[512];
+    char rel[1024];
     shoal_status st = shoal_doc_str(doc, map, key, 1, NULL, rel, sizeof rel, err);
     if (st) return st;
     if (!rel[0])
         return shoal_doc_error(doc, shoal_node_get(map, key), err, SHOAL_ERR_RANGE,
                                "field '%s': empty file name", key);
-    join_path(out, n, base_dir, rel);
-    return SHOAL_OK;
+    return shoal_path_join(doc, shoal_node_get(map, key), base_dir, rel, out, n, err);
 }
 
 /* A whole number >= 0 at map[key] (default def). */
@@ -375,8 +367,11 @@ shoal_status shoal_world_load(const char *path, shoal_world **out, shoal_error *
     shoal_status st = shoal_doc_load(path, &doc, err);
     if (st) return st;
     char dir[1024];
-    snprintf(dir, sizeof dir, "%s", path);
-    const char *base = dirname(dir);
+    if ((st = shoal_path_dir(path, dir, sizeof dir, err))) {
+        shoal_doc_free(doc);
+        return st;
+    }
+    const char *base = dir;
     def = malloc(sizeof *def);
     if (!def) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, path, 0, 0, "out of memory");

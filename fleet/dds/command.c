@@ -98,6 +98,17 @@ shoal_dds_reject shoal_dds_command_check(shoal_dds_command *c, const uint32_t *i
             snprintf(fmt, sizeof fmt, "waypoints[%zu] depth: must be in [0, 1000] m (got %%g)", i);
             return reject(SHOAL_DDS_REJECT_WAYPOINT, d, bad, why, whysize, fmt, d);
         }
+        /* North and east within 10 000 km (a quarter of the Earth's circumference), the
+         * scenario files' bound: a flat local frame means nothing beyond. */
+        for (int k = 0; k < 2; k++) {
+            const double h = c->waypoints_m[i][k];
+            if (!(fabs(h) <= 1e7)) {
+                char fmt[96];
+                snprintf(fmt, sizeof fmt, "waypoints[%zu] %s: must be within 1e7 m (got %%g)", i,
+                         k ? "east" : "north");
+                return reject(SHOAL_DDS_REJECT_WAYPOINT, h, bad, why, whysize, fmt, h);
+            }
+        }
     }
     if ((c->fields & SHOAL_DDS_CMD_SPEED) &&
         !(c->speed_m_s >= 0 && c->speed_m_s <= SHOAL_DDS_SPEED_MAX_M_S))

@@ -107,8 +107,9 @@ int shoal_cmd_run(int argc, char **argv) {
             }
             o.checkpoint_every_s = v;
         } else if (!strcmp(a, "--duration") && i + 1 < argc) {
-            if (!parse_num(argv[++i], &v) || v <= 0) {
-                fprintf(stderr, "shoal run: --duration needs seconds > 0 (got '%s')\n", argv[i]);
+            if (!parse_num(argv[++i], &v) || v <= 0 || v > SHOAL_SCN_DURATION_MAX_S) {
+                fprintf(stderr, "shoal run: --duration needs seconds in (0, %g] (got '%s')\n",
+                        SHOAL_SCN_DURATION_MAX_S, argv[i]);
                 return 2;
             }
             o.duration_s = v;
