@@ -540,6 +540,20 @@ shoal_status shoal_world_derive_grids(shoal_world *w, shoal_error *err) {
     w->min_m[2] = -(c.kmax + 1) * res, w->max_m[2] = -c.kmin * res;
     w->bottom_m = -c.kmin * res;
     const size_t nx = w->gnx, ny = w->gny, ncol = nx * ny;
+    {
+        /* A few large leaves (a crafted .bt: one depth-1 leaf spans 32768² columns) can ask
+         * for a grid far beyond memory: refuse it up front with the estimate. */
+        const double need = (double)nx * (double)ny *
+                            (double)(sizeof *c.topk + sizeof *c.botk + sizeof *c.cnt +
+                                     sizeof *w->top_m + 1);
+        const double have = machine_bytes();
+        if (have > 0 && need > have)
+            return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                                   "the top-of-seabed grid of %zu x %zu columns needs about %.1f "
+                                   "GB, more than the %.1f GB this process may use (a .bt with "
+                                   "very large leaves?)",
+                                   nx, ny, need / 1e9, have / 1e9);
+    }
     c.j0 = w->j0;
     c.i0 = w->i0;
     c.ny = ny;

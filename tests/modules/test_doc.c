@@ -636,15 +636,15 @@ static void test_files(void) {
     CHECK(stat(missing, &sb) != 0 && errno == ENOENT, "no file created");
     CHECK_INT(count_entries(dir), 1, "nothing else created");
 
-    /* Rename fails (the target is a non-empty directory): the target is untouched and the
-     * temporary is removed. */
+    /* The target is a non-empty directory: refused before any temporary is made, the target
+     * untouched. */
     REQUIRE(mkdir(sub, 0755) == 0, "make sub");
     FILE *f = fopen(subfile, "w");
     REQUIRE(f != NULL, "make sub/keep");
     fclose(f);
     CHECK_ST(shoal_write_file_atomic(sub, text1, strlen(text1), &err), SHOAL_ERR_IO,
              "replace a directory");
-    CHECK(strncmp(err.msg, "cannot replace: ", 16) == 0, "rename failure named");
+    CHECK(strstr(err.msg, "will not replace a directory") != NULL, "refusal named");
     CHECK(strcmp(err.file, sub) == 0, "error names the path");
     CHECK(stat(sub, &sb) == 0 && S_ISDIR(sb.st_mode), "target untouched");
     CHECK_INT(count_entries(dir), 2, "no temporary left beside it");
