@@ -159,7 +159,8 @@ typedef enum shoal_dds_reject {
     SHOAL_DDS_REJECT_ALTITUDE = 4,      /* altitude outside [0, 1000] m */
     SHOAL_DDS_REJECT_SPEED = 5,         /* speed outside [0, 5] m/s */
     SHOAL_DDS_REJECT_WAYPOINT_COUNT = 6,/* more than SHOAL_DDS_WAYPOINTS_MAX (none = clear the list) */
-    SHOAL_DDS_REJECT_WAYPOINT = 7,      /* a waypoint's depth outside [0, 1000] m */
+    SHOAL_DDS_REJECT_WAYPOINT = 7,      /* a waypoint's depth outside [0, 1000] m, or its north
+                                           or east beyond 1e7 m */
     SHOAL_DDS_REJECT_FIELDS = 8,        /* no field, unknown bits, depth and altitude together, or
                                            abort / resume with anything else */
     SHOAL_DDS_REJECT_COUNT = 9
