@@ -71,11 +71,12 @@ int main(void) {
     scenario(path, sizeof path, "ok", "10", starfish, 1, "{at: [0, 0, 5]}");
     CHECK(load(path, msg, sizeof msg) == SHOAL_OK, msg);
 
-    /* An output folder of 1 100 characters: refused, nothing made (not even its cut name). */
+    /* An output folder of 1 100 characters, d/d/d/...: refused, nothing made (not even its
+     * name cut to 1 023 characters, where the run used to write). */
     {
         static char out[1200];
-        int w = snprintf(out, sizeof out, "%s/", dir);
-        memset(out + w, 'o', 1100 - (size_t)w);
+        size_t w = (size_t)snprintf(out, sizeof out, "%s", dir);
+        while (w < 1100) out[w++] = '/', out[w++] = 'd';
         out[1100] = '\0';
         CHECK(run(path, out, 0, msg, sizeof msg) == SHOAL_ERR_USAGE, "a 1 100-character -o");
         CHECK(strstr(msg, "output folder name is 1100 characters, over the limit of 1023"), msg);
