@@ -12,6 +12,7 @@ pkgs=(
   liboctomap-dev g++                 # world/: the seabed OctoMap and its C++ shim
   octomap-tools                      # optional: OctoMap's own tools read our .bt in tests
   cyclonedds-dev cyclonedds-tools    # fleet/dds/: state, commands, events over DDS (idlc)
+  clang libclang-rt-14-dev libomp-dev  # tests/fuzz/: libFuzzer targets (scripts/fuzz.sh)
 )
 missing=()
 for p in "${pkgs[@]}"; do
