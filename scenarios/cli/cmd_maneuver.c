@@ -61,16 +61,6 @@ typedef struct maneuver {
 
 /* ---- parsing ---- */
 
-static void dir_of(const char *path, char *out, size_t n) {
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(out, n, ".");
-    else if (slash == path)
-        snprintf(out, n, "/");
-    else
-        snprintf(out, n, "%.*s", (int)(slash - path), path);
-}
-
 static shoal_status parse_initial(const shoal_doc *doc, const shoal_node *in, maneuver *m,
                                   shoal_error *err) {
     static const char *const keys[] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p",
@@ -189,7 +179,8 @@ static shoal_status maneuver_load(const char *path, maneuver *out, shoal_error *
     char rel[768], dir[768];
     st = shoal_doc_str(doc, root, "vehicle", 1, "", rel, sizeof rel, err);
     if (st) goto fail_m;
-    dir_of(path, dir, sizeof dir);
+    st = shoal_path_dir(path, dir, sizeof dir, err);
+    if (st) goto fail_m;
     const int w = rel[0] == '/'
                       ? snprintf(m->vehicle_path, sizeof m->vehicle_path, "%s", rel)
                       : snprintf(m->vehicle_path, sizeof m->vehicle_path, "%s/%s", dir, rel);

@@ -153,7 +153,12 @@ static int save_modules(const shoal_vehicle_def *def, const char *dir) {
     }
     for (size_t i = 0; i < def->nmod; i++) {
         char path[1024];
-        snprintf(path, sizeof path, "%s/%s.yaml", dir, def->mods[i].name);
+        const int w = snprintf(path, sizeof path, "%s/%s.yaml", dir, def->mods[i].name);
+        if (w < 0 || (size_t)w >= sizeof path) {
+            fprintf(stderr, "shoal model: --save-modules %s: the path of '%s' is over %zu "
+                    "characters\n", dir, def->mods[i].name, sizeof path - 1);
+            return 1;
+        }
         shoal_error err;
         if (shoal_module_save(&def->mods[i], path, &err)) {
             shoal_cli_error(&err);
