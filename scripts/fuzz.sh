@@ -47,20 +47,11 @@ seed command "$here"/tests/fuzz/corpus/command/*
 mkdir -p "$work/seed/bt" "$work/seed/checkpoint" "$work/ck"
 "$dir/shoal" world build "$here/tests/data/world/arch_world.yaml" -o "$work/seed/bt/arch.bt" \
   >/dev/null 2>&1
-# A checkpoint: two StarFish for 3 s, checkpointed at 2 s; the target resumes from mutants of
-# it beside that run's logs.
-cat >"$work/ck/scenario.yaml" <<EOF
-scenario: fuzz_checkpoint
-duration_s: 3
-groups:
-  - name: a
-    vehicle: $here/vehicle/starfish_ctd.yaml
-    count: 2
-    placement: {line: {origin_m: [0, 0, 5], spacing_m: 10}}
-    mission: {type: waypoints, waypoints: [[50, 0, 10]]}
-EOF
-"$dir/shoal" run "$work/ck/scenario.yaml" -o "$work/ck/run" --checkpoint-every 2 --no-plots \
-  >/dev/null 2>&1
+# A checkpoint of tests/fuzz/checkpoint_seed.yaml, run from the repository root (the checkpoint
+# names the scenario by that relative path); the target resumes from mutants of it beside that
+# run's logs.
+(cd "$here" && "$dir/shoal" run tests/fuzz/checkpoint_seed.yaml -o "$work/ck/run" \
+  --checkpoint-every 2 --no-plots >/dev/null 2>&1)
 cp "$work/ck/run/checkpoint.bin" "$work/seed/checkpoint/"
 export SHOAL_FUZZ_CHECKPOINT_RUN="$work/ck/run"
 

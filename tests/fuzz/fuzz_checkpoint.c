@@ -1,7 +1,8 @@
 /* fuzz_checkpoint.c — resuming from any checkpoint bytes: the input is written as
  * DIR/checkpoint.bin beside the logs of the run that made the seed, and shoal_scn_run resumes
  * from it (the public way a checkpoint is read: its header names the scenario, which must be
- * the seed run's, unchanged). SHOAL_FUZZ_CHECKPOINT_RUN names that run's folder (its
+ * the seed run's, unchanged: tests/fuzz/checkpoint_seed.yaml, relative to the repository root,
+ * which is the working folder here). SHOAL_FUZZ_CHECKPOINT_RUN names that run's folder (its
  * state.csv, events.csv); scripts/fuzz.sh makes it with `shoal run --checkpoint-every` and puts
  * its checkpoint.bin in the seed corpus. */
 #include "fuzz_common.h"
@@ -24,6 +25,8 @@ static void setup(void) {
         fprintf(stderr, "fuzz_checkpoint: set SHOAL_FUZZ_CHECKPOINT_RUN (scripts/fuzz.sh)\n");
         abort();
     }
+    /* The checkpoint names its scenario relative to the repository root. */
+    if (chdir(SHOAL_DATA_DIR) != 0) abort();
     for (int k = 0; k < 2; k++) {
         char p[512];
         snprintf(p, sizeof p, "%s/%s", run, log_name[k]);
