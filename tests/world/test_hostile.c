@@ -156,7 +156,12 @@ int main(void) {
      * address-space limit. The estimate is at least 3.2e7 voxels x 48 bytes = 1.5 GB, so it is
      * refused before anything is allocated. (ASan reserves terabytes of address space, so the
      * limit cannot be set under it.) */
-#if !defined(__SANITIZE_ADDRESS__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) /* clang's spelling of __SANITIZE_ADDRESS__ */
+#define HOSTILE_ASAN 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(HOSTILE_ASAN)
     {
         fflush(NULL);
         pid_t pid = fork();
