@@ -19,6 +19,7 @@ pkgs=(
   libcivetweb-dev                    # shoal monitor --web: HTTP + WebSocket server
 )
 test_pkgs=(
+  clang libclang-rt-14-dev libomp-dev  # tests/fuzz/: libFuzzer targets (scripts/fuzz.sh)
   octomap-tools                      # OctoMap's own tools read our .bt
   geographiclib-tools                # GeographicLib's CartConvert/GeodSolve/GeoConvert check our geodesy
   chromium python3                   # the live map in a real headless browser (tests/web)

@@ -1,11 +1,14 @@
 /* build.c — building a world: the seabed surface sampled per voxel column, filled into the
  * OctoMap down to a thickness, obstacles voxelised on top, then the derived top-of-seabed grid,
  * its flags and the hull-reject blocks (shoal_world.h describes what they answer). */
+#define _POSIX_C_SOURCE 200809L /* sysconf, getrlimit */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "world_internal.h"
 
@@ -169,6 +172,21 @@ static shoal_status check_procedural(const shoal_world_def *def, shoal_error *er
     return SHOAL_OK;
 }
 
+/* The memory this process may use: physical memory, lowered by an address-space or data
+ * limit (ulimit -v, -d) when one is set. 0 when nothing is known. */
+static double machine_bytes(void) {
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    double m = pages > 0 && page > 0 ? (double)pages * (double)page : 0;
+    const int which[2] = {RLIMIT_AS, RLIMIT_DATA};
+    for (int k = 0; k < 2; k++) {
+        struct rlimit rl;
+        if (getrlimit(which[k], &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+            (m == 0 || (double)rl.rlim_cur < m))
+            m = (double)rl.rlim_cur;
+    }
+    return m;
+}
+
 /* Sample the seabed surface depth D at every column centre, fill the columns, and keep the
  * surface (w->sb_*: the top face of each column's top voxel). */
 static shoal_status build_seabed(const shoal_world_def *def, shoal_world *w, double res,
@@ -220,6 +238,26 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world *w, dou
     }
     const int32_t j0 = (int32_t)c0[0], i0 = (int32_t)c0[1];
     const size_t nx = (size_t)(c1[0] - c0[0] + 1), ny = (size_t)(c1[1] - c0[1] + 1);
+    int nth = (int)llround(def->thickness_m * inv);
+    if (nth < 1) nth = 1;
+    {
+        /* Refuse up front a seabed that cannot fit, rather than fill memory until OctoMap's
+         * allocation fails: at least nth voxels per column in the tree, the depth and top
+         * arrays here, and the derived grids (top depth, flag) afterwards. */
+        const double cols = (double)nx * (double)ny;
+        const double need = cols * (double)nth * (double)shoal_world_octree_voxel_bytes() +
+                            cols * (double)(sizeof *D + sizeof *kt + sizeof(double) + 1);
+        const double have = machine_bytes();
+        if (have > 0 && need > have) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0,
+                                 "the seabed needs about %.1f GB (%zu x %zu columns, %d voxels "
+                                 "thick, about %zu bytes per voxel), more than the %.1f GB this "
+                                 "process may use; use a coarser resolution or a smaller extent",
+                                 need / 1e9, nx, ny, nth, shoal_world_octree_voxel_bytes(),
+                                 have / 1e9);
+            goto done;
+        }
+    }
     D = malloc(nx * ny * sizeof *D);
     kt = malloc(nx * ny * sizeof *kt);
     if (!D || !kt) {
@@ -258,8 +296,6 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world *w, dou
     }
     /* A voxel is seabed when its centre is at or below the surface: (k + 1/2)·res <= −D, so the
      * top voxel is k_top = floor(−D/res − 1/2). */
-    int nth = (int)llround(def->thickness_m * inv);
-    if (nth < 1) nth = 1;
     w->fill_m = (double)nth * res;
     for (size_t c = 0; c < nx * ny; c++) {
         if (isnan(D[c])) {
@@ -525,6 +561,20 @@ shoal_status shoal_world_derive_grids(shoal_world *w, shoal_error *err) {
     w->min_m[2] = -(c.kmax + 1) * res, w->max_m[2] = -c.kmin * res;
     w->bottom_m = -c.kmin * res;
     const size_t nx = w->gnx, ny = w->gny, ncol = nx * ny;
+    {
+        /* A few large leaves (a crafted .bt: one depth-1 leaf spans 32768² columns) can ask
+         * for a grid far beyond memory: refuse it up front with the estimate. */
+        const double need = (double)nx * (double)ny *
+                            (double)(sizeof *c.topk + sizeof *c.botk + sizeof *c.cnt +
+                                     sizeof *w->top_m + 1);
+        const double have = machine_bytes();
+        if (have > 0 && need > have)
+            return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                                   "the top-of-seabed grid of %zu x %zu columns needs about %.1f "
+                                   "GB, more than the %.1f GB this process may use (a .bt with "
+                                   "very large leaves?)",
+                                   nx, ny, need / 1e9, have / 1e9);
+    }
     c.j0 = w->j0;
     c.i0 = w->i0;
     c.ny = ny;
