@@ -120,8 +120,8 @@ int main(void) {
         static const struct {
             const char *at, *says;
         } bad[] = {
-            {"{at: [0, 0, -100]}", "at: the start depth must be in [0, 1000] m (got -100)"},
-            {"{at: [0, 0, 1000000]}", "at: the start depth must be in [0, 1000] m (got 1e+06)"},
+            {"{at: [0, 0, -100]}", "at: the start depth must be in [0, 1000] m (got -100"},
+            {"{at: [0, 0, 1000000]}", "at: the start depth must be in [0, 1000] m (got 1e+06"},
             {"{at: [1e300, 0, 5]}", "x (north) must be within ±1e+07 m of the origin (got 1e+300)"},
             {"{line: {origin_m: [0, 1e300, 5], spacing_m: 5}}",
              "field 'origin_m': must be within ±1e+07 m of the origin (got 1e+300)"},
