@@ -35,12 +35,13 @@
     if (o.type === 'scene') onScene(o);
     else if (o.type === 'event') onEvent(o);
     else if (o.type === 'reply') onReply(o);
-    else if (o.type === 'fleets') { S.fleets = o.names; S.dirty = true; }
+    else if (o.type === 'fleets') { S.fleets = o.names; searchText.clear(); S.dirty = true; }
   }
 
   function onScene(o) {
     S.scene = o;
     S.names = o.names || [];
+    searchText.clear();
     $('scenario').textContent = o.scenario ? 'scenario ' + o.scenario : 'fleet (no --scenario: vehicles by id)';
     S.depthImage = o.world ? depthImage(o.world) : null;
     S.view.fitted = false;
@@ -70,11 +71,14 @@
     S.lastSnapWall = performance.now();
     S.index.clear();
     let stale = 0;
+    // Tracks: every vehicle's in a small fleet; in a large one the first few and the selected one
+    // (a track is a path to stroke every frame).
+    const tracked = n <= TRACKED_MAX ? n : 100;
     for (let i = 0; i < n; i++) {
       const r = i * REC, id = S.snap[r + 1] * FLEET_KEY + S.snap[r];
       S.index.set(id, i);
       if (S.snap[r + 8] >= 65536) stale++;
-      if (i < TRACKED_MAX || id === S.selected) pushTrack(id, S.snap[r + 2], S.snap[r + 3]);
+      if (i < tracked || id === S.selected) pushTrack(id, S.snap[r + 2], S.snap[r + 3]);
     }
     if (!S.view.fitted) fit();
     setStatus(stale === n && n > 0 ? 'STALE: the fleet stopped publishing' : 't = ' + S.time.toFixed(1) + ' s',
@@ -219,25 +223,52 @@
     }
   }
 
+  // A large fleet: 3 × 3 device pixels per vehicle written straight into an image (no path to
+  // build and fill: 10^5 vehicles in a few ms), composited over the map.
+  const RGB = {};
+  function rgbOf(c) { let v = RGB[c]; if (!v) { v = [parseInt(c.slice(1, 3), 16), parseInt(c.slice(3, 5), 16), parseInt(c.slice(5, 7), 16)]; RGB[c] = v; } return v; }
+  let dots = null, dotsCtx = null, dotsImg = null;
+  function drawDots(W, H, sc, cx, cy) {
+    const d = S.dpr, w = canvas.width, h = canvas.height;
+    if (!dots || dots.width !== w || dots.height !== h) {
+      dots = document.createElement('canvas'); dots.width = w; dots.height = h;
+      dotsCtx = dots.getContext('2d'); dotsImg = dotsCtx.createImageData(w, h);
+    }
+    const px = new Uint32Array(dotsImg.data.buffer);
+    px.fill(0);
+    const snap = S.snap, n = S.n;
+    for (let i = 0; i < n; i++) {
+      const r = i * REC, x = Math.round((cx + snap[r + 3] * sc) * d), y = Math.round((cy - snap[r + 2] * sc) * d);
+      if (x < 1 || y < 1 || x >= w - 1 || y >= h - 1) continue;
+      const c = rgbOf(colour(snap[r + 8])), v = (255 << 24) | (c[2] << 16) | (c[1] << 8) | c[0];
+      for (let dy = -1; dy <= 1; dy++) { const o = (y + dy) * w + x; px[o - 1] = v; px[o] = v; px[o + 1] = v; }
+    }
+    dotsCtx.putImageData(dotsImg, 0, 0);
+    ctx.save(); ctx.setTransform(1, 0, 0, 1, 0, 0); ctx.drawImage(dots, 0, 0); ctx.restore();
+  }
+
   function drawVehicles(W, H) {
     if (!S.snap) return;
-    const many = S.n > 3000;
+    const many = S.n > 3000, snap = S.snap, n = S.n;
     const size = many ? 1.5 : 7;
-    const byColour = new Map();
-    for (let i = 0; i < S.n; i++) {
-      const r = i * REC, [x, y] = toScreen(S.snap[r + 2], S.snap[r + 3]);
+    // The world → screen transform inlined (no array per vehicle: 10^5 of them each frame).
+    const sc = S.view.scale, cx = W / 2 - S.view.e * sc, cy = H / 2 + S.view.n * sc;
+    if (many) { drawDots(W, H, sc, cx, cy); } else {
+    const groups = new Map();  // colour -> indices of the vehicles drawn in it
+    for (let i = 0; i < n; i++) {
+      const r = i * REC, x = cx + snap[r + 3] * sc, y = cy - snap[r + 2] * sc;
       if (x < -10 || y < -10 || x > W + 10 || y > H + 10) continue;
-      const c = colour(S.snap[r + 8]);
-      let l = byColour.get(c); if (!l) { l = []; byColour.set(c, l); }
-      l.push(x, y, S.snap[r + 5]);
+      const c = colour(snap[r + 8]);
+      let l = groups.get(c); if (!l) { l = []; groups.set(c, l); }
+      l.push(i);
     }
-    for (const [c, l] of byColour) {
+    for (const [c, l] of groups) {
       ctx.fillStyle = c; ctx.beginPath();
-      for (let k = 0; k < l.length; k += 3) {
-        const x = l[k], y = l[k + 1];
+      for (const i of l) {
+        const r = i * REC, x = cx + snap[r + 3] * sc, y = cy - snap[r + 2] * sc;
         if (many) { ctx.rect(x - size, y - size, 2 * size, 2 * size); continue; }
-        const s = Math.sin(l[k + 2]), co = Math.cos(l[k + 2]);  // heading: clockwise from north
-        const fx = s, fy = -co, rx = co, ry = s;                // forward, starboard on screen
+        const hd = snap[r + 5], s = Math.sin(hd), co = Math.cos(hd);  // heading: clockwise from north
+        const fx = s, fy = -co, rx = co, ry = s;                      // forward, starboard on screen
         ctx.moveTo(x + fx * size * 1.4, y + fy * size * 1.4);
         ctx.lineTo(x - fx * size + rx * size * 0.7, y - fy * size + ry * size * 0.7);
         ctx.lineTo(x - fx * size * 0.5, y - fy * size * 0.5);
@@ -246,16 +277,17 @@
       }
       ctx.fill();
     }
-    if (!many && S.n <= 200) {
+    }
+    if (!many && n <= 200) {
       ctx.fillStyle = '#d6dde6';
-      for (let i = 0; i < S.n; i++) {
-        const r = i * REC, [x, y] = toScreen(S.snap[r + 2], S.snap[r + 3]);
-        ctx.fillText(nameOf(S.snap[r + 1] * FLEET_KEY + S.snap[r]), x + 9, y + 3);
+      for (let i = 0; i < n; i++) {
+        const r = i * REC, x = cx + snap[r + 3] * sc, y = cy - snap[r + 2] * sc;
+        ctx.fillText(nameOf(snap[r + 1] * FLEET_KEY + snap[r]), x + 9, y + 3);
       }
     }
     const i = S.index.get(S.selected);
     if (i !== undefined) {
-      const r = i * REC, [x, y] = toScreen(S.snap[r + 2], S.snap[r + 3]);
+      const r = i * REC, [x, y] = toScreen(snap[r + 2], snap[r + 3]);
       ctx.strokeStyle = '#ffffff'; ctx.lineWidth = 2; ctx.beginPath(); ctx.arc(x, y, 12, 0, 2 * Math.PI); ctx.stroke();
     }
   }
@@ -300,30 +332,39 @@
             health ? 'FLAG ' + health : 'ok', st >= 65536 ? 'STALE' : ''];
   }
 
+  // The filter's text of a vehicle (name, fleet), cached: formatting 10^5 rows four times a
+  // second would take the page's whole main thread.
+  const searchText = new Map();
+  function searchOf(key, mission) {
+    let t = searchText.get(key);
+    if (t === undefined) { t = (nameOf(key) + ' ' + (S.fleets[Math.floor(key / FLEET_KEY)] || '')).toLowerCase(); searchText.set(key, t); }
+    return t + ' ' + mission;
+  }
+
   function renderTable() {
     if (!S.snap) return;
-    const f = $('filter').value.trim().toLowerCase(), body = $('table').tBodies[0];
-    let shown = 0, match = 0;
+    const f = $('filter').value.trim().toLowerCase(), body = $('table').tBodies[0], snap = S.snap;
+    let match = 0;
     const rows = [];
+    const counts = {};
     for (let i = 0; i < S.n; i++) {
-      const t = rowText(i);
-      if (f && !t.join(' ').toLowerCase().includes(f)) continue;
+      const r = i * REC, st = snap[r + 8], mission = MISSION[st & 7] || String(st & 7);
+      counts[mission] = (counts[mission] || 0) + 1;
+      if (f && !searchOf(snap[r + 1] * FLEET_KEY + snap[r], mission + (st >= 65536 ? ' stale' : '')).includes(f)) continue;
       match++;
-      if (shown < 200) { rows.push([i, t]); shown++; }
+      if (rows.length < 200) rows.push(i);
     }
     body.textContent = '';
-    for (const [i, t] of rows) {
-      const tr = document.createElement('tr'), id = S.snap[i * REC + 1] * FLEET_KEY + S.snap[i * REC];
+    for (const i of rows) {
+      const tr = document.createElement('tr'), id = snap[i * REC + 1] * FLEET_KEY + snap[i * REC];
       tr.dataset.id = id;
       if (id === S.selected) tr.className = 'sel';
-      if (S.snap[i * REC + 8] >= 65536) tr.classList.add('stale');
-      for (const c of t) { const td = document.createElement('td'); td.textContent = c; tr.appendChild(td); }
+      if (snap[i * REC + 8] >= 65536) tr.classList.add('stale');
+      for (const c of rowText(i)) { const td = document.createElement('td'); td.textContent = c; tr.appendChild(td); }
       body.appendChild(tr);
     }
-    const counts = {};
-    for (let i = 0; i < S.n; i++) { const m = MISSION[S.snap[i * REC + 8] & 7]; counts[m] = (counts[m] || 0) + 1; }
     $('counts').textContent = S.n + ' vehicles · ' + Object.entries(counts).map(([k, v]) => v + ' ' + k).join(' · ');
-    $('tablefoot').textContent = match > shown ? 'showing ' + shown + ' of ' + match + ' (filter to narrow)' : match + ' shown';
+    $('tablefoot').textContent = match > rows.length ? 'showing ' + rows.length + ' of ' + match + ' (filter to narrow)' : match + ' shown';
   }
 
   function renderEvents() {
