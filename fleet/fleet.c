@@ -367,7 +367,6 @@ double shoal_fleet_dt(const shoal_fleet *f) { return f->dt_s; }
 unsigned shoal_fleet_threads(const shoal_fleet *f) { return f->nthreads; }
 shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f) { return f->isa; }
 void shoal_fleet_set_control_every(shoal_fleet *f, unsigned k) { f->control_every = k ? k : 1; }
-unsigned shoal_fleet_control_every(const shoal_fleet *f) { return f->control_every; }
 
 size_t shoal_fleet_bytes(const shoal_fleet *f) {
     return sizeof *f + f->soa_bytes + f->scratch_threads * f->scratch_stride * sizeof(double) +
@@ -406,9 +405,6 @@ const shoal_fleet_vehicle *shoal_fleet_lane_vehicle(const shoal_fleet *f, size_t
 }
 const shoal_vehicle_def *shoal_fleet_lane_def(const shoal_fleet *f, size_t lane) {
     return lane < f->n ? &f->configs[f->ln.config[lane]]->def : NULL;
-}
-const shoal_fleet_mission *shoal_fleet_lane_mission(const shoal_fleet *f, size_t lane) {
-    return lane < f->n ? &f->missions[f->ln.entry[lane]] : NULL;
 }
 
 double *shoal_fleet_current_body(shoal_fleet *f, int k) {

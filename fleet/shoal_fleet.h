@@ -192,7 +192,6 @@ unsigned shoal_fleet_threads(const shoal_fleet *f);
 shoal_status shoal_fleet_set_threads(shoal_fleet *f, unsigned threads, shoal_error *err);
 /* Guidance and control every k ≥ 1 steps from the next step on (benchmarks, scenarios). */
 void shoal_fleet_set_control_every(shoal_fleet *f, unsigned k);
-unsigned shoal_fleet_control_every(const shoal_fleet *f);
 shoal_fleet_isa shoal_fleet_isa_used(const shoal_fleet *f);
 /* Pick the kernel (tests compare them). Refused if the CPU lacks it. */
 shoal_status shoal_fleet_set_isa(shoal_fleet *f, shoal_fleet_isa isa, shoal_error *err);
@@ -243,7 +242,6 @@ uint64_t shoal_fleet_energy_hash(const shoal_fleet *f);
 /* The configuration of a lane (what it was built from / reconfigured to). */
 const shoal_fleet_vehicle *shoal_fleet_lane_vehicle(const shoal_fleet *f, size_t lane);
 const shoal_vehicle_def *shoal_fleet_lane_def(const shoal_fleet *f, size_t lane);
-const shoal_fleet_mission *shoal_fleet_lane_mission(const shoal_fleet *f, size_t lane);
 
 /* World hooks, read by every step (documented in fleet_internal.h): the water current as body-
  * frame ν_c (6 arrays of n, m/s and rad/s; every hydrodynamic term uses ν − ν_c; zero by
