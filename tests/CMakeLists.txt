@@ -47,6 +47,11 @@ if(Python3_Interpreter_FOUND)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(web_test_map PROPERTIES TIMEOUT 180
     ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>" RUN_SERIAL TRUE)
+  add_test(NAME web_test_hostile
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/test_web_hostile.py
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(web_test_hostile PROPERTIES TIMEOUT 120
+    ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>")
 endif()
 
 # Interoperability with a DDS that is not Cyclone: Fast DDS, ROS 2's default middleware

@@ -264,8 +264,14 @@ static int on_ws_data(struct mg_connection *c, int flags, char *data, size_t len
     json_error_t je;
     json_t *o = json_loadb(data, len, 0, &je);
     const char *type = o ? json_string_value(json_object_get(o, "type")) : NULL;
-    if (!o || !type || strcmp(type, "command") != 0) {
-        reply(c, 0, 0, 0, "not a command: {\"type\":\"command\", \"id\":N, ...}");
+    if (!o) {
+        char t[240];
+        snprintf(t, sizeof t, "not JSON (column %d: %.160s)", je.column, je.text);
+        reply(c, 0, 0, 0, t);
+        return 1;
+    }
+    if (!type || strcmp(type, "command") != 0) {
+        reply(c, 0, 0, 0, "not a command: {\"type\":\"command\", \"fleet\":F, \"id\":N, ...}");
         json_decref(o);
         return 1;
     }
