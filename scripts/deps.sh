@@ -18,6 +18,7 @@ pkgs=(
   geographiclib-tools                # tests: GeographicLib's CartConvert/GeodSolve check our geodesy
   libcivetweb-dev                    # shoal monitor --web: HTTP + WebSocket server
   chromium python3                   # tests: the live map in a real headless browser (tests/web)
+  tmux                               # tests: shoal monitor's terminal view in a pseudo-terminal (tests/cli)
   libfastrtps-dev fastddsgen         # tests: Fast DDS (ROS 2's default middleware) reads shoal's ROS 2 topics
 )
 missing=()

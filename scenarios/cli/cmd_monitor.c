@@ -34,46 +34,13 @@
 #include "../../fleet/dds/shoal_dds.h"
 #include "../../modules/shoal_doc.h"
 #include "../shoal_scenario.h"
-#include "monitor_web.h"
+#include "monitor.h"
 #include "shoal_cli.h"
 
 #define MAX_IDS 1000000u
-#define RECENT_EVENTS 8
-#define MAX_FLEETS 256     /* fleets tabled; states of further ones are counted, not tabled */
+#define RECENT_EVENTS 8    /* events in the plain print */
+#define MAX_FLEETS SHOAL_MON_MAX_FLEETS
 #define ONCE_SETTLE_S 0.5  /* --once: loopback discovery of a domain's writers, well within this */
-
-typedef struct {
-    shoal_dds_state s;
-    uint32_t fleet;        /* index into monitor.fleets */
-    uint64_t samples;
-    double t_recv;         /* wall time of its last state, s (monotonic) */
-} mon_entry;
-
-typedef struct {
-    char name[SHOAL_DDS_FLEET_MAX];
-    uint32_t fleet_size;   /* largest fleet_size seen in its states */
-    size_t n;              /* its vehicles seen */
-} mon_fleet;
-
-typedef struct {
-    mon_entry *e;          /* one per vehicle seen */
-    size_t n, cap;
-    uint32_t *slot;        /* open-addressing (fleet, id) -> index + 1 (0 = empty), size nslot */
-    size_t nslot;
-    mon_fleet fleets[MAX_FLEETS];
-    size_t nfleets;
-    size_t last_fleet;     /* the fleet of the last state: states come in runs of one fleet */
-    uint64_t untabled;     /* states of fleets past MAX_FLEETS */
-    uint64_t samples;      /* state samples received */
-    uint64_t events;
-    shoal_dds_event recent[RECENT_EVENTS];
-    FILE *csv;
-    int oom;
-    double now;            /* wall time of the poll being read, s */
-    double period_s;       /* a vehicle's publishing period, smoothed (0 = unknown yet) */
-    shoal_web *web;        /* --web: the browser map, fed alongside the table */
-    const shoal_scn_def *scn; /* --scenario: names */
-} monitor;
 
 static double now_s(void) {
     struct timespec t;
@@ -187,6 +154,11 @@ static void on_state(void *user, const shoal_dds_state *s) {
         return;
     }
     mon_fleet *F = &m->fleets[fi];
+    F->t_last = m->now;
+    if (m->hold) { /* paused: the table keeps still */
+        m->held++;
+        return;
+    }
     if (s->fleet_size > F->fleet_size) F->fleet_size = s->fleet_size;
     mon_entry *e = mon_find(m, (uint32_t)fi, s->id, 1);
     if (!e) {
@@ -204,7 +176,7 @@ static void on_state(void *user, const shoal_dds_state *s) {
 
 static void on_event(void *user, const shoal_dds_event *ev) {
     monitor *m = user;
-    memmove(&m->recent[1], &m->recent[0], (RECENT_EVENTS - 1) * sizeof m->recent[0]);
+    memmove(&m->recent[1], &m->recent[0], (SHOAL_MON_EVENTS - 1) * sizeof m->recent[0]);
     m->recent[0] = *ev;
     m->events++;
     if (m->web) {
@@ -214,36 +186,6 @@ static void on_event(void *user, const shoal_dds_event *ev) {
             shoal_scn_vehicle_name(m->scn, ev->id, name, sizeof name);
         shoal_web_event(m->web, ev, name);
     }
-}
-
-static const char *mission_str(uint8_t k) {
-    switch (k) {
-    case SHOAL_DDS_MISSION_IDLE: return "idle";
-    case SHOAL_DDS_MISSION_RUNNING: return "running";
-    case SHOAL_DDS_MISSION_COMPLETE: return "complete";
-    case SHOAL_DDS_MISSION_ABORTED: return "aborted";
-    case SHOAL_DDS_MISSION_FAILED: return "failed";
-    case SHOAL_DDS_MISSION_LOITERING: return "loitering";
-    }
-    return "?";
-}
-
-/* The mission column: the status while it runs, then its outcome (shoal.idl's mission_result,
- * shoal run's result names: found_target, reported, collision, aborted, ...). */
-static const char *outcome_str(const shoal_dds_state *s) {
-    const char *name = shoal_scn_result_name(s->result);
-    return s->result == 0 || name[0] == '?' ? mission_str(s->mission) : name;
-}
-
-static const char *health_str(uint32_t h, char *buf, size_t n) {
-    if (h == 0) return "ok";
-    snprintf(buf, n, "%s%s%s%s", (h & SHOAL_DDS_HEALTH_NONFINITE) ? "nonfinite " : "",
-             (h & SHOAL_DDS_HEALTH_ENVELOPE) ? "envelope " : "",
-             (h & SHOAL_DDS_HEALTH_COLLIDED) ? "collided " : "",
-             (h & ~7u) ? "other " : "");
-    size_t len = strlen(buf);
-    if (len && buf[len - 1] == ' ') buf[len - 1] = '\0';
-    return buf;
 }
 
 /* By fleet name, then id: each fleet's vehicles together, in id order. */
@@ -298,6 +240,7 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t nids, doubl
     if (m->untabled)
         fprintf(f, "  %llu states of fleets past the first %d not tabled\n",
                 (unsigned long long)m->untabled, MAX_FLEETS);
+    if (m->scn) fprintf(f, "%-16s ", "vehicle"); /* --scenario: the vehicles' names */
     fprintf(f, "%8s  %-20s %10s %10s %8s %7s %7s %7s  %-12s  %s\n", "id", "configuration",
             "north m", "east m", "depth m", "alt m", "sog m/s", "hdg deg", "mission", "health");
     size_t shown = rows && rows < m->n ? rows : m->n, i = 0;
@@ -320,9 +263,14 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t nids, doubl
             snprintf(alt, sizeof alt, "%7.2f", s->altitude_m);
         else
             snprintf(alt, sizeof alt, "%7s", "-");
+        if (m->scn) {
+            char name[SHOAL_SCN_NAME_MAX + 16];
+            shoal_mon_vehicle_name(m, m->e[i].fleet, s->id, name, sizeof name);
+            fprintf(f, "%-16s ", name);
+        }
         fprintf(f, "%8u  %-20.20s %10.2f %10.2f %8.2f %s %7.2f %7.1f  %-12s  %s\n", s->id,
                 s->config, s->pos_m[0], s->pos_m[1], s->pos_m[2], alt, speed, hdg,
-                outcome_str(s), health_str(s->health, hb, sizeof hb));
+                shoal_mon_outcome_str(s), shoal_mon_health_str(s->health, hb, sizeof hb));
         }
         while (i < m->n && m->e[i].fleet == k) i++; /* this fleet's rows past --rows */
     }
@@ -333,7 +281,17 @@ static void print_table(monitor *m, FILE *f, uint32_t domain, size_t nids, doubl
         const shoal_dds_event *e = &m->recent[i];
         fprintf(f, "  t=%.2f s  %-12s fleet %s id %u", e->time_s, shoal_dds_event_kind_str(e->kind),
                 e->fleet[0] ? e->fleet : "(unnamed)", e->id);
+        const long fi = mon_fleet_find(m, e->fleet, 0);
+        char name[SHOAL_SCN_NAME_MAX + 16];
+        if (m->scn && fi >= 0) {
+            shoal_mon_vehicle_name(m, (uint32_t)fi, e->id, name, sizeof name);
+            fprintf(f, " (%s)", name);
+        }
         if (e->other_id != SHOAL_DDS_NO_VEHICLE) fprintf(f, " other %u", e->other_id);
+        if (e->other_id != SHOAL_DDS_NO_VEHICLE && m->scn && fi >= 0) {
+            shoal_mon_vehicle_name(m, (uint32_t)fi, e->other_id, name, sizeof name);
+            fprintf(f, " (%s)", name);
+        }
         fprintf(f, "  code %d  %s\n", (int)e->code, e->text);
     }
     fflush(f);
@@ -390,7 +348,8 @@ fail:
 static void monitor_usage(FILE *f) {
     fprintf(f, "usage: shoal monitor [--once [--fleets N]] [--csv FILE] [--ids LIST] [--fleet NAME]\n"
                "                     [--domain N] [--timeout S] [--reliable] [--rows N]\n"
-               "                     [--partition NAME] [--dds-config FILE]\n"
+               "                     [--partition NAME] [--dds-config FILE] [--scenario FILE]\n"
+               "                     [--web [ADDR:]PORT] [--stats]\n"
                "  --once         print one table after the first full set of every fleet (and %g s\n"
                "                 more for fleets still being discovered), or --timeout, and exit:\n"
                "                 0 with a full set, 1 without\n"
@@ -401,17 +360,22 @@ static void monitor_usage(FILE *f) {
                "  --domain N     DDS domain id, 0..%u (default 0)\n"
                "  --timeout S    --once: wait at most S seconds (default 10); live: stop after S\n"
                "  --reliable     reliable KEEP_ALL reader (logging; needs a reliable publisher)\n"
-               "  --rows N       live table rows (default 40; --once prints all)\n"
+               "  --rows N       rows of the plain print (default 40; --once prints all)\n"
                "  --web [ADDR:]PORT  also serve a live map at http://ADDR:PORT/ (ADDR 127.0.0.1\n"
                "                 unless given; PORT 0 = any free port; off loopback, steering\n"
                "                 needs the token printed at start)\n"
-               "  --scenario FILE  the run's scenario: vehicle names, missions and seabed for --web\n"
+               "  --scenario FILE  the run's scenario: the vehicles' names (group.k) and missions;\n"
+               "                 with --web also the seabed\n"
+               "  --stats        at the end, print the states received, their rate and the CPU\n"
+               "                 time spent, to standard error\n"
+               "On a terminal: s sort, r reverse, / filter (state=running group=NAME id=10-19\n"
+               "health=ok fleet=NAME, or text in the name), PgUp/PgDn page, p pause, q quit.\n"
                "Uses shoal's loopback-only DDS configuration unless CYCLONEDDS_URI or --dds-config is given.\n",
             ONCE_SETTLE_S, SHOAL_DDS_DOMAIN_MAX);
 }
 
 int shoal_cmd_monitor(int argc, char **argv) {
-    int once = 0, reliable = 0;
+    int once = 0, reliable = 0, stats = 0;
     const char *csv_path = NULL, *ids_arg = NULL, *config_file = NULL, *partition = NULL,
                *fleet = NULL;
     const char *web_arg = NULL, *scn_path = NULL;
@@ -427,6 +391,8 @@ int shoal_cmd_monitor(int argc, char **argv) {
             once = 1;
         } else if (!strcmp(a, "--reliable")) {
             reliable = 1;
+        } else if (!strcmp(a, "--stats")) {
+            stats = 1;
         } else if (v && !strcmp(a, "--csv")) {
             csv_path = v, i++;
         } else if (v && !strcmp(a, "--ids")) {
@@ -490,10 +456,6 @@ int shoal_cmd_monitor(int argc, char **argv) {
         fprintf(stderr, "shoal monitor: --web serves a live map; it does not go with --once\n");
         return 2;
     }
-    if (scn_path && !web_arg) {
-        fprintf(stderr, "shoal monitor: --scenario goes with --web (it names the map's vehicles)\n");
-        return 2;
-    }
 
     uint32_t *ids = NULL;
     size_t nids = 0;
@@ -519,6 +481,7 @@ int shoal_cmd_monitor(int argc, char **argv) {
     shoal_world *scn_world = NULL;
     const shoal_dds_state **wv = NULL; /* --web: the snapshot's states and ages */
     double *wage = NULL;
+    shoal_mon_tui *tui = NULL;     /* the terminal view, when stdout is a terminal */
     if (scn_path) { /* before DDS: a bad file is refused with nothing started */
         scn = calloc(1, sizeof *scn);
         if (!scn || shoal_scn_load(scn_path, scn, &err) != SHOAL_OK) {
@@ -588,13 +551,20 @@ int shoal_cmd_monitor(int argc, char **argv) {
     }
     double last_web = 0;
 
-    int tty = isatty(STDOUT_FILENO) && !web_arg;
+    /* On a terminal the operator's view (monitor_tui.c); otherwise the plain print. */
+    int tty = isatty(STDOUT_FILENO) && !web_arg && !once;
+    if (tty && !(tui = shoal_mon_tui_open())) {
+        fprintf(stderr, "shoal monitor: out of memory for the terminal view\n");
+        goto out_sub;
+    }
     double t0 = now_s(), last_print = t0, refresh = tty ? 0.5 : 2.0, full_since = -1;
+    double render_s = 0;
+    uint64_t renders = 0;
     uint64_t last_samples = 0;
     const struct timespec zero = {0, 0};
     for (;;) {
         m.now = now_s();
-        if (shoal_dds_sub_poll(sub, m.web ? 0.02 : 0.1, on_state, on_event, &m, NULL, NULL,
+        if (shoal_dds_sub_poll(sub, m.web ? 0.02 : tui ? 0.05 : 0.1, on_state, on_event, &m, NULL, NULL,
                                &err) != SHOAL_OK) {
             shoal_cli_error(&err);
             goto out_sub;
@@ -665,7 +635,25 @@ int shoal_cmd_monitor(int argc, char **argv) {
                 shoal_web_snapshot(m.web, wv, wage, m.n, stale, newest);
             }
         }
-        if (!m.web && (t - last_print >= refresh || timed_out || stop)) {
+        int quit = tui && shoal_mon_tui_keys(tui, &m);
+        if (tui && (t - last_print >= refresh || shoal_mon_tui_dirty(tui))) {
+            const double a = now_s();
+            const double rate = t > last_print ? (double)(m.samples - last_samples) / (t - last_print)
+                                               : 0;
+            shoal_mon_tui_info info = {domain, nids, rate};
+            if (shoal_mon_tui_draw(tui, &m, &info) != 0) {
+                shoal_mon_tui_close(tui);
+                tui = NULL;
+                fprintf(stderr, "shoal monitor: out of memory for the terminal view\n");
+                goto out_sub;
+            }
+            render_s += now_s() - a;
+            renders++;
+            if (t - last_print >= refresh) {
+                last_print = t;
+                last_samples = m.samples;
+            }
+        } else if (!m.web && !tui && (t - last_print >= refresh || timed_out || stop)) {
             double rate = (double)(m.samples - last_samples) / (t - last_print);
             if (tty) fputs("\033[H\033[J", stdout);
             print_table(&m, stdout, domain, nids, rate, rows);
@@ -673,13 +661,25 @@ int shoal_cmd_monitor(int argc, char **argv) {
             last_print = t;
             last_samples = m.samples;
         }
-        if (timed_out || stop) {
+        if (timed_out || stop || quit) {
             rc = 0;
             break;
         }
     }
+    if (stats) {
+        /* what the receive path took: this process's CPU over the watch, and the drawing's */
+        struct timespec cpu;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+        const double wall = now_s() - t0;
+        fprintf(stderr, "shoal monitor: stats: states %llu  wall %.3f s  rate %.0f states/s  "
+                        "cpu %.3f s  drawing %.3f s in %llu frames  vehicles %zu\n",
+                (unsigned long long)m.samples, wall, wall > 0 ? (double)m.samples / wall : 0,
+                (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec, render_s,
+                (unsigned long long)renders, m.n);
+    }
 
 out_sub:
+    shoal_mon_tui_close(tui);
     shoal_web_stop(m.web);
     free(wv);
     free(wage);

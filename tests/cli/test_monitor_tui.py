@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""test_monitor_tui.py — `shoal monitor` on a terminal, as an operator sees it.
+
+   shoal run scenarios/starfish_survey.yaml --dds 217 --rate 50      (five vehicles, 50x)
+   shoal monitor --domain 217 --scenario scenarios/starfish_survey.yaml   in a tmux pane
+
+tmux (a private server on its own socket, no user configuration) gives the monitor a real
+pseudo-terminal of 120 x 40 and keeps the screen; capture-pane reads it, send-keys types. Checks:
+  1. the five vehicles by the scenario's names (survey.0, survey.1, lead, port, starboard: group
+     names, ".k" for groups of more than one, as summary.json names them), the counts lines with
+     5 running and, while the fleet publishes, no vehicle STALE;
+  2. an event line names its vehicle (the survey's waypoint events);
+  3. `/` then `group=survey` Enter: only survey.0 and survey.1 remain, "shown 2 of 5";
+  4. the run stopped (SIGINT): every vehicle marked STALE and the fleet "STOPPED PUBLISHING";
+  5. no line is wider than the terminal, at 120 and at 80 columns (capture-pane -J joins lines
+     the terminal wrapped, so a wrapped row would show as a longer line);
+  6. `q` ends the monitor (exit 0) and the pane closes.
+DDS on loopback only: both programs use shoal's embedded loopback configuration (CYCLONEDDS_URI
+is removed from their environment), on domain 217, which no other test uses. Bounded: every wait
+has a deadline, the processes are killed at the end whatever happened.
+"""
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+DOMAIN = 217
+NAMES = ["survey.0", "survey.1", "lead", "port", "starboard"]
+failures = 0
+
+
+def check(ok, what, got=""):
+    global failures
+    print(("ok   " if ok else "FAIL ") + what + ("" if ok else f"\n     got:\n{got}"))
+    if not ok:
+        failures += 1
+
+
+def main():
+    cli = os.environ.get("SHOAL_CLI")
+    if not cli:
+        print("SHOAL_CLI is not set (run through ctest)")
+        return 1
+    tmux_bin = shutil.which("tmux")
+    if not tmux_bin:
+        print("tmux is not installed (scripts/deps.sh installs it)")
+        return 1
+    cli = os.path.abspath(cli)
+    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    env["TERM"] = "xterm-256color"
+    tmp = tempfile.mkdtemp(prefix="shoal-tui-")
+    sock = os.path.join(tmp, "tmux.sock")
+    scenario = os.path.abspath("scenarios/starfish_survey.yaml")
+
+    def tmux(*args, check_rc=True):
+        return subprocess.run([tmux_bin, "-S", sock, "-f", "/dev/null", *args], env=env,
+                              capture_output=True, text=True, timeout=10, check=check_rc)
+
+    def screen(target="mon"):
+        r = tmux("capture-pane", "-p", "-J", "-t", target, check_rc=False)
+        return r.stdout if r.returncode == 0 else ""
+
+    def wait_for(pred, seconds, target="mon"):
+        end = time.monotonic() + seconds
+        s = ""
+        while time.monotonic() < end:
+            s = screen(target)
+            if pred(s):
+                return True, s
+            time.sleep(0.2)
+        return False, s
+
+    def rows_of(s):
+        """The table's vehicle rows: lines that start with a vehicle's name column."""
+        return [l for l in s.splitlines() if re.match(r"^(survey\.\d|lead|port|starboard) ", l)]
+
+    run = None
+    try:
+        status = os.path.join(tmp, "mon.rc")
+        mon_cmd = (f"{cli} monitor --domain {DOMAIN} --scenario {scenario}; "
+                   f"echo $? > {status}")
+        tmux("new-session", "-d", "-s", "mon", "-x", "120", "-y", "40", mon_cmd)
+        run = subprocess.Popen([cli, "run", "scenarios/starfish_survey.yaml", "--dds", str(DOMAIN),
+                                "--rate", "50", "-o", os.path.join(tmp, "out"), "--no-plots"],
+                               stdout=open(os.path.join(tmp, "run.out"), "w"),
+                               stderr=subprocess.STDOUT, env=env)
+
+        # 1. names, counts, nothing stale while the fleet publishes
+        def all_named(s):
+            return len({r.split()[0] for r in rows_of(s)} & set(NAMES)) == 5
+        ok, s = wait_for(lambda s: all_named(s) and "STALE 0 " in s and
+                         re.search(r"states: running 5\b", s), 20)
+        check(ok, "the five vehicles by name, 'states: running 5', 'STALE 0' while publishing", s)
+        check(re.search(r"^health: ok 5\b", s, re.M) is not None, "the health counts line", s)
+        check(re.search(r"vehicles 5/5", s) is not None, "the fleet's vehicles 5/5", s)
+
+        # 2. an event shown with its vehicle's name
+        ok, s = wait_for(lambda s: re.search(
+            r"waypoint\s+(survey\.\d|lead|port|starboard)\b", s), 25)
+        check(ok, "a waypoint event with the vehicle's name", s)
+
+        # 5a. the width at 120 columns
+        lines = s.splitlines()
+        check(all(len(l) <= 120 for l in lines), "no line wider than 120 columns",
+              "\n".join(l for l in lines if len(l) > 120))
+
+        # 3. the filter
+        tmux("send-keys", "-t", "mon", "/")
+        tmux("send-keys", "-t", "mon", "-l", "group=survey")
+        tmux("send-keys", "-t", "mon", "Enter")
+        ok, s = wait_for(lambda s: "shown 2 of 5" in s, 5)
+        names = sorted(r.split()[0] for r in rows_of(s))
+        check(ok and names == ["survey.0", "survey.1"],
+              "group=survey: only survey.0 and survey.1 remain, 'shown 2 of 5'", s)
+        check("filter: group=survey" in s, "the filter is shown", s)
+
+        # 4. the fleet stops: STALE rows and the fleet's line at the top
+        run.send_signal(signal.SIGINT)
+        try:
+            run.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            run.kill()
+            run.wait()
+        tmux("send-keys", "-t", "mon", "/")
+        tmux("send-keys", "-t", "mon", "C-u")
+        tmux("send-keys", "-t", "mon", "Enter")  # an empty filter shows every vehicle again
+        ok, s = wait_for(lambda s: "STALE 5 " in s and "STOPPED PUBLISHING" in s and
+                         sum("STALE" in r for r in rows_of(s)) == 5, 10)
+        check(ok, "after the run: the five rows STALE, 'STALE 5', the fleet STOPPED PUBLISHING",
+              s)
+        top = s.splitlines()[:6]
+        check(any(l.startswith("fleet ") and "STOPPED PUBLISHING" in l for l in top),
+              "the stopped fleet is said at the top", "\n".join(top))
+
+        # 5b. 80 columns: columns dropped, not wrapped; the names and STALE stay
+        tmux("resize-window", "-t", "mon", "-x", "80", "-y", "40", check_rc=False)
+        ok, s = wait_for(lambda s: s and max(len(l) for l in s.splitlines()) <= 80 and
+                         len(rows_of(s)) == 5, 5)
+        check(ok and all("STALE" in r for r in rows_of(s)),
+              "at 80 columns: no wider line, five named rows, STALE kept", s)
+
+        # 6. q quits with 0
+        tmux("send-keys", "-t", "mon", "q")
+        end = time.monotonic() + 5
+        while time.monotonic() < end and not os.path.exists(status):
+            time.sleep(0.1)
+        rc = open(status).read().strip() if os.path.exists(status) else "(still running)"
+        check(rc == "0", "q ends the monitor with exit 0", rc)
+    finally:
+        if run and run.poll() is None:
+            run.kill()
+            run.wait()
+        subprocess.run([tmux_bin, "-S", sock, "kill-server"], env=env, capture_output=True,
+                       timeout=10)
+        if failures:
+            try:
+                print(open(os.path.join(tmp, "run.out")).read()[-2000:])
+            except OSError:
+                pass
+        shutil.rmtree(tmp, ignore_errors=True)
+    print(f"tests/cli/test_monitor_tui.py: {failures} failure(s)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
