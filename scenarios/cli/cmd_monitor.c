@@ -2,10 +2,13 @@
  *
  *   shoal monitor [--once [--fleets N]] [--csv FILE] [--ids LIST] [--fleet NAME] [--domain N]
  *                 [--timeout S] [--reliable] [--rows N] [--partition NAME] [--dds-config FILE]
+ *                 [--scenario FILE] [--web [ADDR:]PORT] [--stats]
  *
- * A live table refreshed in place (id, configuration, position, depth, altitude, speed, heading,
- * mission status, health; fleet totals and message rate) until Ctrl-C or --timeout, one section
- * per fleet: two runs on one domain number their vehicles alike, so a vehicle is (fleet, id).
+ * On a terminal, the operator's view of monitor_tui.c (counts, STALE rows, sort, filter, pages,
+ * keys) until q, Ctrl-C or --timeout; otherwise a plain table every 2 s (id, configuration,
+ * position, depth, altitude, speed, heading, mission status, health; fleet totals and message
+ * rate). One section per fleet: two runs on one domain number their vehicles alike, so a
+ * vehicle is (fleet, id). --scenario FILE names the vehicles as the run's summary.json does.
  * --fleet keeps to one fleet. --once waits for the first full set of every fleet on the domain
  * (every id of --ids, or as many vehicles as the fleet's publisher says it holds; the fleets are
  * those whose states arrived and those whose state writers discovery shows) or --timeout
@@ -20,6 +23,8 @@
  * --web [ADDR:]PORT also serves a live map of the fleet at http://ADDR:PORT/ (monitor_web.c;
  * 127.0.0.1 unless ADDR says otherwise; PORT 0 picks a free one, printed at start), fed from the
  * same subscription; --scenario FILE gives it the vehicles' names, the missions and the seabed.
+ * --stats prints at the end the states received, their rate, CPU time and drawing time (what
+ * bench/monitor_bench reads).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
