@@ -517,32 +517,33 @@ static const struct {
     const char *title;
     int width, prio, right;
 } col[NCOL] = {
-    [C_NAME] = {"vehicle", 16, 0, 0},      [C_ID] = {"id", 7, 3, 1},
+    [C_NAME] = {"vehicle", 15, 0, 0},      [C_ID] = {"id", 6, 3, 1},
     [C_STATE] = {"state", 9, 0, 0},        [C_OUTCOME] = {"outcome", 12, 8, 0},
     [C_AGE] = {"age s", 11, 1, 1},         [C_HEALTH] = {"health", 9, 2, 0},
     [C_DEPTH] = {"depth m", 8, 4, 1},      [C_ALT] = {"alt m", 7, 9, 1},
     [C_SOG] = {"sog m/s", 7, 5, 1},        [C_HDG] = {"hdg deg", 7, 6, 1},
-    [C_NORTH] = {"north m", 10, 7, 1},     [C_EAST] = {"east m", 10, 7, 1},
+    [C_NORTH] = {"north m", 9, 7, 1},      [C_EAST] = {"east m", 9, 7, 1},
     [C_MISSION] = {"mission", 10, 10, 0},  [C_CONFIG] = {"configuration", 20, 11, 0},
 };
 
-/* Which columns fit `cols` characters (one space between columns). */
-static void pick_columns(int cols, int on[NCOL]) {
+/* Which columns of widths w fit `cols` characters (one space between columns). */
+static void pick_columns(int cols, const int width[NCOL], int on[NCOL]) {
     for (int c = 0; c < NCOL; c++) on[c] = 1;
     for (int drop = 11; drop >= 1; drop--) {
         int w = 0;
         for (int c = 0; c < NCOL; c++)
-            if (on[c]) w += col[c].width + 1;
+            if (on[c]) w += width[c] + 1;
         if (w - 1 <= cols) return;
         for (int c = 0; c < NCOL; c++)
             if (col[c].prio == drop) on[c] = 0;
     }
 }
 
-static void cell(char *row, size_t *len, size_t cap, int c, const char *text) {
+static void cell(char *row, size_t *len, size_t cap, const int width[NCOL], int c,
+                 const char *text) {
     if (*len) row[(*len)++] = ' ';
-    int k = snprintf(row + *len, cap - *len, col[c].right ? "%*.*s" : "%-*.*s", col[c].width,
-                     col[c].width, text);
+    int k = snprintf(row + *len, cap - *len, col[c].right ? "%*.*s" : "%-*.*s", width[c],
+                     width[c], text);
     if (k > 0) *len += (size_t)k < cap - *len ? (size_t)k : cap - *len - 1;
 }
 
@@ -554,8 +555,8 @@ static const char *mission_of(const monitor *m, const mon_entry *e) {
     return "-";
 }
 
-static void format_row(const monitor *m, const mon_entry *e, const int on[NCOL], double now,
-                       char *row, size_t cap) {
+static void format_row(const monitor *m, const mon_entry *e, const int width[NCOL],
+                       const int on[NCOL], double now, char *row, size_t cap) {
     const double pi = 3.14159265358979323846;
     const shoal_dds_state *s = &e->s;
     size_t len = 0;
@@ -598,7 +599,7 @@ static void format_row(const monitor *m, const mon_entry *e, const int on[NCOL],
         case C_MISSION: txt = mission_of(m, e); break;
         case C_CONFIG: txt = s->config; break;
         }
-        cell(row, &len, cap, c, txt);
+        cell(row, &len, cap, width, c, txt);
     }
 }
 
@@ -690,12 +691,25 @@ int shoal_mon_tui_draw(shoal_mon_tui *t, monitor *m, const shoal_mon_tui_info *i
     line(t, "sort: %s%s  filter: %s  shown %zu of %zu  page %zu/%zu%s", sort_name[t->sort],
          t->reverse ? " (reversed)" : "", t->filter_text[0] ? t->filter_text : "(none)",
          t->nindex, m->n, t->top / nrows + 1, pages, stopped);
-    int on[NCOL];
-    pick_columns(t->cols, on);
+    /* the name column as wide as the scenario's longest name (group + ".k"), 8..24 */
+    int width[NCOL], on[NCOL];
+    for (int c = 0; c < NCOL; c++) width[c] = col[c].width;
+    if (m->scn) {
+        size_t longest = 8;
+        for (size_t g = 0; g < m->scn->ngroups; g++) {
+            const shoal_scn_group *G = &m->scn->groups[g];
+            size_t l = strlen(G->name), digits = 1;
+            for (unsigned k = G->count > 1 ? G->count - 1 : 0; k >= 10; k /= 10) digits++;
+            if (G->count > 1) l += 1 + digits;
+            if (l > longest) longest = l;
+        }
+        width[C_NAME] = longest > 24 ? 24 : (int)longest;
+    }
+    pick_columns(t->cols, width, on);
     char row[512];
     size_t len = 0;
     for (int c = 0; c < NCOL; c++)
-        if (on[c]) cell(row, &len, sizeof row, c, col[c].title);
+        if (on[c]) cell(row, &len, sizeof row, width, c, col[c].title);
     line(t, "%s", row);
     size_t drawn = 0;
     uint32_t fleet_shown = UINT32_MAX;
@@ -711,7 +725,7 @@ int shoal_mon_tui_draw(shoal_mon_tui *t, monitor *m, const shoal_mon_tui_info *i
             fleet_shown = e->fleet;
             drawn++;
         }
-        format_row(m, e, on, now, row, sizeof row);
+        format_row(m, e, width, on, now, row, sizeof row);
         line(t, "%s", row);
         drawn++;
     }

@@ -14,7 +14,8 @@ pseudo-terminal of 120 x 40 and keeps the screen; capture-pane reads it, send-ke
   4. the run stopped (SIGINT): every vehicle marked STALE and the fleet "STOPPED PUBLISHING";
   5. no line is wider than the terminal, at 120 and at 80 columns (capture-pane -J joins lines
      the terminal wrapped, so a wrapped row would show as a longer line);
-  6. `q` ends the monitor (exit 0) and the pane closes.
+  6. `q` ends the monitor (exit 0), and the terminal is back in canonical mode with echo
+     (`stty -a` after it in the same pane); so does Ctrl-C (SIGINT) in a second pane.
 DDS on loopback only: both programs use shoal's embedded loopback configuration (CYCLONEDDS_URI
 is removed from their environment), on domain 217, which no other test uses. Bounded: every wait
 has a deadline, the processes are killed at the end whatever happened.
@@ -81,8 +82,9 @@ def main():
     run = None
     try:
         status = os.path.join(tmp, "mon.rc")
+        stty = os.path.join(tmp, "stty.txt")
         mon_cmd = (f"{cli} monitor --domain {DOMAIN} --scenario {scenario}; "
-                   f"echo $? > {status}")
+                   f"echo $? > {status}; stty -a > {stty}")
         tmux("new-session", "-d", "-s", "mon", "-x", "120", "-y", "40", mon_cmd)
         run = subprocess.Popen([cli, "run", "scenarios/starfish_survey.yaml", "--dds", str(DOMAIN),
                                 "--rate", "50", "-o", os.path.join(tmp, "out"), "--no-plots"],
@@ -146,10 +148,33 @@ def main():
         # 6. q quits with 0
         tmux("send-keys", "-t", "mon", "q")
         end = time.monotonic() + 5
-        while time.monotonic() < end and not os.path.exists(status):
+        while time.monotonic() < end and not os.path.exists(stty):
             time.sleep(0.1)
         rc = open(status).read().strip() if os.path.exists(status) else "(still running)"
         check(rc == "0", "q ends the monitor with exit 0", rc)
+
+        def restored(path):
+            t = open(path).read() if os.path.exists(path) else ""
+            words = t.split()
+            return "icanon" in words and "echo" in words, t
+        ok, t = restored(stty)
+        check(ok, "after q the terminal is canonical with echo again", t)
+
+        # 6b. Ctrl-C restores it too
+        status2, stty2 = os.path.join(tmp, "mon2.rc"), os.path.join(tmp, "stty2.txt")
+        tmux("new-session", "-d", "-s", "mon2", "-x", "100", "-y", "30",
+             f"{cli} monitor --domain {DOMAIN} --timeout 60; echo $? > {status2}; "
+             f"stty -a > {stty2}")
+        ok, s = wait_for(lambda s: "keys:" in s, 10, "mon2")
+        check(ok, "a second monitor draws its help line", s)
+        tmux("send-keys", "-t", "mon2", "C-c")
+        end = time.monotonic() + 5
+        while time.monotonic() < end and not os.path.exists(stty2):
+            time.sleep(0.1)
+        rc = open(status2).read().strip() if os.path.exists(status2) else "(still running)"
+        check(rc == "0", "Ctrl-C ends the monitor with exit 0", rc)
+        ok, t = restored(stty2)
+        check(ok, "after Ctrl-C the terminal is canonical with echo again", t)
     finally:
         if run and run.poll() is None:
             run.kill()
