@@ -495,7 +495,8 @@ int shoal_cmd_monitor(int argc, char **argv) {
             free(ids);
             return 1;
         }
-        if (scn->world && shoal_world_create(scn->world, &scn_world, &err) != SHOAL_OK) {
+        if (web_arg && scn->world && /* the seabed is for the map only */
+            shoal_world_create(scn->world, &scn_world, &err) != SHOAL_OK) {
             shoal_cli_error(&err);
             shoal_scn_free(scn);
             free(scn);

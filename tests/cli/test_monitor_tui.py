@@ -120,6 +120,17 @@ def main():
               "group=survey: only survey.0 and survey.1 remain, 'shown 2 of 5'", s)
         check("filter: group=survey" in s, "the filter is shown", s)
 
+        # 3b. sort and pause keys
+        tmux("send-keys", "-t", "mon", "s")
+        ok, s = wait_for(lambda s: "sort: state" in s, 5)
+        check(ok, "s: the next sort key (state)", s)
+        tmux("send-keys", "-t", "mon", "p")
+        ok, s = wait_for(lambda s: "PAUSED" in s.splitlines()[0] if s else False, 5)
+        check(ok, "p: PAUSED in the title line", s)
+        tmux("send-keys", "-t", "mon", "p")
+        ok, s = wait_for(lambda s: s and "PAUSED" not in s.splitlines()[0], 5)
+        check(ok, "p again: running", s)
+
         # 4. the fleet stops: STALE rows and the fleet's line at the top
         run.send_signal(signal.SIGINT)
         try:
