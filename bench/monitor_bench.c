@@ -7,7 +7,7 @@
  *
  * This process publishes N states (batches of 4 096, the writer's default reliable KEEP_LAST 1
  * per chunk) 10 times a second of wall time for S seconds, each snapshot a new simulated time,
- * on domain 219 with the embedded loopback configuration (CYCLONEDDS_URI is unset first). The
+ * on domain 227 with the embedded loopback configuration (CYCLONEDDS_URI is unset first). The
  * receiver, one at a time:
  *   bare   a child forked before any DDS entity here, with the subscription `shoal monitor`
  *          uses (best-effort, KEEP_LAST 1) and a callback that only counts: DDS's receive path;
@@ -40,7 +40,7 @@
 #include "fleet/dds/shoal_dds.h"
 #include "bench_common.h"
 
-#define DOMAIN 219
+#define DOMAIN 227
 #define CHUNK 4096
 
 typedef struct {

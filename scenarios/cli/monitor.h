@@ -38,7 +38,7 @@ typedef struct {
     size_t last_fleet;     /* the fleet of the last state: states come in runs of one fleet */
     uint64_t untabled;     /* states of fleets past SHOAL_MON_MAX_FLEETS */
     uint64_t samples;      /* state samples received */
-    uint64_t held;         /* of them, received while the terminal view was paused */
+    uint64_t held;         /* of them, received while the terminal view was paused (not tabled) */
     uint64_t events;
     shoal_dds_event recent[SHOAL_MON_EVENTS]; /* newest first */
     FILE *csv;

@@ -648,10 +648,13 @@ int shoal_mon_tui_draw(shoal_mon_tui *t, monitor *m, const shoal_mon_tui_info *i
         expected += info->nids ? info->nids : m->fleets[k].fleet_size;
     char exp[32] = "";
     if (expected) snprintf(exp, sizeof exp, "/%zu", expected);
+    char paused[64] = "";
+    if (t->paused)
+        snprintf(paused, sizeof paused, "  PAUSED (p resumes; %llu states held back)",
+                 (unsigned long long)m->held);
     line(t, "shoal monitor  domain %u  fleets %zu  vehicles %zu%s  rate %.0f states/s  "
             "events %llu%s",
-         info->domain, m->nfleets, m->n, exp, info->rate, (unsigned long long)m->events,
-         t->paused ? "  PAUSED (p resumes)" : "");
+         info->domain, m->nfleets, m->n, exp, info->rate, (unsigned long long)m->events, paused);
     line(t, "states: running %zu  loitering %zu  idle %zu  complete %zu  aborted %zu  failed %zu",
          nstate[SHOAL_DDS_MISSION_RUNNING], nstate[SHOAL_DDS_MISSION_LOITERING],
          nstate[SHOAL_DDS_MISSION_IDLE], nstate[SHOAL_DDS_MISSION_COMPLETE],
