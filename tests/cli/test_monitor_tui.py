@@ -111,9 +111,9 @@ def main():
               "\n".join(l for l in lines if len(l) > 120))
 
         # 3. the filter
-        tmux("send-keys", "-t", "mon", "/")
-        tmux("send-keys", "-t", "mon", "-l", "group=survey")
-        tmux("send-keys", "-t", "mon", "Enter")
+        tmux("send-keys", "-t", "mon", "/", check_rc=False)
+        tmux("send-keys", "-t", "mon", "-l", "group=survey", check_rc=False)
+        tmux("send-keys", "-t", "mon", "Enter", check_rc=False)
         ok, s = wait_for(lambda s: "shown 2 of 5" in s, 5)
         names = sorted(r.split()[0] for r in rows_of(s))
         check(ok and names == ["survey.0", "survey.1"],
@@ -121,13 +121,13 @@ def main():
         check("filter: group=survey" in s, "the filter is shown", s)
 
         # 3b. sort and pause keys
-        tmux("send-keys", "-t", "mon", "s")
+        tmux("send-keys", "-t", "mon", "s", check_rc=False)
         ok, s = wait_for(lambda s: "sort: state" in s, 5)
         check(ok, "s: the next sort key (state)", s)
-        tmux("send-keys", "-t", "mon", "p")
+        tmux("send-keys", "-t", "mon", "p", check_rc=False)
         ok, s = wait_for(lambda s: "PAUSED" in s.splitlines()[0] if s else False, 5)
         check(ok, "p: PAUSED in the title line", s)
-        tmux("send-keys", "-t", "mon", "p")
+        tmux("send-keys", "-t", "mon", "p", check_rc=False)
         ok, s = wait_for(lambda s: s and "PAUSED" not in s.splitlines()[0], 5)
         check(ok, "p again: running", s)
 
@@ -138,9 +138,9 @@ def main():
         except subprocess.TimeoutExpired:
             run.kill()
             run.wait()
-        tmux("send-keys", "-t", "mon", "/")
-        tmux("send-keys", "-t", "mon", "C-u")
-        tmux("send-keys", "-t", "mon", "Enter")  # an empty filter shows every vehicle again
+        tmux("send-keys", "-t", "mon", "/", check_rc=False)
+        tmux("send-keys", "-t", "mon", "C-u", check_rc=False)
+        tmux("send-keys", "-t", "mon", "Enter", check_rc=False)  # an empty filter shows every vehicle again
         ok, s = wait_for(lambda s: "STALE 5 " in s and "STOPPED PUBLISHING" in s and
                          sum("STALE" in r for r in rows_of(s)) == 5, 10)
         check(ok, "after the run: the five rows STALE, 'STALE 5', the fleet STOPPED PUBLISHING",
@@ -157,7 +157,7 @@ def main():
               "at 80 columns: no wider line, five named rows, STALE kept", s)
 
         # 6. q quits with 0
-        tmux("send-keys", "-t", "mon", "q")
+        tmux("send-keys", "-t", "mon", "q", check_rc=False)
         end = time.monotonic() + 5
         while time.monotonic() < end and not os.path.exists(stty):
             time.sleep(0.1)
@@ -178,7 +178,7 @@ def main():
              f"stty -a > {stty2}")
         ok, s = wait_for(lambda s: "keys:" in s, 10, "mon2")
         check(ok, "a second monitor draws its help line", s)
-        tmux("send-keys", "-t", "mon2", "C-c")
+        tmux("send-keys", "-t", "mon2", "C-c", check_rc=False)
         end = time.monotonic() + 5
         while time.monotonic() < end and not os.path.exists(stty2):
             time.sleep(0.1)
