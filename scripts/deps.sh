@@ -23,6 +23,7 @@ test_pkgs=(
   octomap-tools                      # OctoMap's own tools read our .bt
   geographiclib-tools                # GeographicLib's CartConvert/GeodSolve/GeoConvert check our geodesy
   chromium python3                   # the live map in a real headless browser (tests/web)
+  tmux                               # shoal monitor's terminal view in a pseudo-terminal (tests/cli)
   iproute2 util-linux                # ip, unshare: network tests in a namespace of their own
   libfastrtps-dev fastddsgen         # Fast DDS (ROS 2's default middleware) reads shoal's ROS 2 topics
 )
