@@ -250,11 +250,13 @@ static shoal_status build_seabed(const shoal_world_def *def, shoal_world *w, dou
         }
         for (size_t k = 0; k < p->ntrenches; k++)
             add_trench(D, nx, ny, j0, i0, res, &p->trenches[k]);
+        if ((st = shoal_world_surface_procedural(p, &w->surf, err))) goto done;
     } else {
         for (size_t a = 0; a < nx; a++)
             for (size_t b = 0; b < ny; b++)
                 D[a * ny + b] = shoal_world_bathy_depth(&bathy, (j0 + (double)a + 0.5) * res,
                                                         (i0 + (double)b + 0.5) * res);
+        shoal_world_surface_grid(&bathy, &w->surf); /* the nodes stay, for the altitude */
     }
     /* A voxel is seabed when its centre is at or below the surface: (k + 1/2)·res <= −D, so the
      * top voxel is k_top = floor(−D/res − 1/2). */
@@ -663,6 +665,29 @@ static shoal_status seabed_from_tree(shoal_world *w, shoal_error *err) {
     return SHOAL_OK;
 }
 
+/* Per seabed column: does it hold an obstacle or an overhang, i.e. is its topmost occupied voxel
+ * above the seabed's own top voxel (top faces on the same voxel lattice, so "above" is by at
+ * least one voxel; half a voxel decides), or is it occupied, free, occupied again? */
+static shoal_status obstacle_columns(shoal_world *w, shoal_error *err) {
+    const size_t nx = w->sb_nx, ny = w->sb_ny;
+    w->sb_obst = calloc(nx * ny > 0 ? nx * ny : 1, 1);
+    if (!w->sb_obst)
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                               "out of memory for the %zu x %zu seabed columns", nx, ny);
+    for (size_t a = 0; a < nx; a++)
+        for (size_t b = 0; b < ny; b++) {
+            const size_t q = a * ny + b;
+            const double top = w->sb_top_m[q];
+            const long ga = (long)w->sb_j0 + (long)a - w->j0, gb = (long)w->sb_i0 + (long)b - w->i0;
+            if (isnan(top) || ga < 0 || gb < 0 || ga >= (long)w->gnx || gb >= (long)w->gny)
+                continue;
+            const size_t g = (size_t)ga * w->gny + (size_t)gb;
+            w->sb_obst[q] = (unsigned char)((w->flag[g] & SHOAL_WORLD_F_OVERHANG) ||
+                                            (double)w->top_m[g] < top - 0.5 * w->res_m);
+        }
+    return SHOAL_OK;
+}
+
 /* ---- create / destroy ---- */
 
 void shoal_world_destroy(shoal_world *w) {
@@ -672,6 +697,8 @@ void shoal_world_destroy(shoal_world *w) {
     free(w->flag);
     free(w->block_top_m);
     free(w->sb_top_m);
+    free(w->sb_obst);
+    shoal_world_surface_free(&w->surf);
     shoal_world_current_free(w->current);
     free(w);
 }
@@ -721,6 +748,8 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
     if ((st = shoal_world_octree_finish(w->tree, err))) goto fail;
     if ((st = shoal_world_derive_grids(w, err))) goto fail;
     if (from_file && (st = seabed_from_tree(w, err))) goto fail;
+    if (w->surf.kind != SHOAL_WORLD_SURF_NONE && w->sb_top_m && (st = obstacle_columns(w, err)))
+        goto fail;
     *out = w;
     return SHOAL_OK;
 fail:

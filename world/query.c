@@ -4,6 +4,7 @@
  * and castRay()). NED in, the tree frame (X = y, Y = x, Z = −z) only at the shim's door. */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 
 #include "world_internal.h"
 
@@ -53,9 +54,55 @@ static double ray_altitude(const shoal_world *w, double x, double y, double z) {
         BODY                                                                                  \
     }
 
+/* The seabed column of (x, y) in the sb_* grid, or SIZE_MAX when there is none. */
+static size_t seabed_column(const shoal_world *w, double x, double y) {
+    const double a = floor(x * w->inv_res) - w->sb_j0, b = floor(y * w->inv_res) - w->sb_i0;
+    if (!(a >= 0 && a < (double)w->sb_nx && b >= 0 && b < (double)w->sb_ny)) return SIZE_MAX;
+    return (size_t)a * w->sb_ny + (size_t)b;
+}
+
+/* Altitude over a world with a continuous surface S: S − z, except
+ *  - where the point's column has no seabed or S none (off the extent, no data): the ray, as a
+ *    .bt world answers;
+ *  - where the column holds an obstacle or overhang: the ray too, and if it stops on an occupied
+ *    voxel above the seabed's own top voxel (an obstacle's top, an arch's roof) that distance
+ *    when shorter; under an arch the ray reaches the seabed and S answers.
+ * Pass 1 writes S − z everywhere (NaN where the ray is needed); pass 2 visits those few. */
+static void surface_altitude(const shoal_world *w, size_t n, const double *restrict x,
+                             const double *restrict y, const double *restrict z,
+                             double *restrict alt_m, unsigned char *restrict path) {
+    shoal_world_surface_eval(&w->surf, n, x, y, alt_m);
+    for (size_t i = 0; i < n; i++) alt_m[i] -= z[i];
+    for (size_t i = 0; i < n; i++) {
+        const size_t q = seabed_column(w, x[i], y[i]);
+        const double top = q == SIZE_MAX ? NAN : (double)w->sb_top_m[q];
+        unsigned char p = SHOAL_WORLD_PATH_SURFACE;
+        if (isnan(alt_m[i]) || isnan(top)) {
+            alt_m[i] = ray_altitude(w, x[i], y[i], z[i]);
+            p = isinf(alt_m[i]) ? SHOAL_WORLD_PATH_OUTSIDE : SHOAL_WORLD_PATH_RAY;
+        } else if (w->sb_obst[q]) {
+            const double d = ray_altitude(w, x[i], y[i], z[i]);
+            if (z[i] + d < top - 0.5 * w->res_m && d < alt_m[i]) {
+                alt_m[i] = d;
+                p = SHOAL_WORLD_PATH_RAY;
+            }
+        }
+        if (path) path[i] = p;
+    }
+}
+
+void shoal_world_surface_depth(const shoal_world *w, size_t n, const double *restrict x,
+                               const double *restrict y, double *restrict depth_m) {
+    shoal_world_surface_eval(&w->surf, n, x, y, depth_m);
+}
+
 void shoal_world_altitude(const shoal_world *w, size_t n, const double *restrict x,
                           const double *restrict y, const double *restrict z,
                           double *restrict alt_m, unsigned char *restrict path) {
+    if (w->surf.kind != SHOAL_WORLD_SURF_NONE && w->sb_obst) {
+        surface_altitude(w, n, x, y, z, alt_m, path);
+        return;
+    }
     if (w->gnx == 0) {
         for (size_t i = 0; i < n; i++) alt_m[i] = INFINITY;
         if (path)

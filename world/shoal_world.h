@@ -274,10 +274,17 @@ void shoal_world_get_info(const shoal_world *w, shoal_world_info *info);
 /* ---- queries (const, thread-safe, no allocation, no failure) ---- */
 
 /* Path taken per point, for tests and benchmarks. */
-enum { SHOAL_WORLD_PATH_GRID = 0, SHOAL_WORLD_PATH_RAY = 1, SHOAL_WORLD_PATH_OUTSIDE = 2 };
+enum {
+    SHOAL_WORLD_PATH_GRID = 0,    /* the top-of-seabed voxel grid (a .bt world) */
+    SHOAL_WORLD_PATH_RAY = 1,     /* the OctoMap ray */
+    SHOAL_WORLD_PATH_OUTSIDE = 2, /* nothing below */
+    SHOAL_WORLD_PATH_SURFACE = 3  /* the continuous seabed surface */
+};
 
-/* Altitude above the seabed directly below each point, m (+INFINITY: no seabed below). Grid
- * with the ray fallback described above; path (may be NULL) gets SHOAL_WORLD_PATH_*. */
+/* Altitude above the seabed directly below each point, m (+INFINITY: no seabed below): to the
+ * continuous surface (shoal_world_surface_depth) where the world has one, the obstacles' tops
+ * from the ray; else (a .bt) the voxel grid with the ray fallback. Described above; path (may
+ * be NULL) gets SHOAL_WORLD_PATH_*. */
 void shoal_world_altitude(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
                           const double *SHOAL_RESTRICT y, const double *SHOAL_RESTRICT z,
                           double *SHOAL_RESTRICT alt_m, unsigned char *SHOAL_RESTRICT path);
@@ -300,6 +307,14 @@ void shoal_world_occupied(const shoal_world *w, size_t n, const double *SHOAL_RE
  * the seabed's extent, next to a no-data node, an open-water world). */
 void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
                               const double *SHOAL_RESTRICT y, double *SHOAL_RESTRICT depth_m);
+
+/* Depth of the continuous seabed surface at each (x north, y east), m: a grid seabed's nodes
+ * interpolated bilinearly (shoal_world_bathy_depth), a procedural seabed's closed form at the
+ * point (shoal_world_procedural, each Gaussian summed out to √60·σ, beyond which it is below
+ * e^(−30) of its height). Obstacles do not count. NaN off the seabed's extent, next to a
+ * no-data node, and in a world without a source surface (a .bt, open water). */
+void shoal_world_surface_depth(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
+                               const double *SHOAL_RESTRICT y, double *SHOAL_RESTRICT depth_m);
 
 /* 1 where the point is solid: below its column's seabed surface, or in an occupied voxel. */
 void shoal_world_solid(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,

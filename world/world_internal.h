@@ -26,6 +26,43 @@ shoal_status shoal_world_textgrid_load(const char *path, size_t k, const char *n
                                        shoal_world_textgrid *out, shoal_error *err);
 void shoal_world_textgrid_free(shoal_world_textgrid *g);
 
+/* One feature of the procedural closed form (world/surface.c): a·exp(−d²·k), d the distance
+ * to the segment p → q (p = q for a mound). */
+typedef struct shoal_world_feature {
+    double px, py, qx, qy; /* segment ends (x north, y east), m */
+    double a_m;            /* added depth at d = 0, m (−h for a mound, +D for a trench) */
+    double k_m2;           /* 1/(2σ²), 1/m² */
+    double cut2_m2;        /* summed where d² < this (60·σ²), m² */
+} shoal_world_feature;
+
+enum { SHOAL_WORLD_SURF_NONE = 0, SHOAL_WORLD_SURF_GRID = 1, SHOAL_WORLD_SURF_PROCEDURAL = 2 };
+
+/* The continuous seabed surface (world/surface.c). NONE: a .bt or open water, whose altitude
+ * stays the voxel answer. GRID: the bathymetry nodes themselves, bilinear. PROCEDURAL: the
+ * closed form, its features binned on bnx × bny square bins of bin_m over the extent. */
+typedef struct shoal_world_surface {
+    int kind;
+    shoal_world_bathy bathy;   /* GRID: owned */
+    double ext_m[4];           /* PROCEDURAL: x_min, x_max, y_min, y_max, m */
+    double depth_m, slope[2];
+    size_t nf;
+    shoal_world_feature *f;    /* (nf) bumps, seamounts, trenches, the builder's order */
+    double bin_m, inv_bin;
+    size_t bnx, bny;
+    uint32_t *bin_off;         /* (bnx·bny + 1) bin q lists bin_idx[bin_off[q] .. bin_off[q+1]) */
+    uint32_t *bin_idx;         /* feature indices, ascending within a bin */
+    uint32_t *fill;            /* scratch while binning; NULL after */
+} shoal_world_surface;
+
+shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p,
+                                            shoal_world_surface *s, shoal_error *err);
+/* Takes the nodes of b (b is left empty). */
+void shoal_world_surface_grid(shoal_world_bathy *b, shoal_world_surface *s);
+void shoal_world_surface_free(shoal_world_surface *s);
+/* Depth of the surface at n points, m; NaN where it has none. */
+void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const double *x,
+                              const double *y, double *depth_m);
+
 /* The world. Built once, then const. */
 struct shoal_world {
     shoal_world_octree *tree;
@@ -57,6 +94,11 @@ struct shoal_world {
     float *sb_top_m;
     double fill_m;         /* every seabed column is occupied at least this far below its
                               surface, m (thickness_m rounded to voxels; 0 for a .bt) */
+    /* The continuous surface altitude is measured to, and per seabed column (the sb_* grid)
+     * 1 where the column holds an obstacle or an overhang: an occupied voxel above the seabed's
+     * top voxel, so the ray is cast there too (NULL when surf.kind is NONE). */
+    shoal_world_surface surf;
+    unsigned char *sb_obst;
     shoal_world_current *current;
 };
 

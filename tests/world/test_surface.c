@@ -1,0 +1,200 @@
+/* test_surface.c — the altitude is measured to the continuous seabed surface, not to voxel tops:
+ * along a 200 m line over the demo seabed (world/data/demo.yaml) sampled every 0.1 m it changes
+ * by no more than the surface's slope × 0.1 m + 1 mm between samples; over a procedural seabed
+ * it is the closed-form depth − z, over a grid seabed the bilinear interpolation of the grid's
+ * nodes − z, both to 1e-9 m at random points; over an obstacle its top is still seen, and under
+ * an arch the seabed. Only shoal_world_altitude is called: the references are this file's own. */
+#define _DEFAULT_SOURCE /* mkstemps */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "modules/shoal_doc.h"
+#include "shoal_test.h"
+#include "world/shoal_world.h"
+#include "world_fixture.h"
+
+/* The procedural closed form of shoal_world.h, written out here from its documentation:
+ *   depth(x, y) = depth_m + s_x x + s_y y − Σ_bumps h e^(−r²/2σ²) − Σ_mounds h e^(−r²/2σ²)
+ *                 + Σ_trenches D e^(−d²/2w²),
+ * the bumps drawn by splitmix64 of bump_seed: centre uniform in the extent, height uniform in
+ * [−bump_height_m, bump_height_m], σ uniform in [radius/2, 3·radius/2], in that order. No
+ * Gaussian is cut off here. grad (may be NULL) gets ∇depth: for a term a·e^(−ρ²/2σ²) with ρ the
+ * distance to the nearest point c of the feature, ∇ = −a·e^(−ρ²/2σ²)·(p − c)/σ². */
+static double closed_form(const shoal_world_procedural *p, double x, double y, double grad[2]) {
+    double d = p->depth_m + p->slope[0] * x + p->slope[1] * y, g[2] = {p->slope[0], p->slope[1]};
+    uint64_t saved = rng_s;
+    rng_s = p->bump_seed;
+    for (size_t k = 0; k < p->bump_count + p->nmounds + p->ntrenches; k++) {
+        double px, py, qx, qy, a, s;
+        if (k < p->bump_count) {
+            px = qx = uniform(p->extent_m[0], p->extent_m[1]);
+            py = qy = uniform(p->extent_m[2], p->extent_m[3]);
+            a = -uniform(-p->bump_height_m, p->bump_height_m);
+            s = p->bump_radius_m * uniform(0.5, 1.5);
+        } else if (k < p->bump_count + p->nmounds) {
+            const shoal_world_mound *m = &p->mounds[k - p->bump_count];
+            px = qx = m->x_m, py = qy = m->y_m, a = -m->height_m, s = m->radius_m;
+        } else {
+            const shoal_world_trench *t = &p->trenches[k - p->bump_count - p->nmounds];
+            px = t->from_m[0], py = t->from_m[1], qx = t->to_m[0], qy = t->to_m[1];
+            a = t->depth_m, s = t->width_m;
+        }
+        const double ux = qx - px, uy = qy - py, uu = ux * ux + uy * uy;
+        double t = uu > 0 ? ((x - px) * ux + (y - py) * uy) / uu : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        const double ex = x - (px + t * ux), ey = y - (py + t * uy);
+        const double e = a * exp(-(ex * ex + ey * ey) / (2 * s * s));
+        d += e;
+        g[0] -= e * ex / (s * s);
+        g[1] -= e * ey / (s * s);
+    }
+    rng_s = saved;
+    if (grad) grad[0] = g[0], grad[1] = g[1];
+    return d;
+}
+
+/* The world file's definition (seabed and obstacles), not built. */
+static void load_def(const char *path, shoal_world_def *d) {
+    shoal_doc *doc = NULL;
+    shoal_error err;
+    char buf[512];
+    shoal_status st = shoal_doc_load(path, &doc, &err);
+    if (!st) st = shoal_world_def_from_node(doc, shoal_doc_root(doc), "world/data", d, &err);
+    if (st) fprintf(stderr, "%s\n", shoal_error_format(&err, buf, sizeof buf));
+    REQUIRE(st == SHOAL_OK, "demo.yaml reads");
+    shoal_doc_free(doc);
+}
+
+int main(void) {
+    rng_s = 151; /* this test's seed */
+    shoal_world_def *d = malloc(sizeof *d);
+    REQUIRE(d, "memory");
+    load_def("world/data/demo.yaml", d);
+    REQUIRE(d->seabed == SHOAL_WORLD_SEABED_PROCEDURAL, "demo.yaml: a procedural seabed");
+    const size_t nobst = d->nobstacles;
+    d->nobstacles = 0; /* the seabed alone: an obstacle's top is a step by right */
+    shoal_world *w = build(d);
+    const shoal_world_procedural *p = &d->procedural;
+
+    /* 1. A 200 m line over the demo seabed, (−60, −99) → (60, 61) (120² + 160² = 200²), sampled
+     * every 0.1 m at 30 m depth: it climbs the seamount's flank (2.6σ from its centre, where it
+     * is steepest), crosses the trench and several bumps. Between two samples the surface can
+     * change by at most max |∇depth| over the step × 0.1 m (mean value theorem); |∇depth| at the
+     * two ends bounds it up to the curvature: the seamount's |∇²depth| ≤ h/σ² = 25/225 = 0.11
+     * m⁻¹ changes |∇| by at most 0.011 over 0.1 m, 1.1 mm of depth ... times 0.1 m: 0.11 mm,
+     * inside the 1 mm the check allows. Voxel tops (1 m) changed by up to 1 m here. */
+    {
+        const double x0 = -60, y0 = -99, ux = 0.6, uy = 0.8, z = 30;
+        const int n = 2000;
+        double prev = 0, gprev = 0, worst = -INFINITY, wstep = 0;
+        int bad = 0, nonfinite = 0;
+        for (int k = 0; k <= n; k++) {
+            const double s = 0.1 * k, x = x0 + ux * s, y = y0 + uy * s;
+            double g[2], a;
+            closed_form(p, x, y, g);
+            shoal_world_altitude(w, 1, &x, &y, &z, &a, NULL);
+            nonfinite += !isfinite(a);
+            const double gn = hypot(g[0], g[1]);
+            if (k > 0) {
+                const double step = fabs(a - prev), allow = fmax(gn, gprev) * 0.1 + 1e-3;
+                if (step > allow) bad++;
+                if (step - allow > worst) worst = step - allow, wstep = step;
+            }
+            prev = a, gprev = gn;
+        }
+        printf("demo line: %d of %d steps beyond slope x 0.1 m + 1 mm; worst step %.4f m "
+               "(%.4f m beyond)\n",
+               bad, n, wstep, worst);
+        CHECK(nonfinite == 0, "demo line: a seabed below every sample");
+        CHECK(bad == 0, "demo line: altitude changes by at most slope x 0.1 m + 1 mm per 0.1 m");
+    }
+
+    /* 2. The closed form itself at 10⁴ random points over the demo seabed (inside the outermost
+     * column centres, ±99.5 m): altitude + z = depth(x, y) to 1e-9 m (the sum of a few dozen
+     * terms of ≤ 85 m rounds at ~1e-13 m; terms beyond √60·σ are < 1e-13·h). */
+    {
+        double worst = 0;
+        for (int k = 0; k < 10000; k++) {
+            double x = uniform(-99.4, 99.4), y = uniform(-99.4, 99.4), z = uniform(0, 30), a;
+            shoal_world_altitude(w, 1, &x, &y, &z, &a, NULL);
+            worst = fmax(worst, fabs(a - (closed_form(p, x, y, NULL) - z)));
+        }
+        printf("procedural: max |altitude - (closed form - z)| = %.3g m\n", worst);
+        CHECK_ABS(worst, 0, 1e-9, "procedural: altitude = closed-form depth - z");
+    }
+    shoal_world_destroy(w);
+
+    /* 3. A grid seabed: an ESRI grid of 17 × 13 nodes 2.5 m apart (not a multiple of the 1 m
+     * voxel), random depths 40–48 m, written here. Node (row r from the top, column c) is at
+     * north N0 + (12 − r)·2.5, east E0 + c·2.5 (xllcenter/yllcenter). At 10⁴ random points
+     * (a voxel inside the outer nodes) altitude + z is the bilinear interpolation of the four
+     * nodes around the point, to 1e-9 m. */
+    {
+        enum { NC = 17, NR = 13 };
+        const double E0 = -20, N0 = -15, cs = 2.5;
+        double node[NR][NC]; /* [north index][east index] */
+        char path[] = "/tmp/shoal_test_surface_XXXXXX.asc";
+        int fd = mkstemps(path, 4);
+        REQUIRE(fd >= 0, "temporary file");
+        FILE *f = fdopen(fd, "w");
+        REQUIRE(f, "temporary file opens");
+        fprintf(f, "ncols %d\nnrows %d\nxllcenter %g\nyllcenter %g\ncellsize %g\n", NC, NR, E0, N0,
+                cs);
+        for (int r = 0; r < NR; r++)
+            for (int c = 0; c < NC; c++) node[r][c] = 40 + 0.125 * (int)uniform(0, 64);
+        for (int r = NR - 1; r >= 0; r--) /* the first row is the northmost */
+            for (int c = 0; c < NC; c++) fprintf(f, "%g%c", node[r][c], c + 1 < NC ? ' ' : '\n');
+        fclose(f);
+        shoal_world_def_default(d);
+        d->seabed = SHOAL_WORLD_SEABED_GRID;
+        snprintf(d->seabed_path, sizeof d->seabed_path, "%s", path);
+        d->values = SHOAL_WORLD_DEPTH;
+        shoal_world *wg = build(d);
+        remove(path);
+        double worst = 0;
+        for (int k = 0; k < 10000; k++) {
+            double x = uniform(N0 + 1, N0 + (NR - 1) * cs - 1), y = uniform(E0 + 1, E0 + (NC - 1) * cs - 1);
+            double z = uniform(0, 35), a;
+            shoal_world_altitude(wg, 1, &x, &y, &z, &a, NULL);
+            const double u = (x - N0) / cs, v = (y - E0) / cs;
+            const int i = (int)floor(u), j = (int)floor(v);
+            const double fu = u - i, fv = v - j;
+            const double want = (1 - fu) * (1 - fv) * node[i][j] + (1 - fu) * fv * node[i][j + 1] +
+                                fu * (1 - fv) * node[i + 1][j] + fu * fv * node[i + 1][j + 1];
+            worst = fmax(worst, fabs(a - (want - z)));
+        }
+        printf("grid: max |altitude - (bilinear - z)| = %.3g m\n", worst);
+        CHECK_ABS(worst, 0, 1e-9, "grid: altitude = bilinear interpolation of the nodes - z");
+        shoal_world_destroy(wg);
+    }
+
+    /* 4. Obstacles still come from the OctoMap: the demo with its obstacles. The wreck (box
+     * centred (−40, −40, 57), 6 m tall) has its top at 54 m: voxels whose centres are inside
+     * start at 54.5 m, so the top face is 54 m and a vehicle at 40 m over its centre is 14 m
+     * above it (the seabed there is ~61 m: 21 m). The arch (centre (0, −60, 54), 14 m tall,
+     * 47–61 m, a tunnel 9 m high from its base at 61 m) has its roof at 47 m: 7 m below a
+     * vehicle at 40 m; inside the tunnel at 56 m the seabed answers, the closed form − z. The ray
+     * casts in OctoMap's single precision (a few 1e-6 m at 60 m): 1e-5 m. */
+    {
+        load_def("world/data/demo.yaml", d);
+        REQUIRE(d->nobstacles == nobst, "demo.yaml again");
+        shoal_world *wo = build(d);
+        double x = -40, y = -40, z = 40, a;
+        shoal_world_altitude(wo, 1, &x, &y, &z, &a, NULL);
+        CHECK_ABS(a, 14.0, 1e-5, "over the wreck at 40 m: 14 m to its top at 54 m");
+        x = 0.3, y = -60.2, z = 40;
+        shoal_world_altitude(wo, 1, &x, &y, &z, &a, NULL);
+        CHECK_ABS(a, 7.0, 1e-5, "over the arch at 40 m: 7 m to its roof at 47 m");
+        z = 56;
+        shoal_world_altitude(wo, 1, &x, &y, &z, &a, NULL);
+        CHECK_ABS(a, closed_form(&d->procedural, x, y, NULL) - z, 1e-9,
+                  "in the arch's tunnel at 56 m: the seabed below, not the roof");
+        shoal_world_destroy(wo);
+    }
+
+    free(d);
+    return shoal_test_finish("world_surface");
+}

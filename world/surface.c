@@ -1,0 +1,229 @@
+/* surface.c — the continuous seabed surface the altitude is measured to: a grid seabed's own
+ * nodes interpolated bilinearly, or a procedural seabed's closed form evaluated at the point
+ * (shoal_world.h, "altitude"). The OctoMap holds the same surface sampled at column centres and
+ * rounded to voxel faces; this is the surface before that rounding.
+ *
+ * The procedural closed form (shoal_world_procedural):
+ *   depth(x, y) = depth_m + s_x·x + s_y·y + Σ_k a_k·exp(−d_k(x, y)²/(2σ_k²)),
+ * with, per feature k in the builder's order (seeded bumps, seamounts, trenches), a_k = −h (a
+ * bump or seamount rises) or +D (a trench deepens) and d_k the distance to the feature: to its
+ * centre for a mound, to its segment for a trench. A mound is a trench whose ends coincide
+ * (s = 0 below), so one formula serves both.
+ * Each feature is summed where d_k < √60·σ_k: beyond it the term is below |a_k|·e^(−30) =
+ * 9.4·10⁻¹⁴·|a_k|, the rounding of a double depth, so the sum is the closed form to ~10⁻¹³ m and
+ * the surface has no step a sensor could see. Features are binned on a square grid of bins over
+ * the extent (each bin lists, in the builder's order, every feature whose cut-off box meets it)
+ * so a point sums only the features near it. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "world_internal.h"
+
+/* (√60)²: a feature is dropped beyond d² = 60·σ², where exp(−d²/(2σ²)) = e^(−30). */
+#define CUT_SIGMA2 60.0
+/* At most this many bins and bin entries; coarser bins beyond that. */
+#define MAX_BINS (1u << 22)
+#define MAX_ENTRIES (1u << 23)
+
+void shoal_world_surface_free(shoal_world_surface *s) {
+    if (!s) return;
+    shoal_world_bathy_free(&s->bathy);
+    free(s->f);
+    free(s->bin_off);
+    free(s->bin_idx);
+    memset(s, 0, sizeof *s);
+}
+
+/* splitmix64, as world/build.c places the bumps (same sequence, same feature list). */
+static uint64_t sm_next(uint64_t *s) {
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+static double sm_uniform(uint64_t *s) { return (double)(sm_next(s) >> 11) * 0x1.0p-53; }
+
+static void feature_box(const shoal_world_feature *f, double lo[2], double hi[2]) {
+    const double r = sqrt(f->cut2_m2);
+    lo[0] = fmin(f->px, f->qx) - r, hi[0] = fmax(f->px, f->qx) + r;
+    lo[1] = fmin(f->py, f->qy) - r, hi[1] = fmax(f->py, f->qy) + r;
+}
+
+/* The bins [b0, b1] a coordinate interval [lo, hi] meets along one axis of nb bins. */
+static void bin_span(double lo, double hi, double o, double inv, size_t nb, size_t *b0,
+                     size_t *b1) {
+    double a = floor((lo - o) * inv), b = floor((hi - o) * inv);
+    a = a < 0 ? 0 : a > (double)nb - 1 ? (double)nb - 1 : a;
+    b = b < 0 ? 0 : b > (double)nb - 1 ? (double)nb - 1 : b;
+    *b0 = (size_t)a, *b1 = (size_t)b;
+}
+
+shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p,
+                                            shoal_world_surface *s, shoal_error *err) {
+    memset(s, 0, sizeof *s);
+    s->kind = SHOAL_WORLD_SURF_PROCEDURAL;
+    memcpy(s->ext_m, p->extent_m, sizeof s->ext_m);
+    s->depth_m = p->depth_m;
+    s->slope[0] = p->slope[0];
+    s->slope[1] = p->slope[1];
+    const size_t nf = p->bump_count + p->nmounds + p->ntrenches;
+    s->nf = nf;
+    if (nf) {
+        s->f = malloc(nf * sizeof *s->f);
+        if (!s->f) goto nomem;
+    }
+    size_t k = 0;
+    uint64_t r = p->bump_seed;
+    for (size_t i = 0; i < p->bump_count; i++, k++) {
+        const double cx = p->extent_m[0] + sm_uniform(&r) * (p->extent_m[1] - p->extent_m[0]);
+        const double cy = p->extent_m[2] + sm_uniform(&r) * (p->extent_m[3] - p->extent_m[2]);
+        const double h = (2.0 * sm_uniform(&r) - 1.0) * p->bump_height_m;
+        const double sg = p->bump_radius_m * (0.5 + sm_uniform(&r));
+        s->f[k] = (shoal_world_feature){cx, cy, cx, cy, -h, 1.0 / (2.0 * sg * sg),
+                                        CUT_SIGMA2 * sg * sg};
+    }
+    for (size_t i = 0; i < p->nmounds; i++, k++) {
+        const shoal_world_mound *m = &p->mounds[i];
+        s->f[k] = (shoal_world_feature){m->x_m, m->y_m, m->x_m, m->y_m, -m->height_m,
+                                        1.0 / (2.0 * m->radius_m * m->radius_m),
+                                        CUT_SIGMA2 * m->radius_m * m->radius_m};
+    }
+    for (size_t i = 0; i < p->ntrenches; i++, k++) {
+        const shoal_world_trench *t = &p->trenches[i];
+        s->f[k] = (shoal_world_feature){t->from_m[0], t->from_m[1], t->to_m[0], t->to_m[1],
+                                        t->depth_m, 1.0 / (2.0 * t->width_m * t->width_m),
+                                        CUT_SIGMA2 * t->width_m * t->width_m};
+    }
+    /* Bins: half the smallest cut-off radius a side (at least 1 m), doubled until the bins and
+     * their entries fit the caps. */
+    const double wx = p->extent_m[1] - p->extent_m[0], wy = p->extent_m[3] - p->extent_m[2];
+    double side = INFINITY;
+    for (size_t i = 0; i < nf; i++) side = fmin(side, 0.5 * sqrt(s->f[i].cut2_m2));
+    if (!isfinite(side)) side = fmax(wx, wy);
+    side = fmax(side, 1.0);
+    for (;;) {
+        const double bx = ceil(wx / side), by = ceil(wy / side);
+        double entries = 0;
+        for (size_t i = 0; i < nf; i++) {
+            double lo[2], hi[2];
+            feature_box(&s->f[i], lo, hi);
+            entries += (fmin(floor((hi[0] - lo[0]) / side) + 2, bx)) *
+                       (fmin(floor((hi[1] - lo[1]) / side) + 2, by));
+        }
+        if (bx * by <= MAX_BINS && entries <= MAX_ENTRIES) break;
+        side *= 2.0;
+    }
+    s->bin_m = side;
+    s->inv_bin = 1.0 / side;
+    s->bnx = (size_t)fmax(ceil(wx / side), 1.0);
+    s->bny = (size_t)fmax(ceil(wy / side), 1.0);
+    const size_t nb = s->bnx * s->bny;
+    s->bin_off = calloc(nb + 1, sizeof *s->bin_off);
+    if (!s->bin_off) goto nomem;
+    for (int pass = 0; pass < 2; pass++) {
+        for (size_t i = 0; i < nf; i++) {
+            double lo[2], hi[2];
+            size_t a0, a1, b0, b1;
+            feature_box(&s->f[i], lo, hi);
+            bin_span(lo[0], hi[0], s->ext_m[0], s->inv_bin, s->bnx, &a0, &a1);
+            bin_span(lo[1], hi[1], s->ext_m[2], s->inv_bin, s->bny, &b0, &b1);
+            if (lo[0] > s->ext_m[1] || hi[0] < s->ext_m[0] || lo[1] > s->ext_m[3] ||
+                hi[1] < s->ext_m[2])
+                continue; /* reaches no point of the extent */
+            for (size_t a = a0; a <= a1; a++)
+                for (size_t b = b0; b <= b1; b++) {
+                    const size_t q = a * s->bny + b;
+                    if (pass == 0) s->bin_off[q + 1]++;
+                    else s->bin_idx[s->bin_off[q] + s->fill[q]++] = (uint32_t)i;
+                }
+        }
+        if (pass == 0) {
+            for (size_t q = 0; q < nb; q++) s->bin_off[q + 1] += s->bin_off[q];
+            s->bin_idx = malloc((s->bin_off[nb] ? s->bin_off[nb] : 1) * sizeof *s->bin_idx);
+            s->fill = calloc(nb, sizeof *s->fill);
+            if (!s->bin_idx || !s->fill) goto nomem;
+        }
+    }
+    free(s->fill);
+    s->fill = NULL;
+    return SHOAL_OK;
+nomem:
+    free(s->fill);
+    shoal_world_surface_free(s);
+    return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                           "out of memory for the seabed surface's %zu features", nf);
+}
+
+void shoal_world_surface_grid(shoal_world_bathy *b, shoal_world_surface *s) {
+    memset(s, 0, sizeof *s);
+    s->kind = SHOAL_WORLD_SURF_GRID;
+    s->bathy = *b;
+    memset(b, 0, sizeof *b);
+}
+
+/* The procedural closed form at one point; NaN outside the extent. */
+static double procedural_at(const shoal_world_surface *s, double x, double y) {
+    if (!(x >= s->ext_m[0] && x <= s->ext_m[1] && y >= s->ext_m[2] && y <= s->ext_m[3]))
+        return NAN;
+    double a = floor((x - s->ext_m[0]) * s->inv_bin), b = floor((y - s->ext_m[2]) * s->inv_bin);
+    a = a > (double)s->bnx - 1 ? (double)s->bnx - 1 : a;
+    b = b > (double)s->bny - 1 ? (double)s->bny - 1 : b;
+    const size_t q = (size_t)a * s->bny + (size_t)b;
+    const shoal_world_feature *restrict f = s->f;
+    const uint32_t *restrict idx = s->bin_idx;
+    double sum = 0.0;
+    for (uint32_t e = s->bin_off[q]; e < s->bin_off[q + 1]; e++) {
+        const shoal_world_feature *g = &f[idx[e]];
+        /* d² to the segment p → q: s = clamp(((x, y) − p)·u / u·u, 0, 1), u = q − p. */
+        const double ux = g->qx - g->px, uy = g->qy - g->py, uu = ux * ux + uy * uy;
+        double t = uu > 0 ? ((x - g->px) * ux + (y - g->py) * uy) / uu : 0.0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        const double dx = x - (g->px + t * ux), dy = y - (g->py + t * uy);
+        const double d2 = dx * dx + dy * dy;
+        if (d2 < g->cut2_m2) sum += g->a_m * exp(-d2 * g->k_m2);
+    }
+    return s->depth_m + s->slope[0] * x + s->slope[1] * y + sum;
+}
+
+/* Bilinear in the nodes (shoal_world_bathy_depth), branch-free over the batch: with every node
+ * of the cell finite its sum is, term for term, the one bathy_depth makes (a zero weight adds
+ * +0 exactly), so both give the same bits; NaN where a node is missing or the point is off the
+ * nodes, which the caller sends to bathy_depth (it skips zero-weight missing nodes). */
+static void grid_surface(const shoal_world_bathy *restrict g, size_t n, const double *restrict x,
+                         const double *restrict y, double *restrict d) {
+    const size_t ny = g->ny;
+    const double *restrict node = g->depth_m;
+    const double umax = (double)(g->nx - 1), vmax = (double)(g->ny - 1);
+    const size_t amax = g->nx - 2, bmax = g->ny - 2;
+    const double x0 = g->x0_m, y0 = g->y0_m, dx = g->dx_m, dy = g->dy_m;
+    for (size_t i = 0; i < n; i++) {
+        const double u = (x[i] - x0) / dx, v = (y[i] - y0) / dy;
+        const int in = u >= 0 && u <= umax && v >= 0 && v <= vmax;
+        const double uc = fmin(fmax(u, 0.0), umax), vc = fmin(fmax(v, 0.0), vmax);
+        size_t a = (size_t)uc, c = (size_t)vc;
+        a = a < amax ? a : amax;
+        c = c < bmax ? c : bmax;
+        const double fu = u - (double)a, fv = v - (double)c;
+        const double s = (1 - fu) * (1 - fv) * node[a * ny + c] + (1 - fu) * fv * node[a * ny + c + 1] +
+                         fu * (1 - fv) * node[(a + 1) * ny + c] + fu * fv * node[(a + 1) * ny + c + 1];
+        d[i] = in ? s : NAN;
+    }
+}
+
+void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const double *restrict x,
+                              const double *restrict y, double *restrict depth_m) {
+    switch (s->kind) {
+    case SHOAL_WORLD_SURF_GRID:
+        grid_surface(&s->bathy, n, x, y, depth_m);
+        for (size_t i = 0; i < n; i++)
+            if (isnan(depth_m[i])) depth_m[i] = shoal_world_bathy_depth(&s->bathy, x[i], y[i]);
+        return;
+    case SHOAL_WORLD_SURF_PROCEDURAL:
+        for (size_t i = 0; i < n; i++) depth_m[i] = procedural_at(s, x[i], y[i]);
+        return;
+    default:
+        for (size_t i = 0; i < n; i++) depth_m[i] = NAN;
+    }
+}
