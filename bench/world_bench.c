@@ -1,8 +1,8 @@
 /* world_bench.c — what the shared seabed costs: build time and memory of a procedural seabed
  * (1 km² at 1 m and 0.5 m; with --large also 10 km × 10 km at 2 m and 1 m), .bt size and read
- * time, and the per-vehicle cost of each query (altitude by the grid and by the OctoMap ray,
- * collision, forward range) at N = 10⁴ and 10⁶ vehicles cruising 10 m above the seabed, on 1
- * and 2 OpenMP threads.
+ * time, and the per-vehicle cost of each query (altitude to the continuous surface, by the voxel
+ * grid alone and by the OctoMap ray, collision, forward range) at N = 10⁴ and 10⁶ vehicles
+ * cruising 10 m above the seabed, on 1 and 2 OpenMP threads.
  *
  *   world_bench [--large] [--quick] [--max-gb G] [--queries-only]
  *
@@ -180,7 +180,7 @@ static void build_row(double side_m, double res_m, double max_bytes) {
 
 /* ---- queries ---- */
 
-typedef enum { Q_ALT, Q_RAY, Q_COLLIDE, Q_RANGE } query;
+typedef enum { Q_ALT, Q_RAY, Q_COLLIDE, Q_RANGE, Q_GRID } query;
 
 typedef struct fleet {
     size_t n;
@@ -249,6 +249,9 @@ static double run_query(const shoal_world *w, fleet *f, query q, int threads) {
         case Q_RAY:
             shoal_world_altitude_ray(w, m, f->x + a, f->y + a, f->z + a, f->out + a);
             break;
+        case Q_GRID:
+            shoal_world_altitude_grid(w, m, f->x + a, f->y + a, f->z + a, f->out + a);
+            break;
         case Q_COLLIDE: {
             shoal_world_hull h = hull;
             h.nose_x_m += a, h.tail_x_m += a, h.radius_m += a, h.fin_x_m += a, h.fin_tip_m += a;
@@ -288,9 +291,9 @@ static void query_rows(double side_m, double res_m, int quick) {
         }
         fleet_place(w, &f, side_m);
         for (int threads = 1; threads <= 2; threads++) {
-            double ns[4];
+            double ns[5];
             /* The machine is shared: the best of up to 5 runs (within ~1 s) after a warm-up. */
-            for (int q = 0; q < 4; q++) {
+            for (int q = 0; q < 5; q++) {
                 double t = run_query(w, &f, (query)q, threads), spent = t * (double)n * 1e-9;
                 ns[q] = t;
                 for (int rep = 0; rep < 5 && spent < 1.0; rep++) {
@@ -304,8 +307,8 @@ static void query_rows(double side_m, double res_m, int quick) {
             for (size_t i = 0; i < n; i++) nray += f.path[i] == SHOAL_WORLD_PATH_RAY;
             run_query(w, &f, Q_COLLIDE, threads);
             for (size_t i = 0; i < n; i++) nhit += f.hit[i];
-            printf("  %5g m %9zu %7d %10.1f %10.1f %10.1f %10.1f %8.2f%% %6zu\n", res_m, n,
-                   threads, ns[Q_ALT], ns[Q_RAY], ns[Q_COLLIDE], ns[Q_RANGE],
+            printf("  %5g m %9zu %7d %10.1f %10.1f %10.1f %10.1f %10.1f %8.2f%% %6zu\n", res_m, n,
+                   threads, ns[Q_ALT], ns[Q_GRID], ns[Q_RAY], ns[Q_COLLIDE], ns[Q_RANGE],
                    100.0 * (double)nray / (double)n, nhit);
             fflush(stdout);
         }
@@ -358,11 +361,13 @@ int main(int argc, char **argv) {
         }
     }
     printf("\nQueries on 1 km x 1 km, vehicles 10 m above the seabed, ns per vehicle\n");
-    printf("  %7s %9s %7s %10s %10s %10s %10s %9s %6s\n", "res", "N", "threads", "altitude",
-           "alt (ray)", "collide", "range 50m", "by ray", "hits");
+    printf("  %7s %9s %7s %10s %10s %10s %10s %10s %9s %6s\n", "res", "N", "threads", "altitude",
+           "alt (grid)", "alt (ray)", "collide", "range 50m", "by ray", "hits");
     query_rows(1000, 1.0, quick);
     query_rows(1000, 0.5, quick);
-    printf("\naltitude = grid with the ray fallback (the 'by ray' share went to the OctoMap);\n"
+    printf("\naltitude = shoal_world_altitude: the continuous seabed surface (the procedural closed\n"
+           "form), the ray where a column holds an obstacle (the 'by ray' share);\n"
+           "alt (grid) = the voxel top-of-seabed grid alone (a .bt world's path);\n"
            "alt (ray) = the OctoMap castRay path for every vehicle; collide = hull + fin points\n"
            "after the block reject; range = forward castRay up to 50 m.\n");
     return 0;

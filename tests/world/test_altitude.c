@@ -50,8 +50,8 @@ int main(void) {
 
     /* 1. Flat seabed at 50 m, 1 m voxels. A voxel is seabed when its centre is at or below 50 m,
      * so the top face is at exactly 50 m and a vehicle at 30 m is 20 m above it. The issue asks
-     * for 20 m within one cell (1 m), from both paths; the dispatcher must take the grid at 20 m
-     * (above the 3 m margin) and the ray at 2 m (below it). */
+     * for 20 m within one cell (1 m), from both voxel paths; the altitude itself is measured to
+     * the surface, 50 − z exactly, at 20 m and at 2 m alike (the margin no longer matters). */
     {
         procedural(d, 40, 50);
         shoal_world *w = build(d);
@@ -64,11 +64,11 @@ int main(void) {
         for (int i = 0; i < 2; i++) {
             CHECK_ABS(ag[i], 20.0, 1.0, "flat 50 m, depth 30 m: grid altitude");
             CHECK_ABS(ar[i], 20.0, 1.0, "flat 50 m, depth 30 m: ray altitude");
-            CHECK_ABS(ad[i], 20.0, 1.0, "flat 50 m, depth 30 m: altitude");
-            CHECK(path[i] == SHOAL_WORLD_PATH_GRID, "20 m up: the grid answers");
+            CHECK_ABS(ad[i], 20.0, 0, "flat 50 m, depth 30 m: altitude");
+            CHECK(path[i] == SHOAL_WORLD_PATH_SURFACE, "20 m up: the surface answers");
         }
-        CHECK_ABS(ad[2], 2.0, 1.0, "flat 50 m, depth 48 m: altitude");
-        CHECK(path[2] == SHOAL_WORLD_PATH_RAY, "2 m up (below the 3 m margin): the ray answers");
+        CHECK_ABS(ad[2], 2.0, 0, "flat 50 m, depth 48 m: altitude");
+        CHECK(path[2] == SHOAL_WORLD_PATH_SURFACE, "2 m up: the surface answers");
         /* Off the seabed there is nothing below. */
         double xo = 80, yo = 0, zo = 10, ao;
         unsigned char po;
@@ -126,9 +126,11 @@ int main(void) {
         shoal_world_destroy(w);
     }
 
-    /* 3. A steep seamount (σ 6 m, 20 m high: flanks up to 20/6·0.61 = 2.0) where the bilinear
-     * grid is wrong by more than a cell: the dispatcher must send those points to the ray, so
-     * it still agrees with the ray to one cell everywhere. */
+    /* 3. A steep seamount (σ 6 m, 20 m high: flanks up to G = 20/6·0.61 = 2.0) where the
+     * bilinear voxel grid is wrong by more than a cell. The altitude is measured to the surface
+     * itself: the ray's voxel top is the surface at the column centre rounded to a face (≤ res/2
+     * off), and the point is within res/√2 of that centre, so they differ by at most
+     * 0.5 + 2.0·0.71 = 1.93 m. */
     {
         procedural(d, 40, 45);
         d->procedural.nmounds = 1;
@@ -140,7 +142,8 @@ int main(void) {
         printf("seamount: max |grid - ray| = %.3f m, max |altitude - ray| = %.3f m, %zu of 10000 by ray\n",
                gvr, dvr, nray);
         CHECK(gvr > 1.0, "seamount: the grid alone is off by more than a cell somewhere");
-        CHECK_ABS(dvr, 0, 1.0 + 1e-9, "seamount: altitude and ray agree to one cell");
+        CHECK_ABS(dvr, 0, 0.5 + (20.0 / 6.0) * exp(-0.5) * sqrt(0.5),
+                  "seamount: altitude and ray agree to half a cell + G·res/√2");
         /* Hand check at the summit: 45 − 20 = 25 m deep, a vehicle at 15 m is 10 m above. */
         double x = 0.5, y = 0.5, z = 15, a;
         shoal_world_altitude(w, 1, &x, &y, &z, &a, NULL);

@@ -1,6 +1,6 @@
 /* test_bt.c — the .bt round trip: build a world (bumpy seabed, a seamount, an arch), write it,
  * read it back as an `octomap` seabed, and get the same answers bit for bit (altitude on both
- * paths, occupancy, collision, forward range) at random points; OctoMap's own tool
+ * voxel paths, occupancy, collision, forward range) at random points; OctoMap's own tool
  * (convert_octree, Debian octomap-tools) reads the file when it is installed. Malformed .bt
  * files are refused. */
 #define _POSIX_C_SOURCE 200809L
@@ -83,11 +83,19 @@ int main(void) {
         double nq = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         qw[i] = q[0] / nq, qx[i] = q[1] / nq, qy[i] = q[2] / nq, qz[i] = q[3] / nq;
     }
+    /* The .bt holds voxels, not the procedural surface the built world measures its altitude
+     * to: read back, the altitude is the voxel answer, each point's the grid's or the ray's
+     * (below, both bit-identical to the built world's). */
     int diff = 0;
-    shoal_world_altitude(w1, N, x, y, z, a1, p1);
+    static double g2[N], r2[N];
     shoal_world_altitude(w2, N, x, y, z, a2, p2);
-    for (int i = 0; i < N; i++) diff += !same(a1[i], a2[i]) || p1[i] != p2[i];
-    CHECK(diff == 0, "round trip: same altitude and path at 2000 points");
+    shoal_world_altitude_grid(w2, N, x, y, z, g2);
+    shoal_world_altitude_ray(w2, N, x, y, z, r2);
+    for (int i = 0; i < N; i++)
+        diff += p2[i] == SHOAL_WORLD_PATH_GRID    ? !same(a2[i], g2[i])
+                : p2[i] == SHOAL_WORLD_PATH_RAY   ? !same(a2[i], r2[i])
+                                                  : !(p2[i] == SHOAL_WORLD_PATH_OUTSIDE && isinf(a2[i]));
+    CHECK(diff == 0, "read back: the voxel altitude (grid or ray) at 2000 points");
     diff = 0;
     shoal_world_altitude_grid(w1, N, x, y, z, a1);
     shoal_world_altitude_grid(w2, N, x, y, z, a2);

@@ -84,14 +84,16 @@ int main(void) {
     CHECK(info.columns_overhang >= 40, "overhang columns: at least the 40 under the lintel");
 
     /* Altitude under the arch: the floor at 50 m, not the lintel (the top-of-seabed grid there
-     * is the lintel's top at 38 m; the overhang flag sends the point to the ray). */
+     * is the lintel's top at 38 m; the overhang sends the point to the ray, which reaches the
+     * seabed, so the seabed surface answers). */
     {
         double x[3] = {0.3, 0.3, 0.2}, y[3] = {0.2, 0.2, 3.5}, z[3] = {46, 30, 30}, a[3], g[3];
         unsigned char path[3];
         shoal_world_altitude(w, 3, x, y, z, a, path);
         shoal_world_altitude_grid(w, 3, x, y, z, g);
         CHECK_ABS(a[0], 4.0, 1.0, "under the arch at 46 m: 4 m to the floor");
-        CHECK(path[0] == SHOAL_WORLD_PATH_RAY, "under the arch: the ray answers");
+        CHECK(path[0] == SHOAL_WORLD_PATH_SURFACE, "under the arch: the seabed surface answers");
+        CHECK(path[1] == SHOAL_WORLD_PATH_RAY, "over the arch: the ray to its top answers");
         CHECK_ABS(g[0], -8.0, 1.0, "under the arch the grid alone would say 38 − 46 = −8 m");
         CHECK_ABS(a[1], 8.0, 1.0, "over the arch at 30 m: 8 m to its top at 38 m");
         CHECK_ABS(a[2], 8.0, 1.0, "over a leg at 30 m: 8 m");

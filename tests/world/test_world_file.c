@@ -169,10 +169,11 @@ int main(void) {
         write_file("demo_bt.yaml", yaml, path, sizeof path);
         shoal_world *w = load(path);
         shoal_world *w0 = load("world/data/demo.yaml");
-        /* Over the seamount (40, −30): the same altitude from the built world and its .bt. */
+        /* Over the seamount (40, −30): the same voxels, so the same ray altitude, from the built
+         * world and its .bt (the .bt has no procedural surface: its altitude is the voxels'). */
         double x = 40.2, y = -29.8, z = 20, a, a0;
-        shoal_world_altitude(w, 1, &x, &y, &z, &a, NULL);
-        shoal_world_altitude(w0, 1, &x, &y, &z, &a0, NULL);
+        shoal_world_altitude_ray(w, 1, &x, &y, &z, &a);
+        shoal_world_altitude_ray(w0, 1, &x, &y, &z, &a0);
         CHECK(a == a0 && isfinite(a), "the CLI's .bt answers as the world file does");
         shoal_world_destroy(w);
         shoal_world_destroy(w0);

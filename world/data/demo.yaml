@@ -3,7 +3,7 @@
 # wreck-like box, a pipeline and an arch a vehicle can pass under. NED: x north, y east, z down.
 resolution_m: 1.0
 thickness_m: 2.0          # seabed filled this far below its surface
-altitude_margin_m: 3.0    # nearer the seabed than this, altitude comes from the OctoMap ray
+altitude_margin_m: 3.0    # as a .bt: nearer the seabed than this, altitude comes from the ray
 seabed:
   procedural:
     extent_m: [-100, 100, -100, 100]   # x_min, x_max, y_min, y_max
