@@ -7,8 +7,8 @@
  * the checkpoint's lengths); `shoal run --resume B`; compare B's logs and state hash with A's.
  * Scaled down (--max-vehicles, --duration) to seconds of wall time; the checkpoint times are
  * chosen so each resumes with what the scenario is about in flight:
- *   starfish_search      338 s: the finder parked at 336 s, its report in flight (the others
- *                        stop at 340 s)
+ *   starfish_search      335 s: the finder parked at 334.1 s, its report in flight (the
+ *                        others stop at 336.1-337.1 s)
  *   starfish_survey      400 s: three vehicles parked at 372-373 s, two still surveying
  *   starfish_rendezvous  600 s: one vehicle parked at 563 s over the seabed, four on their way
  *   reconfigure          250 s: one reconfiguration done (200 s), one to come (300 s)
@@ -24,7 +24,7 @@ typedef struct lib_case {
 } lib_case;
 
 static const lib_case cases[] = {
-    {"scenarios/starfish_search.yaml", "1800", "338"},
+    {"scenarios/starfish_search.yaml", "1800", "335"},
     {"scenarios/starfish_survey.yaml", "500", "400"},
     {"scenarios/starfish_rendezvous.yaml", "700", "600"},
     {"scenarios/reconfigure.yaml", "400", "250"},
