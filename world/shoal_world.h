@@ -24,10 +24,15 @@
  *
  * Queries (const once built; safe from many OpenMP threads at once; they neither allocate nor
  * fail) take structure-of-arrays positions, n points, and write n outputs:
- *   altitude: a 2-D top-of-seabed grid (depth of the top face of the topmost occupied voxel in
- *     every column, derived from the tree once at load) answers by bilinear interpolation between
- *     column centres, branch-free over the batch. The OctoMap's vertical castRay (unknown cells
- *     free) answers instead for a point whose grid altitude is below altitude_margin_m, whose
+ *   altitude: to the continuous seabed surface where the world was built from one (a grid
+ *     seabed's nodes, bilinear; a procedural seabed's closed form at the point; world/surface.c),
+ *     with the OctoMap's vertical ray cast too in columns holding an obstacle or overhang (an
+ *     obstacle's top answers when the ray stops on it) and where the point has no surface.
+ *     A .bt world keeps the voxel answer: a 2-D top-of-seabed grid (depth of the top face of the
+ *     topmost occupied voxel in every column, derived from the tree once at load) answers by
+ *     bilinear interpolation between column centres, branch-free over the batch. The OctoMap's
+ *     vertical castRay (unknown cells free) answers instead for a point whose grid altitude is
+ *     below altitude_margin_m, whose
  *     column or a neighbour has an overhang (occupied cells, a gap, occupied again) or no seabed,
  *     or whose column differs from a neighbour by more than one voxel (the interpolation could
  *     then be off by more than a cell). Both paths measure to a top voxel face, so they agree to
