@@ -80,12 +80,13 @@ int main(void) {
     const shoal_world_procedural *p = &d->procedural;
 
     /* 1. A 200 m line over the demo seabed, (−60, −99) → (60, 61) (120² + 160² = 200²), sampled
-     * every 0.1 m at 30 m depth: it climbs the seamount's flank (2.6σ from its centre, where it
-     * is steepest), crosses the trench and several bumps. Between two samples the surface can
-     * change by at most max |∇depth| over the step × 0.1 m (mean value theorem); |∇depth| at the
-     * two ends bounds it up to the curvature: the seamount's |∇²depth| ≤ h/σ² = 25/225 = 0.11
-     * m⁻¹ changes |∇| by at most 0.011 over 0.1 m, 1.1 mm of depth ... times 0.1 m: 0.11 mm,
-     * inside the 1 mm the check allows. Voxel tops (1 m) changed by up to 1 m here. */
+     * every 0.1 m at 30 m depth: it passes over the seamount's flank (2.6σ from its centre),
+     * crosses the trench and several bumps. Between two samples 0.1 m apart,
+     * |Δdepth| = |∫ ∇depth·u ds| ≤ ∫ |∇depth(s)| ds, and |∇depth(s)| ≤ max(g_a, g_b) + H·min(s,
+     * 0.1 − s) with g_a, g_b its values at the two samples and H the largest curvature, so
+     * |Δdepth| ≤ max(g_a, g_b)·0.1 + H·0.1²/4. The sharpest feature is the trench, H ≈ D/w² =
+     * 8/36 = 0.22 m⁻¹ (the seamount 25/15² = 0.11, a bump at most 1.5/5² = 0.06): 0.55 mm, inside
+     * the issue's 1 mm. At constant depth Δaltitude = Δdepth. Voxel tops changed by up to 1 m. */
     {
         const double x0 = -60, y0 = -99, ux = 0.6, uy = 0.8, z = 30;
         const int n = 2000;
