@@ -72,6 +72,10 @@ file(GLOB SHOAL_vehicle_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/modules/
   ${PROJECT_SOURCE_DIR}/vehicle/*.c ${PROJECT_SOURCE_DIR}/vehicle/control/*.c)
 file(GLOB SHOAL_world_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/*.c
   ${PROJECT_SOURCE_DIR}/world/*.cpp)
+# The procedural surface's per-bin sum vectorises only when a comparison may be evaluated
+# unconditionally (it cannot trap then); the results are the same bits (no value changes).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/world/surface.c PROPERTIES COMPILE_OPTIONS
+  -fno-trapping-math)
 file(GLOB SHOAL_fleet_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/*.c)
 file(GLOB SHOAL_dds_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/dds/*.c)
 file(GLOB SHOAL_scenarios_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.c)

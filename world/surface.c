@@ -25,7 +25,10 @@
 #define CUT_SIGMA2 60.0
 /* At most this many bins and bin entries; coarser bins beyond that. */
 #define MAX_BINS (1u << 22)
-#define MAX_ENTRIES (1u << 23)
+/* The fields of a bin entry: segment start, direction u = q − p, 1/u·u (0 for a point), a, k,
+ * cut². */
+enum { E_PX, E_PY, E_UX, E_UY, E_UU, E_A, E_K, E_CUT2, E_FIELDS };
+#define MAX_ENTRIES (1u << 20) /* × 64 bytes of copies: 64 MB at most */
 
 void shoal_world_surface_free(shoal_world_surface *s) {
     if (!s) return;
@@ -33,6 +36,7 @@ void shoal_world_surface_free(shoal_world_surface *s) {
     free(s->f);
     free(s->bin_off);
     free(s->bin_idx);
+    free(s->ent);
     memset(s, 0, sizeof *s);
 }
 
@@ -148,6 +152,19 @@ shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p,
     }
     free(s->fill);
     s->fill = NULL;
+    /* Each bin's features copied out in its order, one array per field (E_* below), so the sum
+     * over a bin reads them contiguously and the distance and exponential vectorise. */
+    const size_t ne = s->bin_off[nb];
+    s->ent = malloc((ne ? ne : 1) * E_FIELDS * sizeof *s->ent);
+    if (!s->ent) goto nomem;
+    s->nent = ne;
+    for (size_t e = 0; e < ne; e++) {
+        const shoal_world_feature *g = &s->f[s->bin_idx[e]];
+        const double ux = g->qx - g->px, uy = g->qy - g->py;
+        const double uu = ux * ux + uy * uy;
+        const double v[E_FIELDS] = {g->px, g->py, ux, uy, uu > 0 ? 1.0 / uu : 0.0, g->a_m, g->k_m2, g->cut2_m2};
+        for (int k = 0; k < E_FIELDS; k++) s->ent[(size_t)k * ne + e] = v[k];
+    }
     return SHOAL_OK;
 nomem:
     free(s->fill);
@@ -163,26 +180,61 @@ void shoal_world_surface_grid(shoal_world_bathy *b, shoal_world_surface *s) {
     memset(b, 0, sizeof *b);
 }
 
-/* The procedural closed form at one point; NaN outside the extent. */
+/* e^x for −31 ≤ x ≤ 0 in plain arithmetic, so it vectorises and gives the same bits at any
+ * vector width: e^x = (e^(x/64))^64, e^(x/64) by its Taylor series to the 13th power
+ * (|x/64| ≤ 0.49: truncation below 0.49¹⁴/14! = 6·10⁻¹⁶), then six squarings, which multiply
+ * the relative error by 64: below 10⁻¹³ of the term (3·10⁻¹² m for a 25 m seamount). */
+static inline double exp_neg(double x) {
+    const double r = x * (1.0 / 64.0);
+    double p = 1.0 / 6227020800.0;  /* 1/13! */
+    p = p * r + 1.0 / 479001600.0;  /* 1/12! */
+    p = p * r + 1.0 / 39916800.0;   /* 1/11! */
+    p = p * r + 1.0 / 3628800.0;    /* 1/10! */
+    p = p * r + 1.0 / 362880.0;
+    p = p * r + 1.0 / 40320.0;
+    p = p * r + 1.0 / 5040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    p *= p, p *= p, p *= p, p *= p, p *= p, p *= p;
+    return p;
+}
+
+/* The procedural closed form at one point; NaN outside the extent. The bin's terms are made
+ * CHUNK at a time (vectorised: d² to the segment, then a·e^(−d²k), 0 beyond the cut), then
+ * summed in the bin's order, so the sum is the same for any vector width. */
 static double procedural_at(const shoal_world_surface *s, double x, double y) {
+    enum { CHUNK = 64 };
     if (!(x >= s->ext_m[0] && x <= s->ext_m[1] && y >= s->ext_m[2] && y <= s->ext_m[3]))
         return NAN;
     double a = floor((x - s->ext_m[0]) * s->inv_bin), b = floor((y - s->ext_m[2]) * s->inv_bin);
     a = a > (double)s->bnx - 1 ? (double)s->bnx - 1 : a;
     b = b > (double)s->bny - 1 ? (double)s->bny - 1 : b;
-    const size_t q = (size_t)a * s->bny + (size_t)b;
-    const shoal_world_feature *restrict f = s->f;
-    const uint32_t *restrict idx = s->bin_idx;
-    double sum = 0.0;
-    for (uint32_t e = s->bin_off[q]; e < s->bin_off[q + 1]; e++) {
-        const shoal_world_feature *g = &f[idx[e]];
-        /* d² to the segment p → q: s = clamp(((x, y) − p)·u / u·u, 0, 1), u = q − p. */
-        const double ux = g->qx - g->px, uy = g->qy - g->py, uu = ux * ux + uy * uy;
-        double t = uu > 0 ? ((x - g->px) * ux + (y - g->py) * uy) / uu : 0.0;
-        t = t < 0 ? 0 : t > 1 ? 1 : t;
-        const double dx = x - (g->px + t * ux), dy = y - (g->py + t * uy);
-        const double d2 = dx * dx + dy * dy;
-        if (d2 < g->cut2_m2) sum += g->a_m * exp(-d2 * g->k_m2);
+    const size_t q = (size_t)a * s->bny + (size_t)b, ne = s->nent;
+    const double *restrict px = s->ent + E_PX * ne, *restrict py = s->ent + E_PY * ne;
+    const double *restrict ux = s->ent + E_UX * ne, *restrict uy = s->ent + E_UY * ne;
+    const double *restrict iuu = s->ent + E_UU * ne, *restrict am = s->ent + E_A * ne;
+    const double *restrict km = s->ent + E_K * ne, *restrict cut = s->ent + E_CUT2 * ne;
+    double term[CHUNK], sum = 0.0;
+    for (size_t e0 = s->bin_off[q], end = s->bin_off[q + 1]; e0 < end; e0 += CHUNK) {
+        const size_t m = end - e0 < CHUNK ? end - e0 : CHUNK;
+        for (size_t j = 0; j < m; j++) {
+            const size_t e = e0 + j;
+            /* d² to the segment p → p + u: t = clamp(((x, y) − p)·u / u·u, 0, 1) (0 for a point). */
+            double t = ((x - px[e]) * ux[e] + (y - py[e]) * uy[e]) * iuu[e];
+            t = t < 0.0 ? 0.0 : t;
+            t = t > 1.0 ? 1.0 : t;
+            const double dx = x - (px[e] + t * ux[e]), dy = y - (py[e] + t * uy[e]);
+            const double d2 = dx * dx + dy * dy;
+            const double g = -d2 * km[e];
+            const double v = am[e] * exp_neg(g < -31.0 ? -31.0 : g);
+            term[j] = d2 < cut[e] ? v : 0.0;
+        }
+        for (size_t j = 0; j < m; j++) sum += term[j];
     }
     return s->depth_m + s->slope[0] * x + s->slope[1] * y + sum;
 }

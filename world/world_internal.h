@@ -52,6 +52,8 @@ typedef struct shoal_world_surface {
     uint32_t *bin_off;         /* (bnx·bny + 1) bin q lists bin_idx[bin_off[q] .. bin_off[q+1]) */
     uint32_t *bin_idx;         /* feature indices, ascending within a bin */
     uint32_t *fill;            /* scratch while binning; NULL after */
+    size_t nent;               /* bin entries (bin_off[bnx·bny]) */
+    double *ent;               /* (8·nent) the entries' features, field-major (surface.c E_*) */
 } shoal_world_surface;
 
 shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p,
