@@ -79,6 +79,11 @@ static size_t layout(struct shoal_fleet *f, char *mem) {
     off += align_up(sizeof(double) * cap, SHOAL_FLEET_ALIGN);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, width, unit, what, cols, reset)                                          \
+    if (mem) f->nv.name = (double *)(mem + off);                                              \
+    off += align_up(sizeof(double) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+#undef SHOAL_X
 #define SHOAL_X(name, type, what)                                                              \
     if (mem) f->bl.name = (type *)(mem + off);                                                \
     off += align_up(sizeof(type) * cap, SHOAL_FLEET_ALIGN);
@@ -110,6 +115,10 @@ static void reset_all(struct shoal_fleet *f) {
 #define SHOAL_X(name, unit, what, col, reset)                                                  \
     for (size_t i_ = 0; i_ < cap; i_++) f->en.name[i_] = (reset);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, width, unit, what, cols, reset)                                          \
+    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->nv.name[i_] = (reset);
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
 #undef SHOAL_X
 #define SHOAL_X(name, width, unit, what)                                                       \
     for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->md.name[i_] = 0.0;
@@ -165,6 +174,14 @@ static shoal_status config_add(struct shoal_fleet *f, const shoal_vehicle_def *d
     c->def = *def;
     c->entry = entry;
     c->prop_decay = shoal_actuators_decay(&c->veh.v, f->dt_s);
+    /* the navigation's sample period: the DVL's rate, else the control rate */
+    const shoal_sensor_suite *su = &c->veh.v.sensors;
+    if ((su->has & SHOAL_SENSOR_DVL) && su->dvl_rate_Hz > 0.0) {
+        const double k = round(1.0 / (su->dvl_rate_Hz * f->dt_s));
+        c->nav_every = k < 1.0 ? 1u : k > 1e6 ? 1000000u : (unsigned)k;
+    } else {
+        c->nav_every = f->control_every ? f->control_every : 1u;
+    }
     *index = (uint32_t)f->nconfigs;
     f->configs[f->nconfigs++] = c;
     return SHOAL_OK;
@@ -287,6 +304,21 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
             return shoal_error_set(err, SHOAL_ERR_MISSING, src, 0, 0,
                                    "fleet %s: entry %zu follows waypoints but has none", def->name,
                                    e + 1);
+        const shoal_fleet_entry *en = &def->entries[e];
+        if ((unsigned)en->navigation > SHOAL_NAV_EKF)
+            return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
+                                   "fleet %s: entry %zu: unknown navigation mode %d", def->name,
+                                   e + 1, (int)en->navigation);
+        if (en->navigation != SHOAL_NAV_TRUTH) {
+            unsigned has = 0;
+            for (size_t m2 = 0; m2 < en->vehicle.nmod; m2++) has |= en->vehicle.mods[m2].sensors.has;
+            if (!(has & SHOAL_SENSOR_AHRS))
+                return shoal_error_set(err, SHOAL_ERR_MISSING, src, 0, 0,
+                                       "fleet %s: entry %zu (%s): navigation %s needs a heading: "
+                                       "none of its modules declares an ahrs sensor",
+                                       def->name, e + 1, en->vehicle.name,
+                                       shoal_nav_mode_name(en->navigation));
+        }
         n += def->entries[e].count;
         if (n > (size_t)UINT32_MAX)
             return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
@@ -335,6 +367,9 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
         for (unsigned k = 0; k < def->entries[e].count; k++, lane++) {
             f->ln.config[lane] = (uint32_t)e;
             f->ln.entry[lane] = (uint32_t)e;
+            f->ln.nav_mode[lane] = (uint8_t)def->entries[e].navigation;
+            f->ln.nav_seed[lane] = def->entries[e].nav_seed;
+            if (def->entries[e].navigation != SHOAL_NAV_TRUTH) f->nav_on = 1;
             shoal_fleet_pack_lane(f, lane, &f->configs[e]->veh);
             init_lane(f, lane, &def->entries[e], k);
         }
@@ -529,6 +564,14 @@ uint64_t shoal_fleet_hash_lanes(const shoal_fleet *f, size_t first, size_t count
 #define SHOAL_X(name, type, what) h = fnv1a(h, f->bl.name + first, count * sizeof(type));
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
+    /* the navigation table only when navigation is on: runs on the truth keep their hashes */
+    if (f->nav_on) {
+#define SHOAL_X(name, width, unit, what, cols, reset)                                          \
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++)                                           \
+        h = fnv1a(h, f->nv.name + k_ * cap + first, count * sizeof(double));
+        SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+#undef SHOAL_X
+    }
     return h;
 }
 

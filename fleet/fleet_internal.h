@@ -53,6 +53,34 @@
     X(e_extra, "J", "energy charged from outside (messages)", "e_extra_J", 0.0)                \
     X(p_prop, "W", "propellers' electrical power", "p_prop_W", NAN)
 
+/* Navigation state (fleet_nav.c's shoal_fleet_nav_block, run only when some lane's navigation is
+ * not truth): X(name, width, unit, what, CSV columns, reset value), all double. Logged (est and
+ * the 1-σ error in the scenario's state.csv), checkpointed, and hashed into shoal_fleet_hash only
+ * when navigation is on, so the committed hashes of runs on the truth stay valid.
+ *   est     (2 × cap) estimated horizontal position, NED, m; NaN until the lane's first step,
+ *           which starts it at the true position (a surveyed start)
+ *   P       (3 × cap) its covariance P_xx, P_xy, P_yy, m²
+ *   t_surf  (cap) time the lane came within 0.5 m of the surface, s; NaN while deeper
+ *   t_fix   (cap) time of the last GPS fix, s; −inf before the first
+ *   fixes   (cap) GPS fixes fused
+ *   dist    (cap) horizontal distance travelled over ground (true), m
+ *   err_max (cap) largest horizontal error |est − p| at a navigation sample, m
+ *   err_sq  (cap) Σ |est − p|² Δt over the samples, m² s (RMS = sqrt(err_sq / t_nav))
+ *   t_nav   (cap) Σ Δt, s
+ *   vsrc    (cap) velocity source of the last sample: 0 the model's speed through the water,
+ *           1 DVL water track, 2 DVL bottom lock */
+#define SHOAL_FLEET_NAV_TABLE(X)                                                               \
+    X(est, 2, "m", "estimated position, NED", "est_x_m est_y_m", NAN)                          \
+    X(P, 3, "m^2", "position covariance", "P_xx_m2 P_xy_m2 P_yy_m2", 0.0)                      \
+    X(t_surf, 1, "s", "time surfaced (within 0.5 m)", "t_surf_s", NAN)                         \
+    X(t_fix, 1, "s", "time of the last GPS fix", "t_fix_s", -INFINITY)                         \
+    X(fixes, 1, "1", "GPS fixes fused", "fixes", 0.0)                                          \
+    X(dist, 1, "m", "distance travelled", "dist_m", 0.0)                                       \
+    X(err_max, 1, "m", "largest navigation error", "err_max_m", 0.0)                           \
+    X(err_sq, 1, "m^2 s", "integrated squared error", "err_sq_m2s", 0.0)                       \
+    X(t_nav, 1, "s", "time navigated", "t_nav_s", 0.0)                                         \
+    X(vsrc, 1, "-", "velocity source", "vsrc", 0.0)
+
 /* State kept whole per lane, one struct per lane: X(name, C type, what). The controller's and the
  * guidance's states are vehicle/control's own structs (integrators, saturation counters, the
  * waypoint leg, cross-track statistics), so they stay exactly what shoal_ctrl_step and
@@ -98,7 +126,9 @@
     X(entry, uint32_t, 1, 0)                                                                   \
     X(origin, double, 2, 0.0)                                                                  \
     X(nuc, double, 6, 0.0)                                                                     \
-    X(altitude, double, 1, INFINITY)
+    X(altitude, double, 1, INFINITY)                                                           \
+    X(nav_mode, uint8_t, 1, SHOAL_NAV_TRUTH)                                                   \
+    X(nav_seed, uint64_t, 1, 0)
 
 typedef struct shoal_fleet_state_soa {
 #define SHOAL_X(name, type, width, unit, frame, reset, cols) type *name;
@@ -111,6 +141,12 @@ typedef struct shoal_fleet_energy_soa {
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
 } shoal_fleet_energy_soa;
+
+typedef struct shoal_fleet_nav_soa {
+#define SHOAL_X(name, width, unit, what, cols, reset) double *name;
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+#undef SHOAL_X
+} shoal_fleet_nav_soa;
 
 typedef struct shoal_fleet_blob_soa {
 #define SHOAL_X(name, type, what) type *name;
@@ -137,6 +173,7 @@ typedef struct shoal_fleet_config {
     shoal_fleet_vehicle veh;
     uint32_t entry;
     double prop_decay;         /* shoal_actuators_decay(&veh.v, dt): once, not every step */
+    unsigned nav_every;        /* navigation sample every k steps: the DVL's rate, else control's */
 } shoal_fleet_config;
 
 /* Scratch of one thread for one block of B lanes: the RK4 stage input y, the running sum
@@ -180,6 +217,8 @@ struct shoal_fleet {
 
     shoal_fleet_state_soa st;
     shoal_fleet_energy_soa en;
+    shoal_fleet_nav_soa nv;
+    int nav_on;                /* some lane's navigation is not truth */
     shoal_fleet_blob_soa bl;
     shoal_fleet_model_soa md;
     shoal_fleet_lane_soa ln;
@@ -202,6 +241,8 @@ void shoal_fleet_pack_lane(struct shoal_fleet *f, size_t lane, const shoal_fleet
 static inline double *shoal_fleet_scratch_of(struct shoal_fleet *f, int thread) {
     return f->scratch + (size_t)thread * f->scratch_stride;
 }
+/* fleet_nav.c: the navigation samples of lanes [b0, b0 + nb) after step `step` (scalar). */
+void shoal_fleet_nav_block(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step);
 /* fleet_step.c */
 shoal_fleet_rk4_fn shoal_fleet_rk4_kernel(shoal_fleet_isa isa);
 

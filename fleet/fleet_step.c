@@ -394,9 +394,20 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
         const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
         shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
         shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
+        if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH && isnan(f->nv.est[i])) {
+            /* the estimate starts at the true position at the lane's first step */
+            f->nv.est[i] = S->pos[i];
+            f->nv.est[cap + i] = S->pos[cap + i];
+        }
         if (due) {
             double x[SHOAL_NSTATE];
             lane_gather(f, i, x);
+            /* guidance reads the estimated position; the inner loops read only depth, attitude
+             * and velocities, which stay the truth */
+            if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH) {
+                x[0] = f->nv.est[i];
+                x[1] = f->nv.est[cap + i];
+            }
             shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i],
                                       S->setpoint[2 * cap + i]};
             const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
@@ -475,6 +486,7 @@ static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nst
         block_control(f, b0, nb, step);
         f->rk4(f, scr, b0, nb, step);
         block_energy(f, b0, nb, step);
+        if (f->nav_on) shoal_fleet_nav_block(f, b0, nb, step);
     }
 }
 

@@ -74,6 +74,18 @@ typedef struct shoal_fleet_start {
     double speed_m_s;
 } shoal_fleet_start;
 
+/* How a vehicle knows where it is (fleet_nav.c). TRUTH: guidance reads the true position (and
+ * nothing of the navigation runs). DEAD_RECKONING: the estimate integrates the velocity the
+ * suite measures (DVL bottom lock, else water track, else the model's speed through the water),
+ * rotated by the AHRS heading. EKF: the same prediction, with the covariance, plus GPS fixes at
+ * the surface. */
+typedef enum shoal_nav_mode {
+    SHOAL_NAV_TRUTH = 0,
+    SHOAL_NAV_DEAD_RECKONING = 1,
+    SHOAL_NAV_EKF = 2
+} shoal_nav_mode;
+const char *shoal_nav_mode_name(int mode); /* "truth", "dead_reckoning", "ekf" */
+
 /* One entry: `count` vehicles of one configuration, one control design, one mission. */
 typedef struct shoal_fleet_entry {
     shoal_vehicle_def vehicle;
@@ -81,6 +93,8 @@ typedef struct shoal_fleet_entry {
     shoal_fleet_start start;
     shoal_ctrl_config control;      /* scheme per loop, operating speed, gains and weights */
     shoal_fleet_mission mission;
+    shoal_nav_mode navigation;      /* TRUTH by default; anything else needs an AHRS */
+    uint64_t nav_seed;              /* the entry's sensor noise: lane i draws from (seed, i) */
 } shoal_fleet_entry;
 
 /* SIMD instruction set of the dynamics kernel: AUTO picks the widest this CPU has. All give
@@ -239,6 +253,52 @@ void shoal_fleet_charge_energy(shoal_fleet *f, size_t lane, double J);
 /* FNV-1a of every lane's energy columns: the same for any thread count and ISA, like
  * shoal_fleet_hash, which does not include them. */
 uint64_t shoal_fleet_energy_hash(const shoal_fleet *f);
+
+/* A lane's navigation (fleet_internal.h's navigation table). sigma_m = sqrt(P_xx + P_yy), the
+ * 1-σ horizontal error the filter believes; err_m the true error |est − p| now. A lane on the
+ * truth reports its true position, zero covariance and zero error. */
+typedef struct shoal_fleet_nav {
+    int mode;                           /* shoal_nav_mode */
+    double est_m[2], P_m2[3], sigma_m;  /* estimate (NED), covariance xx xy yy, 1-σ */
+    double err_m, err_max_m, err_rms_m; /* now, largest and RMS over the samples */
+    double dist_m;                      /* horizontal distance travelled (true) */
+    unsigned long fixes;                /* GPS fixes fused */
+    int vsrc;                           /* last velocity source: 0 model, 1 water, 2 bottom */
+} shoal_fleet_nav;
+void shoal_fleet_get_nav(const shoal_fleet *f, size_t lane, shoal_fleet_nav *out);
+/* The position guidance should read: the estimate when the lane navigates, else the truth. */
+void shoal_fleet_nav_position(const shoal_fleet *f, size_t lane, double out_m[2]);
+int shoal_fleet_nav_on(const shoal_fleet *f); /* 1 if some lane's navigation is not truth */
+
+/* The navigation's pure functions (fleet_nav.c), one equation each.
+ * A standard normal draw for (seed, lane, sensor, step): splitmix64 chained over the four
+ * (as scenarios/comms.c draws losses), two uniforms, Box–Muller. The same for any thread count,
+ * block split or resume. */
+double shoal_nav_gauss(uint64_t seed, uint64_t lane, unsigned sensor, uint64_t step);
+/* The DVL (or its fallback): body-frame velocity measured, given the true ν (u, v, w), the
+ * body-frame current ν_c (u, v, w), the altitude and three standard normal draws.
+ *   bottom lock (range_min ≤ altitude ≤ range_max): v = (1 + s) ν + σ n          → returns 2
+ *   water track (beyond, declared so):             v = (1 + s)(ν − ν_c) + σ n   → returns 1
+ *   otherwise (no DVL, or none beyond):            v = (u − u_c, 0, 0)          → returns 0
+ * (the last is the model's speed through the water; the estimated current is zero). */
+int shoal_nav_dvl(const shoal_sensor_suite *s, const double nu[3], const double nuc[3],
+                  double altitude_m, const double n[3], double v_out[3]);
+/* Dead reckoning over Δt: p ← p + Δt Rz(δψ) (R(q) v_b)_NE, with δψ = the AHRS's heading error
+ * (bias + noise): the measured velocity rotated to NED by the true attitude and then by the
+ * heading error, i.e. by the AHRS attitude with exact roll and pitch. Covariance:
+ *   P ← P + (σ_v Δt)² I + σ_ψ² J Jᵀ + (σ_c Δt)² I,   J = ∂d/∂ψ = (−d_E, d_N)
+ * d the step's displacement, σ_c the unknown current's spread without bottom lock (0 with it).
+ * Returns the displacement in d_out (may be NULL). */
+void shoal_nav_dr_predict(double est[2], double P[3], const double q[4], const double v_b[3],
+                          double dpsi_rad, double dt_s, double sigma_v_m_s, double sigma_psi_rad,
+                          double sigma_c_m_s, double d_out[2]);
+/* A position fix z with noise σ per axis: the Kalman update with H = I, R = σ² I:
+ *   S = P + R, K = P S⁻¹, p ← p + K (z − p), P ← (I − K) P (symmetrised). */
+void shoal_nav_fix_update(double est[2], double P[3], const double z[2], double sigma_m);
+/* The unknown current's spread used by the prediction without bottom lock, m/s. */
+#define SHOAL_NAV_CURRENT_SIGMA_M_S 0.05
+/* Within this depth of the surface a GPS can fix, m. */
+#define SHOAL_NAV_GPS_DEPTH_M 0.5
 
 /* The configuration of a lane (what it was built from / reconfigured to). */
 const shoal_fleet_vehicle *shoal_fleet_lane_vehicle(const shoal_fleet *f, size_t lane);

@@ -11,6 +11,12 @@
  *   electrical (any kind): battery: {capacity_wh (> 0), usable_fraction (0, 1], chemistry},
  *              hotel_w (W, mean while on), duty (0, 1], modem_tx_j (J per message sent);
  *              propeller: motor_efficiency, drive_efficiency (0, 1], 1 when not given
+ *   sensors (any kind): a list of maps, each kind: depth | ahrs | dvl | gps | modem, with
+ *              depth: sigma_m; ahrs: roll_sigma_deg, pitch_sigma_deg, heading_sigma_deg,
+ *              heading_bias_deg; dvl: sigma_m_s, scale_factor (fraction), range_min_m,
+ *              range_max_m (min <= max), rate_hz (> 0), beyond: water_track | none; gps:
+ *              sigma_m, ttff_s, rate_hz (> 0); modem: range_sigma_m. Every sigma >= 0; a kind
+ *              at most once per module (shoal_sensor_suite in shoal_modules.h)
  *   any:       cg: [xi, y, z], inertia: [Ixx, Iyy, Izz] or 9 numbers (kg·m², about the CG),
  *              volume (m³)
  *   saved:     essential: {rho, volume, length, diameter, ap, af, xi_b, S: [7], cg: [3],
@@ -138,20 +144,20 @@ static shoal_status fins_from_node(const shoal_doc *doc, const shoal_node *map, 
 
 static const char *const nose_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "a", "a_off", "n", "d", "battery",
-                                        "hotel_w", "duty", "modem_tx_j", NULL};
+                                        "hotel_w", "duty", "modem_tx_j", "sensors", NULL};
 static const char *const middle_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                           "volume", "essential", "length", "d", "d_aft",
-                                          "battery", "hotel_w", "duty", "modem_tx_j", NULL};
+                                          "battery", "hotel_w", "duty", "modem_tx_j", "sensors", NULL};
 static const char *const tail_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "c", "c_off", "theta_t_deg", "d",
                                         "fins", "battery", "hotel_w", "duty", "modem_tx_j",
-                                        NULL};
+                                        "sensors", NULL};
 static const char *const prop_keys[] = {"name", "kind", "description", "mass", "cg", "inertia",
                                         "volume", "essential", "length", "diameter",
                                         "wake_fraction", "kt", "kq", "x_prop", "k_prop",
                                         "rated_rpm", "max_rpm", "tau", "handedness", "position",
                                         "motor_efficiency", "drive_efficiency", "battery",
-                                        "hotel_w", "duty", "modem_tx_j", NULL};
+                                        "hotel_w", "duty", "modem_tx_j", "sensors", NULL};
 
 static shoal_status parse_kind(const shoal_doc *doc, const shoal_node *map, shoal_module_kind *k,
                                shoal_error *err) {
@@ -272,6 +278,127 @@ static shoal_status parse_electrical(const shoal_doc *doc, const shoal_node *map
     if (!st) st = get_efficiency(doc, map, "duty", &e->hotel_duty, err);
     if (!st) st = shoal_doc_num(doc, map, "modem_tx_j", 0, 0, SHOAL_NONNEG, 0, 0, &e->tx_J, NULL, err);
     return st;
+}
+
+/* The sensors: list (see the head of this file). Every field optional, 0 when absent, except
+ * the DVL's range (range_max_m required: a DVL without one never locks) and the rates. */
+static shoal_status parse_sensors(const shoal_doc *doc, const shoal_node *map,
+                                  shoal_sensor_suite *out, shoal_error *err) {
+    static const char *const kinds[] = {"depth", "ahrs", "dvl", "gps", "modem"};
+    static const char *const keys[][8] = {
+        {"kind", "sigma_m", NULL},
+        {"kind", "roll_sigma_deg", "pitch_sigma_deg", "heading_sigma_deg", "heading_bias_deg",
+         NULL},
+        {"kind", "sigma_m_s", "scale_factor", "range_min_m", "range_max_m", "rate_hz", "beyond",
+         NULL},
+        {"kind", "sigma_m", "ttff_s", "rate_hz", NULL},
+        {"kind", "range_sigma_m", NULL}};
+    shoal_sensor_suite s;
+    memset(&s, 0, sizeof s);
+    const shoal_node *sl = shoal_node_get(map, "sensors");
+    if (!sl) {
+        *out = s;
+        return SHOAL_OK;
+    }
+    shoal_status st = shoal_doc_expect(doc, sl, SHOAL_NODE_SEQ, "sensors", err);
+    for (size_t i = 0; !st && i < shoal_node_size(sl); i++) {
+        const shoal_node *e = shoal_node_at(sl, i);
+        char kind[32] = {0};
+        st = shoal_doc_expect(doc, e, SHOAL_NODE_MAP, "sensors item", err);
+        if (!st) st = shoal_doc_str(doc, e, "kind", 1, "", kind, sizeof kind, err);
+        if (st) break;
+        int k = -1;
+        for (int q = 0; q < 5; q++)
+            if (strcmp(kind, kinds[q]) == 0) k = q;
+        if (k < 0) {
+            st = shoal_doc_error(doc, shoal_node_get(e, "kind"), err, SHOAL_ERR_UNKNOWN,
+                                 "field 'kind': unknown sensor kind '%s' (depth, ahrs, dvl, gps "
+                                 "or modem)", kind);
+            break;
+        }
+        const unsigned bit = 1u << k;
+        if (s.has & bit) {
+            st = shoal_doc_error(doc, e, err, SHOAL_ERR_RANGE,
+                                 "field 'sensors': sensor kind '%s' declared twice", kind);
+            break;
+        }
+        st = shoal_doc_check_keys(doc, e, keys[k], err);
+        if (st) break;
+        s.has |= bit;
+        double deg[4] = {0, 0, 0, 0};
+        switch (k) {
+        case 0:
+            st = shoal_doc_num(doc, e, "sigma_m", 0, 0, SHOAL_NONNEG, 0, 0, &s.depth_sigma_m, NULL, err);
+            break;
+        case 1:
+            st = shoal_doc_num(doc, e, "roll_sigma_deg", 0, 0, SHOAL_NONNEG, 0, 0, &deg[0], NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "pitch_sigma_deg", 0, 0, SHOAL_NONNEG, 0, 0, &deg[1], NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "heading_sigma_deg", 0, 0, SHOAL_NONNEG, 0, 0, &deg[2], NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "heading_bias_deg", 0, 0, SHOAL_INTERVAL, -180, 180, &deg[3], NULL, err);
+            s.roll_sigma_rad = deg[0] * DEG_TO_RAD;
+            s.pitch_sigma_rad = deg[1] * DEG_TO_RAD;
+            s.heading_sigma_rad = deg[2] * DEG_TO_RAD;
+            s.heading_bias_rad = deg[3] * DEG_TO_RAD;
+            break;
+        case 2: {
+            char beyond[32] = {0};
+            st = shoal_doc_num(doc, e, "sigma_m_s", 0, 0, SHOAL_NONNEG, 0, 0, &s.dvl_sigma_m_s, NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "scale_factor", 0, 0, SHOAL_INTERVAL, -0.5, 0.5, &s.dvl_scale, NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "range_min_m", 0, 0, SHOAL_NONNEG, 0, 0, &s.dvl_range_min_m, NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "range_max_m", 1, 0, SHOAL_POSITIVE, 0, 0, &s.dvl_range_max_m, NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "rate_hz", 0, 5.0, SHOAL_POSITIVE, 0, 0, &s.dvl_rate_Hz, NULL, err);
+            if (!st) st = shoal_doc_str(doc, e, "beyond", 0, "water_track", beyond, sizeof beyond, err);
+            if (!st && s.dvl_range_min_m > s.dvl_range_max_m)
+                st = shoal_doc_error(doc, shoal_node_get(e, "range_min_m"), err, SHOAL_ERR_RANGE,
+                                     "field 'range_min_m': the DVL's bottom-lock range min %g m "
+                                     "exceeds its max %g m", s.dvl_range_min_m, s.dvl_range_max_m);
+            if (!st) {
+                if (strcmp(beyond, "water_track") == 0) s.dvl_beyond = SHOAL_DVL_BEYOND_WATER_TRACK;
+                else if (strcmp(beyond, "none") == 0) s.dvl_beyond = SHOAL_DVL_BEYOND_NONE;
+                else
+                    st = shoal_doc_error(doc, shoal_node_get(e, "beyond"), err, SHOAL_ERR_UNKNOWN,
+                                         "field 'beyond': '%s' (water_track or none)", beyond);
+            }
+            break;
+        }
+        case 3:
+            st = shoal_doc_num(doc, e, "sigma_m", 0, 0, SHOAL_NONNEG, 0, 0, &s.gps_sigma_m, NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "ttff_s", 0, 0, SHOAL_NONNEG, 0, 0, &s.gps_ttff_s, NULL, err);
+            if (!st) st = shoal_doc_num(doc, e, "rate_hz", 0, 1.0, SHOAL_POSITIVE, 0, 0, &s.gps_rate_Hz, NULL, err);
+            break;
+        default:
+            st = shoal_doc_num(doc, e, "range_sigma_m", 0, 0, SHOAL_NONNEG, 0, 0, &s.modem_range_sigma_m, NULL, err);
+            break;
+        }
+    }
+    if (!st) *out = s;
+    return st;
+}
+
+void shoal_sensor_suite_merge(shoal_sensor_suite *a, const shoal_sensor_suite *b) {
+    const unsigned add = b->has & ~a->has;
+    if (add & SHOAL_SENSOR_DEPTH) a->depth_sigma_m = b->depth_sigma_m;
+    if (add & SHOAL_SENSOR_AHRS) {
+        a->roll_sigma_rad = b->roll_sigma_rad;
+        a->pitch_sigma_rad = b->pitch_sigma_rad;
+        a->heading_sigma_rad = b->heading_sigma_rad;
+        a->heading_bias_rad = b->heading_bias_rad;
+    }
+    if (add & SHOAL_SENSOR_DVL) {
+        a->dvl_sigma_m_s = b->dvl_sigma_m_s;
+        a->dvl_scale = b->dvl_scale;
+        a->dvl_range_min_m = b->dvl_range_min_m;
+        a->dvl_range_max_m = b->dvl_range_max_m;
+        a->dvl_rate_Hz = b->dvl_rate_Hz;
+        a->dvl_beyond = b->dvl_beyond;
+    }
+    if (add & SHOAL_SENSOR_GPS) {
+        a->gps_sigma_m = b->gps_sigma_m;
+        a->gps_ttff_s = b->gps_ttff_s;
+        a->gps_rate_Hz = b->gps_rate_Hz;
+    }
+    if (add & SHOAL_SENSOR_MODEM) a->modem_range_sigma_m = b->modem_range_sigma_m;
+    a->has |= add;
 }
 
 double shoal_module_energy_J(const shoal_module *m) {
@@ -451,6 +578,7 @@ static shoal_status module_parse(const shoal_doc *doc, const shoal_node *map,
     }
     if (!st) st = parse_given(doc, map, &m, err);
     if (!st) st = parse_electrical(doc, map, &m.elec, err);
+    if (!st) st = parse_sensors(doc, map, &m.sensors, err);
     if (st) return st;
 
     const shoal_node *es = shoal_node_get(map, "essential");

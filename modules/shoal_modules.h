@@ -97,6 +97,40 @@ typedef struct shoal_electrical {
     double tx_J;               /* energy per transmitted message (modem), J */
 } shoal_electrical;
 
+/* The navigation sensors a module carries (sensors: in its YAML), SI units and radians. A kind
+ * is present when its SHOAL_SENSOR_* bit is set in `has`; its fields are then its specification,
+ * otherwise zero. Noise figures are 1-σ of white Gaussian noise per sample.
+ *   depth   pressure depth: depth_sigma_m
+ *   ahrs    roll, pitch, heading noise (rad) and a constant heading bias (rad)
+ *   dvl     velocity over ground, body frame: noise (m/s, per axis), scale-factor error (fraction,
+ *           v_meas = (1 + s) v), bottom lock between range_min_m and range_max_m of altitude,
+ *           sampled at rate_Hz; beyond the range water-track (the velocity through the water) or
+ *           nothing, as dvl_beyond says
+ *   gps     horizontal fix noise (m, per axis), only within 0.5 m of the surface, after
+ *           ttff_s at the surface, one fix every 1/rate_Hz s
+ *   modem   one-way-travel-time range noise (m)
+ * A vehicle's suite is the union of its modules' (vehicle/assemble.c): of a kind declared by
+ * more than one module the first in module order is used. */
+enum {
+    SHOAL_SENSOR_DEPTH = 1,
+    SHOAL_SENSOR_AHRS = 2,
+    SHOAL_SENSOR_DVL = 4,
+    SHOAL_SENSOR_GPS = 8,
+    SHOAL_SENSOR_MODEM = 16
+};
+enum { SHOAL_DVL_BEYOND_NONE = 0, SHOAL_DVL_BEYOND_WATER_TRACK = 1 };
+typedef struct shoal_sensor_suite {
+    unsigned has;                       /* SHOAL_SENSOR_* bits */
+    double depth_sigma_m;
+    double roll_sigma_rad, pitch_sigma_rad, heading_sigma_rad, heading_bias_rad;
+    double dvl_sigma_m_s, dvl_scale, dvl_range_min_m, dvl_range_max_m, dvl_rate_Hz;
+    int dvl_beyond;                     /* SHOAL_DVL_BEYOND_* */
+    double gps_sigma_m, gps_ttff_s, gps_rate_Hz;
+    double modem_range_sigma_m;
+} shoal_sensor_suite;
+/* The union: every kind of b that a lacks is added to a (a's own kinds are kept). */
+void shoal_sensor_suite_merge(shoal_sensor_suite *a, const shoal_sensor_suite *b);
+
 struct shoal_module;
 /* Usable energy of a module's battery, J (0 without one): capacity_Wh · usable_fraction · 3600. */
 double shoal_module_energy_J(const struct shoal_module *m);
@@ -128,6 +162,7 @@ typedef struct shoal_module {
     int has_prop;
     shoal_propeller prop;
     shoal_electrical elec;
+    shoal_sensor_suite sensors;  /* sensors: declared by the module */
 } shoal_module;
 
 /* Diameter of the hull where the module meets the module in front of it / behind it, m: a

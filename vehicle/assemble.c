@@ -471,6 +471,7 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
         v.hotel_W += shoal_module_hotel_W(m);
         v.tx_J += m->elec.tx_J;
         v.nbattery += m->elec.has_battery;
+        shoal_sensor_suite_merge(&v.sensors, &m->sensors);
     }
 
     st = shoal_vehicle_mass_matrix(&v, err);

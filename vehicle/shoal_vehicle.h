@@ -214,6 +214,7 @@ typedef struct shoal_vehicle {
     double hotel_W;                /* hotel load, W */
     double tx_J;                   /* energy per message sent (the modems'), J */
     int nbattery;                  /* battery modules */
+    shoal_sensor_suite sensors;    /* the union of the modules' sensors (first of a kind) */
 
     double mass_matrix[36];        /* M_RB + M_A, row-major, ν order */
     double mass_inverse[36];       /* its inverse, computed once here */

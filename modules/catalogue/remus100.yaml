@@ -64,6 +64,35 @@ modules:
       capacity_wh: 1000    # Hydroid REMUS 100 datasheet: 1 kWh rechargeable Li-ion
       usable_fraction: 1.0 # the published figure taken as usable
     hotel_w: 15.0          # ASSUMPTION: computer, navigation, DVL, sensors
+    # REMUS 100's published navigation suite (Hydroid datasheet: Doppler-assisted dead
+    # reckoning, GPS at the surface, LBL/USBL; Prestero 2001 section 2 for the sensors of the
+    # vehicle modelled): an RDI 1200 kHz Workhorse Navigator DVL (bottom track 0.5-30 m,
+    # long-term accuracy +-0.2 % +-1 mm/s -> 0.2 % scale factor, 3 mm/s single-ping noise at
+    # 3 Hz; beyond 30 m, water track), a PNI TCM2-class fluxgate compass (heading 1 deg RMS
+    # level; ASSUMPTION: a 0.5 deg residual bias, roll/pitch 0.2 deg), a 0.05 %-of-full-scale
+    # pressure sensor on 100 m (0.05 m) and a surface GPS (ASSUMPTION: u-blox-class 2.1 m per
+    # axis, 26 s to first fix, 1 Hz). The modem's OWTT ranging: 1.5 m (1 ms x 1500 m/s).
+    sensors:
+      - kind: depth
+        sigma_m: 0.05
+      - kind: ahrs
+        roll_sigma_deg: 0.2
+        pitch_sigma_deg: 0.2
+        heading_sigma_deg: 1.0
+        heading_bias_deg: 0.5
+      - kind: dvl
+        sigma_m_s: 0.003
+        scale_factor: 0.002
+        range_min_m: 0.5
+        range_max_m: 30
+        rate_hz: 3
+        beyond: water_track
+      - kind: gps
+        sigma_m: 2.1
+        ttff_s: 26
+        rate_hz: 1
+      - kind: modem
+        range_sigma_m: 1.5
     length: 0.654
     d: 0.191
 

@@ -89,6 +89,37 @@ modules:
     d: 0.2
     cg: [0.15, 0, 0.007]
     hotel_w: 12.0          # computer 5 W + IMU 2 W + DVL ~5 W, all on for the whole mission
+    # The navigation suite (shoal_sensor_suite; 1-sigma white noise per sample):
+    #   depth: a 100 m piezo-resistive pressure sensor at 0.05 % of full scale (Keller series 33X
+    #          class, +-0.05 % FS) -> 0.05 m
+    #   ahrs:  a MEMS AHRS of the Xsens MTi-300 class: roll/pitch 0.2 deg RMS, heading 1 deg RMS
+    #          (its datasheet's dynamic accuracy); a residual heading bias of 0.5 deg after the
+    #          hard/soft-iron calibration in a vehicle with a motor and a battery nearby
+    #   dvl:   a small 600 kHz-1 MHz DVL (Teledyne RDI Pathfinder / Nortek DVL1000 class: long-
+    #          term accuracy 0.1-0.4 % of v +-1-2 mm/s): single-ping noise 3 mm/s per axis,
+    #          scale-factor error 0.3 %, bottom lock from 0.5 to 50 m of altitude, 5 Hz;
+    #          beyond it, water track
+    #   gps:   a u-blox M8-class receiver on the mast: 2.5 m CEP = 2.1 m per axis (CEP =
+    #          1.1774 sigma), 26 s time to first fix (its cold start), 1 Hz, only at the surface
+    sensors:
+      - kind: depth
+        sigma_m: 0.05
+      - kind: ahrs
+        roll_sigma_deg: 0.2
+        pitch_sigma_deg: 0.2
+        heading_sigma_deg: 1.0
+        heading_bias_deg: 0.5
+      - kind: dvl
+        sigma_m_s: 0.003
+        scale_factor: 0.003
+        range_min_m: 0.5
+        range_max_m: 50
+        rate_hz: 5
+        beyond: water_track
+      - kind: gps
+        sigma_m: 2.1
+        ttff_s: 26
+        rate_hz: 1
 
   - name: battery
     kind: middle
@@ -130,6 +161,10 @@ modules:
     cg: [0.10, 0, 0.006]
     hotel_w: 1.0           # modem listening
     modem_tx_j: 40         # per message sent: ~40 W for a ~1 s packet
+    # one-way-travel-time ranging: 1 ms of clock and detection jitter x 1500 m/s = 1.5 m
+    sensors:
+      - kind: modem
+        range_sigma_m: 1.5
 
   # --- tail: Myring tail c = 0.45 m cut at c_off = 0.045 m (length 0.405 m, end radius 16 mm for
   # the propeller shaft), 20 deg half-angle. V = 7.033 L, rho*V = 7.244 kg, centroid xi 0.134 m.
