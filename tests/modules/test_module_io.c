@@ -64,6 +64,27 @@ static void test_starfish_catalogue(void) {
     if (st) fprintf(stderr, "%s\n", shoal_error_format(&e, buf, sizeof buf));
     REQUIRE(st == SHOAL_OK, "load starfish.yaml");
     const double rho = 1030.0;
+    /* The navigation section's suite as the catalogue states it (its comments give the
+     * datasheets): DVL 3 mm/s, 0.3 %, 0.5-50 m at 5 Hz; AHRS heading 1 deg, bias 0.5 deg; GPS
+     * 2.1 m after 26 s; the modem's range 1.5 m. */
+    {
+        const shoal_sensor_suite *su = &need(&c, "nav_dvl")->sensors;
+        const double deg = 3.14159265358979323846 / 180.0;
+        CHECK(su->has == (SHOAL_SENSOR_DEPTH | SHOAL_SENSOR_AHRS | SHOAL_SENSOR_DVL |
+                          SHOAL_SENSOR_GPS), "nav_dvl: depth, AHRS, DVL, GPS");
+        CHECK_ABS(su->dvl_sigma_m_s, 0.003, 1e-15, "DVL sigma");
+        CHECK_ABS(su->dvl_scale, 0.003, 1e-15, "DVL scale factor");
+        CHECK_ABS(su->dvl_range_min_m, 0.5, 0, "DVL range min");
+        CHECK_ABS(su->dvl_range_max_m, 50.0, 0, "DVL range max");
+        CHECK(su->dvl_beyond == SHOAL_DVL_BEYOND_WATER_TRACK, "DVL water track beyond");
+        CHECK_ABS(su->heading_sigma_rad, 1.0 * deg, 1e-15, "AHRS heading sigma");
+        CHECK_ABS(su->heading_bias_rad, 0.5 * deg, 1e-15, "AHRS heading bias");
+        CHECK_ABS(su->gps_sigma_m, 2.1, 0, "GPS sigma");
+        CHECK_ABS(su->gps_ttff_s, 26.0, 0, "GPS time to first fix");
+        const shoal_sensor_suite *mo = &need(&c, "acoustic_modem")->sensors;
+        CHECK(mo->has == SHOAL_SENSOR_MODEM, "acoustic_modem: modem");
+        CHECK_ABS(mo->modem_range_sigma_m, 1.5, 0, "modem range sigma");
+    }
     /* Each middle section is trimmed close to neutral: |m − ρV|/ρV < 5 %. */
     const char *mids[] = {"nav_dvl", "battery", "ctd_payload", "sidescan_payload", "acoustic_modem"};
     for (size_t i = 0; i < 5; i++) {
@@ -233,6 +254,7 @@ typedef struct bad_case {
 } bad_case;
 
 #define MID "name: m\nkind: middle\n"
+#define MID_OK "name: m\nkind: middle\nmass: 5\nlength: 0.3\nd: 0.2\n"
 #define TAIL "name: t\nkind: tail\nmass: 5\nc: 0.4\nc_off: 0.02\ntheta_t_deg: 20\nd: 0.2\n"
 #define FINS_OK                                                                                \
     "  area: 0.005\n  span: 0.08\n  taper: 0.6\n  a_fin: 0.12\n  r_mean: 0.08\n  post: 0.3\n" \
@@ -295,6 +317,28 @@ static const bad_case bad_cases[] = {
      "name: p\nkind: propeller\nmass: 0.5\ndiameter: 0.15\nwake_fraction: 0.2\n"
      "kt: [1, 2, 3, 4, 5, 6, 7, 8, 9]\nkq: [0.06]\nmax_rpm: 1500\ntau: 0.1\n",
      SHOAL_ERR_TYPE, "kt", 6},
+    /* sensors: (the middle section's five lines, then the list) */
+    {"unknown sensor kind", MID_OK "sensors:\n  - kind: sonar\n", SHOAL_ERR_UNKNOWN, "kind", 7},
+    {"negative GPS sigma", MID_OK "sensors:\n  - kind: gps\n    sigma_m: -1\n", SHOAL_ERR_RANGE,
+     "sigma_m", 8},
+    {"negative DVL sigma", MID_OK "sensors:\n  - kind: dvl\n    sigma_m_s: -0.1\n    range_max_m: 50\n",
+     SHOAL_ERR_RANGE, "sigma_m_s", 8},
+    {"DVL range min > max",
+     MID_OK "sensors:\n  - kind: dvl\n    range_min_m: 60\n    range_max_m: 50\n", SHOAL_ERR_RANGE,
+     "range_min_m", 8},
+    {"DVL beyond misspelt",
+     MID_OK "sensors:\n  - kind: dvl\n    range_max_m: 50\n    beyond: water\n", SHOAL_ERR_UNKNOWN,
+     "beyond", 9},
+    {"AHRS key typo", MID_OK "sensors:\n  - kind: ahrs\n    heading_sigma: 1\n", SHOAL_ERR_UNKNOWN,
+     "heading_sigma", 8},
+    {"sensor kind twice", MID_OK "sensors:\n  - kind: depth\n  - kind: depth\n", SHOAL_ERR_RANGE,
+     "sensors", 8},
+    {"sensors not a list", MID_OK "sensors:\n  kind: depth\n", SHOAL_ERR_TYPE, "sensors", 7},
+    {"control: every sensor",
+     MID_OK "sensors:\n  - kind: depth\n    sigma_m: 0.05\n  - kind: ahrs\n    heading_sigma_deg: 1\n"
+         "  - kind: dvl\n    range_min_m: 0.5\n    range_max_m: 50\n    beyond: none\n"
+         "  - kind: gps\n    sigma_m: 2\n  - kind: modem\n    range_sigma_m: 1.5\n",
+     SHOAL_OK, "", 0},
     {"propeller missing max_rpm",
      "name: p\nkind: propeller\nmass: 0.5\nx_prop: 3\nk_prop: -0.5\nrated_rpm: 1500\ntau: 0.1\n",
      SHOAL_ERR_MISSING, "max_rpm", 1},

@@ -234,6 +234,25 @@ static void test_hydrostatics_heeled(void) {
     CHECK_ABS(tau[4], 0.0, 1e-9, "M = 0 with x_G = 0, theta = 0");
 }
 
+/* A vehicle's sensor suite is the union of its modules': starfish_ctd carries the navigation
+ * section's depth, AHRS, DVL and GPS; starfish_modem adds the modem's ranging; dropping the
+ * navigation section (a reconfiguration) leaves only what the other modules declare. */
+static void test_sensor_union(void) {
+    shoal_vehicle_def d;
+    shoal_vehicle v1, v2;
+    shoal_error err;
+    load("vehicle/starfish_ctd.yaml", &d, &v1);
+    CHECK(v1.sensors.has == (SHOAL_SENSOR_DEPTH | SHOAL_SENSOR_AHRS | SHOAL_SENSOR_DVL |
+                             SHOAL_SENSOR_GPS), "starfish_ctd: the navigation section's suite");
+    CHECK_ABS(v1.sensors.dvl_range_max_m, 50.0, 0, "its DVL's range");
+    REQUIRE(shoal_vehicle_def_remove(&d, 1, &err) == SHOAL_OK, "drop the navigation section");
+    REQUIRE(shoal_vehicle_assemble(&d, &v2, &err) == SHOAL_OK, "reassembled");
+    CHECK(v2.sensors.has == 0, "without it, no sensors");
+    load("vehicle/starfish_modem.yaml", &d, &v2);
+    CHECK(v2.sensors.has == (v1.sensors.has | SHOAL_SENSOR_MODEM), "starfish_modem adds the modem");
+    CHECK_ABS(v2.sensors.modem_range_sigma_m, 1.5, 0, "the modem's range sigma");
+}
+
 int main(void) {
     test_remus_from_geometry();
     test_coupling_identities();
@@ -241,6 +260,7 @@ int main(void) {
     test_parallel_axis();
     test_reconfiguration();
     test_invalid_order();
+    test_sensor_union();
     load("vehicle/remus100.yaml", &def, &v);
     test_hydrostatics_heeled();
     return shoal_test_finish("vehicle_assemble");
