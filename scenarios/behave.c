@@ -351,6 +351,11 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
         const shoal_scn_mission_def *m = &G->mission;
         double x[SHOAL_NSTATE];
         shoal_fleet_get_lane(s->fleet, i, x, NULL);
+        /* Behaviours steer by what the vehicle believes: its estimated horizontal position when
+         * it navigates (fleet_nav.c), else the truth; depth, attitude and speeds stay the truth.
+         * A target is found where the vehicle truly is (its sensor's range is physics). */
+        const double xt[2] = {x[0], x[1]};
+        shoal_fleet_nav_position(s->fleet, i, x);
         if (V->commanded != SCN_CMD_RESERVE && m->energy_reserve_frac > 0)
             reserve_check(s, i, x);
         if (V->commanded) { /* a DDS command or the reserve replaced its mission */
@@ -370,7 +375,7 @@ void shoal_scn_behave(shoal_scn_sim *s, double t) {
             route(s, i, t, x);
             break;
         case SHOAL_SCN_SEARCH: {
-            const double dx = x[0] - m->target_m[0], dy = x[1] - m->target_m[1],
+            const double dx = xt[0] - m->target_m[0], dy = xt[1] - m->target_m[1],
                          dz = x[2] - m->target_m[2];
             if (sqrt(dx * dx + dy * dy + dz * dz) <= m->sensor_range_m) {
                 scn_group_rt *R = &s->grt[V->group];

@@ -75,6 +75,9 @@ static void layout_sizes(uint32_t out[7]) {
 #define SHOAL_X(name, unit, what, c, reset) cols += (uint32_t)sizeof(double);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, width, unit, what, c, reset) cols += (uint32_t)(sizeof(double) * (width));
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+#undef SHOAL_X
     out[0] = (uint32_t)sizeof(scn_vehicle);
     out[1] = (uint32_t)sizeof(scn_group_rt);
     out[2] = (uint32_t)sizeof(scn_reconfig);
@@ -198,6 +201,11 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, unit, what, c, reset)                                                   \
     shoal_scn_bytes_put(&b, fl->en.name, sizeof(double) * s->n);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, width, unit, what, c, reset)                                             \
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++)                                            \
+        shoal_scn_bytes_put(&b, fl->nv.name + k_ * fl->cap, sizeof(double) * s->n);
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
 #undef SHOAL_X
     for (size_t k = 0; k < 6; k++) shoal_scn_bytes_put(&b, fl->ln.nuc + k * fl->cap, sizeof(double) * s->n);
     shoal_scn_bytes_put(&b, fl->ln.altitude, sizeof(double) * s->n);
@@ -446,6 +454,9 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
 #define SHOAL_X(name, unit, what, c, reset) bytes += sizeof(double) * s->n;
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
+#define SHOAL_X(name, width, unit, what, c, reset) bytes += sizeof(double) * (width) * s->n;
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+#undef SHOAL_X
     bytes += CK_HOOK_DOUBLES * sizeof(double) * s->n;
     if (!fits(&b, 1, bytes)) BAD("cut short in the fleet's state");
     saved = malloc(bytes ? bytes : 1);
@@ -568,6 +579,13 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     memcpy(fl->en.name, p, sizeof(double) * s->n);                                            \
     p += sizeof(double) * s->n;
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, width, unit, what, c, reset)                                             \
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++) {                                         \
+        memcpy(fl->nv.name + k_ * fl->cap, p, sizeof(double) * s->n);                         \
+        p += sizeof(double) * s->n;                                                           \
+    }
+    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
 #undef SHOAL_X
     for (size_t k = 0; k < 6; k++) {
         memcpy(fl->ln.nuc + k * fl->cap, p, sizeof(double) * s->n);

@@ -148,8 +148,10 @@ void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
     for (uint32_t k = c->sub_first[s]; k < c->sub_first[s + 1]; k++) {
         const uint32_t r = c->subs[k];
         c->stats.attempts++;
-        const double dx = pos[0][r] - m->pos_m[0], dy = pos[1][r] - m->pos_m[1],
-                     dz = pos[2][r] - m->pos_m[2];
+        /* the acoustic path is between the true positions (the message carries the sender's
+         * estimate when it navigates) */
+        const double dx = pos[0][r] - pos[0][s], dy = pos[1][r] - pos[1][s],
+                     dz = pos[2][r] - pos[2][s];
         const double d = sqrt(dx * dx + dy * dy + dz * dz);
         if (!(d <= c->def.range_m)) {
             c->stats.out_of_range++;

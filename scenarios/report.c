@@ -187,6 +187,26 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         }
         json_object_set_new(o, "thrust_work_J", json_real(V->energy_J));
         json_object_set_new(o, "energy", energy_json(s, i));
+        if (G->navigation != SHOAL_NAV_TRUTH) {
+            /* navigation (fleet_nav.c): the error |estimate − truth| at the end, the largest and
+             * the RMS over the navigation samples, as m and as % of the distance travelled over
+             * ground; the filter's 1-σ at the end; GPS fixes fused */
+            shoal_fleet_nav nv;
+            shoal_fleet_get_nav(s->fleet, i, &nv);
+            json_t *n = json_object();
+            const double pc = nv.dist_m > 0.0 ? 100.0 / nv.dist_m : NAN;
+            json_object_set_new(n, "mode", json_string(shoal_nav_mode_name(nv.mode)));
+            json_object_set_new(n, "error_end_m", jnum(nv.err_m));
+            json_object_set_new(n, "error_max_m", jnum(nv.err_max_m));
+            json_object_set_new(n, "error_rms_m", jnum(nv.err_rms_m));
+            json_object_set_new(n, "error_end_pct", jnum(nv.err_m * pc));
+            json_object_set_new(n, "error_max_pct", jnum(nv.err_max_m * pc));
+            json_object_set_new(n, "error_rms_pct", jnum(nv.err_rms_m * pc));
+            json_object_set_new(n, "distance_over_ground_m", jnum(nv.dist_m));
+            json_object_set_new(n, "sigma_end_m", jnum(nv.sigma_m));
+            json_object_set_new(n, "gps_fixes", json_integer((json_int_t)nv.fixes));
+            json_object_set_new(o, "navigation", n);
+        }
         json_object_set_new(o, "collisions", json_integer(V->collided));
         if (V->collided) {
             json_t *c = json_array();

@@ -677,7 +677,7 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
                                shoal_scn_group *g) {
     static const char *const gk[] = {"name",      "vehicle",   "vehicles", "count",
                                       "placement", "heading_deg", "speed_m_s", "control",
-                                      "mission",   NULL};
+                                      "mission",   "navigation", NULL};
     shoal_status st;
     double cnt, h;
     if ((st = expect(L, gn, SHOAL_NODE_MAP, "group")) || (st = keys(L, gn, gk)) ||
@@ -744,6 +744,28 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
                                "placement: %u vehicles cannot start at one point (use line, grid "
                                "or random)",
                                g->count);
+
+    /* navigation: truth | dead_reckoning | ekf; anything but truth needs an AHRS (a heading)
+     * in every member's suite */
+    char nav[32] = "truth";
+    const shoal_node *nn = shoal_node_get(gn, "navigation");
+    if ((st = shoal_doc_str(L->doc, gn, "navigation", 0, "truth", nav, sizeof nav, L->err)))
+        return st;
+    g->navigation = -1;
+    for (int k = SHOAL_NAV_TRUTH; k <= SHOAL_NAV_EKF; k++)
+        if (!strcmp(nav, shoal_nav_mode_name(k))) g->navigation = k;
+    if (g->navigation < 0)
+        return err_at(L, nn, SHOAL_ERR_UNKNOWN,
+                      "field 'navigation': '%s' (truth, dead_reckoning or ekf)%s", nav, "");
+    for (size_t k = 0; g->navigation != SHOAL_NAV_TRUTH && k < g->ndefs; k++) {
+        unsigned has = 0;
+        for (size_t m2 = 0; m2 < g->defs[k].def.nmod; m2++) has |= g->defs[k].def.mods[m2].sensors.has;
+        if (!(has & SHOAL_SENSOR_AHRS))
+            return shoal_doc_error(L->doc, nn, L->err, SHOAL_ERR_MISSING,
+                                   "field 'navigation': %s needs a heading, but vehicle '%s' has "
+                                   "no module declaring an ahrs sensor", nav, g->defs[k].def.name);
+    }
+    g->nav_seed = seed ^ 0x6E61765F73656564ULL; /* "nav_seed": apart from the placement's */
 
     shoal_ctrl_config_default(&g->control);
     const shoal_node *cn = shoal_node_get(gn, "control");

@@ -174,6 +174,8 @@ typedef struct shoal_scn_group {
     double speed_m_s;          /* start surge speed, default 1.5 */
     shoal_ctrl_config control; /* scheme per loop, operating speed, gains (vehicle/control) */
     shoal_scn_mission_def mission;
+    int navigation;            /* shoal_nav_mode: truth (default), dead_reckoning, ekf */
+    uint64_t nav_seed;         /* its sensors' noise: derived from the scenario seed per group */
     int line, column;
 } shoal_scn_group;
 

@@ -509,6 +509,8 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
             e->start.heading_rad = G->heading_rad;
             e->start.speed_m_s = G->speed_m_s;
             e->control = G->control;
+            e->navigation = (shoal_nav_mode)G->navigation;
+            e->nav_seed = G->nav_seed;
             memset(&e->mission, 0, sizeof e->mission);
             if (m->kind != SHOAL_SCN_LEGS) {
                 /* Behaviours that steer every tick (shoal_fleet_command): an empty schedule
@@ -871,6 +873,7 @@ static void comms_tick(shoal_scn_sim *s, double t) {
         shoal_fleet_get_lane(s->fleet, i, x, NULL);
         shoal_quat_to_euler(x + 3, e);
         memcpy(m.pos_m, x, 3 * sizeof(double));
+        shoal_fleet_nav_position(s->fleet, i, m.pos_m); /* the estimate when it navigates */
         /* Velocity over ground: R(q) ν₁ (zero for a parked vehicle). */
         if (V->state == SCN_ACTIVE) {
             const double w = x[3], a = x[4], b = x[5], c = x[6], u = x[7], vv = x[8], ww = x[9];
@@ -995,6 +998,14 @@ static void log_tick(shoal_scn_sim *s, double t) {
                 return;
             }
         }
+        if (shoal_fleet_nav_on(s->fleet)) {
+            shoal_fleet_nav nv;
+            shoal_fleet_get_nav(s->fleet, i, &nv);
+            if (fprintf(s->state_log, ",%.3f,%.3f,%.3f", nv.est_m[0], nv.est_m[1], nv.sigma_m) < 0) {
+                log_failed(s, "state.csv");
+                return;
+            }
+        }
         if (fputc('\n', s->state_log) == EOF) {
             log_failed(s, "state.csv");
             return;
@@ -1030,6 +1041,16 @@ uint64_t shoal_scn_state_hash(const shoal_scn_sim *s) {
 static const char state_header[] = SCN_STATE_COLUMNS "\n";
 /* With a geographic origin: the position's WGS-84 latitude and longitude too. */
 static const char state_header_geo[] = SCN_STATE_COLUMNS ",lat_deg,lon_deg\n";
+/* With navigation on (some group's navigation: is not truth): the estimated position and the
+ * filter's 1-σ horizontal error sqrt(P_xx + P_yy), after everything else (a lane on the truth
+ * logs its true position and 0). */
+#define SCN_NAV_COLUMNS ",est_x_m,est_y_m,nav_sigma_m"
+static const char state_header_nav[] = SCN_STATE_COLUMNS SCN_NAV_COLUMNS "\n";
+static const char state_header_geo_nav[] = SCN_STATE_COLUMNS ",lat_deg,lon_deg" SCN_NAV_COLUMNS "\n";
+static const char *state_header_of(const shoal_scn_sim *s) {
+    if (shoal_fleet_nav_on(s->fleet)) return s->geo ? state_header_geo_nav : state_header_nav;
+    return s->geo ? state_header_geo : state_header;
+}
 static const char events_header[] = "t_s,id,vehicle,event,detail\n";
 
 /* ---------------------------------------------------------------- the run */
@@ -1206,7 +1227,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
      * (checkpoint, logs, shard, DDS): a failed resume leaves the folder as it was. */
     if (opts.resume &&
         ((st = shoal_scn_checkpoint_read(s, err)) ||
-         (st = check_log(s->out_dir, "state.csv", s->geo ? state_header_geo : state_header,
+         (st = check_log(s->out_dir, "state.csv", state_header_of(s),
                          s->state_log_bytes, err)) ||
          (st = check_log(s->out_dir, "events.csv", events_header, s->events_log_bytes, err))))
         goto out;
@@ -1216,8 +1237,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         goto out;
     /* After the shard: a shard publishes and takes commands for its own vehicles only. */
     if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
-    if (!(s->state_log = open_log(s->out_dir, "state.csv",
-                                   s->geo ? state_header_geo : state_header, s->state_log_bytes,
+    if (!(s->state_log = open_log(s->out_dir, "state.csv", state_header_of(s), s->state_log_bytes,
                                    err)) ||
         !(s->events_log = open_log(s->out_dir, "events.csv", events_header, s->events_log_bytes,
                                    err))) {
