@@ -1,0 +1,225 @@
+/* test_nav.c — navigation in scenarios (sim.c, behave.c, report.c; fleet/fleet_nav.c):
+ *   - scenarios/starfish_survey.yaml with `navigation: ekf` on its survey group: state.csv gains
+ *     est_x_m, est_y_m, nav_sigma_m; summary.json gives each survey vehicle's navigation (mode,
+ *     error at the end, largest and RMS, in m and as % of the distance over ground, GPS fixes)
+ *     and no navigation for the groups on the truth; the vehicles steer by the estimate, so the
+ *     run differs from the truth's (state hash), and the truth's own run is unchanged by the
+ *     key `navigation: truth` (same state hash as without the key);
+ *   - the same run checkpointed and resumed: state.csv byte for byte, the same state hash (the
+ *     navigation table is checkpointed);
+ *   - bad input: an unknown mode, and ekf on a vehicle whose modules declare no AHRS, each
+ *     refused with file:line:column naming the field, exit 1.
+ */
+#include "scn_fixture.h"
+
+static const char *const SURVEY = "scenarios/starfish_survey.yaml";
+static const char *const AT = "    control: {scheme: lqr}\n    mission:\n      type: survey\n"
+                              "      polygon_m: [[0, 0]";
+
+/* The survey scenario with `line` inserted before the survey group's control key. */
+static int survey_with(const char *dir, const char *name, const char *line, char *out, size_t n) {
+    char to[512];
+    snprintf(to, sizeof to, "%s%s", line, AT);
+    char src[1300];
+    snprintf(src, sizeof src, "%s", SURVEY);
+    /* scn_variant rewrites ../../../ (tests/data) paths; the library's are ../: copy as is and
+     * fix them to absolute */
+    char *t = scn_slurp(src), cwd[1024];
+    if (!t || !getcwd(cwd, sizeof cwd)) return -1;
+    snprintf(out, n, "%s/%s", dir, name);
+    FILE *f = fopen(out, "w");
+    if (!f) return -1;
+    int replaced = 0;
+    for (const char *p = t; *p;) {
+        if (!replaced && !strncmp(p, AT, strlen(AT))) {
+            fputs(to, f);
+            p += strlen(AT);
+            replaced = 1;
+        } else if (!strncmp(p, "../", 3)) {
+            fprintf(f, "%s/", cwd);
+            p += 3;
+        } else {
+            fputc(*p++, f);
+        }
+    }
+    fclose(f);
+    free(t);
+    return replaced ? 0 : -1;
+}
+
+static const char *const SHORT[] = {"--duration", "500", NULL};
+
+static void test_survey_ekf(void) {
+    char dir[256], scn[1300], scn_t[1300], out[400];
+    scn_tmpdir(dir, sizeof dir, "nav");
+    REQUIRE(survey_with(dir, "ekf.yaml", "    navigation: ekf\n", scn, sizeof scn) == 0, "variant");
+    REQUIRE(survey_with(dir, "truth.yaml", "    navigation: truth\n", scn_t, sizeof scn_t) == 0,
+            "variant");
+    json_t *j = scn_run_summary(dir, scn, SHORT);
+    REQUIRE(j, "the EKF survey ran");
+    snprintf(out, sizeof out, "%s/out/state.csv", dir);
+    char *csv = scn_slurp(out);
+    REQUIRE(csv, "state.csv");
+    const char *nl = strchr(csv, '\n');
+    static const char tail[] = ",lat_deg,lon_deg,est_x_m,est_y_m,nav_sigma_m\n";
+    const size_t nt = sizeof tail - 1;
+    CHECK(nl && (size_t)(nl + 1 - csv) > nt && !strncmp(nl + 1 - nt, tail, nt),
+          "state.csv's header ends with the geographic, then the navigation columns");
+    free(csv);
+    size_t i;
+    json_t *v;
+    int surveyed = 0, truth = 0;
+    json_array_foreach(json_object_get(j, "vehicles"), i, v) {
+        json_t *n = json_object_get(v, "navigation");
+        if (strcmp(scn_str(v, "group"), "survey") != 0) {
+            truth += n == NULL;
+            continue;
+        }
+        REQUIRE(n, "a survey vehicle reports its navigation");
+        surveyed++;
+        const double emax = scn_num(n, "error_max_m"), erms = scn_num(n, "error_rms_m");
+        const double d = scn_num(n, "distance_over_ground_m");
+        CHECK(!strcmp(scn_str(n, "mode"), "ekf"), "mode ekf");
+        CHECK(emax > 0.0 && erms > 0.0 && erms <= emax && scn_num(n, "error_end_m") <= emax,
+              "0 < RMS <= max, end <= max");
+        CHECK(d > 500.0 && d < 500.0 * 2.0, "distance over ground: 500 s at ~1.5 m/s");
+        CHECK_ABS(scn_num(n, "error_max_pct"), 100.0 * emax / d, 1e-9, "max error as % of distance");
+        CHECK(scn_num(n, "sigma_end_m") > 0.0, "the filter's 1-sigma");
+        fprintf(stderr, "  %s: ekf error end %.2f m, max %.2f m, RMS %.2f m (%.3f %% of %.0f m), "
+                        "sigma %.2f m, %d GPS fixes\n",
+                scn_str(v, "name"), scn_num(n, "error_end_m"), emax, erms,
+                scn_num(n, "error_rms_pct"), d, scn_num(n, "sigma_end_m"),
+                (int)scn_num(n, "gps_fixes"));
+    }
+    CHECK(surveyed == 2, "both survey vehicles");
+    CHECK(truth == 3, "the three vehicles on the truth report no navigation");
+
+    /* the same scenario with navigation: truth, and as it is in the library */
+    char dt[400], dl[400];
+    snprintf(dt, sizeof dt, "%s/t", dir);
+    snprintf(dl, sizeof dl, "%s/l", dir);
+    REQUIRE(mkdir(dt, 0755) == 0 && mkdir(dl, 0755) == 0, "folders");
+    json_t *jt = scn_run_summary(dt, scn_t, SHORT), *jl = scn_run_summary(dl, SURVEY, SHORT);
+    REQUIRE(jt && jl, "truth runs");
+    CHECK(!strcmp(scn_str(jt, "state_hash"), scn_str(jl, "state_hash")),
+          "navigation: truth is the library's run, bit for bit");
+    CHECK(strcmp(scn_str(j, "state_hash"), scn_str(jl, "state_hash")) != 0,
+          "with ekf the survey vehicles steer by their estimate");
+    json_decref(jt);
+    json_decref(jl);
+    json_decref(j);
+    scn_rmtree(dir);
+}
+
+static int copy_file(const char *from, const char *to) {
+    FILE *f = fopen(from, "rb"), *g = fopen(to, "wb");
+    char buf[65536];
+    size_t n;
+    int ok = f && g;
+    while (ok && (n = fread(buf, 1, sizeof buf, f)) > 0) ok = fwrite(buf, 1, n, g) == n;
+    if (f) fclose(f);
+    if (g && fclose(g) != 0) ok = 0;
+    return ok ? 0 : -1;
+}
+
+static void test_resume(void) {
+    char dir[256], scn[1300], a[400], b[400], pa[1400], pb[1400];
+    scn_tmpdir(dir, sizeof dir, "navresume");
+    REQUIRE(survey_with(dir, "ekf.yaml", "    navigation: ekf\n", scn, sizeof scn) == 0, "variant");
+    snprintf(a, sizeof a, "%s/a", dir);
+    snprintf(b, sizeof b, "%s/b", dir);
+    const char *args[] = {"run", scn, "-o", a, "--no-plots", "--duration", "400",
+                          "--checkpoint-every", "250", NULL};
+    REQUIRE(scn_run(dir, "a", args) == 0, "the uninterrupted run");
+    REQUIRE(mkdir(b, 0755) == 0, "resume folder");
+    const char *files[] = {"checkpoint.bin", "state.csv", "events.csv"};
+    for (int k = 0; k < 3; k++) {
+        snprintf(pa, sizeof pa, "%s/%s", a, files[k]);
+        snprintf(pb, sizeof pb, "%s/%s", b, files[k]);
+        REQUIRE(copy_file(pa, pb) == 0, "copy");
+    }
+    const char *rargs[] = {"run", "--resume", b, "--no-plots", NULL};
+    if (scn_run(dir, "b", rargs) != 0) scn_show(dir, "b");
+    snprintf(pa, sizeof pa, "%s/state.csv", a);
+    snprintf(pb, sizeof pb, "%s/state.csv", b);
+    char *ta = scn_slurp(pa), *tb = scn_slurp(pb);
+    CHECK(ta && tb && !strcmp(ta, tb), "resumed state.csv (with the estimate) byte for byte");
+    free(ta);
+    free(tb);
+    json_t *ja = scn_summary(a), *jb = scn_summary(b);
+    REQUIRE(ja && jb, "both summaries");
+    CHECK(!strcmp(scn_str(ja, "state_hash"), scn_str(jb, "state_hash")), "the same state hash");
+    CHECK(scn_num(jb, "resumed_at_s") > 0, "it did resume");
+    json_decref(ja);
+    json_decref(jb);
+    scn_rmtree(dir);
+}
+
+/* A refusal: the scenario `scn` exits 1 and its error starts with file:line:column and says
+ * `says`. */
+static void refused(const char *dir, const char *scn, int line, int column, const char *says) {
+    char out[400], errf[1400], want[1600];
+    snprintf(out, sizeof out, "%s/out", dir);
+    const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
+    CHECK_ABS(scn_run(dir, "bad", args), 1, 0, "refused with exit 1");
+    snprintf(errf, sizeof errf, "%s/bad.err", dir);
+    char *e = scn_slurp(errf);
+    snprintf(want, sizeof want, "shoal: %s:%d:%d: ", scn, line, column);
+    const int at = e && strstr(e, want) == e, ok = e && strstr(e, says);
+    CHECK(at, "error starts with file:line:column");
+    CHECK(ok, "error names the field");
+    if (!at || !ok) fprintf(stderr, "  want '%s...%s', got '%s'\n", want, says, e ? e : "");
+    free(e);
+    struct stat st;
+    char sj[1400];
+    snprintf(sj, sizeof sj, "%s/summary.json", out);
+    CHECK(stat(sj, &st) != 0, "nothing written");
+}
+
+/* The survey group's `navigation:` sits on the line after "  - name: survey" and two more. */
+static int survey_line(const char *scn) {
+    char *t = scn_slurp(scn);
+    int line = 1;
+    for (const char *p = t; p && *p && strncmp(p, "    navigation:", 15); p++) line += *p == '\n';
+    free(t);
+    return line;
+}
+
+static void test_refusals(void) {
+    char dir[256], scn[1300], veh[1300], cwd[1024];
+    scn_tmpdir(dir, sizeof dir, "navbad");
+    REQUIRE(survey_with(dir, "gps.yaml", "    navigation: gps_only\n", scn, sizeof scn) == 0, "variant");
+    refused(dir, scn, survey_line(scn), 17, "field 'navigation': 'gps_only'");
+    /* a CTD vehicle without its navigation section: no module declares an AHRS */
+    REQUIRE(getcwd(cwd, sizeof cwd), "cwd");
+    snprintf(veh, sizeof veh, "%s/blind_vehicle.yaml", dir);
+    FILE *f = fopen(veh, "w");
+    REQUIRE(f, "vehicle file");
+    fprintf(f, "vehicle: blind\ncatalogue: %s/modules/catalogue/starfish.yaml\n"
+               "modules: [nose_plain, battery, ctd_payload, tail_finned, prop_starfish]\n"
+               "water_density: 1030\nk_cf: 10\n", cwd);
+    fclose(f);
+    char line[1500];
+    snprintf(line, sizeof line, "    navigation: ekf\n    vehicle: %s\n", veh);
+    REQUIRE(survey_with(dir, "blind.yaml", line, scn, sizeof scn) == 0, "variant");
+    /* the survey group lists vehicles: too; swap it for the one vehicle */
+    char *t = scn_slurp(scn);
+    REQUIRE(t, "read");
+    char *vs = strstr(t, "    vehicles: [");
+    REQUIRE(vs, "the survey group's vehicles");
+    char *end = strchr(vs, '\n');
+    memset(vs, ' ', (size_t)(end - vs)); /* blank the line: the group keeps `vehicle:` */
+    f = fopen(scn, "w");
+    fputs(t, f);
+    fclose(f);
+    free(t);
+    refused(dir, scn, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
+    scn_rmtree(dir);
+}
+
+int main(void) {
+    test_refusals();
+    test_survey_ekf();
+    test_resume();
+    return shoal_test_finish("scenarios_test_nav");
+}
