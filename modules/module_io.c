@@ -837,6 +837,41 @@ shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_er
     sb_key_num(&b, "", "hotel_w", m->elec.hotel_power_W);
     sb_key_num(&b, "", "duty", m->elec.hotel_duty);
     sb_key_num(&b, "", "modem_tx_j", m->elec.tx_J);
+    if (m->sensors.has) {
+        const shoal_sensor_suite *su = &m->sensors;
+        sb_printf(&b, "sensors:\n");
+        if (su->has & SHOAL_SENSOR_DEPTH) {
+            sb_printf(&b, "  - kind: depth\n");
+            sb_key_num(&b, "    ", "sigma_m", su->depth_sigma_m);
+        }
+        if (su->has & SHOAL_SENSOR_AHRS) {
+            sb_printf(&b, "  - kind: ahrs\n");
+            sb_key_num(&b, "    ", "roll_sigma_deg", su->roll_sigma_rad / DEG_TO_RAD);
+            sb_key_num(&b, "    ", "pitch_sigma_deg", su->pitch_sigma_rad / DEG_TO_RAD);
+            sb_key_num(&b, "    ", "heading_sigma_deg", su->heading_sigma_rad / DEG_TO_RAD);
+            sb_key_num(&b, "    ", "heading_bias_deg", su->heading_bias_rad / DEG_TO_RAD);
+        }
+        if (su->has & SHOAL_SENSOR_DVL) {
+            sb_printf(&b, "  - kind: dvl\n");
+            sb_key_num(&b, "    ", "sigma_m_s", su->dvl_sigma_m_s);
+            sb_key_num(&b, "    ", "scale_factor", su->dvl_scale);
+            sb_key_num(&b, "    ", "range_min_m", su->dvl_range_min_m);
+            sb_key_num(&b, "    ", "range_max_m", su->dvl_range_max_m);
+            sb_key_num(&b, "    ", "rate_hz", su->dvl_rate_Hz);
+            sb_key_str(&b, "    ", "beyond",
+                       su->dvl_beyond == SHOAL_DVL_BEYOND_WATER_TRACK ? "water_track" : "none");
+        }
+        if (su->has & SHOAL_SENSOR_GPS) {
+            sb_printf(&b, "  - kind: gps\n");
+            sb_key_num(&b, "    ", "sigma_m", su->gps_sigma_m);
+            sb_key_num(&b, "    ", "ttff_s", su->gps_ttff_s);
+            sb_key_num(&b, "    ", "rate_hz", su->gps_rate_Hz);
+        }
+        if (su->has & SHOAL_SENSOR_MODEM) {
+            sb_printf(&b, "  - kind: modem\n");
+            sb_key_num(&b, "    ", "range_sigma_m", su->modem_range_sigma_m);
+        }
+    }
     if (m->cg_given) sb_key_list(&b, "", "cg", m->cg_m, 3);
     if (m->inertia_given) sb_key_list(&b, "", "inertia", m->inertia_kgm2, 9);
     if (m->volume_given) sb_key_num(&b, "", "volume", m->volume_m3);

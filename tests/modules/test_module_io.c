@@ -158,6 +158,23 @@ static void same_module(const shoal_module *a, const shoal_module *b) {
     SAME(a->S, b->S, "S1..S7");
     CHECK(a->cg_given == b->cg_given && a->inertia_given == b->inertia_given &&
               a->volume_given == b->volume_given, "given flags");
+    {
+        /* the sensors: every SI value bit for bit; the AHRS angles, written in degrees, to the
+         * last bit or two of the radian they hold (deg → rad → deg → rad) */
+        const shoal_sensor_suite *s = &a->sensors, *t = &b->sensors;
+        CHECK(s->has == t->has, "sensor kinds");
+        CHECK(s->depth_sigma_m == t->depth_sigma_m && s->dvl_sigma_m_s == t->dvl_sigma_m_s &&
+                  s->dvl_scale == t->dvl_scale && s->dvl_range_min_m == t->dvl_range_min_m &&
+                  s->dvl_range_max_m == t->dvl_range_max_m && s->dvl_rate_Hz == t->dvl_rate_Hz &&
+                  s->dvl_beyond == t->dvl_beyond && s->gps_sigma_m == t->gps_sigma_m &&
+                  s->gps_ttff_s == t->gps_ttff_s && s->gps_rate_Hz == t->gps_rate_Hz &&
+                  s->modem_range_sigma_m == t->modem_range_sigma_m,
+              "sensor specifications");
+        CHECK_ABS(t->heading_sigma_rad, s->heading_sigma_rad, 1e-17, "AHRS heading sigma");
+        CHECK_ABS(t->heading_bias_rad, s->heading_bias_rad, 1e-17, "AHRS heading bias");
+        CHECK_ABS(t->roll_sigma_rad, s->roll_sigma_rad, 1e-17, "AHRS roll sigma");
+        CHECK_ABS(t->pitch_sigma_rad, s->pitch_sigma_rad, 1e-17, "AHRS pitch sigma");
+    }
     CHECK(a->has_fins == b->has_fins && a->has_prop == b->has_prop, "has fins / prop");
     if (a->has_fins) {
         const shoal_fin_set *f = &a->fins, *g = &b->fins;
