@@ -5,7 +5,7 @@
  * What is saved: the scenario file's path and hash (a resumed run must read the same file),
  * the overrides it ran with, the step counters, the fleet's state (every column of
  * fleet_internal.h's state table and every per-lane struct of its blob table — controller and
- * guidance states — and its energy table — so what is added there is saved too), the run's plain-data
+ * guidance states — and its energy and navigation tables — so what is added there is saved too), the run's plain-data
  * arrays (vehicles, groups, reconfigurations, coverage grids), the acoustic channel (schedule,
  * messages in flight, counters; its loss draws are a function of the seed), the routes DDS
  * commands gave, and the byte lengths of the two logs. What is rebuilt: the
