@@ -42,6 +42,8 @@ void shoal_fleet_entry_default(shoal_fleet_entry *e) {
     e->mission.schedule.t_s[0] = 0.0;
     e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 0.0, 0.0};
     shoal_ctrl_mission_default(&e->mission.waypoints);
+    e->navigation = SHOAL_NAV_TRUTH;
+    e->nav_seed = 0;
 }
 
 shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *e,

@@ -127,7 +127,7 @@ typedef struct shoal_fleet_def {
 void shoal_fleet_def_default(shoal_fleet_def *def);
 /* An entry's defaults: count 1, origin 0, spacing 10 m, 8 columns, heading 0, 1.5 m/s, LQR on
  * every loop at 1.5 m/s (shoal_ctrl_config_default), a schedule of one setpoint: 1.5 m/s, the
- * start depth and heading. The vehicle is left as it is. */
+ * start depth and heading, navigation on the truth. The vehicle is left as it is. */
 void shoal_fleet_entry_default(shoal_fleet_entry *e);
 /* Append a copy of e (allocates; the def owns its entries). */
 shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *e,
