@@ -895,6 +895,16 @@ static void comms_tick(shoal_scn_sim *s, double t) {
     }
 }
 
+/* "depth ahrs dvl gps modem" of a suite's kinds, "none" for none. */
+static void sensor_kinds(unsigned has, char *buf, size_t n) {
+    static const char *const names[5] = {"depth", "ahrs", "dvl", "gps", "modem"};
+    size_t k = 0;
+    buf[0] = 0;
+    for (int q = 0; q < 5; q++)
+        if (has & (1u << q)) k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%s", k ? " " : "", names[q]);
+    if (!has) snprintf(buf, n, "none");
+}
+
 shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int log,
                                    shoal_error *err) {
     const shoal_scn_event *E = &s->def->events[ei];
@@ -911,6 +921,7 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     memcpy(R->rg_before_m, before->rg_m, sizeof R->rg_before_m);
     R->energy_before_J = before->energy_J;
     R->hotel_before_W = before->hotel_W;
+    const unsigned sensors_before = before->sensors.has;
     int mi = -1;
     for (size_t k = 0; k < work->nmod && mi < 0; k++)
         if (!strcmp(work->mods[k].name, E->module)) mi = (int)k;
@@ -948,6 +959,21 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
                             R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->length_before_m,
                             R->length_after_m, R->energy_before_J / 3600.0,
                             R->energy_after_J / 3600.0, R->hotel_before_W, R->hotel_after_W);
+    /* The suite is the modules': what the vehicle can measure changes at that instant. */
+    if (log && after->sensors.has != sensors_before) {
+        char was[64], now[64];
+        sensor_kinds(sensors_before, was, sizeof was);
+        sensor_kinds(after->sensors.has, now, sizeof now);
+        const int nav = s->def->groups[s->veh[lane].group].navigation != SHOAL_NAV_TRUTH;
+        const unsigned has = after->sensors.has;
+        shoal_scn_event_log(s, lane, "sensors_changed", "sensors %s -> %s%s%s", was, now,
+                            nav && !(has & SHOAL_SENSOR_DVL)
+                                ? "; dead reckoning on the model's speed through the water"
+                                : "",
+                            nav && !(has & SHOAL_SENSOR_AHRS)
+                                ? "; no AHRS left: the heading is then taken as exact"
+                                : "");
+    }
     return SHOAL_OK;
 }
 
@@ -1231,6 +1257,14 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
                          s->state_log_bytes, err)) ||
          (st = check_log(s->out_dir, "events.csv", events_header, s->events_log_bytes, err))))
         goto out;
+    if (opts.shard_n > 0 && shoal_fleet_nav_on(s->fleet)) {
+        /* a shard's replicas carry the truth only: their estimates (and the broadcasts of
+         * them) would not be the one-process run's */
+        st = shoal_error_set(err, SHOAL_ERR_USAGE, s->def->source, 0, 0,
+                             "--shard: a group's navigation is not truth, and shards do not yet "
+                             "exchange the navigation estimate; run it in one process");
+        goto out;
+    }
     if (opts.shard_n > 0 &&
         (st = shoal_scn_shard_open(s, opts.shard_k, opts.shard_n, opts.shard_domain,
                                    opts.shard_timeout_s, err)))

@@ -214,10 +214,62 @@ static void test_refusals(void) {
     fclose(f);
     free(t);
     refused(dir, scn, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
+    /* shards do not exchange the estimate yet: refused before anything runs */
+    {
+        char ekf[1300], out[400], errf[1400];
+        REQUIRE(survey_with(dir, "ekf.yaml", "    navigation: ekf\n", ekf, sizeof ekf) == 0, "variant");
+        snprintf(out, sizeof out, "%s/sh", dir);
+        const char *args[] = {"run", ekf, "-o", out, "--no-plots", "--shard", "1/2", NULL};
+        const int rc = scn_run(dir, "shard", args);
+        snprintf(errf, sizeof errf, "%s/shard.err", dir);
+        char *e = scn_slurp(errf);
+        CHECK(rc != 0 && e && strstr(e, "shards do not yet exchange the navigation estimate"),
+              "--shard with navigation refused");
+        if (!(e && strstr(e, "navigation estimate"))) fprintf(stderr, "  rc %d: %s\n", rc, e ? e : "");
+        free(e);
+    }
+    scn_rmtree(dir);
+}
+
+/* Dropping the navigation section in flight: the suite changes at that instant, and the event
+ * log says so. */
+static void test_drop_sensors(void) {
+    char dir[256], scn[600], cwd[1024], out[400], p[1400];
+    scn_tmpdir(dir, sizeof dir, "navdrop");
+    REQUIRE(getcwd(cwd, sizeof cwd), "cwd");
+    snprintf(scn, sizeof scn, "%s/drop.yaml", dir);
+    FILE *f = fopen(scn, "w");
+    REQUIRE(f, "scenario file");
+    fprintf(f, "scenario: navdrop\nseed: 3\nduration_s: 40\ngroups:\n  - name: ctd\n"
+               "    vehicle: %s/vehicle/starfish_ctd.yaml\n    placement: {at: [0, 0, 5]}\n"
+               "    navigation: dead_reckoning\nevents:\n"
+               "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n", cwd);
+    fclose(f);
+    snprintf(out, sizeof out, "%s/out", dir);
+    const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
+    const int rc = scn_run(dir, "run", args);
+    if (rc) scn_show(dir, "run");
+    REQUIRE(rc == 0, "the run");
+    snprintf(p, sizeof p, "%s/events.csv", out);
+    char *ev = scn_slurp(p);
+    REQUIRE(ev, "events.csv");
+    const char *hit = strstr(ev, "sensors_changed");
+    const char *start = hit;
+    while (start && start > ev && start[-1] != '\n') start--;
+    char row[600] = {0};
+    if (start) snprintf(row, sizeof row, "%.*s", (int)strcspn(start, "\n"), start);
+    CHECK(!strncmp(row, "20.00,0,", 8), "at the event's time, vehicle 0");
+    CHECK(strstr(row, "sensors depth ahrs dvl gps -> none") != NULL, "the suite before and after");
+    CHECK(strstr(row, "speed through the water") && strstr(row, "no AHRS left"),
+          "and what the navigation falls back on");
+    if (!strstr(row, "-> none")) fprintf(stderr, "  row '%s'\nevents.csv:\n%s\n", row, ev);
+    CHECK(scn_count_lines(ev, "sensors_changed", NULL) == 1, "logged once");
+    free(ev);
     scn_rmtree(dir);
 }
 
 int main(void) {
+    test_drop_sensors();
     test_refusals();
     test_survey_ekf();
     test_resume();
