@@ -17,6 +17,8 @@
  *   - a GPS fix after surfacing (EKF): a Kalman update of a prior P⁻ ≫ σ_g² leaves a per-axis
  *     error of σ_g sqrt(P⁻ / (P⁻ + σ_g²)) ≈ σ_g; over 100 lanes the RMS per-axis error just
  *     after the first fix within 50 % of σ_g, and that fix no sooner than the time to first fix.
+ *   - consistency: with white noise only, the truth lies inside the filter's 95 % ellipse
+ *     (Mahalanobis d² ≤ 5.991, χ² with 2 degrees of freedom) in 90-98 % of 200 lanes.
  *   - dead reckoning and EKF lanes steering by waypoints (guidance reads the estimate) give the
  *     same fleet hash for 1, 2 and 3 threads, and a hash unlike the truth's.
  */
@@ -240,6 +242,36 @@ static void test_gps_fix(void) {
     shoal_fleet_destroy(f);
 }
 
+/* Consistency: with white noise only (DVL σ_v = 0.05 m/s at 5 Hz, heading σ_ψ = 2°, no bias, no
+ * scale factor) the filter's P is the error's covariance, so d² = eᵀ P⁻¹ e is χ² with 2
+ * degrees of freedom: d² ≤ 5.991 (d ≤ 2.45) in 95 % of lanes. Over 200 lanes after 300 s the
+ * fraction within 90-98 % (the binomial σ is sqrt(0.95·0.05/200) = 1.5 %). */
+static void test_consistency(void) {
+    shoal_fleet_entry e;
+    shoal_sensor_suite su = perfect_suite();
+    su.dvl_sigma_m_s = 0.05;
+    su.heading_sigma_rad = 2.0 * DEG;
+    const unsigned n = 200;
+    nav_entry(&e, n, &su, SHOAL_NAV_EKF);
+    shoal_fleet *f = nav_fleet(&e, 2);
+    shoal_fleet_step(f, 30000);
+    unsigned inside = 0;
+    for (size_t i = 0; i < n; i++) {
+        double x[SHOAL_NSTATE];
+        shoal_fleet_nav nv;
+        shoal_fleet_get_lane(f, i, x, NULL);
+        shoal_fleet_get_nav(f, i, &nv);
+        const double ex = nv.est_m[0] - x[0], ey = nv.est_m[1] - x[1];
+        const double a = nv.P_m2[0], b = nv.P_m2[1], c = nv.P_m2[2], det = a * c - b * b;
+        const double d2 = (c * ex * ex - 2.0 * b * ex * ey + a * ey * ey) / det;
+        inside += d2 <= 5.991;
+    }
+    const double frac = (double)inside / n;
+    CHECK(frac >= 0.90 && frac <= 0.98, "95 % ellipse holds the truth in 90-98 % of lanes");
+    printf("consistency: %.1f %% of %u lanes inside the 95 %% ellipse\n", 100.0 * frac, n);
+    shoal_fleet_destroy(f);
+}
+
 /* A mixed fleet steering by waypoints: truth, dead reckoning and EKF lanes, realistic noise. */
 static uint64_t waypoint_hash(unsigned threads, shoal_nav_mode mode2) {
     shoal_fleet_def def;
@@ -310,6 +342,7 @@ int main(void) {
     test_scale_factor();
     test_random_walk();
     test_gps_fix();
+    test_consistency();
     test_threads();
     test_needs_ahrs();
     return shoal_test_finish("fleet_test_nav");
