@@ -519,6 +519,8 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
             e->start.heading_rad = G->heading_rad;
             e->start.speed_m_s = G->speed_m_s;
             e->control = G->control;
+            e->navigation = (shoal_nav_mode)G->navigation;
+            e->nav_seed = G->nav_seed;
             memset(&e->mission, 0, sizeof e->mission);
             if (m->kind != SHOAL_SCN_LEGS) {
                 /* Behaviours that steer every tick (shoal_fleet_command): an empty schedule
@@ -881,6 +883,7 @@ static void comms_tick(shoal_scn_sim *s, double t) {
         shoal_fleet_get_lane(s->fleet, i, x, NULL);
         shoal_quat_to_euler(x + 3, e);
         memcpy(m.pos_m, x, 3 * sizeof(double));
+        shoal_fleet_nav_position(s->fleet, i, m.pos_m); /* the estimate when it navigates */
         /* Velocity over ground: R(q) ν₁ (zero for a parked vehicle). */
         if (V->state == SCN_ACTIVE) {
             const double w = x[3], a = x[4], b = x[5], c = x[6], u = x[7], vv = x[8], ww = x[9];
@@ -902,6 +905,16 @@ static void comms_tick(shoal_scn_sim *s, double t) {
     }
 }
 
+/* "depth ahrs dvl gps modem" of a suite's kinds, "none" for none. */
+static void sensor_kinds(unsigned has, char *buf, size_t n) {
+    static const char *const names[5] = {"depth", "ahrs", "dvl", "gps", "modem"};
+    size_t k = 0;
+    buf[0] = 0;
+    for (int q = 0; q < 5; q++)
+        if (has & (1u << q)) k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%s", k ? " " : "", names[q]);
+    if (!has) snprintf(buf, n, "none");
+}
+
 shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int log,
                                    shoal_error *err) {
     const shoal_scn_event *E = &s->def->events[ei];
@@ -918,6 +931,7 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
     memcpy(R->rg_before_m, before->rg_m, sizeof R->rg_before_m);
     R->energy_before_J = before->energy_J;
     R->hotel_before_W = before->hotel_W;
+    const unsigned sensors_before = before->sensors.has;
     int mi = -1;
     for (size_t k = 0; k < work->nmod && mi < 0; k++)
         if (!strcmp(work->mods[k].name, E->module)) mi = (int)k;
@@ -955,6 +969,21 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
                             R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->length_before_m,
                             R->length_after_m, R->energy_before_J / 3600.0,
                             R->energy_after_J / 3600.0, R->hotel_before_W, R->hotel_after_W);
+    /* The suite is the modules': what the vehicle can measure changes at that instant. */
+    if (log && after->sensors.has != sensors_before) {
+        char was[64], now[64];
+        sensor_kinds(sensors_before, was, sizeof was);
+        sensor_kinds(after->sensors.has, now, sizeof now);
+        const int nav = s->def->groups[s->veh[lane].group].navigation != SHOAL_NAV_TRUTH;
+        const unsigned has = after->sensors.has;
+        shoal_scn_event_log(s, lane, "sensors_changed", "sensors %s -> %s%s%s", was, now,
+                            nav && !(has & SHOAL_SENSOR_DVL)
+                                ? "; dead reckoning on the model's speed through the water"
+                                : "",
+                            nav && !(has & SHOAL_SENSOR_AHRS)
+                                ? "; no AHRS left: the heading is then taken as exact"
+                                : "");
+    }
     return SHOAL_OK;
 }
 
@@ -1005,6 +1034,14 @@ static void log_tick(shoal_scn_sim *s, double t) {
                 return;
             }
         }
+        if (shoal_fleet_nav_on(s->fleet)) {
+            shoal_fleet_nav nv;
+            shoal_fleet_get_nav(s->fleet, i, &nv);
+            if (fprintf(s->state_log, ",%.3f,%.3f,%.3f", nv.est_m[0], nv.est_m[1], nv.sigma_m) < 0) {
+                log_failed(s, "state.csv");
+                return;
+            }
+        }
         if (fputc('\n', s->state_log) == EOF) {
             log_failed(s, "state.csv");
             return;
@@ -1040,6 +1077,16 @@ uint64_t shoal_scn_state_hash(const shoal_scn_sim *s) {
 static const char state_header[] = SCN_STATE_COLUMNS "\n";
 /* With a geographic origin: the position's WGS-84 latitude and longitude too. */
 static const char state_header_geo[] = SCN_STATE_COLUMNS ",lat_deg,lon_deg\n";
+/* With navigation on (some group's navigation: is not truth): the estimated position and the
+ * filter's 1-σ horizontal error sqrt(P_xx + P_yy), after everything else (a lane on the truth
+ * logs its true position and 0). */
+#define SCN_NAV_COLUMNS ",est_x_m,est_y_m,nav_sigma_m"
+static const char state_header_nav[] = SCN_STATE_COLUMNS SCN_NAV_COLUMNS "\n";
+static const char state_header_geo_nav[] = SCN_STATE_COLUMNS ",lat_deg,lon_deg" SCN_NAV_COLUMNS "\n";
+static const char *state_header_of(const shoal_scn_sim *s) {
+    if (shoal_fleet_nav_on(s->fleet)) return s->geo ? state_header_geo_nav : state_header_nav;
+    return s->geo ? state_header_geo : state_header;
+}
 static const char events_header[] = "t_s,id,vehicle,event,detail\n";
 
 /* ---------------------------------------------------------------- the run */
@@ -1224,18 +1271,25 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
      * (checkpoint, logs, shard, DDS): a failed resume leaves the folder as it was. */
     if (opts.resume &&
         ((st = shoal_scn_checkpoint_read(s, err)) ||
-         (st = check_log(s->out_dir, "state.csv", s->geo ? state_header_geo : state_header,
+         (st = check_log(s->out_dir, "state.csv", state_header_of(s),
                          s->state_log_bytes, err)) ||
          (st = check_log(s->out_dir, "events.csv", events_header, s->events_log_bytes, err))))
         goto out;
+    if (opts.shard_n > 0 && shoal_fleet_nav_on(s->fleet)) {
+        /* a shard's replicas carry the truth only: their estimates (and the broadcasts of
+         * them) would not be the one-process run's */
+        st = shoal_error_set(err, SHOAL_ERR_USAGE, s->def->source, 0, 0,
+                             "--shard: a group's navigation is not truth, and shards do not yet "
+                             "exchange the navigation estimate; run it in one process");
+        goto out;
+    }
     if (opts.shard_n > 0 &&
         (st = shoal_scn_shard_open(s, opts.shard_k, opts.shard_n, opts.shard_domain,
                                    opts.shard_timeout_s, err)))
         goto out;
     /* After the shard: a shard publishes and takes commands for its own vehicles only. */
     if (def.output.dds && (st = shoal_scn_dds_open(s, err))) goto out;
-    if (!(s->state_log = open_log(s->out_dir, "state.csv",
-                                   s->geo ? state_header_geo : state_header, s->state_log_bytes,
+    if (!(s->state_log = open_log(s->out_dir, "state.csv", state_header_of(s), s->state_log_bytes,
                                    err)) ||
         !(s->events_log = open_log(s->out_dir, "events.csv", events_header, s->events_log_bytes,
                                    err))) {
