@@ -213,6 +213,13 @@ shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
     return SHOAL_OK;
 }
 
+size_t shoal_fleet_world_bytes(const shoal_fleet_world *fw) {
+    if (!fw) return 0;
+    const size_t m = fw->n ? fw->n : 1;
+    return sizeof *fw + 14 * 64 * ((m * sizeof(double) + 63) / 64) +
+           64 * ((m * sizeof(uint32_t) + 63) / 64) + 4 * 64 * ((m + 63) / 64);
+}
+
 void shoal_fleet_world_detach(shoal_fleet_world *fw) {
     if (!fw) return;
     hooks_still_water(fw->f, fw->n);

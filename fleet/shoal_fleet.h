@@ -395,6 +395,8 @@ shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
 /* Free the attachment and put the fleet's hooks back to still water, altitude unknown. NULL is
  * a no-op. */
 void shoal_fleet_world_detach(shoal_fleet_world *fw);
+/* Bytes the attachment holds (its per-lane hull, sensor and event arrays), for memory reports. */
+size_t shoal_fleet_world_bytes(const shoal_fleet_world *fw);
 
 /* Step the fleet by nsteps with the world queries at their rates (above). Allocates nothing,
  * cannot fail. After it returns, the flags describe the current state whenever the current step

@@ -68,6 +68,13 @@ shoal_status shoal_scn_comms_create(const shoal_scn_comms_def *def, size_t n,
     return SHOAL_OK;
 }
 
+size_t shoal_scn_comms_bytes(const shoal_scn_comms *c) {
+    if (!c) return 0;
+    return sizeof *c + c->n * sizeof *c->next_s + (c->n + 1) * sizeof *c->sub_first +
+           c->capsubs * sizeof *c->subs + 2 * c->cappairs * sizeof *c->pair_s +
+           c->capq * sizeof *c->q;
+}
+
 void shoal_scn_comms_destroy(shoal_scn_comms *c) {
     if (!c) return;
     free(c->next_s);

@@ -114,6 +114,30 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
     json_object_set_new(root, "steps", json_integer((json_int_t)s->step));
     json_object_set_new(root, "wall_s", json_real(s->wall_s));
     json_object_set_new(root, "real_time_factor", jnum(s->wall_s > 0 ? t_end / s->wall_s : NAN));
+    {
+        /* Start-up and memory, as this run measured them (scn_internal.h, sim.startup). */
+        const double nv = s->n ? (double)s->n : 1.0;
+        json_t *su = json_object();
+        json_object_set_new(su, "to_first_step_s", json_real(s->startup.total_s));
+        json_object_set_new(su, "load_s", json_real(s->startup.load_s));
+        json_object_set_new(su, "world_s", json_real(s->startup.world_s));
+        json_object_set_new(su, "plan_s", json_real(s->startup.plan_s));
+        json_object_set_new(su, "fleet_s", json_real(s->startup.fleet_s));
+        json_object_set_new(su, "attach_s", json_real(s->startup.attach_s));
+        json_object_set_new(root, "startup", su);
+        json_t *mem = json_object();
+        json_object_set_new(mem, "fleet_bytes", json_integer((json_int_t)s->startup.fleet_bytes));
+        json_object_set_new(mem, "scenario_bytes", json_integer((json_int_t)s->startup.scn_bytes));
+        json_object_set_new(mem, "fleet_bytes_per_vehicle",
+                            json_real((double)s->startup.fleet_bytes / nv));
+        json_object_set_new(mem, "scenario_bytes_per_vehicle",
+                            json_real((double)s->startup.scn_bytes / nv));
+        json_object_set_new(mem, "rss_first_step_bytes", json_integer((json_int_t)s->startup.rss_first));
+        json_object_set_new(mem, "rss_peak_bytes", json_integer((json_int_t)s->startup.rss_peak));
+        json_object_set_new(mem, "rss_first_step_bytes_per_vehicle",
+                            json_real((double)s->startup.rss_first / nv));
+        json_object_set_new(root, "memory", mem);
+    }
     json_object_set_new(root, "interrupted", json_boolean(s->interrupted));
     json_object_set_new(root, "resumed_at_s", jnum(s->resumed_at_s >= 0 ? s->resumed_at_s : NAN));
     json_object_set_new(root, "state_hash", json_string(hash));
@@ -397,6 +421,21 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
                  "state hash %016llx\n",
             t_end, s->duration_s, s->wall_s, s->wall_s > 0 ? t_end / s->wall_s : 0.0, s->n,
             (unsigned long long)shoal_scn_state_hash(s));
+    {
+        const double nv = s->n ? (double)s->n : 1.0;
+        fprintf(out,
+                "  start-up %.2f s to the first step (load %.2f, world %.2f, starts and plan %.2f, "
+                "fleet %.2f, attach and comms %.2f)\n",
+                s->startup.total_s, s->startup.load_s, s->startup.world_s, s->startup.plan_s,
+                s->startup.fleet_s, s->startup.attach_s);
+        fprintf(out,
+                "  memory per vehicle: fleet %.0f B + scenario %.0f B = %.0f B; resident %.0f B "
+                "at the first step (%.0f MB; peak %.0f MB)\n",
+                (double)s->startup.fleet_bytes / nv, (double)s->startup.scn_bytes / nv,
+                (double)(s->startup.fleet_bytes + s->startup.scn_bytes) / nv,
+                (double)s->startup.rss_first / nv, (double)s->startup.rss_first / 1048576.0,
+                (double)s->startup.rss_peak / 1048576.0);
+    }
     if (s->resumed_at_s >= 0) fprintf(out, "  resumed from the checkpoint at %.2f s\n", s->resumed_at_s);
     const size_t show = s->n <= 40 ? s->n : 40;
     fprintf(out, "\n  %-14s %-18s %6s %-10s %-12s %9s %8s %6s %5s  %s\n", "vehicle",

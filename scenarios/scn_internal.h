@@ -150,7 +150,7 @@ typedef struct shoal_scn_sim {
     double tick_dt;              /* s */
     /* plan */
     scn_wp *wp;                  /* pool */
-    size_t nwp;
+    size_t nwp, capwp;           /* used, allocated */
     uint8_t **grid;              /* per group: coverage cells (1 covered), NULL if none */
     uint8_t **inside;            /* per group: SCN_CELL_* of each cell (its centre inside the
                                     polygon, no seabed under it) */
@@ -178,6 +178,16 @@ typedef struct shoal_scn_sim {
     const char *log_failed;      /* "state.csv" or "events.csv" */
     char out_dir[SHOAL_SCN_PATH_MAX];
     double wall_s;               /* wall time of this and earlier (resumed) parts */
+    /* Start-up, measured by this run (CLOCK_MONOTONIC from shoal_scn_run's entry): loading and
+     * limiting the scenario, the world, the start checks and the plan, the fleet, the world's
+     * attachment and comms, and everything after (logs, DDS, the first world query) up to the
+     * first step; s. Memory: the fleet's bytes (shoal_fleet_bytes), this layer's per-vehicle
+     * and plan arrays (scn_bytes), resident set at the first step and its peak at the end
+     * (/proc/self/status VmRSS, VmHWM; 0 where unreadable), bytes. */
+    struct {
+        double load_s, world_s, plan_s, fleet_s, attach_s, total_s;
+        size_t fleet_bytes, scn_bytes, rss_first, rss_peak;
+    } startup;
     double resumed_at_s;         /* −1: not resumed */
     int interrupted;
     size_t max_vehicles;

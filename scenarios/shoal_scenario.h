@@ -312,6 +312,8 @@ typedef struct shoal_scn_comms shoal_scn_comms;
 shoal_status shoal_scn_comms_create(const shoal_scn_comms_def *def, size_t n,
                                     shoal_scn_comms **out, shoal_error *err);
 void shoal_scn_comms_destroy(shoal_scn_comms *c);
+/* Bytes the comms state holds (per-vehicle schedule, subscriptions, messages in flight). */
+size_t shoal_scn_comms_bytes(const shoal_scn_comms *c);
 shoal_status shoal_scn_comms_subscribe(shoal_scn_comms *c, uint32_t receiver, uint32_t sender,
                                        shoal_error *err);
 /* 1 if vehicle i is due to broadcast at t (its phase is i·T/n, then every T). */

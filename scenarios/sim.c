@@ -45,6 +45,21 @@ static double wall_now(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* A line "Key:  N kB" of /proc/self/status, in bytes; 0 where it cannot be read (not Linux). */
+static size_t proc_status_bytes(const char *key) {
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f) return 0;
+    char line[256];
+    size_t kb = 0, len = strlen(key);
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, key, len) && line[len] == ':') {
+            kb = (size_t)strtoull(line + len + 1, NULL, 10);
+            break;
+        }
+    fclose(f);
+    return kb * 1024;
+}
+
 /* ---------------------------------------------------------------- events log */
 
 /* The first write to a log that fails is kept (errno, which log); nothing more is written to
@@ -242,6 +257,7 @@ static shoal_status plan(shoal_scn_sim *s, double (*start)[3], shoal_error *err)
             cap += (size_t)G->count * SHOAL_CTRL_MAX_WAYPOINTS;
     }
     s->wp = calloc(cap ? cap : 1, sizeof *s->wp);
+    s->capwp = cap ? cap : 1;
     if (!s->wp) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
     for (size_t g = 0; g < d->ngroups; g++) {
         const shoal_scn_group *G = &d->groups[g];
@@ -451,10 +467,13 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
     if (d->origin.set && (st = shoal_geo_create(&d->origin, &s->geo, err))) goto fail;
 
     /* The world first: starts and plans are checked against it. */
+    double t0 = wall_now();
     if (d->has_world) {
         if ((st = shoal_world_create(d->world, &s->world, err))) goto fail;
         s->seabed = d->world->seabed != SHOAL_WORLD_SEABED_NONE;
     }
+    s->startup.world_s = wall_now() - t0;
+    t0 = wall_now();
 
     /* Start positions and vehicle records, then the plan (routes, lanes, coverage grids). */
     for (size_t g = 0; g < d->ngroups; g++) {
@@ -481,6 +500,8 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
     if (s->world && (st = check_starts(s, (const double(*)[3])start, err))) goto fail;
     if ((st = plan(s, start, err))) goto fail;
     if ((st = check_extent(s, o, (const double(*)[3])start, err))) goto fail;
+    s->startup.plan_s = wall_now() - t0;
+    t0 = wall_now();
 
     /* The fleet. */
     shoal_scn_copy(fd.name, sizeof fd.name, d->name);
@@ -551,6 +572,8 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
         }
     }
     for (size_t i = 0; i < n; i++) s->alt[i] = INFINITY;
+    s->startup.fleet_s = wall_now() - t0;
+    t0 = wall_now();
 
     /* The world, attached to the fleet (fleet/fleet_world.c): altitude and body-frame current
      * into the fleet's hooks, hull collisions freezing a lane, the surfaced flag, once per tick
@@ -583,6 +606,8 @@ static shoal_status sim_create(const shoal_scn_def *d, const shoal_scn_run_opts 
                                                                   (uint32_t)(first + j), err)))
                         goto fail;
     }
+
+    s->startup.attach_s = wall_now() - t0;
 
     /* Logs. */
     if (d->output.log_rate_hz > 0) {
@@ -1101,6 +1126,21 @@ static FILE *open_log(const char *dir, const char *name, const char *header, lon
     return f;
 }
 
+/* What this layer holds besides the fleet and the world: per-vehicle records and sensing
+ * arrays, the plan's waypoint pool and coverage grids, the world's attachment to the fleet,
+ * comms, commanded routes. */
+static size_t scn_bytes(const shoal_scn_sim *s) {
+    const shoal_scn_def *d = s->def;
+    size_t b = sizeof *s + s->n * (sizeof *s->veh + sizeof *s->alt + sizeof *s->thrust) +
+               s->capwp * sizeof *s->wp + d->ngroups * sizeof *s->grt +
+               (d->nevents ? d->nevents : 1) * sizeof *s->rec;
+    for (size_t g = 0; g < d->ngroups; g++)
+        if (s->grid && s->grid[g])
+            b += 2 * (size_t)s->grt[g].gnx * s->grt[g].gny; /* grid and inside, a byte a cell */
+    if (s->cmd_route) b += s->n * sizeof *s->cmd_route;
+    return b + shoal_fleet_world_bytes(s->fw) + shoal_scn_comms_bytes(s->comms);
+}
+
 /* Vehicles in a state, of those this process runs (a shard's own; every one unsharded). */
 static size_t count_state(const shoal_scn_sim *s, int state) {
     size_t c = 0;
@@ -1116,6 +1156,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     shoal_scn_run_opts opts = *o;
     char path[SHOAL_SCN_PATH_MAX];
     uint64_t want_hash = 0;
+    const double t_entry = wall_now();
     if (!opts.out_dir || !opts.out_dir[0])
         return shoal_error_set(err, SHOAL_ERR_USAGE, NULL, 0, 0, "no output folder");
     if (opts.resume) {
@@ -1185,11 +1226,13 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         shoal_scn_free(&def);
         return st;
     }
+    const double load_s = wall_now() - t_entry;
     shoal_scn_sim *s = NULL;
     if ((st = sim_create(&def, &opts, &s, err))) {
         shoal_scn_free(&def);
         return st;
     }
+    s->startup.load_s = load_s;
     snprintf(s->out_dir, sizeof s->out_dir, "%s", opts.out_dir);
     s->draw = opts.draw;
     shoal_scn_copy(s->dds_fleet, sizeof s->dds_fleet, fleet); /* checked: at most 31 */
@@ -1239,6 +1282,11 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
                                   : 0;
     const uint64_t first_step = s->step;
     uint64_t next_ck = ck_every ? (s->step / ck_every + 1) * ck_every : UINT64_MAX;
+    /* Start-up ends here, where the first tick begins; what the run holds is allocated. */
+    s->startup.fleet_bytes = shoal_fleet_bytes(s->fleet);
+    s->startup.scn_bytes = scn_bytes(s);
+    s->startup.rss_first = proc_status_bytes("VmRSS");
+    s->startup.total_s = wall_now() - t_entry;
     const double wall0 = wall_now(), wall_before = s->wall_s;
     double wall_last = wall0;
     for (;;) {
@@ -1313,6 +1361,7 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
         s->tick++;
     }
     s->wall_s = wall_before + (wall_now() - wall0);
+    s->startup.rss_peak = proc_status_bytes("VmHWM");
     if (!s->interrupted) {
         shoal_fleet_view v;
         shoal_fleet_get_view(s->fleet, &v);
