@@ -336,6 +336,12 @@ static double leg_off_seabed(const shoal_scn_sim *s, const double a[2], const do
                              double *len) {
     *len = hypot(b[0] - a[0], b[1] - a[1]);
     const size_t n = *len > 1.0 ? (size_t)ceil(*len) : 1;
+    /* Every sample lies in the segment's bounding box (grown by 1 µm, far above the rounding of
+     * a + f (b − a)): when the seabed covers all of it, none is off the seabed, in O(1). */
+    const double e = 1e-6;
+    if (shoal_world_seabed_covers(s->world, fmin(a[0], b[0]) - e, fmin(a[1], b[1]) - e,
+                                  fmax(a[0], b[0]) + e, fmax(a[1], b[1]) + e))
+        return 0.0;
     size_t off = 0;
     for (size_t j = 0; j < n; j++) {
         const double f = ((double)j + 0.5) / (double)n;

@@ -663,6 +663,30 @@ static shoal_status seabed_from_tree(shoal_world *w, shoal_error *err) {
     return SHOAL_OK;
 }
 
+/* The summed-area table of the seabed surface's holes (shoal_world_seabed_covers):
+ *   S[a][b] = #{(a', b') : a' < a, b' < b, sb_top_m[a'][b'] is NaN},
+ * (sb_nx + 1) × (sb_ny + 1), so the holes in columns [a0, a1] × [b0, b1] are
+ * S[a1+1][b1+1] − S[a0][b1+1] − S[a1+1][b0] + S[a0][b0]. */
+static shoal_status seabed_holes_index(shoal_world *w, shoal_error *err) {
+    if (!w->sb_top_m) return SHOAL_OK;
+    const size_t nx = w->sb_nx, ny = w->sb_ny, sy = ny + 1;
+    if ((uint64_t)nx * ny > UINT32_MAX)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "the seabed has %zu x %zu columns (at most 2^32)", nx, ny);
+    w->sb_holes = calloc((nx + 1) * sy, sizeof *w->sb_holes);
+    if (!w->sb_holes)
+        return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
+                               "out of memory for the %zu x %zu seabed index", nx, ny);
+    for (size_t a = 0; a < nx; a++) {
+        uint32_t row = 0;
+        for (size_t b = 0; b < ny; b++) {
+            row += isnan(w->sb_top_m[a * ny + b]) ? 1u : 0u;
+            w->sb_holes[(a + 1) * sy + b + 1] = w->sb_holes[a * sy + b + 1] + row;
+        }
+    }
+    return SHOAL_OK;
+}
+
 /* ---- create / destroy ---- */
 
 void shoal_world_destroy(shoal_world *w) {
@@ -672,6 +696,7 @@ void shoal_world_destroy(shoal_world *w) {
     free(w->flag);
     free(w->block_top_m);
     free(w->sb_top_m);
+    free(w->sb_holes);
     shoal_world_current_free(w->current);
     free(w);
 }
@@ -721,6 +746,7 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
     if ((st = shoal_world_octree_finish(w->tree, err))) goto fail;
     if ((st = shoal_world_derive_grids(w, err))) goto fail;
     if (from_file && (st = seabed_from_tree(w, err))) goto fail;
+    if ((st = seabed_holes_index(w, err))) goto fail;
     *out = w;
     return SHOAL_OK;
 fail:

@@ -122,6 +122,18 @@ void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *rest
     for (size_t i = 0; i < n; i++) depth_m[i] = seabed_top(w, x[i], y[i]);
 }
 
+int shoal_world_seabed_covers(const shoal_world *w, double x0, double y0, double x1, double y1) {
+    if (!w->sb_holes || !(x0 <= x1) || !(y0 <= y1)) return 0;
+    /* The columns seabed_top reads for any point of the rectangle (floor is increasing). */
+    const double a0 = floor(x0 * w->inv_res) - w->sb_j0, a1 = floor(x1 * w->inv_res) - w->sb_j0;
+    const double b0 = floor(y0 * w->inv_res) - w->sb_i0, b1 = floor(y1 * w->inv_res) - w->sb_i0;
+    if (!(a0 >= 0 && a1 < (double)w->sb_nx && b0 >= 0 && b1 < (double)w->sb_ny)) return 0;
+    const size_t sy = w->sb_ny + 1, A0 = (size_t)a0, A1 = (size_t)a1 + 1, B0 = (size_t)b0,
+                 B1 = (size_t)b1 + 1;
+    const uint32_t *S = w->sb_holes;
+    return S[A1 * sy + B1] - S[A0 * sy + B1] - S[A1 * sy + B0] + S[A0 * sy + B0] == 0;
+}
+
 /* Below the top face of its column's seabed (z > top; NaN, no seabed, compares false). Voxel k
  * holds depths (−(k + 1)·res, −k·res], so this is every depth the top voxel and the column
  * under it hold, filled or not. */

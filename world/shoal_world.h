@@ -300,6 +300,10 @@ void shoal_world_occupied(const shoal_world *w, size_t n, const double *SHOAL_RE
  * the seabed's extent, next to a no-data node, an open-water world). */
 void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
                               const double *SHOAL_RESTRICT y, double *SHOAL_RESTRICT depth_m);
+/* 1 when every point of the rectangle [x0, x1] × [y0, y1] (x north, y east, m) has a seabed in
+ * its column (shoal_world_seabed_depth would give a number for each), 0 otherwise: in O(1), from
+ * a summed-area table of the columns without one. */
+int shoal_world_seabed_covers(const shoal_world *w, double x0, double y0, double x1, double y1);
 
 /* 1 where the point is solid: below its column's seabed surface, or in an occupied voxel. */
 void shoal_world_solid(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,

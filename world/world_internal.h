@@ -55,6 +55,8 @@ struct shoal_world {
     int32_t sb_j0, sb_i0;
     size_t sb_nx, sb_ny;
     float *sb_top_m;
+    uint32_t *sb_holes;    /* ((sb_nx + 1)·(sb_ny + 1)) summed-area table of the NaN columns of
+                              sb_top_m (build.c, seabed_holes_index); NULL with sb_top_m */
     double fill_m;         /* every seabed column is occupied at least this far below its
                               surface, m (thickness_m rounded to voxels; 0 for a .bt) */
     shoal_world_current *current;
