@@ -9,6 +9,9 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "fleet_internal.h"
 
@@ -97,26 +100,25 @@ static size_t layout(struct shoal_fleet *f, char *mem) {
     return off;
 }
 
-/* Every state and lane column to its table reset value; the structs and the model to zero. */
-static void reset_all(struct shoal_fleet *f) {
+/* Lanes [i0, i1) of every state and lane column to its table reset value; the structs to zero.
+ * The model columns are left alone: shoal_fleet_create packs every lane's, padding included. */
+static void reset_lanes(struct shoal_fleet *f, size_t i0, size_t i1) {
     const size_t cap = f->cap;
-#define SHOAL_X(name, type, what) memset(f->bl.name, 0, sizeof(type) * cap);
+#define SHOAL_X(name, type, what) memset(f->bl.name + i0, 0, sizeof(type) * (i1 - i0));
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
 #undef SHOAL_X
 #define SHOAL_X(name, type, width, unit, frame, reset, cols)                                   \
-    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->st.name[i_] = (type)(reset);
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++)                                            \
+        for (size_t i_ = i0; i_ < i1; i_++) f->st.name[k_ * cap + i_] = (type)(reset);
     SHOAL_FLEET_STATE_TABLE(SHOAL_X)
 #undef SHOAL_X
 #define SHOAL_X(name, unit, what, col, reset)                                                  \
-    for (size_t i_ = 0; i_ < cap; i_++) f->en.name[i_] = (reset);
+    for (size_t i_ = i0; i_ < i1; i_++) f->en.name[i_] = (reset);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, width, unit, what)                                                       \
-    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->md.name[i_] = 0.0;
-    SHOAL_FLEET_MODEL_TABLE(SHOAL_X)
-#undef SHOAL_X
 #define SHOAL_X(name, type, width, reset)                                                      \
-    for (size_t i_ = 0; i_ < (size_t)(width)*cap; i_++) f->ln.name[i_] = (type)(reset);
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++)                                            \
+        for (size_t i_ = i0; i_ < i1; i_++) f->ln.name[k_ * cap + i_] = (type)(reset);
     SHOAL_FLEET_LANE_TABLE(SHOAL_X)
 #undef SHOAL_X
 }
@@ -212,7 +214,24 @@ shoal_status shoal_fleet_set_isa(shoal_fleet *f, shoal_fleet_isa isa, shoal_erro
 
 /* ---------------------------------------------------------------- create / destroy */
 
-static void init_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_entry *e, unsigned k) {
+/* What every lane of an entry starts with, derived once per entry: the attitude of its heading
+ * and the propeller rate whose thrust balances the axial drag at the start speed. */
+typedef struct entry_start {
+    double q[4], n_rps;
+} entry_start;
+
+static void entry_start_of(const shoal_fleet_vehicle *veh, const shoal_fleet_entry *e,
+                           entry_start *o) {
+    const double e3[3] = {0.0, 0.0, e->start.heading_rad};
+    shoal_euler_to_quat(e3, o->q);
+    const double U = e->start.speed_m_s, T = -veh->v.c.Xuu * U * fabs(U);
+    double n = 0.0;
+    if (U != 0.0) shoal_ctrl_thrust_to_rate(&veh->v, U, T, &n);
+    o->n_rps = n;
+}
+
+static void init_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_entry *e,
+                      const entry_start *es, unsigned k) {
     const size_t cap = f->cap;
     const shoal_fleet_vehicle *veh = &f->configs[f->ln.config[i]]->veh;
     const shoal_fleet_start *s = &e->start;
@@ -223,15 +242,9 @@ static void init_lane(struct shoal_fleet *f, size_t i, const shoal_fleet_entry *
     for (int j = 0; j < 3; j++) f->st.pos[j * cap + i] = pos[j];
     f->ln.origin[i] = pos[0];
     f->ln.origin[cap + i] = pos[1];
-    const double e3[3] = {0.0, 0.0, s->heading_rad};
-    double q[4];
-    shoal_euler_to_quat(e3, q);
-    for (int j = 0; j < 4; j++) f->st.quat[j * cap + i] = q[j];
+    for (int j = 0; j < 4; j++) f->st.quat[j * cap + i] = es->q[j];
     f->st.nu[i] = s->speed_m_s;
-    /* The propeller at the rate whose thrust balances the axial drag at the start speed. */
-    const double U = s->speed_m_s, T = -veh->v.c.Xuu * U * fabs(U);
-    double n = 0.0;
-    if (U != 0.0) shoal_ctrl_thrust_to_rate(&veh->v, U, T, &n);
+    const double U = s->speed_m_s, n = es->n_rps;
     f->st.prop[i] = n;
     f->st.cmd[2 * cap + i] = n;
     f->st.setpoint[i] = U;
@@ -321,30 +334,67 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
     }
 
     f->soa_bytes = layout(f, NULL);
-    f->soa_mem = aligned_alloc(SHOAL_FLEET_ALIGN, f->soa_bytes);
+    /* A large fleet's tables in 2 MB pages where the kernel offers them (transparent huge pages
+     * on request): 512 times fewer page faults when they are first written, below, and fewer
+     * TLB misses in every step. */
+    const size_t huge = (size_t)2 << 20;
+    const int big = f->soa_bytes >= 8 * huge;
+    f->soa_mem = big ? aligned_alloc(huge, align_up(f->soa_bytes, huge))
+                     : aligned_alloc(SHOAL_FLEET_ALIGN, f->soa_bytes);
     if (!f->soa_mem) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
                              "out of memory (%zu vehicles need %zu MB)", n, f->soa_bytes >> 20);
         goto fail;
     }
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (big) (void)madvise(f->soa_mem, align_up(f->soa_bytes, huge), MADV_HUGEPAGE);
+#endif
     layout(f, f->soa_mem);
-    reset_all(f);
-    /* Padding lanes (n … cap−1) are frozen copies of lane 0's model: never stepped, finite. */
-    size_t lane = 0;
+    entry_start *es = malloc(def->nentries * sizeof *es);
+    size_t *first = malloc((def->nentries + 1) * sizeof *first);
+    if (!es || !first) {
+        free(es);
+        free(first);
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto fail;
+    }
+    first[0] = 0;
     for (size_t e = 0; e < def->nentries; e++) {
-        for (unsigned k = 0; k < def->entries[e].count; k++, lane++) {
-            f->ln.config[lane] = (uint32_t)e;
-            f->ln.entry[lane] = (uint32_t)e;
-            shoal_fleet_pack_lane(f, lane, &f->configs[e]->veh);
-            init_lane(f, lane, &def->entries[e], k);
+        entry_start_of(&f->configs[e]->veh, &def->entries[e], &es[e]);
+        first[e + 1] = first[e] + def->entries[e].count;
+    }
+    /* Block by block, in parallel (each lane's values depend on its entry and index only, so
+     * this writes the same bytes for any thread count), the blocks falling to the threads that
+     * step them: the tables' first touch is shared out. Padding lanes (n … cap−1) are frozen
+     * copies of lane 0's model: never stepped, finite. */
+    const unsigned nt = threads_wanted(def->threads) <= 1024 ? threads_wanted(def->threads) : 1;
+    const long nblocks = (long)f->nblocks;
+    (void)nt;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && nblocks > 1)
+    for (long b = 0; b < nblocks; b++) {
+        const size_t i0 = (size_t)b * block, i1 = i0 + block;
+        reset_lanes(f, i0, i1);
+        size_t e = 0;
+        while (e < def->nentries && first[e + 1] <= i0) e++;
+        for (size_t lane = i0; lane < i1; lane++) {
+            while (e < def->nentries && first[e + 1] <= lane) e++;
+            if (e < def->nentries) {
+                f->ln.config[lane] = (uint32_t)e;
+                f->ln.entry[lane] = (uint32_t)e;
+                shoal_fleet_pack_lane(f, lane, &f->configs[e]->veh);
+                init_lane(f, lane, &def->entries[e], &es[e], (unsigned)(lane - first[e]));
+            } else {
+                shoal_fleet_pack_lane(f, lane, &f->configs[0]->veh);
+                f->st.status[lane] = SHOAL_FLEET_FROZEN;
+                for (int k = 0; k < 4; k++)
+                    f->st.quat[(size_t)k * f->cap + lane] = k == 0 ? 1.0 : 0.0;
+                memcpy(&f->bl.ctrl[lane], &f->configs[0]->veh.ctrl_reset,
+                       sizeof f->bl.ctrl[lane]);
+            }
         }
     }
-    for (; lane < f->cap; lane++) {
-        shoal_fleet_pack_lane(f, lane, &f->configs[0]->veh);
-        f->st.status[lane] = SHOAL_FLEET_FROZEN;
-        for (int k = 0; k < 4; k++) f->st.quat[(size_t)k * f->cap + lane] = k == 0 ? 1.0 : 0.0;
-        memcpy(&f->bl.ctrl[lane], &f->configs[0]->veh.ctrl_reset, sizeof f->bl.ctrl[lane]);
-    }
+    free(es);
+    free(first);
 
     f->scratch_stride = align_up((size_t)SHOAL_FLEET_SCRATCH_ARRAYS * block, 8);
     st = shoal_fleet_set_threads(f, def->threads, err);

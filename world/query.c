@@ -146,8 +146,13 @@ void shoal_world_solid(const shoal_world *w, size_t n, const double *restrict x,
                        unsigned char *restrict solid) {
     for (size_t i = 0; i < n; i++) {
         const double e[3] = {x[i], y[i], z[i]};
+        /* Outside the box of the occupied voxels (closed: a voxel's faces are in it) no voxel
+         * is occupied, and the tree need not be searched. */
+        const int in_box = e[0] >= w->min_m[0] && e[0] <= w->max_m[0] && e[1] >= w->min_m[1] &&
+                           e[1] <= w->max_m[1] && e[2] >= w->min_m[2] && e[2] <= w->max_m[2];
         solid[i] = (unsigned char)(below_seabed(w, e) ||
-                                   shoal_world_octree_occupied(w->tree, y[i], x[i], -z[i]));
+                                   (in_box &&
+                                    shoal_world_octree_occupied(w->tree, y[i], x[i], -z[i])));
     }
 }
 
