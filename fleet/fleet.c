@@ -2,6 +2,7 @@
  * fleet_internal.h (allocated, reset and hashed from its tables), packing each lane's model,
  * initial states, views, commands and in-flight reconfiguration. Nothing here runs in a step.
  */
+#define _DEFAULT_SOURCE /* madvise, MADV_HUGEPAGE (Linux) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

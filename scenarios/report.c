@@ -119,6 +119,7 @@ shoal_status shoal_scn_write_summary(shoal_scn_sim *s, shoal_error *err) {
         const double nv = s->n ? (double)s->n : 1.0;
         json_t *su = json_object();
         json_object_set_new(su, "to_first_step_s", json_real(s->startup.total_s));
+        json_object_set_new(su, "cpu_s", json_real(s->startup.cpu_s));
         json_object_set_new(su, "load_s", json_real(s->startup.load_s));
         json_object_set_new(su, "world_s", json_real(s->startup.world_s));
         json_object_set_new(su, "plan_s", json_real(s->startup.plan_s));
@@ -424,9 +425,9 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
     {
         const double nv = s->n ? (double)s->n : 1.0;
         fprintf(out,
-                "  start-up %.2f s to the first step (load %.2f, world %.2f, starts and plan %.2f, "
-                "fleet %.2f, attach and comms %.2f)\n",
-                s->startup.total_s, s->startup.load_s, s->startup.world_s, s->startup.plan_s,
+                "  start-up %.2f s to the first step, %.2f s of CPU (load %.2f, world %.2f, starts "
+                "and plan %.2f, fleet %.2f, attach and comms %.2f)\n",
+                s->startup.total_s, s->startup.cpu_s, s->startup.load_s, s->startup.world_s, s->startup.plan_s,
                 s->startup.fleet_s, s->startup.attach_s);
         fprintf(out,
                 "  memory per vehicle: fleet %.0f B + scenario %.0f B = %.0f B; resident %.0f B "

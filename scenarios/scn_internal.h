@@ -185,7 +185,7 @@ typedef struct shoal_scn_sim {
      * and plan arrays (scn_bytes), resident set at the first step and its peak at the end
      * (/proc/self/status VmRSS, VmHWM; 0 where unreadable), bytes. */
     struct {
-        double load_s, world_s, plan_s, fleet_s, attach_s, total_s;
+        double load_s, world_s, plan_s, fleet_s, attach_s, total_s, cpu_s; /* cpu_s: process CPU time (all threads) to the first step */
         size_t fleet_bytes, scn_bytes, rss_first, rss_peak;
     } startup;
     double resumed_at_s;         /* −1: not resumed */

@@ -1293,6 +1293,11 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     s->startup.scn_bytes = scn_bytes(s);
     s->startup.rss_first = proc_status_bytes("VmRSS");
     s->startup.total_s = wall_now() - t_entry;
+    {
+        struct timespec ts;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        s->startup.cpu_s = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
     const double wall0 = wall_now(), wall_before = s->wall_s;
     double wall_last = wall0;
     for (;;) {
