@@ -1,8 +1,9 @@
 /* fleet_world_bench.c — what the world costs the fleet step (issue 6, item 6: "the fleet step's
  * slowdown with world queries on vs off").
  *
- *   build/<dir>/bench/fleet_world_bench [--large] [--side-km S] [--max-n N] [--reps R]
+ *   build/<dir>/bench/fleet_world_bench [--large] [--side-km S] [--max-n N] [--n N] [--reps R]
  *                                       [--control-every K]
+ *   (--n N: that one fleet size only, 10⁶ too; bench/all_bench.sh uses it)
  *
  * A fleet of N StarFish survey vehicles (vehicle/starfish_ctd.yaml, LQR on every loop, guidance
  * and control every 10th step by default (10 Hz; --control-every 1 for 100 Hz), the fleet_bench
@@ -180,18 +181,19 @@ static void reset_positions(shoal_fleet *f, const lane0 *s0) {
 int main(int argc, char **argv) {
     int large = 0, reps = 3;
     double side_km = 1.0;
-    size_t max_n = 100000;
+    size_t max_n = 100000, only_n = 0;
     unsigned control_every = 10;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--large")) large = 1;
         else if (!strcmp(argv[i], "--side-km") && i + 1 < argc) side_km = atof(argv[++i]);
         else if (!strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = (size_t)atof(argv[++i]);
+        else if (!strcmp(argv[i], "--n") && i + 1 < argc) only_n = (size_t)atof(argv[++i]);
         else if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--control-every") && i + 1 < argc)
             control_every = (unsigned)atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: fleet_world_bench [--large] [--side-km S] [--max-n N] "
-                            "[--reps R] [--control-every K]\n");
+                            "[--n N] [--reps R] [--control-every K]\n");
             return 2;
         }
     }
@@ -227,10 +229,10 @@ int main(int argc, char **argv) {
     printf("%7s %3s  %-20s %10s %9s %10s %9s\n", "N", "thr", "mode", "wall ns", "slowdown",
            "cpu ns", "slowdown");
 
-    const size_t ns[2] = {10000, 100000};
-    for (int ni = 0; ni < 2; ni++) {
+    const size_t ns[2] = {only_n ? only_n : 10000, 100000};
+    for (int ni = 0; ni < (only_n ? 1 : 2); ni++) {
         const size_t n = ns[ni];
-        if (n > max_n) continue;
+        if (n > max_n && !only_n) continue;
         shoal_fleet *f = make_fleet(vd, n, side_m, control_every);
         lane0 *s0 = malloc(n * sizeof *s0);
         if (!s0) return 1;

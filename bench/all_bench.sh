@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# all_bench.sh — the "what is on" table in one run: each feature's cost against the stepper alone.
+#
+#   bench/all_bench.sh [BUILD_DIR] [--million] [--n N]   (from the repository root; BUILD_DIR
+#                                   defaults to build/release; ~15 min for N = 10⁴, 10⁵; --n: one N)
+#
+# For N = 10⁴ and 10⁵ (--million adds 10⁶: about 2.5 GB per fleet and long runs) and 1 and 2
+# threads it runs the existing benches and collates one row per feature:
+#   stepper alone        fleet_bench "held": guidance and control off, commands held (mixed fleet
+#                        of the five StarFish configurations; uniform = N × starfish_ctd)
+#   control 10 Hz        fleet_bench, guidance + control every 10 steps (dt 0.01 s)
+#   control 100 Hz       fleet_bench, every step
+#   world every step     fleet_world_bench "every 1, sonar /10" (uniform starfish_ctd, control
+#                        10 Hz, altitude, current, collision every step, the sonar every 10th);
+#                        its own reference is its "off" row (the same fleet, no world)
+#   DDS 10 Hz, no sub    dds_fleet_bench row N (mixed, control 10 Hz, snapshots at 10 Hz of
+#                        simulated time built, serialised, no subscriber matched); own ref: A
+#   sleeping blocks      sleep_bench "90 % ended, by group" (mixed, control 10 Hz); own ref:
+#                        "all active"
+# Columns: vehicle-steps/s; "vs stepper": over the stepper alone of the same fleet kind, N and
+# threads measured in this run (uniform for the world row, mixed otherwise); "vs own": over the
+# bench's own reference row, measured next to it; CPU%: process CPU over wall while timing as the
+# bench reports it (100 per busy thread), or, where the bench gives none (sleep_bench), over its
+# whole run (/usr/bin/time). The machine is shared: the load average is printed, and a row's CPU%
+# below 100 × threads means it did not get its cores.
+set -euo pipefail
+build=build/release
+million=0
+only=
+while [ $# -gt 0 ]; do
+    case "$1" in
+    --million) million=1 ;;
+    --n) only=$2; shift ;;
+    -*) echo "usage: bench/all_bench.sh [BUILD_DIR] [--million] [--n N]" >&2; exit 2 ;;
+    *) build=$1 ;;
+    esac
+    shift
+done
+b=$build/bench
+for x in fleet_bench fleet_world_bench dds_fleet_bench sleep_bench; do
+    [ -x "$b/$x" ] || { echo "all_bench: no $b/$x (build first)" >&2; exit 1; }
+done
+[ -f vehicle/starfish_ctd.yaml ] || { echo "all_bench: run from the repository root" >&2; exit 1; }
+ns="10000 100000"
+[ $million = 1 ] && ns="$ns 1000000"
+[ -n "$only" ] && ns=$only
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+load() { cut -d' ' -f1 /proc/loadavg; }
+# run NAME ARGS...: the bench's output in $tmp/NAME.out, its whole-run CPU% in $tmp/NAME.cpu
+run() {
+    local name=$1; shift
+    /usr/bin/time -f '%P' -o "$tmp/$name.cpu" "$@" >"$tmp/$name.out" 2>&1 ||
+        { echo "all_bench: $* failed:" >&2; tail -5 "$tmp/$name.out" >&2; exit 1; }
+}
+l0=$(load)
+start=$(date -u +%Y-%m-%dT%H:%MZ)
+for n in $ns; do
+    run "fleet_$n" "$b/fleet_bench" --n "$n"
+    run "world_$n" "$b/fleet_world_bench" --n "$n" --reps 2
+    for t in 1 2; do
+        run "dds_${n}_$t" "$b/dds_fleet_bench" --n "$n" --threads "$t" --seconds 2 --pairs 2 \
+            --no-one-thread --rows N
+        run "sleep_${n}_$t" "$b/sleep_bench" --n "$n" --threads "$t"
+    done
+done
+l1=$(load)
+
+echo "all_bench: $start, load average $l0 at the start, $l1 at the end; $(grep -m1 -o '[a-z0-9]* kernel' "$tmp/fleet_${ns%% *}.out")"
+printf '%-34s %8s %3s %12s %10s %8s %5s\n' "row" "N" "thr" "veh-steps/s" "vs stepper" "vs own" "CPU%"
+for n in $ns; do
+    for t in 1 2; do
+        f=$tmp/fleet_$n.out
+        # fleet_bench: fleet N ctlHz thr steps rate RTF B/veh ref x/core %peak CPU%
+        get() { awk -v k="$1" -v n="$n" -v c="$2" -v t="$t" '$1==k && $2==n && $3==c && $4==t {print $6, $12}' "$f"; }
+        read -r held hcpu <<<"$(get mixed held)"
+        read -r uheld _ <<<"$(get uniform held)"
+        row() { # name rate vs_own cpu [reference rate]
+            local ref=${5:-$held}
+            awk -v nm="$1" -v n="$n" -v t="$t" -v r="$2" -v o="$3" -v c="$4" -v h="$ref" \
+                'BEGIN { printf "%-34s %8d %3d %12.4g %10.2f %8s %5s\n", nm, n, t, r, r / h, o, c }'
+        }
+        row "stepper alone (held)" "$held" "-" "$hcpu"
+        read -r r c <<<"$(get mixed 10)"
+        row "control 10 Hz" "$r" "-" "$c"
+        read -r r c <<<"$(get mixed 100)"
+        row "control 100 Hz" "$r" "-" "$c"
+        # fleet_world_bench: N thr mode... wall ns, slowdown, cpu ns, slowdown
+        read -r off won wcpu <<<"$(awk -v n="$n" -v t="$t" '
+            $1==n && $2==t && $3=="off" && $4 ~ /^[0-9.]+$/ { off = $4 }
+            $1==n && $2==t && /every 1, sonar \/10/ { w = $(NF-3); c = $(NF-1) }
+            END { printf "%s %s %.0f\n", off, w, 100 * c / w }' "$tmp/world_$n.out")"
+        row "world every step (uniform, 10 Hz)" "$(awk -v w="$won" 'BEGIN{print 1e9 / w}')" \
+            "$(awk -v a="$off" -v w="$won" 'BEGIN{printf "%.2f", a / w}')" "$wcpu" "$uheld"
+        # dds_fleet_bench summary: A ... thr wall/sim ...; N + begin/commit, no subscriber thr wall/sim
+        read -r a nsub dcpu <<<"$(awk '
+            $1=="A" && $2=="stepping" { a = $5 }
+            $1=="N" && $2=="+" { w = $7; c = $(NF-2) }
+            END { print a, w, c }' "$tmp/dds_${n}_$t.out")"
+        row "DDS 10 Hz, no subscriber (10 Hz)" "$(awk -v n="$n" -v w="$nsub" 'BEGIN{print n * 100 / w}')" \
+            "$(awk -v a="$a" -v w="$nsub" 'BEGIN{printf "%.2f", a / w}')" "$dcpu"
+        # sleep_bench: all active thr rate 1.00x; 90 % ended, by group thr rate speedup
+        read -r act slp <<<"$(awk '
+            $1=="all" && $2=="active" { a = $4 }
+            /ended, by group/ { s = $7 }
+            END { print a, s }' "$tmp/sleep_${n}_$t.out")"
+        row "sleeping: 90 % ended by group" "$slp" \
+            "$(awk -v a="$act" -v s="$slp" 'BEGIN{printf "%.2f", s / a}')" \
+            "$(tr -d '%' <"$tmp/sleep_${n}_$t.cpu")"
+    done
+done
+echo "vs stepper: the row's vehicle-steps/s over the stepper alone (fleet_bench held, mixed; uniform for the world row) at the same N and threads, this run."
+echo "vs own: over the bench's own reference measured next to it (world: its 'off' row; DDS: row A; sleeping: all active); > 1 is faster."
+echo "CPU%: as the bench reports it while timing; sleeping: the whole sleep_bench process (/usr/bin/time)."
