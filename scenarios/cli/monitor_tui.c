@@ -385,7 +385,7 @@ static void apply_filter(shoal_mon_tui *t, const monitor *m) {
     mon_filter f;
     char msg[160] = "";
     if (parse_filter(m, t->prompt, &f, msg, sizeof msg) != 0) {
-        snprintf(t->message, sizeof t->message, "filter refused: %s", msg);
+        snprintf(t->message, sizeof t->message, "filter refused: %.120s", msg);
         return;
     }
     t->filter = f;
