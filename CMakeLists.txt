@@ -37,7 +37,7 @@ find_library(SLICOT_LIB slicot REQUIRED)
 # Its config defines the non-namespaced targets octomap, octomath (and OCTOMAP_INCLUDE_DIRS/LIBRARIES).
 find_package(octomap REQUIRED)
 
-# Determinism (STYLE.md §9): no FMA contraction, so results do not depend on the instruction set.
+# Determinism (CONTRIBUTING.md §9): no FMA contraction, so results do not depend on the instruction set.
 set(SHOAL_C_FLAGS -Wall -Wextra -ffp-contract=off)
 if(SHOAL_WERROR)
   list(APPEND SHOAL_C_FLAGS -Werror)

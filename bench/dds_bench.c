@@ -1,4 +1,4 @@
-/* dds_bench.c — DDS throughput and latency on loopback (issue 7, bench/):
+/* dds_bench.c — DDS throughput and latency on loopback:
  * states per second delivered to a monitor in another process for N = 1 000, 10 000, 100 000
  * vehicles, keyed (one sample per vehicle) and batched (chunks of 4 096 states), with
  * offer-to-take latency percentiles and the stepper's cost of one shoal_dds_pub_offer().
@@ -220,7 +220,8 @@ int main(int argc, char **argv) {
         for (int k = 0; k < 3 && !rc; k++) {
             uint32_t n = sizes[k];
             if (n > nmax) continue;
-            /* ~2 s keyed (0.1 M states/s), well under 1 s batched (NOTES: 1.5-3.9 M/s) */
+            /* ~2 s keyed (0.1 M states/s), well under 1 s batched (fleet/dds/README.md, measured
+             * facts: 1.5-3.9 M/s) */
             uint32_t nsnap = m == 0 ? 200000 / n : 1000000 / n;
             if (nsnap < 2) nsnap = 2;
             if (nsnap > 50) nsnap = 50;

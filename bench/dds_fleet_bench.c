@@ -1,4 +1,4 @@
-/* dds_fleet_bench.c — the fleet step's slowdown with DDS publishing on (issue 7, item 6; target:
+/* dds_fleet_bench.c — the fleet step's slowdown with DDS publishing on (target:
  * under 10 % at 10 Hz of simulated output for 100 000 vehicles).
  *
  *   build/<dir>/bench/dds_fleet_bench [--n N] [--seconds S] [--pairs P] [--threads T]

@@ -1,4 +1,4 @@
-/* fleet_bench.c — throughput of the fleet stepper (issue 5, item 6).
+/* fleet_bench.c — throughput of the fleet stepper.
  *
  *   build/<dir>/bench/fleet_bench [--full] [--max-n N | --n N] [--max-gb G] [--control-every K]
  *   (run from the repository root: it reads vehicle/starfish_*.yaml)
@@ -11,7 +11,8 @@
  * shoal_actuators_step and shoal_vehicle_rk4) looping over the same vehicles on one thread in the
  * same run, as a ratio per core. Control runs every step (100 Hz) and every 10 steps (10 Hz) by
  * default (--control-every K for one rate), and a third row per point holds the commands (no
- * guidance or control after the warm-up): the stepper's own speed. Each point runs a whole number of control periods.
+ * guidance or control after the warm-up): the stepper's own speed. Each point runs a whole number
+  * of control periods.
  * The default run takes a few minutes: ~10⁶ vehicle-steps per point (fewer steps for large N, at
  * least one control period), the reference over at most the first 10⁵ vehicles; --full runs
  * 2·10⁷ vehicle-steps per point and the reference over every vehicle. CPU% (process CPU time over
@@ -23,7 +24,8 @@
  *               rigid body 72, τ sum 30, M⁻¹τ 66, kinematics 69            = 418
  *   RK4: 4 derivatives 1672, stage updates 170, quaternion renormalisation 12 ≈ 1850
  * Guidance and control are extra (libm calls and the thrust → rate inversion of vehicle/control:
- * 4–6 propeller evaluations and slopes, ~30 flops each, per control update). The machine's peak is measured
+ * 4–6 propeller evaluations and slopes, ~30 flops each, per control update). The machine's peak is
+  * measured
  * here by a register-resident multiply-add loop per instruction set (no FMA: -ffp-contract=off).
  * Figures are for one run on a shared machine; compare within a run.
  */

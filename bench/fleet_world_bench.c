@@ -1,4 +1,4 @@
-/* fleet_world_bench.c — what the world costs the fleet step (issue 6, item 6: "the fleet step's
+/* fleet_world_bench.c — what the world costs the fleet step ("the fleet step's
  * slowdown with world queries on vs off").
  *
  *   build/<dir>/bench/fleet_world_bench [--large] [--side-km S] [--max-n N] [--n N] [--reps R]
@@ -15,7 +15,8 @@
  * fleet-side reject (fleet_world.c) answers it without a cast — the common case of a fleet
  * cruising above the seabed's highest point. Where terrain or obstacles reach the fleet's depth
  * every ray is cast: that cost is printed after each table ("casting every sonar ray"), per
- * vehicle and pass; divide by the sonar's rate for its share of a step. For N = 10⁴ and 10⁵ and 1 and 2 threads it times
+ * vehicle and pass; divide by the sonar's rate for its share of a step. For N = 10⁴ and 10⁵ and 1
+  * and 2 threads it times
  *   off                   shoal_fleet_step in calls of 100 steps (the fleet alone)
  *   off, 1 step/call      shoal_fleet_step one step per call: the chunking the world needs at
  *                         rate 1, without a query (it loses the fleet's block-through-all-steps

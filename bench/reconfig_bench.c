@@ -1,5 +1,5 @@
 /* reconfig_bench.c — time to re-derive a vehicle after a module swap, with the swapped module's
- * essential data already cached (MODEL.md §2: a known module is loaded, never recomputed).
+ * essential data already cached (vehicle/MODEL.md §2: a known module is loaded, never recomputed).
  *
  *   build/release/bench/reconfig_bench [VEHICLE.yaml] [repeats]
  *

@@ -8,7 +8,8 @@
  *
  * Each build runs in a child process so its peak memory is its own and a size that does not fit
  * cannot take the table down; a size whose estimate exceeds half of MemAvailable or G GB
- * (default 4: the machine is shared) is skipped and said so. Estimates use the measured ≈ 60 bytes per voxel at peak (NOTES: 121 MB for the 2·10⁶
+ * (default 4: the machine is shared) is skipped and said so. Estimates use the measured ≈ 60 bytes
+  * per voxel at peak (CONTRIBUTING.md §17.2: 121 MB for the 2·10⁶
  * voxels of 1 km² at 1 m). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -50,7 +51,7 @@ static double mem_available_bytes(void) {
 }
 
 /* The bench seabed: 60 m deep, a slope, 1 bump per 2500 m² (±2 m, σ ≈ 20 m), one seamount;
- * thickness two voxels (the surface voxel and one below, as in NOTES). */
+ * thickness two voxels (the surface voxel and one below, as in CONTRIBUTING.md §17.2). */
 static void bench_def(shoal_world_def *d, double side_m, double res_m) {
     shoal_world_def_default(d);
     d->resolution_m = res_m;

@@ -1,4 +1,5 @@
-/* fleet_internal.h — the fleet's structure-of-arrays layout (STYLE.md §3), shared by the fleet sources.
+/* fleet_internal.h — the fleet's structure-of-arrays layout (CONTRIBUTING.md §3), shared by the
+ * fleet sources.
  *
  * Every per-lane quantity is declared once, in one of the X-macro tables below, with its type,
  * width, unit and frame; allocation, reset, the CSV header and the state hash are generated from
@@ -8,7 +9,7 @@
  *
  * World hooks (read by every step, written by the world between steps):
  *   nuc       (6 × cap) body-frame water current ν_c = [u v w p q r]_c, m/s and rad/s; every
- *             hydrodynamic term takes ν_r = ν − ν_c (MODEL.md §9). Zero by default.
+ *             hydrodynamic term takes ν_r = ν − ν_c (vehicle/MODEL.md §9). Zero by default.
  *   altitude  (cap) altitude above the seabed, m; +INFINITY (the world's "nothing there") by
  *             default. Waypoint guidance reads it for altitude waypoints (a non-finite value is
  *             passed as −1, vehicle/control's "unknown", which holds the depth).

@@ -79,7 +79,7 @@ void shoal_nav_dr_predict(double est[2], double P[3], const double q[4], const d
                           double dpsi_rad, double dt_s, double sigma_v_m_s, double sigma_psi_rad,
                           double sigma_c_m_s, double d_out[2]) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    /* the first two rows of R(q), body to NED (MODEL.md §0) */
+    /* the first two rows of R(q), body to NED (vehicle/MODEL.md §0) */
     const double vn = (1 - 2 * (y * y + z * z)) * v_b[0] + 2 * (x * y - w * z) * v_b[1] +
                       2 * (x * z + w * y) * v_b[2];
     const double ve = 2 * (x * y + w * z) * v_b[0] + (1 - 2 * (x * x + z * z)) * v_b[1] +

@@ -5,7 +5,7 @@
  *   k1 = f(x), k2 = f(x + h/2 k1), k3 = f(x + h/2 k2), k4 = f(x + h k3),
  *   x ← x + h/6 (k1 + 2k2 + 2k3 + k4), q ← q/|q|
  * with the sums formed in the same order (acc = k1; acc += 2k2; acc += 2k3; x + h/6 (acc + k4)),
- * so each lane's arithmetic is the reference's, operation for operation. f is MODEL.md §9:
+ * so each lane's arithmetic is the reference's, operation for operation. f is vehicle/MODEL.md §9:
  *   ν̇ = (M_RB + M_A)⁻¹ (τ_res + τ_drag + τ_lift + τ_am + τ_thr + τ_rb),  η̇ from kinematics,
  * each τ the static-inline term of vehicle/shoal_terms.h, summed in that order (dynamics.c).
  *
@@ -14,7 +14,7 @@
  *              rated form and n = 0, and its Horner loop of run-time length, do not vectorise)
  *   derivative vectorised: every other term, the 6×6 product written out, the stage update.
  * The vectorised loop reads only local `const double *restrict` pointers, one per coefficient
- * (NOTES.md: an array of coefficient pointers does not vectorise). It carries
+ * (CONTRIBUTING.md §17.1: an array of coefficient pointers does not vectorise). It carries
  * `#pragma GCC ivdep` rather than `#pragma omp simd`: GCC 12 lowers `omp simd` before inlining
  * and turns the term functions' local arrays (nu_r[6], tau[6]) into per-lane "simd arrays" laid
  * out [lane][6], whose strided stores it then refuses ("not suitable for scatter store"); ivdep

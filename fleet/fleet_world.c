@@ -1,17 +1,20 @@
-/* fleet_world.c — the fleet in the shared world (issue 6, items 4–5; shoal_fleet.h, the block
+/* fleet_world.c — the fleet in the shared world (shoal_fleet.h, the block
  * "the world"): world/'s const queries between chunks of fleet steps, their answers into the
  * fleet's hooks (altitude, body-frame current) and into per-lane sensors (forward range), and the
  * events they raise (collision → frozen, z < 0 → surfaced).
  *
- * Body-frame current (MODEL.md §9: every hydrodynamic term uses ν_r = ν − ν_c). With R(q) the
+ * Body-frame current (vehicle/MODEL.md §9: every hydrodynamic term uses ν_r = ν − ν_c). With R(q)
+  * the
  * rotation body → NED of the unit quaternion (w, x, y, z),
  *   R = I + 2·[[−(y²+z²), xy−wz, xz+wy], [xy+wz, −(x²+z²), yz−wx], [xz−wy, yz+wx, −(x²+y²)]],
  * the earth-frame current v_c seen in the body frame is ν_c,1 = Rᵀ v_c:
- *   u_c = R00 vN + R10 vE + R20 vD,  v_c = R01 vN + R11 vE + R21 vD,  w_c = R02 vN + R12 vE + R22 vD.
+ *   u_c = R00 vN + R10 vE + R20 vD,  v_c = R01 vN + R11 vE + R21 vD,  w_c = R02 vN + R12 vE + R22
+  * vD.
  * (2/|q|² in place of 2, as world/query.c, so a quaternion a rounding error off unit length still
  * rotates exactly.)
  *
- * Hull (world/shoal_world.h, shoal_world_hull) from each lane's assembled vehicle (MODEL.md §0:
+ * Hull (world/shoal_world.h, shoal_world_hull) from each lane's assembled vehicle (vehicle/MODEL.md
+  * §0:
  * body origin at the CB, body x = s_B − s): nose tip x = s_B, tail tip x = s_B − l, radius d/2,
  * fin tips at x_fin, a_fin above the centreline; each grown by margin_m. Stations between nose and
  * tail: ns = ⌈l_max/res⌉ − 1, so their spacing l/(ns + 1) is at most one voxel.

@@ -17,7 +17,7 @@ log:
 entries:
   # Each entry: `count` vehicles of one vehicle file, placed by the start rule, one control
   # design (a scheme per loop: lqr, pid, fl, off; gains and weights are the published ones,
-  # MODEL.md 10), one mission: a `schedule` of setpoints by time or `waypoints` (line-of-sight
+  # vehicle/MODEL.md §10), one mission: a `schedule` of setpoints by time or `waypoints` (line-of-sight
   # guidance). Without either, a vehicle holds its start speed, depth and heading.
   - vehicle: ../vehicle/starfish_ctd.yaml
     count: 40

@@ -1,15 +1,15 @@
-/* shoal_fleet.h — the face of fleet/: one vectorised stepper for a heterogeneous fleet of AUVs
- * (issue 5). Every vehicle has its own assembled model, controllers and state; all of them are
+/* shoal_fleet.h — the face of fleet/: one vectorised stepper for a heterogeneous fleet of AUVs.
+ * Every vehicle has its own assembled model, controllers and state; all of them are
  * advanced together in structure-of-arrays form, OpenMP threads across blocks of vehicles and
  * SIMD lanes inside a block.
  *
- * Conventions (STYLE.md §5, MODEL.md §0)
+ * Conventions (CONTRIBUTING.md §5, vehicle/MODEL.md §0)
  *   SI units, radians (degrees only in fleet files and printouts). Earth frame NED (x north,
  *   y east, z down); body x forward, y starboard, z down. Quaternion (w, x, y, z), body to NED.
  *   ν = [u v w p q r], τ = [X Y Z K M N]. δs > 0 trailing edge down, δr > 0 trailing edge to port.
  *   A lane is one vehicle; lanes are numbered 0 … n−1 in entry order.
  *
- * Model / state / scratch (STYLE.md §2)
+ * Model / state / scratch (CONTRIBUTING.md §2)
  *   Built once by shoal_fleet_create from (vehicle file, count, initial-state rule) entries: each
  *   lane's model (coefficients, the 6×6 inverse mass matrix, weight, buoyancy, CG, inertia) is
  *   packed into one array per coefficient; the state is one array per component (fleet_internal.h,
@@ -22,7 +22,8 @@
  *   control    on the same steps: shoal_ctrl_step (PID, LQR or feedback linearisation per loop,
  *              thrust → propeller rate) → commands (δr, δs, n), held in between
  *   actuators  shoal_actuators_step (saturation, slew rate, propeller lag)
- *   dynamics   RK4 of MODEL.md §9 with the force terms of vehicle/shoal_terms.h, actuators held,
+ *   dynamics   RK4 of vehicle/MODEL.md §9 with the force terms of vehicle/shoal_terms.h, actuators
+  * held,
  *              quaternion renormalised — the same functions as shoal_vehicle_rk4
  *   containment a lane whose state is non-finite, pitched beyond 80° or faster than 5× its design
  *              speed is frozen with a reason and the time; the other lanes are unaffected.
@@ -172,7 +173,7 @@ enum {
 };
 const char *shoal_fleet_reason_name(int reason);
 
-/* The envelope of MODEL.md's valid range used by containment. */
+/* The envelope of the model's valid range (vehicle/MODEL.md §9) used by containment. */
 #define SHOAL_FLEET_PITCH_MAX_DEG 80.0
 #define SHOAL_FLEET_SPEED_FACTOR 5.0
 
@@ -394,7 +395,7 @@ void shoal_fleet_ref_step(shoal_fleet_ref *r);
 
 /* ================================================================ the world (fleet_world.c)
  *
- * The fleet in one shared world (issue 6, items 4–5): world/'s queries run between chunks of
+ * The fleet in one shared world: world/'s queries run between chunks of
  * fleet steps on the fleet's SoA positions and quaternions, and their answers go into the world
  * hooks above and into per-lane sensor arrays held by a shoal_fleet_world attachment.
  *
@@ -406,7 +407,7 @@ void shoal_fleet_ref_step(shoal_fleet_ref *r);
  *   current    v_c (NED) = shoal_world_current_at(position), rotated into the body frame,
  *              ν_c = Rᵀ(q) v_c → the current hook components u, v, w (p, q, r stay 0: the
  *              current's shear vorticity is neglected), so every hydrodynamic term uses
- *              ν_r = ν − ν_c (MODEL.md §9). Held until the next query.
+ *              ν_r = ν − ν_c (vehicle/MODEL.md §9). Held until the next query.
  *   collision  shoal_world_collide on the lane's hull (nose tip, tail tip, stations at most one
  *              voxel apart, fin tips; each inflated by margin_m) → a lane that touches an
  *              occupied voxel is frozen (shoal_fleet_freeze, then reason COLLISION) with the

@@ -1,6 +1,7 @@
 /* doc.c — a small read-only YAML tree with positions, and typed getters (shoal_doc.h).
  *
- * The only file that includes <yaml.h> (STYLE.md §11). libyaml's event parser feeds a recursive
+ * The only file that includes <yaml.h> (CONTRIBUTING.md §11). libyaml's event parser feeds a
+  * recursive
  * builder that owns every node; libyaml's 0-based marks become 1-based lines and columns (the
  * column counts characters, as libyaml does). Refused here so that no caller has to: aliases and
  * anchors, a second document, an empty document, non-scalar keys, duplicate keys, NUL bytes in a

@@ -1,4 +1,4 @@
-/* geometry.c — module hull profiles (MODEL.md §1) and essential data (MODEL.md §2).
+/* geometry.c — module hull profiles (vehicle/MODEL.md §1) and essential data (vehicle/MODEL.md §2).
  *
  * Every integral is GSL's adaptive Gauss–Kronrod with singularity extrapolation (qags), to 1e-9
  * relative, over pieces split where the integrand has a kink or a jump (the tail's finned span,
@@ -17,7 +17,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-#define GEO_EPSREL 1e-9     /* MODEL.md §2: integrals to 1e-9 relative */
+#define GEO_EPSREL 1e-9     /* vehicle/MODEL.md §2: integrals to 1e-9 relative */
 #define GEO_LIMIT 1000      /* subintervals of one workspace */
 #define GEO_MAX_BREAKS 4
 
@@ -31,7 +31,8 @@ const char *shoal_module_kind_name(shoal_module_kind k) {
     return "unknown";
 }
 
-/* Length of the hull the profile spans, m: a − a_off, b, c − c_off (MODEL.md §1); a propeller has
+/* Length of the hull the profile spans, m: a − a_off, b, c − c_off (vehicle/MODEL.md §1); a
+ * propeller has
  * no hull (its length_m, 0 unless given, is kept as it is). */
 static double profile_length(const shoal_module *m) {
     const shoal_profile *p = &m->profile;
@@ -44,7 +45,7 @@ static double profile_length(const shoal_module *m) {
     return 0.0;
 }
 
-/* MODEL.md §1 (4.1, 4.2), ξ aft from the module's front face:
+/* vehicle/MODEL.md §1 (4.1, 4.2), ξ aft from the module's front face:
  *   nose   R = d/2 · [1 − ((ξ + a_off − a)/a)²]^(1/n),   ξ ∈ [0, a − a_off]
  *   middle R = d/2 + (d_aft − d)/2 · ξ/b  (d_aft = d unless it tapers),  ξ ∈ [0, b]
  *   tail   R = d/2 − (3d/(2c²) − tanθ_t/c)ξ² + (d/c³ − tanθ_t/c²)ξ³,   ξ ∈ [0, c − c_off]
@@ -108,8 +109,8 @@ double shoal_module_added_mass_density(const shoal_module *m, double xi_m) {
     return M_PI * rho * r * r;
 }
 
-/* Hoerner (MODEL.md §2): C_Lα = [1/(2·α_h·π) + 1/(π·AR_e)]⁻¹, α_h = 0.9; c_df = 0.1 + 0.7 t
- * (MODEL.md §5). Given values are kept. */
+/* Hoerner (vehicle/MODEL.md §2): C_Lα = [1/(2·α_h·π) + 1/(π·AR_e)]⁻¹, α_h = 0.9; c_df = 0.1 + 0.7 t
+ * (vehicle/MODEL.md §5). Given values are kept. */
 void shoal_fin_set_derive(shoal_fin_set *f) {
     if (!f->cl_alpha_given) {
         const double alpha_h = 0.9;
@@ -201,7 +202,8 @@ static shoal_status geo_integrate(geo_fn *fn, double lo, double hi, const double
 }
 
 /* GSL's default error handler aborts the process. Turning it off is process-wide state, the one
- * exception to "no global mutable state" (STYLE.md §8): every GSL return code is checked here
+ * exception to "no global mutable state" (CONTRIBUTING.md §8): every GSL return code is checked
+  * here
  * instead. It is idempotent and the setting is the same for every caller, so calling it from
  * several threads at once is harmless. */
 static void geo_gsl_quiet(void) { gsl_set_error_handler_off(); }
@@ -258,7 +260,7 @@ shoal_status shoal_module_compute(shoal_module *m, shoal_error *err) {
     gsl_integration_workspace *ws = gsl_integration_workspace_alloc(GEO_LIMIT);
     if (!ws) return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "quadrature workspace");
 
-    /* Work on a copy: on failure the caller's module is untouched (STYLE.md §6). */
+    /* Work on a copy: on failure the caller's module is untouched (CONTRIBUTING.md §6). */
     shoal_module r = *m;
     double brk[2];
     int nbrk = 0;
@@ -330,7 +332,7 @@ done:
     return st;
 }
 
-/* ∫ x^k (|x|) R(ξ) dξ over the module's hull, x = x0 − ξ (MODEL.md §5), split at x = 0. */
+/* ∫ x^k (|x|) R(ξ) dξ over the module's hull, x = x0 − ξ (vehicle/MODEL.md §5), split at x = 0. */
 shoal_status shoal_module_integrate_x(const shoal_module *m, double x0_m, int k, int absx,
                                       double *out, shoal_error *err) {
     if (k < 0 || k > 8)

@@ -2,7 +2,7 @@
  *
  * One map per module:
  *   name, kind (nose|middle|tail|propeller), description (opt), mass (kg, > 0)
- *   nose:      a, a_off (default 0), n, d                    (m; MODEL.md §1)
+ *   nose:      a, a_off (default 0), n, d                    (m; vehicle/MODEL.md §1)
  *   middle:    length (= b), d, d_aft (optional: a taper from d at the front to d_aft aft)
  *   tail:      c, c_off (default 0), theta_t_deg, d, fins (inline map or a fin-set name)
  *   propeller: diameter, wake_fraction, kt: [..], kq: [..]  (K_T, K_Q polynomials in J), or
@@ -676,7 +676,7 @@ shoal_status shoal_catalogue_load(shoal_catalogue *c, const char *path, shoal_er
     shoal_doc *doc = NULL;
     shoal_status st = shoal_doc_load(path, &doc, err);
     if (st) return st;
-    /* On failure drop what this file added: the catalogue is as it was (STYLE.md §6). */
+    /* On failure drop what this file added: the catalogue is as it was (CONTRIBUTING.md §6). */
     size_t count0 = c->count, nfins0 = c->nfins;
     st = catalogue_add(c, doc, shoal_doc_root(doc), err);
     if (st) {
@@ -764,7 +764,7 @@ shoal_status shoal_module_save(const shoal_module *m, const char *path, shoal_er
     sbuf b = {0};
     const shoal_profile *p = &m->profile;
     sb_printf(&b, "# shoal module file. 'essential' holds the data shoal computed from the "
-                  "geometry;\n# loading this file takes them as they are (MODEL.md 2).\n");
+                  "geometry;\n# loading this file takes them as they are (vehicle/MODEL.md §2).\n");
     sb_key_str(&b, "", "name", m->name);
     sb_printf(&b, "kind: %s\n", shoal_module_kind_name(m->kind));
     if (m->description[0]) sb_key_str(&b, "", "description", m->description);

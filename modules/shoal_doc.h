@@ -1,7 +1,7 @@
 /* shoal_doc.h — a small read-only YAML document tree with positions, and typed getters whose
  * errors name the file, line, column, field and the bad value.
  *
- * Only doc.c includes <yaml.h> (STYLE.md §11): it turns libyaml's 0-based marks into 1-based
+ * Only doc.c includes <yaml.h> (CONTRIBUTING.md §11): it turns libyaml's 0-based marks into 1-based
  * lines and columns and its 1/0 results into shoal_status. Numbers are parsed without the
  * locale; NaN and inf are refused. Anchors and aliases are refused (a vehicle file has no use
  * for them and they make error positions ambiguous).

@@ -1,8 +1,10 @@
 /* shoal_modules.h — the face of modules/: module kinds, their geometry and their essential data.
  *
- * Conventions (MODEL.md §0): SI units, radians. Module-local coordinate ξ is measured aft from
+ * Conventions (vehicle/MODEL.md §0): SI units, radians. Module-local coordinate ξ is measured aft
+  * from
  * the module's front face (m). y starboard, z down, as the body's. A module's essential data
- * (MODEL.md §2) are computed once from geometry with adaptive Gauss–Kronrod quadrature (GSL's
+ * (vehicle/MODEL.md §2) are computed once from geometry with adaptive Gauss–Kronrod quadrature
+  * (GSL's
  * qag, 1e-9 relative) or loaded from a module file written earlier by shoal, so a known module is
  * never recomputed.
  */
@@ -30,7 +32,7 @@ typedef enum shoal_module_kind {
 
 const char *shoal_module_kind_name(shoal_module_kind k); /* "nose", "middle", ... */
 
-/* Myring profile parameters (MODEL.md §1). Lengths in m, n dimensionless, theta_t in rad.
+/* Myring profile parameters (vehicle/MODEL.md §1). Lengths in m, n dimensionless, theta_t in rad.
  * A nose uses a, a_off, n, d; a middle uses b, d (and d_aft when it tapers); a tail uses c,
  * c_off, theta_t, d. A nose meets the next module at d, a tail the one before at d; a middle
  * meets the one before at d and the one behind at d_aft (a conical frustum between), or at d
@@ -45,7 +47,8 @@ typedef struct shoal_profile {
     double d_aft_m;      /* a tapered middle's diameter at its aft face; 0 = a cylinder of d */
 } shoal_profile;
 
-/* A set of identical fins in a cruciform on the tail (MODEL.md §2, Table 4.1). Positions are
+/* A set of identical fins in a cruciform on the tail (vehicle/MODEL.md §2, Table 4.1). Positions
+ * are
  * module-local ξ of the tail that carries them. */
 typedef struct shoal_fin_set {
     char name[SHOAL_NAME_MAX];
@@ -66,7 +69,7 @@ typedef struct shoal_fin_set {
     int cl_alpha_given, cdf_given;
 } shoal_fin_set;
 
-/* Propeller (MODEL.md §8). Either K_T(J), K_Q(J) polynomials (coefficients of J^0..J^k) or
+/* Propeller (vehicle/MODEL.md §8). Either K_T(J), K_Q(J) polynomials (coefficients of J^0..J^k) or
  * Prestero's rated form (X_prop, K_prop at rated_rpm, scaled by (n/n_r)|n/n_r|). */
 typedef struct shoal_propeller {
     double diameter_m;
@@ -137,7 +140,7 @@ double shoal_module_energy_J(const struct shoal_module *m);
 /* Mean hotel load of a module, W: hotel_power_W · hotel_duty. */
 double shoal_module_hotel_W(const struct shoal_module *m);
 
-/* One module and its essential data (MODEL.md §2), in module-local coordinates. */
+/* One module and its essential data (vehicle/MODEL.md §2), in module-local coordinates. */
 typedef struct shoal_module {
     char name[SHOAL_NAME_MAX];
     shoal_module_kind kind;
@@ -173,7 +176,8 @@ double shoal_module_aft_diameter(const shoal_module *m);
 
 /* Hull radius R(ξ) of the module's profile, m (0 for a propeller). */
 double shoal_module_radius(const shoal_module *m, double xi_m);
-/* Strip added mass per unit length at ξ, kg/m: πρR² or, over the finned span, πρ(a² − R² + R⁴/a²). */
+/* Strip added mass per unit length at ξ, kg/m: πρR² or, over the finned span, πρ(a² − R² + R⁴/a²).
+ * */
 double shoal_module_added_mass_density(const shoal_module *m, double xi_m);
 
 /* Fill Hoerner's C_Lα (unless given) and c_df (unless given) for a fin set. */
@@ -185,7 +189,8 @@ void shoal_fin_set_derive(shoal_fin_set *f);
 shoal_status shoal_module_compute(shoal_module *m, shoal_error *err);
 
 /* ∫ f(ξ) over [xi0, xi1] of the module, with f = x^k |x| R(ξ) or x^k R(ξ), x = x0 − ξ: used by the
- * vehicle for modules the body origin cuts (MODEL.md §5). k = power of x multiplying R; absx = 1
+ * vehicle for modules the body origin cuts (vehicle/MODEL.md §5). k = power of x multiplying R;
+  * absx = 1
  * multiplies by |x| as well. */
 shoal_status shoal_module_integrate_x(const shoal_module *m, double x0_m, int k, int absx,
                                       double *out, shoal_error *err);

@@ -2,7 +2,7 @@
  *
  * Fallible functions return shoal_status (0 ok, negative on failure) and, when the caller passes a
  * non-NULL shoal_error, fill it with "file:line:column: message". Positions are 1-based; 0 means
- * unknown. On failure the caller's objects are left untouched (STYLE.md §6).
+ * unknown. On failure the caller's objects are left untouched (CONTRIBUTING.md §6).
  */
 #ifndef SHOAL_STATUS_H
 #define SHOAL_STATUS_H

@@ -1,4 +1,4 @@
-/* shard.c — `shoal run SCENARIO --shard K/N` (issue 7, item 5): shard K of N owns a contiguous
+/* shard.c — `shoal run SCENARIO --shard K/N` : shard K of N owns a contiguous
  * slice of the lanes, [K·n/N, (K+1)·n/N), and keeps every other vehicle as a replica. At the top
  * of every tick (state at t, before anything of the tick ran) it
  *   1. publishes its own lanes' states at t over DDS (keyed VehicleState, reliable, KEEP_ALL, on

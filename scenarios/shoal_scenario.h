@@ -1,5 +1,5 @@
 /* shoal_scenario.h — the face of scenarios/: cooperative missions of a team of modular AUVs, read
- * from one YAML file and run with `shoal run SCENARIO.yaml` (issue 8).
+ * from one YAML file and run with `shoal run SCENARIO.yaml`.
  *
  *   scenario_load.c  the scenario file → shoal_scn_def (every key checked, file:line:column)
  *   plan.c           mission planning: lawnmower lanes over a polygon shared among a group,
@@ -15,7 +15,8 @@
  *   dds_out.c        states and events over DDS (output.dds)
  *   scenarios/README.md  every key with its unit and default, and a commented example.
  *
- * Conventions (STYLE.md §5): SI units and radians inside (degrees only in the file and in the
+ * Conventions (CONTRIBUTING.md §5): SI units and radians inside (degrees only in the file and in
+  * the
  * printouts); earth frame NED, x north, y east, z down (depth, positive down); body x forward,
  * y starboard, z down. A vehicle is one lane of the fleet; lanes are numbered in group order.
  *

@@ -1,4 +1,4 @@
-/* actuators.c — fin and propeller actuators (MODEL.md §2, §7, §8).
+/* actuators.c — fin and propeller actuators (vehicle/MODEL.md §2, §7, §8).
  *
  * Fins: δ ← δ + clamp(clamp(δ_cmd, ±δ_max) − δ, ±δ̇_max·dt): saturation, then a slew-rate limit.
  * Propeller: n_cmd saturates at ±n_max, and n follows with a first-order lag τ ṅ = n_cmd − n,

@@ -1,4 +1,4 @@
-/* assemble.c — a vehicle model from its ordered module list (MODEL.md §3, §5–§9).
+/* assemble.c — a vehicle model from its ordered module list (vehicle/MODEL.md §3, §5–§9).
  *
  * Everything here runs once per (re)assembly, never in a step: the module sums of the strip
  * integrals, the added-mass and lift coefficients, the calibration, the overrides, and the 6×6
@@ -45,8 +45,8 @@ void shoal_vehicle_def_default(shoal_vehicle_def *def) {
     memset(def, 0, sizeof *def);
     def->rho_kg_m3 = 1030.0;  /* sea water, as Prestero 2001 */
     def->g_m_s2 = 9.81;
-    def->k_cf = 10.0;         /* MODEL.md §5: Prestero's sea-trial factor */
-    def->c_dc = 1.1;          /* 2-D cylinder crossflow drag (Hoerner), MODEL.md §5 */
+    def->k_cf = 10.0;         /* vehicle/MODEL.md §5: Prestero's sea-trial factor */
+    def->c_dc = 1.1;          /* 2-D cylinder crossflow drag (Hoerner), vehicle/MODEL.md §5 */
     def->c_yb_per_deg = 0.003;/* body lift slope per degree (5.46) */
     def->cd_axial = 0.0;      /* estimate from (5.22–5.25) */
 }
@@ -89,7 +89,8 @@ shoal_status shoal_vehicle_def_remove(shoal_vehicle_def *def, size_t index, shoa
 
 /* ---- pieces of the assembly ---- */
 
-/* Axial added-mass factor α of Table 5.1 (MODEL.md §6), linear in l/d; above l/d = 7 Lamb's k1
+/* Axial added-mass factor α of Table 5.1 (vehicle/MODEL.md §6), linear in l/d; above l/d = 7 Lamb's
+ * k1
  * of the prolate spheroid of that fineness (it reproduces the table's 0.03585 at 7). */
 static double axial_alpha(double fineness, int *extrapolated) {
     static const double ld[12] = {0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 2.0, 2.5, 3.0, 5.0, 7.0};
@@ -113,7 +114,8 @@ static double prim_x_absx(double x) { return x * x * fabs(x) / 3.0; }
 static double prim_x2_absx(double x) { return x * x * x * fabs(x) / 4.0; }
 
 /* ∫x|x|R dx and ∫x²|x|R dx over one module whose front face is at body x0 (x = x0 − ξ). A module
- * entirely on one side of the origin uses its S1..S4 (MODEL.md §5); one the origin cuts is split
+ * entirely on one side of the origin uses its S1..S4 (vehicle/MODEL.md §5); one the origin cuts is
+  * split
  * at x = 0: closed form for a cylinder, quadrature of the profile otherwise (a tapered middle
  * too). */
 static shoal_status module_abs_strips(const shoal_module *m, double x0, double *i1, double *i2,
@@ -234,7 +236,7 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
         return shoal_error_set(err, SHOAL_ERR_RANGE, def->source, 0, 0,
                                "vehicle '%s': density, gravity and k_cf must be > 0", def->name);
 
-    /* Built in a local copy: out is untouched on failure (STYLE.md §6). */
+    /* Built in a local copy: out is untouched on failure (CONTRIBUTING.md §6). */
     static const shoal_vehicle zero;
     shoal_vehicle v = zero;
     snprintf(v.name, sizeof v.name, "%s", def->name);
@@ -269,7 +271,7 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
         return shoal_error_set(err, SHOAL_ERR_INVALID, def->source, 0, 0,
                                "vehicle '%s': total mass and volume must be > 0", def->name);
 
-    /* Mass properties (5.1–5.4, 5.11), then measured values over them (MODEL.md §3). */
+    /* Mass properties (5.1–5.4, 5.11), then measured values over them (vehicle/MODEL.md §3). */
     const shoal_mass_override *mo = &def->mass;
     v.mass_override = *mo;
     v.mass_kg = mo->has_weight ? mo->weight_N / def->g_m_s2 : m_sum;
@@ -306,7 +308,8 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
     if (mo->has_inertia) memcpy(Io, mo->inertia_kgm2, sizeof Io);
     memcpy(v.inertia_kgm2, Io, sizeof Io);
 
-    /* Strip integrals over the hull, as module sums with x = x0 − ξ (MODEL.md §5, §6). S5..S7 are
+    /* Strip integrals over the hull, as module sums with x = x0 − ξ (vehicle/MODEL.md §5, §6).
+     * S5..S7 are
      * proportional to ρ: rescale from the density the module was computed for. */
     double iR = 0, ixR = 0, ixaR = 0, ix2aR = 0, iM = 0, ixM = 0, ix2M = 0;
     for (size_t i = 0; i < def->nmod; i++) {
@@ -440,7 +443,7 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
     v.raw = c;
     v.parts = p;
 
-    /* Calibration of the eight quadratic crossflow coefficients (MODEL.md §5). */
+    /* Calibration of the eight quadratic crossflow coefficients (vehicle/MODEL.md §5). */
 #define CAL(name) c.name *= def->k_cf;
     SHOAL_CROSSFLOW_TABLE(CAL)
 #undef CAL

@@ -1,10 +1,11 @@
-/* dynamics.c — the single-vehicle reference of the 6-DOF model (MODEL.md §9):
+/* dynamics.c — the single-vehicle reference of the 6-DOF model (vehicle/MODEL.md §9):
  *
  *   (M_RB + M_A) ν̇ = τ_restoring + τ_drag + τ_lift + τ_added-mass + τ_thrust − C_RB(ν)ν
  *   η̇₁ = R(q) ν₁,  q̇ = ½ q ⊗ (0, ω)
  *
  * The terms are the functions of shoal_terms.h; they are summed here and nowhere else, in a
- * fixed order (determinism, STYLE.md §9). Nothing here allocates or fails (STYLE.md §7).
+ * fixed order (determinism, CONTRIBUTING.md §9). Nothing here allocates or fails (CONTRIBUTING.md
+  * §7).
  */
 #include <math.h>
 

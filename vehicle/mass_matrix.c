@@ -1,4 +1,5 @@
-/* mass_matrix.c — the constant 6×6 mass matrix M = M_RB + M_A and its inverse (MODEL.md §3, §9).
+/* mass_matrix.c — the constant 6×6 mass matrix M = M_RB + M_A and its inverse (vehicle/MODEL.md §3,
+ * §9).
  *
  *   M_RB = [ m 𝟙₃      −m S(r_G) ]      (Fossen (3.42), general r_G, I_o the full inertia
  *          [ m S(r_G)   I_o      ]       about the body origin; S(a)b = a × b)

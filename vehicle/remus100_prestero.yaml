@@ -3,7 +3,7 @@
 # autonomous underwater vehicle", S.M. thesis, MIT/WHOI, 2001), and his measured mass properties.
 # The modules give only the geometry (fin post, limits) and the propeller (X_prop, K_prop at
 # 1500 rpm); every coefficient below overrides the computed one and is marked in the report.
-# The printed set is not self-consistent (hand adjustments; see the reference notes): that is
+# The printed set is not self-consistent (hand adjustments; see vehicle/MODEL.md §5 and the README's REMUS table): that is
 # the point of running it as printed.
 vehicle: remus100_prestero
 description: "REMUS 100 with Prestero's printed coefficients (Appendix B)"

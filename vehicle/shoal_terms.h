@@ -1,5 +1,5 @@
 /* shoal_terms.h — the force terms of the 6-DOF model, one pure function per term, each in its
- * own header under vehicle/terms/ that opens with its equation and its MODEL.md section.
+ * own header under vehicle/terms/ that opens with its equation and its vehicle/MODEL.md section.
  *
  * They are `static inline` functions of plain doubles (and small const structs of doubles) so
  * that the single-vehicle reference (vehicle/dynamics.c) and the structure-of-arrays fleet
@@ -7,7 +7,7 @@
  * arrays, and after inlining they vectorise. Each writes its own τ; the sum is formed in one
  * place (shoal_vehicle_deriv), so each term can be tested alone.
  *
- * Conventions (STYLE.md §5, MODEL.md §0)
+ * Conventions (CONTRIBUTING.md §5, vehicle/MODEL.md §0)
  *   SI units, radians. Earth frame NED; body x forward, y starboard, z down; origin at the CB.
  *   Quaternion (w, x, y, z), body to earth. ν = [u v w p q r], τ = [X Y Z K M N] (SNAME).
  *   Hydrodynamic terms (drag, lift, added mass, thrust) take ν_r = ν − ν_c; rigid-body and
@@ -38,7 +38,8 @@
 #include "terms/thrust.h"
 #include "terms/uprod.h"
 
-/* The combined u-product coefficients of a model and their added-mass parts (MODEL.md §9). */
+/* The combined u-product coefficients of a model and their added-mass parts (vehicle/MODEL.md §9).
+ * */
 static inline void shoal_uprod_of(const shoal_coeffs *c, const shoal_coeff_parts *pa,
                                   shoal_uprod *comb, shoal_uprod *am) {
     comb->Yuv = c->Yuv;
@@ -49,7 +50,7 @@ static inline void shoal_uprod_of(const shoal_coeffs *c, const shoal_coeff_parts
     comb->Muq = c->Muq;
     comb->Nuv = c->Nuv;
     comb->Nur = c->Nur;
-    am->Yuv = 0.0; /* no added-mass part in Y_uv, Z_uw (MODEL.md §6) */
+    am->Yuv = 0.0; /* no added-mass part in Y_uv, Z_uw (vehicle/MODEL.md §6) */
     am->Yur = pa->Yura;
     am->Zuw = 0.0;
     am->Zuq = pa->Zuqa;

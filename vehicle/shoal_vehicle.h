@@ -1,7 +1,8 @@
-/* shoal_vehicle.h — the face of vehicle/: assembly of a vehicle model from modules (MODEL.md
+/* shoal_vehicle.h — the face of vehicle/: assembly of a vehicle model from modules
+ * (vehicle/MODEL.md
  * §3–§9), its 6-DOF nonlinear dynamics, and actuators.
  *
- * Conventions (STYLE.md §5, MODEL.md §0)
+ * Conventions (CONTRIBUTING.md §5, vehicle/MODEL.md §0)
  *   SI units; radians inside (degrees only in files people write and in printouts).
  *   Earth frame NED (x north, y east, z down). Body frame x forward, y starboard, z down.
  *   Body origin at the centre of buoyancy (CB). Station s = distance aft of the nose tip;
@@ -11,7 +12,8 @@
  *   State vector (13): [x y z | qw qx qy qz | u v w p q r].
  *   δs > 0 trailing edge down (nose down); δr > 0 trailing edge to port (nose to port).
  *
- * Model / state / scratch (STYLE.md §2): shoal_vehicle is built once by shoal_vehicle_assemble
+ * Model / state / scratch (CONTRIBUTING.md §2): shoal_vehicle is built once by
+  * shoal_vehicle_assemble
  * and is const in every step; the state is a double[13] plus shoal_actuators.
  */
 #ifndef SHOAL_VEHICLE_H
@@ -76,7 +78,8 @@ extern "C" {
     X(Npq, "kg*m^2", "added-mass coupling N_pq")                               \
     X(Nuudr, "kg", "rudder moment N_uu_dr")
 
-/* The components the combined coefficients are made of (MODEL.md §6, §7, §9), for the report. */
+/* The components the combined coefficients are made of (vehicle/MODEL.md §6, §7, §9), for the
+ * report. */
 #define SHOAL_PART_TABLE(X)                                                    \
     X(Yura, "kg", "added mass Y_ura")                                          \
     X(Zuqa, "kg", "added mass Z_uqa")                                          \
@@ -97,7 +100,7 @@ extern "C" {
     X(Nuvf, "kg", "fin lift N_uvf")                                            \
     X(Nurf, "kg*m", "fin lift N_urf")
 
-/* The eight quadratic crossflow coefficients that k_cf multiplies (MODEL.md §5). */
+/* The eight quadratic crossflow coefficients that k_cf multiplies (vehicle/MODEL.md §5). */
 #define SHOAL_CROSSFLOW_TABLE(X) X(Yvv) X(Zww) X(Yrr) X(Zqq) X(Mww) X(Nvv) X(Mqq) X(Nrr)
 
 typedef struct shoal_coeffs {
@@ -127,7 +130,8 @@ int shoal_coeff_index(const char *name); /* -1 if unknown */
 static inline double *shoal_coeff_ptr(shoal_coeffs *c, int i) { return (double *)c + i; }
 static inline double shoal_coeff_get(const shoal_coeffs *c, int i) { return ((const double *)c)[i]; }
 
-/* Measured mass properties a vehicle file may impose over the assembled ones (MODEL.md §3). */
+/* Measured mass properties a vehicle file may impose over the assembled ones (vehicle/MODEL.md §3).
+ * */
 typedef struct shoal_mass_override {
     int has_weight, has_buoyancy, has_cb_station, has_rg, has_inertia, has_mass_matrix_diag;
     double weight_N, buoyancy_N, cb_station_m;
@@ -143,7 +147,7 @@ typedef struct shoal_vehicle_def {
     shoal_module mods[SHOAL_MAX_MODULES]; /* nose to tail (propellers after the tail) */
     double rho_kg_m3;            /* water density, default 1030 */
     double g_m_s2;               /* default 9.81 */
-    double k_cf;                 /* crossflow calibration, default 10 (MODEL.md §5) */
+    double k_cf;                 /* crossflow calibration, default 10 (vehicle/MODEL.md §5) */
     double c_dc;                 /* hull crossflow drag coefficient, default 1.1 */
     double c_yb_per_deg;         /* body-lift slope c_yβ, default 0.003 /deg */
     double cd_axial;             /* explicit axial c_d; 0 = estimate (5.22–5.25) */
@@ -224,7 +228,7 @@ typedef struct shoal_vehicle {
     char warnings[512];            /* e.g. l/d outside the body-lift range, α extrapolated */
 } shoal_vehicle;
 
-/* Assemble the model from its definition (MODEL.md §3–§9). out is untouched on failure. */
+/* Assemble the model from its definition (vehicle/MODEL.md §3–§9). out is untouched on failure. */
 shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle *out,
                                     shoal_error *err);
 
@@ -233,7 +237,7 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
  * N_vdot), and v->mass_inverse = its inverse (LAPACK). Called by assembly and after overrides. */
 shoal_status shoal_vehicle_mass_matrix(shoal_vehicle *v, shoal_error *err);
 
-/* ---- dynamics (MODEL.md §9) ---- */
+/* ---- dynamics (vehicle/MODEL.md §9) ---- */
 
 /* Actuator state and commands: fin angles (rad) and propeller rate (rev/s). */
 typedef struct shoal_actuators {

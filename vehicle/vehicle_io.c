@@ -9,7 +9,7 @@
  *                                          # or a module file written by --save-modules
  *   water_density: 1030                    # kg/m³
  *   gravity: 9.81                          # m/s²
- *   k_cf: 10                               # crossflow calibration (MODEL.md §5)
+ *   k_cf: 10                               # crossflow calibration (vehicle/MODEL.md §5)
  *   c_dc: 1.1                              # hull crossflow drag coefficient
  *   cd_axial: 0.11                         # optional explicit axial c_d
  *   body_lift_slope_per_deg: 0.003         # c_yβ

@@ -1,4 +1,5 @@
-/* current.c — the water current ν_c in the earth frame (MODEL.md §9: the hydrodynamic terms use
+/* current.c — the water current ν_c in the earth frame (vehicle/MODEL.md §9: the hydrodynamic terms
+ * use
  * ν_r = ν − ν_c; the fleet rotates v_c into the body frame).
  *   uniform:  v_c(p) = v
  *   layered:  v_c(z) = v_i + (z − z_i)/(z_{i+1} − z_i) · (v_{i+1} − v_i) for z_i <= z <= z_{i+1},

@@ -2,7 +2,7 @@
  * obstacles, and the queries every vehicle makes every step (altitude, hull collision, forward
  * range) plus the water current.
  *
- * Conventions (STYLE.md §5)
+ * Conventions (CONTRIBUTING.md §5)
  *   SI units, radians; earth frame NED: x north, y east, z down, metres. z is depth (positive
  *   down); the sea surface is z = 0.
  *   Depth convention of bathymetry: shoal's depth is positive down. A grid file holds either

@@ -15,7 +15,8 @@
 
 #include "dds_internal.h"
 
-/* Equivalent of the loopback configuration measured on these machines (issue 7):
+/* Equivalent of the loopback configuration measured on these machines (fleet/dds/README.md,
+ * "Measured facts"):
  *  - `lo` only: NetworkInterface lo alone caps a domain at 10 participants and warns;
  *  - AllowMulticast false alone gives no discovery, so discovery is unicast to the peer 127.0.0.1
  *    over participant indices 0..32 (ports 7400 + 250·domain + 10 + 2·index);

@@ -1,5 +1,4 @@
-/* shoal_dds.h — the face of fleet/dds/: fleet state, commands and events over Eclipse Cyclone DDS
- * (issue 7).
+/* shoal_dds.h — the face of fleet/dds/: fleet state, commands and events over Eclipse Cyclone DDS.
  *
  * Network safety. Cyclone's built-in default picks the external interface and multicasts off the
  * machine. shoal never opens a participant on it: every domain is created explicitly with
@@ -48,7 +47,8 @@
  * snapshot committed while the thread is still writing replaces the pending one (counted as
  * replaced). Events go through a bounded queue to the same thread.
  *
- * Conventions (STYLE.md §5): SI, radians, NED earth frame, body x forward / y starboard / z down,
+ * Conventions (CONTRIBUTING.md §5): SI, radians, NED earth frame, body x forward / y starboard / z
+  * down,
  * quaternion (w, x, y, z) body to NED, ν = [u v w p q r].
  */
 #ifndef SHOAL_DDS_H
@@ -92,7 +92,8 @@ typedef enum shoal_dds_mission {
     SHOAL_DDS_MISSION_LOITERING = 5   /* past a commanded route's end, circling its last waypoint */
 } shoal_dds_mission;
 
-/* Health bit flags (0 = healthy). A flagged vehicle is frozen by the stepper (STYLE.md §7). */
+/* Health bit flags (0 = healthy). A flagged vehicle is frozen by the stepper (CONTRIBUTING.md §7).
+ * */
 enum {
     SHOAL_DDS_HEALTH_NONFINITE = 1u << 0,
     SHOAL_DDS_HEALTH_ENVELOPE = 1u << 1,

@@ -1,5 +1,6 @@
 /* cmd_control.c — `shoal control CONTROL.yaml [-o run.csv] [--plot resp.png]`: one vehicle under
- * closed-loop control (a scheme per loop: PID, LQR or feedback linearisation; MODEL.md §10) on
+ * closed-loop control (a scheme per loop: PID, LQR or feedback linearisation; vehicle/MODEL.md §10)
+  * on
  * the full nonlinear model, following a setpoint schedule or a waypoint mission, with the
  * step-response metrics (rise time 10–90 %, 2 % settling time, overshoot, steady-state error),
  * the largest fin angles and pitch, the saturation report and, for LQR, the gains computed from

@@ -130,7 +130,7 @@ static void print_report(const shoal_vehicle_def *def, const shoal_vehicle *v,
     printf("\n");
 
     printf("\nCalibration: k_cf = %g multiplies the eight quadratic crossflow coefficients "
-           "(MODEL.md 5; k_cf = 1 is the published method unchanged)\n",
+           "(vehicle/MODEL.md §5; k_cf = 1 is the published method unchanged)\n",
            v->k_cf);
     printf("\nCoefficients (SI, per radian; * = overridden by the vehicle file)\n");
     for (int i = 0; i < SHOAL_NCOEFF; i++) {
@@ -405,7 +405,7 @@ static void usage(FILE *f) {
 int shoal_cmd_model(int argc, char **argv) {
     const char *path = NULL, *save_dir = NULL, *range_png = NULL, *compare = NULL;
     int json = 0;
-    double speed = 1.5; /* m/s: the published operating speed (MODEL.md §10) */
+    double speed = 1.5; /* m/s: the published operating speed (vehicle/MODEL.md §10) */
     double U_design = 1.5;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--json")) {

@@ -1,4 +1,4 @@
-# The published experiments (thesis_results.md) on the StarFish-style default vehicle, each
+# The published experiments (Chen Yang 2007) on the StarFish-style default vehicle, each
 # scheme on every loop: one table, and with --plot one figure per experiment, schemes overlaid.
 # The *_lqr_int rows add the optional LQR integrators (not in the published scheme).
 # Run: shoal control scenarios/control/compare.yaml --plot out/compare.png

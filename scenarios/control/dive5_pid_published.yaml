@@ -11,6 +11,6 @@ initial: {u: 1.5, z: 0, psi: 0, rpm: trim}   # m, m/s, deg; rpm trim = the rate 
 setpoints:
   - {t: 0, speed: 1.5, depth: 5, heading: 0}   # m/s, m, deg
 step: depth
-# The published PID gains, unchanged (MODEL.md 10): unstable integral action on this vehicle.
+# The published PID gains, unchanged (vehicle/MODEL.md §10): unstable integral action on this vehicle.
 pid: {speed_kp: 50, speed_ki: 0, depth_kp1: -0.1, depth_kp2: 1, depth_ki2: 2, depth_kd2: 0,
       heading_kp: 1, heading_ki: 20, heading_kd: 0}

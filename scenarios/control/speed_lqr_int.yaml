@@ -13,6 +13,6 @@ initial: {u: 0, z: 0, psi: 0}   # m, m/s, deg
 setpoints:
   - {t: 0, speed: 1.5, depth: 0, heading: 0}   # m/s, m, deg
 step: speed
-# Published weights (MODEL.md 10) plus integrators (xi in m, m*s, rad*s; the default q_int).
+# Published weights (vehicle/MODEL.md §10) plus integrators (xi in m, m*s, rad*s; the default q_int).
 lqr: {speed_q: 10, speed_r: 1, depth_q: [1, 1, 1], depth_r: 1, heading_q: [1, 1], heading_r: 1,
       integrator: true, q_int: {speed: 1, depth: 0.1, heading: 0.1}}

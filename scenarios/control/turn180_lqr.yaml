@@ -11,5 +11,5 @@ initial: {u: 1.5, z: 5, psi: 0, rpm: trim}   # m, m/s, deg; rpm trim = the rate 
 setpoints:
   - {t: 0, speed: 1.5, depth: 5, heading: 180}   # m/s, m, deg
 step: heading
-# Published weights (MODEL.md 10): speed Q = 10, R = 1; depth Q = I3, R = 1; heading Q = I2, R = 1.
+# Published weights (vehicle/MODEL.md §10): speed Q = 10, R = 1; depth Q = I3, R = 1; heading Q = I2, R = 1.
 lqr: {speed_q: 10, speed_r: 1, depth_q: [1, 1, 1], depth_r: 1, heading_q: [1, 1], heading_r: 1}

@@ -11,5 +11,5 @@ initial: {u: 1.5, z: 5, psi: 0, rpm: trim}   # m, m/s, deg; rpm trim = the rate 
 setpoints:
   - {t: 0, speed: 1.5, depth: 5, heading: 90}   # m/s, m, deg
 step: heading
-# Published error dynamics (MODEL.md 10).
+# Published error dynamics (vehicle/MODEL.md §10).
 fl: {lambda1: 0.15, lambda21: 8, lambda22: 4, lambda23: 0.6, lambda31: 1.2, lambda32: 0.36}

@@ -13,6 +13,6 @@ initial: {u: 1.5, z: 5, psi: 0, rpm: trim}   # m, m/s, deg; rpm trim = the rate 
 setpoints:
   - {t: 0, speed: 1.5, depth: 5, heading: 90}   # m/s, m, deg
 step: heading
-# Published weights (MODEL.md 10) plus integrators (xi in m, m*s, rad*s; the default q_int).
+# Published weights (vehicle/MODEL.md §10) plus integrators (xi in m, m*s, rad*s; the default q_int).
 lqr: {speed_q: 10, speed_r: 1, depth_q: [1, 1, 1], depth_r: 1, heading_q: [1, 1], heading_r: 1,
       integrator: true, q_int: {speed: 1, depth: 0.1, heading: 0.1}}

@@ -1,4 +1,4 @@
-# (b) The published model check, vertical half (thesis_results.md, sec. 5.7): start at
+# (b) The published model check, vertical half (Chen Yang 2007, sec. 5.7): start at
 # nu = [1.5 0 0 0 0 0], neutral buoyancy, constant thrust (propeller trimmed to hold 1.5 m/s),
 # stern plane -4 deg from 5 s to 7 s, then +4 deg from 15 s to 17 s, 30 s in all. The published
 # method reports a diving depth of 4.45 m for both models.

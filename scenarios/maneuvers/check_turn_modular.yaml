@@ -1,4 +1,4 @@
-# (b) The published model check, horizontal half (thesis_results.md, sec. 5.7): start at
+# (b) The published model check, horizontal half (Chen Yang 2007, sec. 5.7): start at
 # nu = [1.5 0 0 0 0 0], neutral buoyancy, constant thrust (propeller trimmed to hold 1.5 m/s
 # against axial drag), rudder -8 deg from 5 s to 25 s, 30 s in all. The published method reports
 # a 15 m turning diameter for both its model and Prestero's.

@@ -1,5 +1,5 @@
 # Same as check_turn_modular.yaml with k_cf = 1, to show what the crossflow calibration does.
-# (b) The published model check, horizontal half (thesis_results.md, sec. 5.7): start at
+# (b) The published model check, horizontal half (Chen Yang 2007, sec. 5.7): start at
 # nu = [1.5 0 0 0 0 0], neutral buoyancy, constant thrust (propeller trimmed to hold 1.5 m/s
 # against axial drag), rudder -8 deg from 5 s to 25 s, 30 s in all. The published method reports
 # a 15 m turning diameter for both its model and Prestero's.
@@ -8,7 +8,7 @@
 maneuver: check_turn_modular_kcf1
 description: "sec. 5.7 check: rudder -8 deg from 5 s to 25 s at 1.5 m/s"
 vehicle: ../../vehicle/remus100.yaml
-k_cf: 1                  # the published crossflow drag unchanged (MODEL.md 5): no calibration
+k_cf: 1                  # the published crossflow drag unchanged (vehicle/MODEL.md §5): no calibration
 neutral_buoyancy: true
 initial: {u: 1.5, rpm: trim}
 inputs:

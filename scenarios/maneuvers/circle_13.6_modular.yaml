@@ -1,7 +1,7 @@
 # (c) Turning circle: 13.6 deg rudder from t = 5 s on the modular REMUS (from geometry, k_cf = 10), u0 = 1.54 m/s, 1500 rpm, neutral
 # buoyancy, 70 s (more than a full turn after the transient, so the diameter is fitted over the
 # last 360 deg of heading). Prestero's printed model: about 17 m at 4 deg, 14 m at 8 deg
-# (MODEL.md 5).
+# (vehicle/MODEL.md §5).
 maneuver: circle_13.6_modular
 description: "turning circle, 13.6 deg rudder"
 vehicle: ../../vehicle/remus100.yaml

@@ -3,7 +3,7 @@
  *
  * REMUS 100 as printed by T. Prestero, "Verification of a six-degree of freedom simulation model
  * for the REMUS autonomous underwater vehicle", MIT/WHOI 2001, Tables 2.3–2.6 and Appendix B
- * (copied from the shared reference prestero_remus.md): W = 299 N, B = 306 N, m = W/g = 30.48 kg,
+ * (as printed there): W = 299 N, B = 306 N, m = W/g = 30.48 kg,
  * z_G = +0.0196 m, I_xx = 0.177, I_yy = I_zz = 3.45 kg·m², coefficients below.
  */
 #ifndef CTRL_VEHICLES_H

@@ -1,8 +1,9 @@
 /* test_closed_loop.c — the three schemes on the StarFish-style default vehicle
  * (vehicle/starfish_ctd.yaml) at 1.5 m/s on the full nonlinear model, the published trends, and
- * retuning after a reconfiguration (issue "Control", Tests).
+ * retuning after a reconfiguration.
  *
- * PID gains: the published ones (MODEL.md §10) are not stabilising on this vehicle — by Routh on
+ * PID gains: the published ones (vehicle/MODEL.md §10) are not stabilising on this vehicle — by
+  * Routh on
  * its linear model (a = M_q/J = −0.3287, m = M_θ/J = −0.1418, b = M_δs/J = −1.0527 at 1.5 m/s)
  * the inner pitch PI s³ − a s² − (m + b k_p2)s − b k_i2 needs k_i2 < (−a)(−m − b k_p2)/(−b) =
  * 0.373 (published 2), and the heading PI s³ − a s² − b k_p s − b k_i needs k_i < −a k_p = 0.329

@@ -1,12 +1,13 @@
-/* test_jacobian.c — the simplified depth and heading subsystems (MODEL.md §10) against the
- * numerical Jacobian of the full nonlinear model (MODEL.md §9, shoal_vehicle_deriv) about the same
+/* test_jacobian.c — the simplified depth and heading subsystems (vehicle/MODEL.md §10) against the
+ * numerical Jacobian of the full nonlinear model (vehicle/MODEL.md §9, shoal_vehicle_deriv) about
+  * the same
  * trim, and what the simplification costs in closed-loop poles. */
 #include "shoal_test.h"
 
 #include "ctrl_vehicles.h"
 #include "vehicle/control/shoal_ctrl.h"
 
-/* 1e-6 is the issue's tolerance. The Jacobian's own error (jacobian.c: Richardson-combined
+/* 1e-6 is the required agreement. The Jacobian's own error (jacobian.c: Richardson-combined
  * central differences, h = 1e-5) is ~1e-10, so any miss is a real difference in the model. */
 #define TOL 1e-6
 
@@ -40,7 +41,8 @@ static void compare(const shoal_vehicle *v, double U, double dA00_depth, double 
     print_mat("depth A simplified     ", 3, L.depth_A);
     print_mat("depth A Jacobian (diag)", 3, Ad);
     /* Expected difference: only A[0][0] may differ, by the rigid-body term −m x_G U / J (the
-     * q-derivative of −m r_G×(ω×ν₁) in the pitch row, (3.40)), which MODEL.md §10 leaves out. */
+     * q-derivative of −m r_G×(ω×ν₁) in the pitch row, (3.40)), which vehicle/MODEL.md §10 leaves
+      * out. */
     double maxd = 0.0;
     for (int i = 0; i < 9; i++) {
         double want = L.depth_A[i] + (i == 0 ? dA00_depth : 0.0);

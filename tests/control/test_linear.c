@@ -1,6 +1,7 @@
-/* test_linear.c — the simplified subsystems of MODEL.md §10 from a vehicle's coefficients, and the
+/* test_linear.c — the simplified subsystems of vehicle/MODEL.md §10 from a vehicle's coefficients,
+ * and the
  * rank tests. Expected numbers are hand-derived from Prestero's printed REMUS coefficients
- * (ctrl_vehicles.h) with the formulas of MODEL.md §10. */
+ * (ctrl_vehicles.h) with the formulas of vehicle/MODEL.md §10. */
 #include "shoal_test.h"
 
 #include "ctrl_vehicles.h"
@@ -35,7 +36,7 @@ static void test_remus_subsystems(void) {
     CHECK_REL(L.heading_A[0], -3.0 / 8.33, 1e-14, "heading A[0][0] = N_r/J");
     CHECK_ABS(L.heading_A[2], 1.0, 0, "heading A[1][0] = 1");
     CHECK_REL(L.heading_B[0], -13.8375 / 8.33, 1e-14, "heading B[0] = N_dr/J");
-    /* Published (thesis_results.md): depth and heading controllable and observable, rank 3 and 2. */
+    /* Published (Chen Yang 2007): depth and heading controllable and observable, rank 3 and 2. */
     CHECK(L.depth_rank_ctrb == 3, "depth controllability rank 3");
     CHECK(L.depth_rank_obsv == 3, "depth observability rank 3");
     CHECK(L.heading_rank_ctrb == 2, "heading controllability rank 2");

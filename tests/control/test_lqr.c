@@ -1,5 +1,5 @@
 /* test_lqr.c — the continuous algebraic Riccati equation (SLICOT SB02MD) and the LQR gains of the
- * three loops (MODEL.md §10). Every expected number is hand-derived below or published. */
+ * three loops (vehicle/MODEL.md §10). Every expected number is hand-derived below or published. */
 #include "shoal_test.h"
 
 #include "ctrl_vehicles.h"
@@ -53,7 +53,7 @@ static void test_speed_scalar(void) {
     CHECK_REL(K, (as + sqrt(as * as + bs * bs * Qs / Rs)) / bs, TOL_K, "scalar closed form");
     CHECK(res < 1e-9, "scalar residual");
 
-    /* Published (thesis_results.md): speed R = 1, Q = 10 → K = 2.3166. K = X_ul + √(X_ul² + 10)
+    /* Published (Chen Yang 2007): speed R = 1, Q = 10 → K = 2.3166. K = X_ul + √(X_ul² + 10)
      * gives 2.3166 for X_ul = −1.000 kg/s (−1 + √11 = 2.31662), whatever m − X_u̇: a vehicle
      * with 2 X_u|u| U = −1 at U = 1.5 (X_u|u| = −1/3 kg/m) reproduces it to the printed 4
      * decimals. */

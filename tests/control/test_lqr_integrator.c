@@ -1,5 +1,5 @@
-/* test_lqr_integrator.c — the optional extra integrator of the LQR loops (issue "Control", item
- * 3: "an optional extra integrator for disturbance rejection, off by default").
+/* test_lqr_integrator.c — the optional extra integrator of the LQR loops,
+ * for disturbance rejection, off by default.
  *
  * Each loop ẋ = A x + B u with tracked output y = C x is augmented with ξ̇ = y − y_d and designed
  * by the same CARE (SLICOT SB02MD) on [x, ξ], Q_aug = diag(Q, Q_int). Checked here:

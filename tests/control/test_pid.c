@@ -1,4 +1,5 @@
-/* test_pid.c — PI(D) with anti-windup and the published loops (MODEL.md §10). Every expected
+/* test_pid.c — PI(D) with anti-windup and the published loops (vehicle/MODEL.md §10). Every
+ * expected
  * number is derived by hand in the comment above its check. */
 #include "shoal_test.h"
 
@@ -69,7 +70,7 @@ static void test_antiwindup(void) {
 static void test_loops(void) {
     shoal_ctrl_pid_gains g;
     shoal_ctrl_pid_gains_default(&g);
-    /* Published defaults (MODEL.md §10). */
+    /* Published defaults (vehicle/MODEL.md §10). */
     CHECK(g.speed_kp == 50 && g.depth_kp1 == -0.1 && g.depth_kp2 == 1 && g.depth_ki2 == 2 &&
               g.heading_kp == 1 && g.heading_ki == 20,
           "published gains are the defaults");

@@ -95,7 +95,7 @@ int main(void) {
     CHECK_ABS(sh.turn_rate_rad_s, 8.0 * DEG, 1e-15, "default turn rate 8 deg/s");
     const double pitch_lim_deg = sh.pitch_max_rad / DEG;
 
-    /* The reproducer, raw: what the issue reports (the shaped runs below must not do this). */
+    /* The reproducer, raw: what was reported (the shaped runs below must not do this). */
     summary raw, shaped;
     run(&v, 0, 0.0, 5.0, 0.0, &raw);
     CHECK(raw.sat_depth > 0 && raw.demand_depth_deg > 200.0,

@@ -1,4 +1,4 @@
-/* test_commands.c — commands that come back (issue 7, second test, the DDS half):
+/* test_commands.c — commands that come back (the DDS half):
  *   1. the check on its own: each malformed kind refused with its reason, the boundaries
  *      [0, 1000] m and [0, 5] m/s accepted on both sides;
  *   2. over DDS (domain 154): a valid command arrives with its values; each malformed kind is
@@ -9,7 +9,8 @@
  *   3. `shoal command` in another process (domain 154) waits for the fleet's answer: a valid
  *      one is applied and answered COMMAND_APPLIED (exit 0), an unknown id rejected with an
  *      event (exit 1), a bad value refused by the CLI itself (exit 2).
- * The fleet's dive after a depth command is tested with shoal run: tests/scenarios/test_dds_command.c. */
+ * The fleet's dive after a depth command is tested with shoal run:
+  * tests/scenarios/test_dds_command.c. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <signal.h>

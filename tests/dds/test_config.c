@@ -1,10 +1,10 @@
-/* test_config.c — the DDS configuration shoal hands to Cyclone (issue 7, network safety).
+/* test_config.c — the DDS configuration shoal hands to Cyclone (network safety).
  *
  * With CYCLONEDDS_URI unset, the configuration must select the loopback interface only and
  * disable multicast; the user's CYCLONEDDS_URI or --dds-config FILE win when given. Checked on
  * the string itself: no participant is opened here (never open one to find out).
  * The wanted elements are those of the configuration measured on these machines
- * (shared/dds/cyclonedds-lo.xml, issue 7): NetworkInterface lo, AllowMulticast false,
+ * (fleet/dds/README.md, "Measured facts"): NetworkInterface lo, AllowMulticast false,
  * unicast discovery to the local host, MaxAutoParticipantIndex 32, a 4 MB receive buffer.
  * Also: what a --dds-config FILE must be before Cyclone reads it (a non-blank regular file
  * starting with '<': an empty one would give Cyclone's own default, multicast on the external

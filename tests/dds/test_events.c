@@ -1,5 +1,5 @@
-/* test_events.c — a monitor started after a collision still receives the collision event
- * (issue 7, third test): events are reliable + transient-local, so a reader that joins after
+/* test_events.c — a monitor started after a collision still receives the collision event:
+ * events are reliable + transient-local, so a reader that joins after
  * the event was written gets it from the writer's history.
  *   1. in another process (forked before any DDS entity exists), domain 155;
  *   2. in the same process, a reader created after the write, domain 156;

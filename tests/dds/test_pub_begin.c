@@ -1,5 +1,5 @@
 /* test_pub_begin.c — the zero-copy hand-over shoal_dds_pub_begin() / shoal_dds_pub_commit()
- * (issue 7, item 6), on domain 171, in process, keyed and batches of 16 (and only_when_read:
+ * on domain 171, in process, keyed and batches of 16 (and only_when_read:
  * nothing is due while no reader is matched):
  *   1. a snapshot filled in the begin() buffer and committed arrives at a reliable subscriber
  *      with every value as written (fx_state, bit for bit) and fleet_size 50;

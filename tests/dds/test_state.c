@@ -1,5 +1,5 @@
 /* test_state.c — a fleet of 50 publishes its states; monitors receive all 50 with the right
- * values (issue 7, first test):
+ * values:
  *   1. keyed samples to an in-process reader (domain 151),
  *   2. chunked batches to an in-process reader (domain 152),
  *   3. `shoal monitor --once` in another process, over loopback (domain 153), checked on its

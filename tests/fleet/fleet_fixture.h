@@ -16,7 +16,7 @@ static const char *const fx_files[5] = {
 
 /* An entry of `count` vehicles from `path`, every loop in `scheme`: start at 2 m depth,
  * 1.5 m/s, heading h0; a schedule that dives to 5 m at t = 0 and turns to h0 + 90° at t = 20 s
- * (the published experiments' 5 m dive and 90° turn, MODEL.md §10, back to back). */
+ * (the published experiments' 5 m dive and 90° turn, vehicle/MODEL.md §10, back to back). */
 static inline void fx_entry(shoal_fleet_entry *e, const char *path, unsigned count,
                      shoal_ctrl_scheme scheme, double h0_rad, double north_m) {
     shoal_error err;

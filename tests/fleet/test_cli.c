@@ -1,4 +1,4 @@
-/* test_cli.c — `shoal fleet FLEET.yaml` (issue 5, item 7): runs the documented example for 5 s,
+/* test_cli.c — `shoal fleet FLEET.yaml` : runs the documented example for 5 s,
  * writes the decimated CSV log and the summary; refuses bad use with exit code 2 and a bad file
  * with 1 and its file:line:column. SHOAL_CLI is the path of the shoal binary (tests/CMakeLists).
  *

@@ -1,4 +1,4 @@
-/* test_contain.c — containment (issue 5, test 4): a lane whose state goes non-finite or leaves
+/* test_contain.c — containment: a lane whose state goes non-finite or leaves
  * the model's valid range is frozen with a reason and the time; the other lanes are unchanged.
  *
  * Expected values, derived by hand from the rules of shoal_fleet.h:

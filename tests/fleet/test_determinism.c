@@ -1,5 +1,5 @@
 /* test_determinism.c — the fleet's state hash does not depend on the number of threads or on the
- * SIMD width (issue 5, test 3).
+ * SIMD width.
  *
  * 1 000 vehicles of the five StarFish configurations (every control scheme, schedules and
  * waypoints), 1 000 steps of 0.01 s. Lanes are independent and every lane's arithmetic is fixed
@@ -9,7 +9,8 @@
  *
  * The committed hash changes only in a commit that says why (a change of the model, the
  * controllers, the state table or the initial-state rule). It was computed on the machine of
- * NOTES.md (Debian 12, gcc 12, glibc 2.36, x86-64 with FMA): the controllers call libm (atan2,
+ * CONTRIBUTING.md §17.5 (Debian 12, gcc 12, glibc 2.36, x86-64 with FMA): the controllers call libm
+  * (atan2,
  * asin, fmod, exp), so a libm that rounds one of them differently in the last bit gives another
  * hash; the thread and ISA comparisons hold everywhere.
  *

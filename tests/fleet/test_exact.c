@@ -1,4 +1,4 @@
-/* test_exact.c — the fleet stepper against the single-vehicle reference (issue 5, tests 1-2).
+/* test_exact.c — the fleet stepper against the single-vehicle reference.
  *
  * The reference is shoal_fleet_ref_step: the same guidance and control glue, then
  * shoal_actuators_step and shoal_vehicle_rk4 (vehicle/dynamics.c) on one vehicle assembled on its
@@ -75,10 +75,11 @@ static void test_one_vehicle(const char *path, shoal_ctrl_scheme scheme) {
     compare(&def, 6000, 1, what);
 
     /* And the manoeuvre happened: the same 6000 steps in one call end at 5 m, heading 90°.
-     * Tolerances: 0.3 m and 3°, settled responses of the published LQR experiments (MODEL.md
+     * Tolerances: 0.3 m and 3°, settled responses of the published LQR experiments
+      * (vehicle/MODEL.md
      * §10: the 5 m dive settles in ~18 s, the 180° turn in ~15 s; 20 s and 40 s are left here).
      * Only for LQR: the published PID gains were tuned for the published vehicle and are not
-     * expected to settle a StarFish variant in this time (that is the control issue's topic). */
+     * expected to settle a StarFish variant in this time (that is tests/control/'s concern). */
     shoal_fleet *f = fx_create(&def);
     shoal_fleet_step(f, 6000);
     double x[SHOAL_NSTATE], eul[3];
@@ -98,7 +99,7 @@ static void test_one_vehicle(const char *path, shoal_ctrl_scheme scheme) {
 
 /* Test 2: 64 vehicles of the five StarFish configurations, every control scheme (LQR, PID,
  * feedback linearisation) and both kinds of guidance (the dive-and-turn schedule; a 30 m square
- * of waypoints relative to each start, the control issue's guidance test); every lane equals its
+ * of waypoints relative to each start, as in tests/control/test_guidance.c); every lane equals its
  * vehicle stepped alone. 1 000 steps (10 s) with the control every step, then every 10 steps with
  * each SIMD kernel, on 2 threads and blocks of 16 so several blocks and both threads are used. */
 static void test_mixed(unsigned control_every, shoal_fleet_isa isa) {

@@ -1,6 +1,6 @@
 #define _DEFAULT_SOURCE /* mkdtemp */
 /* test_io.c — fleet files: the documented example loads with the values it states, and each kind
- * of mistake is refused with file:line:column and the key or value named (STYLE.md §6, §11).
+ * of mistake is refused with file:line:column and the key or value named (CONTRIBUTING.md §6, §11).
  * The bad files are written to a temporary folder by this test; the vehicle they name is the
  * repository's vehicle/starfish_ctd.yaml (tests run from the repository root). */
 #include <unistd.h>

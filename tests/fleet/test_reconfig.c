@@ -1,4 +1,4 @@
-/* test_reconfig.c — in-flight reconfiguration (issue 5, test 5): replacing a vehicle's module
+/* test_reconfig.c — in-flight reconfiguration: replacing a vehicle's module
  * list re-derives that vehicle's model and controllers and repacks its lane between steps; its
  * next steps equal those of a fresh vehicle built with the new module list from the same state,
  * bit for bit, and no other lane changes.
@@ -69,7 +69,7 @@ static void test_swap(int op, const shoal_catalogue *cat) {
         const shoal_fleet_vehicle *now = shoal_fleet_lane_vehicle(f, lane);
         /* The model did change by the swapped module's mass (catalogue: side-scan 11.20 kg,
          * CTD 8.02 kg: +3.18 kg; dropping the CTD section: −8.02 kg). The vehicle file imposes
-         * no measured mass, so the mass is the sum of the modules' (MODEL.md §3, (5.1)). */
+         * no measured mass, so the mass is the sum of the modules' (vehicle/MODEL.md §3, (5.1)). */
         CHECK_ABS(now->v.mass_kg - m_before, op == 0 ? 11.20 - 8.02 : -8.02, 1e-12,
                   "the lane's mass changed by the module's, kg");
         CHECK(now->v.nmod == nd.nmod, "the lane has the new module list");

@@ -1,4 +1,4 @@
-/* test_world_bottom.c — bottom-following (issue 6, test "Bottom-following"): a vehicle told to
+/* test_world_bottom.c — bottom-following : a vehicle told to
  * hold 5 m altitude over a sloping, bumpy seabed keeps it within ±1.5 m after settling.
  *
  * How the loop closes: the world writes each lane's altitude above the seabed into the fleet's
@@ -14,8 +14,10 @@
  * every loop, 1.5 m/s, starting at 35 m depth (≈ 5 m up) at the south end, one altitude
  * waypoint 400 m north. 250 s (375 m of track, before the waypoint).
  *
- * The band ±1.5 m is the issue's; "after settling" is taken as t ≥ 30 s (the published LQR 5 m
- * dive settles in ≈ 18 s, MODEL.md §10). The altitude checked is the vehicle's own sensor value
+ * The band ±1.5 m is the acceptance bar; "after settling" is taken as t ≥ 30 s (the published LQR 5
+  * m
+ * dive settles in ≈ 18 s, vehicle/MODEL.md §10). The altitude checked is the vehicle's own sensor
+  * value
  * (the hook), and the sensor is checked against the OctoMap's vertical ray to one voxel along the
  * way (the grid and the ray agree to one cell by construction, world/README.md).
  */
@@ -83,7 +85,7 @@ int main(void) {
     /* A sanity bound, not a physics number: most (80 %) of the 375 m 1.5 m/s would cover. */
     CHECK(v.pos[0][0] > 300.0, "it covered most of the track (> 300 m north in 250 s)");
     CHECK(zmax - zmin > 10.0, "it followed the slope down (depth range > 10 m of the 16 m)");
-    CHECK_ABS(worst, 0.0, 1.5, "|altitude − 5 m| <= 1.5 m after settling (issue 6)");
+    CHECK_ABS(worst, 0.0, 1.5, "|altitude − 5 m| <= 1.5 m after settling");
     CHECK(ray_worst <= 1.0, "sensor within one voxel of the OctoMap ray");
     CHECK(st.collided == 0, "no collision");
 

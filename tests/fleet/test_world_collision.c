@@ -1,5 +1,5 @@
 /* test_world_collision.c — a vehicle driven into a seamount is frozen at the contact with reason
- * `collision`; the others in the fleet are unaffected (issue 6, test "Collision").
+ * `collision`; the others in the fleet are unaffected.
  *
  * World: a flat seabed at 60 m, x in [−50, 200], y in [−100, 100], 1 m voxels, and a Gaussian
  * seamount at (100, 0), 40 m high, σ = 15 m: S(x, y) = 60 − 40·exp(−((x − 100)² + y²)/450).
@@ -14,7 +14,8 @@
  *   (29, 30]: x_c ≥ 100 − √(450·ln(40/30.5)) = 88.95 → column [89, 90), x = 89.0
  * (in the two columns either side of y = 0, centres at y = ±0.5 m, the y² term moves these by
  * 0.01 m; the vehicle holds heading, not track, and its propeller's roll torque walks it about
- * 1 m west over the run, so the contact is in the column centred at y = −0.5 m). Queries every step, 1.5 m/s × 0.01 s: the
+ * 1 m west over the run, so the contact is in the column centred at y = −0.5 m). Queries every
+  * step, 1.5 m/s × 0.01 s: the
  * nose is found within 0.015 m past the face. So the contact is the nose tip, x in [88.0, 89.02].
  * The two lanes at |y| = 40 see the seamount's skirt at most 40·exp(−1600/450) = 1.1 m high:
  * they pass 28 m above the seabed.

@@ -1,7 +1,8 @@
-/* test_world_current.c — a vehicle with zero thrust drifts with the water (issue 6, test
- * "Currents"): in a uniform 0.5 m/s current at 0.5 m/s, in a layered profile at the layer's
+/* test_world_current.c — a vehicle with zero thrust drifts with the water:
+ * in a uniform 0.5 m/s current at 0.5 m/s, in a layered profile at the layer's
  * velocity at its depth. The world's current reaches the dynamics through the fleet's
- * body-frame hook, ν_c = Rᵀ v_c, and every hydrodynamic term uses ν_r = ν − ν_c (MODEL.md §9).
+ * body-frame hook, ν_c = Rᵀ v_c, and every hydrodynamic term uses ν_r = ν − ν_c (vehicle/MODEL.md
+  * §9).
  *
  * Vehicle: REMUS (vehicle/remus100.yaml) trimmed neutral (B = W = 299 N) with its CG at the CB
  * (r_G = 0), every loop off, speed setpoint 0: thrust 0, so the propeller rate is 0

@@ -1,5 +1,6 @@
-/* test_world_sensors.c — the rest of the fleet–world contract (issue 6, item 4): the surfaced
- * flag, the forward-range sensor, its rate and its cheap reject, the collision margin, options refused and
+/* test_world_sensors.c — the rest of the fleet–world contract: the surfaced
+ * flag, the forward-range sensor, its rate and its cheap reject, the collision margin, options
+  * refused and
  * accepted at their boundaries, lanes already frozen left alone, a reconfigured lane's hull,
  * detach, and the same answers for 1 and 2 threads.
  * All positions NED (x north, y east, z down), m; 1 m voxels; dt = 0.01 s.
@@ -198,7 +199,7 @@ static void test_margin(const shoal_world *flat60) {
     wx_entry(&e, REMUS, 0.0, 0.0, 59.8, 0.0, 1.5, 1.5, 59.8, SHOAL_CTRL_LQR);
     shoal_fleet *f0 = wx_fleet(&e, 1, 1), *f2 = wx_fleet(&e, 1, 1);
     const double r = 0.5 * shoal_fleet_lane_vehicle(f0, 0)->v.diameter_m;
-    CHECK_ABS(r, 0.0955, 1e-12, "REMUS radius d/2 = 0.0955 m (MODEL.md §1: d = 0.191 m)");
+    CHECK_ABS(r, 0.0955, 1e-12, "REMUS radius d/2 = 0.0955 m (vehicle/MODEL.md §1: d = 0.191 m)");
     shoal_fleet_world_opts o;
     shoal_fleet_world_opts_default(&o);
     shoal_fleet_world *w0 = wx_attach(f0, flat60, &o);

@@ -7,7 +7,8 @@
  * The world's current reaches the fleet's hook as ν_c = Rᵀ v_c every step.
  *
  * The hull feels only the water: in a uniform current every hydrodynamic term is a function of
- * ν_r = ν − ν_c (MODEL.md §9), so holding the surge through the water u_r = u − u_c at 1.5 m/s
+ * ν_r = ν − ν_c (vehicle/MODEL.md §9), so holding the surge through the water u_r = u − u_c at 1.5
+  * m/s
  * needs the same thrust on both legs as in still water, the one balancing the drag at 1.5 m/s.
  * What changes is the speed over ground (SOG), the vector sum of the water velocity and the
  * current (expected values, hand-derived):
@@ -19,7 +20,8 @@
  * the 3 N net buoyancy is 0.007 m/s, scenarios/control/RESULTS.md; FL and the PI loop have none),
  * SOG ± 0.03 m/s on the leg's mean (u_r's band plus the sideslip the crab leaves in |ν_r|); the
  * upstream thrust is at least the still-water thrust less 1 % (both balance the same drag at the
- * same u_r; 1 % is the spread of the u_r band, 2 × 0.02/1.5 ≈ 2.7 % of the drag, halved for a mean).
+ * same u_r; 1 % is the spread of the u_r band, 2 × 0.02/1.5 ≈ 2.7 % of the drag, halved for a
+  * mean).
  * Before this fix the loops held u over ground (LQR: 2.95 m/s through 981 rpm downstream, 0.57 m/s
  * and 1.7 N upstream, less than the 3.9 N still water needs).
  *
@@ -31,7 +33,8 @@
  * PID: the published speed loop is P only (K_p = 50 N·s/m), whose steady state sits below the
  * setpoint by design (1.43 m/s in still water, RESULTS.md); this test gives it K_i = 10 N/m
  * (closed loop (m − X_u̇) s² + (K_p − X_ul) s + K_i: poles −0.22 and −1.0 /s, no overshoot) and the
- * depth/heading gains of the scenarios/control/ PID experiment files (the published integral gains are unstable
+ * depth/heading gains of the scenarios/control/ PID experiment files (the published integral gains
+  * are unstable
  * on this vehicle, RESULTS.md).
  */
 #include "test_world_fixture.h"

@@ -1,4 +1,5 @@
-/* test_geometry.c — hull profiles and essential data (MODEL.md §1, §2) against closed forms and
+/* test_geometry.c — hull profiles and essential data (vehicle/MODEL.md §1, §2) against closed forms
+ * and
  * Prestero's published REMUS hull checks. */
 #include <math.h>
 #include <string.h>
@@ -10,7 +11,8 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* Quadrature is asked for 1e-9 relative (MODEL.md §2); closed forms are exact, so 1e-9 is the
+/* Quadrature is asked for 1e-9 relative (vehicle/MODEL.md §2); closed forms are exact, so 1e-9 is
+ * the
  * tolerance (a few ulps of summing a handful of pieces are far below it). */
 #define QTOL 1e-9
 
@@ -48,7 +50,8 @@ static shoal_module remus_tail(int fins) {
     m.profile.d_m = 0.191;
     if (fins) {
         /* Prestero Table 2.2/A.5; finned span body x −0.611..−0.685 m, CB 0.611 m aft of the nose
-         * → stations 1.222..1.296 m; tail front face at (a − a_off) + b = 0.8285 m → ξ 0.3935..0.4675. */
+         * → stations 1.222..1.296 m; tail front face at (a − a_off) + b = 0.8285 m → ξ
+          * 0.3935..0.4675. */
         m.has_fins = 1;
         m.fins.count = 4;
         m.fins.area_m2 = 0.00665;
@@ -166,7 +169,7 @@ static void test_cylinder(void) {
     CHECK_REL(out, R * (0.0016 + 0.0081) / 4, QTOL, "int x^2|x| R");
     REQUIRE(shoal_module_integrate_x(&m, 0.2, 2, 0, &out, &e) == SHOAL_OK, "integrate_x");
     CHECK_REL(out, R * (0.008 + 0.027) / 3, QTOL, "int x^2 R");
-    /* Module sums (MODEL.md §5) for a module the origin does not cut, x0 = −0.1:
+    /* Module sums (vehicle/MODEL.md §5) for a module the origin does not cut, x0 = −0.1:
      * ∫xR = x0 S1 − S2,  ∫x²R = x0² S1 − 2 x0 S2 + S3 */
     REQUIRE(shoal_module_integrate_x(&m, -0.1, 1, 0, &out, &e) == SHOAL_OK, "integrate_x");
     CHECK_REL(out, -0.1 * m.S[0] - m.S[1], QTOL, "int x R = x0 S1 - S2");
@@ -201,7 +204,8 @@ static void test_nose(void) {
     CHECK_REL(m.volume_m3, 2.0 / 3.0 * M_PI * r * r * a, QTOL, "n=2 nose V");
     CHECK_REL(m.S[0], r * a * M_PI / 4, QTOL, "n=2 nose S1");
     CHECK_REL(m.S[1], r * a * a * (M_PI / 4 - 1.0 / 3.0), QTOL, "n=2 nose S2");
-    /* S5 = ρV for m_a = πρR²; ξ_B = ∫ξπR²/V = a ∫(u+1)(1−u²)du / (2/3) = a(−1/4 + 2/3)/(2/3) = 5a/8 */
+    /* S5 = ρV for m_a = πρR²; ξ_B = ∫ξπR²/V = a ∫(u+1)(1−u²)du / (2/3) = a(−1/4 + 2/3)/(2/3) = 5a/8
+     * */
     CHECK_REL(m.S[4], 1030.0 * m.volume_m3, QTOL, "n=2 nose S5 = rho V");
     CHECK_REL(m.xi_b_m, 5.0 * a / 8.0, QTOL, "n=2 nose xi_B = 5a/8");
     CHECK_REL(shoal_module_radius(&m, a), r, 1e-15, "nose R at its aft face = d/2");
@@ -230,7 +234,8 @@ static void test_nose(void) {
 
 static void test_tail(void) {
     /* The tail profile is a cubic, R = d/2 − c2 ξ² + c3 ξ³, so every S is an exact polynomial
-     * integral; over the finned span m_af = πρ(a² − R² + R⁴/a²) (5.40) is a degree-12 polynomial. */
+     * integral; over the finned span m_af = πρ(a² − R² + R⁴/a²) (5.40) is a degree-12 polynomial.
+      * */
     shoal_error e;
     shoal_module t = remus_tail(1);
     REQUIRE(shoal_module_compute(&t, &e) == SHOAL_OK, "tail compute");
@@ -280,7 +285,7 @@ static void test_tail(void) {
 static void test_remus_hull(void) {
     /* Prestero 2001, Table A.1: A_f = 0.0285 m², A_p = 0.226 m², volume 0.0315 m³. The table
      * rounds to three figures and Prestero's own numbers were computed by his code from the same
-     * profile; 2 % is the brief's tolerance for that agreement. */
+     * profile; 2 % is the agreement required of these hull checks. */
     shoal_error e;
     shoal_module n = remus_nose(), mid = remus_middle(), t = remus_tail(1);
     REQUIRE(shoal_module_compute(&n, &e) == SHOAL_OK, "nose");
@@ -294,7 +299,7 @@ static void test_remus_hull(void) {
     CHECK_REL(V, 0.0315, 0.02, "REMUS V vs Prestero Table A.1");
     CHECK_REL(Ap, 0.226, 0.02, "REMUS A_p vs Prestero Table A.1");
     CHECK_REL(Af, 0.0285, 0.02, "REMUS A_f vs Prestero Table A.1");
-    /* MODEL.md §1: l = a + b + c − a_off − c_off = 1.3327 m */
+    /* vehicle/MODEL.md §1: l = a + b + c − a_off − c_off = 1.3327 m */
     CHECK_REL(l, 1.3327, 1e-12, "REMUS length");
 }
 

@@ -1,4 +1,4 @@
-/* test_checkpoint.c — checkpoint, Ctrl-C and resume (issue 8, "Tests": a run stopped at a
+/* test_checkpoint.c — checkpoint, Ctrl-C and resume (a run stopped at a
  * checkpoint and resumed gives the same final state hash as an uninterrupted run; SIGINT leaves
  * a readable log up to the last step written). tests/data/scenarios/checkpoint_mix.yaml carries
  * every kind of state a checkpoint must restore: guidance, LQR integrators, a coverage grid, a

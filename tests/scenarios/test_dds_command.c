@@ -1,4 +1,4 @@
-/* test_dds_command.c — commands that come back, the fleet half (issue 7, second test): a run with
+/* test_dds_command.c — commands that come back, the fleet half: a run with
  * output.dds on (domain 88, used by no other test) reads VehicleCommand samples between ticks.
  *   1. `shoal command --id 0 --depth 12` a moment after the start: vehicle 0 leaves its 5 m
  *      waypoint mission (event 'commanded'), its depth setpoint becomes 12 m and it dives there;

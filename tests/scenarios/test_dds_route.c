@@ -1,5 +1,5 @@
-/* test_dds_route.c — waypoint, abort and resume commands applied by `shoal run` (issue 7, item
- * 4), on loopback DDS domain 89 (used by no other test). Three StarFish-long vehicles start
+/* test_dds_route.c — waypoint, abort and resume commands applied by `shoal run`,
+ * on loopback DDS domain 89 (used by no other test). Three StarFish-long vehicles start
  * 30 m apart at 5 m depth on a 2 km northward waypoint mission; the run goes at --rate 8.
  *   vehicle 0  `--waypoints "80,-60,8;80,-120,8"`: it leaves its mission, reaches both
  *              waypoints (events waypoint_reached, each also a WAYPOINT_REACHED FleetEvent with
@@ -16,7 +16,8 @@
  *              to its mission, whose depth is 5 m.
  * Hand-derived expectations: the commands arrive within ~3 s of wall time (≤ 24 s simulated),
  * when vehicle 0 is within 40 m north of its start (1.5 m/s); the route is then at most
- * ~70 m + 60 m long: ~90 s at 1.5 m/s, leaving over 150 s of loitering in the 300 s run. The leg from (80, −60) to
+ * ~70 m + 60 m long: ~90 s at 1.5 m/s, leaving over 150 s of loitering in the 300 s run. The leg
+  * from (80, −60) to
  * (80, −120) points west, α = atan2(−60, 0) = −90°. Vehicle 1 at 5 m with the depth ramp of
  * 0.4 m/s (scenarios/README.md) reaches the surface in some tens of seconds. Bounded: the run
  * lasts 300 / 8 = 38 s of wall time and is killed after 90 s. */

@@ -1,6 +1,6 @@
 /* test_formation.c — leader–follower formation by acoustic broadcasts, asserted from the
  * summary.json of real runs of tests/data/scenarios/formation_small.yaml and two variants of its
- * comms line (issue 8, "Tests"):
+ * comms line:
  *   - the formation RMS error after settling is under 2 m;
  *   - with loss probability 0.5 the formation still holds (bound below);
  *   - with a range below the team's spacing the followers lose the leader and report it. */
@@ -13,7 +13,7 @@ int main(void) {
     char dir[256], path[1400];
     scn_tmpdir(dir, sizeof dir, "formation");
 
-    /* 1. No loss. The issue's bar: RMS error after settling (60 s) under 2 m. */
+    /* 1. No loss. The acceptance bar: RMS error after settling (60 s) under 2 m. */
     json_t *j = scn_run_summary(dir, SRC, NULL);
     REQUIRE(j, "formation run");
     json_t *m = scn_find(j, "missions", "group", "wing");

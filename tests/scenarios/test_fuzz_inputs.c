@@ -1,10 +1,12 @@
-/* test_fuzz_inputs.c — no input file may crash shoal (the brief: "Bad input gets a clear error
+/* test_fuzz_inputs.c — no input file may crash shoal (CONTRIBUTING.md §6: "Bad input gets a clear
+ * error
  * naming the file, line and field, a non-zero exit, and nothing half-written. No input may crash
  * the program"). Every YAML loader is fed deterministic mutants of a real file of its kind:
  *   scenario   scenarios/starfish_survey.yaml, scenarios/starfish_search.yaml,
  *              tests/data/scenarios/reconfig_small.yaml             (shoal_scn_load)
  *   vehicle    vehicle/starfish_ctd.yaml, vehicle/remus100_prestero.yaml
- *                                              (shoal_vehicle_def_load, then shoal_vehicle_assemble)
+ *                                              (shoal_vehicle_def_load, then
+  * shoal_vehicle_assemble)
  *   fleet      fleet/mixed_fleet.yaml                                (shoal_fleet_def_load)
  * Mutations (splitmix64, fixed seeds): a byte replaced by one of YAML's structural characters or
  * a NUL, a span deleted, a line duplicated, the file cut short, a number replaced by an extreme

@@ -77,7 +77,7 @@ int main(void) {
                          json_real_value(json_array_get(end, 2))};
     REQUIRE(geo_ref_wgs84(1.25, 103.8, 0.0, e, ref) == 0, "CartConvert runs");
     /* summary.json keeps 10 significant digits (report.c): 103.8001344°, a rounding of at most
-     * 5e-8° on the longitude; the issue's 1e-7° holds. */
+     * 5e-8° on the longitude; the required 1e-7° holds. */
     CHECK_ABS(scn_num(v0, "end_lat_deg"), ref[0], 1e-7, "summary end latitude vs GeographicLib");
     CHECK_ABS(scn_num(v0, "end_lon_deg"), ref[1], 1e-7, "summary end longitude vs GeographicLib");
     json_decref(sum);

@@ -1,5 +1,5 @@
-/* test_library.c — every scenario in scenarios/ loads and runs for a few seconds (issue 8,
- * "Tests"): each *.yaml there is run for 5 simulated seconds with at most 50 vehicles (the large
+/* test_library.c — every scenario in scenarios/ loads and runs for a few seconds:
+ * each *.yaml there is run for 5 simulated seconds with at most 50 vehicles (the large
  * fleet is scaled down, as CI does) and must exit 0 with a summary that reached 5 s. */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>

@@ -1,5 +1,5 @@
-/* test_malformed.c — every malformed scenario key gives file:line:column and a non-zero exit
- * (issue 8, "Tests"). Each file in tests/data/scenarios/bad/ breaks one key; the position is where
+/* test_malformed.c — every malformed scenario key gives file:line:column and a non-zero exit.
+ * Each file in tests/data/scenarios/bad/ breaks one key; the position is where
  * the file has it (counted by hand in the file: 1-based line and column of the offending key or
  * value, or of the map that lacks a required key), the fragment is what the message must name. */
 #include "scn_fixture.h"

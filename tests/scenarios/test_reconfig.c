@@ -1,6 +1,6 @@
 /* test_reconfig.c — a payload dropped mid-mission re-derives the vehicle's model at the event
  * time and the vehicle carries on; from the summary.json of a real run of
- * tests/data/scenarios/reconfig_small.yaml (issue 8, "Tests": the vehicle's mass properties
+ * tests/data/scenarios/reconfig_small.yaml (the vehicle's mass properties
  * change at the event time and its depth excursion after re-trimming stays under 1 m). */
 #include "scn_fixture.h"
 
@@ -39,7 +39,7 @@ int main(void) {
               "the fleet draws the new hotel load");
     CHECK(!strcmp(scn_str(v, "configuration"), "starfish_long"), "vehicle keeps its name");
     CHECK_ABS(scn_num(v, "mass_kg"), 66.24 - 8.02, 1e-9, "final mass in the summary");
-    /* The issue's bar: the depth excursion after the event under 1 m. */
+    /* The acceptance bar: the depth excursion after the event under 1 m. */
     const double exc = scn_num(c, "depth_excursion_after_m");
     fprintf(stderr, "  depth excursion: %.4f m before, %.4f m in the %g s after\n",
             scn_num(c, "depth_excursion_before_m"), exc, scn_num(c, "window_s"));

@@ -1,6 +1,6 @@
 /* test_rendezvous.c — vehicles meet at a point by a time, each adjusting its speed, asserted from
- * the summary.json of a real run of tests/data/scenarios/rendezvous_small.yaml (issue 8, "Tests":
- * the rendezvous spread at the deadline is under 10 m). */
+ * the summary.json of a real run of tests/data/scenarios/rendezvous_small.yaml (the
+ * rendezvous spread at the deadline is under 10 m). */
 #include "scn_fixture.h"
 
 int main(void) {
@@ -14,7 +14,7 @@ int main(void) {
     const double spread = scn_num(m, "spread_m");
     fprintf(stderr, "  spread %.3f m, farthest %.3f m from the point\n", spread,
             scn_num(m, "max_distance_m"));
-    /* The issue's bar. */
+    /* The acceptance bar. */
     CHECK(spread < 10.0, "spread at the deadline < 10 m");
     /* Each vehicle stops inside its 3 m acceptance radius, so none is farther than 3 m from the
      * point and no two are more than 6 m apart. */

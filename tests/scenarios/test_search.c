@@ -1,6 +1,6 @@
 /* test_search.c — area search until the target is within sensor range, and the report reaching the
  * team by broadcast; from the summary.json and events.csv of a real run of
- * tests/data/scenarios/search_small.yaml (issue 8, "Tests": the search finds the target). */
+ * tests/data/scenarios/search_small.yaml (the search finds the target). */
 #include "scn_fixture.h"
 
 int main(void) {

@@ -1,4 +1,4 @@
-/* test_shard.c — `shoal run --shard K/N` (issue 7, "DDS" item 5): a leader and its follower
+/* test_shard.c — `shoal run --shard K/N` : a leader and its follower
  * (tests/data/scenarios/formation_shard.yaml, 120 s) run as one process and as two shards over
  * loopback DDS, domains 163 and 164 (unused by the other tests: 87, 88, 150-159).
  *   1. the two-shard run ends well in both processes, each bounded to 20 s of wall time (killed

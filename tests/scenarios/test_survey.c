@@ -1,5 +1,5 @@
 /* test_survey.c — a lawnmower survey shared by two vehicles, asserted from the summary.json of a
- * real run (issue 8, "Tests": the survey's coverage is >= 95 % of the polygon). */
+ * real run (the survey's coverage is >= 95 % of the polygon). */
 #include "scn_fixture.h"
 
 int main(void) {
@@ -11,7 +11,7 @@ int main(void) {
     json_t *m = scn_find(j, "missions", "group", "lawn");
     REQUIRE(m, "summary has the lawn mission");
     CHECK(!strcmp(scn_str(m, "type"), "survey"), "mission type survey");
-    /* The issue's bar: coverage >= 95 % of the polygon. */
+    /* The acceptance bar: coverage >= 95 % of the polygon. */
     const double cov = scn_num(m, "coverage_pct");
     CHECK(cov >= 95.0, "survey coverage >= 95 %");
     if (!(cov >= 95.0)) fprintf(stderr, "  coverage %.2f %%\n", cov);

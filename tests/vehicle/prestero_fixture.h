@@ -70,7 +70,7 @@ static inline void prestero_vehicle(shoal_vehicle *v, double W_N, double B_N) {
     v->prop[0].k_prop_Nm = -0.543;
     v->prop[0].rated_rpm = 1500.0;
     v->prop[0].handedness = 1;
-    v->x_prop_m[0] = -0.721; /* tail end (Table 2.1 / prestero_remus.md) */
+    v->x_prop_m[0] = -0.721; /* tail end (Prestero 2001, Table 2.1) */
 }
 
 /* Replace the added-mass coupling coefficients by their definitions (5.44, 5.45) from the printed

@@ -1,4 +1,5 @@
-/* test_assemble.c — the vehicle model assembled from modules (MODEL.md §3–§9) against Prestero's
+/* test_assemble.c — the vehicle model assembled from modules (vehicle/MODEL.md §3–§9) against
+ * Prestero's
  * REMUS 100 (T. Prestero, MIT/WHOI 2001: Table A.1, Appendix B, Tables C.4–C.10) and hand-derived
  * cases. REMUS is built from geometry by vehicle/remus100.yaml (measured mass properties imposed,
  * CB 0.611 m aft of the nose, as Prestero's Table 2.3–2.6).
@@ -36,20 +37,21 @@ static void test_remus_from_geometry(void) {
     CHECK_REL(c->Zwdot, -35.5, 0.03, "Z_wdot kg");
     CHECK_REL(c->Mqdot, -4.88, 0.05, "M_qdot kg m^2");
     CHECK_REL(c->Nrdot, -4.88, 0.05, "N_rdot kg m^2");
-    /* K_pdot before Prestero's ×5 adjustment: −0.0141 (reference/prestero_remus.md). */
+    /* K_pdot before Prestero's ×5 adjustment: −0.0141 (Prestero 2001: his printed −0.0704 / 5). */
     CHECK_REL(c->Kpdot, -0.0141, 0.05, "K_pdot kg m^2 (unadjusted)");
     /* Crossflow: raw Y_v|v| = Z_w|w| against Prestero's unadjusted −131 kg/m. */
     CHECK_REL(r->Yvv, -131.0, 0.03, "raw Y_v|v| kg/m (unadjusted)");
     CHECK_REL(r->Zww, -131.0, 0.03, "raw Z_w|w| kg/m (unadjusted)");
     CHECK(r->Yvv == r->Zww, "raw Y_v|v| = Z_w|w|");
-    /* Each calibrated crossflow coefficient is exactly k_cf × raw (MODEL.md §5). */
+    /* Each calibrated crossflow coefficient is exactly k_cf × raw (vehicle/MODEL.md §5). */
     CHECK(v.k_cf == 10.0, "default k_cf = 10");
 #define CAL(n) CHECK(c->n == v.k_cf * r->n, "calibrated " #n " = k_cf x raw");
     SHOAL_CROSSFLOW_TABLE(CAL)
 #undef CAL
     /* Fin lift magnitudes (C_Lα 3.12, S_fin 0.00665 as given), Appendix B and Table C.10. The
-     * published method's ½ρC_LαS_fin (MODEL.md §7) gives 10.7 against Prestero's 9.64: 10.8 %;
-     * the issue allows 12 %. */
+     * published method's ½ρC_LαS_fin (vehicle/MODEL.md §7) gives 10.7 against Prestero's 9.64: 10.8
+      * %;
+     * 12 % is allowed. */
     CHECK_REL(c->Yuudr, 9.64, 0.12, "Y_uu_dr kg/m");
     CHECK_REL(c->Zuuds, -9.64, 0.12, "Z_uu_ds kg/m");
     CHECK_REL(c->Muuds, -6.15, 0.12, "M_uu_ds kg");
@@ -70,7 +72,8 @@ static void test_remus_from_geometry(void) {
     CHECK_ABS(v.x_fin_m, -0.638, 1e-9, "fin post body x m (Table 2.2)");
 }
 
-/* The coupling identities of MODEL.md §6 hold exactly, and the combined coefficients are the
+/* The coupling identities of vehicle/MODEL.md §6 hold exactly, and the combined coefficients are
+ * the
  * sums of their parts (§9). */
 static void test_coupling_identities(void) {
     const shoal_coeffs *c = &v.c;

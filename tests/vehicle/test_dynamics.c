@@ -88,9 +88,9 @@ static void test_drag_lift_thrust(void) {
     shoal_term_lift(&kl, c->Yuudr, c->Zuuds, c->Muuds, c->Nuudr, nu0, 4.0 * DEG, 0.0, tau);
     CHECK_ABS(tau[1], 9.64 * 1.54 * 1.54 * 4.0 * DEG, 1e-12, "rudder force Y_uudr u^2 dr");
     CHECK_ABS(tau[5], -6.15 * 1.54 * 1.54 * 4.0 * DEG, 1e-12, "rudder moment N_uudr u^2 dr");
-    CHECK(tau[5] < 0.0, "positive rudder turns the nose to port (N < 0, MODEL.md §7)");
+    CHECK(tau[5] < 0.0, "positive rudder turns the nose to port (N < 0, vehicle/MODEL.md §7)");
     shoal_term_lift(&kl, c->Yuudr, c->Zuuds, c->Muuds, c->Nuudr, nu0, 0.0, -4.0 * DEG, tau);
-    CHECK(tau[4] > 0.0, "negative stern plane pitches the nose up (M > 0, MODEL.md §7)");
+    CHECK(tau[4] > 0.0, "negative stern plane pitches the nose up (M > 0, vehicle/MODEL.md §7)");
 
     /* Rated propeller (Prestero sec. 4.6): 1500 rpm gives 3.86 N, −0.543 N·m; 750 rpm a quarter. */
     double T, Q;
@@ -392,7 +392,7 @@ static void test_straight_run(void) {
 static void test_rudder_step(void) {
     /* Prestero 2001 ch. 8: u₀ = 1.54 m/s, φ₀ = −5°, W = B, 1500 rpm, +4° rudder at t = 10 s for
      * 40 s. Yaw rate settles at −9.0°/s; surge falls to 1.38–1.40 m/s. Checks: mean r over
-     * 25–38 s within 5 % of −9.0°/s, mean u there in 1.36–1.41 m/s (the issue's bounds). */
+     * 25–38 s within 5 % of −9.0°/s, mean u there in 1.36–1.41 m/s (the acceptance bounds). */
     shoal_vehicle v;
     prestero_vehicle(&v, 299.0, 299.0);
     shoal_error err;
@@ -433,7 +433,7 @@ static void test_stern_step(void) {
     /* Prestero 2001 ch. 8: stern plane −4° at t = 2 s from u = 1.54 m/s, W − B = +2.26 N. The
      * nose rises and the vehicle climbs; read off his figure (approximate): pitch change 1.0°,
      * 6.0°, 15.5°, 24.5° at 1, 2, 3, 3.8 s after the step and about 0.5 m of depth. Checked: the
-     * issue's bound, pitch change ≥ 10° within 2 s and a climb; the rest is printed. */
+     * acceptance bound, pitch change ≥ 10° within 2 s and a climb; the rest is printed. */
     shoal_vehicle v;
     prestero_vehicle(&v, 299.0, 299.0 - 2.26);
     shoal_error err;

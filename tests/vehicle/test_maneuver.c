@@ -1,6 +1,6 @@
 /* test_maneuver.c — `shoal maneuver` end to end (scenarios/cli/cmd_maneuver.c) on the shipped
  * manoeuvre files: Prestero's rudder and stern-plane steps on the REMUS built from
- * vehicle/remus100_prestero.yaml, the published model check's turn (thesis_results.md, sec. 5.7)
+ * vehicle/remus100_prestero.yaml, the published model check's turn (Chen Yang 2007, sec. 5.7)
  * for both REMUS models, the CSV and PNG outputs, and the refusal of bad manoeuvre files with
  * file:line:column. Runs the binary named by $SHOAL_CLI from the repository root. */
 #define _POSIX_C_SOURCE 200809L
@@ -93,7 +93,7 @@ static void test_rudder_step(void) {
 
 static void test_stern_step(void) {
     /* Prestero's stern-plane step −4° at 2 s, W − B = +2.26 N: the nose rises ≥ 10° within 2 s
-     * and the vehicle climbs (the issue's bounds; his figure's values are printed beside). */
+     * and the vehicle climbs (the acceptance bounds; his figure's values are printed beside). */
     char out[8192], args[512], path[128];
     snprintf(path, sizeof path, "%s/stern.csv", tmpdir);
     snprintf(args, sizeof args, "maneuver scenarios/maneuvers/stern_step_prestero.yaml -o %s",
@@ -140,10 +140,11 @@ static double across(const char *file, const char *tag) {
 }
 
 static void test_model_check_turn(void) {
-    /* Published model check, turn half (thesis_results.md sec. 5.7): rudder −8° from 5 to 25 s
+    /* Published model check, turn half (Chen Yang 2007 sec. 5.7): rudder −8° from 5 to 25 s
      * at 1.5 m/s; the published method reports 15 m for its model and Prestero's. Check: the
      * modular REMUS (k_cf = 10) and Prestero's printed REMUS span tracks across the turn within
-     * 10 % of each other. With k_cf = 1 (strip theory unchanged) MODEL.md §5 gives a circle about
+     * 10 % of each other. With k_cf = 1 (strip theory unchanged) vehicle/MODEL.md §5 gives a circle
+      * about
      * 3 m across against 17–18 m, a factor ~6: check it is under half the calibrated one. */
     const double mod = across("scenarios/maneuvers/check_turn_modular.yaml", "modular");
     const double pre = across("scenarios/maneuvers/check_turn_prestero.yaml", "prestero");

@@ -116,7 +116,7 @@ static void test_save_and_reload(void) {
     CHECK(system(cmd) == 0, "cleanup");
 }
 
-/* The JSON has every key the issue names. */
+/* The JSON has every key README.md's `--json` section names. */
 static void test_json_keys(void) {
     char cmd[600], out[65536];
     snprintf(cmd, sizeof cmd, "'%s' model vehicle/remus100.yaml --json", cli);

@@ -49,8 +49,8 @@ int main(void) {
     char buf[1024];
 
     /* 1. Flat seabed at 50 m, 1 m voxels. A voxel is seabed when its centre is at or below 50 m,
-     * so the top face is at exactly 50 m and a vehicle at 30 m is 20 m above it. The issue asks
-     * for 20 m within one cell (1 m), from both voxel paths; the altitude itself is measured to
+     * so the top face is at exactly 50 m and a vehicle at 30 m is 20 m above it. The requirement:
+     * 20 m within one cell (1 m), from both voxel paths; the altitude itself is measured to
      * the surface, 50 − z exactly, at 20 m and at 2 m alike (the margin no longer matters). */
     {
         procedural(d, 40, 50);
@@ -88,7 +88,7 @@ int main(void) {
      * [4, 12] m. The steepest bump flank is h/σ·e^(−1/2) = 2/4·0.61 = 0.30, so neighbouring
      * columns differ by at most one voxel and no column should need the ray for steepness. The
      * surface lies within 40 ± (2·2 + 0.05·60 + 0.02·60) ≈ 40 ± 8 m, so points at 5–28 m are in
-     * the water. The issue: grid and ray agree to one cell (1 m) at 10⁴ random points. */
+     * the water. The requirement: grid and ray agree to one cell (1 m) at 10⁴ random points. */
     {
         procedural(d, 60, 40);
         d->procedural.slope[0] = 0.05;

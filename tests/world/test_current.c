@@ -21,7 +21,8 @@ int main(void) {
         CHECK(vn[0] == 0 && ve[1] == 0 && vd[1] == 0, "no current: zeros");
     }
 
-    /* Uniform 0.5 m/s north (the drift case): the same everywhere. */
+    /* Uniform 0.5 m/s north (the drift case of tests/fleet/test_world_current.c): the same
+     * everywhere. */
     {
         const double v[3] = {0.5, 0, 0};
         REQUIRE(shoal_world_current_uniform(v, &c, &err) == SHOAL_OK, "uniform");

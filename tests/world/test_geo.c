@@ -75,7 +75,7 @@ int main(void) {
     shoal_geo *g = NULL;
     REQUIRE(shoal_geo_create(&o, &g, &err) == SHOAL_OK, "PROJ accepts the local frame");
 
-    /* 1. The point, then others: far, deep, south-west. */
+    /* 1. The point 1 km north and 1 km east, then others: far, deep, south-west. */
     check_point(g, &o, 1000.0, 1000.0, 0.0);
     check_point(g, &o, -3000.0, 7500.0, 50.0);
     check_point(g, &o, 20000.0, -15000.0, 0.0);

@@ -86,7 +86,7 @@ int main(void) {
      * 0.1 − s) with g_a, g_b its values at the two samples and H the largest curvature, so
      * |Δdepth| ≤ max(g_a, g_b)·0.1 + H·0.1²/4. The sharpest feature is the trench, H ≈ D/w² =
      * 8/36 = 0.22 m⁻¹ (the seamount 25/15² = 0.11, a bump at most 1.5/5² = 0.06): 0.55 mm, inside
-     * the issue's 1 mm. At constant depth Δaltitude = Δdepth. Voxel tops changed by up to 1 m. */
+     * the required 1 mm. At constant depth Δaltitude = Δdepth. Voxel tops changed by up to 1 m. */
     {
         const double x0 = -60, y0 = -99, ux = 0.6, uy = 0.8, z = 30;
         const int n = 2000;

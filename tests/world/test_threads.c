@@ -1,5 +1,6 @@
 /* test_threads.c — the const queries from several OpenMP threads at once give bit for bit the
- * answers of one thread (NOTES: OctoMap 1.9.7's search() and castRay() are const and safe to
+ * answers of one thread (CONTRIBUTING.md §17.2: OctoMap 1.9.7's search() and castRay() are const
+  * and safe to
  * share; the world's own grids are read-only after the build). 2 threads, 2·10⁴ vehicles over a
  * bumpy seabed with an arch, split into interleaved chunks. */
 #include <math.h>

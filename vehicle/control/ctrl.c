@@ -1,11 +1,11 @@
 /* ctrl.c — one controller for one vehicle: a scheme per loop (PID, LQR or feedback
- * linearisation; MODEL.md §10), designed from the vehicle's own model, stepped without
+ * linearisation; vehicle/MODEL.md §10), designed from the vehicle's own model, stepped without
  * allocation.
  *
  * Tracking laws (the loops' outputs are a thrust demand and two fin angles). u in the speed
  * laws is the surge through the water, u_r = u − u_c (u_c the current's body-x component): the
  * setpoint is a speed through the water, as an AUV's rpm/speed map gives it, and the drag the
- * trim balances and the propeller's advance speed are relative to the water (MODEL.md §9).
+ * trim balances and the propeller's advance speed are relative to the water (vehicle/MODEL.md §9).
  *   LQR speed    T  = T_trim(u_d) − K_u (u_r − u_d),  T_trim(u_d) = −X_u|u| u_d|u_d|: the
  *                linearised model's input is the thrust deviation about the trim that holds u_d
  *   LQR depth    δs = −K_d [q, z − z_d, θ]ᵀ       (Fig. 6.5: plain state feedback, z integrates)
@@ -62,7 +62,7 @@ void shoal_ctrl_shaping_default(shoal_ctrl_shaping *s) {
 void shoal_ctrl_config_default(shoal_ctrl_config *c) {
     memset(c, 0, sizeof *c);
     for (int i = 0; i < SHOAL_CTRL_NLOOP; i++) c->scheme[i] = SHOAL_CTRL_LQR;
-    c->U_op_m_s = 1.5; /* the published operating speed (MODEL.md §10) */
+    c->U_op_m_s = 1.5; /* the published operating speed (vehicle/MODEL.md §10) */
     shoal_ctrl_pid_gains_default(&c->pid);
     shoal_ctrl_lqr_weights_default(&c->lqr);
     shoal_ctrl_fl_gains_default(&c->fl);

@@ -1,4 +1,4 @@
-/* fl.c — feedback linearisation of the speed, depth and heading loops (MODEL.md §10; the
+/* fl.c — feedback linearisation of the speed, depth and heading loops (vehicle/MODEL.md §10; the
  * published method's 6.23–6.45), on the vehicle's own nonlinear model.
  *
  * Each loop's input enters the accelerations affinely: ν̇ = a(x, act) + b(x)·input, with a and b
@@ -23,7 +23,7 @@
 #define SHOAL_CTRL_FL_MIN_AUTHORITY 1e-9
 
 void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g) {
-    /* Published λ's (MODEL.md §10). */
+    /* Published λ's (vehicle/MODEL.md §10). */
     g->lambda1 = 0.15;
     g->lambda21 = 8.0;
     g->lambda22 = 4.0;

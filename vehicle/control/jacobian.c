@@ -1,5 +1,5 @@
-/* jacobian.c — the numerical Jacobian of the full nonlinear model (MODEL.md §9) about the
- * straight-and-level trim at u = U, to check the simplified subsystems of MODEL.md §10.
+/* jacobian.c — the numerical Jacobian of the full nonlinear model (vehicle/MODEL.md §9) about the
+ * straight-and-level trim at u = U, to check the simplified subsystems of vehicle/MODEL.md §10.
  *
  * State in Euler form x = [x y z φ θ ψ u v w p q r], inputs [δr δs n]:
  *   η̇₁ = J₁(η₂) ν₁                       (from shoal_vehicle_deriv)
@@ -8,12 +8,14 @@
  * Trim: u = U, everything else zero, fins at zero, propeller at the rate whose thrust balances
  * the axial drag −X_u|u| U² (thrust.c).
  *
- * "Mass couplings dropped" (the simplification MODEL.md §10 makes: J = I_yy − M_q̇ alone divides
+ * "Mass couplings dropped" (the simplification vehicle/MODEL.md §10 makes: J = I_yy − M_q̇ alone
+  * divides
  * the pitch moment): τ = M ν̇ is recovered by multiplying back by the mass matrix, and each ν row
  * is divided by its own diagonal mass instead, A_diag = diag(M)⁻¹ ∂τ/∂x.
  *
  * Differences: D(h) = [f(x + h e_j) − f(x − h e_j)] / 2h is O(h²) accurate only for smooth f. The
- * quadratic drag terms c·q|q| are odd with a kink in their derivative at 0, so there D(h) = d + c|h|
+ * quadratic drag terms c·q|q| are odd with a kink in their derivative at 0, so there D(h) = d +
+  * c|h|
  * (first order). The Richardson combination 2D(h) − D(2h) cancels that term exactly and leaves
  * −2bh² from the smooth part; h = 10⁻⁵·max(1, |x_j|) puts both truncation and rounding
  * (ε|f|/h) near 10⁻¹⁰.

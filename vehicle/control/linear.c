@@ -1,5 +1,5 @@
 /* linear.c — the simplified speed, depth and heading subsystems at an operating speed
- * (MODEL.md §10; the published method's 6.1–6.3, 6.8, 6.14b, 6.21, 6.22), their
+ * (vehicle/MODEL.md §10; the published method's 6.1–6.3, 6.8, 6.14b, 6.21, 6.22), their
  * controllability and observability ranks, and closed-loop poles.
  *
  * Linearised at u = U, v = w = p = q = r = 0, φ = θ = 0:

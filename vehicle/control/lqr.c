@@ -1,5 +1,5 @@
 /* lqr.c — the continuous algebraic Riccati equation and the LQR gains of the three loops
- * (MODEL.md §10; the published method's 6.17–6.22).
+ * (vehicle/MODEL.md §10; the published method's 6.17–6.22).
  *
  *   AᵀP + PA + Q − P G P = 0,  G = B R⁻¹ Bᵀ,  K = R⁻¹ Bᵀ P
  *
@@ -160,7 +160,7 @@ shoal_status shoal_ctrl_care(int n, int m, const double *A, const double *B, con
 }
 
 void shoal_ctrl_lqr_weights_default(shoal_ctrl_lqr_weights *w) {
-    /* Published weights (MODEL.md §10, thesis_results.md): speed R = 1, Q = 10; depth R = 1,
+    /* Published weights (vehicle/MODEL.md §10, Chen Yang 2007): speed R = 1, Q = 10; depth R = 1,
      * Q = I₃; heading R = 1, Q = I₂. */
     memset(w, 0, sizeof *w);
     w->speed_Q = 10.0;

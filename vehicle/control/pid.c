@@ -1,4 +1,4 @@
-/* pid.c — PI(D) control with anti-windup, and the published PID loops (MODEL.md §10; the
+/* pid.c — PI(D) control with anti-windup, and the published PID loops (vehicle/MODEL.md §10; the
  * published method's 6.4–6.16).
  *
  *   u = k_p e + k_i ∫e dt + k_d ė,  clamped to [u_min, u_max]
@@ -49,7 +49,7 @@ double shoal_ctrl_pid_update(const shoal_ctrl_pid *p, shoal_ctrl_pid_state *s, d
 }
 
 void shoal_ctrl_pid_gains_default(shoal_ctrl_pid_gains *g) {
-    /* Published gains for the published vehicle (MODEL.md §10, thesis_results.md). */
+    /* Published gains for the published vehicle (vehicle/MODEL.md §10, Chen Yang 2007). */
     memset(g, 0, sizeof *g);
     g->speed_kp = 50.0;
     g->speed_ki = 0.0;

@@ -1,10 +1,11 @@
-/* run.c — a closed-loop run of one vehicle on the full nonlinear model (MODEL.md §9, RK4 with the
+/* run.c — a closed-loop run of one vehicle on the full nonlinear model (vehicle/MODEL.md §9, RK4
+ * with the
  * controls held over a step), and step-response metrics.
  *
  * Per step k (t = k dt): the controller reads x and the actuator state, the actuators move toward
  * its commands over dt (saturation, slew, propeller lag), then x advances by one RK4 step with the
  * actuators held. A state that turns non-finite or pitches past the limit stops the run and is
- * reported as diverged (STYLE.md §7).
+ * reported as diverged (CONTRIBUTING.md §7).
  *
  * A uniform current v_c (NED, r->current_ned_m_s) reaches the controller and the dynamics as the
  * fleet's world hook does: ν_c = [Rᵀ(q) v_c, 0, 0, 0] from the state at the start of the step,
@@ -19,7 +20,7 @@
 
 void shoal_ctrl_run_def_default(shoal_ctrl_run_def *r) {
     memset(r, 0, sizeof *r);
-    r->dt_s = 0.01; /* MODEL.md §9 default */
+    r->dt_s = 0.01; /* vehicle/MODEL.md §9 default */
     r->duration_s = 60.0;
     r->x0[3] = 1.0; /* identity quaternion */
     r->log_every = 1;

@@ -2,7 +2,7 @@
  * scenarios), one parser for all three so they accept the same keys, ranges and messages:
  *   shaping: true | false                       on with the defaults | raw steps
  *   shaping: {enabled: bool, depth_rate_m_s: m/s, pitch_max_deg: deg, turn_rate_deg_s: deg/s}
- * Degrees exist only in the file; the struct holds radians (STYLE.md §5).
+ * Degrees exist only in the file; the struct holds radians (CONTRIBUTING.md §5).
  */
 #include <string.h>
 

@@ -1,5 +1,5 @@
 /* shoal_ctrl.h — the face of vehicle/control/: speed, depth and heading control of one assembled
- * vehicle (MODEL.md §10, the published method's ch. 6).
+ * vehicle (vehicle/MODEL.md §10, the published method's ch. 6).
  *
  *   linear.c    the simplified subsystems at an operating speed U (6.1–6.3, 6.8, 6.14b, 6.21,
  *               6.22) and their controllability / observability ranks (SVD rank, LAPACKE)
@@ -17,12 +17,14 @@
  *   run.c       a closed-loop run on the full nonlinear model, and step-response metrics
  *   stability.c static stability: B − W, BG, the trim at rest, open-loop eigenvalues
  *
- * Conventions (STYLE.md §5, MODEL.md §0): SI units, radians, NED earth frame, body x forward /
+ * Conventions (CONTRIBUTING.md §5, vehicle/MODEL.md §0): SI units, radians, NED earth frame, body x
+  * forward /
  * y starboard / z down, ν = [u v w p q r]. Matrices are row-major double arrays.
  * δs > 0 is trailing edge down (nose down), δr > 0 trailing edge to port (nose to port).
  * The speed loop's control is a thrust demand (N); thrust.c turns it into a propeller rate.
  *
- * Model / state (STYLE.md §2): designs (linearisations, gains) are computed once per vehicle and
+ * Model / state (CONTRIBUTING.md §2): designs (linearisations, gains) are computed once per vehicle
+  * and
  * operating speed and are const afterwards; controller states are small structs advanced by pure
  * update functions that neither allocate nor fail.
  */
@@ -43,7 +45,7 @@ enum { SHOAL_CTRL_SPEED = 0, SHOAL_CTRL_DEPTH = 1, SHOAL_CTRL_HEADING = 2, SHOAL
 
 /* ---- linearisation (linear.c) ---- */
 
-/* The three simplified subsystems of MODEL.md §10 at u = U, all other states zero.
+/* The three simplified subsystems of vehicle/MODEL.md §10 at u = U, all other states zero.
  *   speed   (m − X_u̇) δu̇ = X_ul δu + X_d δT,  X_ul = 2 X_u|u| U, X_d = 1 (input = thrust, N)
  *   depth   x = [q z θ], A = [[M_q/J, 0, M_θ/J], [0, 0, −U], [1, 0, 0]], B = [M_δs/J, 0, 0]ᵀ,
  *           C = [0 1 0], J = I_yy − M_q̇, M_q = M_uq U, M_θ = −z_G W, M_δs = M_uuδs U²
@@ -143,7 +145,8 @@ typedef struct shoal_ctrl_jacobian {
     /* ∂ẋ/∂x and ∂ẋ/∂u of the full model, mass matrix fully coupled (ν̇ = M⁻¹τ). */
     double A[SHOAL_CTRL_NJ * SHOAL_CTRL_NJ], B[SHOAL_CTRL_NJ * SHOAL_CTRL_NIN];
     /* The same with the mass-matrix couplings dropped: the ν rows are diag(M)⁻¹ ∂τ/∂x, i.e. each
-     * acceleration divided by its own diagonal mass (I_yy − M_q̇ for q, as MODEL.md §10). */
+     * acceleration divided by its own diagonal mass (I_yy − M_q̇ for q, as vehicle/MODEL.md §10).
+      * */
     double A_diag[SHOAL_CTRL_NJ * SHOAL_CTRL_NJ], B_diag[SHOAL_CTRL_NJ * SHOAL_CTRL_NIN];
 } shoal_ctrl_jacobian;
 
@@ -298,8 +301,10 @@ double shoal_ctrl_wrap_pi(double a_rad);
 
 /* The propeller rate n ∈ [0, n_max] (rev/s, every propeller at the same rate, n_max the smallest
  * max_rpm/60) whose total thrust at surge u equals T_N (u the surge through the water,
- * u_r = u − u_c: the propeller's advance speed is relative to the water, MODEL.md §9), through shoal_propeller_force
- * (MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Safeguarded Newton in a
+ * u_r = u − u_c: the propeller's advance speed is relative to the water, vehicle/MODEL.md §9),
+  * through shoal_propeller_force
+ * (vehicle/MODEL.md §8) so it inverts exactly the thrust the dynamics applies. Safeguarded Newton
+  * in a
  * shrinking bracket (4–6 propeller evaluations, n to ~1 ulp; no allocation, cannot fail: usable
  * in a step). Returns 1 if T_N was outside
  * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
@@ -309,7 +314,7 @@ int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_r_m_s, double T_N
 
 /* ---- feedback linearisation (fl.c) ---- */
 
-/* Published error dynamics (MODEL.md §10): speed ė + λ₁e = 0 (λ₁ = 0.15 1/s); depth
+/* Published error dynamics (vehicle/MODEL.md §10): speed ė + λ₁e = 0 (λ₁ = 0.15 1/s); depth
  * e⃛ + λ₂₁ë + λ₂₂ė + λ₂₃e = 0 (8, 4, 0.6); heading ë + λ₃₁ė + λ₃₂e = 0 (1.2, 0.36). */
 typedef struct shoal_ctrl_fl_gains {
     double lambda1;

@@ -15,7 +15,8 @@
  * force acts through no lever about the CB), it makes the vehicle rise or sink.
  *
  * Open-loop eigenvalues of the linearised depth [q z θ] and heading [r ψ] subsystems at the
- * operating speed (linear.c, MODEL.md §10), by LAPACKE_dgeev (shoal_ctrl_closed_loop_poles with
+ * operating speed (linear.c, vehicle/MODEL.md §10), by LAPACKE_dgeev (shoal_ctrl_closed_loop_poles
+  * with
  * no gain). Depth: λ = 0 (z integrates −Uθ) and the roots of λ² − (M_q/J)λ − M_θ/J = 0;
  * heading: λ = 0 (ψ integrates r) and N_r/J. The zero eigenvalues are the kinematic integrators
  * every vehicle has (an offset in depth or heading stays): they are "neutral", neither stable

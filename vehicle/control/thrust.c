@@ -1,4 +1,4 @@
-/* thrust.c — thrust demand → propeller rate (MODEL.md §8).
+/* thrust.c — thrust demand → propeller rate (vehicle/MODEL.md §8).
  *
  * The speed loops command a thrust T (N). The propeller gives T(u, n) = Σ ρD⁴K_T(J)n|n| with
  * J = (1 − w_t)u/(nD), or the rated form X_prop (n/n_r)|n/n_r|; whichever the vehicle has, the
@@ -10,7 +10,8 @@
  * bracket or the slope is not positive (the safeguarded Newton of Press et al., Numerical
  * Recipes §9.4, "rtsafe"), started at the root of the curve's quadratic part, which is the root
  * itself for the rated form and a K_T of degree ≤ 2. It takes 1–3 propeller evaluations there
- * (and a few more for higher-degree curves) where 60 halvings took 62, to within a few ulps. It neither allocates nor fails, which a control step needs.
+ * (and a few more for higher-degree curves) where 60 halvings took 62, to within a few ulps. It
+  * neither allocates nor fails, which a control step needs.
  */
 #include <float.h>
 #include <math.h>

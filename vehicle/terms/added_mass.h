@@ -1,4 +1,4 @@
-/* added_mass.h — added-mass velocity products, −C_A(ν_r)ν_r (MODEL.md §6, (5.44, 5.45)).
+/* added_mass.h — added-mass velocity products, −C_A(ν_r)ν_r (vehicle/MODEL.md §6, (5.44, 5.45)).
  *
  *   X = X_wq wq + X_qq qq + X_vr vr + X_rr rr
  *   Y = Y_ura ur + Y_wp wp + Y_pq pq
@@ -12,7 +12,8 @@
  * Fossen's −C_A(ν)ν with the K row zero, so νᵀ·τ = 0: these terms do no work.
  *
  * The six u-products (Y_ura, Z_uqa, M_uwa, M_uqa, N_uva, N_ura) are the added-mass parts of the
- * combined coefficients Y_ur, Z_uq, M_uw, M_uq, N_uv, N_ur (MODEL.md §9). The caller passes them
+ * combined coefficients Y_ur, Z_uq, M_uw, M_uq, N_uv, N_ur (vehicle/MODEL.md §9). The caller passes
+  * them
  * through shoal_uprod (see shoal_terms.h: with lift also on, the combined value goes to the lift
  * term and these are zero, so the printed combined coefficient is used exactly once).
  */
@@ -41,7 +42,7 @@ static inline void shoal_term_added_mass(double Xwq, double Xqq, double Xvr, dou
  * acts on the relative acceleration: M_A ν̇_r = M_A ν̇ − M_A ν̇_c. For a current constant in the
  * earth frame its body components turn with the vehicle, v̇_c = −ω × v_c (ω = (p, q, r)), and it
  * has no angular part; moved to the right-hand side, τ += M_A [−ω × v_c; 0]. With M_A's entries
- * (MODEL.md §9: −X_u̇, −Y_v̇, −Z_ẇ on the diagonal, −M_ẇ at (M, w), −N_v̇ at (N, v)) and
+ * (vehicle/MODEL.md §9: −X_u̇, −Y_v̇, −Z_ẇ on the diagonal, −M_ẇ at (M, w), −N_v̇ at (N, v)) and
  * a = −ω × v_c:
  *   X = −X_u̇ a_x,  Y = −Y_v̇ a_y,  Z = −Z_ẇ a_z,  K = 0,  M = −M_ẇ a_z,  N = −N_v̇ a_y.
  * Without it a turning vehicle in a current is not the same vehicle as in still water moving

@@ -1,12 +1,13 @@
 /* drag.h — quadratic drag: axial (5.22–5.25), crossflow (5.26, with the absolute-value strip
- * forms and the k_cf calibration already in the coefficients) and roll (5.27, 5.28); MODEL.md §5.
+ * forms and the k_cf calibration already in the coefficients) and roll (5.27, 5.28);
+  * vehicle/MODEL.md §5.
  *
  *   X = X_u|u| u|u|
  *   Y = Y_v|v| v|v| + Y_r|r| r|r|        Z = Z_w|w| w|w| + Z_q|q| q|q|
  *   K = K_p|p| p|p|
  *   M = M_w|w| w|w| + M_q|q| q|q|        N = N_v|v| v|v| + N_r|r| r|r|
  *
- * ν is the velocity relative to the water, ν_r = ν − ν_c (MODEL.md §9).
+ * ν is the velocity relative to the water, ν_r = ν − ν_c (vehicle/MODEL.md §9).
  */
 #ifndef SHOAL_TERM_DRAG_H
 #define SHOAL_TERM_DRAG_H

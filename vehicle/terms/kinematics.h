@@ -1,4 +1,4 @@
-/* kinematics.h — attitude and position kinematics (MODEL.md §9, Fossen (3.2–3.9)).
+/* kinematics.h — attitude and position kinematics (vehicle/MODEL.md §9, Fossen (3.2–3.9)).
  *
  *   η̇₁ = R(q) ν₁,           R(q) the body-to-earth rotation of the unit quaternion
  *                            q = (w, x, y, z), equal to J₁(η₂) = R_z(ψ)R_y(θ)R_x(φ);
@@ -8,7 +8,7 @@
  *                                          w r + x q − y p ].
  *   ĝ = R(q)ᵀ e_z = (2(xz − wy), 2(yz + wx), w² − x² − y² + z²) = (−sθ, cθsφ, cθcφ),
  *   the earth's down axis in body axes, used by the restoring term.
- * No trigonometry: the step stays vectorisable (NOTES.md).
+ * No trigonometry: the step stays vectorisable (CONTRIBUTING.md §17.1).
  */
 #ifndef SHOAL_TERM_KINEMATICS_H
 #define SHOAL_TERM_KINEMATICS_H

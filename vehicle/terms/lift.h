@@ -1,4 +1,5 @@
-/* lift.h — body lift (5.46–5.52), fin lift (5.53–5.60) and control surfaces; MODEL.md §7, §9.
+/* lift.h — body lift (5.46–5.52), fin lift (5.53–5.60) and control surfaces; vehicle/MODEL.md §7,
+ * §9.
  *
  *   Y = Y_uv uv + Y_ur ur + Y_uuδr u²δr
  *   Z = Z_uw uw + Z_uq uq + Z_uuδs u²δs
@@ -8,7 +9,8 @@
  *
  * The u-products' coefficients come from shoal_uprod_split (uprod.h): the lift share, or the
  * combined value when added mass is also on. δr > 0 trailing edge to port, δs > 0 trailing edge
- * down (MODEL.md §7): with Y_uuδr > 0 and N_uuδr < 0 a positive rudder turns the nose to port.
+ * down (vehicle/MODEL.md §7): with Y_uuδr > 0 and N_uuδr < 0 a positive rudder turns the nose to
+  * port.
  * ν_r relative to the water; u² is u_r².
  */
 #ifndef SHOAL_TERM_LIFT_H

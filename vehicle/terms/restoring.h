@@ -1,4 +1,4 @@
-/* restoring.h — hydrostatic restoring force and moment g(η) (MODEL.md §4, (5.21)).
+/* restoring.h — hydrostatic restoring force and moment g(η) (vehicle/MODEL.md §4, (5.21)).
  *
  *   f = (W − B) ĝ,   m = r_G × (W ĝ) − r_B × (B ĝ)
  *

@@ -1,5 +1,6 @@
 /* rigid_body.h — rigid-body Coriolis and centripetal terms −C_RB(ν)ν (Fossen (3.40), (3.44);
- * MODEL.md §3, §9), for a general CG r_G and the full inertia tensor I_o about the body origin.
+ * vehicle/MODEL.md §3, §9), for a general CG r_G and the full inertia tensor I_o about the body
+  * origin.
  *
  * Newton–Euler about the origin O with ν₁ = (u, v, w), ω = (p, q, r):
  *   m[ν̇₁ + ω×ν₁ + ω̇×r_G + ω×(ω×r_G)] = f

@@ -1,4 +1,4 @@
-/* thrust.h — propeller thrust and torque reaction (MODEL.md §8, (5.61–5.65)).
+/* thrust.h — propeller thrust and torque reaction (vehicle/MODEL.md §8, (5.61–5.65)).
  *
  * Open-water form, n in rev/s:
  *   T = ρ D⁴ K_T(J) n|n|,  Q = ρ D⁵ K_Q(J) n|n|,  J = V_a/(nD),  V_a = (1 − w_t) u_r,
@@ -7,7 +7,8 @@
  *   J⁰, J¹ terms; a curve with J² or higher terms has no finite limit there).
  * Rated form (Prestero's): X = X_prop s, K = K_prop s, s = (n/n_r)|n/n_r|, n_r the rated rate.
  *   K_prop is the reaction on the body as printed (sign included); h is not applied again.
- * The disc sits on the hull axis at (x_t, 0, 0), so by the lever rule (MODEL.md §0) the thrust
+ * The disc sits on the hull axis at (x_t, 0, 0), so by the lever rule (vehicle/MODEL.md §0) the
+  * thrust
  * has no pitch or yaw moment: τ = [T 0 0 K 0 0].
  */
 #ifndef SHOAL_TERM_THRUST_H

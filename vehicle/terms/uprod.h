@@ -1,4 +1,4 @@
-/* uprod.h — the eight combined u-velocity product coefficients (MODEL.md §9):
+/* uprod.h — the eight combined u-velocity product coefficients (vehicle/MODEL.md §9):
  *   Y_uv = Y_uvl + Y_uvf          Y_ur = Y_ura + Y_urf
  *   Z_uw = Z_uwl + Z_uwf          Z_uq = Z_uqa + Z_uqf
  *   M_uw = M_uwa + M_uwl + M_uwf  M_uq = M_uqa + M_uqf
