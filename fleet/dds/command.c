@@ -279,8 +279,10 @@ int shoal_dds_cmdr_judge(shoal_dds_cmdr *cmdr, shoal_dds_command *c, double time
     return 0;
 }
 
-shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, size_t max,
-                                 size_t *nout, double time_s, shoal_error *err) {
+shoal_status shoal_dds_cmdr_take_from(shoal_dds_cmdr *cmdr, dds_entity_t reader,
+                                      shoal_dds_command_from_fn from, int of_fleet,
+                                      const char *what, shoal_dds_command *out, size_t max,
+                                      size_t *nout, double time_s, shoal_error *err) {
     size_t got = 0;
     void *ptrs[TAKE_COMMANDS];
     dds_sample_info_t info[TAKE_COMMANDS];
@@ -292,23 +294,31 @@ shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, s
         size_t room = max - got;
         size_t k = room < TAKE_COMMANDS ? room : TAKE_COMMANDS;
         ptrs[0] = NULL;
-        dds_return_t n = dds_take(cmdr->reader, ptrs, info, k, (uint32_t)k);
-        if (n < 0) return shoal_dds_fail(err, "dds_take (command)", n);
+        dds_return_t n = dds_take(reader, ptrs, info, k, (uint32_t)k);
+        if (n < 0) return shoal_dds_fail(err, what, n);
         if (n == 0) break;
         for (dds_return_t i = 0; i < n; i++) {
             if (!info[i].valid_data) continue; /* a dispose or unregister: nothing to apply */
-            command_from_msg(ptrs[i], &c);
-            if (strcmp(c.fleet, cmdr->fleet)) { /* another fleet's: not ours to judge */
+            from(ptrs[i], &c);
+            if (of_fleet && strcmp(c.fleet, cmdr->fleet)) { /* another fleet's: not ours */
                 cmdr->stats.other_fleet++;
                 continue;
             }
             if (shoal_dds_cmdr_judge(cmdr, &c, time_s)) out[got++] = c;
         }
-        dds_return_loan(cmdr->reader, ptrs, n);
+        dds_return_loan(reader, ptrs, n);
         if ((size_t)n < k) break;
     }
     if (nout) *nout = got;
     return SHOAL_OK;
+}
+
+static void from_msg(const void *m, shoal_dds_command *c) { command_from_msg(m, c); }
+
+shoal_status shoal_dds_cmdr_take(shoal_dds_cmdr *cmdr, shoal_dds_command *out, size_t max,
+                                 size_t *nout, double time_s, shoal_error *err) {
+    return shoal_dds_cmdr_take_from(cmdr, cmdr->reader, from_msg, 1, "dds_take (command)", out,
+                                    max, nout, time_s, err);
 }
 
 void shoal_dds_cmdr_stats_get(const shoal_dds_cmdr *cmdr, shoal_dds_cmdr_stats *out) {

@@ -47,6 +47,15 @@ shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,
  * fleet's ids, the counters and, for a refusal, the COMMAND_REJECTED event (to the
  * events publisher and on_reject). 1 if accepted (c is then as checked: heading wrapped). */
 int shoal_dds_cmdr_judge(shoal_dds_cmdr *cmdr, shoal_dds_command *c, double time_s);
+/* Take up to max samples from reader (a command topic: shoal's own or ROS 2's), each turned into
+ * a command by from, and judge them: accepted ones into out (*nout of them). With of_fleet a
+ * command naming another fleet is not judged, only counted (stats.other_fleet). what names the
+ * topic in an error. */
+typedef void (*shoal_dds_command_from_fn)(const void *sample, shoal_dds_command *c);
+shoal_status shoal_dds_cmdr_take_from(shoal_dds_cmdr *cmdr, dds_entity_t reader,
+                                      shoal_dds_command_from_fn from, int of_fleet,
+                                      const char *what, shoal_dds_command *out, size_t max,
+                                      size_t *nout, double time_s, shoal_error *err);
 void shoal_dds_cmdr_on_reject(shoal_dds_cmdr *cmdr, void (*fn)(void *, const shoal_dds_event *),
                               void *user);
 

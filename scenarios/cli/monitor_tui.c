@@ -321,7 +321,7 @@ static int build_index(shoal_mon_tui *t, const monitor *m, double now) {
         r->str = t->sort == SORT_CONFIG ? e->s.config : NULL;
         r->key = sort_key(e, t->sort);
     }
-    qsort(t->recs, n, sizeof *t->recs, t->reverse ? cmp_rec_rev : cmp_rec);
+    if (n > 1) qsort(t->recs, n, sizeof *t->recs, t->reverse ? cmp_rec_rev : cmp_rec);
     for (size_t i = 0; i < n; i++) t->index[i] = t->recs[i].idx;
     t->nindex = n;
     t->index_t = now;

@@ -271,4 +271,43 @@ static inline void scn_rmtree(const char *dir) {
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
 }
 
+#ifdef SHOAL_DDS_H
+/* The DDS command tests' run: `count` starfish_long vehicles of group `group` in a line 30 m
+ * apart at 5 m depth, each running 2 km north, for duration_s, publishing at 2 Hz on domain
+ * (scenario DIR/NAME.yaml, output in out = DIR/out), run as `shoal run … --rate 8` (*run), and a
+ * monitor's context and subscriber on that domain with the embedded loopback configuration
+ * (*ctx, *sub). The run is given 0.3 s to start. */
+static inline void scn_dds_line_run(const char *dir, const char *name, const char *group,
+                                    unsigned count, double duration_s, unsigned domain,
+                                    char *out, size_t nout, shoal_dds_ctx **ctx,
+                                    shoal_dds_sub **sub, pid_t *run) {
+    char path[1400], cwd[1024];
+    REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
+    snprintf(out, nout, "%s/out", dir);
+    snprintf(path, sizeof path, "%s/%s.yaml", dir, name);
+    FILE *f = fopen(path, "w");
+    REQUIRE(f != NULL, "write the scenario");
+    fprintf(f,
+            "scenario: %s\nseed: 1\nduration_s: %g\nguidance_rate_hz: 5\n"
+            "groups:\n  - name: %s\n    vehicle: %s/vehicle/starfish_long.yaml\n    count: %u\n"
+            "    placement: {line: {origin_m: [0, 0, 5], spacing_m: 30, bearing_deg: 90}}\n"
+            "    mission: {type: waypoints, relative: true, waypoints: [[2000, 0]], depth_m: 5}\n"
+            "output: {dds: {rate_hz: 2, domain: %u}}\n",
+            name, duration_s, group, cwd, count, domain);
+    fclose(f);
+    shoal_dds_ctx_def cd;
+    shoal_dds_ctx_def_default(&cd);
+    cd.domain_id = domain; /* env_uri NULL: the embedded loopback configuration */
+    shoal_error err;
+    REQUIRE(!shoal_dds_ctx_create(&cd, ctx, &err), "a loopback DDS context");
+    shoal_dds_sub_def sd;
+    shoal_dds_sub_def_default(&sd);
+    REQUIRE(!shoal_dds_sub_create(*ctx, &sd, sub, &err), "a monitor on the domain");
+    const char *run_args[] = {"run", path, "-o", out, "--no-plots", "--rate", "8", NULL};
+    *run = scn_spawn(dir, "run", run_args);
+    struct timespec moment = {0, 300000000};
+    nanosleep(&moment, NULL);
+}
+#endif
+
 #endif

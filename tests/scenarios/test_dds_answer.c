@@ -42,37 +42,13 @@ static void on_state(void *user, const shoal_dds_state *st) {
 }
 
 int main(void) {
-    char dir[256], path[1400], out[400], cwd[1024];
-    REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
+    char dir[256], out[400];
     scn_tmpdir(dir, sizeof dir, "ddsanswer");
-    snprintf(out, sizeof out, "%s/out", dir);
-    snprintf(path, sizeof path, "%s/dds_answer.yaml", dir);
-    FILE *f = fopen(path, "w");
-    REQUIRE(f != NULL, "write the scenario");
-    fprintf(f,
-            "scenario: dds_answer\nseed: 1\nduration_s: 160\nguidance_rate_hz: 5\n"
-            "groups:\n  - name: pair\n    vehicle: %s/vehicle/starfish_long.yaml\n    count: 2\n"
-            "    placement: {line: {origin_m: [0, 0, 5], spacing_m: 30, bearing_deg: 90}}\n"
-            "    mission: {type: waypoints, relative: true, waypoints: [[2000, 0]], depth_m: 5}\n"
-            "output: {dds: {rate_hz: 2, domain: %u}}\n",
-            cwd, DOMAIN);
-    fclose(f);
-
-    shoal_dds_ctx_def cd;
-    shoal_dds_ctx_def_default(&cd);
-    cd.domain_id = DOMAIN; /* env_uri NULL: the embedded loopback configuration */
     shoal_dds_ctx *ctx = NULL;
-    shoal_error err;
-    REQUIRE(!shoal_dds_ctx_create(&cd, &ctx, &err), "a loopback DDS context on domain 197");
-    shoal_dds_sub_def sd;
-    shoal_dds_sub_def_default(&sd);
     shoal_dds_sub *sub = NULL;
-    REQUIRE(!shoal_dds_sub_create(ctx, &sd, &sub, &err), "a monitor on domain 197");
-
-    const char *run_args[] = {"run", path, "-o", out, "--no-plots", "--rate", "8", NULL};
-    pid_t run = scn_spawn(dir, "run", run_args);
-    struct timespec moment = {0, 300000000};
-    nanosleep(&moment, NULL);
+    pid_t run;
+    scn_dds_line_run(dir, "dds_answer", "pair", 2, 160, DOMAIN, out, sizeof out, &ctx, &sub, &run);
+    shoal_error err;
 
     CHECK_ABS(command("--id 0 --depth 12"), 0, 0, "an applied command exits 0");
     CHECK(strstr(said, "applied") != NULL, "and says it was applied");

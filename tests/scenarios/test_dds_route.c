@@ -74,37 +74,13 @@ static void loiter_range(const char *out, double t0, double *dmin, double *dmax)
 }
 
 int main(void) {
-    char dir[256], path[1400], out[400], cwd[1024];
-    REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "the working directory (the repository root)");
+    char dir[256], out[400];
     scn_tmpdir(dir, sizeof dir, "ddsroute");
-    snprintf(out, sizeof out, "%s/out", dir);
-    snprintf(path, sizeof path, "%s/dds_route.yaml", dir);
-    FILE *f = fopen(path, "w");
-    REQUIRE(f != NULL, "write the scenario");
-    fprintf(f,
-            "scenario: dds_route\nseed: 1\nduration_s: 300\nguidance_rate_hz: 5\n"
-            "groups:\n  - name: trio\n    vehicle: %s/vehicle/starfish_long.yaml\n    count: 3\n"
-            "    placement: {line: {origin_m: [0, 0, 5], spacing_m: 30, bearing_deg: 90}}\n"
-            "    mission: {type: waypoints, relative: true, waypoints: [[2000, 0]], depth_m: 5}\n"
-            "output: {dds: {rate_hz: 2, domain: %u}}\n",
-            cwd, DOMAIN);
-    fclose(f);
-
-    shoal_dds_ctx_def cd;
-    shoal_dds_ctx_def_default(&cd);
-    cd.domain_id = DOMAIN; /* env_uri NULL: the embedded loopback configuration */
     shoal_dds_ctx *ctx = NULL;
-    shoal_error err;
-    REQUIRE(!shoal_dds_ctx_create(&cd, &ctx, &err), "a loopback DDS context on domain 89");
-    shoal_dds_sub_def sd;
-    shoal_dds_sub_def_default(&sd);
     shoal_dds_sub *sub = NULL;
-    REQUIRE(!shoal_dds_sub_create(ctx, &sd, &sub, &err), "a monitor on domain 89");
-
-    const char *run_args[] = {"run", path, "-o", out, "--no-plots", "--rate", "8", NULL};
-    pid_t run = scn_spawn(dir, "run", run_args);
-    struct timespec moment = {0, 300000000};
-    nanosleep(&moment, NULL);
+    pid_t run;
+    scn_dds_line_run(dir, "dds_route", "trio", 3, 300, DOMAIN, out, sizeof out, &ctx, &sub, &run);
+    shoal_error err;
     CHECK_ABS(scn_cli_command("--id 0 --waypoints \"80,-60,8;80,-120,8\"", DOMAIN), 0, 0,
               "the fleet acknowledged the route");
     CHECK_ABS(scn_cli_command("--id 1 --abort", DOMAIN), 0, 0, "the fleet acknowledged the abort");
