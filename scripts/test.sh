@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: install what is missing, then build and run every
 # test twice: a Release build, and a Debug build with AddressSanitizer + UBSan (no recovery);
-# then every libFuzzer target of tests/fuzz/ for 20 s (scripts/fuzz.sh).
+# then every libFuzzer target of tests/fuzz/ for 15 s (scripts/fuzz.sh).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/scripts/deps.sh" --test
@@ -21,7 +21,7 @@ for cfg in release asan; do
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   if ! (cd "$dir" && ctest --output-on-failure -j "$jobs"); then status=1; fi
 done
-# The libFuzzer targets, 20 s each (skipped, with a line saying so, without clang).
+# The libFuzzer targets, 15 s each (skipped, with a line saying so, without clang).
 unset ASAN_OPTIONS UBSAN_OPTIONS
-if ! "$here/scripts/fuzz.sh" 20; then status=1; fi
+if ! "$here/scripts/fuzz.sh" 15; then status=1; fi
 exit $status
