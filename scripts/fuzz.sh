@@ -55,29 +55,45 @@ mkdir -p "$work/seed/bt" "$work/seed/checkpoint" "$work/ck"
 cp "$work/ck/run/checkpoint.bin" "$work/seed/checkpoint/"
 export SHOAL_FUZZ_CHECKPOINT_RUN="$work/ck/run"
 
-status=0
-printf '%-11s %12s %9s %7s\n' target executions exec/s crashes
-for t in "${targets[@]}"; do
-  exe="$dir/tests/fuzz/fuzz_$t"
-  log="$work/$t.log"
+# One target per core at a time (each libFuzzer process is single-threaded); the table is printed
+# in the targets' order once all have run.
+fuzz_one() { # fuzz_one TARGET: writes $work/TARGET.result (executions, exec/s, crashes)
+  local t=$1 exe="$dir/tests/fuzz/fuzz_$1" log="$work/$1.log"
   if [ -d "$here/tests/fuzz/regress/$t" ]; then
     if ! "$exe" -close_fd_mask=2 "$here/tests/fuzz/regress/$t"/* >"$log.regress" 2>&1; then
-      echo "fuzz_$t: a regression input fails again:"; tail -n 40 "$log.regress"
-      status=1
-      continue
+      echo "regress" >"$work/$t.result"
+      return
     fi
   fi
   mkdir -p "$work/corpus/$t"
-  crashes=0
+  local crashes=0
   if ! "$exe" -max_total_time="$secs" -timeout=20 -rss_limit_mb=2560 -close_fd_mask=2 \
        -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t-" \
        "$work/corpus/$t" "$work/seed/$t" >"$log" 2>&1; then
     crashes=1
-    status=1
   fi
+  local runs rate
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-  printf '%-11s %12s %9s %7s\n' "$t" "${runs:-?}" "${rate:-?}" "$crashes"
-  if [ $crashes -ne 0 ]; then tail -n 60 "$log"; fi
+  echo "${runs:-?} ${rate:-?} $crashes" >"$work/$t.result"
+}
+par=$(nproc 2>/dev/null || echo 2)
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$par" ]; do wait -n || true; done
+  fuzz_one "$t" &
+done
+wait
+
+status=0
+printf '%-11s %12s %9s %7s\n' target executions exec/s crashes
+for t in "${targets[@]}"; do
+  read -r runs rate crashes <"$work/$t.result" || { runs=?; rate=?; crashes=1; }
+  if [ "$runs" = regress ]; then
+    echo "fuzz_$t: a regression input fails again:"; tail -n 40 "$work/$t.log.regress"
+    status=1
+    continue
+  fi
+  printf '%-11s %12s %9s %7s\n' "$t" "$runs" "$rate" "$crashes"
+  if [ "$crashes" != 0 ]; then tail -n 60 "$work/$t.log"; status=1; fi
 done
 exit $status

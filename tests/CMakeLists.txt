@@ -1,3 +1,11 @@
+# The sanitizer build is the light run: cases that need hundreds of lanes or hours of simulated
+# time for their statistics skip themselves there (shoal_test_light in tests/shoal_test.h); the
+# Release build runs every case.
+if(SHOAL_SANITIZE)
+  set(shoal_test_light 1)
+else()
+  set(shoal_test_light 0)
+endif()
 # One executable per test file, tests/<part>/test_*.c, each registered with ctest as <part>_<name>.
 # Tests run from the source tree root so data paths (modules/, vehicle/, scenarios/) resolve.
 foreach(part modules vehicle control fleet world dds scenarios cli)
@@ -13,7 +21,7 @@ foreach(part modules vehicle control fleet world dds scenarios cli)
       target_link_libraries(${exe} PRIVATE PkgConfig::GDAL) # tests write their own rasters
     endif()
     add_test(NAME ${exe} COMMAND ${exe} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(${exe} PROPERTIES ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>" TIMEOUT 300)
+    set_tests_properties(${exe} PROPERTIES ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>;SHOAL_TEST_LIGHT=${shoal_test_light}" TIMEOUT 300)
   endforeach()
 endforeach()
 # test_checkpoint_corrupt resumes once per byte of a checkpoint and once per 8-byte word of it;
@@ -109,3 +117,13 @@ endif()
 # scenarios/ has no circle of files (scripts/scn_layers.sh), checked on a fixture with one too.
 add_test(NAME scenarios_test_layers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/test_layers.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The longest tests start first (ctest -j runs higher COST first; a fresh clone has no timing
+# history to schedule by), so two cores are not left waiting on one long test at the end.
+foreach(t scenarios_test_checkpoint_corrupt fleet_test_nav_aiding scenarios_test_dds_route
+          web_test_map scenarios_test_dds_answer fleet_test_fleet_nav scenarios_test_resume_library
+          scenarios_test_nav)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES COST 100)
+  endif()
+endforeach()

@@ -55,6 +55,24 @@ static int shoal_test_checks = 0;
         }                                                                                 \
     } while (0)
 
+/* The light run: the sanitizer build sets SHOAL_TEST_LIGHT=1 (tests/CMakeLists.txt), and a case
+ * whose statistics need hundreds of lanes or hours of simulated time (minutes under ASan) asks
+ * shoal_test_light first and is skipped there, with a line saying so. Its code paths run under
+ * the sanitizers in the cheap cases of the same file; its bounds are asserted by the Release
+ * build, which always runs every case. */
+static inline int shoal_test_light_run(void) {
+    const char *v = getenv("SHOAL_TEST_LIGHT");
+    return v && *v && strcmp(v, "0");
+}
+
+static inline int shoal_test_light(const char *what) {
+    if (!shoal_test_light_run()) return 0;
+    printf("%s: skipped in the light run (SHOAL_TEST_LIGHT, the sanitizer build); the Release "
+           "build runs it\n",
+           what);
+    return 1;
+}
+
 static inline int shoal_test_finish(const char *name) {
     if (shoal_test_failures) {
         fprintf(stderr, "%s: %d of %d checks failed\n", name, shoal_test_failures,

@@ -156,6 +156,7 @@ static void test_scale_factor(void) {
 }
 
 static void test_random_walk(void) {
+    if (shoal_test_light("random_walk")) return;
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.dvl_sigma_m_s = 0.02;
@@ -189,6 +190,7 @@ static void test_random_walk(void) {
 }
 
 static void test_gps_fix(void) {
+    if (shoal_test_light("gps_fix")) return;
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     /* a deliberately poor DVL (1 m/s per sample) so that the prior after 300 s is
@@ -254,6 +256,7 @@ static void test_gps_fix(void) {
  * degrees of freedom: d² ≤ 5.991 (d ≤ 2.45) in 95 % of lanes. Over 200 lanes after 300 s the
  * fraction within 90-98 % (the binomial σ is sqrt(0.95·0.05/200) = 1.5 %). */
 static void test_consistency(void) {
+    if (shoal_test_light("consistency")) return;
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.dvl_sigma_m_s = 0.05;
@@ -299,6 +302,7 @@ static double inside_95(const shoal_fleet *f, size_t n) {
  * residual after calibration), over 300 s (450 m: σ_b L = 7.9 m of cross-track error against
  * ~0.6 m of white-noise error), the white noise of test_consistency on top. */
 static void test_consistency_bias(void) {
+    if (shoal_test_light("consistency_bias")) return;
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.dvl_sigma_m_s = 0.05;
@@ -324,7 +328,9 @@ static void test_consistency_bias(void) {
     shoal_fleet_destroy(f);
 }
 
-/* A mixed fleet steering by waypoints: truth, dead reckoning and EKF lanes, realistic noise. */
+/* A mixed fleet steering by waypoints: truth, dead reckoning and EKF lanes, realistic noise; for
+ * 3000 s, or 300 s in the light run (the sanitizer build), where the same checks hold: the
+ * estimate differs from the truth from the first navigation sample. */
 static uint64_t waypoint_hash(unsigned threads, shoal_nav_mode mode2) {
     shoal_fleet_def def;
     shoal_error err;
@@ -352,7 +358,7 @@ static uint64_t waypoint_hash(unsigned threads, shoal_nav_mode mode2) {
     shoal_fleet *f = fx_create(&def);
     double *alt = shoal_fleet_altitude(f);
     for (size_t i = 0; i < shoal_fleet_size(f); i++) alt[i] = 20.0;
-    shoal_fleet_step(f, 30000);
+    shoal_fleet_step(f, shoal_test_light_run() ? 3000 : 30000);
     const uint64_t h = shoal_fleet_hash(f);
     shoal_fleet_def_free(&def);
     shoal_fleet_destroy(f);

@@ -219,6 +219,7 @@ static void test_no_dvl(void) {
 }
 
 static void test_dvl_5km(void) {
+    if (shoal_test_light("dvl_5km")) return;
     double frac, want, d2;
     straight(5000.0, 0, &frac, &want, &d2);
     CHECK_REL(frac, want, 0.03, "DVL: L |(1 + s) e^{ib} - 1|");
@@ -229,6 +230,7 @@ static void test_dvl_5km(void) {
 /* LBL: 100 lanes north along x from (0, 0) for 300 s (450 m) at 5 m, transponders on a 50 m deep
  * seabed at the corners of a 600 × 400 m box around the leg. */
 static void test_lbl(void) {
+    if (shoal_test_light("lbl")) return;
     shoal_sensor_suite su = dvl_suite();
     su.has |= SHOAL_SENSOR_MODEM;
     su.modem_range_sigma_m = 1.5;
@@ -466,6 +468,7 @@ static void coop_run(int ranging, double rms_hour[2], double *frac_dr, double *i
 }
 
 static void test_coop(void) {
+    if (shoal_test_light("coop")) return;
     double rms[2], frac, inside, rms0[2], frac0, inside0;
     coop_run(1, rms, &frac, &inside);
     coop_run(0, rms0, &frac0, &inside0);
