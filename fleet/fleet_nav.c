@@ -595,3 +595,24 @@ void shoal_fleet_get_nav(const shoal_fleet *f, size_t lane, shoal_fleet_nav *out
     out->ufixes = (unsigned long)N->ufixes[lane];
     out->vsrc = (int)N->vsrc[lane];
 }
+
+void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane,
+                                double out[SHOAL_FLEET_NAV_REC]) {
+    if (lane >= f->n) return;
+    const size_t cap = f->cap;
+    nav_load(&f->nv, cap, lane, out, out + NAV_NX);
+    double *r = out + NAV_NX + SHOAL_NAV_NP;
+    r[0] = f->nv.vel[lane];
+    r[1] = f->nv.vel[cap + lane];
+    r[2] = f->nv.vsrc[lane];
+}
+
+void shoal_fleet_set_nav_record(shoal_fleet *f, size_t lane, const double in[SHOAL_FLEET_NAV_REC]) {
+    if (lane >= f->n) return;
+    const size_t cap = f->cap;
+    nav_store(&f->nv, cap, lane, in, in + NAV_NX);
+    const double *r = in + NAV_NX + SHOAL_NAV_NP;
+    f->nv.vel[lane] = r[0];
+    f->nv.vel[cap + lane] = r[1];
+    f->nv.vsrc[lane] = r[2];
+}

@@ -352,6 +352,18 @@ int shoal_fleet_nav_fix(shoal_fleet *f, size_t lane, const double z_m[2], double
 #define SHOAL_NAV_NX 6
 #define SHOAL_NAV_NP 21
 #define SHOAL_NAV_PIDX(i, j) ((i)*SHOAL_NAV_NX - (i) * ((i)-1) / 2 + ((j) - (i)))
+/* What another process needs to hold a replica of a navigating lane (scenarios/shard.c): the
+ * state every between-steps use of the lane reads — its broadcast (estimate and covariance),
+ * the ranges and fixes it fuses on arrival (x and P, shoal_fleet_nav_range; v̂ and the velocity
+ * source, shoal_fleet_nav_fix) — as one record of SHOAL_FLEET_NAV_REC numbers:
+ * x̂ ŷ b̂_ψ ĉ_N ĉ_E ŝ (x as stored: NaN before the filter starts), P (21), v̂_N v̂_E, the velocity
+ * source. Not in it: the GPS timers, the fix counters and the error statistics, which only the
+ * lane's own steps and its summary read. set writes exactly what get read, so a lane set from
+ * another fleet's get answers those uses bit for bit as the original does. */
+#define SHOAL_FLEET_NAV_REC (SHOAL_NAV_NX + SHOAL_NAV_NP + 3)
+void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane,
+                                double out[SHOAL_FLEET_NAV_REC]);
+void shoal_fleet_set_nav_record(shoal_fleet *f, size_t lane, const double in[SHOAL_FLEET_NAV_REC]);
 /* A standard normal draw for (seed, lane, sensor, step): splitmix64 chained over the four
  * (as scenarios/comms.c draws losses), two uniforms, Box–Muller. The same for any thread count,
  * block split or resume. */

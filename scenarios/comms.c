@@ -205,6 +205,12 @@ void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *
     *out = c->stats;
 }
 
+void shoal_scn_comms_each_pair(const shoal_scn_comms *c,
+                               void (*fn)(void *user, uint32_t receiver, uint32_t sender),
+                               void *user) {
+    for (size_t i = 0; i < c->npairs; i++) fn(user, c->pair_r[i], c->pair_s[i]);
+}
+
 /* ---------------------------------------------------------------- checkpoint */
 
 void shoal_scn_comms_save(const shoal_scn_comms *c, shoal_scn_bytes *b) {

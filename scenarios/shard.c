@@ -32,8 +32,16 @@
 #include "../fleet/dds/shoal_dds.h"
 #include "scn_internal.h"
 
+/* A received state with its replica record copied out of the sample (shoal_dds_state.replica
+ * points into DDS's buffer only during the callback). */
+typedef struct shard_entry {
+    shoal_dds_state st; /* st.replica: NULL */
+    int has_rec;
+    double rec[SHOAL_DDS_REPLICA_N];
+} shard_entry;
+
 typedef struct shard_queue {
-    shoal_dds_state *q; /* received, in order, not yet used */
+    shard_entry *q; /* received, in order, not yet used */
     size_t n, cap;
 } shard_queue;
 
@@ -50,6 +58,7 @@ typedef struct scn_shard {
     size_t nneed;
     uint8_t *needed; /* n: 1 if lane is in need */
     shard_queue *qs; /* n (only needed lanes used) */
+    double *rec;     /* own lanes × SHOAL_DDS_REPLICA_N: the records the last publish sent */
     uint64_t received;
 } scn_shard;
 
@@ -69,23 +78,37 @@ static unsigned owner(size_t n, unsigned nshards, size_t lane) {
     return k;
 }
 
-/* Lanes receiver listens to (sim_create.c's subscriptions: a follower its leader, a search team its
- * mates): calls fn for each. */
-static void each_need(const shoal_scn_def *d, void (*fn)(void *, size_t recv, size_t send),
-                      void *user) {
-    for (size_t g = 0; g < d->ngroups; g++) {
-        const shoal_scn_group *G = &d->groups[g];
-        const size_t first = shoal_scn_group_first(d, g);
-        if (G->mission.kind == SHOAL_SCN_FOLLOW) {
-            const long leader = shoal_scn_find_vehicle(d, G->mission.leader);
-            if (leader >= 0)
-                for (size_t k = 0; k < G->count; k++) fn(user, first + k, (size_t)leader);
-        }
-        if (G->mission.kind == SHOAL_SCN_SEARCH)
-            for (size_t k = 0; k < G->count; k++)
-                for (size_t j = 0; j < G->count; j++)
-                    if (j != k) fn(user, first + k, first + j);
-    }
+/* Who listens to whom is the comms' subscriptions (sim_create.c: a follower its leader, a search
+ * team its mates, a ranging EKF vehicle the surface vehicles), indexed by receiver. */
+typedef struct listen_index {
+    uint32_t *first; /* n + 1: receiver r hears senders[first[r] .. first[r + 1]) */
+    uint32_t *senders;
+} listen_index;
+
+static void count_pair(void *user, uint32_t recv, uint32_t send) {
+    (void)send;
+    ((listen_index *)user)->first[recv + 1]++;
+}
+
+typedef struct put_ctx {
+    listen_index *L;
+    uint32_t *fill; /* n: senders put so far per receiver */
+} put_ctx;
+
+static void put_pair(void *user, uint32_t recv, uint32_t send) {
+    put_ctx *p = user;
+    p->L->senders[p->L->first[recv] + p->fill[recv]++] = send;
+}
+
+/* A lane whose broadcasts depend on what it hears: an EKF vehicle fusing ranges (its estimate
+ * and covariance move with each range it receives) or a searcher (a teammate's report ends its
+ * mission, and its broadcast then says so). A replica of it is exact only if the shard also
+ * simulates what it hears: its senders are needed too. A follower's receptions change its own
+ * steering only, never what it broadcasts. */
+static int hears_into_broadcast(const shoal_scn_sim *s, size_t lane) {
+    const shoal_scn_group *G = &s->def->groups[s->veh[lane].group];
+    return (G->navigation == SHOAL_NAV_EKF && (G->nav_aiding & SHOAL_NAV_AID_RANGING)) ||
+           G->mission.kind == SHOAL_SCN_SEARCH;
 }
 
 typedef struct need_ctx {
@@ -97,16 +120,63 @@ typedef struct need_ctx {
     uint8_t *readers; /* per shard: it needs a lane I own */
 } need_ctx;
 
-static void on_need(void *user, size_t recv, size_t send) {
-    need_ctx *c = user;
-    const unsigned ro = owner(c->n, c->nshards, recv), so = owner(c->n, c->nshards, send);
-    if (ro == so) return;
-    c->has_sub[ro] = 1;
-    if (ro == c->me) {
-        c->needed[send] = 1;
+/* Shard q needs lane l (a remote one): the bookkeeping of who reads and writes whom. */
+static void on_need(need_ctx *c, unsigned q, size_t l) {
+    const unsigned so = owner(c->n, c->nshards, l);
+    c->has_sub[q] = 1;
+    if (q == c->me) {
+        c->needed[l] = 1;
         c->writers[so] = 1;
     }
-    if (so == c->me) c->readers[ro] = 1;
+    if (so == c->me) c->readers[q] = 1;
+}
+
+/* The remote lanes every shard q needs: the senders its own lanes hear, and, through every
+ * needed lane whose broadcasts depend on what it hears (hears_into_broadcast), that lane's
+ * senders, and so on (a breadth-first closure over the subscriptions). seen and queue: n each. */
+static void shard_needs(const shoal_scn_sim *s, const listen_index *L, need_ctx *c, uint8_t *seen,
+                        uint32_t *queue) {
+    for (unsigned q = 0; q < c->nshards; q++) {
+        const size_t f0 = shoal_scn_shard_first(c->n, q, c->nshards),
+                     f1 = shoal_scn_shard_first(c->n, q + 1, c->nshards);
+        size_t head = 0, tail = 0;
+        for (size_t r = f0; r < f1; r++)
+            for (uint32_t k = L->first[r]; k < L->first[r + 1]; k++) {
+                const uint32_t l = L->senders[k];
+                if (l >= f0 && l < f1) continue; /* its own: it simulates it exactly */
+                if (!seen[l]) seen[l] = 1, queue[tail++] = l;
+            }
+        while (head < tail) {
+            const uint32_t l = queue[head++];
+            on_need(c, q, l);
+            if (!hears_into_broadcast(s, l)) continue;
+            for (uint32_t k = L->first[l]; k < L->first[l + 1]; k++) {
+                const uint32_t m = L->senders[k];
+                if (m >= f0 && m < f1) continue;
+                if (!seen[m]) seen[m] = 1, queue[tail++] = m;
+            }
+        }
+        for (size_t k = 0; k < tail; k++) seen[queue[k]] = 0;
+    }
+}
+
+/* The receiver index of s's comms subscriptions (NOMEM on failure). */
+static shoal_status listen_index_build(const shoal_scn_sim *s, listen_index *L) {
+    L->first = calloc(s->n + 1, sizeof *L->first);
+    if (!L->first) return SHOAL_ERR_NOMEM;
+    shoal_scn_comms_each_pair(s->comms, count_pair, L);
+    for (size_t r = 0; r < s->n; r++) L->first[r + 1] += L->first[r];
+    L->senders = malloc((L->first[s->n] ? L->first[s->n] : 1) * sizeof *L->senders);
+    uint32_t *fill = calloc(s->n ? s->n : 1, sizeof *fill);
+    if (!L->senders || !fill) {
+        free(fill);
+        return SHOAL_ERR_NOMEM;
+    }
+    /* second pass: each pair into its receiver's slot, in subscription order */
+    put_ctx pc = {L, fill};
+    shoal_scn_comms_each_pair(s->comms, put_pair, &pc);
+    free(fill);
+    return SHOAL_OK;
 }
 
 static void on_state(void *user, const shoal_dds_state *st) {
@@ -115,12 +185,16 @@ static void on_state(void *user, const shoal_dds_state *st) {
     shard_queue *Q = &S->qs[st->id];
     if (Q->n == Q->cap) {
         size_t cap = Q->cap ? 2 * Q->cap : 16;
-        shoal_dds_state *q = realloc(Q->q, cap * sizeof *q);
+        shard_entry *q = realloc(Q->q, cap * sizeof *q);
         if (!q) return; /* counted as missing: the wait times out */
         Q->q = q;
         Q->cap = cap;
     }
-    Q->q[Q->n++] = *st;
+    shard_entry *e = &Q->q[Q->n++];
+    e->st = *st;
+    e->st.replica = NULL;
+    e->has_rec = st->replica != NULL;
+    if (e->has_rec) memcpy(e->rec, st->replica, sizeof e->rec);
     S->received++;
 }
 
@@ -154,7 +228,11 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
     S->needed = c.needed;
     S->need = malloc(s->n * sizeof *S->need);
     S->qs = calloc(s->n, sizeof *S->qs);
-    if (!c.needed || !c.has_sub || !c.writers || !c.readers || !S->need || !S->qs) {
+    listen_index L = {NULL, NULL};
+    uint8_t *seen = calloc(s->n, 1);
+    uint32_t *bfs = malloc(s->n * sizeof *bfs);
+    if (!c.needed || !c.has_sub || !c.writers || !c.readers || !S->need || !S->qs || !seen ||
+        !bfs || listen_index_build(s, &L)) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto done;
     }
@@ -165,7 +243,12 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
         goto done;
     s->sharding.k = k;
     s->sharding.n = nshards;
-    each_need(s->def, on_need, &c);
+    shard_needs(s, &L, &c, seen, bfs);
+    S->rec = malloc((s->lane_end - s->lane_first) * SHOAL_DDS_REPLICA_N * sizeof *S->rec);
+    if (!S->rec) {
+        st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
+        goto done;
+    }
     for (size_t i = 0; i < s->n; i++)
         if (S->needed[i]) S->need[S->nneed++] = (uint32_t)i;
     shoal_dds_ctx_def cd;
@@ -224,6 +307,10 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
         nanosleep(&ts, NULL);
     }
 done:
+    free(L.first);
+    free(L.senders);
+    free(seen);
+    free(bfs);
     free(c.has_sub);
     free(c.writers);
     free(c.readers);
@@ -261,7 +348,22 @@ shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *er
     if (!buf) return SHOAL_ERR_USAGE; /* cannot happen: capacity m, one begin at a time */
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
-    for (size_t i = first; i < first + m; i++) shoal_scn_dds_state(s, &v, i, t, &buf[i - first]);
+    const int nav = shoal_fleet_nav_on(s->fleet);
+    const double *uc = shoal_fleet_current_body(s->fleet, 0);
+    for (size_t i = first; i < first + m; i++) {
+        shoal_scn_dds_state(s, &v, i, t, &buf[i - first]);
+        /* What a replica needs beyond the state: the navigation record, the current along body
+         * x (its broadcast's speed through the water); read by the publisher thread before the
+         * flush below returns, so S->rec stays as it is until then. */
+        double *r = S->rec + (i - first) * SHOAL_DDS_REPLICA_N;
+        _Static_assert(SHOAL_DDS_REPLICA_N == SHOAL_FLEET_NAV_REC + 1, "the replica record");
+        if (nav)
+            shoal_fleet_get_nav_record(s->fleet, i, r);
+        else
+            for (size_t k = 0; k < SHOAL_FLEET_NAV_REC; k++) r[k] = NAN;
+        r[SHOAL_FLEET_NAV_REC] = uc[i];
+        buf[i - first].replica = r;
+    }
     shoal_status st;
     if ((st = shoal_dds_pub_commit(S->pub, m, t, err))) return st;
     return shoal_dds_pub_flush(S->pub, S->timeout_s, err);
@@ -285,17 +387,17 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         }
         for (;;) {
             size_t drop = 0;
-            while (drop < Q->n && Q->q[drop].time_s < t - half) drop++;
+            while (drop < Q->n && Q->q[drop].st.time_s < t - half) drop++;
             if (drop) {
                 memmove(Q->q, Q->q + drop, (Q->n - drop) * sizeof *Q->q);
                 Q->n -= drop;
             }
-            if (Q->n && Q->q[0].time_s <= t + half) break;
+            if (Q->n && Q->q[0].st.time_s <= t + half) break;
             if (Q->n) /* the owner is past t: a state was lost */
                 return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
                                        "shard %u/%u: vehicle %u's state at %.2f s never arrived "
                                        "(got %.2f s)",
-                                       s->sharding.k, s->sharding.n, lane, t, Q->q[0].time_s);
+                                       s->sharding.k, s->sharding.n, lane, t, Q->q[0].st.time_s);
             if (mono_now() - w0 > S->timeout_s)
                 return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
                                        "shard %u/%u: no state of vehicle %u at %.2f s within %g s "
@@ -304,7 +406,14 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
             if ((st = shoal_dds_sub_poll(S->sub, 0.05, on_state, NULL, S, NULL, NULL, err)))
                 return st;
         }
-        const shoal_dds_state *in = &Q->q[0];
+        const shard_entry *E = &Q->q[0];
+        const shoal_dds_state *in = &E->st;
+        if (!E->has_rec) /* every shard of this build sends it */
+            return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                                   "shard %u/%u: vehicle %u's state at %.2f s came without the "
+                                   "replica record (navigation, current) its shard must send: "
+                                   "is that shard an older shoal?",
+                                   s->sharding.k, s->sharding.n, lane, t);
         double x[SHOAL_NSTATE];
         shoal_actuators act;
         shoal_fleet_get_lane(s->fleet, lane, x, &act);
@@ -316,6 +425,8 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         act.n_rps = in->prop_rps;
         shoal_fleet_set_lane(s->fleet, lane, x, &act);
         s->alt[lane] = in->altitude_m >= 0 ? in->altitude_m : INFINITY;
+        if (shoal_fleet_nav_on(s->fleet)) shoal_fleet_set_nav_record(s->fleet, lane, E->rec);
+        shoal_fleet_current_body(s->fleet, 0)[lane] = E->rec[SHOAL_FLEET_NAV_REC];
         s->sharding.applied++;
         /* Ended: it has a result (an aborting vehicle is published ABORTED while it still
          * surfaces, so the mission status alone would end it early). */
@@ -338,6 +449,7 @@ void shoal_scn_shard_close(shoal_scn_sim *s) {
     if (S->qs)
         for (size_t i = 0; i < s->n; i++) free(S->qs[i].q);
     free(S->qs);
+    free(S->rec);
     free(S->need);
     free(S->needed);
     free(S);

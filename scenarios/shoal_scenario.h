@@ -32,6 +32,8 @@
  * One tick of the run (every 1/guidance_rate_hz s, an integer number of dt steps):
  *   sense     altitude and water current at every vehicle (world queries) into the fleet's
  *             hooks; hull collisions freeze a vehicle (reason collision, contact point)
+ *   shard     (--shard K/N only) this shard's states at t out, the remote ones its vehicles
+ *             hear in, written into their replicas (shard.c)
  *   measure   distance, energy ∫T·u dt, coverage, formation and depth errors (from the truth)
  *   comms     deliver messages whose arrival time has come; vehicles due broadcast their state
  *   events    scheduled reconfigurations due now (the vehicle's model is re-derived)
@@ -357,6 +359,11 @@ typedef void (*shoal_scn_deliver_fn)(void *user, uint32_t receiver, const shoal_
 void shoal_scn_comms_deliver(shoal_scn_comms *c, double t_s, shoal_scn_deliver_fn fn,
                              void *user);
 void shoal_scn_comms_get_stats(const shoal_scn_comms *c, shoal_scn_comms_stats *out);
+/* Every subscription (receiver, sender), in the order they were made: who hears whom, e.g. for
+ * a shard to know which remote vehicles its own ones (and their replicas) listen to. */
+void shoal_scn_comms_each_pair(const shoal_scn_comms *c,
+                               void (*fn)(void *user, uint32_t receiver, uint32_t sender),
+                               void *user);
 /* The loss draw in [0, 1) of the message sender sent at t_send_s, for receiver: a pure function
  * of the seed and those three (tests). */
 double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,

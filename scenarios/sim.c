@@ -1,7 +1,8 @@
 /* sim.c — one scenario run, the top of scenarios/: the options, the run built (sim_create.c),
- * its logs opened (runlog.c), then the tick loop calling the stages in order — shard exchange
- * (shard.c), sense and measure (measure.c), comms (broadcast.c), events (reconfigure.c), DDS
- * commands, behave (behave.c), log (runlog.c), DDS output — and the fleet's steps between ticks;
+ * its logs opened (runlog.c), then the tick loop calling the stages in order — sense
+ * (measure.c), shard exchange (shard.c), measure (measure.c), comms (broadcast.c), events
+ * (reconfigure.c), DDS commands, behave (behave.c), log (runlog.c), DDS output — and the
+ * fleet's steps between ticks;
  * checkpoints on time, the end of the run, the summary (report.c). The tick is described in
  * shoal_scenario.h; which file calls which in scenarios/README.md.
  *
@@ -186,12 +187,6 @@ static shoal_status open_run(shoal_scn_sim *s, const shoal_scn_run_opts *o, shoa
                       (st = shoal_scn_check_log(s->out_dir, "events.csv", shoal_scn_events_header,
                                                 s->events_log_bytes, err))))
         return st;
-    if (o->shard_n > 0 && shoal_fleet_nav_on(s->fleet))
-        /* a shard's replicas carry the truth only: their estimates (and the broadcasts of
-         * them) would not be the one-process run's */
-        return shoal_error_set(err, SHOAL_ERR_USAGE, def->source, 0, 0,
-                               "opts.shard_n: a group's navigation is not truth, and shards do not "
-                               "yet exchange the navigation estimate; run it in one process");
     if (o->shard_n > 0 && (st = shoal_scn_shard_open(s, o->shard_k, o->shard_n, o->shard_domain,
                                                      o->shard_timeout_s, err)))
         return st;
@@ -264,8 +259,11 @@ static shoal_status checkpoint_due(shoal_scn_sim *s, run_clock *c, double t, int
 /* The stages of one tick at t, in order (shoal_scenario.h describes the tick). */
 static shoal_status tick_stages(shoal_scn_sim *s, double t, shoal_error *err) {
     shoal_status st;
-    if (s->shard && (st = shoal_scn_shard_sync(s, t, err))) return st;
+    /* Sense first: it reads only this process's lanes, and what it decides at t (a collision,
+     * a containment freeze) then travels with the state at t, so a replica stops broadcasting
+     * at the tick its owner does. */
     shoal_scn_sense(s, t);
+    if (s->shard && (st = shoal_scn_shard_sync(s, t, err))) return st;
     shoal_scn_measure(s, t);
     shoal_scn_comms_tick(s, t);
     shoal_scn_events_tick(s, t);

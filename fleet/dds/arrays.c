@@ -3,6 +3,7 @@
  * Cyclone serialises and deserialises it as one block copy instead of walking a struct per
  * vehicle; the configuration names, the only strings, go once per distinct name in the chunk
  * with a uint16 index per vehicle. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,13 +23,15 @@ shoal_dds_arrays *shoal_dds_arrays_create(size_t cap) {
     a->alt = malloc(cap * sizeof *a->alt);
     a->est = malloc(2 * cap * sizeof *a->est);
     a->sigma = malloc(cap * sizeof *a->sigma);
+    a->replica = malloc(SHOAL_DDS_REPLICA_N * cap * sizeof *a->replica);
     a->mission = malloc(cap * sizeof *a->mission);
     a->result = malloc(cap * sizeof *a->result);
     a->health = malloc(cap * sizeof *a->health);
     a->names = malloc(cap * sizeof *a->names);
     a->cfg = malloc(cap * sizeof *a->cfg);
     if (!a->id || !a->pos || !a->quat || !a->euler || !a->nu || !a->fin || !a->prop || !a->alt ||
-        !a->est || !a->sigma || !a->mission || !a->result || !a->health || !a->names || !a->cfg) {
+        !a->est || !a->sigma || !a->replica || !a->mission || !a->result || !a->health ||
+        !a->names || !a->cfg) {
         shoal_dds_arrays_destroy(a);
         return NULL;
     }
@@ -47,6 +50,7 @@ void shoal_dds_arrays_destroy(shoal_dds_arrays *a) {
     free(a->alt);
     free(a->est);
     free(a->sigma);
+    free(a->replica);
     free(a->mission);
     free(a->result);
     free(a->health);
@@ -65,6 +69,10 @@ void shoal_dds_arrays_destroy(shoal_dds_arrays *a) {
 void shoal_dds_arrays_pack(shoal_dds_arrays *a, const shoal_dds_state *states, size_t n,
                            shoal_msg_dds__VehicleStateArrays_ *m) {
     size_t nnames = 0, last = 0;
+    /* Replica records: every state's or none (a shard sends them for all its lanes); a state
+     * without one in a chunk that has them sends NaN. */
+    int with_rec = 0;
+    for (size_t i = 0; i < n && !with_rec; i++) with_rec = states[i].replica != NULL;
     for (size_t i = 0; i < n; i++) {
         const shoal_dds_state *s = &states[i];
         a->id[i] = s->id;
@@ -82,6 +90,13 @@ void shoal_dds_arrays_pack(shoal_dds_arrays *a, const shoal_dds_state *states, s
         a->mission[i] = s->mission;
         a->result[i] = s->result;
         a->health[i] = s->health;
+        if (with_rec) {
+            double *r = a->replica + SHOAL_DDS_REPLICA_N * i;
+            if (s->replica)
+                memcpy(r, s->replica, SHOAL_DDS_REPLICA_N * sizeof *r);
+            else
+                for (size_t k = 0; k < SHOAL_DDS_REPLICA_N; k++) r[k] = NAN;
+        }
         /* The chunk's names: a fleet has few configurations, and neighbours often share one. */
         if (nnames == 0 || strncmp(a->names[last], s->config, SHOAL_DDS_NAME_MAX)) {
             size_t j = 0;
@@ -110,6 +125,7 @@ void shoal_dds_arrays_pack(shoal_dds_arrays *a, const shoal_dds_state *states, s
     SEQ(m->health, a->health, n);
     SEQ(m->configurations, a->names, nnames);
     SEQ(m->configuration_index, a->cfg, n);
+    SEQ(m->replica_state, a->replica, with_rec ? SHOAL_DDS_REPLICA_N * n : 0);
 }
 
 long shoal_dds_arrays_check(const shoal_msg_dds__VehicleStateArrays_ *m) {
@@ -120,7 +136,8 @@ long shoal_dds_arrays_check(const shoal_msg_dds__VehicleStateArrays_ *m) {
         m->propeller_rps._length != n || m->altitude_m._length != n ||
         m->est_position_m._length != 2 * n || m->nav_sigma_m._length != n ||
         m->mission_status._length != n || m->mission_result._length != n ||
-        m->health._length != n || m->configuration_index._length != n)
+        m->health._length != n || m->configuration_index._length != n ||
+        (m->replica_state._length != 0 && m->replica_state._length != SHOAL_DDS_REPLICA_N * n))
         return -1;
     const uint32_t nnames = m->configurations._length;
     for (uint32_t i = 0; i < n; i++)
@@ -149,6 +166,8 @@ void shoal_dds_arrays_state(const shoal_msg_dds__VehicleStateArrays_ *m, size_t 
     s->mission = m->mission_status._buffer[k];
     s->result = m->mission_result._buffer[k];
     s->health = m->health._buffer[k];
+    s->replica = m->replica_state._length ? m->replica_state._buffer + SHOAL_DDS_REPLICA_N * k
+                                          : NULL;
     /* string<31> on the wire, char[32] here: a fixed-size copy, NUL-terminated whatever the
      * peer sent */
     memcpy(s->config, m->configurations._buffer[m->configuration_index._buffer[k]],

@@ -87,6 +87,10 @@ static inline void shoal_dds_state_to_msg(const shoal_dds_state *s, uint32_t fle
     m->est_position_m[0] = s->est_m[0];
     m->est_position_m[1] = s->est_m[1];
     m->nav_sigma_m = s->nav_sigma_m;
+    /* by reference, as a state holds it (shoal_dds_state.replica: stable until the write) */
+    m->replica_state._buffer = (double *)(uintptr_t)s->replica;
+    m->replica_state._length = m->replica_state._maximum = s->replica ? SHOAL_DDS_REPLICA_N : 0;
+    m->replica_state._release = false;
 }
 
 static inline void shoal_dds_state_from_msg(const shoal_msg_dds__VehicleState_ *m,
@@ -109,6 +113,8 @@ static inline void shoal_dds_state_from_msg(const shoal_msg_dds__VehicleState_ *
     s->est_m[0] = m->est_position_m[0];
     s->est_m[1] = m->est_position_m[1];
     s->nav_sigma_m = m->nav_sigma_m;
+    /* into the sample (valid while it is on loan); any other length is no record */
+    s->replica = m->replica_state._length == SHOAL_DDS_REPLICA_N ? m->replica_state._buffer : NULL;
 }
 
 /* ---- the primitive-array chunk (VehicleStateArrays_) ---- */
@@ -118,6 +124,7 @@ typedef struct shoal_dds_arrays {
     size_t cap;
     uint32_t *id;
     double *pos, *quat, *euler, *nu, *fin, *prop, *alt, *est, *sigma; /* component-major */
+    double *replica; /* cap × SHOAL_DDS_REPLICA_N, vehicle-major */
     uint8_t *mission, *result;
     uint32_t *health;
     char (*names)[SHOAL_DDS_NAME_MAX];

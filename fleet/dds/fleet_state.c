@@ -48,6 +48,7 @@ void shoal_dds_state_from_fleet(const struct shoal_fleet *f, const struct shoal_
     /* The estimate where the lane has one (navigation other than the truth), else NaN: "not
      * known" to a monitor, which then shows no navigation error. */
     o->est_m[0] = o->est_m[1] = o->nav_sigma_m = NAN;
+    o->replica = NULL; /* the shard exchange's to add (scenarios/shard.c) */
     if (shoal_fleet_nav_on(f)) {
         shoal_fleet_nav nav;
         shoal_fleet_get_nav(f, i, &nav);

@@ -128,7 +128,15 @@ typedef struct shoal_dds_state {
     double nav_sigma_m;        /* the estimate's 1-σ horizontal error sqrt(P_xx + P_yy), m; NaN
     // clang-format on
                                   with the estimate */
+    /* NULL, or SHOAL_DDS_REPLICA_N numbers a shard's replica of the vehicle needs beyond the
+     * fields above (shoal.idl replica_state): its navigation record (shoal_fleet_get_nav_record,
+     * 30) and the current along its body x (m/s), by reference so that a state without them
+     * costs a pointer. A publisher reads them when its thread writes the snapshot: they must
+     * stay as they are until shoal_dds_pub_flush returns. From a subscriber they point into the
+     * received sample: valid during the callback only (copy them). */
+    const double *replica;
 } shoal_dds_state;
+#define SHOAL_DDS_REPLICA_N 31u /* numbers in a state's replica record (IDL bound of replica_state) */
 
 /* The published state of lane i of a fleet, from its view v (shoal_fleet_get_view, between
  * steps): id i, the view's time, position, quaternion and its Euler angles, ν, fins, propeller,

@@ -220,22 +220,6 @@ static void test_refusals(void) {
     fclose(f);
     free(t);
     refused(dir, scn, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
-    /* shards do not exchange the estimate yet: refused before anything runs */
-    {
-        char ekf[1300], out[400], errf[1400];
-        REQUIRE(survey_with(dir, "ekf.yaml", "    navigation: ekf\n", ekf, sizeof ekf) == 0,
-                "variant");
-        snprintf(out, sizeof out, "%s/sh", dir);
-        const char *args[] = {"run", ekf, "-o", out, "--no-plots", "--shard", "1/2", NULL};
-        const int rc = scn_run(dir, "shard", args);
-        snprintf(errf, sizeof errf, "%s/shard.err", dir);
-        char *e = scn_slurp(errf);
-        CHECK(rc != 0 && e && strstr(e, "shards do not yet exchange the navigation estimate"),
-              "--shard with navigation refused");
-        if (!(e && strstr(e, "navigation estimate")))
-            fprintf(stderr, "  rc %d: %s\n", rc, e ? e : "");
-        free(e);
-    }
     scn_rmtree(dir);
 }
 
