@@ -361,8 +361,7 @@ int shoal_fleet_nav_fix(shoal_fleet *f, size_t lane, const double z_m[2], double
  * lane's own steps and its summary read. set writes exactly what get read, so a lane set from
  * another fleet's get answers those uses bit for bit as the original does. */
 #define SHOAL_FLEET_NAV_REC (SHOAL_NAV_NX + SHOAL_NAV_NP + 3)
-void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane,
-                                double out[SHOAL_FLEET_NAV_REC]);
+void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane, double out[SHOAL_FLEET_NAV_REC]);
 void shoal_fleet_set_nav_record(shoal_fleet *f, size_t lane, const double in[SHOAL_FLEET_NAV_REC]);
 /* A standard normal draw for (seed, lane, sensor, step): splitmix64 chained over the four
  * (as scenarios/comms.c draws losses), two uniforms, Box–Muller. The same for any thread count,

@@ -4,13 +4,18 @@
  *   2. the check refuses a chunk whose lengths disagree (each of the 14 per-vehicle sequences
  *      in turn one element short), a configuration index past the names, and more states than
  *      the wire bound;
- *   3. over loopback (domain 158) a malformed chunk written by a peer is refused by the
+ *   3. a shard's replica records (replica_state, SHOAL_DDS_REPLICA_N numbers a state, vehicle-
+ *      major): read back bit for bit, NaN included, by the chunk and by the keyed message; a
+ *      state without one in a chunk that has them reads as NaN; a chunk without any reads as
+ *      none (NULL); a record array one element short is refused;
+ *   4. over loopback (domain 158) a malformed chunk written by a peer is refused by the
  *      subscriber (counted, none of its states delivered) and a good one after it arrives whole;
  *      a second subscriber keeping to ids 1003, 1010 and 1049 (the shard exchange's kind) gets
  *      exactly those three of the chunk.
  * Expected values: fx_state(i) (dds_fixture.h), compared bit for bit (the wire carries IEEE
  * doubles unchanged: tolerance 0). */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
 #include <stdlib.h>
 
 #include "dds_fixture.h"
@@ -176,8 +181,73 @@ static void over_dds(void) {
     shoal_dds_ctx_destroy(ctx);
 }
 
+/* Record k of vehicle i: distinct, exact in binary, NaN where the filter has not started. */
+static double rec_value(size_t i, size_t k) {
+    return k == 2 && i % 3 == 0 ? NAN : (double)i * 64.0 + (double)k + 0.125;
+}
+
+static void replica_records(void) {
+    static shoal_dds_state in[NVEH];
+    static double rec[NVEH][SHOAL_DDS_REPLICA_N];
+    make_states(in);
+    for (size_t i = 0; i < NVEH; i++) {
+        for (size_t k = 0; k < SHOAL_DDS_REPLICA_N; k++) rec[i][k] = rec_value(i, k);
+        in[i].replica = i == 17 ? NULL : rec[i];
+    }
+    shoal_dds_arrays *a = shoal_dds_arrays_create(NVEH);
+    REQUIRE(a != NULL, "arrays");
+    shoal_msg_dds__VehicleStateArrays_ m;
+    memset(&m, 0, sizeof m);
+    shoal_dds_arrays_pack(a, in, NVEH, &m);
+    CHECK(m.replica_state._length == SHOAL_DDS_REPLICA_N * NVEH, "31 numbers a vehicle");
+    CHECK(shoal_dds_arrays_check(&m) == NVEH, "a chunk with records passes the check");
+    int bad = 0, nan17 = 1;
+    for (size_t i = 0; i < NVEH; i++) {
+        shoal_dds_state s;
+        shoal_dds_arrays_state(&m, NVEH, i, &s);
+        if (!s.replica) {
+            bad++;
+            continue;
+        }
+        if (i == 17) {
+            for (size_t k = 0; k < SHOAL_DDS_REPLICA_N; k++) nan17 &= isnan(s.replica[k]);
+            continue;
+        }
+        bad += memcmp(s.replica, rec[i], sizeof rec[i]) != 0; /* NaN's bits too */
+    }
+    CHECK(bad == 0, "every record read back bit for bit (NaN included), vehicle-major");
+    CHECK(nan17, "the state without a record reads NaN in a chunk that has them");
+    m.replica_state._length--;
+    CHECK(shoal_dds_arrays_check(&m) < 0, "a record array one element short: refused");
+    m.replica_state._length = 0;
+    CHECK(shoal_dds_arrays_check(&m) == NVEH, "none at all: accepted");
+    shoal_dds_state s;
+    shoal_dds_arrays_state(&m, NVEH, 3, &s);
+    CHECK(s.replica == NULL, "and read as none");
+    for (size_t i = 0; i < NVEH; i++) in[i].replica = NULL;
+    shoal_dds_arrays_pack(a, in, NVEH, &m);
+    CHECK(m.replica_state._length == 0, "a chunk of states without records sends none");
+    /* the keyed message */
+    shoal_msg_dds__VehicleState_ k;
+    memset(&k, 0, sizeof k);
+    static const char fleet[SHOAL_DDS_FLEET_MAX] = "shoal"; /* the publisher's, full size */
+    in[5].replica = rec[5];
+    shoal_dds_state_to_msg(&in[5], NVEH, fleet, &k);
+    shoal_dds_state back;
+    shoal_dds_state_from_msg(&k, &back);
+    CHECK(back.replica && !memcmp(back.replica, rec[5], sizeof rec[5]) &&
+              fx_state_equal(&back, &in[5]),
+          "keyed: the record and the state read back bit for bit");
+    in[5].replica = NULL;
+    shoal_dds_state_to_msg(&in[5], NVEH, fleet, &k);
+    shoal_dds_state_from_msg(&k, &back);
+    CHECK(k.replica_state._length == 0 && back.replica == NULL, "keyed: none sent, none read");
+    shoal_dds_arrays_destroy(a);
+}
+
 int main(void) {
     pack_and_read();
+    replica_records();
     over_dds();
     return shoal_test_finish("dds_arrays");
 }
