@@ -596,7 +596,8 @@ void shoal_fleet_get_nav(const shoal_fleet *f, size_t lane, shoal_fleet_nav *out
     out->vsrc = (int)N->vsrc[lane];
 }
 
-void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane, double out[SHOAL_FLEET_NAV_REC]) {
+void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane,
+                                double out[SHOAL_FLEET_NAV_REC]) {
     if (lane >= f->n) return;
     const size_t cap = f->cap;
     nav_load(&f->nv, cap, lane, out, out + NAV_NX);
