@@ -1,13 +1,19 @@
 /* shard.c — `shoal run SCENARIO --shard K/N` : shard K of N owns a contiguous
- * slice of the lanes, [K·n/N, (K+1)·n/N), and keeps every other vehicle as a replica. At the top
- * of every tick (state at t, before anything of the tick ran) it
+ * slice of the lanes, [K·n/N, (K+1)·n/N), and keeps every other vehicle as a replica. Every tick,
+ * once sense has read what the world told its own lanes at t (a freeze then travels with the
+ * state at t), before anything else of the tick, it
  *   1. publishes its own lanes' states at t over DDS (keyed VehicleState, or VehicleStateArrays
  *      chunks for more than 1 024 lanes; reliable, KEEP_ALL, on
  *      its own domain and the partition "shoal_shard.FLEET" of its fleet's name, so the shards of
- *      two fleets on one domain never match), and waits until the publisher thread wrote them;
- *   2. waits, bounded by the timeout, for the state at t of every remote lane one of its own
- *      lanes listens to (a follower's leader, a search team's mates), and writes it into the
- *      replica (position, attitude, ν, actuators; a remote mission that ended ends here too).
+ *      two fleets on one domain never match), each with its replica record (the navigation
+ *      record of shoal_fleet_get_nav_record, the current along body x), and waits until the
+ *      publisher thread wrote them;
+ *   2. waits, bounded by the timeout, for the state at t of every remote lane it needs, and
+ *      writes it into the replica (position, attitude, ν, actuators, altitude, the navigation
+ *      record, the current; a remote mission that ended ends here too). It needs the senders
+ *      its own lanes listen to (the comms' subscriptions: a follower's leader, a search team's
+ *      mates, the surface vehicles a ranging EKF vehicle hears) and, through every needed lane
+ *      whose broadcasts depend on what it hears (shard_needs), that lane's senders as well.
  * The acoustic comms model then broadcasts from the replica as from any lane, so behaviours are
  * unchanged: a follower still steers only by what comms delivers. Lockstep: a shard never runs
  * ahead of a remote state it needs (it takes exactly the state at t); a shard whose lanes nobody
