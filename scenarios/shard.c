@@ -5,9 +5,10 @@
  *   1. publishes its own lanes' states at t over DDS (keyed VehicleState, or VehicleStateArrays
  *      chunks for more than 1 024 lanes; reliable, KEEP_ALL, on
  *      its own domain and the partition "shoal_shard.FLEET" of its fleet's name, so the shards of
- *      two fleets on one domain never match), each with its replica record (the navigation
- *      record of shoal_fleet_get_nav_record, the current along body x), and waits until the
- *      publisher thread wrote them;
+ *      two fleets on one domain never match), each with its replica record when a vehicle
+ *      navigates or the water moves (with_records: the navigation record of
+ *      shoal_fleet_get_nav_record, the current along body x), and waits until the publisher
+ *      thread wrote them;
  *   2. waits, bounded by the timeout, for the state at t of every remote lane it needs, and
  *      writes it into the replica (position, attitude, ν, actuators, altitude, the navigation
  *      record, the current; a remote mission that ended ends here too). It needs the senders
@@ -185,6 +186,17 @@ static shoal_status listen_index_build(const shoal_scn_sim *s, listen_index *L) 
     return SHOAL_OK;
 }
 
+/* Do this run's states carry replica records? When some vehicle navigates (its estimate and
+ * covariance are in its broadcasts, and what it fuses moves them) or the water moves (a
+ * broadcast's speed through the water subtracts the current along body x, which the world
+ * computes for a shard's own lanes only). Otherwise a replica needs nothing beyond the state,
+ * and a large truth fleet's shards do not send 31 numbers a vehicle for nothing. Every shard of
+ * a run reads the same scenario, so all agree. */
+static int with_records(const shoal_scn_sim *s) {
+    return shoal_fleet_nav_on(s->fleet) || s->def->current ||
+           (s->world && shoal_world_current_of(s->world));
+}
+
 static void on_state(void *user, const shoal_dds_state *st) {
     scn_shard *S = user;
     if (st->id >= S->n || !S->needed[st->id]) return;
@@ -354,10 +366,11 @@ shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *er
     if (!buf) return SHOAL_ERR_USAGE; /* cannot happen: capacity m, one begin at a time */
     shoal_fleet_view v;
     shoal_fleet_get_view(s->fleet, &v);
-    const int nav = shoal_fleet_nav_on(s->fleet);
+    const int nav = shoal_fleet_nav_on(s->fleet), rec = with_records(s);
     const double *uc = shoal_fleet_current_body(s->fleet, 0);
     for (size_t i = first; i < first + m; i++) {
         shoal_scn_dds_state(s, &v, i, t, &buf[i - first]);
+        if (!rec) continue;
         /* What a replica needs beyond the state: the navigation record, the current along body
          * x (its broadcast's speed through the water); read by the publisher thread before the
          * flush below returns, so S->rec stays as it is until then. */
@@ -414,7 +427,7 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         }
         const shard_entry *E = &Q->q[0];
         const shoal_dds_state *in = &E->st;
-        if (!E->has_rec) /* every shard of this build sends it */
+        if (!E->has_rec && with_records(s)) /* every shard of this build sends it */
             return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
                                    "shard %u/%u: vehicle %u's state at %.2f s came without the "
                                    "replica record (navigation, current) its shard must send: "
@@ -431,8 +444,10 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
         act.n_rps = in->prop_rps;
         shoal_fleet_set_lane(s->fleet, lane, x, &act);
         s->alt[lane] = in->altitude_m >= 0 ? in->altitude_m : INFINITY;
-        if (shoal_fleet_nav_on(s->fleet)) shoal_fleet_set_nav_record(s->fleet, lane, E->rec);
-        shoal_fleet_current_body(s->fleet, 0)[lane] = E->rec[SHOAL_FLEET_NAV_REC];
+        if (E->has_rec) {
+            if (shoal_fleet_nav_on(s->fleet)) shoal_fleet_set_nav_record(s->fleet, lane, E->rec);
+            shoal_fleet_current_body(s->fleet, 0)[lane] = E->rec[SHOAL_FLEET_NAV_REC];
+        }
         s->sharding.applied++;
         /* Ended: it has a result (an aborting vehicle is published ABORTED while it still
          * surfaces, so the mission status alone would end it early). */
