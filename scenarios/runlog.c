@@ -51,6 +51,9 @@ shoal_status shoal_scn_logs_flush(shoal_scn_sim *s, shoal_error *err) {
 
 void shoal_scn_event_log(shoal_scn_sim *s, size_t lane, const char *kind, const char *fmt, ...) {
     if (!s->events_log) return;
+    /* A shard's replica of another shard's vehicle (a searcher told of the target ends there as
+     * in its owner): its owner logs it, so the shards' logs together hold each row once. */
+    if (lane < s->n && !shoal_scn_shard_owns(s, lane)) return;
     char name[SHOAL_SCN_NAME_MAX + 16], detail[600];
     if (lane < s->n)
         shoal_scn_vehicle_name(s->def, lane, name, sizeof name);

@@ -340,6 +340,8 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err);
 /* Publish the shard's own states stamped t and wait until written (sync's first half; also the
  * last word of a shard whose vehicles are all done). */
 shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err);
+/* 1 if a remote vehicle this shard needs is still active (its mission not ended here). */
+int shoal_scn_shard_remote_active(const shoal_scn_sim *s);
 void shoal_scn_shard_close(shoal_scn_sim *s);
 /* What a shard is, read from the sim (the data of shoal_scn_sim; no call into shard.c): its
  * lanes and what it received, whether lane is one of its own (always 1 unsharded), K. */

@@ -21,7 +21,9 @@
  * needs runs freely and the reliable KEEP_ALL reader buffers its states. A missing state past the
  * timeout ends the run with an error (SHOAL_ERR_IO), never a hang. A remote vehicle whose
  * mission ended is no longer waited for (it is parked); a shard whose own vehicles are all done
- * publishes their parked states once more, for the next tick, and leaves.
+ * goes on while a remote vehicle it needs is active (shoal_scn_shard_remote_active: it logs
+ * its parked vehicles as one process would), then publishes their parked states once more, for
+ * the next tick, and leaves. A replica's events are its owner's to log (runlog.c).
  * Replicas of remote lanes get no behaviour here (their setpoints stay as they were): a needed
  * one follows its owner only through the states that arrive; one nobody here needs drifts and is
  * not worth reading. The fleet steps only the shard's own lanes (shoal_fleet_set_range) and the
@@ -459,6 +461,14 @@ shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) 
     s->sharding.waited_s += mono_now() - w0;
     /* Drain what else arrived so the reader's history stays short. */
     return shoal_dds_sub_poll(S->sub, 0.0, on_state, NULL, S, NULL, NULL, err);
+}
+
+int shoal_scn_shard_remote_active(const shoal_scn_sim *s) {
+    const scn_shard *S = s->shard;
+    if (!S) return 0;
+    for (size_t r = 0; r < S->nneed; r++)
+        if (s->veh[S->need[r]].state == SCN_ACTIVE) return 1;
+    return 0;
 }
 
 void shoal_scn_shard_close(shoal_scn_sim *s) {

@@ -275,13 +275,13 @@ static shoal_status tick_stages(shoal_scn_sim *s, double t, shoal_error *err) {
     return SHOAL_OK;
 }
 
-/* opts.progress, every progress_every_s of wall time, at the last tick and when none is
- * active. */
+/* opts.progress, every progress_every_s of wall time, at the last tick and when the run ends
+ * for want of active vehicles (last). */
 static void report_progress(const shoal_scn_sim *s, const shoal_scn_run_opts *o, run_clock *c,
-                            double t, size_t active) {
+                            double t, size_t active, int last) {
     const double wnow = shoal_scn_wall_now();
     if (!o->progress ||
-        !(wnow - c->wall_last >= o->progress_every_s || s->step >= c->end_step || active == 0))
+        !(wnow - c->wall_last >= o->progress_every_s || s->step >= c->end_step || last))
         return;
     c->wall_last = wnow;
     shoal_scn_progress p;
@@ -330,9 +330,13 @@ static shoal_status run_ticks(shoal_scn_sim *s, const shoal_scn_run_opts *o, sho
         }
         if ((st = tick_stages(s, t, err))) return st;
         const size_t active = count_state(s, SCN_ACTIVE);
-        report_progress(s, o, &c, t, active);
+        /* None active: the run ends, as one process does when every vehicle is done. A shard
+         * whose own vehicles are done goes on (logging them parked, as one process would) while
+         * a remote vehicle it hears is active, so it ends where that vehicle's shard does. */
+        const int none = active == 0 && !(s->shard && shoal_scn_shard_remote_active(s));
+        report_progress(s, o, &c, t, active, none);
         if (s->step >= c.end_step) break;
-        if (active == 0) {
+        if (none) {
             /* A shard's vehicles are all done: its peers get their final (parked) states for
              * the next tick and stop waiting for them (shard.c), so it may leave now. */
             if (s->shard &&

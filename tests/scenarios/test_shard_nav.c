@@ -16,8 +16,14 @@
  *      fuses, and it often broadcasts at the tick a range arrives, so shard 1 must simulate
  *      what its replica of the leader hears: it needs the boat too. Shard 1 applies two remote
  *      states at each of the 200 s / 0.1 s + 1 = 2001 ticks, 4002, and its follower ends with
- *      the one-process figures (formation RMS, distance, energy) and rows.
- * Before this exchange `--shard` was refused when a group navigates: every run here failed.
+ *      the one-process figures (formation RMS, distance, energy) and rows;
+ *   3. tests/data/scenarios/search_small.yaml (on the truth) as 3 shards (domain 175): the
+ *      merged state.csv and events.csv rows are the one-process rows (a replica's events are
+ *      its owner's to log; a shard whose vehicles are done logs them parked while a remote
+ *      vehicle it needs is active), and every searcher's summary entry is the one-process one.
+ * Before this exchange `--shard` was refused when a group navigates: every run of 1 and 2 failed;
+ * 3 failed on its events.csv (15 rows in one process, 19 in the shards: the replicas' reports and
+ * mission ends) and its state.csv (the finder's parked row at 362 s, after its shard had left).
  * Each shard is bounded to 40 s of wall time (killed past it); loopback DDS only. */
 #include "scn_fixture.h"
 
@@ -236,6 +242,20 @@ int main(void) {
         CHECK(scn_num(json_object_get(lead, "navigation"), "range_fixes") > 0,
               "the leader fuses ranges");
         json_decref(jo);
+    }
+    /* 3. the logs of a search team over three shards (domain 175, on the truth): a replica
+     * told of the target ends as its owner does but logs nothing (its owner does), and the
+     * finder's shard, done first, goes on logging its parked finder while its teammates are
+     * active, as one process does, so the merged rows are the one-process rows */
+    {
+        const char *SRC = "tests/data/scenarios/search_small.yaml";
+        snprintf(one, sizeof one, "%s/sone", dir);
+        const char *a[] = {"run", SRC, "-o", one, "--no-plots", "--duration", "900", NULL};
+        REQUIRE(scn_run(dir, "sone", a) == 0, "one-process search_small");
+        CHECK(run_shards(dir, SRC, "900", 3, "175", "s", sh), "every shard ends well within 40 s");
+        same_rows(one, sh, 3, "state.csv", "search as 3 shards");
+        same_rows(one, sh, 3, "events.csv", "search as 3 shards");
+        json_decref(same_vehicles(one, sh, 3, "search as 3 shards"));
     }
     scn_rmtree(dir);
     return shoal_test_finish("scenarios_test_shard_nav");
