@@ -899,6 +899,11 @@ void shoal_world_get_info(const shoal_world *w, shoal_world_info *info) {
     info->columns_overhang = w->columns_overhang;
     info->leaves = shoal_world_octree_leaf_count(w->tree);
     info->tree_bytes = shoal_world_octree_memory(w->tree);
+    const shoal_world_surface *s = &w->surf;
+    info->surface_bytes = s->node ? (s->cnx + 1) * (s->cny + 1) * 4 * sizeof *s->node : 0;
+    info->surface_cell_m[0] = s->node ? s->ch[0] : 0.0;
+    info->surface_cell_m[1] = s->node ? s->ch[1] : 0.0;
+    info->surface_bound_m = s->node ? s->bound_m : 0.0;
     info->grid_bytes = w->gnx * w->gny * (sizeof *w->top_m + sizeof *w->flag) +
-                       w->bnx * w->bny * sizeof *w->block_top_m;
+                       w->bnx * w->bny * sizeof *w->block_top_m + info->surface_bytes;
 }

@@ -97,6 +97,11 @@ void shoal_world_surface_depth(const shoal_world *w, size_t n, const double *res
     shoal_world_surface_eval(&w->surf, n, x, y, depth_m);
 }
 
+void shoal_world_surface_closed_form(const shoal_world *w, size_t n, const double *restrict x,
+                                     const double *restrict y, double *restrict depth_m) {
+    shoal_world_surface_exact(&w->surf, n, x, y, depth_m);
+}
+
 void shoal_world_altitude(const shoal_world *w, size_t n, const double *restrict x,
                           const double *restrict y, const double *restrict z,
                           double *restrict alt_m, unsigned char *restrict path) {

@@ -297,7 +297,13 @@ typedef struct shoal_world_info {
     size_t columns_overhang;   /* columns with an overhang */
     size_t leaves;             /* occupied and free leaves of the tree */
     size_t tree_bytes;         /* OctoMap's memory estimate, bytes */
-    size_t grid_bytes;         /* the derived grids, bytes */
+    size_t grid_bytes;         /* the derived grids, bytes (the surface's grid included) */
+    /* A procedural seabed's mounds tabulated for the altitude (shoal_world_surface_depth):
+     * cell size north, east (0, 0 when the closed form is evaluated at every point), the
+     * proven bound on |surface − closed form|, m, and the grid's bytes. */
+    double surface_cell_m[2];
+    double surface_bound_m;
+    size_t surface_bytes;
 } shoal_world_info;
 void shoal_world_get_info(const shoal_world *w, shoal_world_info *info);
 
@@ -345,13 +351,22 @@ void shoal_world_seabed_depth(const shoal_world *w, size_t n, const double *SHOA
 int shoal_world_seabed_covers(const shoal_world *w, double x0, double y0, double x1, double y1);
 
 /* Depth of the continuous seabed surface at each (x north, y east), m: a grid seabed's nodes
- * interpolated bilinearly (shoal_world_bathy_depth), a procedural seabed's closed form at the
- * point (shoal_world_procedural, each Gaussian whole to 5σ and tapered smoothly to nothing at
- * 5.5σ: within |a|·e^(−12.5) = 3.7·10⁻⁶·|a| of the closed form per feature, world/surface.c).
- * Obstacles do not count. NaN off the seabed's extent, next to a
+ * interpolated bilinearly (shoal_world_bathy_depth); a procedural seabed's closed form
+ * (shoal_world_procedural, each Gaussian whole to 5σ and tapered smoothly to nothing at
+ * 5.5σ: within |a|·e^(−12.5) = 3.7·10⁻⁶·|a| of the untapered form per feature, world/surface.c)
+ * with its bumps and seamounts tabulated at world creation on a grid and interpolated
+ * bicubically (C¹, within shoal_world_info.surface_bound_m ≤ 0.5 mm of the closed form; a
+ * seabed that would need more than 2²² nodes for that keeps the closed form), its trenches and
+ * slope in closed form. Obstacles do not count. NaN off the seabed's extent, next to a
  * no-data node, and in a world without a source surface (a .bt, open water). */
 void shoal_world_surface_depth(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,
                                const double *SHOAL_RESTRICT y, double *SHOAL_RESTRICT depth_m);
+/* A procedural seabed's closed form itself at each point, without the grid (what the grid is
+ * checked against), m; NaN off the extent and for any other seabed. */
+void shoal_world_surface_closed_form(const shoal_world *w, size_t n,
+                                     const double *SHOAL_RESTRICT x,
+                                     const double *SHOAL_RESTRICT y,
+                                     double *SHOAL_RESTRICT depth_m);
 
 /* 1 where the point is solid: below its column's seabed surface, or in an occupied voxel. */
 void shoal_world_solid(const shoal_world *w, size_t n, const double *SHOAL_RESTRICT x,

@@ -45,6 +45,8 @@ void shoal_world_surface_free(shoal_world_surface *s) {
     free(s->bin_off);
     free(s->bin_idx);
     free(s->ent);
+    free(s->bin_tr);
+    free(s->node);
     memset(s, 0, sizeof *s);
 }
 
@@ -77,6 +79,155 @@ static void bin_span(double lo, double hi, double o, double inv, size_t nb, size
     a = a < 0 ? 0 : a > (double)nb - 1 ? (double)nb - 1 : a;
     b = b < 0 ? 0 : b > (double)nb - 1 ? (double)nb - 1 : b;
     *b0 = (size_t)a, *b1 = (size_t)b;
+}
+
+/* ---------------------------------------------------------------- the grid
+ * The mounds' sum M (bumps and seamounts: smooth, radially symmetric terms) is tabulated once on
+ * a grid of cells hx × hy over the extent: at each node M, hx·M_x, hy·M_y, hx·hy·M_xy from the
+ * closed form's derivatives (below), and a point is the bicubic Hermite interpolant of its
+ * cell's four nodes,
+ *   P(u, v) = Σ_p,q [A_p(u) C_q(v) M + B_p(u) C_q(v) hx M_x + A_p(u) D_q(v) hy M_y
+ *                    + B_p(u) D_q(v) hx hy M_xy]_pq,
+ *   A_0 = (1 + 2u)(1 − u)², A_1 = u²(3 − 2u), B_0 = u(1 − u)², B_1 = −u²(1 − u),
+ * (C, D the same in v), which matches value and gradient along every cell edge: the surface
+ * stays C¹. Trenches (segments: their d² is C¹ only, where a cap meets the strip) stay summed in
+ * closed form, as does the plane.
+ * Derivatives, for a term T(s) = a·e^(−ks)·w(t(s)), s = d², t = (s − t0)·ti (the file's head):
+ *   T' = a e^(−ks) (−k w + w'·ti),  T'' = a e^(−ks) (k² w − 2k w'·ti + w''·ti²),
+ *   w' = −6t(1 − t), w'' = 12t − 6 inside (0, 1) (0 outside); M_x = 2dx·T', M_xy = 4dx·dy·T''.
+ * The bound (per cell, each mound k reaching it; a mound whose cut misses the closed cell is 0
+ * with all its derivatives there and adds no error). Write the term a·E·w = a·E − R, E the
+ * whole Gaussian, R = a·E·(1 − w), non-zero only beyond 5σ.
+ *  - a·E: P is the product P_x P_y of 1-D cubic Hermite operators, so
+ *      f − P f = (f − P_x f) + P_x (f − P_y f),  |g − P_x g| ≤ hx⁴/384·max|g_xxxx|,
+ *      |P_x g| ≤ max|g| + hx/4·max|g_x|  (A_0 + A_1 = 1, |B_0| + |B_1| = u(1 − u) ≤ 1/4),
+ *    and ∂x commutes with P_y: |f − P f| ≤ (hx⁴ M_xxxx + hy⁴ M_yyyy + hx·hy⁴/4·M_xyyyy)/384.
+ *    For E: ∂x⁴E = σ⁻⁴ He₄(x/σ) E, |He₄(u)| e^(−u²/2) ≤ 3, and with ρ = d/σ,
+ *    |He₄| e^(−ρ²/2) ≤ (ρ⁴ + 6ρ² + 3) e^(−ρ²/2), decreasing beyond ρ = 1.47; ∂x∂y⁴E likewise
+ *    with |He₁ He₄| e^(−ρ²/2) ≤ 0.6066·3 = 1.82 and ≤ ρ(ρ⁴ + 6ρ² + 3) e^(−ρ²/2), decreasing
+ *    beyond ρ = 1.87. ρ at the cell's nearest point bounds both over the cell (E4, E5 below).
+ *  - R, only on a cell that reaches past 5σ: |R − P R| ≤ |R| + |P R|, and
+ *      |P R| ≤ max|R| + h/4·(max|R_x| + max|R_y|) + h²/16·max|R_xy|,
+ *    with (d ≥ 5σ, |dx·dy| ≤ d²/2, |w'| ≤ 1.5, |w''| ≤ 6, |t_x| ≤ 2·5.5σ/(5.25σ²) = 2.095/σ)
+ *      |R| ≤ |a|e^(−12.5),  |R_x| ≤ |a|e^(−12.5)(5 + 1.5·2.095)/σ = 8.15|a|e^(−12.5)/σ,
+ *      |R_xy| ≤ |a|e^(−12.5)(12.5 + 2·5·3.143 + 6·2.195)/σ² = 57.1|a|e^(−12.5)/σ²,
+ *    so |R − P R| ≤ |a|e^(−12.5)·(2 + 4.08·h/σ + 3.57·(h/σ)²), h = max(hx, hy).
+ * The sum over a cell's mounds, its largest over the cells plus 1e-9 m for rounding (sums of
+ * a few dozen terms ≤ 100 m, ~1e-13 m), is the surface's bound_m. The cells shrink until it is
+ * at most GRID_BOUND_M; a world that would need more than GRID_MAX_NODES nodes keeps the closed
+ * form everywhere. */
+#define GRID_BOUND_M 0.5e-3
+#define GRID_MAX_NODES (1u << 22) /* × 32 bytes: 128 MB at most */
+#define E125 3.7266531720786709e-06 /* e^(−12.5), rounded up */
+
+/* The largest bound over the cells of a cnx × cny grid of hx × hy (the block above); -1 when
+ * out of memory. */
+static double grid_bound(const shoal_world_surface *s, size_t cnx, size_t cny, double hx,
+                         double hy) {
+    double *acc = calloc(cnx * cny, sizeof *acc);
+    if (!acc) return -1.0;
+    const double h = fmax(hx, hy), x0 = s->ext_m[0], y0 = s->ext_m[2];
+    for (size_t k = 0; k < s->nmound; k++) {
+        const shoal_world_feature *g = &s->f[k];
+        const double sg = sqrt(1.0 / (2.0 * g->k_m2)), r = sqrt(g->cut2_m2), aa = fabs(g->a_m);
+        const double q = h / sg;
+        const double gauss_c = aa * q * q * q * q / 384.0;
+        const double rtail = aa * E125 * (2.0 + 4.08 * q + 3.57 * q * q);
+        double fa0 = floor((g->px - r - x0) / hx), fa1 = floor((g->px + r - x0) / hx);
+        double fb0 = floor((g->py - r - y0) / hy), fb1 = floor((g->py + r - y0) / hy);
+        fa0 = fmax(fa0, 0.0), fb0 = fmax(fb0, 0.0);
+        fa1 = fmin(fa1, (double)cnx - 1), fb1 = fmin(fb1, (double)cny - 1);
+        for (double fa = fa0; fa <= fa1; fa++)
+            for (double fb = fb0; fb <= fb1; fb++) {
+                const double cx0 = x0 + fa * hx, cx1 = cx0 + hx, cy0 = y0 + fb * hy,
+                             cy1 = cy0 + hy;
+                const double ex = g->px < cx0 ? cx0 - g->px : g->px > cx1 ? g->px - cx1 : 0.0;
+                const double ey = g->py < cy0 ? cy0 - g->py : g->py > cy1 ? g->py - cy1 : 0.0;
+                const double dmin2 = ex * ex + ey * ey;
+                if (dmin2 > g->cut2_m2 * (1.0 + 1e-9) + 1e-9) continue;
+                const double fx = fmax(fabs(g->px - cx0), fabs(g->px - cx1));
+                const double fy = fmax(fabs(g->py - cy0), fabs(g->py - cy1));
+                const double dmax2 = fx * fx + fy * fy;
+                const double r2 = dmin2 / (sg * sg), rho = sqrt(r2);
+                const double env = (r2 * r2 + 6.0 * r2 + 3.0) * exp(-0.5 * r2);
+                const double e4 = rho < 1.47 ? 3.0 : fmin(3.0, env);
+                const double e5 = rho < 1.87 ? 1.82 : fmin(1.82, rho * env);
+                double b = gauss_c * (2.0 * e4 + 0.25 * q * e5);
+                if (dmax2 > 25.0 * sg * sg * (1.0 - 1e-9)) b += rtail;
+                acc[(size_t)fa * cny + (size_t)fb] += b;
+            }
+    }
+    double worst = 0.0;
+    for (size_t c = 0; c < cnx * cny; c++) worst = fmax(worst, acc[c]);
+    free(acc);
+    return worst + 1e-9;
+}
+
+/* The mounds' sum and its derivatives at (x, y), from the bin's entries (the block above). */
+static void mounds_at(const shoal_world_surface *s, double x, double y, double o[4]) {
+    double a = floor((x - s->ext_m[0]) * s->inv_bin), b = floor((y - s->ext_m[2]) * s->inv_bin);
+    a = a < 0 ? 0 : a > (double)s->bnx - 1 ? (double)s->bnx - 1 : a;
+    b = b < 0 ? 0 : b > (double)s->bny - 1 ? (double)s->bny - 1 : b;
+    const size_t q = (size_t)a * s->bny + (size_t)b, ne = s->nent;
+    double m = 0, mx = 0, my = 0, mxy = 0;
+    for (size_t e = s->bin_off[q]; e < s->bin_off[q] + s->bin_tr[q]; e++) {
+        const double dx = x - s->ent[E_PX * ne + e], dy = y - s->ent[E_PY * ne + e];
+        const double d2 = dx * dx + dy * dy;
+        if (!(d2 < s->ent[E_CUT2 * ne + e])) continue;
+        const double k = s->ent[E_K * ne + e], ti = s->ent[E_TI * ne + e];
+        const double ae = s->ent[E_A * ne + e] * exp(-k * d2);
+        double t = (d2 - s->ent[E_T0 * ne + e]) * ti;
+        t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+        const double w = 1.0 - t * t * (3.0 - 2.0 * t);
+        const double w1 = -6.0 * t * (1.0 - t), w2 = t > 0.0 && t < 1.0 ? 12.0 * t - 6.0 : 0.0;
+        const double t1 = ae * (-k * w + w1 * ti);
+        const double t2 = ae * (k * k * w - 2.0 * k * w1 * ti + w2 * ti * ti);
+        m += ae * w;
+        mx += 2.0 * dx * t1;
+        my += 2.0 * dy * t1;
+        mxy += 4.0 * dx * dy * t2;
+    }
+    o[0] = m, o[1] = mx, o[2] = my, o[3] = mxy;
+}
+
+/* Tabulate the mounds (the block above); nonzero only when out of memory. No grid (the closed
+ * form) when there are no mounds or it would need too many nodes. */
+static int grid_build(shoal_world_surface *s) {
+    if (s->nmound == 0) return 0;
+    const double wx = s->ext_m[1] - s->ext_m[0], wy = s->ext_m[3] - s->ext_m[2];
+    double sg_min = INFINITY;
+    for (size_t k = 0; k < s->nmound; k++) sg_min = fmin(sg_min, sqrt(0.5 / s->f[k].k_m2));
+    double h = 0.5 * sg_min, bound = INFINITY;
+    size_t cnx = 0, cny = 0;
+    for (int it = 0; it < 16; it++) {
+        const double ax = fmax(ceil(wx / h), 1.0), ay = fmax(ceil(wy / h), 1.0);
+        if ((ax + 1) * (ay + 1) > (double)GRID_MAX_NODES) return 0;
+        cnx = (size_t)ax, cny = (size_t)ay;
+        bound = grid_bound(s, cnx, cny, wx / ax, wy / ay);
+        if (bound < 0) return 1;
+        if (bound <= GRID_BOUND_M) break;
+        /* the Gaussian part goes as h⁴ */
+        h = fmax(wx / ax, wy / ay) * fmin(0.9, fmax(0.5, pow(0.8 * GRID_BOUND_M / bound, 0.25)));
+    }
+    if (!(bound <= GRID_BOUND_M)) return 0;
+    const size_t nny = cny + 1, nn = (cnx + 1) * nny;
+    s->node = malloc(nn * 4 * sizeof *s->node);
+    if (!s->node) return 1;
+    s->cnx = cnx, s->cny = cny;
+    s->ch[0] = wx / (double)cnx, s->ch[1] = wy / (double)cny;
+    s->cinv[0] = 1.0 / s->ch[0], s->cinv[1] = 1.0 / s->ch[1];
+    s->bound_m = bound;
+    for (size_t a = 0; a <= cnx; a++)
+        for (size_t b = 0; b <= cny; b++) {
+            const double x = a == cnx ? s->ext_m[1] : s->ext_m[0] + (double)a * s->ch[0];
+            const double y = b == cny ? s->ext_m[3] : s->ext_m[2] + (double)b * s->ch[1];
+            double o[4];
+            mounds_at(s, x, y, o);
+            double *nd = s->node + 4 * (a * nny + b);
+            nd[0] = o[0], nd[1] = s->ch[0] * o[1], nd[2] = s->ch[1] * o[2];
+            nd[3] = s->ch[0] * s->ch[1] * o[3];
+        }
+    return 0;
 }
 
 shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p, shoal_world_surface *s,
@@ -200,6 +351,16 @@ shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p, sho
                                     g->a_m, g->k_m2, g->cut2_m2, t0, 1.0 / (g->cut2_m2 - t0)};
         for (int k = 0; k < E_FIELDS; k++) s->ent[(size_t)k * ne + e] = v[k];
     }
+    /* Entries are in the builder's order within a bin, so its mounds come before its trenches. */
+    s->nmound = p->bump_count + p->nmounds;
+    s->bin_tr = malloc(nb * sizeof *s->bin_tr);
+    if (!s->bin_tr) goto nomem;
+    for (size_t q = 0; q < nb; q++) {
+        uint32_t e = s->bin_off[q];
+        while (e < s->bin_off[q + 1] && s->bin_idx[e] < s->nmound) e++;
+        s->bin_tr[q] = e - s->bin_off[q];
+    }
+    if (grid_build(s)) goto nomem;
     return SHOAL_OK;
 nomem:
     free(s->fill);
@@ -239,23 +400,20 @@ static inline double exp_neg(double x) {
     return p;
 }
 
-/* The procedural closed form at one point; NaN outside the extent. The bin's terms are made
+/* The terms of bin entries [e_begin, end) at (x, y), summed in their order. They are made
  * CHUNK at a time (vectorised: d² to the segment, then a·e^(−d²k)·w, 0 beyond the cut), then
  * summed in the bin's order, so the sum is the same for any vector width. */
-static double procedural_at(const shoal_world_surface *s, double x, double y) {
+static double bin_sum(const shoal_world_surface *s, size_t e_begin, size_t end, double x,
+                      double y) {
     enum { CHUNK = 64 };
-    if (!(x >= s->ext_m[0] && x <= s->ext_m[1] && y >= s->ext_m[2] && y <= s->ext_m[3])) return NAN;
-    double a = floor((x - s->ext_m[0]) * s->inv_bin), b = floor((y - s->ext_m[2]) * s->inv_bin);
-    a = a > (double)s->bnx - 1 ? (double)s->bnx - 1 : a;
-    b = b > (double)s->bny - 1 ? (double)s->bny - 1 : b;
-    const size_t q = (size_t)a * s->bny + (size_t)b, ne = s->nent;
+    const size_t ne = s->nent;
     const double *restrict px = s->ent + E_PX * ne, *restrict py = s->ent + E_PY * ne;
     const double *restrict ux = s->ent + E_UX * ne, *restrict uy = s->ent + E_UY * ne;
     const double *restrict iuu = s->ent + E_UU * ne, *restrict am = s->ent + E_A * ne;
     const double *restrict km = s->ent + E_K * ne, *restrict cut = s->ent + E_CUT2 * ne;
     const double *restrict tz = s->ent + E_T0 * ne, *restrict ti = s->ent + E_TI * ne;
     double term[CHUNK], sum = 0.0;
-    for (size_t e0 = s->bin_off[q], end = s->bin_off[q + 1]; e0 < end; e0 += CHUNK) {
+    for (size_t e0 = e_begin; e0 < end; e0 += CHUNK) {
         const size_t m = end - e0 < CHUNK ? end - e0 : CHUNK;
         for (size_t j = 0; j < m; j++) {
             const size_t e = e0 + j;
@@ -276,7 +434,58 @@ static double procedural_at(const shoal_world_surface *s, double x, double y) {
         }
         for (size_t j = 0; j < m; j++) sum += term[j];
     }
-    return s->depth_m + s->slope[0] * x + s->slope[1] * y + sum;
+    return sum;
+}
+
+/* The bin of a point of the extent. */
+static size_t bin_of(const shoal_world_surface *s, double x, double y) {
+    double a = floor((x - s->ext_m[0]) * s->inv_bin), b = floor((y - s->ext_m[2]) * s->inv_bin);
+    a = a > (double)s->bnx - 1 ? (double)s->bnx - 1 : a;
+    b = b > (double)s->bny - 1 ? (double)s->bny - 1 : b;
+    return (size_t)a * s->bny + (size_t)b;
+}
+
+static int in_extent(const shoal_world_surface *s, double x, double y) {
+    return x >= s->ext_m[0] && x <= s->ext_m[1] && y >= s->ext_m[2] && y <= s->ext_m[3];
+}
+
+/* The procedural closed form at one point; NaN outside the extent. */
+static double procedural_at(const shoal_world_surface *s, double x, double y) {
+    if (!in_extent(s, x, y)) return NAN;
+    const size_t q = bin_of(s, x, y);
+    return s->depth_m + s->slope[0] * x + s->slope[1] * y +
+           bin_sum(s, s->bin_off[q], s->bin_off[q + 1], x, y);
+}
+
+/* The grid's surface at one point (the block "the grid"): the plane, the mounds' bicubic
+ * Hermite interpolant in the point's cell, the trenches in closed form; NaN outside the
+ * extent. */
+static double grid_at(const shoal_world_surface *s, double x, double y) {
+    if (!in_extent(s, x, y)) return NAN;
+    const double u = (x - s->ext_m[0]) * s->cinv[0], v = (y - s->ext_m[2]) * s->cinv[1];
+    double a = floor(u), b = floor(v);
+    a = a > (double)s->cnx - 1 ? (double)s->cnx - 1 : a;
+    b = b > (double)s->cny - 1 ? (double)s->cny - 1 : b;
+    const double fu = u - a, fv = v - b;
+    const double gu = 1.0 - fu, gv = 1.0 - fv;
+    const double A0 = (1.0 + 2.0 * fu) * gu * gu, A1 = fu * fu * (3.0 - 2.0 * fu);
+    const double B0 = fu * gu * gu, B1 = -fu * fu * gu;
+    const double C0 = (1.0 + 2.0 * fv) * gv * gv, C1 = fv * fv * (3.0 - 2.0 * fv);
+    const double D0 = fv * gv * gv, D1 = -fv * fv * gv;
+    const size_t nny = s->cny + 1;
+    const double *n00 = s->node + 4 * ((size_t)a * nny + (size_t)b), *n01 = n00 + 4;
+    const double *n10 = n00 + 4 * nny, *n11 = n10 + 4;
+    /* along v at the cell's two x edges: the value and hx·∂/∂x, then along u */
+    const double g0 = C0 * n00[0] + D0 * n00[2] + C1 * n01[0] + D1 * n01[2];
+    const double gx0 = C0 * n00[1] + D0 * n00[3] + C1 * n01[1] + D1 * n01[3];
+    const double g1 = C0 * n10[0] + D0 * n10[2] + C1 * n11[0] + D1 * n11[2];
+    const double gx1 = C0 * n10[1] + D0 * n10[3] + C1 * n11[1] + D1 * n11[3];
+    const double m = A0 * g0 + B0 * gx0 + A1 * g1 + B1 * gx1;
+    const size_t q = bin_of(s, x, y);
+    const double tr = s->bin_tr[q] == s->bin_off[q + 1] - s->bin_off[q]
+                          ? 0.0
+                          : bin_sum(s, s->bin_off[q] + s->bin_tr[q], s->bin_off[q + 1], x, y);
+    return s->depth_m + s->slope[0] * x + s->slope[1] * y + m + tr;
 }
 
 /* Bilinear in the nodes (shoal_world_bathy_depth), branch-free over the batch: with every node
@@ -315,9 +524,18 @@ void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const doub
             if (isnan(depth_m[i])) depth_m[i] = shoal_world_bathy_depth(&s->bathy, x[i], y[i]);
         return;
     case SHOAL_WORLD_SURF_PROCEDURAL:
-        for (size_t i = 0; i < n; i++) depth_m[i] = procedural_at(s, x[i], y[i]);
+        if (s->node)
+            for (size_t i = 0; i < n; i++) depth_m[i] = grid_at(s, x[i], y[i]);
+        else
+            for (size_t i = 0; i < n; i++) depth_m[i] = procedural_at(s, x[i], y[i]);
         return;
     default:
         for (size_t i = 0; i < n; i++) depth_m[i] = NAN;
     }
+}
+
+void shoal_world_surface_exact(const shoal_world_surface *s, size_t n, const double *restrict x,
+                               const double *restrict y, double *restrict depth_m) {
+    for (size_t i = 0; i < n; i++)
+        depth_m[i] = s->kind == SHOAL_WORLD_SURF_PROCEDURAL ? procedural_at(s, x[i], y[i]) : NAN;
 }

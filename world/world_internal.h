@@ -54,6 +54,17 @@ typedef struct shoal_world_surface {
     uint32_t *fill;    /* scratch while binning; NULL after */
     size_t nent;       /* bin entries (bin_off[bnx·bny]) */
     double *ent;       /* (10·nent) the entries' features, field-major (surface.c E_*) */
+    /* The mounds (bumps and seamounts, features [0, nmound)) tabulated once on a grid of
+     * cnx × cny cells of ch[0] × ch[1] m over the extent and interpolated bicubically (C¹,
+     * surface.c "The grid"); the trenches stay summed in closed form from each bin's entries
+     * bin_off[q] + bin_tr[q] on. node == NULL: every feature in closed form. */
+    size_t nmound;
+    uint32_t *bin_tr;   /* (bnx·bny) per bin, its entries before the first trench */
+    size_t cnx, cny;
+    double ch[2], cinv[2];
+    double *node;       /* ((cnx + 1)·(cny + 1)·4) per node (a, b) at 4·(a·(cny + 1) + b): the
+                           mounds' sum M, h_x·∂M/∂x, h_y·∂M/∂y, h_x·h_y·∂²M/∂x∂y (m) */
+    double bound_m;     /* proven bound on |grid − closed form| over the extent, m */
 } shoal_world_surface;
 
 shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p, shoal_world_surface *s,
@@ -64,6 +75,10 @@ void shoal_world_surface_free(shoal_world_surface *s);
 /* Depth of the surface at n points, m; NaN where it has none. */
 void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const double *x,
                               const double *y, double *depth_m);
+/* The procedural closed form itself at n points (no grid), m; NaN off the extent or for
+ * another kind of surface. */
+void shoal_world_surface_exact(const shoal_world_surface *s, size_t n, const double *x,
+                               const double *y, double *depth_m);
 
 /* The world. Built once, then const. */
 struct shoal_world {

@@ -1,10 +1,12 @@
 /* test_surface.c — the altitude is measured to the continuous seabed surface, not to voxel tops:
  * along a 200 m line over the demo seabed (world/data/demo.yaml) sampled every 0.1 m it changes
  * by no more than the surface's slope × 0.1 m + 1 mm between samples; over a procedural seabed
- * it is the closed-form depth − z, over a grid seabed the bilinear interpolation of the grid's
- * nodes − z, both to 1e-9 m at random points (the procedural one within its taper's bound, and
- * the taper itself on one seamount); over an obstacle its top is still seen, and under an arch
- * the seabed. Only shoal_world_altitude is called: the references are this file's own. */
+ * the closed form (shoal_world_surface_closed_form) is this file's own closed-form depth within
+ * its taper's bound (and the taper itself on one seamount), and the altitude is that closed form
+ * − z within the world's stated bound for its grid (shoal_world_info.surface_bound_m), which is
+ * at most 0.5 mm for the demo's, the bench's and the scenarios' seabeds; over a grid seabed the
+ * altitude is the bilinear interpolation of the grid's nodes − z to 1e-9 m; over an obstacle its
+ * top is still seen, and under an arch the seabed. The references are this file's own. */
 #define _DEFAULT_SOURCE /* mkstemps */
 #include <math.h>
 #include <stdint.h>
@@ -98,7 +100,10 @@ int main(void) {
      * 0.1 − s) with g_a, g_b its values at the two samples and H the largest curvature, so
      * |Δdepth| ≤ max(g_a, g_b)·0.1 + H·0.1²/4. The sharpest feature is the trench, H ≈ D/w² =
      * 8/36 = 0.22 m⁻¹ (the seamount 25/15² = 0.11, a bump at most 1.5/5² = 0.06): 0.55 mm, inside
-     * the required 1 mm. At constant depth Δaltitude = Δdepth. Voxel tops changed by up to 1 m. */
+     * the required 1 mm. At constant depth Δaltitude = Δdepth. Voxel tops changed by up to 1 m.
+     * The altitude interpolates the bumps and the seamount on a grid (C¹, cubic in each cell), so
+     * its step differs from the closed form's by 0.1 m × its gradient's error, which a cubic
+     * Hermite keeps to the order of its bound (≤ 0.5 mm) over a cell of metres: ~10⁻⁵ m here. */
     {
         const double x0 = -60, y0 = -99, ux = 0.6, uy = 0.8, z = 30;
         const int n = 2000;
@@ -126,31 +131,112 @@ int main(void) {
     }
 
     /* 2. The closed form itself at 10⁴ random points over the demo seabed (inside the outermost
-     * column centres, ±99.5 m): altitude + z = depth(x, y) to the taper's bound at the point
-     * (Σ |a|·e^(−ρ²/2σ²) over the features more than 5σ away, closed_form_beyond) + 1e-9 m (the
-     * sum of a few dozen terms of ≤ 85 m rounds at ~1e-13 m). */
+     * column centres, ±99.5 m): shoal_world_surface_closed_form = depth(x, y) to the taper's
+     * bound at the point (Σ |a|·e^(−ρ²/2σ²) over the features more than 5σ away,
+     * closed_form_beyond) + 1e-9 m (the sum of a few dozen terms of ≤ 85 m rounds at ~1e-13 m);
+     * and altitude + z is within the world's grid bound of it. */
     {
-        double worst = 0, excess = -INFINITY, bound_max = 0;
+        shoal_world_info info;
+        shoal_world_get_info(w, &info);
+        double worst = 0, excess = -INFINITY, bound_max = 0, gworst = 0;
         for (int k = 0; k < 10000; k++) {
-            double x = uniform(-99.4, 99.4), y = uniform(-99.4, 99.4), z = uniform(0, 30), a, far;
+            double x = uniform(-99.4, 99.4), y = uniform(-99.4, 99.4), z = uniform(0, 30), a, c,
+                   far;
+            shoal_world_surface_closed_form(w, 1, &x, &y, &c);
             shoal_world_altitude(w, 1, &x, &y, &z, &a, NULL);
-            const double diff = fabs(a - (closed_form_beyond(p, x, y, NULL, &far) - z));
+            const double diff = fabs(c - closed_form_beyond(p, x, y, NULL, &far));
             worst = fmax(worst, diff);
             excess = fmax(excess, diff - far);
             bound_max = fmax(bound_max, far);
+            gworst = fmax(gworst, fabs(a + z - c));
         }
-        printf("procedural: max |altitude - (closed form - z)| = %.3g m (largest bound %.3g m, "
-               "max beyond its bound %.3g m)\n",
-               worst, bound_max, excess);
-        CHECK(excess <= 1e-9, "procedural: altitude = closed-form depth - z, within the taper");
+        printf("procedural: max |closed form - test's closed form| = %.3g m (largest bound %.3g "
+               "m, max beyond its bound %.3g m); max |altitude + z - closed form| = %.3g m "
+               "(grid of %.3g x %.3g m, bound %.3g m)\n",
+               worst, bound_max, excess, gworst, info.surface_cell_m[0], info.surface_cell_m[1],
+               info.surface_bound_m);
+        CHECK(excess <= 1e-9, "procedural: the closed form, within the taper");
         /* each feature moves it by at most |a|·e^(−12.5): here 25 m (the seamount) + the rest */
-        CHECK(worst <= 1e-4, "procedural: within 0.1 mm of the closed form on the demo seabed");
+        CHECK(worst <= 1e-4, "procedural: within 0.1 mm of the untapered form on the demo seabed");
+        CHECK(info.surface_cell_m[0] > 0, "procedural: the demo's mounds are on a grid");
+        CHECK(gworst <= info.surface_bound_m + 1e-9,
+              "procedural: altitude + z = the closed form within the grid's bound");
+    }
+
+    /* 2c. The grid's bound against the closed form at 10⁵ random points of each library
+     * seabed, copied from its file (extent, depth, slope, bumps, seamounts), and of
+     * bench/fleet_world_bench.c's: the bound (world/surface.c, "the grid") must hold at every
+     * point, and be at most 0.5 mm (what the grid is built to). */
+    {
+        static const struct {
+            const char *src;
+            double ext[4], depth, slope[2];
+            size_t nb;
+            double bh, br;
+            uint64_t seed;
+            double mound[4]; /* x, y, height, radius; height 0: none */
+        } lib[] = {
+            {"world/data/demo.yaml", {-100, 100, -100, 100}, 60, {0.02, -0.01}, 40, 1.5, 10, 2024,
+             {40, -30, 25, 15}},
+            {"scenarios/starfish_survey.yaml", {-150, 650, -150, 450}, 42, {0.01, 0.006}, 60, 2.5,
+             18, 11, {0}},
+            {"scenarios/starfish_search.yaml", {-150, 750, -150, 550}, 55, {0.0, -0.01}, 50, 3, 25,
+             77, {150, 300, 18, 30}},
+            {"scenarios/starfish_rendezvous.yaml", {-600, 600, -600, 600}, 70, {0, 0}, 40, 4, 40,
+             4, {0}},
+            {"scenarios/reconfigure.yaml", {-100, 1000, -200, 200}, 60, {0, 0}, 20, 2, 30, 8, {0}},
+            {"scenarios/large_fleet.yaml", {-300, 12500, -300, 8300}, 120, {0, 0}, 200, 6, 200, 2,
+             {0}},
+            {"bench/fleet_world_bench.c", {-500, 500, -500, 500}, 60, {0.005, -0.0025}, 400, 2,
+             20, 1, {0}},
+        };
+        for (size_t L = 0; L < sizeof lib / sizeof lib[0]; L++) {
+            shoal_world_def_default(d);
+            /* the altitude's surface is what is checked; coarse voxels keep the build short */
+            d->resolution_m = L == 5 ? 16.0 : 2.0;
+            d->thickness_m = d->resolution_m;
+            d->seabed = SHOAL_WORLD_SEABED_PROCEDURAL;
+            shoal_world_procedural *q = &d->procedural;
+            memcpy(q->extent_m, lib[L].ext, sizeof q->extent_m);
+            q->depth_m = lib[L].depth;
+            q->slope[0] = lib[L].slope[0], q->slope[1] = lib[L].slope[1];
+            q->bump_count = lib[L].nb, q->bump_height_m = lib[L].bh;
+            q->bump_radius_m = lib[L].br, q->bump_seed = lib[L].seed;
+            if (lib[L].mound[2] != 0) {
+                q->nmounds = 1;
+                q->mounds[0] = (shoal_world_mound){.x_m = lib[L].mound[0],
+                                                   .y_m = lib[L].mound[1],
+                                                   .height_m = lib[L].mound[2],
+                                                   .radius_m = lib[L].mound[3]};
+            }
+            shoal_world *wl = build(d);
+            shoal_world_info info;
+            shoal_world_get_info(wl, &info);
+            double gworst = 0;
+            for (int k = 0; k < 100000; k++) {
+                double x = uniform(q->extent_m[0], q->extent_m[1]),
+                       y = uniform(q->extent_m[2], q->extent_m[3]), c, g;
+                shoal_world_surface_closed_form(wl, 1, &x, &y, &c);
+                shoal_world_surface_depth(wl, 1, &x, &y, &g);
+                gworst = fmax(gworst, fabs(g - c));
+            }
+            printf("%s: grid %.3g x %.3g m (%.1f MB), bound %.3g m, max |grid - closed form| at "
+                   "10^5 points %.3g m\n",
+                   lib[L].src, info.surface_cell_m[0], info.surface_cell_m[1],
+                   info.surface_bytes / 1e6, info.surface_bound_m, gworst);
+            CHECK(info.surface_cell_m[0] > 0 && info.surface_cell_m[1] > 0,
+                  "library seabed: its mounds are on a grid");
+            CHECK(info.surface_bound_m <= 0.5e-3, "library seabed: the grid's bound is <= 0.5 mm");
+            CHECK(gworst <= info.surface_bound_m, "library seabed: the grid within its bound");
+            shoal_world_destroy(wl);
+        }
     }
 
     /* 2b. The taper on one seamount alone (h = 2 m, σ = 10 m, at the origin, a flat 50 m
      * plane): depth(ρ) = 50 − 2·e^(−ρ²/200)·w, w = 1 to ρ = 5σ = 50 m, then
-     * w = 1 − t²(3 − 2t), t = (ρ² − 25σ²)/(5.25σ²), and the plane exactly from 5.5σ = 55 m. A
-     * term of 2 m rounds at ~1e-13 m (world/surface.c's exponential): 1e-12 m. */
+     * w = 1 − t²(3 − 2t), t = (ρ² − 25σ²)/(5.25σ²), and the plane exactly from 5.5σ = 55 m, in
+     * the closed form. A term of 2 m rounds at ~1e-13 m (world/surface.c's exponential):
+     * 1e-12 m. The altitude (the grid) is within the world's bound of it. */
     {
         shoal_world_def_default(d);
         d->seabed = SHOAL_WORLD_SEABED_PROCEDURAL;
@@ -161,19 +247,24 @@ int main(void) {
         q->nmounds = 1;
         q->mounds[0] = (shoal_world_mound){.x_m = 0, .y_m = 0, .height_m = 2, .radius_m = 10};
         shoal_world *wm = build(d);
+        shoal_world_info info;
+        shoal_world_get_info(wm, &info);
         const double rho[7] = {0, 20, 49.9, 51, 52.5, 55, 70};
         for (int k = 0; k < 7; k++) {
             /* along a diagonal, so both coordinates count */
-            double x = rho[k] * 0.6, y = rho[k] * 0.8, z = 10, a;
+            double x = rho[k] * 0.6, y = rho[k] * 0.8, z = 10, a, c;
+            shoal_world_surface_closed_form(wm, 1, &x, &y, &c);
             shoal_world_altitude(wm, 1, &x, &y, &z, &a, NULL);
             double t = (rho[k] * rho[k] - 2500.0) / 525.0;
             t = t < 0 ? 0 : t > 1 ? 1 : t;
             const double want = 50 - 2 * exp(-rho[k] * rho[k] / 200.0) * (1 - t * t * (3 - 2 * t));
-            printf("taper: rho %.1f m: depth %.15f m, want %.15f\n", rho[k], a + z, want);
+            printf("taper: rho %.1f m: depth %.15f m, want %.15f, altitude + z %.15f m\n", rho[k],
+                   c, want, a + z);
             if (rho[k] >= 55)
-                CHECK(a + z == 50.0, "taper: the plane exactly from 5.5 sigma");
+                CHECK(c == 50.0, "taper: the plane exactly from 5.5 sigma");
             else
-                CHECK_ABS(a + z, want, 1e-12, "taper: whole to 5 sigma, smoothstep to 5.5 sigma");
+                CHECK_ABS(c, want, 1e-12, "taper: whole to 5 sigma, smoothstep to 5.5 sigma");
+            CHECK_ABS(a + z, c, info.surface_bound_m, "taper: the grid within its bound");
         }
         shoal_world_destroy(wm);
     }
@@ -244,10 +335,12 @@ int main(void) {
         z = 56;
         shoal_world_altitude(wo, 1, &x, &y, &z, &a, NULL);
         double far;
+        shoal_world_info info;
+        shoal_world_get_info(wo, &info);
         const double want = closed_form_beyond(&d->procedural, x, y, NULL, &far) - z;
-        CHECK_ABS(a, want, far + 1e-9,
+        CHECK_ABS(a, want, far + info.surface_bound_m + 1e-9,
                   "in the arch's tunnel at 56 m: the seabed below, not the roof (within the "
-                  "taper's bound)");
+                  "taper's and the grid's bounds)");
         shoal_world_destroy(wo);
     }
 
