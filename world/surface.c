@@ -1,7 +1,9 @@
 /* surface.c — the continuous seabed surface the altitude is measured to: a grid seabed's own
- * nodes interpolated bilinearly, or a procedural seabed's closed form evaluated at the point
- * (shoal_world.h, "altitude"). The OctoMap holds the same surface sampled at column centres and
- * rounded to voxel faces; this is the surface before that rounding.
+ * nodes interpolated bilinearly, or a procedural seabed's closed form, its bumps and seamounts
+ * tabulated once on a grid and interpolated bicubically within a proven bound (below, "the
+ * grid"), its trenches and slope evaluated at the point (shoal_world.h, "altitude"). The OctoMap
+ * holds the closed form sampled at column centres and rounded to voxel faces (build.c); this is
+ * the surface before that rounding.
  *
  * The procedural closed form (shoal_world_procedural):
  *   depth(x, y) = depth_m + s_x·x + s_y·y + Σ_k a_k·exp(−d_k(x, y)²/(2σ_k²)),
@@ -462,10 +464,12 @@ static double procedural_at(const shoal_world_surface *s, double x, double y) {
  * extent. */
 static double grid_at(const shoal_world_surface *s, double x, double y) {
     if (!in_extent(s, x, y)) return NAN;
+    /* u, v ≥ 0 inside the extent: the integer part is floor's */
     const double u = (x - s->ext_m[0]) * s->cinv[0], v = (y - s->ext_m[2]) * s->cinv[1];
-    double a = floor(u), b = floor(v);
-    a = a > (double)s->cnx - 1 ? (double)s->cnx - 1 : a;
-    b = b > (double)s->cny - 1 ? (double)s->cny - 1 : b;
+    size_t ia = (size_t)u, ib = (size_t)v;
+    ia = ia > s->cnx - 1 ? s->cnx - 1 : ia;
+    ib = ib > s->cny - 1 ? s->cny - 1 : ib;
+    const double a = (double)ia, b = (double)ib;
     const double fu = u - a, fv = v - b;
     const double gu = 1.0 - fu, gv = 1.0 - fv;
     const double A0 = (1.0 + 2.0 * fu) * gu * gu, A1 = fu * fu * (3.0 - 2.0 * fu);
@@ -473,7 +477,7 @@ static double grid_at(const shoal_world_surface *s, double x, double y) {
     const double C0 = (1.0 + 2.0 * fv) * gv * gv, C1 = fv * fv * (3.0 - 2.0 * fv);
     const double D0 = fv * gv * gv, D1 = -fv * fv * gv;
     const size_t nny = s->cny + 1;
-    const double *n00 = s->node + 4 * ((size_t)a * nny + (size_t)b), *n01 = n00 + 4;
+    const double *n00 = s->node + 4 * (ia * nny + ib), *n01 = n00 + 4;
     const double *n10 = n00 + 4 * nny, *n11 = n10 + 4;
     /* along v at the cell's two x edges: the value and hx·∂/∂x, then along u */
     const double g0 = C0 * n00[0] + D0 * n00[2] + C1 * n01[0] + D1 * n01[2];
@@ -481,10 +485,12 @@ static double grid_at(const shoal_world_surface *s, double x, double y) {
     const double g1 = C0 * n10[0] + D0 * n10[2] + C1 * n11[0] + D1 * n11[2];
     const double gx1 = C0 * n10[1] + D0 * n10[3] + C1 * n11[1] + D1 * n11[3];
     const double m = A0 * g0 + B0 * gx0 + A1 * g1 + B1 * gx1;
-    const size_t q = bin_of(s, x, y);
-    const double tr = s->bin_tr[q] == s->bin_off[q + 1] - s->bin_off[q]
-                          ? 0.0
-                          : bin_sum(s, s->bin_off[q] + s->bin_tr[q], s->bin_off[q + 1], x, y);
+    double tr = 0.0;
+    if (s->nmound < s->nf) { /* a seabed with trenches */
+        const size_t q = bin_of(s, x, y);
+        if (s->bin_tr[q] != s->bin_off[q + 1] - s->bin_off[q])
+            tr = bin_sum(s, s->bin_off[q] + s->bin_tr[q], s->bin_off[q + 1], x, y);
+    }
     return s->depth_m + s->slope[0] * x + s->slope[1] * y + m + tr;
 }
 
