@@ -251,8 +251,9 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
         const int fins = hull->fin_x_m && hull->fin_tip_m && hull->fin_tip_m[i] > 0;
         const double xf = fins ? hull->fin_x_m[i] : 0.0, ft = fins ? hull->fin_tip_m[i] : 0.0;
         /* Bounding radius about the origin: every hull point is within it. */
-        double L = fmax(fabs(xn), fabs(xt)), rr = fmax(r, ft);
-        if (fins) L = fmax(L, fabs(xf));
+        /* (finite hull lengths: a comparison serves for fmax, without its call) */
+        double L = fabs(xn) > fabs(xt) ? fabs(xn) : fabs(xt), rr = r > ft ? r : ft;
+        if (fins && fabs(xf) > L) L = fabs(xf);
         const double Rb = sqrt(L * L + rr * rr);
         /* Cheap reject: shallower than every seabed top nearby means in open water. */
         const double top = block_top(w, x[i], y[i]);
