@@ -76,6 +76,13 @@ if(Python3_Interpreter_FOUND AND SHOAL_TMUX)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_test_monitor_tui PROPERTIES TIMEOUT 150
     ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>")
+  # Ctrl-Z in the view: the terminal given back while stopped, taken again by fg (dash's job
+  # control in a tmux pane).
+  add_test(NAME cli_test_monitor_suspend
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_monitor_suspend.py
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_test_monitor_suspend PROPERTIES TIMEOUT 90
+    ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>")
 else()
   message(STATUS "shoal: tmux or Python 3 not found: cli_test_monitor_tui not built")
 endif()

@@ -519,13 +519,23 @@ int shoal_cmd_monitor(int argc, char **argv) {
         return 2;
     }
 
+    /* On a terminal the operator's view (monitor_tui.c); otherwise the plain print. */
+    const int tty = isatty(STDOUT_FILENO) && !web_arg && !once;
     /* Ctrl-C and TERM become pending signals polled in the loop (no handler, no global flag);
-     * blocked before DDS starts its threads so they inherit the mask. */
-    sigset_t stop_sigs;
+     * blocked before DDS starts its threads so they inherit the mask. So do the view's Ctrl-Z
+     * (SIGTSTP) and SIGCONT, which it answers by giving the terminal back and taking it again
+     * (shoal_mon_tui_signal). */
+    sigset_t stop_sigs, job_sigs;
     sigemptyset(&stop_sigs);
     sigaddset(&stop_sigs, SIGINT);
     sigaddset(&stop_sigs, SIGTERM);
     sigprocmask(SIG_BLOCK, &stop_sigs, NULL);
+    sigemptyset(&job_sigs);
+    if (tty) {
+        sigaddset(&job_sigs, SIGTSTP);
+        sigaddset(&job_sigs, SIGCONT);
+        sigprocmask(SIG_BLOCK, &job_sigs, NULL);
+    }
 
     int rc = 1;
     shoal_error err;
@@ -606,8 +616,6 @@ int shoal_cmd_monitor(int argc, char **argv) {
     }
     double last_web = 0;
 
-    /* On a terminal the operator's view (monitor_tui.c); otherwise the plain print. */
-    int tty = isatty(STDOUT_FILENO) && !web_arg && !once;
     if (tty && !(tui = shoal_mon_tui_open())) {
         fprintf(stderr, "shoal monitor: out of memory for the terminal view\n");
         goto out_sub;
@@ -695,6 +703,10 @@ int shoal_cmd_monitor(int argc, char **argv) {
                 const double stale = 3.0 * (m.period_s > 0.1 ? m.period_s : 0.1);
                 shoal_web_snapshot(m.web, wv, wage, m.n, stale, newest);
             }
+        }
+        if (tui) {
+            const int sig = sigtimedwait(&job_sigs, NULL, &zero);
+            if (sig > 0) shoal_mon_tui_signal(tui, sig);
         }
         int quit = tui && shoal_mon_tui_keys(tui, &m);
         if (tui && (t - last_print >= refresh || shoal_mon_tui_dirty(tui))) {

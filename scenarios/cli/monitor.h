@@ -92,6 +92,11 @@ int shoal_mon_tui_keys(shoal_mon_tui *t, monitor *m);
 int shoal_mon_tui_dirty(shoal_mon_tui *t);
 /* Draw the screen: only the rows on it are built. 0, or -1 when out of memory. */
 int shoal_mon_tui_draw(shoal_mon_tui *t, monitor *m, const shoal_mon_tui_info *info);
+/* A job-control signal the caller took (it keeps SIGTSTP and SIGCONT blocked in every thread and
+ * polls them): SIGTSTP restores the terminal (keys, screen, cursor), stops the process and, once
+ * continued, takes the terminal again; SIGCONT (a stop that was not Ctrl-Z's) takes the terminal
+ * again. Either way the next shoal_mon_tui_dirty says to redraw. */
+void shoal_mon_tui_signal(shoal_mon_tui *t, int sig);
 /* Restore the terminal and free; NULL is a no-op. */
 void shoal_mon_tui_close(shoal_mon_tui *t);
 

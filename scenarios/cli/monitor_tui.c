@@ -17,6 +17,8 @@
  */
 #define _DEFAULT_SOURCE
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -356,16 +358,16 @@ static void query_size(shoal_mon_tui *t) {
     t->cols = cols;
 }
 
-shoal_mon_tui *shoal_mon_tui_open(void) {
-    shoal_mon_tui *t = calloc(1, sizeof *t);
-    if (!t) return NULL;
-    t->filter.state = ST_ANY;
-    t->filter.health = -1;
-    t->index_dirty = 1;
+/* Take the terminal: raw keys (when stdin is a terminal), the alternate screen, the cursor
+ * hidden. The terminal's settings are read afresh each time, so what the shell set while the
+ * view was suspended is what leaving restores. */
+static void tui_enter(shoal_mon_tui *t) {
+    t->keys = 0;
     if (isatty(STDIN_FILENO) && tcgetattr(STDIN_FILENO, &t->saved) == 0) {
         /* No line buffering, no echo; read() returns at once with what is there (VMIN 0,
          * VTIME 0), so stdin needs no O_NONBLOCK (which it would share with stdout's file
-         * description on a terminal). ISIG stays: Ctrl-C is the blocked SIGINT the loop polls. */
+         * description on a terminal). ISIG stays: Ctrl-C is the blocked SIGINT the loop polls,
+         * Ctrl-Z the blocked SIGTSTP. */
         struct termios raw = t->saved;
         raw.c_lflag &= (tcflag_t) ~(ICANON | ECHO);
         raw.c_cc[VMIN] = 0;
@@ -374,19 +376,70 @@ shoal_mon_tui *shoal_mon_tui_open(void) {
     }
     fputs("\033[?1049h\033[?25l", stdout); /* the alternate screen, cursor hidden */
     fflush(stdout);
+    t->dirty = 1;
     query_size(t);
+}
+
+/* Give the terminal back as it was: the cursor shown, the shell's screen, its settings. */
+static void tui_leave(shoal_mon_tui *t) {
+    fputs("\033[?25h\033[?1049l", stdout);
+    fflush(stdout);
+    if (t->keys) tcsetattr(STDIN_FILENO, TCSANOW, &t->saved);
+    t->keys = 0;
+}
+
+shoal_mon_tui *shoal_mon_tui_open(void) {
+    shoal_mon_tui *t = calloc(1, sizeof *t);
+    if (!t) return NULL;
+    t->filter.state = ST_ANY;
+    t->filter.health = -1;
+    t->index_dirty = 1;
+    tui_enter(t);
     return t;
 }
 
 void shoal_mon_tui_close(shoal_mon_tui *t) {
     if (!t) return;
-    fputs("\033[?25h\033[?1049l", stdout);
-    fflush(stdout);
-    if (t->keys) tcsetattr(STDIN_FILENO, TCSANOW, &t->saved);
+    tui_leave(t);
     free(t->index);
     free(t->recs);
     free(t->screen);
     free(t);
+}
+
+void shoal_mon_tui_signal(shoal_mon_tui *t, int sig) {
+    if (sig == SIGTSTP) {
+        /* Ctrl-Z: restore the terminal, then stop as SIGTSTP's default action would have.
+         * SIGTSTP is blocked in every thread (the caller's loop takes it with sigtimedwait):
+         * raised here it stays pending on this thread until unblocked, and its default action
+         * stops the process there; SIGCONT resumes it after the unblock. (In an orphaned
+         * process group the kernel discards it, and the view simply comes back.) */
+        tui_leave(t);
+        sigset_t tstp;
+        sigemptyset(&tstp);
+        sigaddset(&tstp, SIGTSTP);
+        struct sigaction dfl, old;
+        memset(&dfl, 0, sizeof dfl);
+        dfl.sa_handler = SIG_DFL;
+        sigemptyset(&dfl.sa_mask);
+        sigaction(SIGTSTP, &dfl, &old);
+        raise(SIGTSTP);
+        pthread_sigmask(SIG_UNBLOCK, &tstp, NULL);
+        pthread_sigmask(SIG_BLOCK, &tstp, NULL);
+        sigaction(SIGTSTP, &old, NULL);
+        /* the SIGCONT that resumed us, pending if the caller blocks it: this redraw is its */
+        sigset_t cont;
+        sigemptyset(&cont);
+        sigaddset(&cont, SIGCONT);
+        const struct timespec zero = {0, 0};
+        (void)sigtimedwait(&cont, NULL, &zero);
+        tui_enter(t);
+    } else if (sig == SIGCONT) {
+        /* continued after a stop that was not ours (SIGSTOP, SIGTTOU): take the terminal
+         * again, whatever was done to it meanwhile, and redraw */
+        tui_leave(t);
+        tui_enter(t);
+    }
 }
 
 int shoal_mon_tui_dirty(shoal_mon_tui *t) {
