@@ -1,9 +1,10 @@
 /* monitor_bench.c — does `shoal monitor` keep up with a large fleet? Its receive rate for N
  * vehicles published at 10 Hz (batch mode) over loopback, against a bare reader.
  *
- *   build/<dir>/bench/monitor_bench [--n N] [--seconds S] [--rate HZ] [--cli PATH]
+ *   build/<dir>/bench/monitor_bench [--n N] [--seconds S] [--rate HZ] [--cli PATH] [--cli-b PATH]
  *   (defaults: N = 10 000 and 100 000, S = 5, HZ = 10, PATH = the shoal program next to bench/;
- *   the default run takes about a minute)
+ *   the default run takes about a minute; --cli-b adds the rows plain-b and tty-b of a second
+ *   shoal program, e.g. an older build, measured in the same run after each N's rows)
  *
  * This process publishes N states (VehicleStateArrays chunks of 4 096, the writer's default
  * reliable KEEP_LAST 1 per chunk) HZ (10) times a second of wall time for S seconds (a rate above
@@ -11,7 +12,8 @@
  * on domain 227 with the embedded loopback configuration (CYCLONEDDS_URI is unset first). The
  * receiver, one at a time:
  *   bare   a child forked before any DDS entity here, with the subscription `shoal monitor`
- *          uses (best-effort, KEEP_LAST 1) and a callback that only counts: DDS's receive path;
+ *          uses (best-effort, KEEP_LAST 1) and callbacks that only count (a batch chunk's
+ *          states at once, unread): DDS's receive path;
  *   plain  `shoal monitor --stats` with its standard output not a terminal (the plain print
  *          every 2 s of the first 40 rows, into /dev/null);
  *   tty    the same on a pseudo-terminal of 120 x 40 (forkpty; this process reads the screen
@@ -23,7 +25,8 @@
  * Columns: states offered (N x snapshots); received, and received per second of publishing;
  // clang-format on
  * received / offered; the receiver's CPU seconds over the row (discovery and the idle second
- * included) and per million states; for tty the mean time to draw one frame. The machine is
+ * included), as a share of one core over the receiver's own wall time (CPU%), and per million
+ * states; for tty the mean time to draw one frame. The machine is
  * shared and has 2 cores: the publisher's own threads compete with the receiver's.
  */
 #define _GNU_SOURCE
@@ -52,12 +55,21 @@ typedef struct {
 
 typedef struct {
     uint64_t received;
-    double cpu_s;
+    double cpu_s, wall_s;
 } bare_rep;
 
 static void count_state(void *user, const shoal_dds_state *s) {
     (void)s;
     ++*(uint64_t *)user;
+}
+
+static void count_chunk(void *user, const shoal_dds_chunk *c) {
+    size_t kept = c->n;
+    if (c->keep) {
+        kept = 0;
+        for (size_t k = 0; k < c->n; k++) kept += c->keep[k];
+    }
+    *(uint64_t *)user += kept;
 }
 
 /* The bare reader: per request, a subscription for `seconds`, then its count and CPU. */
@@ -77,8 +89,9 @@ static int bare_child(int rfd, int wfd) {
         uint64_t n = 0;
         const double c0 = bench_cpu_s(), t0 = bench_now_s();
         while (bench_now_s() - t0 < q.seconds)
-            shoal_dds_sub_poll(sub, 0.05, count_state, NULL, &n, NULL, NULL, NULL);
-        bare_rep p = {n, bench_cpu_s() - c0};
+            shoal_dds_sub_poll_chunks(sub, 0.05, count_state, count_chunk, NULL, &n, NULL, NULL,
+                                      NULL);
+        bare_rep p = {n, bench_cpu_s() - c0, bench_now_s() - t0};
         shoal_dds_sub_destroy(sub);
         if (write(wfd, &p, sizeof p) != sizeof p) break;
     }
@@ -88,7 +101,7 @@ static int bare_child(int rfd, int wfd) {
 
 typedef struct {
     uint64_t states, frames;
-    double cpu_s, draw_s;
+    double cpu_s, draw_s, wall_s;
 } mon_stats;
 
 /* The --stats line of a monitor's standard error. */
@@ -106,6 +119,7 @@ static int read_stats(const char *path, mon_stats *st) {
                         "s in %llu frames",
                         &n, &wall, &rate, &cpu, &draw, &fr) == 6) {
             st->states = n, st->cpu_s = cpu, st->draw_s = draw, st->frames = fr;
+            st->wall_s = wall;
             ok = 0;
         }
     }
@@ -166,20 +180,20 @@ static int wait_matched(shoal_dds_pub *pub, int fd) {
 }
 
 static void row(const char *mode, uint32_t n, uint64_t offered, uint64_t got, double seconds,
-                double cpu, double draw_ms) {
+                double cpu, double wall, double draw_ms) {
     char d[16] = "-";
     if (draw_ms >= 0) snprintf(d, sizeof d, "%.1f", draw_ms);
-    printf("%-6s %7u %10llu %10llu %11.0f %7.1f%% %8.2f %10.2f %9s\n", mode, n,
+    printf("%-7s %7u %10llu %10llu %11.0f %7.1f%% %8.2f %6.1f%% %10.2f %9s\n", mode, n,
            (unsigned long long)offered, (unsigned long long)got, (double)got / seconds,
            offered ? 100.0 * (double)got / (double)offered : 0.0, cpu,
-           got ? cpu / ((double)got / 1e6) : 0.0, d);
+           wall > 0 ? 100.0 * cpu / wall : 0.0, got ? cpu / ((double)got / 1e6) : 0.0, d);
     fflush(stdout);
 }
 
 int main(int argc, char **argv) {
     uint32_t sizes[2] = {10000, 100000}, nsizes = 2;
     double seconds = 5;
-    char cli[PATH_MAX] = "";
+    char cli[PATH_MAX] = "", cli_b[PATH_MAX] = "";
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--n") && i + 1 < argc) {
             sizes[0] = (uint32_t)strtoul(argv[++i], NULL, 10), nsizes = 1;
@@ -189,9 +203,11 @@ int main(int argc, char **argv) {
             rate_hz = strtod(argv[++i], NULL);
         } else if (!strcmp(argv[i], "--cli") && i + 1 < argc) {
             snprintf(cli, sizeof cli, "%s", argv[++i]);
+        } else if (!strcmp(argv[i], "--cli-b") && i + 1 < argc) {
+            snprintf(cli_b, sizeof cli_b, "%s", argv[++i]);
         } else {
-            fprintf(stderr,
-                    "usage: monitor_bench [--n N] [--seconds S] [--rate HZ] [--cli PATH]\n");
+            fprintf(stderr, "usage: monitor_bench [--n N] [--seconds S] [--rate HZ] [--cli PATH] "
+                            "[--cli-b PATH]\n");
             return 2;
         }
     }
@@ -206,6 +222,10 @@ int main(int argc, char **argv) {
     }
     if (access(cli, X_OK) != 0) {
         fprintf(stderr, "monitor_bench: no shoal program at %s (--cli PATH)\n", cli);
+        return 1;
+    }
+    if (cli_b[0] && access(cli_b, X_OK) != 0) {
+        fprintf(stderr, "monitor_bench: no shoal program at %s (--cli-b PATH)\n", cli_b);
         return 1;
     }
     if (seconds < 1 || seconds > 600) seconds = 5;
@@ -250,8 +270,8 @@ int main(int argc, char **argv) {
     printf("monitor_bench: %g s at %g Hz per row, arrays chunks of %d, loopback domain %d; load "
            "average at start %.2f\n",
            seconds, rate_hz, CHUNK, DOMAIN, bench_loadavg());
-    printf("%-6s %7s %10s %10s %11s %8s %8s %10s %9s\n", "reader", "N", "offered", "received",
-           "states/s", "share", "cpu s", "cpu s/1e6", "frame ms");
+    printf("%-7s %7s %10s %10s %11s %8s %8s %7s %10s %9s\n", "reader", "N", "offered", "received",
+           "states/s", "share", "cpu s", "CPU%", "cpu s/1e6", "frame ms");
     const uint32_t snaps = (uint32_t)(seconds * rate_hz + 0.5);
     double sim_t = 0;
     int rc = 0;
@@ -285,10 +305,12 @@ int main(int argc, char **argv) {
             if (bench_read_full(up[0], &p, sizeof p, 60000) != 0)
                 rc = 1;
             else
-                row("bare", n, offered, p.received, seconds, p.cpu_s, -1);
+                row("bare", n, offered, p.received, seconds, p.cpu_s, p.wall_s, -1);
         }
         /* the monitor, plain and on a terminal */
-        for (int tty = 0; tty < 2 && !rc; tty++) {
+        for (int run = 0; run < (cli_b[0] ? 4 : 2) && !rc; run++) {
+            const int tty = run & 1;
+            const char *prog = run < 2 ? cli : cli_b;
             fflush(stdout);
             int master = -1;
             pid_t pid;
@@ -306,7 +328,7 @@ int main(int argc, char **argv) {
                 if (fo >= 0) dup2(fo, 1);
                 char dom[16];
                 snprintf(dom, sizeof dom, "%d", DOMAIN);
-                execl(cli, cli, "monitor", "--domain", dom, "--stats", (char *)NULL);
+                execl(prog, prog, "monitor", "--domain", dom, "--stats", (char *)NULL);
                 _exit(127);
             }
             if (wait_matched(pub, master)) {
@@ -349,7 +371,8 @@ int main(int argc, char **argv) {
                 rc = 1;
                 break;
             }
-            row(tty ? "tty" : "plain", n, offered, ms.states, seconds, ms.cpu_s,
+            static const char *const label[4] = {"plain", "tty", "plain-b", "tty-b"};
+            row(label[run], n, offered, ms.states, seconds, ms.cpu_s, ms.wall_s,
                 tty && ms.frames ? 1e3 * ms.draw_s / (double)ms.frames : -1);
         }
         shoal_dds_pub_destroy(pub);

@@ -145,32 +145,60 @@ long shoal_dds_arrays_check(const shoal_msg_dds__VehicleStateArrays_ *m) {
     return (long)n;
 }
 
-void shoal_dds_arrays_state(const shoal_msg_dds__VehicleStateArrays_ *m, size_t n, size_t k,
-                            shoal_dds_state *s) {
-    s->id = m->id._buffer[k];
-    s->fleet_size = m->fleet_size;
-    s->time_s = m->time_s;
-    const double *p = m->position_m._buffer, *q = m->quaternion._buffer, *e = m->euler_rad._buffer,
-                 *nu = m->nu._buffer, *f = m->fin_rad._buffer, *est = m->est_position_m._buffer;
-    for (size_t c = 0; c < 3; c++) s->pos_m[c] = p[c * n + k];
-    for (size_t c = 0; c < 4; c++) s->quat[c] = q[c * n + k];
-    for (size_t c = 0; c < 3; c++) s->euler_rad[c] = e[c * n + k];
-    for (size_t c = 0; c < 6; c++) s->nu[c] = nu[c * n + k];
-    s->fin_rad[0] = f[k];
-    s->fin_rad[1] = f[n + k];
-    s->prop_rps = m->propeller_rps._buffer[k];
-    s->altitude_m = m->altitude_m._buffer[k];
-    s->est_m[0] = est[k];
-    s->est_m[1] = est[n + k];
-    s->nav_sigma_m = m->nav_sigma_m._buffer[k];
-    s->mission = m->mission_status._buffer[k];
-    s->result = m->mission_result._buffer[k];
-    s->health = m->health._buffer[k];
-    s->replica = m->replica_state._length ? m->replica_state._buffer + SHOAL_DDS_REPLICA_N * k
-                                          : NULL;
+void shoal_dds_arrays_chunk(const shoal_msg_dds__VehicleStateArrays_ *m, size_t n,
+                            shoal_dds_chunk *c) {
+    c->fleet = m->fleet;
+    c->fleet_size = m->fleet_size;
+    c->time_s = m->time_s;
+    c->n = n;
+    c->id = m->id._buffer;
+    c->pos_m = m->position_m._buffer;
+    c->quat = m->quaternion._buffer;
+    c->euler_rad = m->euler_rad._buffer;
+    c->nu = m->nu._buffer;
+    c->fin_rad = m->fin_rad._buffer;
+    c->prop_rps = m->propeller_rps._buffer;
+    c->altitude_m = m->altitude_m._buffer;
+    c->est_m = m->est_position_m._buffer;
+    c->nav_sigma_m = m->nav_sigma_m._buffer;
+    c->mission = m->mission_status._buffer;
+    c->result = m->mission_result._buffer;
+    c->health = m->health._buffer;
+    c->configs = (const char(*)[SHOAL_DDS_NAME_MAX])m->configurations._buffer;
+    c->config_index = m->configuration_index._buffer;
+    c->replica = m->replica_state._length ? m->replica_state._buffer : NULL;
+    c->keep = NULL;
+}
+
+void shoal_dds_chunk_state(const shoal_dds_chunk *c, size_t k, shoal_dds_state *s) {
+    const size_t n = c->n;
+    s->id = c->id[k];
+    s->fleet_size = c->fleet_size;
+    s->time_s = c->time_s;
+    for (size_t j = 0; j < 3; j++) s->pos_m[j] = c->pos_m[j * n + k];
+    for (size_t j = 0; j < 4; j++) s->quat[j] = c->quat[j * n + k];
+    for (size_t j = 0; j < 3; j++) s->euler_rad[j] = c->euler_rad[j * n + k];
+    for (size_t j = 0; j < 6; j++) s->nu[j] = c->nu[j * n + k];
+    s->fin_rad[0] = c->fin_rad[k];
+    s->fin_rad[1] = c->fin_rad[n + k];
+    s->prop_rps = c->prop_rps[k];
+    s->altitude_m = c->altitude_m[k];
+    s->est_m[0] = c->est_m[k];
+    s->est_m[1] = c->est_m[n + k];
+    s->nav_sigma_m = c->nav_sigma_m[k];
+    s->mission = c->mission[k];
+    s->result = c->result[k];
+    s->health = c->health[k];
+    s->replica = c->replica ? c->replica + SHOAL_DDS_REPLICA_N * k : NULL;
     /* string<31> on the wire, char[32] here: a fixed-size copy, NUL-terminated whatever the
      * peer sent */
-    memcpy(s->config, m->configurations._buffer[m->configuration_index._buffer[k]],
-           sizeof s->config);
-    s->config[sizeof s->config - 1] = '\0';
+    shoal_dds_chunk_config(c, k, s->config);
+    shoal_dds_copy_str(s->fleet, sizeof s->fleet, c->fleet);
+}
+
+void shoal_dds_arrays_state(const shoal_msg_dds__VehicleStateArrays_ *m, size_t n, size_t k,
+                            shoal_dds_state *s) {
+    shoal_dds_chunk c;
+    shoal_dds_arrays_chunk(m, n, &c);
+    shoal_dds_chunk_state(&c, k, s);
 }

@@ -144,8 +144,10 @@ void shoal_dds_arrays_pack(shoal_dds_arrays *a, const shoal_dds_state *states, s
  * configuration index below the names' count), else -1: a peer's chunk is checked before a
  * state is read from it. */
 long shoal_dds_arrays_check(const shoal_msg_dds__VehicleStateArrays_ *m);
-/* State k (< the checked count n) of m into s, with the chunk's time and fleet size; s->fleet is
- * left as it is (the same for the whole chunk: the caller copies it once). */
+/* The view of m (checked: n states) that a chunk reader gets; keep NULL. */
+void shoal_dds_arrays_chunk(const shoal_msg_dds__VehicleStateArrays_ *m, size_t n,
+                            shoal_dds_chunk *c);
+/* State k (< the checked count n) of m into s, with the chunk's time, fleet size and fleet. */
 void shoal_dds_arrays_state(const shoal_msg_dds__VehicleStateArrays_ *m, size_t n, size_t k,
                             shoal_dds_state *s);
 

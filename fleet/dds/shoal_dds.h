@@ -57,6 +57,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "shoal_limits.h"
 #include "shoal_status.h"
@@ -404,6 +405,61 @@ void shoal_dds_sub_destroy(shoal_dds_sub *sub);
 shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_state_fn on_state,
                                 shoal_dds_event_fn on_event, void *user, size_t *nstates,
                                 size_t *nevents, shoal_error *err);
+/* One chunk of a batch snapshot as it arrived, read in place: valid only inside the callback
+ * that is given it. n states; each per-vehicle quantity is component-major (component c of
+ * state k at [c * n + k]), in the units of shoal_dds_state. Every length and configuration
+ * index has been checked (a malformed chunk is refused, never delivered). */
+typedef struct shoal_dds_chunk {
+    const char *fleet;         /* the publisher's fleet, NUL-terminated */
+    uint32_t fleet_size;       /* vehicles the publisher holds */
+    double time_s;             /* simulated time of every state in it, s */
+    size_t n;
+    const uint32_t *id;        /* (n) */
+    const double *pos_m;       /* (3 × n) NED, m */
+    const double *quat;        /* (4 × n) w x y z, body to NED */
+    const double *euler_rad;   /* (3 × n) φ θ ψ, rad */
+    const double *nu;          /* (6 × n) u v w m/s, p q r rad/s, body */
+    const double *fin_rad;     /* (2 × n) δr δs, rad */
+    const double *prop_rps;    /* (n) rev/s */
+    const double *altitude_m;  /* (n) m; < 0 unknown */
+    const double *est_m;       /* (2 × n) navigation estimate north, east, m; NaN on the truth */
+    const double *nav_sigma_m; /* (n) its 1-σ, m */
+    const uint8_t *mission;    /* (n) shoal_dds_mission */
+    const uint8_t *result;     /* (n) shoal run's result code */
+    const uint32_t *health;    /* (n) SHOAL_DDS_HEALTH_* bits */
+    // clang-format off
+    const char (*configs)[SHOAL_DDS_NAME_MAX]; /* the chunk's distinct configuration names (a
+    // clang-format on
+                                  peer's: copy with shoal_dds_chunk_config) */
+    const uint16_t *config_index; /* (n) each state's, into configs */
+    // clang-format off
+    const double *replica;     /* (SHOAL_DDS_REPLICA_N × n, state-major: state k's record at
+    // clang-format on
+                                  [SHOAL_DDS_REPLICA_N * k]) the shard replica records, or NULL */
+    // clang-format off
+    const uint8_t *keep;       /* (n) 1 for a state the subscriber's ids keep, 0 for one they
+    // clang-format on
+                                  drop; NULL: every state is kept */
+} shoal_dds_chunk;
+typedef void (*shoal_dds_chunk_fn)(void *user, const shoal_dds_chunk *c);
+
+/* State k (< c->n) of chunk c as a shoal_dds_state, fleet included. */
+void shoal_dds_chunk_state(const shoal_dds_chunk *c, size_t k, shoal_dds_state *s);
+/* State k's configuration name into out[SHOAL_DDS_NAME_MAX], NUL-terminated whatever the peer
+ * sent. */
+static inline void shoal_dds_chunk_config(const shoal_dds_chunk *c, size_t k,
+                                          char out[SHOAL_DDS_NAME_MAX]) {
+    memcpy(out, c->configs[c->config_index[k]], SHOAL_DDS_NAME_MAX);
+    out[SHOAL_DDS_NAME_MAX - 1] = '\0';
+}
+/* shoal_dds_sub_poll, with the batch chunks given whole to on_chunk (states counted in nstates
+ * as the chunk's kept ones) instead of state by state to on_state; keyed states still go to
+ * on_state. With on_chunk NULL it is shoal_dds_sub_poll. The reader that unpacks straight into
+ * its own table (shoal monitor) needs no intermediate state per vehicle. */
+shoal_status shoal_dds_sub_poll_chunks(shoal_dds_sub *sub, double timeout_s,
+                                       shoal_dds_state_fn on_state, shoal_dds_chunk_fn on_chunk,
+                                       shoal_dds_event_fn on_event, void *user, size_t *nstates,
+                                       size_t *nevents, shoal_error *err);
 /* Batch chunks refused so far because their arrays' lengths disagree or a configuration index
  * points past the chunk's names (a peer's malformed sample: none of its states is delivered). */
 uint64_t shoal_dds_sub_refused(const shoal_dds_sub *sub);

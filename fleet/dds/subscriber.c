@@ -20,6 +20,7 @@ struct shoal_dds_sub {
     dds_entity_t r_state, r_batch, r_event;
     dds_entity_t ws;
     uint64_t refused; /* batch chunks whose array lengths disagree (shoal_dds_arrays_check) */
+    uint8_t *keep;    /* with ids: a chunk's states the ids keep (SHOAL_DDS_CHUNK_MAX) */
 };
 
 void shoal_dds_sub_def_default(shoal_dds_sub_def *def) {
@@ -48,6 +49,11 @@ shoal_status shoal_dds_sub_create(shoal_dds_ctx *ctx, const shoal_dds_sub_def *d
     if (def->ids && def->nids) {
         s->ids = malloc(def->nids * sizeof *s->ids);
         if (!s->ids) {
+            st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "DDS subscriber ids");
+            goto fail_alloc;
+        }
+        s->keep = malloc(SHOAL_DDS_CHUNK_MAX);
+        if (!s->keep) {
             st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "DDS subscriber ids");
             goto fail_alloc;
         }
@@ -101,6 +107,7 @@ fail_readers:
     if (s->r_state > 0) dds_delete(s->r_state);
     dds_delete(s->ws);
 fail_alloc:
+    free(s->keep);
     free(s->ids);
     free(s);
     return st;
@@ -112,6 +119,7 @@ void shoal_dds_sub_destroy(shoal_dds_sub *sub) {
     if (sub->r_event > 0) dds_delete(sub->r_event);
     dds_delete(sub->r_batch);
     dds_delete(sub->r_state);
+    free(sub->keep);
     free(sub->ids);
     free(sub);
 }
@@ -128,6 +136,14 @@ static int wanted(const shoal_dds_sub *s, const char *fleet, uint32_t id) {
 shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_state_fn on_state,
                                 shoal_dds_event_fn on_event, void *user, size_t *nstates,
                                 size_t *nevents, shoal_error *err) {
+    return shoal_dds_sub_poll_chunks(sub, timeout_s, on_state, NULL, on_event, user, nstates,
+                                     nevents, err);
+}
+
+shoal_status shoal_dds_sub_poll_chunks(shoal_dds_sub *sub, double timeout_s,
+                                       shoal_dds_state_fn on_state, shoal_dds_chunk_fn on_chunk,
+                                       shoal_dds_event_fn on_event, void *user, size_t *nstates,
+                                       size_t *nevents, shoal_error *err) {
     size_t ns = 0, ne = 0;
     if (nstates) *nstates = 0;
     if (nevents) *nevents = 0;
@@ -169,13 +185,26 @@ shoal_status shoal_dds_sub_poll(shoal_dds_sub *sub, double timeout_s, shoal_dds_
                 continue;
             }
             const size_t m = (size_t)len;
-            shoal_dds_copy_str(st.fleet, sizeof st.fleet, b->fleet);
+            shoal_dds_chunk c;
+            shoal_dds_arrays_chunk(b, m, &c);
+            size_t kept = m;
+            if (sub->ids) {
+                kept = 0;
+                for (size_t k = 0; k < m; k++) {
+                    sub->keep[k] = (uint8_t)(bsearch(&c.id[k], sub->ids, sub->nids,
+                                                     sizeof *sub->ids, cmp_u32) != NULL);
+                    kept += sub->keep[k];
+                }
+                c.keep = sub->keep;
+            }
+            ns += kept;
+            if (on_chunk) { /* the chunk whole, read in place */
+                if (kept) on_chunk(user, &c);
+                continue;
+            }
             for (size_t k = 0; k < m; k++) {
-                if (sub->ids &&
-                    !bsearch(&b->id._buffer[k], sub->ids, sub->nids, sizeof *sub->ids, cmp_u32))
-                    continue;
-                shoal_dds_arrays_state(b, m, k, &st);
-                ns++;
+                if (c.keep && !c.keep[k]) continue;
+                shoal_dds_chunk_state(&c, k, &st);
                 if (on_state) on_state(user, &st);
             }
         }

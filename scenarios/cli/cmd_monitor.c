@@ -142,6 +142,7 @@ static mon_entry *mon_find(monitor *m, uint32_t fleet, uint32_t id, int insert) 
     mon_entry *e = &m->e[m->n++];
     memset(e, 0, sizeof *e);
     e->s.id = id;
+    memcpy(e->s.fleet, m->fleets[fleet].name, sizeof e->s.fleet); /* the entry's for good */
     e->fleet = fleet;
     m->fleets[fleet].n++;
     return e;
@@ -217,9 +218,84 @@ static void on_state(void *user, const shoal_dds_state *s) {
         m->period_s = m->period_s > 0 ? 0.95 * m->period_s + 0.05 * dt : dt;
     }
     e->s = *s;
+    e->s.replica = NULL; /* it points into the received sample: not kept */
     if (!isnan(s->est_m[0])) m->nav_seen = 1;
     e->samples++;
     e->t_recv = m->now;
+}
+
+/* A batch chunk straight into the table: each kept state's fields from the chunk's arrays into
+ * its entry (found through the direct id map, in the chunk's id order), with no state in
+ * between; the fleet is looked up once per chunk. What on_state does per state, the same. */
+static void on_chunk(void *user, const shoal_dds_chunk *c) {
+    monitor *m = user;
+    const size_t n = c->n;
+    if (m->csv) { /* the log's rows are whole states */
+        shoal_dds_state s;
+        for (size_t k = 0; k < n; k++) {
+            if (c->keep && !c->keep[k]) continue;
+            shoal_dds_chunk_state(c, k, &s);
+            on_state(m, &s);
+        }
+        return;
+    }
+    size_t kept = n;
+    if (c->keep) {
+        kept = 0;
+        for (size_t k = 0; k < n; k++) kept += c->keep[k];
+    }
+    m->samples += kept;
+    char name[SHOAL_DDS_FLEET_MAX];
+    memcpy(name, c->fleet, sizeof name); /* a peer's: cut at the bound */
+    name[sizeof name - 1] = '\0';
+    const long fi = mon_fleet_find(m, name, 1);
+    if (fi < 0) {
+        m->untabled += kept;
+        return;
+    }
+    mon_fleet *F = &m->fleets[fi];
+    F->t_last = m->now;
+    if (m->hold) { /* paused: the table keeps still */
+        m->held += kept;
+        return;
+    }
+    if (c->fleet_size > F->fleet_size) F->fleet_size = c->fleet_size;
+    const double *restrict p = c->pos_m, *restrict q = c->quat, *restrict eu = c->euler_rad,
+                           *restrict nu = c->nu, *restrict fin = c->fin_rad,
+                           *restrict est = c->est_m;
+    for (size_t k = 0; k < n; k++) {
+        if (c->keep && !c->keep[k]) continue;
+        mon_entry *e = mon_find(m, (uint32_t)fi, c->id[k], 1);
+        if (!e) {
+            m->oom = 1;
+            return;
+        }
+        shoal_dds_state *s = &e->s;
+        if (e->samples > 0 && m->now > e->t_recv && c->time_s > s->time_s) {
+            const double dt = m->now - e->t_recv; /* this vehicle's publishing period, smoothed */
+            m->period_s = m->period_s > 0 ? 0.95 * m->period_s + 0.05 * dt : dt;
+        }
+        s->fleet_size = c->fleet_size;
+        s->time_s = c->time_s;
+        for (size_t j = 0; j < 3; j++) s->pos_m[j] = p[j * n + k];
+        for (size_t j = 0; j < 4; j++) s->quat[j] = q[j * n + k];
+        for (size_t j = 0; j < 3; j++) s->euler_rad[j] = eu[j * n + k];
+        for (size_t j = 0; j < 6; j++) s->nu[j] = nu[j * n + k];
+        s->fin_rad[0] = fin[k];
+        s->fin_rad[1] = fin[n + k];
+        s->prop_rps = c->prop_rps[k];
+        s->altitude_m = c->altitude_m[k];
+        s->est_m[0] = est[k];
+        s->est_m[1] = est[n + k];
+        s->nav_sigma_m = c->nav_sigma_m[k];
+        s->mission = c->mission[k];
+        s->result = c->result[k];
+        s->health = c->health[k];
+        shoal_dds_chunk_config(c, k, s->config);
+        if (!isnan(s->est_m[0])) m->nav_seen = 1;
+        e->samples++;
+        e->t_recv = m->now;
+    }
 }
 
 static void on_event(void *user, const shoal_dds_event *ev) {
@@ -627,11 +703,12 @@ int shoal_cmd_monitor(int argc, char **argv) {
     const struct timespec zero = {0, 0};
     for (;;) {
         m.now = now_s();
-        if (shoal_dds_sub_poll(sub,
-                               m.web ? 0.02
-                               : tui ? 0.05
-                                     : 0.1,
-                               on_state, on_event, &m, NULL, NULL, &err) != SHOAL_OK) {
+        if (shoal_dds_sub_poll_chunks(sub,
+                                      m.web ? 0.02
+                                      : tui ? 0.05
+                                            : 0.1,
+                                      on_state, on_chunk, on_event, &m, NULL, NULL,
+                                      &err) != SHOAL_OK) {
             shoal_cli_error(&err);
             goto out_sub;
         }
