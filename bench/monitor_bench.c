@@ -21,13 +21,15 @@
  * The monitors are started before the writer and stopped (SIGINT) 1 s after the last snapshot;
  * they report states received, their CPU time and their drawing time on standard error.
  *
- // clang-format off
- * Columns: states offered (N x snapshots); received, and received per second of publishing;
- // clang-format on
- * received / offered; the receiver's CPU seconds over the row (discovery and the idle second
- * included), as a share of one core over the receiver's own wall time (CPU%), and per million
- * states; for tty the mean time to draw one frame. The machine is
- * shared and has 2 cores: the publisher's own threads compete with the receiver's.
+ * Columns: states offered (N x snapshots); written (N x the snapshots the publisher's thread
+ * wrote: on a loaded machine it replaces a snapshot it has not got to by the next); received,
+ * and received per second of publishing; received / offered and received / written; the
+ * receiver's CPU seconds over the row (discovery and the idle second included), as a share of
+ * one core over the receiver's own wall time (CPU%), and per million states; for tty the mean
+ * time to draw one frame; the datagrams the kernel dropped over the row for a full socket
+ * receive buffer (RcvbufErrors: in a private network namespace, this bench's own; a state lost
+ * there is one the reader never saw). The machine is shared and has 2 cores: the publisher's own
+ * threads compete with the receiver's.
  */
 #define _GNU_SOURCE
 #include <fcntl.h>
@@ -179,14 +181,59 @@ static int wait_matched(shoal_dds_pub *pub, int fd) {
     return shoal_dds_pub_matched(pub) >= 1 ? 0 : -1;
 }
 
+/* Datagrams the kernel dropped because a UDP socket's receive buffer was full (RcvbufErrors of
+ * /proc/net/snmp), or 0 if unreadable: counted for the network namespace, so in a private one
+ * (unshare -n) they are this bench's. */
+static unsigned long long udp_rcvbuf_errors(void) {
+    FILE *f = fopen("/proc/net/snmp", "r");
+    if (!f) return 0;
+    char head[512], vals[512];
+    unsigned long long got = 0;
+    while (fgets(head, sizeof head, f) && fgets(vals, sizeof vals, f)) {
+        if (strncmp(head, "Udp:", 4) || strncmp(vals, "Udp:", 4)) continue;
+        /* the header names the columns; RcvbufErrors is the one wanted */
+        char *hs = NULL, *vs = NULL;
+        char *h = strtok_r(head, " \n", &hs), *v = strtok_r(vals, " \n", &vs);
+        while (h && v) {
+            if (!strcmp(h, "RcvbufErrors")) got = strtoull(v, NULL, 10);
+            h = strtok_r(NULL, " \n", &hs);
+            v = strtok_r(NULL, " \n", &vs);
+        }
+        break;
+    }
+    fclose(f);
+    return got;
+}
+
+static unsigned long long drops_at_start;
+static uint64_t published_at_start; /* the publisher's snapshots written, at the row's start */
+static shoal_dds_pub *row_pub;
+
+static uint64_t pub_published(shoal_dds_pub *pub) {
+    shoal_dds_pub_stats st;
+    shoal_dds_pub_stats_get(pub, &st);
+    return st.published;
+}
+
+static void row_start(shoal_dds_pub *pub) {
+    row_pub = pub;
+    drops_at_start = udp_rcvbuf_errors();
+    published_at_start = pub_published(pub);
+}
+
 static void row(const char *mode, uint32_t n, uint64_t offered, uint64_t got, double seconds,
                 double cpu, double wall, double draw_ms) {
     char d[16] = "-";
     if (draw_ms >= 0) snprintf(d, sizeof d, "%.1f", draw_ms);
-    printf("%-7s %7u %10llu %10llu %11.0f %7.1f%% %8.2f %6.1f%% %10.2f %9s\n", mode, n,
-           (unsigned long long)offered, (unsigned long long)got, (double)got / seconds,
-           offered ? 100.0 * (double)got / (double)offered : 0.0, cpu,
-           wall > 0 ? 100.0 * cpu / wall : 0.0, got ? cpu / ((double)got / 1e6) : 0.0, d);
+    const unsigned long long drops = udp_rcvbuf_errors() - drops_at_start;
+    const uint64_t written = (pub_published(row_pub) - published_at_start) * n;
+    printf("%-7s %7u %10llu %10llu %10llu %11.0f %7.1f%% %7.1f%% %8.2f %6.1f%% %10.2f %9s "
+           "%9llu\n",
+           mode, n, (unsigned long long)offered, (unsigned long long)written,
+           (unsigned long long)got, (double)got / seconds,
+           offered ? 100.0 * (double)got / (double)offered : 0.0,
+           written ? 100.0 * (double)got / (double)written : 0.0, cpu,
+           wall > 0 ? 100.0 * cpu / wall : 0.0, got ? cpu / ((double)got / 1e6) : 0.0, d, drops);
     fflush(stdout);
 }
 
@@ -270,8 +317,9 @@ int main(int argc, char **argv) {
     printf("monitor_bench: %g s at %g Hz per row, arrays chunks of %d, loopback domain %d; load "
            "average at start %.2f\n",
            seconds, rate_hz, CHUNK, DOMAIN, bench_loadavg());
-    printf("%-7s %7s %10s %10s %11s %8s %8s %7s %10s %9s\n", "reader", "N", "offered", "received",
-           "states/s", "share", "cpu s", "CPU%", "cpu s/1e6", "frame ms");
+    printf("%-7s %7s %10s %10s %10s %11s %8s %8s %8s %7s %10s %9s %9s\n", "reader", "N", "offered",
+           "written", "received", "states/s", "share", "of wrtn", "cpu s", "CPU%", "cpu s/1e6",
+           "frame ms", "udp drops");
     const uint32_t snaps = (uint32_t)(seconds * rate_hz + 0.5);
     double sim_t = 0;
     int rc = 0;
@@ -300,6 +348,7 @@ int main(int argc, char **argv) {
             rc = 1;
         }
         if (!rc) {
+            row_start(pub);
             publish(pub, states, n, snaps, &sim_t, -1);
             bare_rep p;
             if (bench_read_full(up[0], &p, sizeof p, 60000) != 0)
@@ -338,6 +387,7 @@ int main(int argc, char **argv) {
                 rc = 1;
                 break;
             }
+            row_start(pub);
             publish(pub, states, n, snaps, &sim_t, master);
             /* a second for the last snapshot to arrive, then Ctrl-C */
             const double t1 = bench_now_s();

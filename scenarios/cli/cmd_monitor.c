@@ -315,8 +315,10 @@ static void on_event(void *user, const shoal_dds_event *ev) {
 /* By fleet name, then id: each fleet's vehicles together, in id order. */
 static int cmp_entry(const void *a, const void *b) {
     const mon_entry *p = a, *q = b;
-    int c = strcmp(p->s.fleet, q->s.fleet);
-    if (c) return c;
+    if (p->fleet != q->fleet) { /* one fleet, one name: compared only across fleets */
+        int c = strcmp(p->s.fleet, q->s.fleet);
+        if (c) return c;
+    }
     return (p->s.id > q->s.id) - (p->s.id < q->s.id);
 }
 
