@@ -1,4 +1,5 @@
-/* bench_common.h — what the benchmarks share: clocks, a bounded read from a pipe, and the fleets
+/* bench_common.h — what the benchmarks share: clocks, a bounded read from a pipe, a reader
+ * process forked with its pipes, and the fleets
  * of the fleet tests (the five StarFish configurations of vehicle/, flying the dive-and-turn
  * schedule), and with fleet/dds/shoal_dds.h included first, a loopback DDS context.
  * Header-only: each benchmark is one program. */
@@ -9,6 +10,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -128,6 +131,59 @@ static inline shoal_fleet *bench_fleet(const bench_vehicles *bv, int mixed, size
         exit(1);
     }
     return f;
+}
+
+/* A reader in a process of its own, talking to this one over two pipes. */
+typedef struct bench_reader {
+    pid_t pid;
+    int to_child;   /* requests: the parent writes, child_fn's rfd reads */
+    int from_child; /* replies: child_fn's wfd writes, the parent reads */
+} bench_reader;
+
+/* Fork a reader before any DDS entity exists in this process (Cyclone's threads would not be in
+ * the child): the child runs child_fn(rfd, wfd), which writes one int on wfd once it is ready,
+ * and exits with its return value. The parent waits at most 10 s for that int. 0, or -1 with
+ * "<name> did not start" on standard error (the child is then reaped). */
+static inline int bench_fork_reader(int (*child_fn)(int rfd, int wfd), const char *name,
+                                    bench_reader *r) {
+    int down[2], up[2];
+    if (pipe(down)) return -1;
+    if (pipe(up)) {
+        close(down[0]);
+        close(down[1]);
+        return -1;
+    }
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        close(down[1]);
+        close(up[0]);
+        _exit(child_fn(down[0], up[1]));
+    }
+    close(down[0]);
+    close(up[1]);
+    r->pid = pid;
+    r->to_child = down[1];
+    r->from_child = up[0];
+    int ready = 0;
+    if (bench_read_full(r->from_child, &ready, sizeof ready, 10000) != 0) {
+        fprintf(stderr, "%s did not start\n", name);
+        close(r->to_child);
+        close(r->from_child);
+        waitpid(pid, NULL, 0);
+        return -1;
+    }
+    return 0;
+}
+
+/* Send the reader its last request (`end`, n bytes, which child_fn takes as the end) and reap
+ * it. */
+static inline void bench_reader_end(bench_reader *r, const void *end, size_t n) {
+    (void)!write(r->to_child, end, n);
+    waitpid(r->pid, NULL, 0);
+    close(r->to_child);
+    close(r->from_child);
 }
 
 #ifdef SHOAL_DDS_H

@@ -183,23 +183,8 @@ static int run_case(shoal_dds_ctx *ctx, int to_child, int from_child, shoal_dds_
 int main(int argc, char **argv) {
     uint32_t nmax = 100000;
     if (argc > 1) nmax = (uint32_t)strtoul(argv[1], NULL, 10);
-    int down[2], up[2];
-    if (pipe(down) || pipe(up)) return 1;
-    fflush(stdout);
-    pid_t pid = fork(); /* before any DDS entity exists in this process */
-    if (pid < 0) return 1;
-    if (pid == 0) {
-        close(down[1]);
-        close(up[0]);
-        _exit(child(down[0], up[1]));
-    }
-    close(down[0]);
-    close(up[1]);
-    int ready = 0;
-    if (bench_read_full(up[0], &ready, sizeof ready, 10000) != 0) {
-        fprintf(stderr, "dds_bench: the monitor process did not start\n");
-        return 1;
-    }
+    bench_reader rd; /* before any DDS entity exists in this process */
+    if (bench_fork_reader(child, "dds_bench: the monitor process", &rd) != 0) return 1;
     shoal_dds_ctx *ctx = bench_dds_ctx(DOMAIN, "dds_bench");
     if (!ctx) return 1;
     shoal_dds_state *states = calloc(nmax, sizeof *states);
@@ -230,19 +215,17 @@ int main(int argc, char **argv) {
             uint32_t nsnap = m == 0 ? 200000 / n : 1000000 / n;
             if (nsnap < 2) nsnap = 2;
             if (nsnap > 50) nsnap = 50;
-            rc = run_case(ctx, down[1], up[0], states, n,
+            rc = run_case(ctx, rd.to_child, rd.from_child, states, n,
                           m == 0 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH, nsnap, 1, ++tag);
         }
     }
     /* The default "latest state" writer, for comparison. */
     for (int k = 0; k < 3 && !rc; k++)
         if (sizes[k] <= nmax)
-            rc = run_case(ctx, down[1], up[0], states, sizes[k], SHOAL_DDS_MODE_BATCH,
+            rc = run_case(ctx, rd.to_child, rd.from_child, states, sizes[k], SHOAL_DDS_MODE_BATCH,
                           1000000 / sizes[k] > 50 ? 50 : 1000000 / sizes[k], 0, ++tag);
     bench_req end = {0, 0, 0, 0};
-    (void)!write(down[1], &end, sizeof end);
-    int status;
-    waitpid(pid, &status, 0);
+    bench_reader_end(&rd, &end, sizeof end);
     free(states);
     shoal_dds_ctx_destroy(ctx);
     return rc ? 1 : 0;

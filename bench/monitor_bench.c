@@ -278,23 +278,9 @@ int main(int argc, char **argv) {
     if (seconds < 1 || seconds > 600) seconds = 5;
     if (!(rate_hz >= 1 && rate_hz <= 1000)) rate_hz = 10;
     unsetenv("CYCLONEDDS_URI");
-    int down[2], up[2];
-    if (pipe(down) || pipe(up)) return 1;
-    fflush(stdout);
-    pid_t bare = fork(); /* before any DDS entity exists here */
-    if (bare < 0) return 1;
-    if (bare == 0) {
-        close(down[1]);
-        close(up[0]);
-        _exit(bare_child(down[0], up[1]));
-    }
-    close(down[0]);
-    close(up[1]);
+    bench_reader bare; /* before any DDS entity exists here */
+    if (bench_fork_reader(bare_child, "monitor_bench: the bare reader", &bare) != 0) return 1;
     int ready = 0;
-    if (bench_read_full(up[0], &ready, sizeof ready, 10000) != 0) {
-        fprintf(stderr, "monitor_bench: the bare reader did not start\n");
-        return 1;
-    }
     shoal_dds_ctx *ctx = bench_dds_ctx(DOMAIN, "monitor_bench");
     if (!ctx) return 1;
     uint32_t nmax = sizes[nsizes - 1] > sizes[0] ? sizes[nsizes - 1] : sizes[0];
@@ -342,8 +328,9 @@ int main(int argc, char **argv) {
         const uint64_t offered = (uint64_t)n * snaps;
         /* bare */
         bare_req q = {seconds + 2.0};
-        if (write(down[1], &q, sizeof q) != sizeof q ||
-            bench_read_full(up[0], &ready, sizeof ready, 10000) != 0 || wait_matched(pub, -1)) {
+        if (write(bare.to_child, &q, sizeof q) != sizeof q ||
+            bench_read_full(bare.from_child, &ready, sizeof ready, 10000) != 0 ||
+            wait_matched(pub, -1)) {
             fprintf(stderr, "monitor_bench: the bare reader did not match\n");
             rc = 1;
         }
@@ -351,7 +338,7 @@ int main(int argc, char **argv) {
             row_start(pub);
             publish(pub, states, n, snaps, &sim_t, -1);
             bare_rep p;
-            if (bench_read_full(up[0], &p, sizeof p, 60000) != 0)
+            if (bench_read_full(bare.from_child, &p, sizeof p, 60000) != 0)
                 rc = 1;
             else
                 row("bare", n, offered, p.received, seconds, p.cpu_s, p.wall_s, -1);
@@ -428,8 +415,7 @@ int main(int argc, char **argv) {
         shoal_dds_pub_destroy(pub);
     }
     bare_req end = {0};
-    (void)!write(down[1], &end, sizeof end);
-    waitpid(bare, NULL, 0);
+    bench_reader_end(&bare, &end, sizeof end);
     unlink(errpath);
     free(states);
     shoal_dds_ctx_destroy(ctx);
