@@ -25,7 +25,9 @@
  * wrote: on a loaded machine it replaces a snapshot it has not got to by the next); received,
  * and received per second of publishing; received / offered and received / written; the
  * receiver's CPU seconds over the row (discovery and the idle second included), as a share of
- * one core over the receiver's own wall time (CPU%), and per million states; for tty the mean
+ * one core over the receiver's own wall time (CPU%), and per million states, and the monitor's
+ * main thread's CPU per million states (its take, table and drawing; DDS's receive threads are
+ * the rest; "-" for a program that does not print it); for tty the mean
  * time to draw one frame; the datagrams the kernel dropped over the row for a full socket
  * receive buffer (RcvbufErrors: in a private network namespace, this bench's own; a state lost
  * there is one the reader never saw). The machine is shared and has 2 cores: the publisher's own
@@ -103,7 +105,7 @@ static int bare_child(int rfd, int wfd) {
 
 typedef struct {
     uint64_t states, frames;
-    double cpu_s, draw_s, wall_s;
+    double cpu_s, draw_s, wall_s, main_s;
 } mon_stats;
 
 /* The --stats line of a monitor's standard error. */
@@ -122,6 +124,10 @@ static int read_stats(const char *path, mon_stats *st) {
                         &n, &wall, &rate, &cpu, &draw, &fr) == 6) {
             st->states = n, st->cpu_s = cpu, st->draw_s = draw, st->frames = fr;
             st->wall_s = wall;
+            /* the main thread's CPU, where the program prints it (not an older build) */
+            const char *mt = strstr(p, "main thread ");
+            st->main_s = -1;
+            if (mt && sscanf(mt, "main thread %lf s", &st->main_s) != 1) st->main_s = -1;
             ok = 0;
         }
     }
@@ -222,18 +228,20 @@ static void row_start(shoal_dds_pub *pub) {
 }
 
 static void row(const char *mode, uint32_t n, uint64_t offered, uint64_t got, double seconds,
-                double cpu, double wall, double draw_ms) {
-    char d[16] = "-";
+                double cpu, double wall, double main_s, double draw_ms) {
+    char d[16] = "-", ms[16] = "-";
     if (draw_ms >= 0) snprintf(d, sizeof d, "%.1f", draw_ms);
+    if (main_s >= 0 && got) snprintf(ms, sizeof ms, "%.2f", main_s / ((double)got / 1e6));
     const unsigned long long drops = udp_rcvbuf_errors() - drops_at_start;
     const uint64_t written = (pub_published(row_pub) - published_at_start) * n;
-    printf("%-7s %7u %10llu %10llu %10llu %11.0f %7.1f%% %7.1f%% %8.2f %6.1f%% %10.2f %9s "
-           "%9llu\n",
+    printf("%-7s %7u %10llu %10llu %10llu %11.0f %7.1f%% %7.1f%% %8.2f %6.1f%% %10.2f %10s "
+           "%9s %9llu\n",
            mode, n, (unsigned long long)offered, (unsigned long long)written,
            (unsigned long long)got, (double)got / seconds,
            offered ? 100.0 * (double)got / (double)offered : 0.0,
            written ? 100.0 * (double)got / (double)written : 0.0, cpu,
-           wall > 0 ? 100.0 * cpu / wall : 0.0, got ? cpu / ((double)got / 1e6) : 0.0, d, drops);
+           wall > 0 ? 100.0 * cpu / wall : 0.0, got ? cpu / ((double)got / 1e6) : 0.0, ms, d,
+           drops);
     fflush(stdout);
 }
 
@@ -303,9 +311,9 @@ int main(int argc, char **argv) {
     printf("monitor_bench: %g s at %g Hz per row, arrays chunks of %d, loopback domain %d; load "
            "average at start %.2f\n",
            seconds, rate_hz, CHUNK, DOMAIN, bench_loadavg());
-    printf("%-7s %7s %10s %10s %10s %11s %8s %8s %8s %7s %10s %9s %9s\n", "reader", "N", "offered",
-           "written", "received", "states/s", "share", "of wrtn", "cpu s", "CPU%", "cpu s/1e6",
-           "frame ms", "udp drops");
+    printf("%-7s %7s %10s %10s %10s %11s %8s %8s %8s %7s %10s %10s %9s %9s\n", "reader", "N",
+           "offered", "written", "received", "states/s", "share", "of wrtn", "cpu s", "CPU%",
+           "cpu s/1e6", "main s/1e6", "frame ms", "udp drops");
     const uint32_t snaps = (uint32_t)(seconds * rate_hz + 0.5);
     double sim_t = 0;
     int rc = 0;
@@ -341,7 +349,7 @@ int main(int argc, char **argv) {
             if (bench_read_full(bare.from_child, &p, sizeof p, 60000) != 0)
                 rc = 1;
             else
-                row("bare", n, offered, p.received, seconds, p.cpu_s, p.wall_s, -1);
+                row("bare", n, offered, p.received, seconds, p.cpu_s, p.wall_s, -1, -1);
         }
         /* the monitor, plain and on a terminal */
         for (int run = 0; run < (cli_b[0] ? 4 : 2) && !rc; run++) {
@@ -409,7 +417,7 @@ int main(int argc, char **argv) {
                 break;
             }
             static const char *const label[4] = {"plain", "tty", "plain-b", "tty-b"};
-            row(label[run], n, offered, ms.states, seconds, ms.cpu_s, ms.wall_s,
+            row(label[run], n, offered, ms.states, seconds, ms.cpu_s, ms.wall_s, ms.main_s,
                 tty && ms.frames ? 1e3 * ms.draw_s / (double)ms.frames : -1);
         }
         shoal_dds_pub_destroy(pub);

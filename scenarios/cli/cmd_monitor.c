@@ -23,8 +23,9 @@
  * --web [ADDR:]PORT also serves a live map of the fleet at http://ADDR:PORT/ (monitor_web.c;
  * 127.0.0.1 unless ADDR says otherwise; PORT 0 picks a free one, printed at start), fed from the
  * same subscription; --scenario FILE gives it the vehicles' names, the missions and the seabed.
- * --stats prints at the end the states received, their rate, CPU time and drawing time (what
- * bench/monitor_bench reads).
+ * --stats prints at the end the states received, their rate, CPU time (the process's, and its
+ * main thread's: the take, the table and the drawing, without DDS's receive threads) and drawing
+ * time (what bench/monitor_bench reads).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -821,15 +822,18 @@ int shoal_cmd_monitor(int argc, char **argv) {
     }
     if (stats) {
         /* what the receive path took: this process's CPU over the watch, and the drawing's */
-        struct timespec cpu;
+        struct timespec cpu, main_cpu; /* main: the take, the table and the drawing, without
+                                          DDS's receive threads */
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &main_cpu);
         const double wall = now_s() - t0;
         fprintf(stderr,
                 "shoal monitor: stats: states %llu  wall %.3f s  rate %.0f states/s  "
-                "cpu %.3f s  drawing %.3f s in %llu frames  vehicles %zu\n",
+                "cpu %.3f s  drawing %.3f s in %llu frames  vehicles %zu  main thread %.3f s\n",
                 (unsigned long long)m.samples, wall, wall > 0 ? (double)m.samples / wall : 0,
                 (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec, render_s,
-                (unsigned long long)renders, m.n);
+                (unsigned long long)renders, m.n,
+                (double)main_cpu.tv_sec + 1e-9 * (double)main_cpu.tv_nsec);
     }
 
 out_sub:
