@@ -112,6 +112,36 @@ static void rx_state(void *user, const shoal_dds_state *s) {
     r->n++;
 }
 
+/* A chunk reader's callback: the chunk whole, its keep mask, each kept state as rx_state
+ * checks it. */
+typedef struct {
+    rx r;
+    int chunks, bad_chunk, per_state;
+} rx_chunks;
+
+static void rx_chunk(void *user, const shoal_dds_chunk *c) {
+    rx_chunks *r = user;
+    r->chunks++;
+    size_t kept = 0;
+    for (size_t k = 0; k < c->n; k++) kept += !c->keep || c->keep[k];
+    /* the 50 states of the good chunk, 3 of them kept: ids 1003, 1010 and 1049 */
+    if (c->n != NVEH || kept != 3 || !c->keep || c->time_s != T_S || c->fleet_size != NVEH ||
+        strcmp(c->fleet, "shoal"))
+        r->bad_chunk++;
+    for (size_t k = 0; k < c->n; k++) {
+        if (c->keep && !c->keep[k]) continue;
+        shoal_dds_state s;
+        memset(&s, 0, sizeof s);
+        shoal_dds_chunk_state(c, k, &s);
+        rx_state(&r->r, &s);
+    }
+}
+
+static void never_state(void *user, const shoal_dds_state *s) {
+    (void)s;
+    ((rx_chunks *)user)->per_state++;
+}
+
 static void over_dds(void) {
     shoal_error err;
     shoal_dds_ctx *ctx = fx_ctx(158);
@@ -124,18 +154,22 @@ static void over_dds(void) {
     static const uint32_t some[3] = {1049, 1003, 1010}; /* any order: the subscriber sorts */
     sd.ids = some;
     sd.nids = 3;
-    shoal_dds_sub *few = NULL;
+    shoal_dds_sub *few = NULL, *chunked = NULL;
     REQUIRE(shoal_dds_sub_create(ctx, &sd, &few, &err) == SHOAL_OK, "subscriber of 3 ids");
+    REQUIRE(shoal_dds_sub_create(ctx, &sd, &chunked, &err) == SHOAL_OK,
+            "chunk subscriber of 3 ids");
     /* a peer's writer on the arrays topic, as any DDS program could make one */
     dds_qos_t *q = shoal_dds_qos_state_writer(1, 1);
     dds_entity_t w = dds_create_writer(ctx->publisher, ctx->t_batch, q, NULL);
     dds_delete_qos(q);
     REQUIRE(w > 0, "raw writer");
     double t0 = fx_now_s();
-    while ((shoal_dds_sub_matched(sub) < 1 || shoal_dds_sub_matched(few) < 1) &&
+    while ((shoal_dds_sub_matched(sub) < 1 || shoal_dds_sub_matched(few) < 1 ||
+            shoal_dds_sub_matched(chunked) < 1) &&
            fx_now_s() - t0 < 5.0)
         fx_sleep_s(0.01);
-    REQUIRE(shoal_dds_sub_matched(sub) >= 1 && shoal_dds_sub_matched(few) >= 1,
+    REQUIRE(shoal_dds_sub_matched(sub) >= 1 && shoal_dds_sub_matched(few) >= 1 &&
+                shoal_dds_sub_matched(chunked) >= 1,
             "matched within 5 s");
 
     shoal_dds_state in[NVEH];
@@ -174,6 +208,30 @@ static void over_dds(void) {
     (void)shoal_dds_sub_poll(few, 0.2, rx_state, NULL, &r3, NULL, NULL, &err); /* no more */
     CHECK(r3.n == 3 && r3.bad == 0 && r3.seen == ((1ull << 3) | (1ull << 10) | (1ull << 49)),
           "the id filter: exactly ids 1003, 1010, 1049, as packed");
+    /* the same through a chunk callback: one chunk (the malformed one refused), its keep mask
+     * marking the 3 ids, the states read from it as packed; none goes state by state */
+    rx_chunks rc = {{0, 0, 0}, 0, 0, 0};
+    size_t counted = 0;
+    t0 = fx_now_s();
+    while (rc.r.n < 3 && fx_now_s() - t0 < 5.0) {
+        size_t ns = 0;
+        CHECK(shoal_dds_sub_poll_chunks(chunked, 0.1, never_state, rx_chunk, NULL, &rc, &ns, NULL,
+                                        &err) == SHOAL_OK,
+              "poll_chunks (3 ids)");
+        counted += ns;
+    }
+    size_t ns = 0;
+    (void)shoal_dds_sub_poll_chunks(chunked, 0.2, never_state, rx_chunk, NULL, &rc, &ns, NULL,
+                                    &err); /* no more */
+    counted += ns;
+    CHECK(rc.chunks == 1 && rc.bad_chunk == 0,
+          "one chunk to the chunk callback: 50 states, 3 kept, its time, size and fleet");
+    CHECK(rc.r.n == 3 && rc.r.bad == 0 && rc.r.seen == ((1ull << 3) | (1ull << 10) | (1ull << 49)),
+          "read from the chunk: exactly ids 1003, 1010, 1049, as packed");
+    CHECK(counted == 3 && rc.per_state == 0,
+          "the poll counts the 3 kept states, and none goes to the state callback");
+    CHECK(shoal_dds_sub_refused(chunked) == 1, "the chunk reader refused the malformed chunk");
+    shoal_dds_sub_destroy(chunked);
     shoal_dds_sub_destroy(few);
     shoal_dds_arrays_destroy(a);
     dds_delete(w);
