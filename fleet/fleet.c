@@ -182,6 +182,7 @@ static void pack_lane(const struct shoal_fleet *f, const model_w *M, size_t i,
     M->env_speed[i] = veh->speed_limit_m_s;
     M->E_cap[i] = v->energy_J;
     M->P_hotel[i] = v->hotel_W;
+    f->ln.surface[i] = (uint8_t)(v->surface != 0);
 #define SHOAL_X(name, unit, what) \
     if (M->name) M->name[i] = c->name;
     SHOAL_FLEET_COEFF_TABLE(SHOAL_X)

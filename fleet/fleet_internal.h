@@ -128,7 +128,11 @@ static inline int shoal_fleet_coeff_packed(int c) {
            c != SHOAL_C_Zqdot;
 }
 
-/* Per-lane bookkeeping and the world hooks: X(name, C type, width, reset value). */
+/* Per-lane bookkeeping and the world hooks: X(name, C type, width, reset value).
+ *   surface  (cap) 1: the lane's configuration is a surface craft (shoal_vehicle.surface), which
+ *            the kernel projects onto its plane after each step (shoal_vehicle_surface_project);
+ *            0 a free vehicle. Packed with the model from the configuration (fleet.c), so a
+ *            reconfiguration or a restore keeps it. */
 #define SHOAL_FLEET_LANE_TABLE(X)            \
     X(config, uint32_t, 1, 0)                \
     X(entry, uint32_t, 1, 0)                 \
@@ -137,7 +141,8 @@ static inline int shoal_fleet_coeff_packed(int c) {
     X(altitude, double, 1, INFINITY)         \
     X(nav_mode, uint8_t, 1, SHOAL_NAV_TRUTH) \
     X(nav_aid, uint8_t, 1, 0)                \
-    X(nav_seed, uint64_t, 1, 0)
+    X(nav_seed, uint64_t, 1, 0)              \
+    X(surface, uint8_t, 1, 0)
 
 typedef struct shoal_fleet_state_soa {
 #define SHOAL_X(name, type, width, unit, frame, reset, cols) type *name;

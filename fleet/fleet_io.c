@@ -63,10 +63,28 @@ static shoal_status parse_start(const shoal_doc *doc, const shoal_node *n, shoal
     return st;
 }
 
+shoal_status shoal_fleet_kind_from_node(const shoal_doc *doc, const shoal_node *n, int *surface,
+                                        shoal_error *err) {
+    const char *t = shoal_node_text(n);
+    if (!t)
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_INVALID,
+                               "field 'kind': expected a word (auv or surface)");
+    if (strcmp(t, "auv") && strcmp(t, "surface"))
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_UNKNOWN,
+                               "field 'kind': '%s' (auv or surface)", t);
+    *surface = !strcmp(t, "surface");
+    return SHOAL_OK;
+}
+
+void shoal_fleet_make_surface(shoal_vehicle_def *vehicle, shoal_ctrl_config *control) {
+    vehicle->surface = 1;
+    control->scheme[SHOAL_CTRL_DEPTH] = SHOAL_CTRL_OFF;
+}
+
 static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const char *base_dir,
                                 shoal_fleet_entry *e, shoal_error *err) {
-    static const char *const keys[] = {"vehicle",  "count",     "start",      "control",
-                                       "schedule", "waypoints", "navigation", NULL};
+    static const char *const keys[] = {"vehicle",    "count", "start", "control", "schedule",
+                                       "waypoints", "navigation", "kind",  NULL};
     shoal_status st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "entry", err);
     if (!st) st = shoal_doc_check_keys(doc, n, keys, err);
     if (st) return st;
@@ -94,7 +112,14 @@ static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const
     if (!st && shoal_node_get(n, "navigation"))
         st = shoal_nav_from_node(doc, shoal_node_get(n, "navigation"), &e->navigation,
                                  &e->nav_aiding, err);
+    int surface = 0;
+    if (!st && shoal_node_get(n, "kind"))
+        st = shoal_fleet_kind_from_node(doc, shoal_node_get(n, "kind"), &surface, err);
     if (st) return st;
+    if (surface) { /* on the surface whatever start.origin_m says; its depth loop off */
+        shoal_fleet_make_surface(&e->vehicle, &e->control);
+        e->start.origin_m[2] = 0.0;
+    }
     const shoal_node *sn = shoal_node_get(n, "schedule"), *wn = shoal_node_get(n, "waypoints");
     if (sn && wn)
         return shoal_doc_error(doc, wn, err, SHOAL_ERR_INVALID,

@@ -19,7 +19,8 @@
  *
  * Restore reads the whole snapshot before it changes anything: every count against the fleet
  * and the bytes left, every index (configuration, entry) in range, every enumeration (status,
- * reason, manual flag, navigation mode, controller scheme, module kind) a known value, every
+ * reason, manual flag, navigation mode, controller scheme, module kind, a configuration's
+ * surface flag, the same in its definition and its model) a known value, every
  * string of a configuration terminated, every array length (modules, propellers, polynomial
  * coefficients, overrides, the guidance leg) within its array, the position of every lane still
  * stepped finite. On failure the fleet is untouched.
@@ -217,6 +218,7 @@ static const char *config_bad(const shoal_fleet_config *c, size_t nentries) {
         !terminated(v->name, sizeof v->name) || !terminated(v->warnings, sizeof v->warnings))
         return "a name not terminated";
     if (d->nmod > SHOAL_MAX_MODULES || v->nmod > SHOAL_MAX_MODULES) return "its module count";
+    if ((unsigned)d->surface > 1 || v->surface != d->surface) return "its surface flag";
     for (size_t k = 0; k < d->nmod; k++) {
         const shoal_module *m = &d->mods[k];
         if (!terminated(m->name, sizeof m->name) ||

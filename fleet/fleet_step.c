@@ -282,11 +282,15 @@ static SHOAL_ALWAYS_INLINE void stage_derivative(const struct shoal_fleet *f, do
     }
 }
 
-/* The new state from scratch y: renormalise the quaternion (as shoal_vehicle_rk4: q /= |q| when
- * |q| > 0), store it for the lanes that are not frozen, and freeze those that left the envelope
+/* The new state from scratch y: a surface lane projected onto its plane and the quaternion
+ * renormalised (as shoal_vehicle_rk4: shoal_vehicle_surface_project, then q /= |q| when
+ * |q| > 0), stored for the lanes that are not frozen, and those that left the envelope frozen
  * (shoal_fleet_envelope). |q| is a scalar pass (sqrt keeps its errno semantics and does not
- * vectorise without -fno-math-errno); the rest is a vector pass, then a scalar pass over the
- * few lanes to freeze. Dividing by 1 where |q| is 0 or NaN leaves q as the reference does. */
+ * vectorise without -fno-math-errno) over the projected quaternion (a surface lane's x and y
+ * parts taken as 0, as the reference zeroes them before its norm); the rest is a vector pass,
+ * where the projection is a select per lane, then a scalar pass over the few lanes to freeze.
+ * Dividing by 1 where |q| is 0 or NaN leaves q as the reference does; the projection's zeros
+ * are the same whether they are written before the division (the reference) or after (here). */
 static SHOAL_ALWAYS_INLINE void finish_body(const struct shoal_fleet *f, double *scr, size_t b0,
                                             size_t nb, uint64_t step) {
     const size_t cap = f->cap, B = f->block;
@@ -300,8 +304,11 @@ static SHOAL_ALWAYS_INLINE void finish_body(const struct shoal_fleet *f, double 
     // clang-format off
     SHOAL_S(qn, qn, 0); SHOAL_S(why, why, 0);
     // clang-format on
-    for (size_t i = 0; i < nb; i++)
-        qn[i] = sqrt(y3[i] * y3[i] + y4[i] * y4[i] + y5[i] * y5[i] + y6[i] * y6[i]);
+    const uint8_t *restrict surface = f->ln.surface + b0;
+    for (size_t i = 0; i < nb; i++) {
+        const double qx = surface[i] ? 0.0 : y4[i], qy = surface[i] ? 0.0 : y5[i];
+        qn[i] = sqrt(y3[i] * y3[i] + qx * qx + qy * qy + y6[i] * y6[i]);
+    }
     // clang-format off
     SHOAL_PW(x0, S->pos, 0); SHOAL_PW(x1, S->pos, 1); SHOAL_PW(x2, S->pos, 2);
     SHOAL_PW(x3, S->quat, 0); SHOAL_PW(x4, S->quat, 1); SHOAL_PW(x5, S->quat, 2);
@@ -317,9 +324,10 @@ static SHOAL_ALWAYS_INLINE void finish_body(const struct shoal_fleet *f, double 
     SHOAL_FLEET_SIMD
     for (size_t i = 0; i < nb; i++) {
         const double s = qn[i] > 0.0 ? qn[i] : 1.0;
-        const double x[SHOAL_NSTATE] = {y0[i],     y1[i],     y2[i], y3[i] / s, y4[i] / s,
-                                        y5[i] / s, y6[i] / s, y7[i], y8[i],     y9[i],
-                                        y10[i],    y11[i],    y12[i]};
+        double x[SHOAL_NSTATE] = {y0[i],     y1[i],     y2[i], y3[i] / s, y4[i] / s,
+                                  y5[i] / s, y6[i] / s, y7[i], y8[i],     y9[i],
+                                  y10[i],    y11[i],    y12[i]};
+        shoal_vehicle_surface_project(surface[i] != 0, x);
         const int live = status[i] != SHOAL_FLEET_FROZEN;
         const int r = shoal_fleet_envelope(sin_max[i], v_max[i], x, dr[i], ds[i], np[i]);
         why[i] = live ? (double)r : 0.0;

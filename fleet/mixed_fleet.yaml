@@ -22,6 +22,8 @@ entries:
   # guidance). Without either, a vehicle holds its start speed, depth and heading.
   # `navigation:` (default truth) is what guidance steers by: truth, dead_reckoning or ekf, or
   # {mode: ekf, aiding: [gps, lbl, usbl, ranging]} (fleet/fleet_nav.c; default every aiding).
+  # `kind:` auv (default) or surface: a surface vehicle, held at z = 0 and level (its start
+  # depth 0 whatever origin_m says), its depth loop off (vehicle/MODEL.md §9).
   - vehicle: ../vehicle/starfish_ctd.yaml
     count: 40
     start:

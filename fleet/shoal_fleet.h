@@ -154,6 +154,16 @@ shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *
                                  shoal_error *err);
 void shoal_fleet_def_free(shoal_fleet_def *def); /* frees the entries; NULL is a no-op */
 
+/* The kind: key of a fleet entry or a scenario group, one reader for both: auv (a free 6-DOF
+ * vehicle) or surface (*surface = 1). Anything else is refused at the node's file:line:column. */
+shoal_status shoal_fleet_kind_from_node(const shoal_doc *doc, const shoal_node *n, int *surface,
+                                        shoal_error *err);
+/* Make a vehicle a surface craft (vehicle/MODEL.md §9): held at z = 0 and level by its planar
+ * constraint (vehicle->surface = 1, which every configuration assembled from it keeps), its
+ * depth loop off (elevators held at 0: there is no depth to hold), its speed and heading loops
+ * as they were. */
+void shoal_fleet_make_surface(shoal_vehicle_def *vehicle, shoal_ctrl_config *control);
+
 /* A fleet file (YAML; fleet/mixed_fleet.yaml documents every key). Vehicle paths resolve
  * against the fleet file's folder. def is untouched on failure. */
 shoal_status shoal_fleet_def_load(const char *path, shoal_fleet_def *def, shoal_error *err);

@@ -790,15 +790,13 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
                                "or random)",
                                g->count);
 
-    /* kind: auv (default) | surface: a surface vehicle runs awash, at SHOAL_SCN_SURFACE_DEPTH_M
-     * (within the GPS's 0.5 m) whatever its placement and mission say, and navigates on an
-     * EKF with its GPS unless navigation: says otherwise */
-    char kind[16] = "auv";
+    /* kind: auv (default) | surface (the fleet's reader): a surface vehicle is a planar craft
+     * held at z = 0 and level (vehicle/MODEL.md §9), so within the GPS's 0.5 m, whatever its
+     * placement and mission say, its depth loop off, and it navigates on an EKF with its GPS
+     * unless navigation: says otherwise */
     const shoal_node *kn = shoal_node_get(gn, "kind");
-    if ((st = shoal_doc_str(L->doc, gn, "kind", 0, "auv", kind, sizeof kind, L->err))) return st;
-    if (strcmp(kind, "auv") && strcmp(kind, "surface"))
-        return err_at(L, kn, SHOAL_ERR_UNKNOWN, "field 'kind': '%s' (auv or surface)%s", kind, "");
-    g->surface = !strcmp(kind, "surface");
+    g->surface = 0;
+    if (kn && (st = shoal_fleet_kind_from_node(L->doc, kn, &g->surface, L->err))) return st;
 
     /* navigation: truth | dead_reckoning | ekf, or {mode, aiding: [gps, lbl, usbl, ranging]}
      * (fleet/fleet_nav.c's reader); anything but truth needs an AHRS (a heading) in every
@@ -846,11 +844,11 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
                           "field 'kind': a surface vehicle cannot follow the seabed "
                           "(altitude_m)%s%s",
                           "", "");
-        const double zs = SHOAL_SCN_SURFACE_DEPTH_M;
-        g->placement.origin_m[2] = g->placement.depth_m = zs;
-        g->mission.depth_m = zs;
+        g->placement.origin_m[2] = g->placement.depth_m = 0.0;
+        g->mission.depth_m = 0.0;
         for (size_t k = 0; k < g->mission.nwp; k++) g->mission.wp_m[k][2] = NAN;
-        for (size_t k = 0; k < g->mission.nlegs; k++) g->mission.leg_m[k][2] = zs;
+        for (size_t k = 0; k < g->mission.nlegs; k++) g->mission.leg_m[k][2] = 0.0;
+        for (size_t k = 0; k < g->ndefs; k++) shoal_fleet_make_surface(&g->defs[k].def, &g->control);
     }
     return SHOAL_OK;
 }

@@ -183,9 +183,6 @@ typedef struct shoal_scn_vdef {
     char catalogues[SHOAL_SCN_MAX_CATALOGUES][SHOAL_SCN_PATH_MAX];
 } shoal_scn_vdef;
 
-/* The depth a surface vehicle (a group of kind: surface) is held at: awash, within the GPS's
- * 0.5 m (SHOAL_NAV_GPS_DEPTH_M), m. */
-#define SHOAL_SCN_SURFACE_DEPTH_M 0.3
 typedef struct shoal_scn_group {
     char name[SHOAL_SCN_NAME_MAX];
     size_t ndefs;              /* 1 (`vehicle:`, every member alike) or count (`vehicles:`) */
@@ -199,7 +196,8 @@ typedef struct shoal_scn_group {
     int navigation;            /* shoal_nav_mode: truth (default), dead_reckoning, ekf */
     unsigned nav_aiding;       /* SHOAL_NAV_AID_* an ekf fuses (default all; surface: gps) */
     uint64_t nav_seed;         /* its sensors' noise: derived from the scenario seed per group */
-    int surface;               /* kind: surface: held awash at SHOAL_SCN_SURFACE_DEPTH_M */
+    int surface;               /* kind: surface: a planar craft held at z = 0 (its members'
+                                  definitions say so: shoal_fleet_make_surface) */
     int line, column;
 } shoal_scn_group;
 

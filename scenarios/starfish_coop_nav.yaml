@@ -2,7 +2,7 @@
 # AUVs survey 400 m x 160 m at 10 m depth over a 70 m deep seabed, 60 m above it: beyond their
 # DVL's 50 m bottom-lock range, so they dead-reckon on its water track while a 0.1 m/s current
 # sets them east, which water track cannot see. A surface vehicle (kind: surface: a StarFish
-# held awash at 0.3 m, GPS always) runs north and south beside the area and broadcasts its
+# held at z = 0 and level, GPS always) runs north and south beside the area and broadcasts its
 # estimate and covariance every 5 s; each AUV fuses the one-way-travel-time range on arrival
 # (navigation: ekf, aiding: [gps, ranging]) and so learns the current. Without the ranging
 # (aiding: [gps]) the lanes drift 0.1 m/s x the time on them east of where they were planned and

@@ -530,6 +530,7 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
     v.g_m_s2 = def->g_m_s2;
     v.k_cf = def->k_cf;
     v.nmod = def->nmod;
+    v.surface = def->surface != 0;
 
     const shoal_module *tail = NULL;
     for (size_t i = 0; i < def->nmod; i++)

@@ -93,6 +93,9 @@ void shoal_vehicle_rk4(const shoal_vehicle *v, double x[SHOAL_NSTATE], const sho
     shoal_vehicle_deriv(v, y, a, nu_c, terms, k4);
     for (int i = 0; i < SHOAL_NSTATE; i++)
         x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    /* A surface craft back onto its plane (MODEL.md §9): its constrained ν̇ keeps w, p, q, z and
+     * the quaternion's x, y at zero already; the projection holds them there exactly. */
+    shoal_vehicle_surface_project(v->surface, x);
     /* Back onto the unit sphere: RK4 keeps |q| only to O(h⁵) per step. */
     double *q = x + 3;
     const double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);

@@ -14,6 +14,14 @@
  * For physical data M is symmetric positive definite (kinetic energy ½νᵀMν > 0), so it is
  * checked symmetric and inverted by Cholesky (LAPACK dpotrf + dpotri), which fails exactly when
  * it is not positive definite. Assembly time only; the step uses mass_inverse.
+ *
+ * A surface craft (v->surface, vehicle/MODEL.md §9) moves in the plane ν = P ν_h, ν_h = (u, v, r),
+ * P the 6×3 selection of those components: its equations are the model's surge, sway and yaw
+ * rows with ẇ = ṗ = q̇ = 0, Pᵀ M P ν̇_h = Pᵀ τ (the heave, roll and pitch rows are taken up by the
+ * constraint's reaction: the water holding the hull at the surface and level). So its
+ * mass_inverse is P (Pᵀ M P)⁻¹ Pᵀ: the inverse of the (u, v, r) block, also symmetric positive
+ * definite (a principal block of M), by the same Cholesky, in rows and columns u, v, r, zeros
+ * elsewhere; ν̇ = mass_inverse τ then gives ẇ = ṗ = q̇ = 0 exactly.
  */
 #include <lapacke.h>
 #include <math.h>
@@ -76,28 +84,34 @@ shoal_status shoal_vehicle_mass_matrix(shoal_vehicle *v, shoal_error *err) {
                     v->name, nu_names[i], nu_names[j], M[6 * i + j], nu_names[j], nu_names[i],
                     M[6 * j + i]);
 
+    /* The components inverted: all six, or a surface craft's u, v, r. */
+    static const int all[6] = {0, 1, 2, 3, 4, 5}, plane[3] = {0, 1, 5};
+    const int *idx = v->surface ? plane : all;
+    const int nk = v->surface ? 3 : 6;
     /* Symmetric: row- and column-major are the same matrix. Cholesky of the lower triangle. */
     double A[36];
-    memcpy(A, M, sizeof A);
-    lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', 6, A, 6);
+    for (int i = 0; i < nk; i++)
+        for (int j = 0; j < nk; j++) A[nk * i + j] = M[6 * idx[i] + idx[j]];
+    lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', nk, A, nk);
     if (info > 0)
         return shoal_error_set(err, SHOAL_ERR_NUMERIC, NULL, 0, 0,
                                "vehicle '%s': mass matrix M_RB + M_A is not positive definite "
                                "(leading minor %d, diagonal (%s,%s) = %.6g)",
-                               v->name, (int)info, nu_names[info - 1], nu_names[info - 1],
-                               M[7 * (info - 1)]);
-    if (info == 0) info = LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'L', 6, A, 6);
+                               v->name, (int)info, nu_names[idx[info - 1]],
+                               nu_names[idx[info - 1]], M[7 * idx[info - 1]]);
+    if (info == 0) info = LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'L', nk, A, nk);
     if (info != 0)
         return shoal_error_set(err, SHOAL_ERR_NUMERIC, NULL, 0, 0,
                                "vehicle '%s': inverting the mass matrix failed (LAPACK info %d)",
                                v->name, (int)info);
     /* dpotri leaves the inverse in the lower triangle (column-major): mirror it. */
     double Minv[36];
-    for (int j = 0; j < 6; j++)
-        for (int i = j; i < 6; i++) {
-            const double a = A[j * 6 + i]; /* column j, row i */
-            Minv[6 * i + j] = a;
-            Minv[6 * j + i] = a;
+    memset(Minv, 0, sizeof Minv);
+    for (int j = 0; j < nk; j++)
+        for (int i = j; i < nk; i++) {
+            const double a = A[j * nk + i]; /* column j, row i */
+            Minv[6 * idx[i] + idx[j]] = a;
+            Minv[6 * idx[j] + idx[i]] = a;
         }
     memcpy(v->mass_matrix, M, sizeof M);
     memcpy(v->mass_inverse, Minv, sizeof Minv);

@@ -157,6 +157,9 @@ typedef struct shoal_vehicle_def {
     int n_override; /* coefficient overrides, applied last */
     int override_idx[SHOAL_NCOEFF];
     double override_val[SHOAL_NCOEFF];
+    int surface; /* 1: a surface craft, held at z = 0 and level (vehicle/MODEL.md §9); 0 (default)
+                    a free 6-DOF vehicle. Set by the front ends' `kind: surface`, kept by every
+                    reconfiguration of the definition. */
 } shoal_vehicle_def;
 
 void shoal_vehicle_def_default(shoal_vehicle_def *def);
@@ -223,7 +226,10 @@ typedef struct shoal_vehicle {
     shoal_sensor_suite sensors; /* the union of the modules' sensors (first of a kind) */
 
     double mass_matrix[36];  /* M_RB + M_A, row-major, ν order */
-    double mass_inverse[36]; /* its inverse, computed once here */
+    double mass_inverse[36]; /* its inverse, computed once here; for a surface craft the
+                                planar constraint's: the inverse of the (u, v, r) block of M in
+                                those rows and columns, zeros elsewhere (vehicle/MODEL.md §9) */
+    int surface;             /* the definition's: a planar surface craft (vehicle/MODEL.md §9) */
 
     size_t nmod;
     double s0_m[SHOAL_MAX_MODULES]; /* station of each module's front face */
@@ -236,7 +242,8 @@ shoal_status shoal_vehicle_assemble(const shoal_vehicle_def *def, shoal_vehicle 
 
 /* Fill v->mass_matrix = M_RB + M_A from mass_kg, rg_m, inertia_kgm2 and the acceleration
  * coefficients in v->c (X_udot, Y_vdot, Z_wdot, K_pdot, M_qdot, N_rdot, Y_rdot, Z_qdot, M_wdot,
- * N_vdot), and v->mass_inverse = its inverse (LAPACK). Called by assembly and after overrides. */
+ * N_vdot), and v->mass_inverse = its inverse (LAPACK), or for v->surface the planar
+ * constraint's inverse (the (u, v, r) block's). Called by assembly and after overrides. */
 shoal_status shoal_vehicle_mass_matrix(shoal_vehicle *v, shoal_error *err);
 
 /* ---- dynamics (vehicle/MODEL.md §9) ---- */
@@ -264,7 +271,22 @@ void shoal_vehicle_deriv(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                          const shoal_actuators *a, const double nu_c[6], unsigned terms,
                          double xdot[SHOAL_NSTATE]);
 
-/* One RK4 step of dt_s with actuators held; renormalises the quaternion. */
+/* The planar constraint of a surface craft (vehicle/MODEL.md §9), as a projection of the state
+ * after an integration step: with on = 1, z = 0, heave w = 0, roll and pitch rates p = q = 0 and
+ * the quaternion's x and y parts 0 (the renormalisation that follows makes it the nearest unit
+ * quaternion of yaw alone, so roll and pitch are 0); with on = 0 nothing changes. Written as
+ * selects without a branch, so the fleet's vector loop evaluates the same function per lane. */
+static inline void shoal_vehicle_surface_project(int on, double x[SHOAL_NSTATE]) {
+    x[2] = on ? 0.0 : x[2];
+    x[4] = on ? 0.0 : x[4];
+    x[5] = on ? 0.0 : x[5];
+    x[9] = on ? 0.0 : x[9];
+    x[10] = on ? 0.0 : x[10];
+    x[11] = on ? 0.0 : x[11];
+}
+
+/* One RK4 step of dt_s with actuators held; a surface craft's state projected onto its
+ * constraint (shoal_vehicle_surface_project); renormalises the quaternion. */
 void shoal_vehicle_rk4(const shoal_vehicle *v, double x[SHOAL_NSTATE], const shoal_actuators *a,
                        const double nu_c[6], unsigned terms, double dt_s);
 

@@ -134,6 +134,54 @@ static void test_mixed(unsigned control_every, shoal_fleet_isa isa) {
     compare(&def, 1000, 50, what);
 }
 
+/* Test 3: surface craft among AUVs (vehicle/MODEL.md §9's planar constraint, the kernel's
+ * select per lane): 64 lanes of the five configurations, entries 1 and 3 surface craft
+ * (shoal_fleet_make_surface: the constrained (M_RB + M_A)⁻¹, the projection after each step, the
+ * depth loop off), so blocks of 16 hold surface and free lanes side by side; each lane equals
+ * its vehicle stepped alone, bit for bit, on the kernel `isa`. They start at the fixture's 2 m:
+ * the first step projects them onto z = 0 in the fleet and in the reference alike. The free
+ * lanes dive to 5 m; the surface lanes stay at z = 0 exactly, level, and turn. */
+static void test_surface(shoal_fleet_isa isa) {
+    static shoal_fleet_entry e[5];
+    shoal_fleet_def def;
+    shoal_fleet_def_default(&def);
+    def.threads = 2;
+    def.block = 16;
+    def.isa = isa;
+    const unsigned counts[5] = {13, 13, 13, 13, 12};
+    const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
+                                          SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
+    for (int k = 0; k < 5; k++) {
+        fx_entry(&e[k], fx_files[k], counts[k], schemes[k], 0.3 * k, 100.0 * k);
+        if (k == 1 || k == 3) shoal_fleet_make_surface(&e[k].vehicle, &e[k].control);
+    }
+    def.entries = e;
+    def.nentries = 5;
+    char what[128];
+    snprintf(what, sizeof what, "surface and free lanes, 64 == each vehicle alone (%s)",
+             shoal_fleet_isa_name(isa));
+    compare(&def, 3000, 100, what);
+    /* and the surface lanes are on their plane after those 30 s: z, w, p, q and the
+     * quaternion's x, y exactly 0; the free lanes dived (the fixture's 5 m, 0.3 m: LQR's
+     * settled response as in test 1) */
+    shoal_fleet *f = fx_create(&def);
+    shoal_fleet_step(f, 3000);
+    size_t off_plane = 0, deep = 0;
+    for (size_t i = 0; i < 64; i++) {
+        double x[SHOAL_NSTATE];
+        shoal_fleet_get_lane(f, i, x, NULL);
+        const int surf = (i >= 13 && i < 26) || (i >= 39 && i < 52);
+        if (surf)
+            off_plane += x[2] != 0.0 || x[4] != 0.0 || x[5] != 0.0 || x[9] != 0.0 ||
+                         x[10] != 0.0 || x[11] != 0.0;
+        else if (i < 13)
+            deep += fabs(x[2] - 5.0) < 0.3;
+    }
+    CHECK(off_plane == 0, "every surface lane exactly on z = 0, level, w = p = q = 0");
+    CHECK(deep == 13, "the free LQR lanes at 5 m within 0.3 m");
+    shoal_fleet_destroy(f);
+}
+
 int main(void) {
     test_one_vehicle("vehicle/starfish_ctd.yaml", SHOAL_CTRL_LQR);
     test_one_vehicle("vehicle/starfish_sonar.yaml", SHOAL_CTRL_PID);
@@ -148,5 +196,7 @@ int main(void) {
         else
             printf("(no %s kernel on this CPU: not compared)\n", shoal_fleet_isa_name(isas[k]));
     }
+    for (int k = 0; k < 3; k++)
+        if (shoal_fleet_isa_available(isas[k])) test_surface(isas[k]);
     return shoal_test_finish("fleet_test_exact");
 }

@@ -150,6 +150,37 @@ static void test_bad(void) {
               "navigation: ekf with gps and ranging");
         shoal_fleet_def_free(&def);
     }
+    /* kind: auv | surface (shoal_fleet_kind_from_node, the scenario groups' reader too) */
+    snprintf(t, sizeof t, HEAD "    kind: boat\n", cwd);
+    bad(t, SHOAL_ERR_UNKNOWN, 4, "field 'kind': 'boat' (auv or surface)");
+    snprintf(t, sizeof t, HEAD "    kind: [surface]\n", cwd);
+    bad(t, SHOAL_ERR_INVALID, 4, "field 'kind'");
+    {
+        /* a surface entry: a planar craft (vehicle.surface), its depth loop off, its start on
+         * the surface whatever start.origin_m says; its other loops as given */
+        shoal_fleet_def def;
+        shoal_fleet_def_default(&def);
+        shoal_error err;
+        snprintf(t, sizeof t,
+                 HEAD "    kind: surface\n    start: {origin_m: [0, 0, 4]}\n"
+                      "    control: {scheme: pid}\n",
+                 cwd);
+        REQUIRE(load_text(t, &def, &err) == SHOAL_OK, "kind: surface loads");
+        const shoal_fleet_entry *e = &def.entries[0];
+        CHECK(e->vehicle.surface == 1, "kind: surface: a surface craft");
+        CHECK(e->control.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_OFF &&
+                  e->control.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_PID &&
+                  e->control.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_PID,
+              "kind: surface: depth loop off, speed and heading as given");
+        CHECK(e->start.origin_m[2] == 0.0, "kind: surface: starts at z = 0");
+        shoal_fleet_def_free(&def);
+        snprintf(t, sizeof t, HEAD "    kind: auv\n", cwd);
+        REQUIRE(load_text(t, &def, &err) == SHOAL_OK, "kind: auv loads");
+        CHECK(def.entries[0].vehicle.surface == 0 &&
+                  def.entries[0].control.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_LQR,
+              "kind: auv: a free vehicle, as without the key");
+        shoal_fleet_def_free(&def);
+    }
 }
 
 int main(void) {

@@ -11,9 +11,10 @@
  *     the end at least c × half the run's time (0.1 × 550 = 55 m), more than 1 % of distance;
  *   - the true tracks' coverage is higher with ranging than without, while the estimated
  *     tracks' coverage (what the vehicles believe) is nearly complete in both (above 99 %);
- *   - the surface vehicle is held awash (its depth within the GPS's 0.5 m: it fixes) whatever
- *     its mission's depth says (its legs say 0 m); an unknown kind and an unknown aiding are
- *     refused at file:line:column, nothing written.
+ *   - the surface vehicle is a planar craft (vehicle/MODEL.md §9): in every row of state.csv
+ *     its z, roll, pitch, w, p and q are 0 and its elevators at 0 (its depth loop is off), so it
+ *     is within the GPS's 0.5 m and fixes; an unknown kind and an unknown aiding are refused at
+ *     file:line:column, nothing written.
  */
 #include "scn_fixture.h"
 
@@ -74,6 +75,35 @@ static int run(const char *dir, const char *scn, coop_result *r) {
     return 0;
 }
 
+/* Rows of vehicle `id` in OUT/state.csv off the plane: z_m, phi_deg, theta_deg, w_m_s, p_deg_s,
+ * q_deg_s or delta_s_deg not 0 as written (columns 4, 5, 6, 10, 11, 12, 15, runlog.c); *rows
+ * the rows seen. */
+static int off_plane_rows(const char *out, int id, int *rows) {
+    char p[1400], line[1024];
+    snprintf(p, sizeof p, "%s/state.csv", out);
+    FILE *f = fopen(p, "r");
+    *rows = 0;
+    if (!f) return -1;
+    int off = 0;
+    if (!fgets(line, sizeof line, f)) line[0] = 0; /* header */
+    while (fgets(line, sizeof line, f)) {
+        double col[16];
+        char *q = line;
+        int k = 0;
+        for (; k < 16 && q; k++) {
+            col[k] = strtod(q, NULL);
+            q = strchr(q, ',');
+            if (q) q++;
+        }
+        if (k < 16 || (int)col[1] != id) continue;
+        (*rows)++;
+        off += col[4] != 0.0 || col[5] != 0.0 || col[6] != 0.0 || col[10] != 0.0 ||
+               col[11] != 0.0 || col[12] != 0.0 || col[15] != 0.0;
+    }
+    fclose(f);
+    return off;
+}
+
 static void test_coop(void) {
     char dir[256], scn[1300], dr[1300];
     scn_tmpdir(dir, sizeof dir, "coop");
@@ -83,6 +113,16 @@ static void test_coop(void) {
             "variant without ranging");
     coop_result a, b;
     REQUIRE(run(dir, scn, &a) == 0, "the ranging run");
+    {
+        char out[400];
+        snprintf(out, sizeof out, "%s/out", dir);
+        int rows = 0;
+        const int off = off_plane_rows(out, 2, &rows); /* boat: the third vehicle */
+        CHECK(rows > 1000, "the surface vehicle's rows in state.csv");
+        CHECK(off == 0, "the surface vehicle at z = 0, level, w = p = q = 0, elevators 0 in every "
+                        "row");
+        if (off) fprintf(stderr, "  %d of %d rows off the plane\n", off, rows);
+    }
     REQUIRE(run(dir, dr, &b) == 0, "the run without ranging");
     const double sr = 1.5, c = 0.1;
     for (int k = 0; k < 2; k++) {
@@ -92,7 +132,7 @@ static void test_coop(void) {
         CHECK(b.end[k] > c * 0.5 * b.t_end, "without: the current's drift c t");
         CHECK(b.pct[k] > 1.0, "without: more than 1 % of distance");
     }
-    CHECK(a.boat_fixes > 100, "the surface vehicle is awash: GPS fixes");
+    CHECK(a.boat_fixes > 100, "the surface vehicle is on the surface: GPS fixes");
     CHECK(a.cov_true > b.cov_true, "true coverage: higher with ranging");
     CHECK(a.cov_est > 99.0 && b.cov_est > 99.0, "estimated coverage: nearly complete in both");
     printf("coop: with ranging RMS %.2f / %.2f m, %.0f / %.0f ranges, true coverage %.1f %% "
