@@ -83,7 +83,7 @@ void shoal_fleet_make_surface(shoal_vehicle_def *vehicle, shoal_ctrl_config *con
 
 static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const char *base_dir,
                                 shoal_fleet_entry *e, shoal_error *err) {
-    static const char *const keys[] = {"vehicle",    "count", "start", "control", "schedule",
+    static const char *const keys[] = {"vehicle",   "count",      "start", "control", "schedule",
                                        "waypoints", "navigation", "kind",  NULL};
     shoal_status st = shoal_doc_expect(doc, n, SHOAL_NODE_MAP, "entry", err);
     if (!st) st = shoal_doc_check_keys(doc, n, keys, err);

@@ -324,9 +324,8 @@ static SHOAL_ALWAYS_INLINE void finish_body(const struct shoal_fleet *f, double 
     SHOAL_FLEET_SIMD
     for (size_t i = 0; i < nb; i++) {
         const double s = qn[i] > 0.0 ? qn[i] : 1.0;
-        double x[SHOAL_NSTATE] = {y0[i],     y1[i],     y2[i], y3[i] / s, y4[i] / s,
-                                  y5[i] / s, y6[i] / s, y7[i], y8[i],     y9[i],
-                                  y10[i],    y11[i],    y12[i]};
+        double x[SHOAL_NSTATE] = {y0[i], y1[i], y2[i], y3[i] / s, y4[i] / s, y5[i] / s, y6[i] / s,
+                                  y7[i], y8[i], y9[i], y10[i],    y11[i],    y12[i]};
         shoal_vehicle_surface_project(surface[i] != 0, x);
         const int live = status[i] != SHOAL_FLEET_FROZEN;
         const int r = shoal_fleet_envelope(sin_max[i], v_max[i], x, dr[i], ds[i], np[i]);

@@ -97,8 +97,8 @@ shoal_status shoal_vehicle_mass_matrix(shoal_vehicle *v, shoal_error *err) {
         return shoal_error_set(err, SHOAL_ERR_NUMERIC, NULL, 0, 0,
                                "vehicle '%s': mass matrix M_RB + M_A is not positive definite "
                                "(leading minor %d, diagonal (%s,%s) = %.6g)",
-                               v->name, (int)info, nu_names[idx[info - 1]],
-                               nu_names[idx[info - 1]], M[7 * idx[info - 1]]);
+                               v->name, (int)info, nu_names[idx[info - 1]], nu_names[idx[info - 1]],
+                               M[7 * idx[info - 1]]);
     if (info == 0) info = LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'L', nk, A, nk);
     if (info != 0)
         return shoal_error_set(err, SHOAL_ERR_NUMERIC, NULL, 0, 0,

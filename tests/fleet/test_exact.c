@@ -172,8 +172,8 @@ static void test_surface(shoal_fleet_isa isa) {
         shoal_fleet_get_lane(f, i, x, NULL);
         const int surf = (i >= 13 && i < 26) || (i >= 39 && i < 52);
         if (surf)
-            off_plane += x[2] != 0.0 || x[4] != 0.0 || x[5] != 0.0 || x[9] != 0.0 ||
-                         x[10] != 0.0 || x[11] != 0.0;
+            off_plane += x[2] != 0.0 || x[4] != 0.0 || x[5] != 0.0 || x[9] != 0.0 || x[10] != 0.0 ||
+                         x[11] != 0.0;
         else if (i < 13)
             deep += fabs(x[2] - 5.0) < 0.3;
     }

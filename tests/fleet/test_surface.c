@@ -57,7 +57,8 @@ static void test_mass_inverse(void) {
         for (int b = 0; b < 3; b++) {
             double s = 0.0;
             for (int k = 0; k < 3; k++)
-                s += v.mass_inverse[6 * plane[a] + plane[k]] * v.mass_matrix[6 * plane[k] + plane[b]];
+                s += v.mass_inverse[6 * plane[a] + plane[k]] *
+                     v.mass_matrix[6 * plane[k] + plane[b]];
             const double e = fabs(s - (a == b ? 1.0 : 0.0));
             if (e > worst) worst = e;
         }
@@ -91,8 +92,8 @@ static void test_steady_surge(void) {
         off += !on_plane(x);
         turned += x[8] != 0.0 || x[12] != 0.0 || x[1] != 0.0;
     }
-    printf("steady surge: n = %.6f rev/s, tau = %.2f s, after %.0f s u = %.15f m/s (U = %.1f)\n",
-           n, tau, t_end, x[7], U);
+    printf("steady surge: n = %.6f rev/s, tau = %.2f s, after %.0f s u = %.15f m/s (U = %.1f)\n", n,
+           tau, t_end, x[7], U);
     CHECK_ABS(x[7], U, 1e-9, "steady surge where thrust = axial drag, m/s");
     CHECK(off == 0, "z, w, p, q, roll, pitch exactly 0 at every step");
     CHECK(turned == 0, "v, r and the track's east exactly 0: straight");
