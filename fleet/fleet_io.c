@@ -76,6 +76,26 @@ shoal_status shoal_fleet_kind_from_node(const shoal_doc *doc, const shoal_node *
     return SHOAL_OK;
 }
 
+/* The depth law a control: map names explicitly (control.depth or control.scheme.depth). */
+static const shoal_node *depth_law_node(const shoal_node *control) {
+    if (!control || shoal_node_kind(control) != SHOAL_NODE_MAP) return NULL;
+    const shoal_node *d = shoal_node_get(control, "depth");
+    const shoal_node *sn = shoal_node_get(control, "scheme");
+    if (!d && sn && shoal_node_kind(sn) == SHOAL_NODE_MAP) d = shoal_node_get(sn, "depth");
+    return d;
+}
+
+shoal_status shoal_fleet_surface_control_check(const shoal_doc *doc, const shoal_node *control,
+                                               shoal_error *err) {
+    const shoal_node *d = depth_law_node(control);
+    const char *t = d ? shoal_node_text(d) : NULL;
+    if (d && !(t && !strcmp(t, "off")))
+        return shoal_doc_error(doc, d, err, SHOAL_ERR_INVALID,
+                               "field 'depth': a surface vehicle (kind: surface) has no depth "
+                               "loop to run (it is held at z = 0); leave the key out or say off");
+    return SHOAL_OK;
+}
+
 void shoal_fleet_make_surface(shoal_vehicle_def *vehicle, shoal_ctrl_config *control) {
     vehicle->surface = 1;
     control->scheme[SHOAL_CTRL_DEPTH] = SHOAL_CTRL_OFF;
@@ -117,6 +137,8 @@ static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const
         st = shoal_fleet_kind_from_node(doc, shoal_node_get(n, "kind"), &surface, err);
     if (st) return st;
     if (surface) { /* on the surface whatever start.origin_m says; its depth loop off */
+        if ((st = shoal_fleet_surface_control_check(doc, shoal_node_get(n, "control"), err)))
+            return st;
         shoal_fleet_make_surface(&e->vehicle, &e->control);
         e->start.origin_m[2] = 0.0;
     }

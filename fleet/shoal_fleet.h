@@ -163,6 +163,10 @@ shoal_status shoal_fleet_kind_from_node(const shoal_doc *doc, const shoal_node *
  * depth loop off (elevators held at 0: there is no depth to hold), its speed and heading loops
  * as they were. */
 void shoal_fleet_make_surface(shoal_vehicle_def *vehicle, shoal_ctrl_config *control);
+/* A surface vehicle's control: map may not name a depth law (control.depth or
+ * control.scheme.depth other than off): it would be silently unused. Refused at its node. */
+shoal_status shoal_fleet_surface_control_check(const shoal_doc *doc, const shoal_node *control,
+                                               shoal_error *err);
 
 /* A fleet file (YAML; fleet/mixed_fleet.yaml documents every key). Vehicle paths resolve
  * against the fleet file's folder. def is untouched on failure. */

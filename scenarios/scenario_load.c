@@ -848,6 +848,7 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
         g->mission.depth_m = 0.0;
         for (size_t k = 0; k < g->mission.nwp; k++) g->mission.wp_m[k][2] = NAN;
         for (size_t k = 0; k < g->mission.nlegs; k++) g->mission.leg_m[k][2] = 0.0;
+        if ((st = shoal_fleet_surface_control_check(L->doc, cn, L->err))) return st;
         for (size_t k = 0; k < g->ndefs; k++)
             shoal_fleet_make_surface(&g->defs[k].def, &g->control);
     }

@@ -155,6 +155,11 @@ static void test_bad(void) {
     bad(t, SHOAL_ERR_UNKNOWN, 4, "field 'kind': 'boat' (auv or surface)");
     snprintf(t, sizeof t, HEAD "    kind: [surface]\n", cwd);
     bad(t, SHOAL_ERR_INVALID, 4, "field 'kind'");
+    /* a surface craft has no depth loop: a depth law named for it is refused, not ignored */
+    snprintf(t, sizeof t, HEAD "    kind: surface\n    control: {scheme: {depth: pid}}\n", cwd);
+    bad(t, SHOAL_ERR_INVALID, 5, "field 'depth': a surface vehicle (kind: surface) has no depth");
+    snprintf(t, sizeof t, HEAD "    kind: surface\n    control: {depth: lqr}\n", cwd);
+    bad(t, SHOAL_ERR_INVALID, 5, "field 'depth': a surface vehicle");
     {
         /* a surface entry: a planar craft (vehicle.surface), its depth loop off, its start on
          * the surface whatever start.origin_m says; its other loops as given */

@@ -173,6 +173,10 @@ static void test_refusals(void) {
                       "{mode: ekf, aiding: [gps, sonar]}", scn, sizeof scn) == 0,
             "v");
     refused(dir, scn, "field 'aiding': 'sonar'");
+    REQUIRE(coop_with(dir, "depth.yaml", "    kind: surface\n",
+                      "    kind: surface\n    control: {depth: pid}\n", scn, sizeof scn) == 0,
+            "v");
+    refused(dir, scn, "field 'depth': a surface vehicle (kind: surface) has no depth loop");
     scn_rmtree(dir);
 }
 
