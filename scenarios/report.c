@@ -19,6 +19,7 @@
 #include <jansson.h>
 
 #include "scn_internal.h"
+#include "../fleet/shoal_csv.h"
 
 static const char *state_name(int s) {
     return s == SCN_ACTIVE ? "active" : s == SCN_DONE ? "done" : s == SCN_FROZEN ? "frozen" : "?";
@@ -683,32 +684,26 @@ void shoal_scn_print_summary(shoal_scn_sim *s, FILE *out) {
 
 /* ---------------------------------------------------------------- plots */
 
+/* One plotted vehicle's log: time, true position (north x, east y, depth z), altitude, and its
+ * estimated position (NaN where state.csv has none); nav: its group navigates (not truth). */
+enum { TR_T, TR_X, TR_Y, TR_Z, TR_A, TR_EX, TR_EY, TR_N };
 typedef struct track {
     size_t n, cap;
-    double *t, *x, *y, *z, *a;
+    double *c[TR_N];
+    int nav;
 } track;
 
-static int track_push(track *tr, double t, double x, double y, double z, double a) {
+static int track_push(track *tr, const double v[TR_N]) {
     if (tr->n == tr->cap) {
-        size_t cap = tr->cap ? 2 * tr->cap : 256;
-        double *p[5] = {tr->t, tr->x, tr->y, tr->z, tr->a};
-        for (int k = 0; k < 5; k++) {
-            double *q = realloc(p[k], cap * sizeof *q);
+        const size_t cap = tr->cap ? 2 * tr->cap : 256;
+        for (int k = 0; k < TR_N; k++) { /* each kept as it grows: a failure frees nothing twice */
+            double *q = realloc(tr->c[k], cap * sizeof *q);
             if (!q) return -1;
-            p[k] = q;
+            tr->c[k] = q;
         }
-        tr->t = p[0];
-        tr->x = p[1];
-        tr->y = p[2];
-        tr->z = p[3];
-        tr->a = p[4];
         tr->cap = cap;
     }
-    tr->t[tr->n] = t;
-    tr->x[tr->n] = x;
-    tr->y[tr->n] = y;
-    tr->z[tr->n] = z;
-    tr->a[tr->n] = a;
+    for (int k = 0; k < TR_N; k++) tr->c[k][tr->n] = v[k];
     tr->n++;
     return 0;
 }
@@ -757,9 +752,11 @@ typedef struct plot_ctx {
     shoal_error *err;
 } plot_ctx;
 
-/* The columns the plots read from state.csv, found by name in its header line. */
-enum { PC_T, PC_ID, PC_X, PC_Y, PC_Z, PC_ALT, PC_N };
-static const char *const plot_cols[PC_N] = {"t_s", "id", "x_m", "y_m", "z_m", "altitude_m"};
+/* The columns the plots read from state.csv, found by name in its header line; the estimated
+ * position's (PC_EX, PC_EY) only when some group navigates (the log has them then). */
+enum { PC_T, PC_ID, PC_X, PC_Y, PC_Z, PC_ALT, PC_N, PC_EX = PC_N, PC_EY, PC_NE };
+static const char *const plot_cols[PC_NE] = {"t_s", "id", "x_m", "y_m", "z_m", "altitude_m",
+                                             SHOAL_CSV_NAME_EST_X, SHOAL_CSV_NAME_EST_Y};
 
 /* The index of each of names[0..n) among the header's comma-separated column names; a missing
  * one is refused naming it and the file. */
@@ -792,37 +789,45 @@ static shoal_status plot_read_log(plot_ctx *P) {
                                strerror(errno));
     shoal_status st = SHOAL_OK;
     char line[1024];
-    int idx[PC_N], last = 0;
+    int idx[PC_NE], last = 0;
+    const int nav = shoal_fleet_nav_on(P->s->fleet); /* the log's header has them (runlog.c) */
+    const int ncols = nav ? PC_NE : PC_N;
+    idx[PC_EX] = idx[PC_EY] = -1;
     if (!fgets(line, sizeof line, f)) line[0] = '\0';
-    if ((st = csv_find_columns(line, path, plot_cols, PC_N, idx, P->err))) {
+    if ((st = csv_find_columns(line, path, plot_cols, ncols, idx, P->err))) {
         fclose(f);
         return st;
     }
-    for (int k = 0; k < PC_N; k++) last = idx[k] > last ? idx[k] : last;
+    for (int k = 0; k < ncols; k++) last = idx[k] > last ? idx[k] : last;
     P->bx0 = INFINITY, P->bx1 = -INFINITY, P->by0 = INFINITY, P->by1 = -INFINITY, P->tmax = 0;
     while (fgets(line, sizeof line, f)) {
-        double v[PC_N] = {0};
+        double v[PC_NE] = {0};
         int got = 0;
         char *p = line;
         for (int c = 0; c <= last; c++) {
             char *e;
             const double x = strtod(p, &e);
-            for (int k = 0; k < PC_N; k++)
+            for (int k = 0; k < ncols; k++)
                 if (idx[k] == c && e != p) v[k] = x, got++;
             p = strchr(p, ',');
             if (!p) break;
             p++;
         }
-        if (got != PC_N) continue; /* not a row of numbers */
+        if (got != ncols) continue; /* not a row of numbers */
         const double t = v[PC_T], x = v[PC_X], y = v[PC_Y], z = v[PC_Z], a = v[PC_ALT];
+        if (!(v[PC_ID] >= 0 && v[PC_ID] < (double)P->s->n)) continue; /* not one of ours */
         const size_t id = (size_t)v[PC_ID];
         size_t k = 0;
         while (k < P->nt && P->ids[k] != id) k++;
         if (k == P->nt) {
             if (P->nt == P->maxv) continue;
             P->ids[P->nt++] = id;
+            /* a vehicle on the truth logs its true position as the estimate: not drawn twice */
+            P->tr[k].nav = nav && P->d->groups[P->s->veh[id].group].navigation != SHOAL_NAV_TRUTH;
         }
-        if (track_push(&P->tr[k], t, x, y, z, a < 0 ? NAN : a)) {
+        const double row[TR_N] = {t, x, y, z, a < 0 ? NAN : a, P->tr[k].nav ? v[PC_EX] : NAN,
+                                  P->tr[k].nav ? v[PC_EY] : NAN};
+        if (track_push(&P->tr[k], row)) {
             st = shoal_error_set(P->err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
             break;
         }
@@ -831,6 +836,12 @@ static shoal_status plot_read_log(plot_ctx *P) {
         P->by0 = fmin(P->by0, y);
         P->by1 = fmax(P->by1, y);
         P->tmax = fmax(P->tmax, t);
+        if (isfinite(row[TR_EX]) && isfinite(row[TR_EY])) { /* the estimate drawn in the box too */
+            P->bx0 = fmin(P->bx0, row[TR_EX]);
+            P->bx1 = fmax(P->bx1, row[TR_EX]);
+            P->by0 = fmin(P->by0, row[TR_EY]);
+            P->by1 = fmax(P->by1, row[TR_EY]);
+        }
     }
     fclose(f);
     if (!st && P->nt == 0)
@@ -857,7 +868,8 @@ static void plot_bounds(plot_ctx *P) {
     P->by1 += my;
 }
 
-/* Stage 3: tracks.dat, one index block per vehicle: east north depth altitude time. */
+/* Stage 3: tracks.dat, one index block per vehicle: east north depth altitude time (true), then
+ * estimated east and north (NaN for a vehicle on the truth). */
 static shoal_status plot_tracks_data(plot_ctx *P) {
     char path[SHOAL_SCN_PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/tracks.dat", P->dir);
@@ -868,8 +880,16 @@ static shoal_status plot_tracks_data(plot_ctx *P) {
         char name[SHOAL_SCN_NAME_MAX + 16];
         shoal_scn_vehicle_name(P->d, P->ids[k], name, sizeof name);
         fprintf(df, "# %s\n", name);
-        for (size_t j = 0; j < t->n; j++)
-            fprintf(df, "%.3f %.3f %.3f %.3f %.2f\n", t->y[j], t->x[j], t->z[j], t->a[j], t->t[j]);
+        for (size_t j = 0; j < t->n; j++) {
+            fprintf(df, "%.3f %.3f %.3f %.3f %.2f", t->c[TR_Y][j], t->c[TR_X][j], t->c[TR_Z][j],
+                    t->c[TR_A][j], t->c[TR_T][j]);
+            for (int e = TR_EY; e >= TR_EX; e--) /* east, then north */
+                if (isfinite(t->c[e][j]))
+                    fprintf(df, " %.3f", t->c[e][j]);
+                else
+                    fprintf(df, " NaN");
+            fprintf(df, "\n");
+        }
         fprintf(df, "\n\n");
     }
     return plot_close(df, path, P->write_failed, P->err);
@@ -954,7 +974,8 @@ static shoal_status plot_areas_data(plot_ctx *P) {
 }
 
 /* Stage 6: tracks.gp (plan view: the seabed as an image, the mission areas, every track with
- * its start, the targets and meeting points), drawn into tracks.png. */
+ * its start — solid, and for a vehicle that navigates its estimated track dashed in the same
+ * colour beside it —, the targets and meeting points), drawn into tracks.png. */
 static shoal_status plot_tracks_script(plot_ctx *P) {
     const shoal_scn_def *d = P->d;
     const double bx0 = P->bx0, bx1 = P->bx1, by0 = P->by0, by1 = P->by1;
@@ -1006,7 +1027,18 @@ static shoal_status plot_tracks_script(plot_ctx *P) {
         shoal_scn_vehicle_name(d, P->ids[k], name, sizeof name);
         fprintf(gp, "%s'tracks.dat' index %zu using 1:2 with lines lw 2 lt %zu title ",
                 first ? "" : ", \\\n     ", k, k + 1);
-        gp_quote(gp, name);
+        if (P->tr[k].nav) { /* the key says which line is which */
+            char both[SHOAL_SCN_NAME_MAX + 40];
+            snprintf(both, sizeof both, "%s true", name);
+            gp_quote(gp, both);
+            /* its estimate (columns 6, 7) dashed in the same colour: where it believes it was */
+            fprintf(gp, ", \\\n     'tracks.dat' index %zu using 6:7 with lines lw 1.5 lt %zu dt 2 title ",
+                    k, k + 1);
+            snprintf(both, sizeof both, "%s estimated", name);
+            gp_quote(gp, both);
+        } else {
+            gp_quote(gp, name);
+        }
         fprintf(gp,
                 ", \\\n     'tracks.dat' index %zu every ::0::0 using 1:2 with points pt 7 ps 1.2 "
                 "lt %zu notitle",
@@ -1096,11 +1128,7 @@ shoal_status shoal_scn_plot(shoal_scn_sim *s, int *write_failed, shoal_error *er
     if (!st) st = plot_tracks_script(&P);
     if (!st) st = plot_profiles_script(&P);
     for (size_t k = 0; P.tr && k < P.nt; k++) {
-        free(P.tr[k].t);
-        free(P.tr[k].x);
-        free(P.tr[k].y);
-        free(P.tr[k].z);
-        free(P.tr[k].a);
+        for (int c = 0; c < TR_N; c++) free(P.tr[k].c[c]);
     }
     free(P.tr);
     free(P.ids);

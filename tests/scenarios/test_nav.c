@@ -158,6 +158,74 @@ static void test_resume(void) {
     scn_rmtree(dir);
 }
 
+/* tracks.png (report.c's plot stages): the survey group on dead reckoning, the others on the
+ * truth. plot/tracks.dat gives each vehicle's rows "east north depth altitude time est_east
+ * est_north": the estimate for the survey vehicles (finite, and not their true position: dead
+ * reckoning has drifted by the end), NaN for the vehicles on the truth; plot/tracks.gp draws
+ * each survey vehicle's columns 6:7 dashed (dt 2) in its true track's line type, the key
+ * naming "<vehicle> true" and "<vehicle> estimated", and draws no estimate for the others. */
+static void test_plot_estimate(void) {
+    char dir[256], scn[1300], out[400], p[1400];
+    scn_tmpdir(dir, sizeof dir, "navplot");
+    REQUIRE(survey_with(dir, "dr.yaml", "    navigation: dead_reckoning\n", scn, sizeof scn) == 0,
+            "variant");
+    snprintf(out, sizeof out, "%s/out", dir);
+    const char *args[] = {"run", scn, "-o", out, "--duration", "300", NULL};
+    REQUIRE(scn_run(dir, "plot", args) == 0, "the dead-reckoning survey ran with its plots");
+    snprintf(p, sizeof p, "%s/plot/tracks.dat", out);
+    char *dat = scn_slurp(p);
+    snprintf(p, sizeof p, "%s/plot/tracks.gp", out);
+    char *gp = scn_slurp(p);
+    REQUIRE(dat && gp, "tracks.dat and tracks.gp written");
+    int blocks = 0, nav_blocks = 0;
+    for (const char *b = strstr(dat, "# "); b; b = strstr(b + 1, "\n# ")) {
+        if (*b == '\n') b++;
+        char name[64] = "";
+        sscanf(b + 2, "%63s", name);
+        const int nav = !strncmp(name, "survey.", 7);
+        const char *end = strstr(b, "\n\n");
+        int rows = 0, cols_ok = 1, est_ok = 1;
+        double last[7] = {0};
+        for (const char *l = strchr(b, '\n') + 1; l && l < end; l = strchr(l, '\n') + 1) {
+            double v[7];
+            const int nc = sscanf(l, "%lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3],
+                                  &v[4], &v[5], &v[6]);
+            cols_ok &= nc == 7;
+            if (nc != 7) break;
+            est_ok &= nav ? isfinite(v[5]) && isfinite(v[6]) : isnan(v[5]) && isnan(v[6]);
+            memcpy(last, v, sizeof v);
+            rows++;
+        }
+        CHECK(rows > 100 && cols_ok, "every row: true east north depth altitude time, est east north");
+        CHECK(est_ok, nav ? "a survey vehicle's rows carry its estimate"
+                          : "a vehicle on the truth has no estimate (NaN)");
+        if (nav) {
+            const double d = hypot(last[5] - last[0], last[6] - last[1]);
+            CHECK(d > 0.01, "dead reckoning's estimate is not the true position at the end");
+            if (!(d > 0.01)) fprintf(stderr, "  %s: |est - true| %.4f m at the end\n", name, d);
+            nav_blocks++;
+            char want[200];
+            snprintf(want, sizeof want,
+                     "'tracks.dat' index %d using 1:2 with lines lw 2 lt %d title \"%s true\", \\\n"
+                     "     'tracks.dat' index %d using 6:7 with lines lw 1.5 lt %d dt 2 title "
+                     "\"%s estimated\"",
+                     blocks, blocks + 1, name, blocks, blocks + 1, name);
+            CHECK(strstr(gp, want) != NULL, "the estimate drawn dashed in the track's colour");
+            if (!strstr(gp, want)) fprintf(stderr, "  want in tracks.gp:\n%s\n", want);
+        } else {
+            char want[120];
+            snprintf(want, sizeof want, "index %d using 6:7", blocks);
+            CHECK(strstr(gp, want) == NULL, "no estimate drawn for a vehicle on the truth");
+        }
+        blocks++;
+    }
+    CHECK_ABS(blocks, 5, 0, "five vehicles plotted");
+    CHECK_ABS(nav_blocks, 2, 0, "the two survey vehicles navigate");
+    free(dat);
+    free(gp);
+    scn_rmtree(dir);
+}
+
 /* A refusal: the scenario `scn` exits 1 and its error starts with file:line:column and says
  * `says`. */
 static void refused(const char *dir, const char *scn, int line, int column, const char *says) {
@@ -266,6 +334,7 @@ static void test_drop_sensors(void) {
 }
 
 int main(void) {
+    test_plot_estimate();
     test_drop_sensors();
     test_refusals();
     test_survey_ekf();
