@@ -90,6 +90,10 @@ void shoal_scn_receive(void *user, uint32_t r, const shoal_scn_msg *m, double t_
     const shoal_scn_mission_def *md = &s->def->groups[V->group].mission;
     const double t = (double)s->step * s->def->dt_s;
     if (V->state != SCN_ACTIVE) return;
+    if (m->usbl) { /* a USBL fix addressed to it (broadcast.c): fused at arrival, nothing else */
+        shoal_fleet_nav_fix(s->fleet, r, m->usbl_m, m->usbl_var_m2, m->t_send_s);
+        return;
+    }
     {
         /* Cooperative ranging (fleet/fleet_nav.c): the one-way travel time from the sender at
          * its time stamp to this vehicle now; fused by an EKF lane with the ranging aid (else

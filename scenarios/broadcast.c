@@ -1,10 +1,54 @@
 /* broadcast.c — the comms stage of a tick: messages due are delivered (shoal_scn_receive),
  * then every vehicle whose turn it is broadcasts what it knows of itself over the acoustic
- * channel of comms.c.
+ * channel of comms.c; a surface vehicle with a USBL transceiver then measures the vehicles that
+ * fuse USBL fixes and sends each its own (usbl_relay).
  */
+#include <math.h>
 #include <string.h>
 
 #include "scn_internal.h"
+
+/* USBL relay, in the surface vehicle i's broadcast slot at t: its transceiver measures every
+ * vehicle of a group on `ekf` with the `usbl` aiding, in the transceiver's range
+ * (shoal_fleet_nav_usbl: the relative position, truth, plus σ(ρ) = sqrt(σ0² + (kρ)²) per axis,
+ * added to the surface vehicle's own estimate, whose covariance adds to the variance), and sends
+ * each its fix as an addressed message over the acoustic channel (shoal_scn_comms_send: the
+ * same range, loss and travel time as a broadcast). The fix is the vehicle's position at t and is
+ * stamped t; it is sent once the interrogation's round trip is over (2ρ/c, ρ the slant range at
+ * t) and arrives one more travel time later; the receiver fuses it on arrival carried forward
+ * over the delay (shoal_fleet_nav_fix, behave.c's shoal_scn_receive). What this leaves out:
+ * the vehicle's motion during the interrogation (the real fix is of its position when it
+ * replied, ρ/c after t). */
+static void usbl_relay(shoal_scn_sim *s, size_t i, const shoal_scn_msg *b, const double *pos[3]) {
+    const shoal_scn_def *d = s->def;
+    if (!d->groups[s->veh[i].group].surface) return;
+    const shoal_sensor_suite *su = &shoal_fleet_lane_vehicle(s->fleet, i)->v.sensors;
+    if (!(su->has & SHOAL_SENSOR_USBL)) return;
+    shoal_nav_ping ship;
+    memset(&ship, 0, sizeof ship);
+    ship.sender = (uint32_t)i;
+    ship.t_sent_s = b->t_send_s;
+    memcpy(ship.true_m, b->true_m, sizeof ship.true_m);
+    memcpy(ship.est_m, b->pos_m, sizeof ship.est_m);
+    memcpy(ship.P_m2, b->nav_P_m2, sizeof ship.P_m2);
+    for (size_t g = 0; g < d->ngroups; g++) {
+        const shoal_scn_group *G = &d->groups[g];
+        if (G->navigation != SHOAL_NAV_EKF || !(G->nav_aiding & SHOAL_NAV_AID_USBL)) continue;
+        const size_t first = shoal_scn_group_first(d, g);
+        for (size_t k = 0; k < G->count; k++) {
+            const size_t r = first + k;
+            if (r == i || s->veh[r].state != SCN_ACTIVE) continue;
+            shoal_scn_msg m = *b;
+            if (!shoal_fleet_nav_usbl(s->fleet, r, &ship, su, m.usbl_m, &m.usbl_var_m2)) continue;
+            m.usbl = 1;
+            const double dx = pos[0][r] - pos[0][i], dy = pos[1][r] - pos[1][i],
+                         dz = pos[2][r] - pos[2][i];
+            const double rho = sqrt(dx * dx + dy * dy + dz * dz);
+            shoal_scn_comms_send(s->comms, &m, (uint32_t)r, 2.0 * rho / d->comms.sound_speed_m_s,
+                                 pos);
+        }
+    }
+}
 
 void shoal_scn_comms_tick(shoal_scn_sim *s, double t) {
     shoal_scn_comms_deliver(s->comms, t, shoal_scn_receive, s);
@@ -44,6 +88,7 @@ void shoal_scn_comms_tick(shoal_scn_sim *s, double t) {
         if (m.found)
             memcpy(m.target_m, s->def->groups[V->group].mission.target_m, sizeof m.target_m);
         shoal_scn_comms_broadcast(s->comms, &m, pos);
+        usbl_relay(s, i, &m, pos);
         /* the modem's transmit energy (vehicle/shoal_vehicle.h tx_J), from the battery while the
          * mission runs (a parked vehicle's broadcasts, like its hotel load, are not counted) */
         if (V->state == SCN_ACTIVE)

@@ -14,6 +14,9 @@
  * draw.) Only receivers that listen to the sender (shoal_scn_comms_subscribe)
  * are simulated: a broadcast to vehicles that would ignore it changes nothing they do.
  * Messages are handed over at the first tick at or after their arrival time.
+ * An addressed message (shoal_scn_comms_send: a surface vehicle's USBL fix to one vehicle) takes
+ * the same path, range and loss probability, with a draw of its own (channel tag 1) so its fate
+ * is independent of the sender's broadcast to the same receiver in the same slot.
  */
 #include <math.h>
 #include <stdio.h>
@@ -133,8 +136,11 @@ int shoal_scn_comms_due(const shoal_scn_comms *c, uint32_t i, double t_s) {
     return i < c->n && t_s >= c->next_s[i];
 }
 
-double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,
-                            double t_send_s) {
+/* The draw of (sender, receiver, send time) on channel tag: tag 0 is the broadcast's (the bits
+ * of shoal_scn_comms_draw), tag 1 an addressed message's (shoal_scn_comms_send), one more
+ * splitmix64 round keyed by the tag. */
+static double comms_draw_tag(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,
+                             double t_send_s, uint64_t tag) {
     uint64_t tb;
     memcpy(&tb, &t_send_s, sizeof tb);
     uint64_t k = c->def.seed;
@@ -142,7 +148,52 @@ double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t 
     k = h ^ ((uint64_t)sender << 32 | receiver);
     h = shoal_splitmix64(&k);
     k = h ^ tb;
+    if (tag) {
+        h = shoal_splitmix64(&k);
+        k = h ^ tag;
+    }
     return shoal_scn_uniform(&k);
+}
+
+double shoal_scn_comms_draw(const shoal_scn_comms *c, uint32_t sender, uint32_t receiver,
+                            double t_send_s) {
+    return comms_draw_tag(c, sender, receiver, t_send_s, 0);
+}
+
+/* One (message, receiver) delivery: out of range at the send time, lost to its draw, or queued
+ * to arrive at t + hold + d / c. */
+static void comms_try(shoal_scn_comms *c, const shoal_scn_msg *m, uint32_t r, double hold_s,
+                      uint64_t tag, const double *const pos[3]) {
+    const uint32_t s = m->sender;
+    c->stats.attempts++;
+    /* the acoustic path is between the true positions (the message carries the sender's
+     * estimate when it navigates) */
+    const double dx = pos[0][r] - pos[0][s], dy = pos[1][r] - pos[1][s], dz = pos[2][r] - pos[2][s];
+    const double d = sqrt(dx * dx + dy * dy + dz * dz);
+    if (!(d <= c->def.range_m)) {
+        c->stats.out_of_range++;
+        return;
+    }
+    /* The pair's own draw, whatever the loss probability. */
+    const double u = comms_draw_tag(c, s, r, m->t_send_s, tag);
+    if (u < c->def.loss) {
+        c->stats.lost++;
+        return;
+    }
+    if (c->nq == c->capq) {
+        size_t cap = c->capq ? 2 * c->capq : 64;
+        pending *q = realloc(c->q, cap * sizeof *q);
+        if (!q) {
+            c->stats.lost++;
+            return;
+        }
+        c->q = q;
+        c->capq = cap;
+    }
+    c->q[c->nq].t_arrive = m->t_send_s + hold_s + d / c->def.sound_speed_m_s;
+    c->q[c->nq].receiver = r;
+    c->q[c->nq].msg = *m;
+    c->nq++;
 }
 
 void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
@@ -153,39 +204,15 @@ void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
     while (c->next_s[s] <= m->t_send_s) c->next_s[s] += c->def.period_s;
     c->stats.broadcasts++;
     if (build_index(c)) return;
-    for (uint32_t k = c->sub_first[s]; k < c->sub_first[s + 1]; k++) {
-        const uint32_t r = c->subs[k];
-        c->stats.attempts++;
-        /* the acoustic path is between the true positions (the message carries the sender's
-         * estimate when it navigates) */
-        const double dx = pos[0][r] - pos[0][s], dy = pos[1][r] - pos[1][s],
-                     dz = pos[2][r] - pos[2][s];
-        const double d = sqrt(dx * dx + dy * dy + dz * dz);
-        if (!(d <= c->def.range_m)) {
-            c->stats.out_of_range++;
-            continue;
-        }
-        /* The pair's own draw, whatever the loss probability. */
-        const double u = shoal_scn_comms_draw(c, s, r, m->t_send_s);
-        if (u < c->def.loss) {
-            c->stats.lost++;
-            continue;
-        }
-        if (c->nq == c->capq) {
-            size_t cap = c->capq ? 2 * c->capq : 64;
-            pending *q = realloc(c->q, cap * sizeof *q);
-            if (!q) {
-                c->stats.lost++;
-                continue;
-            }
-            c->q = q;
-            c->capq = cap;
-        }
-        c->q[c->nq].t_arrive = m->t_send_s + d / c->def.sound_speed_m_s;
-        c->q[c->nq].receiver = r;
-        c->q[c->nq].msg = *m;
-        c->nq++;
-    }
+    for (uint32_t k = c->sub_first[s]; k < c->sub_first[s + 1]; k++)
+        comms_try(c, m, c->subs[k], 0.0, 0, pos);
+}
+
+void shoal_scn_comms_send(shoal_scn_comms *c, const shoal_scn_msg *m, uint32_t receiver,
+                          double hold_s, const double *const pos[3]) {
+    if (m->sender >= c->n || receiver >= c->n || receiver == m->sender || !(hold_s >= 0.0))
+        return;
+    comms_try(c, m, receiver, hold_s, 1, pos);
 }
 
 void shoal_scn_comms_deliver(shoal_scn_comms *c, double t_s, shoal_scn_deliver_fn fn, void *user) {
@@ -258,10 +285,14 @@ shoal_status shoal_scn_comms_restore(shoal_scn_comms *c, shoal_scn_bytes *b, dou
     for (uint64_t k = 0; k < nq; k++)
         if (q[k].receiver >= c->n || q[k].msg.sender >= c->n ||
             !(q[k].msg.t_send_s >= 0.0 && q[k].msg.t_send_s <= t_s) ||
-            !(q[k].t_arrive >= q[k].msg.t_send_s && isfinite(q[k].t_arrive))) {
+            !(q[k].t_arrive >= q[k].msg.t_send_s && isfinite(q[k].t_arrive)) ||
+            q[k].msg.usbl > 1 ||
+            (q[k].msg.usbl && !(isfinite(q[k].msg.usbl_m[0]) && isfinite(q[k].msg.usbl_m[1]) &&
+                                q[k].msg.usbl_var_m2 >= 0.0 && isfinite(q[k].msg.usbl_var_m2)))) {
             st = shoal_error_set(err, SHOAL_ERR_PARSE, NULL, 0, 0,
                                  "comms: message %llu in flight: from %u to %u, sent %g s, "
-                                 "arriving %g s (%zu vehicles, the run at %g s)",
+                                 "arriving %g s (%zu vehicles, the run at %g s), or a bad USBL "
+                                 "fix",
                                  (unsigned long long)k, q[k].msg.sender, q[k].receiver,
                                  q[k].msg.t_send_s, q[k].t_arrive, c->n, t_s);
             free(q);

@@ -322,6 +322,12 @@ typedef struct shoal_scn_msg {
     double nav_P_m2[3];        /* the covariance (xx xy yy) of pos_m's x, y: 0 on the truth */
     double true_m[3];          /* where the sender truly was (for the receiver's measured
                                   one-way-travel-time range only; no behaviour reads it) */
+    /* A USBL fix addressed to one receiver (shoal_scn_comms_send), not a broadcast: usbl 1, the
+     * receiver's position measured by the sender's transceiver at t_send_s, NED, m, and its
+     * per-axis variance, m² (fleet/shoal_fleet.h shoal_fleet_nav_usbl) */
+    uint8_t usbl;
+    double usbl_m[2];
+    double usbl_var_m2;
 } shoal_scn_msg;
 
 typedef struct shoal_scn_comms_stats {
@@ -351,6 +357,14 @@ int shoal_scn_comms_due(const shoal_scn_comms *c, uint32_t i, double t_s);
  * allocation failure the message is counted lost). */
 void shoal_scn_comms_broadcast(shoal_scn_comms *c, const shoal_scn_msg *m,
                                const double *const pos[3]);
+/* Send m to one receiver (not a subscription: an addressed message, such as a USBL fix): the
+ * broadcast's range R and loss probability, its own draw (keyed apart from the sender's broadcast
+ * to the same receiver at the same time, so the two fates are independent), arriving at
+ * t + hold_s + distance / c (hold_s ≥ 0: what the sender spent before sending, e.g. the USBL's
+ * interrogation round trip). Counted in attempts, out_of_range, lost, delivered, not in
+ * broadcasts. Cannot fail (allocation failure counts it lost). */
+void shoal_scn_comms_send(shoal_scn_comms *c, const shoal_scn_msg *m, uint32_t receiver,
+                          double hold_s, const double *const pos[3]);
 /* Hand every message whose arrival time is ≤ t to fn, in send order. */
 typedef void (*shoal_scn_deliver_fn)(void *user, uint32_t receiver, const shoal_scn_msg *m,
                                      double t_arrive_s);
