@@ -129,9 +129,14 @@ static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const
         st = parse_start(doc, shoal_node_get(n, "start"), &e->start, err);
     if (!st && shoal_node_get(n, "control"))
         st = shoal_ctrl_config_from_node(doc, shoal_node_get(n, "control"), &e->control, err);
-    if (!st && shoal_node_get(n, "navigation"))
-        st = shoal_nav_from_node(doc, shoal_node_get(n, "navigation"), &e->navigation,
-                                 &e->nav_aiding, err);
+    if (!st && shoal_node_get(n, "navigation")) {
+        const shoal_node *nn = shoal_node_get(n, "navigation");
+        unsigned has = 0;
+        for (size_t m = 0; m < e->vehicle.nmod; m++) has |= e->vehicle.mods[m].sensors.has;
+        st = shoal_nav_from_node(doc, nn, &e->navigation, &e->nav_aiding, err);
+        if (!st)
+            st = shoal_nav_check_suite(doc, nn, e->navigation, has, e->vehicle.name, err);
+    }
     int surface = 0;
     if (!st && shoal_node_get(n, "kind"))
         st = shoal_fleet_kind_from_node(doc, shoal_node_get(n, "kind"), &surface, err);

@@ -559,6 +559,22 @@ shoal_status shoal_nav_from_node(const shoal_doc *doc, const shoal_node *n, shoa
     return SHOAL_OK;
 }
 
+shoal_status shoal_nav_check_suite(const shoal_doc *doc, const shoal_node *n, shoal_nav_mode mode,
+                                   unsigned has, const char *vehicle, shoal_error *err) {
+    if (mode == SHOAL_NAV_TRUTH) return SHOAL_OK;
+    if (!(has & SHOAL_SENSOR_AHRS))
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING,
+                               "field 'navigation': %s needs a heading, but vehicle '%s' has no "
+                               "module declaring an ahrs sensor",
+                               shoal_nav_mode_name(mode), vehicle);
+    if (!(has & (SHOAL_SENSOR_DVL | SHOAL_SENSOR_SPEED)))
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING,
+                               "field 'navigation': %s needs a velocity source, but vehicle '%s' "
+                               "has no module declaring a dvl or a speed sensor",
+                               shoal_nav_mode_name(mode), vehicle);
+    return SHOAL_OK;
+}
+
 int shoal_fleet_nav_on(const shoal_fleet *f) { return f->nav_on; }
 
 void shoal_fleet_nav_position(const shoal_fleet *f, size_t lane, double out_m[2]) {

@@ -104,6 +104,14 @@ const char *shoal_nav_aid_name(unsigned bit);
  * ranging]} (aiding only with ekf). Refusals at the node's file:line:column. */
 shoal_status shoal_nav_from_node(const shoal_doc *doc, const shoal_node *n, shoal_nav_mode *mode,
                                  unsigned *aiding, shoal_error *err);
+/* What a mode read by shoal_nav_from_node needs of a vehicle's suite (has: its modules'
+ * SHOAL_SENSOR_* bits), checked by both readers for each vehicle: anything but truth needs a
+ * heading (an ahrs) and a velocity to integrate (a dvl, or a speed sensor: the propeller's speed
+ * estimate through the water). Refused at n's file:line:column naming the field 'navigation' and
+ * the vehicle. (A suite that loses them in flight, a reconfiguration, falls back on the model's
+ * own speed through the water: vehicle/MODEL.md §11, fleet_nav.c's shoal_nav_dvl.) */
+shoal_status shoal_nav_check_suite(const shoal_doc *doc, const shoal_node *n, shoal_nav_mode mode,
+                                   unsigned has, const char *vehicle, shoal_error *err);
 
 /* One entry: `count` vehicles of one configuration, one control design, one mission. */
 typedef struct shoal_fleet_entry {

@@ -799,24 +799,21 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
     if (kn && (st = shoal_fleet_kind_from_node(L->doc, kn, &g->surface, L->err))) return st;
 
     /* navigation: truth | dead_reckoning | ekf, or {mode, aiding: [gps, lbl, usbl, ranging]}
-     * (fleet/fleet_nav.c's reader); anything but truth needs an AHRS (a heading) in every
-     * member's suite */
+     * (fleet/fleet_nav.c's reader); anything but truth needs an AHRS (a heading) and a velocity
+     * source (a DVL or a speed sensor) in every member's suite (shoal_nav_check_suite) */
     const shoal_node *nn = shoal_node_get(gn, "navigation");
     shoal_nav_mode nm = g->surface ? SHOAL_NAV_EKF : SHOAL_NAV_TRUTH;
     unsigned aid = g->surface ? SHOAL_NAV_AID_GPS : SHOAL_NAV_AID_ALL;
     if (nn && (st = shoal_nav_from_node(L->doc, nn, &nm, &aid, L->err))) return st;
     g->navigation = (int)nm;
     g->nav_aiding = aid;
-    const char *nav = shoal_nav_mode_name(g->navigation);
     for (size_t k = 0; g->navigation != SHOAL_NAV_TRUTH && k < g->ndefs; k++) {
         unsigned has = 0;
         for (size_t m2 = 0; m2 < g->defs[k].def.nmod; m2++)
             has |= g->defs[k].def.mods[m2].sensors.has;
-        if (!(has & SHOAL_SENSOR_AHRS))
-            return shoal_doc_error(L->doc, nn ? nn : kn, L->err, SHOAL_ERR_MISSING,
-                                   "field 'navigation': %s needs a heading, but vehicle '%s' has "
-                                   "no module declaring an ahrs sensor",
-                                   nav, g->defs[k].def.name);
+        if ((st = shoal_nav_check_suite(L->doc, nn ? nn : kn, nm, has, g->defs[k].def.name,
+                                        L->err)))
+            return st;
         if (g->surface && !(has & SHOAL_SENSOR_GPS))
             return shoal_doc_error(L->doc, kn, L->err, SHOAL_ERR_MISSING,
                                    "field 'kind': a surface vehicle needs a GPS, but vehicle '%s' "

@@ -81,6 +81,48 @@ static void bad(const char *text, shoal_status want, int line, const char *needl
 
 #define HEAD "fleet: bad\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n"
 
+/* TMPDIR/novel.yaml: the StarFish catalogue (from the repository at root) with its DVL taken out
+ * of the navigation section and the tail's speed sensor made a depth sensor, and
+ * TMPDIR/novel_vehicle.yaml, a CTD vehicle of it: an AHRS, nothing that measures velocity. */
+static int write_no_velocity(const char *root, char *veh, size_t n) {
+    char src[1024], cat[600];
+    snprintf(src, sizeof src, "%s/modules/catalogue/starfish.yaml", root);
+    FILE *in = fopen(src, "r");
+    snprintf(cat, sizeof cat, "%s/novel.yaml", tmpdir);
+    FILE *f = in ? fopen(cat, "w") : NULL;
+    if (!f) {
+        if (in) fclose(in);
+        return -1;
+    }
+    char line[1024];
+    int skip = 0;
+    while (fgets(line, sizeof line, in)) {
+        if (skip && !strncmp(line, "        ", 8)) continue; /* the removed item's keys */
+        skip = 0;
+        if (!strcmp(line, "      - kind: dvl\n")) {
+            skip = 1;
+            continue;
+        }
+        if (!strcmp(line, "      - kind: speed\n")) {
+            skip = 1;
+            fputs("      - kind: depth\n        sigma_m: 0.05\n", f);
+            continue;
+        }
+        fputs(line, f);
+    }
+    fclose(in);
+    fclose(f);
+    snprintf(veh, n, "%s/novel_vehicle.yaml", tmpdir);
+    f = fopen(veh, "w");
+    if (!f) return -1;
+    fprintf(f,
+            "vehicle: novel\ncatalogue: %s\n"
+            "modules: [nose_plain, nav_dvl, battery, ctd_payload, tail_finned, prop_starfish]\n"
+            "water_density: 1030\nk_cf: 10\n",
+            cat);
+    return fclose(f);
+}
+
 static void test_bad(void) {
     char cwd[512], t[2048];
     REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "cwd");
@@ -138,6 +180,39 @@ static void test_bad(void) {
     bad(t, SHOAL_ERR_INVALID, 4, "only an ekf");
     snprintf(t, sizeof t, HEAD "    navigation: {aiding: [gps]}\n", cwd);
     bad(t, SHOAL_ERR_MISSING, 4, "mode");
+    /* the suite each mode needs (shoal_nav_check_suite), at the entry's navigation: a heading
+     * (the CTD vehicle without its navigation section has no AHRS), and a velocity source (a
+     * catalogue whose navigation section has no DVL and whose tail has no speed sensor) */
+    {
+        char veh[1024];
+        snprintf(veh, sizeof veh, "%s/blind.yaml", tmpdir);
+        FILE *f = fopen(veh, "w");
+        REQUIRE(f, "vehicle file");
+        fprintf(f,
+                "vehicle: blind\ncatalogue: %s/modules/catalogue/starfish.yaml\n"
+                "modules: [nose_plain, battery, ctd_payload, tail_finned, prop_starfish]\n"
+                "water_density: 1030\nk_cf: 10\n",
+                cwd);
+        fclose(f);
+        snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
+        bad(t, SHOAL_ERR_MISSING, 4, "field 'navigation': ekf needs a heading, but vehicle 'blind'");
+        REQUIRE(write_no_velocity(cwd, veh, sizeof veh) == 0, "catalogue without velocity");
+        snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
+        bad(t, SHOAL_ERR_MISSING, 4,
+            "field 'navigation': ekf needs a velocity source, but vehicle 'novel' has no module "
+            "declaring a dvl or a speed sensor");
+        snprintf(t, sizeof t,
+                 "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: {mode: dead_reckoning}\n",
+                 veh);
+        bad(t, SHOAL_ERR_MISSING, 4, "dead_reckoning needs a velocity source");
+        /* on the truth it loads: nothing is integrated */
+        shoal_fleet_def def;
+        shoal_fleet_def_default(&def);
+        shoal_error err;
+        snprintf(t, sizeof t, "fleet: ok\nentries:\n  - vehicle: %s\n    navigation: truth\n", veh);
+        CHECK(load_text(t, &def, &err) == SHOAL_OK, "navigation: truth needs no sensor");
+        shoal_fleet_def_free(&def);
+    }
     /* and a good one: the entry's mode and aiding bits */
     {
         shoal_fleet_def def;

@@ -7,8 +7,11 @@
  *     key `navigation: truth` (same state hash as without the key);
  *   - the same run checkpointed and resumed: state.csv byte for byte, the same state hash (the
  *     navigation table is checkpointed);
- *   - bad input: an unknown mode, and ekf on a vehicle whose modules declare no AHRS, each
- *     refused with file:line:column naming the field, exit 1.
+ *   - the plots: tracks.gp draws a navigating vehicle's estimated track dashed beside its true
+ *     one (tracks.dat's estimate columns), a vehicle on the truth's once;
+ *   - bad input: an unknown mode, ekf on a vehicle whose modules declare no AHRS, and ekf or
+ *     dead_reckoning on one with an AHRS but no velocity source (no DVL, no speed sensor), each
+ *     refused with file:line:column naming the field, exit 1, nothing written.
  */
 #include "scn_fixture.h"
 
@@ -256,6 +259,42 @@ static int survey_line(const char *scn) {
     return line;
 }
 
+/* DIR/novel.yaml: the StarFish catalogue with its DVL taken out of the navigation section and
+ * the tail's speed sensor made a depth sensor (a module keeps a sensors: list), and
+ * DIR/novel_vehicle.yaml, a CTD vehicle of it: an AHRS, but nothing that measures velocity. */
+static int write_no_velocity(const char *dir, char *veh, size_t n) {
+    char *t = scn_slurp("modules/catalogue/starfish.yaml"), cat[600], cwd[1024];
+    if (!t || !getcwd(cwd, sizeof cwd)) return -1;
+    snprintf(cat, sizeof cat, "%s/novel.yaml", dir);
+    FILE *f = fopen(cat, "w");
+    if (!f) return -1;
+    for (const char *p = t; *p;) {
+        const int dvl = !strncmp(p, "      - kind: dvl\n", 18),
+                  speed = !strncmp(p, "      - kind: speed\n", 20);
+        if (dvl || speed) { /* the item and its 8-space indented keys */
+            p = strchr(p, '\n') + 1;
+            while (!strncmp(p, "        ", 8)) p = strchr(p, '\n') + 1;
+            if (speed) fputs("      - kind: depth\n        sigma_m: 0.05\n", f);
+            continue;
+        }
+        const char *e = strchr(p, '\n');
+        const size_t len = e ? (size_t)(e - p) + 1 : strlen(p);
+        fwrite(p, 1, len, f);
+        p += len;
+    }
+    fclose(f);
+    free(t);
+    snprintf(veh, n, "%s/novel_vehicle.yaml", dir);
+    f = fopen(veh, "w");
+    if (!f) return -1;
+    fprintf(f,
+            "vehicle: novel\ncatalogue: %s\n"
+            "modules: [nose_plain, nav_dvl, battery, ctd_payload, tail_finned, prop_starfish]\n"
+            "water_density: 1030\nk_cf: 10\n",
+            cat);
+    return fclose(f);
+}
+
 static void test_refusals(void) {
     char dir[256], scn[1300], veh[1300], cwd[1024];
     scn_tmpdir(dir, sizeof dir, "navbad");
@@ -288,6 +327,30 @@ static void test_refusals(void) {
     fclose(f);
     free(t);
     refused(dir, scn, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
+    /* an AHRS but no velocity source (no DVL, no speed sensor): dead reckoning has nothing to
+     * integrate, so neither mode is accepted (the model's own speed is no sensor) */
+    REQUIRE(write_no_velocity(dir, veh, sizeof veh) == 0, "catalogue and vehicle without velocity");
+    for (int m = 0; m < 2; m++) {
+        snprintf(line, sizeof line, "    navigation: %s\n    vehicle: %s\n",
+                 m ? "dead_reckoning" : "ekf", veh);
+        REQUIRE(survey_with(dir, "novel_scn.yaml", line, scn, sizeof scn) == 0, "variant");
+        t = scn_slurp(scn);
+        REQUIRE(t, "read");
+        vs = strstr(t, "    vehicles: [");
+        REQUIRE(vs, "the survey group's vehicles");
+        end = strchr(vs, '\n');
+        memset(vs, ' ', (size_t)(end - vs));
+        f = fopen(scn, "w");
+        fputs(t, f);
+        fclose(f);
+        free(t);
+        char says[200];
+        snprintf(says, sizeof says,
+                 "field 'navigation': %s needs a velocity source, but vehicle 'novel' has no "
+                 "module declaring a dvl or a speed sensor",
+                 m ? "dead_reckoning" : "ekf");
+        refused(dir, scn, survey_line(scn), 17, says);
+    }
     scn_rmtree(dir);
 }
 
