@@ -21,7 +21,8 @@ entries:
   # vehicle/MODEL.md §10), one mission: a `schedule` of setpoints by time or `waypoints` (line-of-sight
   # guidance). Without either, a vehicle holds its start speed, depth and heading.
   # `navigation:` (default truth) is what guidance steers by: truth, dead_reckoning or ekf, or
-  # {mode: ekf, aiding: [gps, lbl, usbl, ranging]} (fleet/fleet_nav.c; default every aiding).
+  # {mode: ekf, aiding: [gps, lbl, usbl, ranging]} (fleet/fleet_nav.c; default every aiding);
+  # anything but truth needs an ahrs and a dvl or speed sensor in the vehicle's modules.
   # `kind:` auv (default) or surface: a surface vehicle, held at z = 0 and level (its start
   # depth 0 whatever origin_m says), its depth loop off (vehicle/MODEL.md §9).
   - vehicle: ../vehicle/starfish_ctd.yaml

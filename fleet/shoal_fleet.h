@@ -120,7 +120,8 @@ typedef struct shoal_fleet_entry {
     shoal_fleet_start start;
     shoal_ctrl_config control; /* scheme per loop, operating speed, gains and weights */
     shoal_fleet_mission mission;
-    shoal_nav_mode navigation; /* TRUTH by default; anything else needs an AHRS */
+    shoal_nav_mode navigation; /* TRUTH by default; anything else needs an AHRS (the
+                                  file reader: and a DVL or speed, shoal_nav_check_suite) */
     unsigned nav_aiding;       /* SHOAL_NAV_AID_* bits, for EKF lanes; default all */
     uint64_t nav_seed;         /* the entry's sensor noise: lane i draws from (seed, i) */
 } shoal_fleet_entry;
