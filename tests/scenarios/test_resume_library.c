@@ -15,8 +15,10 @@
  *   starfish_rendezvous  600 s: one vehicle parked at 563 s over the seabed, four on their way
  *   reconfigure          250 s: one reconfiguration done (200 s), one to come (300 s)
  *   large_fleet           15 s: eight vehicles in mid-route over the bumps
- *   starfish_coop_nav    500 s: both AUVs mid-survey on their EKFs (estimate, bias, current,
- *                        covariance in the checkpoint), the surface vehicle's ranges in flight
+ *   starfish_coop_nav  599.4 s: the six AUVs mid-survey on their EKFs (estimate, bias, current,
+ *                        covariance in the checkpoint; the first ends at 627.8 s), 0.1 s after
+ *                        the surface vehicle's slot at 599.3 s: its USBL fixes (3 travel times
+ *                        of 100-300 m, 0.2-0.6 s) in flight
  * (times from `shoal run` of each at these settings: the mission_end rows of events.csv). A
  * parked vehicle over a seabed is the case that lost data: the world no longer answers for it,
  * so its altitude lived only in the uninterrupted run (altitude_m −1 after the resume).
@@ -34,7 +36,7 @@ static const lib_case cases[] = {
     {"scenarios/reconfigure.yaml", "400", "250"},
     {"scenarios/large_fleet.yaml", "20", "15"},
     {"scenarios/starfish_endurance.yaml", "600", "400"},
-    {"scenarios/starfish_coop_nav.yaml", "1100", "500"},
+    {"scenarios/starfish_coop_nav.yaml", "1100", "599.4"},
 };
 
 static int copy_file(const char *from, const char *to) {
