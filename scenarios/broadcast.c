@@ -18,7 +18,8 @@
  * t) and arrives one more travel time later; the receiver fuses it on arrival carried forward
  * over the delay (shoal_fleet_nav_fix, behave.c's shoal_scn_receive). What this leaves out:
  * the vehicle's motion during the interrogation (the real fix is of its position when it
- * replied, ρ/c after t). */
+ * replied, ρ/c after t), and two USBL surface vehicles measuring one vehicle in the same step
+ * share its noise draw (the fleet draws per vehicle and step). */
 static void usbl_relay(shoal_scn_sim *s, size_t i, const shoal_scn_msg *b, const double *pos[3]) {
     const shoal_scn_def *d = s->def;
     if (!d->groups[s->veh[i].group].surface) return;
