@@ -51,6 +51,31 @@ static void usbl_relay(shoal_scn_sim *s, size_t i, const shoal_scn_msg *b, const
     }
 }
 
+int shoal_scn_nav_hears(const shoal_scn_def *d, size_t g) {
+    const shoal_scn_group *G = &d->groups[g];
+    return G->navigation == SHOAL_NAV_EKF &&
+           (G->nav_aiding & (SHOAL_NAV_AID_RANGING | SHOAL_NAV_AID_USBL));
+}
+
+void shoal_scn_listen_each_pair(const shoal_scn_sim *s,
+                                void (*fn)(void *user, uint32_t receiver, uint32_t sender),
+                                void *user) {
+    const shoal_scn_def *d = s->def;
+    shoal_scn_comms_each_pair(s->comms, fn, user);
+    for (size_t h = 0; h < d->ngroups; h++) {
+        if (!d->groups[h].surface) continue;
+        const size_t hf = shoal_scn_group_first(d, h);
+        for (size_t g = 0; g < d->ngroups; g++) {
+            const shoal_scn_group *G = &d->groups[g];
+            if (G->navigation != SHOAL_NAV_EKF || !(G->nav_aiding & SHOAL_NAV_AID_USBL)) continue;
+            const size_t first = shoal_scn_group_first(d, g);
+            for (size_t q = 0; q < d->groups[h].count; q++)
+                for (size_t k = 0; k < G->count; k++)
+                    if (first + k != hf + q) fn(user, (uint32_t)(first + k), (uint32_t)(hf + q));
+        }
+    }
+}
+
 void shoal_scn_comms_tick(shoal_scn_sim *s, double t) {
     shoal_scn_comms_deliver(s->comms, t, shoal_scn_receive, s);
     shoal_fleet_view v;

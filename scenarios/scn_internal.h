@@ -267,6 +267,15 @@ void shoal_scn_rendezvous_measure(shoal_scn_sim *s, size_t g, double t, const sh
 
 /* broadcast.c: the comms stage: deliver what arrived, then every due vehicle broadcasts. */
 void shoal_scn_comms_tick(shoal_scn_sim *s, double t);
+/* Who hears whom: every comms subscription (shoal_scn_comms_each_pair, as (receiver, sender)),
+ * then every USBL relay pair (broadcast.c: each surface vehicle, a sender of fixes whatever its
+ * suite now, to each vehicle of an ekf group with the usbl aiding). A shard needs the senders
+ * its lanes hear this way (shard.c). */
+void shoal_scn_listen_each_pair(const shoal_scn_sim *s,
+                                void (*fn)(void *user, uint32_t receiver, uint32_t sender),
+                                void *user);
+/* 1 if group g's vehicles fuse what they hear into their estimate: ekf with ranging or usbl. */
+int shoal_scn_nav_hears(const shoal_scn_def *d, size_t g);
 
 /* reconfigure.c: the scheduled reconfigurations due at t. */
 void shoal_scn_events_tick(shoal_scn_sim *s, double t);

@@ -109,14 +109,14 @@ static void put_pair(void *user, uint32_t recv, uint32_t send) {
     p->L->senders[p->L->first[recv] + p->fill[recv]++] = send;
 }
 
-/* A lane whose broadcasts depend on what it hears: an EKF vehicle fusing ranges (its estimate
- * and covariance move with each range it receives) or a searcher (a teammate's report ends its
+/* A lane whose broadcasts depend on what it hears: an EKF vehicle fusing ranges or USBL fixes
+ * (its estimate and covariance move with each it receives) or a searcher (a teammate's report ends its
  * mission, and its broadcast then says so). A replica of it is exact only if the shard also
  * simulates what it hears: its senders are needed too. A follower's receptions change its own
  * steering only, never what it broadcasts. */
 static int hears_into_broadcast(const shoal_scn_sim *s, size_t lane) {
     const shoal_scn_group *G = &s->def->groups[s->veh[lane].group];
-    return (G->navigation == SHOAL_NAV_EKF && (G->nav_aiding & SHOAL_NAV_AID_RANGING)) ||
+    return shoal_scn_nav_hears(s->def, s->veh[lane].group) || /* ranges, USBL fixes */
            G->mission.kind == SHOAL_SCN_SEARCH;
 }
 
@@ -173,7 +173,7 @@ static void shard_needs(const shoal_scn_sim *s, const listen_index *L, need_ctx 
 static shoal_status listen_index_build(const shoal_scn_sim *s, listen_index *L) {
     L->first = calloc(s->n + 1, sizeof *L->first);
     if (!L->first) return SHOAL_ERR_NOMEM;
-    shoal_scn_comms_each_pair(s->comms, count_pair, L);
+    shoal_scn_listen_each_pair(s, count_pair, L); /* with the USBL relay's */
     for (size_t r = 0; r < s->n; r++) L->first[r + 1] += L->first[r];
     L->senders = malloc((L->first[s->n] ? L->first[s->n] : 1) * sizeof *L->senders);
     uint32_t *fill = calloc(s->n ? s->n : 1, sizeof *fill);
@@ -183,7 +183,7 @@ static shoal_status listen_index_build(const shoal_scn_sim *s, listen_index *L) 
     }
     /* second pass: each pair into its receiver's slot, in subscription order */
     put_ctx pc = {L, fill};
-    shoal_scn_comms_each_pair(s->comms, put_pair, &pc);
+    shoal_scn_listen_each_pair(s, put_pair, &pc);
     free(fill);
     return SHOAL_OK;
 }

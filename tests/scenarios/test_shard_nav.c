@@ -1,8 +1,10 @@
 /* test_shard_nav.c — `shoal run --shard K/N` with navigating groups gives the one-process run
  * (scenarios/shard.c, the exchange's replica record: fleet/dds/shoal.idl replica_state):
- *   1. scenarios/starfish_coop_nav.yaml cut to 300 s (two EKF AUVs on water track in a 0.1 m/s
- *      current, fusing one-way-travel-time ranges to a GPS surface vehicle) as 2 shards
- *      (domain 172: AUV 0 | AUV 1 + the boat) and as 3 (domain 173: one vehicle each): the
+ *   1. scenarios/starfish_coop_nav.yaml cut to 300 s (three teams of two EKF AUVs on water
+ *      track in a 0.1 m/s current: fusing one-way-travel-time ranges to a GPS surface vehicle,
+ *      fusing its relayed USBL fixes, neither; the boat is lane 6) as 2 shards (domain 172:
+ *      lanes 0-2 | 3-6) and as 3 (domain 173: 0-1 | 2-3 | 4-6; the USBL AUVs' shard needs the
+ *      boat for their fixes, shoal_scn_listen_each_pair): the
  *      shards' state.csv rows together are the one-process rows, byte for byte (the estimate
  *      and its 1-σ columns included); their events.csv rows of vehicles (id ≥ 0) likewise; and
  *      each vehicle's summary.json entry in the shard that owns it equals the one-process entry,
