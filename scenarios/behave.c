@@ -107,6 +107,8 @@ void shoal_scn_receive(void *user, uint32_t r, const shoal_scn_msg *m, double t_
         shoal_fleet_nav_range(s->fleet, r, &p);
     }
     if (md->kind == SHOAL_SCN_FOLLOW) {
+        /* a follower that also ranges hears the surface vehicles: only its leader steers it */
+        if (m->sender != md->leader_lane) return;
         if (V->have_leader && m->t_send_s <= V->leader_msg.t_send_s) return; /* older news */
         V->leader_msg = *m;
         V->have_leader = 1;

@@ -1257,6 +1257,7 @@ static shoal_status load_groups(ld *L, const shoal_node *root, shoal_scn_def *d)
                         g->mission.leader, "");
             return st;
         }
+        d->groups[i].mission.leader_lane = (uint32_t)lane;
         if (group_of_lane(d, (size_t)lane) == i) {
             st = err_at(L, shoal_node_get(mn, "leader"), SHOAL_ERR_INVALID,
                         "field 'leader': '%s' is in the follower's own group%s", g->mission.leader,

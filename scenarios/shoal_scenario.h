@@ -129,6 +129,7 @@ typedef struct shoal_scn_mission_def {
     double run_in_m;           /* lanes extended this far outside the polygon, default 20 m */
     /* follow */
     char leader[SHOAL_SCN_NAME_MAX]; /* vehicle name: "group" (count 1) or "group.k" */
+    uint32_t leader_lane;      /* the leader's lane, resolved by the loader */
     size_t noffsets;           /* 1 (every follower) or the group's count */
     double offsets_m[SHOAL_SCN_MAX_FOLLOWERS][3]; /* desired position of follower k in the
                                   leader's frame: forward, starboard, down (m) */

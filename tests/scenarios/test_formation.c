@@ -79,6 +79,24 @@ int main(void) {
     CHECK(strstr(log, "20.10,2,wing.1,leader_lost") != NULL, "wing.1 lost at 20.1 s in events.csv");
     free(log);
     json_decref(j);
+
+    /* 4. A follower that ranges (navigation ekf, aiding ranging) also hears the surface vehicle's
+     * broadcasts, 400 m away (tests/data/scenarios/shard_nav_follow.yaml): only its leader's
+     * may steer it, so it holds its slot as in case 1 (RMS after settling under 2 m; taking the
+     * boat's messages as the leader's gave 3.9 m). */
+    REQUIRE(!scn_variant("tests/data/scenarios/shard_nav_follow.yaml", dir, "ranging.yaml",
+                         "starfish_long.yaml\n",
+                         "starfish_modem.yaml\n    navigation: {mode: ekf, aiding: [ranging]}\n",
+                         path, sizeof path),
+            "write the ranging follower variant");
+    j = scn_run_summary(dir, path, NULL);
+    REQUIRE(j, "formation run with a ranging follower");
+    m = scn_find(j, "missions", "group", "wing");
+    REQUIRE(m, "follow mission in the summary");
+    const double rmsr = scn_num(m, "formation_rms_m");
+    fprintf(stderr, "  formation RMS, ranging follower beside a surface vehicle: %.3f m\n", rmsr);
+    CHECK(rmsr < 2.0, "ranging follower: formation RMS after settling < 2 m");
+    json_decref(j);
     scn_rmtree(dir);
     return shoal_test_finish("scenarios_test_formation");
 }
