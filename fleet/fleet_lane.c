@@ -60,14 +60,16 @@ static void schedule_at(const shoal_ctrl_schedule *s, double t, shoal_ctrl_setpo
     *sp = s->sp[k];
 }
 
-void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
-                              uint64_t step, double dt_s, unsigned control_every,
-                              const double x[SHOAL_NSTATE], const shoal_actuators *act,
-                              const double nu_c[6], double altitude_m, const double origin_m[2],
-                              int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
-                              shoal_ctrl_guidance *guid, shoal_actuators *cmd) {
+int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
+                                   const shoal_fleet_mission *mission, uint64_t step, double dt_s,
+                                   unsigned control_every, const double x[SHOAL_NSTATE],
+                                   const shoal_actuators *act, const double nu_c[6],
+                                   double altitude_m, const double origin_m[2], int manual,
+                                   shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                                   shoal_ctrl_guidance *guid, shoal_actuators *cmd,
+                                   shoal_ctrl_pending *pend) {
     const unsigned every = control_every ? control_every : 1;
-    if (step % every != 0) return;
+    if (step % every != 0) return 0;
     const double dtc = (double)every * dt_s;
     if (!manual) {
         if (mission->kind == SHOAL_FLEET_WAYPOINTS) {
@@ -83,7 +85,24 @@ void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_
             schedule_at(&mission->schedule, (double)step * dt_s, sp);
         }
     }
-    shoal_ctrl_step(&veh->design, &veh->v, ctrl, x, act, nu_c, sp, dtc, cmd);
+    shoal_ctrl_step_begin(&veh->design, &veh->v, ctrl, x, act, nu_c, sp, dtc, cmd, pend);
+    return 1;
+}
+
+void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
+                              uint64_t step, double dt_s, unsigned control_every,
+                              const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                              const double nu_c[6], double altitude_m, const double origin_m[2],
+                              int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                              shoal_ctrl_guidance *guid, shoal_actuators *cmd) {
+    shoal_ctrl_pending p;
+    if (!shoal_fleet_lane_control_begin(veh, mission, step, dt_s, control_every, x, act, nu_c,
+                                        altitude_m, origin_m, manual, sp, ctrl, guid, cmd, &p))
+        return;
+    double n = 0.0;
+    const int tsat = shoal_ctrl_thrust_to_rate(&veh->v, p.u_r_m_s, p.T_N, &n);
+    const unsigned every = control_every ? control_every : 1;
+    shoal_ctrl_step_end(&veh->design, ctrl, sp, &p, tsat, n, (double)every * dt_s, cmd);
 }
 
 int shoal_fleet_check(const shoal_fleet_vehicle *veh, const double x[SHOAL_NSTATE],

@@ -431,48 +431,96 @@ static void lane_gather(const struct shoal_fleet *f, size_t i, double x[SHOAL_NS
     for (int k = 0; k < 6; k++) x[7 + k] = f->st.nu[k * cap + i];
 }
 
-/* Guidance, control and actuators of lanes [b0, b0 + nb) at step `step`. */
-static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
+/* Guidance and control of lanes [c0, c0 + nc), nc ≤ SHOAL_CTRL_LANES_MAX, on a control step:
+ * each lane's guidance and laws (shoal_fleet_lane_control_begin), then the lanes' thrust → rate
+ * inversions together (shoal_ctrl_thrust_to_rate_lanes: each lane's own iterations, interleaved),
+ * then each lane's speed report (shoal_ctrl_step_end). Per lane, the calls and their arguments
+ * are shoal_fleet_lane_control's: the reference's bits. */
+static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t step,
+                          unsigned every) {
     const size_t cap = f->cap;
-    const unsigned every = f->control_every ? f->control_every : 1;
-    const int due = step % every == 0;
     shoal_fleet_state_soa *S = &f->st;
-    for (size_t i = b0; i < b0 + nb; i++) {
+    size_t lane[SHOAL_CTRL_LANES_MAX];
+    shoal_ctrl_pending pend[SHOAL_CTRL_LANES_MAX];
+    shoal_ctrl_thrust_job job[SHOAL_CTRL_LANES_MAX];
+    size_t m = 0;
+    for (size_t i = c0; i < c0 + nc; i++) {
         if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
         const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
-        shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
+        const shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
         shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
         if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH && isnan(f->nv.est[i])) {
             /* the estimate starts at the true position at the lane's first step */
             f->nv.est[i] = S->pos[i];
             f->nv.est[cap + i] = S->pos[cap + i];
         }
-        if (due) {
-            double x[SHOAL_NSTATE];
-            lane_gather(f, i, x);
-            /* guidance reads the estimated position; the inner loops the sensed depth, attitude,
-             * rates and altitude (shoal_fleet_nav_sense); velocities stay the truth */
-            double alt = f->ln.altitude[i];
-            if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH) {
-                x[0] = f->nv.est[i];
-                x[1] = f->nv.est[cap + i];
-                shoal_fleet_nav_sense(f, i, step, x, &alt);
-            }
-            shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i],
-                                      S->setpoint[2 * cap + i]};
-            const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
-            double nu_c[6];
-            for (int k = 0; k < 6; k++) nu_c[k] = f->ln.nuc[(size_t)k * cap + i];
-            shoal_fleet_lane_control(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s, every,
-                                     x, &act, nu_c, alt, origin, S->manual[i], &sp, &f->bl.ctrl[i],
-                                     &f->bl.guid[i], &cmd);
-            S->setpoint[i] = sp.u_m_s;
-            S->setpoint[cap + i] = sp.z_m;
-            S->setpoint[2 * cap + i] = sp.psi_rad;
-            S->cmd[i] = cmd.delta_r_rad;
-            S->cmd[cap + i] = cmd.delta_s_rad;
-            S->cmd[2 * cap + i] = cmd.n_rps;
+        double x[SHOAL_NSTATE];
+        lane_gather(f, i, x);
+        /* guidance reads the estimated position; the inner loops the sensed depth, attitude,
+         * rates and altitude (shoal_fleet_nav_sense); velocities stay the truth */
+        double alt = f->ln.altitude[i];
+        if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH) {
+            x[0] = f->nv.est[i];
+            x[1] = f->nv.est[cap + i];
+            shoal_fleet_nav_sense(f, i, step, x, &alt);
         }
+        shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i], S->setpoint[2 * cap + i]};
+        const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
+        double nu_c[6];
+        for (int k = 0; k < 6; k++) nu_c[k] = f->ln.nuc[(size_t)k * cap + i];
+        shoal_fleet_lane_control_begin(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s, every,
+                                       x, &act, nu_c, alt, origin, S->manual[i], &sp,
+                                       &f->bl.ctrl[i], &f->bl.guid[i], &cmd, &pend[m]);
+        S->setpoint[i] = sp.u_m_s;
+        S->setpoint[cap + i] = sp.z_m;
+        S->setpoint[2 * cap + i] = sp.psi_rad;
+        S->cmd[i] = cmd.delta_r_rad;
+        S->cmd[cap + i] = cmd.delta_s_rad;
+        lane[m] = i;
+        job[m].v = &cf->veh.v;
+        job[m].T_N = pend[m].T_N;
+        job[m].u_r_m_s = pend[m].u_r_m_s;
+        m++;
+    }
+    shoal_ctrl_thrust_to_rate_lanes(job, m);
+    const double dtc = (double)every * f->dt_s;
+    for (size_t j = 0; j < m; j++) {
+        const size_t i = lane[j];
+        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
+        const shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i],
+                                        S->setpoint[2 * cap + i]};
+        shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
+        shoal_ctrl_step_end(&cf->veh.design, &f->bl.ctrl[i], &sp, &pend[j], job[j].ret,
+                            job[j].n_rps, dtc, &cmd);
+        S->cmd[2 * cap + i] = cmd.n_rps;
+    }
+}
+
+/* Guidance, control and actuators of lanes [b0, b0 + nb) at step `step`. */
+static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
+    const size_t cap = f->cap;
+    const unsigned every = f->control_every ? f->control_every : 1;
+    shoal_fleet_state_soa *S = &f->st;
+    if (step % every == 0) {
+        for (size_t c0 = b0; c0 < b0 + nb; c0 += SHOAL_CTRL_LANES_MAX) {
+            const size_t left = b0 + nb - c0;
+            chunk_control(f, c0, left < SHOAL_CTRL_LANES_MAX ? left : SHOAL_CTRL_LANES_MAX, step,
+                          every);
+        }
+    } else if (f->nav_on) {
+        for (size_t i = b0; i < b0 + nb; i++)
+            if (S->status[i] != SHOAL_FLEET_FROZEN && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH &&
+                isnan(f->nv.est[i])) {
+                /* the estimate starts at the true position at the lane's first step */
+                f->nv.est[i] = S->pos[i];
+                f->nv.est[cap + i] = S->pos[cap + i];
+            }
+    }
+    for (size_t i = b0; i < b0 + nb; i++) {
+        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
+        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
+        shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
+        const shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
         shoal_actuators_step_with(&cf->veh.v, &act, &cmd, f->dt_s, cf->prop_decay);
         S->fin[i] = act.delta_r_rad;
         S->fin[cap + i] = act.delta_s_rad;

@@ -506,14 +506,26 @@ uint64_t shoal_fleet_hash(const shoal_fleet *f);
  * on the position relative to origin_m for relative waypoints, with altitude_m as the world writes
  * it: +INFINITY or NaN = unknown, passed to guidance as −1, its "unknown"); then
  * shoal_ctrl_step(x, act, nu_c, sp) over control_every·dt → *cmd, nu_c the lane's current hook
- * (the speed setpoint is through the water). Otherwise nothing changes (commands held). The fleet
- * calls this per lane; so does the reference. */
+ * (the speed setpoint is through the water). Otherwise nothing changes (commands held). The
+ * reference calls this per lane. */
 void shoal_fleet_lane_control(const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission,
                               uint64_t step, double dt_s, unsigned control_every,
                               const double x[SHOAL_NSTATE], const shoal_actuators *act,
                               const double nu_c[6], double altitude_m, const double origin_m[2],
                               int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
                               shoal_ctrl_guidance *guid, shoal_actuators *cmd);
+/* shoal_fleet_lane_control up to its thrust → rate inversion (shoal_ctrl_step_begin): 1 on a
+ * control step, with the inversion's input in *pend, to finish with shoal_ctrl_thrust_to_rate(_lanes)
+ * and shoal_ctrl_step_end over control_every·dt; 0 (nothing changed) otherwise. The fleet calls
+ * this per lane and inverts a block's thrusts together: the same bits as the reference. */
+int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
+                                   const shoal_fleet_mission *mission, uint64_t step, double dt_s,
+                                   unsigned control_every, const double x[SHOAL_NSTATE],
+                                   const shoal_actuators *act, const double nu_c[6],
+                                   double altitude_m, const double origin_m[2], int manual,
+                                   shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                                   shoal_ctrl_guidance *guid, shoal_actuators *cmd,
+                                   shoal_ctrl_pending *pend);
 
 /* Containment test of one state after a step (the fleet runs it per lane, so does the
  * reference): SHOAL_FLEET_REASON_NONE or the reason it must be frozen. */

@@ -215,9 +215,10 @@ static double clamp_fin(double d, double lim, int *sat) {
     return d > lim ? lim : (d < -lim ? -lim : d);
 }
 
-void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
-                     const double x[SHOAL_NSTATE], const shoal_actuators *act, const double nu_c[6],
-                     const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd) {
+void shoal_ctrl_step_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
+                           const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                           const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
+                           shoal_actuators *cmd, shoal_ctrl_pending *pend) {
     /* θ, ψ of shoal_quat_to_euler (the laws use no roll): one atan2 fewer */
     const double z = x[2], th = shoal_quat_pitch(x + 3), psi = shoal_quat_yaw(x + 3);
     const double u = nu_c ? x[7] - nu_c[0] : x[7], q = x[11], r = x[12]; /* u: through water */
@@ -226,6 +227,12 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     int sat = 0, noauth = 0;
     double z_d, psi_d; /* the depth and heading the laws track: shaped, or the raw setpoints */
     shape(d, s, z, psi, sp, dt_s, &z_d, &psi_d);
+    /* the feedback-linearisation laws' model terms, once for all their loops */
+    shoal_ctrl_fl_eval fle;
+    if (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_FL ||
+        d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_FL ||
+        d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_FL)
+        shoal_ctrl_fl_prepare(v, x, act, nu_c, &fle);
 
     /* speed → thrust → rate */
     double T = 0.0;
@@ -242,22 +249,16 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
             T = -Xuu * sp->u_m_s * fabs(sp->u_m_s) - d->lqr.K_speed * (u - sp->u_m_s);
         break;
     case SHOAL_CTRL_FL:
-        T = shoal_ctrl_fl_speed(v, x, act, nu_c, &d->cfg.fl, sp->u_m_s, &noauth);
+        T = shoal_ctrl_fl_speed_at(v, &fle, act, &d->cfg.fl, sp->u_m_s, &noauth);
         break;
     // clang-format off
     default: T = -Xuu * sp->u_m_s * fabs(sp->u_m_s); break;
         // clang-format on
     }
-    double n = 0.0;
-    int tsat = shoal_ctrl_thrust_to_rate(v, u, T, &n);
-    note(s, SHOAL_CTRL_SPEED, T,
-         tsat == 1 ||
-             (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_PID && s->pid.s_speed.saturated));
-    cmd->n_rps = n;
-    if (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_SPEED])
-        /* Saturated thrust: below what n = 0 gives (excess < 0) or above n_max's (> 0). */
-        integrate(s, SHOAL_CTRL_SPEED, d->lqr.K_speed_aug[1], u - sp->u_m_s,
-                  tsat == 1 ? (n > 0.0 ? 1.0 : -1.0) : 0.0, dt_s);
+    /* The thrust → rate inversion and the speed loop's report are shoal_ctrl_step_end's: no
+     * other loop reads what they write. */
+    pend->T_N = T;
+    pend->u_r_m_s = u;
 
     /* depth → δs */
     double ds = 0.0;
@@ -274,7 +275,9 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
         else
             ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - z_d) + d->lqr.K_depth[2] * th);
         break;
-    case SHOAL_CTRL_FL: ds = shoal_ctrl_fl_depth(v, x, act, nu_c, &d->cfg.fl, z_d, &noauth); break;
+    case SHOAL_CTRL_FL:
+        ds = shoal_ctrl_fl_depth_at(v, &fle, x, th, act, &d->cfg.fl, z_d, &noauth);
+        break;
     default: break;
     }
     double ds_c = clamp_fin(ds, dmax, &sat);
@@ -304,7 +307,7 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
             dr = -(d->lqr.K_heading[0] * r + d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - psi_d));
         break;
     case SHOAL_CTRL_FL:
-        dr = shoal_ctrl_fl_heading(v, x, act, nu_c, &d->cfg.fl, psi_d, &noauth);
+        dr = shoal_ctrl_fl_heading_at(v, &fle, x, th, psi, act, &d->cfg.fl, psi_d, &noauth);
         break;
     default: break;
     }
@@ -318,7 +321,30 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
         !(d->cfg.shaping.enabled && s->ref_psi_rad != sp->psi_rad)) /* as depth: not mid-turn */
         integrate(s, SHOAL_CTRL_HEADING, d->lqr.K_heading_aug[2], shoal_ctrl_wrap_pi(psi - psi_d),
                   dr - dr_c, dt_s);
+}
 
+void shoal_ctrl_step_end(const shoal_ctrl_design *d, shoal_ctrl_state *s,
+                         const shoal_ctrl_setpoint *sp, const shoal_ctrl_pending *pend, int tsat,
+                         double n, double dt_s, shoal_actuators *cmd) {
+    const double T = pend->T_N, u = pend->u_r_m_s;
+    note(s, SHOAL_CTRL_SPEED, T,
+         tsat == 1 ||
+             (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_PID && s->pid.s_speed.saturated));
+    cmd->n_rps = n;
+    if (d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_LQR && d->lqr.integrator[SHOAL_CTRL_SPEED])
+        /* Saturated thrust: below what n = 0 gives (excess < 0) or above n_max's (> 0). */
+        integrate(s, SHOAL_CTRL_SPEED, d->lqr.K_speed_aug[1], u - sp->u_m_s,
+                  tsat == 1 ? (n > 0.0 ? 1.0 : -1.0) : 0.0, dt_s);
     s->t_s += dt_s;
     s->steps++;
+}
+
+void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
+                     const double x[SHOAL_NSTATE], const shoal_actuators *act, const double nu_c[6],
+                     const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd) {
+    shoal_ctrl_pending p;
+    shoal_ctrl_step_begin(d, v, s, x, act, nu_c, sp, dt_s, cmd, &p);
+    double n = 0.0;
+    const int tsat = shoal_ctrl_thrust_to_rate(v, p.u_r_m_s, p.T_N, &n);
+    shoal_ctrl_step_end(d, s, sp, &p, tsat, n, dt_s, cmd);
 }

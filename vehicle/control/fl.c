@@ -17,6 +17,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "../shoal_terms.h"
 #include "shoal_ctrl.h"
 
 /* |b| below this (per unit input) means the input has no authority: the fins at u ≈ 0. */
@@ -32,47 +33,88 @@ void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g) {
     g->lambda32 = 0.36;
 }
 
-/* ν̇ at x under act in the current nu_c (NULL = still water) with the given term mask. */
-static void nudot(const shoal_vehicle *v, const double x[SHOAL_NSTATE], const shoal_actuators *a,
-                  const double nu_c[6], unsigned terms, double out[6]) {
-    double xd[SHOAL_NSTATE];
-    shoal_vehicle_deriv(v, x, a, nu_c, terms, xd);
-    memcpy(out, xd + 7, 6 * sizeof(double));
+/* The five model evaluations of the three laws (speed: thrust off; depth: δs = 0 and 1; heading:
+ * δr = 0 and 1) differ only in the lift term's fin angles and in whether thrust is on. Every
+ * other term, and the sum t_res + t_drag that shoal_vehicle_deriv forms first, is computed once
+ * here with dynamics.c's own expressions; each evaluation then finishes its sum in dynamics.c's
+ * order, (((t_res + t_drag) + t_lift) + t_am) + t_thr) + t_rb, and forms only the row of
+ * (M_RB + M_A)⁻¹ τ its law reads. So each a and b is the bits shoal_vehicle_deriv gives, for a
+ * fifth of the work. */
+void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                           const shoal_actuators *act, const double nu_c[6],
+                           shoal_ctrl_fl_eval *e) {
+    const shoal_coeffs *c = &v->c;
+    const double *quat = x + 3, *nu = x + 7;
+    for (int i = 0; i < 6; i++) e->nu_r[i] = nu_c ? nu[i] - nu_c[i] : nu[i];
+    double t_res[6], t_drag[6], down[3];
+    shoal_quat_down(quat, down);
+    shoal_term_restoring(v->weight_N, v->buoyancy_N, v->rg_m[0], v->rg_m[1], v->rg_m[2], 0.0, 0.0,
+                         0.0, down, t_res);
+    shoal_term_drag(c->Xuu, c->Yvv, c->Yrr, c->Zww, c->Zqq, c->Kpp, c->Mww, c->Mqq, c->Nvv, c->Nrr,
+                    e->nu_r, t_drag);
+    for (int i = 0; i < 6; i++) e->res_drag[i] = t_res[i] + t_drag[i];
+    shoal_uprod comb, ampart, k_am;
+    shoal_uprod_of(c, &v->parts, &comb, &ampart);
+    shoal_uprod_split(&comb, &ampart, 1, 1, &e->k_lift, &k_am);
+    static const double still[6] = {0};
+    double t_cur[6];
+    shoal_term_added_mass(c->Xwq, c->Xqq, c->Xvr, c->Xrr, c->Ywp, c->Ypq, c->Zvp, c->Zrp, c->Mvp,
+                          c->Mrp, c->Nwp, c->Npq, &k_am, e->nu_r, e->t_am);
+    shoal_term_current_inertia(c->Xudot, c->Yvdot, c->Zwdot, c->Mwdot, c->Nvdot, nu,
+                               nu_c ? nu_c : still, t_cur);
+    for (int i = 0; i < 6; i++) e->t_am[i] += t_cur[i];
+    for (int i = 0; i < 6; i++) e->t_thr[i] = 0.0;
+    for (int k = 0; k < v->nprop && k < 2; k++) {
+        double T, Q, tk[6];
+        shoal_term_propeller(&v->prop[k], v->rho_kg_m3, e->nu_r[0], act->n_rps, &T, &Q);
+        shoal_term_thrust(T, Q, tk);
+        for (int i = 0; i < 6; i++) e->t_thr[i] += tk[i];
+    }
+    shoal_term_rigid_body(v->mass_kg, v->rg_m, v->inertia_kgm2, nu, e->t_rb);
+    double pos_dot[3], quat_dot[4];
+    shoal_term_kinematics(quat, nu, pos_dot, quat_dot);
+    e->zdot = pos_dot[2];
 }
 
-double shoal_ctrl_fl_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const double nu_c[6],
-                           const shoal_ctrl_fl_gains *g, double u_d, int *no_authority) {
+/* Row `row` of ν̇ = (M_RB + M_A)⁻¹ τ with the fins at (dr, ds), thrust on or off. */
+static double accel(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e, double dr, double ds,
+                    int thrust_on, int row) {
+    const shoal_coeffs *c = &v->c;
+    double t_lift[6], tau[6];
+    shoal_term_lift(&e->k_lift, c->Yuudr, c->Zuuds, c->Muuds, c->Nuudr, e->nu_r, dr, ds, t_lift);
+    for (int i = 0; i < 6; i++)
+        tau[i] = e->res_drag[i] + t_lift[i] + e->t_am[i] + (thrust_on ? e->t_thr[i] : 0.0) +
+                 e->t_rb[i];
+    const double *r = v->mass_inverse + 6 * row;
+    return r[0] * tau[0] + r[1] * tau[1] + r[2] * tau[2] + r[3] * tau[3] + r[4] * tau[4] +
+           r[5] * tau[5];
+}
+
+double shoal_ctrl_fl_speed_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
+                              const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
+                              int *no_authority) {
     /* u̇ = a_u + (M⁻¹)₁₁ T: thrust enters τ only in X (the disc is on the axis, terms/thrust.h);
      * its roll reaction reaches u̇ only through (M⁻¹)₁₄, zero unless y_G ≠ 0, and is left out. */
-    double a[6];
-    nudot(v, x, act, nu_c, SHOAL_TERM_ALL & ~SHOAL_TERM_THRUST, a);
+    const double a0 = accel(v, e, act->delta_r_rad, act->delta_s_rad, 0, 0);
     const double b = v->mass_inverse[0];
     *no_authority = !(fabs(b) > SHOAL_CTRL_FL_MIN_AUTHORITY);
     if (*no_authority) return 0.0;
-    /* The error is on the surge through the water (shoal_ctrl_step). */
-    const double u_r = nu_c ? x[7] - nu_c[0] : x[7];
-    const double udot_d = -g->lambda1 * (u_r - u_d);
-    return (udot_d - a[0]) / b;
+    /* The error is on the surge through the water (shoal_ctrl_step): u_r = ν_r's surge. */
+    const double udot_d = -g->lambda1 * (e->nu_r[0] - u_d);
+    return (udot_d - a0) / b;
 }
 
-double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                           const shoal_actuators *act, const double nu_c[6],
-                           const shoal_ctrl_fl_gains *g, double z_d, int *no_authority) {
-    const double th = shoal_quat_pitch(x + 3), u = x[7], q = x[11]; /* θ alone: no atan2 */
+double shoal_ctrl_fl_depth_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
+                              const double x[SHOAL_NSTATE], double theta_rad,
+                              const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
+                              int *no_authority) {
+    const double th = theta_rad, u = x[7], q = x[11];
     /* ż measured: the NED rate from the kinematics. The chain's u is over ground (z is a
      * position); a_q and b_q see ν_r (lift and drag are relative to the water). */
-    double xd[SHOAL_NSTATE];
-    shoal_actuators a0 = *act;
-    a0.delta_s_rad = 0.0;
-    shoal_vehicle_deriv(v, x, &a0, nu_c, SHOAL_TERM_ALL, xd);
-    const double zdot = xd[2];
-    const double aq = xd[11];
-    shoal_actuators a1 = a0;
-    a1.delta_s_rad = 1.0;
-    double n1[6];
-    nudot(v, x, &a1, nu_c, SHOAL_TERM_ALL, n1);
-    const double bq = n1[4] - aq; /* exact: δs enters τ linearly (terms/lift.h) */
+    const double zdot = e->zdot;
+    const double aq = accel(v, e, act->delta_r_rad, 0.0, 1, 4);
+    const double bq = accel(v, e, act->delta_r_rad, 1.0, 1, 4) - aq; /* exact: δs enters τ
+                                                                          linearly (lift.h) */
     const double uc = u * cos(th);
     *no_authority = !(fabs(bq) > SHOAL_CTRL_FL_MIN_AUTHORITY) || !(fabs(uc) > 1e-6);
     if (*no_authority) return 0.0;
@@ -82,25 +124,46 @@ double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
     return (qdot_d - aq) / bq;
 }
 
-double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
-                             const shoal_actuators *act, const double nu_c[6],
-                             const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority) {
-    double eul[3];
-    shoal_quat_to_euler(x + 3, eul);
-    const double ph = eul[0], th = eul[1], psi = eul[2], q = x[11], r = x[12];
-    shoal_actuators a0 = *act, a1;
-    a0.delta_r_rad = 0.0;
-    a1 = a0;
-    a1.delta_r_rad = 1.0;
-    double n0[6], n1[6];
-    nudot(v, x, &a0, nu_c, SHOAL_TERM_ALL, n0);
-    nudot(v, x, &a1, nu_c, SHOAL_TERM_ALL, n1);
-    const double ar = n0[5], br = n1[5] - n0[5];
+double shoal_ctrl_fl_heading_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
+                                const double x[SHOAL_NSTATE], double theta_rad, double psi_rad,
+                                const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
+                                double psi_d, int *no_authority) {
+    const double *qt = x + 3; /* φ as shoal_quat_to_euler's: θ, ψ are the caller's */
+    const double ph = atan2(2.0 * (qt[0] * qt[1] + qt[2] * qt[3]),
+                            1.0 - 2.0 * (qt[1] * qt[1] + qt[2] * qt[2]));
+    const double th = theta_rad, psi = psi_rad, q = x[11], r = x[12];
+    const double ar = accel(v, e, 0.0, act->delta_s_rad, 1, 5);
+    const double br = accel(v, e, 1.0, act->delta_s_rad, 1, 5) - ar;
     const double k = cos(ph) / cos(th); /* ψ̈ ≈ k ṙ */
     *no_authority = !(fabs(br * k) > SHOAL_CTRL_FL_MIN_AUTHORITY);
     if (*no_authority) return 0.0;
     const double psidot = (q * sin(ph) + r * cos(ph)) / cos(th);
-    const double e = shoal_ctrl_wrap_pi(psi - psi_d);
-    const double psidd_d = -g->lambda31 * psidot - g->lambda32 * e;
+    const double e_psi = shoal_ctrl_wrap_pi(psi - psi_d);
+    const double psidd_d = -g->lambda31 * psidot - g->lambda32 * e_psi;
     return (psidd_d / k - ar) / br;
+}
+
+double shoal_ctrl_fl_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double u_d, int *no_authority) {
+    shoal_ctrl_fl_eval e;
+    shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
+    return shoal_ctrl_fl_speed_at(v, &e, act, g, u_d, no_authority);
+}
+
+double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                           const shoal_actuators *act, const double nu_c[6],
+                           const shoal_ctrl_fl_gains *g, double z_d, int *no_authority) {
+    shoal_ctrl_fl_eval e;
+    shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
+    return shoal_ctrl_fl_depth_at(v, &e, x, shoal_quat_pitch(x + 3), act, g, z_d, no_authority);
+}
+
+double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                             const shoal_actuators *act, const double nu_c[6],
+                             const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority) {
+    shoal_ctrl_fl_eval e;
+    shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
+    return shoal_ctrl_fl_heading_at(v, &e, x, shoal_quat_pitch(x + 3), shoal_quat_yaw(x + 3), act,
+                                    g, psi_d, no_authority);
 }

@@ -32,6 +32,7 @@
 #define SHOAL_CTRL_H
 
 #include "../shoal_vehicle.h"
+#include "../terms/uprod.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -326,6 +327,18 @@ double shoal_ctrl_wrap_pi(double a_rad);
  * what [0, n_max] delivers (n then saturates at the nearer end), 0 otherwise; −1 if the vehicle
  * has no propeller (n = 0). */
 int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_r_m_s, double T_N, double *n_rps);
+/* The same for `count` vehicles at once, job[i] = (v, u_r_m_s, T_N) → (n_rps, ret): every
+ * vehicle's iterations are shoal_ctrl_thrust_to_rate's, operation for operation, so each result
+ * has its bits; the vehicles' iterations are interleaved so their divisions and square roots
+ * overlap instead of waiting on one another. count ≤ SHOAL_CTRL_LANES_MAX. */
+#define SHOAL_CTRL_LANES_MAX 64
+typedef struct shoal_ctrl_thrust_job {
+    const shoal_vehicle *v;
+    double u_r_m_s, T_N; /* in: surge through the water, m/s; thrust demand, N */
+    double n_rps;        /* out: the rate, rev/s */
+    int ret;             /* out: shoal_ctrl_thrust_to_rate's return value */
+} shoal_ctrl_thrust_job;
+void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count);
 
 /* ---- feedback linearisation (fl.c) ---- */
 
@@ -361,6 +374,29 @@ double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
 double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                              const shoal_actuators *act, const double nu_c[6],
                              const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority);
+/* What the five model evaluations of the laws share at one state (fl.c): ν_r, the sum
+ * t_res + t_drag, the added-mass (with current inertia), thrust and rigid-body terms, the lift's
+ * u-product coefficients and ż. Filled by shoal_ctrl_fl_prepare; the _at laws then give the same
+ * bits as the laws above, which prepare it themselves. */
+typedef struct shoal_ctrl_fl_eval {
+    double nu_r[6], res_drag[6], t_am[6], t_thr[6], t_rb[6];
+    shoal_uprod k_lift;
+    double zdot; /* ż, m/s, NED */
+} shoal_ctrl_fl_eval;
+void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
+                           const shoal_actuators *act, const double nu_c[6], shoal_ctrl_fl_eval *e);
+/* The laws on a prepared evaluation; theta_rad, psi_rad: shoal_quat_pitch, shoal_quat_yaw of x. */
+double shoal_ctrl_fl_speed_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
+                              const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
+                              int *no_authority);
+double shoal_ctrl_fl_depth_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
+                              const double x[SHOAL_NSTATE], double theta_rad,
+                              const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
+                              int *no_authority);
+double shoal_ctrl_fl_heading_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
+                                const double x[SHOAL_NSTATE], double theta_rad, double psi_rad,
+                                const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
+                                double psi_d, int *no_authority);
 
 /* ---- one controller (ctrl.c) ---- */
 
@@ -477,6 +513,25 @@ void shoal_ctrl_reset(const shoal_ctrl_design *d, shoal_ctrl_state *s);
 void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
                      const double x[SHOAL_NSTATE], const shoal_actuators *act, const double nu_c[6],
                      const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd);
+
+/* shoal_ctrl_step in two halves around its thrust → rate inversion, so that a caller can invert
+ * many vehicles' thrusts together (shoal_ctrl_thrust_to_rate_lanes): begin shapes the references
+ * and runs the three laws (the fin commands and their reports), leaving in *pend the thrust
+ * demand and the surge through the water to invert it at; end takes the inversion's result
+ * (its return value tsat and rate n) and finishes the speed loop's report. begin,
+ * shoal_ctrl_thrust_to_rate(v, pend.u_r_m_s, pend.T_N, &n), end is shoal_ctrl_step, bit for
+ * bit (it is how shoal_ctrl_step runs). */
+typedef struct shoal_ctrl_pending {
+    double T_N;     /* thrust demand, N */
+    double u_r_m_s; /* surge through the water it is inverted at, m/s */
+} shoal_ctrl_pending;
+void shoal_ctrl_step_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_state *s,
+                           const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                           const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
+                           shoal_actuators *cmd, shoal_ctrl_pending *pend);
+void shoal_ctrl_step_end(const shoal_ctrl_design *d, shoal_ctrl_state *s,
+                         const shoal_ctrl_setpoint *sp, const shoal_ctrl_pending *pend, int tsat,
+                         double n, double dt_s, shoal_actuators *cmd);
 
 /* ---- closed-loop runs and metrics (run.c) ---- */
 

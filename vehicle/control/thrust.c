@@ -89,7 +89,15 @@ static double quadratic_guess(const shoal_vehicle *v, double u, double T) {
     return r1 > r2 ? r1 : r2;
 }
 
-int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps) {
+/* One inversion in progress: the bracket lo < n < hi and the demand. */
+typedef struct root_state {
+    double lo, hi, n;
+} root_state;
+
+/* The checks and the start: returns the result (−1, 0, 1) with *n_rps set when no iteration is
+ * needed, else 2 with the iteration's start in *r. */
+static int root_start(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps,
+                      root_state *r) {
     if (v->nprop <= 0) {
         *n_rps = 0.0;
         return -1;
@@ -111,27 +119,64 @@ int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, 
         *n_rps = n_max;
         return T_N > t_hi ? 1 : 0;
     }
-    double lo = 0.0, hi = n_max;
+    r->lo = 0.0;
+    r->hi = n_max;
     double n = quadratic_guess(v, u_m_s, T_N);
-    if (!(n > lo && n < hi)) n = 0.5 * (lo + hi);
-    for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS; k++) {
-        const double f = total_thrust(v, u_m_s, n) - T_N;
-        if (f == 0.0) break;
-        if (f < 0.0)
-            lo = n;
-        else
-            hi = n;
-        const double d = total_slope(v, u_m_s, n);
-        /* Converged: the Newton step is within a few ulps of n (the thrust's own rounding). */
-        if (d > 0.0 && fabs(f) <= 4.0 * DBL_EPSILON * n * d) break;
-        double next = n - f / d;
-        if (!(d > 0.0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (next == lo || next == hi) { /* the bracket is down to adjacent doubles */
-            n = next;
-            break;
-        }
-        n = next;
-    }
-    *n_rps = n;
+    if (!(n > r->lo && n < r->hi)) n = 0.5 * (r->lo + r->hi);
+    r->n = n;
+    return 2;
+}
+
+/* One safeguarded Newton step; 1 when r->n is the root. */
+static int root_step(const shoal_vehicle *v, double u_m_s, double T_N, root_state *r) {
+    const double n = r->n;
+    const double f = total_thrust(v, u_m_s, n) - T_N;
+    if (f == 0.0) return 1;
+    if (f < 0.0)
+        r->lo = n;
+    else
+        r->hi = n;
+    const double d = total_slope(v, u_m_s, n);
+    /* Converged: the Newton step is within a few ulps of n (the thrust's own rounding). */
+    if (d > 0.0 && fabs(f) <= 4.0 * DBL_EPSILON * n * d) return 1;
+    double next = n - f / d;
+    if (!(d > 0.0) || !(next > r->lo && next < r->hi)) next = 0.5 * (r->lo + r->hi);
+    r->n = next;
+    return next == r->lo || next == r->hi; /* the bracket is down to adjacent doubles */
+}
+
+int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, double *n_rps) {
+    root_state r;
+    const int ret = root_start(v, u_m_s, T_N, n_rps, &r);
+    if (ret != 2) return ret;
+    for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS; k++)
+        if (root_step(v, u_m_s, T_N, &r)) break;
+    *n_rps = r.n;
     return 0;
+}
+
+void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count) {
+    root_state r[SHOAL_CTRL_LANES_MAX];
+    unsigned char live[SHOAL_CTRL_LANES_MAX];
+    if (count > SHOAL_CTRL_LANES_MAX) count = SHOAL_CTRL_LANES_MAX;
+    size_t nlive = 0;
+    for (size_t i = 0; i < count; i++) {
+        shoal_ctrl_thrust_job *J = &job[i];
+        J->ret = root_start(J->v, J->u_r_m_s, J->T_N, &J->n_rps, &r[i]);
+        live[i] = J->ret == 2;
+        nlive += live[i];
+    }
+    /* Step k of every vehicle still iterating, then step k + 1: each vehicle takes the steps the
+     * scalar loop takes (at most SHOAL_CTRL_ROOT_STEPS, stopping at the same test). */
+    for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS && nlive; k++)
+        for (size_t i = 0; i < count; i++)
+            if (live[i] && root_step(job[i].v, job[i].u_r_m_s, job[i].T_N, &r[i])) {
+                live[i] = 0;
+                nlive--;
+            }
+    for (size_t i = 0; i < count; i++)
+        if (job[i].ret == 2) {
+            job[i].n_rps = r[i].n;
+            job[i].ret = 0;
+        }
 }
