@@ -16,7 +16,10 @@
  * The default run takes a few minutes: ~10⁶ vehicle-steps per point (fewer steps for large N, at
  * least one control period), the reference over at most the first 10⁵ vehicles; --full runs
  * 2·10⁷ vehicle-steps per point and the reference over every vehicle. CPU% (process CPU time over
- * wall time) shows when the shared machine did not give the run its cores.
+ * wall time) shows when the shared machine did not give the run its cores; "per CPU-s" (vehicle-
+ * steps per second of process CPU time) and "/held" (that over the held row's, same N and
+ * threads; the held row runs first) compare the rates by the CPU they took, which a shared
+ * machine does not dilute as it does wall time.
  *
  * Arithmetic per vehicle-step, counted from the code (the force terms of vehicle/terms/ and the
  * RK4 of fleet_step.c; each +, −, ×, ÷, √ one flop):
@@ -93,8 +96,9 @@ static bench_vehicles bv;
 /* vehicle-steps/s of f over `steps` steps (a multiple of the control period, starting on a
  * control step, so every lane runs its guidance and control steps/every times), in chunks of at
  * most 100 steps as a 1 Hz log would call it; best of two. */
-static double time_fleet(shoal_fleet *f, unsigned steps, double *cpu_share) {
+static double time_fleet(shoal_fleet *f, unsigned steps, double *cpu_share, double *per_cpu) {
     double best = 0;
+    *per_cpu = 0;
     for (int rep = 0; rep < 2; rep++) {
         const double t0 = bench_now_s(), c0 = bench_cpu_s();
         for (unsigned s = 0; s < steps;) {
@@ -102,12 +106,14 @@ static double time_fleet(shoal_fleet *f, unsigned steps, double *cpu_share) {
             shoal_fleet_step(f, c);
             s += c;
         }
-        const double wall = bench_now_s() - t0;
+        const double wall = bench_now_s() - t0, cpu = bench_cpu_s() - c0;
         const double v = (double)shoal_fleet_size(f) * steps / wall;
+        const double vc = (double)shoal_fleet_size(f) * steps / cpu;
         if (v > best) {
             best = v;
-            *cpu_share = (bench_cpu_s() - c0) / wall;
+            *cpu_share = cpu / wall;
         }
+        if (vc > *per_cpu) *per_cpu = vc;
     }
     return best;
 }
@@ -180,12 +186,13 @@ int main(int argc, char **argv) {
     printf("guidance + control + actuators + RK4 on every vehicle; control at 100 Hz (every "
            "step) or 10 Hz (every 10 steps); \"held\": commands held, no guidance or control "
            "(the stepper alone)\n\n");
-    printf("%-8s %8s %4s %3s %6s %12s %10s %8s %12s %8s %7s %5s\n", "fleet", "N", "ctlHz", "thr",
-           "steps", "veh-steps/s", "RTF", "B/veh", "ref steps/s", "x/core", "%peak", "CPU%");
+    printf("%-8s %8s %4s %3s %6s %12s %10s %8s %12s %8s %7s %5s %12s %6s\n", "fleet", "N", "ctlHz",
+           "thr", "steps", "veh-steps/s", "RTF", "B/veh", "ref steps/s", "x/core", "%peak", "CPU%",
+           "per CPU-s", "/held");
     /* 100 Hz, 10 Hz, and "held": no guidance or control after the warm-up (commands held), the
      * stepper alone. */
     const unsigned HELD = 1000000000u;
-    unsigned everies[3] = {1, 10, HELD};
+    unsigned everies[3] = {HELD, 1, 10}; /* held first: the others' CPU ratio is over it */
     int nev = 3;
     if (every_only > 0) everies[0] = (unsigned)every_only, nev = 1;
     for (size_t n = min_n; n <= max_n; n *= 10) {
@@ -203,7 +210,8 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "fleet_bench: out of memory\n");
                 return 1;
             }
-            shoal_fleet_step(f, 10); /* warm the caches and the thread pool */
+            shoal_fleet_step(f, 10);     /* warm the caches and the thread pool */
+            double held_cpu[2] = {0, 0}; /* held's vehicle-steps per CPU-second, 1 and 2 threads */
             for (int ev = 0; ev < nev; ev++) {
                 const unsigned every = everies[ev];
                 const unsigned per = every == HELD ? 1 : every; /* steps per period */
@@ -214,15 +222,20 @@ int main(int argc, char **argv) {
                 for (unsigned thr = 1; thr <= 2; thr++) {
                     if (shoal_fleet_set_threads(f, thr, &err)) return 1;
                     if (every != HELD) align(f, every);
-                    double share = 0;
-                    const double vs = time_fleet(f, steps, &share);
+                    double share = 0, per_cpu = 0;
+                    const double vs = time_fleet(f, steps, &share, &per_cpu);
                     const double flops = FLOPS_PER_STEP * vs / thr;
                     char hz[16];
                     snprintf(hz, sizeof hz, every == HELD ? "held" : "%g", 100.0 / every);
-                    printf("%-8s %8zu %5s %3u %6u %12.4g %10.4g %8.0f %12.4g %8.2f %7.1f %5.0f\n",
+                    char rel[16] = "-";
+                    if (held_cpu[thr - 1] > 0)
+                        snprintf(rel, sizeof rel, "%.2f", per_cpu / held_cpu[thr - 1]);
+                    printf("%-8s %8zu %5s %3u %6u %12.4g %10.4g %8.0f %12.4g %8.2f %7.1f %5.0f "
+                           "%12.4g %6s\n",
                            mixed ? "mixed" : "uniform", n, hz, thr, steps, vs,
                            vs / (double)n * 0.01, (double)shoal_fleet_bytes(f) / (double)n, ref,
-                           vs / thr / ref, 100.0 * flops / peak, 100.0 * share);
+                           vs / thr / ref, 100.0 * flops / peak, 100.0 * share, per_cpu, rel);
+                    if (every == HELD) held_cpu[thr - 1] = per_cpu;
                 }
             }
             if (m < n)
@@ -237,7 +250,11 @@ int main(int argc, char **argv) {
     printf("\nx/core: the fleet's vehicle-steps/s per thread over the scalar reference's on one "
            "thread.\nCPU%%: process CPU time over wall time while timing (100 per busy thread; "
            "less "
-           "means the machine was shared).\n%%peak: the dynamics' %.0f flops per vehicle-step at "
+           "means the machine was shared).\nper CPU-s: vehicle-steps per second of process CPU "
+           "time (best of the two repetitions), which sharing the machine does not dilute; /held: "
+           "that over the held row's at the same N and threads (at 2 threads the CPU time "
+           "includes OpenMP's waiting at the end of each step).\n%%peak: the dynamics' %.0f flops "
+           "per vehicle-step at "
            "the measured rate per "
            "core, over the measured peak; guidance and control are not counted. Load average at "
            "the end %.2f.\n",

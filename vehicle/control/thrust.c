@@ -65,7 +65,8 @@ static double total_slope(const shoal_vehicle *v, double u, double n) {
  * open-water fit) and for the rated form, A n² + B n + C = T exactly, so Newton starts on the
  * root; higher terms are left out of the start only. NaN when the quadratic has no positive
  * root (the caller then starts mid-bracket). */
-static double quadratic_guess(const shoal_vehicle *v, double u, double T) {
+static void guess_coeffs(const shoal_vehicle *v, double u, double T, double *A_, double *B_,
+                         double *C_) {
     double A = 0.0, B = 0.0, C = 0.0;
     for (int i = 0; i < v->nprop && i < 2; i++) {
         const shoal_propeller *p = &v->prop[i];
@@ -81,12 +82,32 @@ static double quadratic_guess(const shoal_vehicle *v, double u, double T) {
         if (p->nkt > 2) C += k * p->kt[2] * c * c;
     }
     C -= T;
+    *A_ = A, *B_ = B, *C_ = C;
+}
+
+static double guess_root(double A, double B, double C) {
     const double disc = B * B - 4.0 * A * C;
     if (!(A > 0.0) || !(disc >= 0.0)) return NAN;
     /* The larger root, without cancellation: q = −(B + sign(B)√disc)/2, roots q/A and C/q. */
     const double q = -0.5 * (B + copysign(sqrt(disc), B));
     const double r1 = q / A, r2 = q != 0.0 ? C / q : -HUGE_VAL;
     return r1 > r2 ? r1 : r2;
+}
+
+static double quadratic_guess(const shoal_vehicle *v, double u, double T) {
+    double A, B, C;
+    guess_coeffs(v, u, T, &A, &B, &C);
+    return guess_root(A, B, C);
+}
+
+static double rate_max(const shoal_vehicle *v) {
+    double n_max = HUGE_VAL;
+    for (int i = 0; i < v->nprop && i < 2; i++) {
+        double m = v->prop[i].max_rpm > 0.0 ? v->prop[i].max_rpm / 60.0
+                                            : SHOAL_CTRL_NMAX_DEFAULT_RPS;
+        if (m < n_max) n_max = m;
+    }
+    return n_max;
 }
 
 /* One inversion in progress: the bracket lo < n < hi and the demand. */
@@ -102,12 +123,7 @@ static int root_start(const shoal_vehicle *v, double u_m_s, double T_N, double *
         *n_rps = 0.0;
         return -1;
     }
-    double n_max = HUGE_VAL;
-    for (int i = 0; i < v->nprop && i < 2; i++) {
-        double m = v->prop[i].max_rpm > 0.0 ? v->prop[i].max_rpm / 60.0
-                                            : SHOAL_CTRL_NMAX_DEFAULT_RPS;
-        if (m < n_max) n_max = m;
-    }
+    const double n_max = rate_max(v);
     /* T(u, 0) is ±0 for either form (terms/thrust.h: n = 0 gives 0 in the open-water form, and
      * s = 0 in the rated one), whatever u: no evaluation needed. */
     const double t_lo = 0.0, t_hi = total_thrust(v, u_m_s, n_max);
@@ -155,28 +171,92 @@ int shoal_ctrl_thrust_to_rate(const shoal_vehicle *v, double u_m_s, double T_N, 
     return 0;
 }
 
+/* The lanes' version runs root_start and root_step in phases, each a loop over the vehicles with
+ * independent iterations (the thrust at n_max; the checks; the guess's coefficients; its square
+ * root and division; per Newton step the thrust, then the slope, then the update), so that the
+ * processor overlaps the vehicles' long-latency divisions and square roots. Each vehicle's
+ * operations, their order and their tests are root_start's and root_step's. */
 void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count) {
     root_state r[SHOAL_CTRL_LANES_MAX];
-    unsigned char live[SHOAL_CTRL_LANES_MAX];
+    double a[SHOAL_CTRL_LANES_MAX], b[SHOAL_CTRL_LANES_MAX], c[SHOAL_CTRL_LANES_MAX];
+    unsigned char live[SHOAL_CTRL_LANES_MAX], iter[SHOAL_CTRL_LANES_MAX];
     if (count > SHOAL_CTRL_LANES_MAX) count = SHOAL_CTRL_LANES_MAX;
-    size_t nlive = 0;
+    /* root_start: the rate limit and its thrust (a: n_max, b: t_hi) */
     for (size_t i = 0; i < count; i++) {
-        shoal_ctrl_thrust_job *J = &job[i];
-        J->ret = root_start(J->v, J->u_r_m_s, J->T_N, &J->n_rps, &r[i]);
-        live[i] = J->ret == 2;
-        nlive += live[i];
+        const shoal_vehicle *v = job[i].v;
+        live[i] = v->nprop > 0;
+        iter[i] = 0;
+        if (!live[i]) {
+            job[i].n_rps = 0.0;
+            job[i].ret = -1;
+            continue;
+        }
+        a[i] = rate_max(v);
+        b[i] = total_thrust(v, job[i].u_r_m_s, a[i]);
     }
-    /* Step k of every vehicle still iterating, then step k + 1: each vehicle takes the steps the
-     * scalar loop takes (at most SHOAL_CTRL_ROOT_STEPS, stopping at the same test). */
-    for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS && nlive; k++)
+    for (size_t i = 0; i < count; i++) {
+        if (!live[i]) continue;
+        const double T_N = job[i].T_N, t_lo = 0.0, t_hi = b[i];
+        live[i] = 0;
+        if (!(T_N > t_lo)) {
+            job[i].n_rps = 0.0;
+            job[i].ret = T_N < t_lo ? 1 : 0;
+        } else if (!(T_N < t_hi)) {
+            job[i].n_rps = a[i];
+            job[i].ret = T_N > t_hi ? 1 : 0;
+        } else {
+            r[i].lo = 0.0;
+            r[i].hi = a[i];
+            job[i].ret = 0;
+            live[i] = 1;
+        }
+        iter[i] = live[i];
+    }
+    size_t nlive = 0;
+    for (size_t i = 0; i < count; i++)
+        if (live[i]) guess_coeffs(job[i].v, job[i].u_r_m_s, job[i].T_N, &a[i], &b[i], &c[i]);
+    for (size_t i = 0; i < count; i++) {
+        if (!live[i]) continue;
+        double n = guess_root(a[i], b[i], c[i]);
+        if (!(n > r[i].lo && n < r[i].hi)) n = 0.5 * (r[i].lo + r[i].hi);
+        r[i].n = n;
+        nlive++;
+    }
+    /* root_step k of every vehicle still iterating (at most SHOAL_CTRL_ROOT_STEPS, stopping at
+     * the same tests), in three phases: a = f, b = d. */
+    for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS && nlive; k++) {
         for (size_t i = 0; i < count; i++)
-            if (live[i] && root_step(job[i].v, job[i].u_r_m_s, job[i].T_N, &r[i])) {
+            if (live[i]) a[i] = total_thrust(job[i].v, job[i].u_r_m_s, r[i].n) - job[i].T_N;
+        for (size_t i = 0; i < count; i++) {
+            if (!live[i]) continue;
+            if (a[i] == 0.0) {
+                live[i] = 0;
+                nlive--;
+                continue;
+            }
+            if (a[i] < 0.0)
+                r[i].lo = r[i].n;
+            else
+                r[i].hi = r[i].n;
+            b[i] = total_slope(job[i].v, job[i].u_r_m_s, r[i].n);
+        }
+        for (size_t i = 0; i < count; i++) {
+            if (!live[i]) continue;
+            const double f = a[i], d = b[i], n = r[i].n;
+            if (d > 0.0 && fabs(f) <= 4.0 * DBL_EPSILON * n * d) {
+                live[i] = 0;
+                nlive--;
+                continue;
+            }
+            double next = n - f / d;
+            if (!(d > 0.0) || !(next > r[i].lo && next < r[i].hi)) next = 0.5 * (r[i].lo + r[i].hi);
+            r[i].n = next;
+            if (next == r[i].lo || next == r[i].hi) {
                 live[i] = 0;
                 nlive--;
             }
-    for (size_t i = 0; i < count; i++)
-        if (job[i].ret == 2) {
-            job[i].n_rps = r[i].n;
-            job[i].ret = 0;
         }
+    }
+    for (size_t i = 0; i < count; i++)
+        if (iter[i]) job[i].n_rps = r[i].n;
 }
