@@ -35,8 +35,9 @@ void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g) {
 
 /* The five model evaluations of the three laws (speed: thrust off; depth: δs = 0 and 1; heading:
  * δr = 0 and 1) differ only in the lift term's fin angles and in whether thrust is on. Every
- * other term, and the sum t_res + t_drag that shoal_vehicle_deriv forms first, is computed once
- * here with dynamics.c's own expressions; each evaluation then finishes its sum in dynamics.c's
+ * other term, the sum t_res + t_drag that shoal_vehicle_deriv forms first and the lift's parts
+ * without the fins, is computed once here with dynamics.c's own expressions; each evaluation
+ * then adds the lift's fin terms and finishes its sum in dynamics.c's
  * order, (((t_res + t_drag) + t_lift) + t_am) + t_thr) + t_rb, and forms only the row of
  * (M_RB + M_A)⁻¹ τ its law reads. So each a and b is the bits shoal_vehicle_deriv gives, for a
  * fifth of the work. */
@@ -53,9 +54,23 @@ void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
     shoal_term_drag(c->Xuu, c->Yvv, c->Yrr, c->Zww, c->Zqq, c->Kpp, c->Mww, c->Mqq, c->Nvv, c->Nrr,
                     e->nu_r, t_drag);
     for (int i = 0; i < 6; i++) e->res_drag[i] = t_res[i] + t_drag[i];
-    shoal_uprod comb, ampart, k_am;
+    shoal_uprod comb, ampart, k_lift, k_am;
     shoal_uprod_of(c, &v->parts, &comb, &ampart);
-    shoal_uprod_split(&comb, &ampart, 1, 1, &e->k_lift, &k_am);
+    shoal_uprod_split(&comb, &ampart, 1, 1, &k_lift, &k_am);
+    /* shoal_term_lift's Y, Z, M, N (terms/lift.h), each k₁ u v₁ + k₂ u v₂ + k_δ u² δ, which C
+     * evaluates as (k₁ u v₁ + k₂ u v₂) + (k_δ u²) δ: the first sum and k_δ u² here, the last
+     * product and sum per evaluation (accel), so each is lift.h's value bit for bit. */
+    const double u = e->nu_r[0], vr = e->nu_r[1], w = e->nu_r[2], q = e->nu_r[4], r = e->nu_r[5];
+    const double uu = u * u;
+    e->lift_nu[0] = e->lift_nu[3] = e->lift_fin[0] = e->lift_fin[3] = 0.0; /* lift's X, K: 0 */
+    e->lift_nu[1] = k_lift.Yuv * u * vr + k_lift.Yur * u * r;
+    e->lift_nu[2] = k_lift.Zuw * u * w + k_lift.Zuq * u * q;
+    e->lift_nu[4] = k_lift.Muw * u * w + k_lift.Muq * u * q;
+    e->lift_nu[5] = k_lift.Nuv * u * vr + k_lift.Nur * u * r;
+    e->lift_fin[1] = c->Yuudr * uu;
+    e->lift_fin[2] = c->Zuuds * uu;
+    e->lift_fin[4] = c->Muuds * uu;
+    e->lift_fin[5] = c->Nuudr * uu;
     static const double still[6] = {0};
     double t_cur[6];
     shoal_term_added_mass(c->Xwq, c->Xqq, c->Xvr, c->Xrr, c->Ywp, c->Ypq, c->Zvp, c->Zrp, c->Mvp,
@@ -79,9 +94,13 @@ void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
 /* Row `row` of ν̇ = (M_RB + M_A)⁻¹ τ with the fins at (dr, ds), thrust on or off. */
 static double accel(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e, double dr, double ds,
                     int thrust_on, int row) {
-    const shoal_coeffs *c = &v->c;
-    double t_lift[6], tau[6];
-    shoal_term_lift(&e->k_lift, c->Yuudr, c->Zuuds, c->Muuds, c->Nuudr, e->nu_r, dr, ds, t_lift);
+    const double t_lift[6] = {0.0,
+                              e->lift_nu[1] + e->lift_fin[1] * dr,
+                              e->lift_nu[2] + e->lift_fin[2] * ds,
+                              0.0,
+                              e->lift_nu[4] + e->lift_fin[4] * ds,
+                              e->lift_nu[5] + e->lift_fin[5] * dr};
+    double tau[6];
     for (int i = 0; i < 6; i++)
         tau[i] = e->res_drag[i] + t_lift[i] + e->t_am[i] + (thrust_on ? e->t_thr[i] : 0.0) +
                  e->t_rb[i];

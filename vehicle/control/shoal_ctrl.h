@@ -32,7 +32,6 @@
 #define SHOAL_CTRL_H
 
 #include "../shoal_vehicle.h"
-#include "../terms/uprod.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -375,12 +374,13 @@ double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE
                              const shoal_actuators *act, const double nu_c[6],
                              const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority);
 /* What the five model evaluations of the laws share at one state (fl.c): ν_r, the sum
- * t_res + t_drag, the added-mass (with current inertia), thrust and rigid-body terms, the lift's
- * u-product coefficients and ż. Filled by shoal_ctrl_fl_prepare; the _at laws then give the same
- * bits as the laws above, which prepare it themselves. */
+ * t_res + t_drag, the added-mass (with current inertia), thrust and rigid-body terms, the lift
+ * without its fin terms and the fin terms' coefficients k_δ u², and ż. Filled by
+ * shoal_ctrl_fl_prepare; the _at laws then give the same bits as the laws above, which prepare
+ * it themselves. */
 typedef struct shoal_ctrl_fl_eval {
     double nu_r[6], res_drag[6], t_am[6], t_thr[6], t_rb[6];
-    shoal_uprod k_lift;
+    double lift_nu[6], lift_fin[6];
     double zdot; /* ż, m/s, NED */
 } shoal_ctrl_fl_eval;
 void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
