@@ -1,6 +1,7 @@
 /* fleet_bench.c — throughput of the fleet stepper.
  *
- *   build/<dir>/bench/fleet_bench [--full] [--max-n N | --n N] [--max-gb G] [--control-every K]
+ *   build/<dir>/bench/fleet_bench [--full] [--max-n N | --n N] [--max-gb G] [--work W]
+ *                                 [--control-every K]
  *   (run from the repository root: it reads vehicle/starfish_*.yaml)
  *
  * For N ∈ {1, 10, …, 10⁶} vehicles, a uniform fleet (N × starfish_ctd, LQR) and a mixed one (the
@@ -15,7 +16,8 @@
   * of control periods.
  * The default run takes a few minutes: ~10⁶ vehicle-steps per point (fewer steps for large N, at
  * least one control period), the reference over at most the first 10⁵ vehicles; --full runs
- * 2·10⁷ vehicle-steps per point and the reference over every vehicle. CPU% (process CPU time over
+ * 2·10⁷ vehicle-steps per point and the reference over every vehicle; --work W runs W
+ * vehicle-steps per point (at most 20 000 steps). CPU% (process CPU time over
  * wall time) shows when the shared machine did not give the run its cores; "per CPU-s" (vehicle-
  * steps per second of process CPU time) and "/held" (that over the held row's, same N and
  * threads; the held row runs first) compare the rates by the CPU they took, which a shared
@@ -153,6 +155,7 @@ int main(int argc, char **argv) {
     size_t max_n = 1000000, min_n = 1;
     double max_gb = 4.0;
     int every_only = 0;
+    double work_arg = 0; /* --work: vehicle-steps per point, instead of --full's or the default */
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--full"))
             full = 1;
@@ -162,11 +165,13 @@ int main(int argc, char **argv) {
             min_n = max_n = (size_t)atof(argv[++i]);
         else if (!strcmp(argv[i], "--max-gb") && i + 1 < argc)
             max_gb = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--work") && i + 1 < argc)
+            work_arg = atof(argv[++i]);
         else if (!strcmp(argv[i], "--control-every") && i + 1 < argc)
             every_only = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: fleet_bench [--full] [--max-n N | --n N] [--max-gb G] "
-                            "[--control-every K]\n");
+                            "[--work VEHICLE_STEPS] [--control-every K]\n");
             return 2;
         }
     }
@@ -175,7 +180,7 @@ int main(int argc, char **argv) {
     shoal_error err;
     /* Vehicle-steps per point; the reference runs over at most ref_max lanes (all of them with
      * --full) for one control period or more. */
-    const double work = full ? 2e7 : 1e6, ref_work = full ? 2e6 : 2e5;
+    const double work = work_arg > 0 ? work_arg : full ? 2e7 : 1e6, ref_work = full ? 2e6 : 2e5;
     const size_t ref_max = full ? (size_t)-1 : 100000;
     const shoal_fleet_isa isa = shoal_fleet_isa_best();
     const double peak = peak_of(isa), peak_sse = peak_of(SHOAL_FLEET_ISA_SSE2);

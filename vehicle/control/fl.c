@@ -2,8 +2,9 @@
  * published method's 6.23–6.45), on the vehicle's own nonlinear model.
  *
  * Each loop's input enters the accelerations affinely: ν̇ = a(x, act) + b(x)·input, with a and b
- * taken from shoal_vehicle_deriv itself (so h, the couplings and the mass terms are exactly the
- * ones the dynamics integrates, M⁻¹ and all). The law picks the input that makes the tracked
+ * what shoal_vehicle_deriv gives, bit for bit: its terms and its sum, the parts the laws'
+ * evaluations share computed once (shoal_ctrl_fl_prepare; so h, the couplings and the mass terms
+ * are exactly the ones the dynamics integrates, M⁻¹ and all). The law picks the input that makes the tracked
  * output obey the published linear error dynamics:
  *   speed    ė + λ₁ e = 0                       e = u_r − u_d, u_r = u − u_c through the water
  *   depth    e⃛ + λ₂₁ ë + λ₂₂ ė + λ₂₃ e = 0      e = z − z_d
