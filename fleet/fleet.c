@@ -73,19 +73,9 @@ void shoal_fleet_def_free(shoal_fleet_def *def) {
 
 static size_t align_up(size_t x, size_t a) { return (x + a - 1) / a * a; }
 
-/* The model arrays as fleet.c alone writes them: the same memory as f->md, not const. */
-typedef struct model_w {
-#define SHOAL_X(name, width, unit, what) double *name;
-    SHOAL_FLEET_MASS_TABLE(SHOAL_X)
-#undef SHOAL_X
-#define SHOAL_X(name, unit, what) double *name;
-    SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
-#undef SHOAL_X
-} model_w;
-
 /* Walk every table column: assign its pointer at `offset` into mem (or only count when mem is
- * NULL) and return the bytes needed. With w, the model columns' writable pointers go there too. */
-static size_t layout(struct shoal_fleet *f, char *mem, model_w *w) {
+ * NULL) and return the bytes needed. The navigation table only when some lane navigates. */
+static size_t layout(struct shoal_fleet *f, char *mem) {
     size_t off = 0;
     const size_t cap = f->cap;
 #define SHOAL_X(name, type, width, unit, frame, reset, cols) \
@@ -101,27 +91,14 @@ static size_t layout(struct shoal_fleet *f, char *mem, model_w *w) {
 #define SHOAL_X(name, width, unit, what, cols, reset) \
     if (mem) f->nv.name = (double *)(mem + off);      \
     off += align_up(sizeof(double) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
-    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+    if (f->nav_on) {
+        SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+    }
 #undef SHOAL_X
 #define SHOAL_X(name, type, what)              \
     if (mem) f->bl.name = (type *)(mem + off); \
     off += align_up(sizeof(type) * cap, SHOAL_FLEET_ALIGN);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
-#undef SHOAL_X
-#define SHOAL_X(name, width, unit, what)               \
-    if (mem) f->md.name = (const double *)(mem + off); \
-    if (mem && w) w->name = (double *)(mem + off);     \
-    off += align_up(sizeof(double) * (size_t)(width)*cap, SHOAL_FLEET_ALIGN);
-    SHOAL_FLEET_MASS_TABLE(SHOAL_X)
-#undef SHOAL_X
-    /* a coefficient the step does not read has no array (its pointers stay NULL) */
-#define SHOAL_X(name, unit, what)                                 \
-    if (shoal_fleet_coeff_packed(SHOAL_C_##name)) {               \
-        if (mem) f->md.name = (const double *)(mem + off);        \
-        if (mem && w) w->name = (double *)(mem + off);            \
-        off += align_up(sizeof(double) * cap, SHOAL_FLEET_ALIGN); \
-    }
-    SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
 #undef SHOAL_X
 #define SHOAL_X(name, type, width, reset)      \
     if (mem) f->ln.name = (type *)(mem + off); \
@@ -131,16 +108,8 @@ static size_t layout(struct shoal_fleet *f, char *mem, model_w *w) {
     return off;
 }
 
-/* The writable view of f's model arrays (the layout walked again over f's memory). */
-static model_w model_writable(struct shoal_fleet *f) {
-    model_w w;
-    memset(&w, 0, sizeof w);
-    layout(f, f->soa_mem, &w);
-    return w;
-}
-
-/* Lanes [i0, i1) of every state and lane column to its table reset value; the structs to zero.
- * The model columns are left alone: shoal_fleet_create packs every lane's, padding included. */
+/* Lanes [i0, i1) of every state, energy, navigation (when allocated) and lane column to its
+ * table reset value; the structs to zero. */
 static void reset_lanes(struct shoal_fleet *f, size_t i0, size_t i1) {
     const size_t cap = f->cap;
 #define SHOAL_X(name, type, what) memset(f->bl.name + i0, 0, sizeof(type) * (i1 - i0));
@@ -158,7 +127,9 @@ static void reset_lanes(struct shoal_fleet *f, size_t i0, size_t i1) {
 #define SHOAL_X(name, width, unit, what, cols, reset) \
     for (size_t k_ = 0; k_ < (size_t)(width); k_++)   \
         for (size_t i_ = i0; i_ < i1; i_++) f->nv.name[k_ * cap + i_] = (reset);
-    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+    if (f->nav_on) {
+        SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+    }
 #undef SHOAL_X
 #define SHOAL_X(name, type, width, reset)           \
     for (size_t k_ = 0; k_ < (size_t)(width); k_++) \
@@ -167,32 +138,33 @@ static void reset_lanes(struct shoal_fleet *f, size_t i0, size_t i1) {
 #undef SHOAL_X
 }
 
-static void pack_lane(const struct shoal_fleet *f, const model_w *M, size_t i,
-                      const shoal_fleet_vehicle *veh) {
-    const size_t cap = f->cap;
-    const shoal_vehicle *v = &veh->v;
+void shoal_fleet_config_pack(shoal_fleet_config *cf) {
+    const shoal_vehicle *v = &cf->veh.v;
     const shoal_coeffs *c = &v->c;
-    M->W[i] = v->weight_N;
-    M->B[i] = v->buoyancy_N;
-    M->mass[i] = v->mass_kg;
-    for (int k = 0; k < 3; k++) M->rg[k * cap + i] = v->rg_m[k];
-    for (int k = 0; k < 9; k++) M->inertia[k * cap + i] = v->inertia_kgm2[k];
-    for (int k = 0; k < 36; k++) M->minv[k * cap + i] = v->mass_inverse[k];
-    M->env_sin_pitch[i] = veh->sin_pitch_max;
-    M->env_speed[i] = veh->speed_limit_m_s;
-    M->E_cap[i] = v->energy_J;
-    M->P_hotel[i] = v->hotel_W;
-    f->ln.surface[i] = (uint8_t)(v->surface != 0);
-#define SHOAL_X(name, unit, what) \
-    if (M->name) M->name[i] = c->name;
+    double *M = cf->model;
+    M[SHOAL_FLEET_MD_W] = v->weight_N;
+    M[SHOAL_FLEET_MD_B] = v->buoyancy_N;
+    M[SHOAL_FLEET_MD_mass] = v->mass_kg;
+    for (int k = 0; k < 3; k++) M[SHOAL_FLEET_MD_rg + k] = v->rg_m[k];
+    for (int k = 0; k < 9; k++) M[SHOAL_FLEET_MD_inertia + k] = v->inertia_kgm2[k];
+    for (int k = 0; k < 36; k++) M[SHOAL_FLEET_MD_minv + k] = v->mass_inverse[k];
+    M[SHOAL_FLEET_MD_env_sin_pitch] = cf->veh.sin_pitch_max;
+    M[SHOAL_FLEET_MD_env_speed] = cf->veh.speed_limit_m_s;
+#define SHOAL_X(name, unit, what) M[SHOAL_FLEET_MD_##name] = c->name;
     SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
 #undef SHOAL_X
 }
 
-void shoal_fleet_pack_lanes(struct shoal_fleet *f, size_t i0, size_t i1) {
-    const model_w w = model_writable(f);
-    for (size_t i = i0; i < i1; i++)
-        pack_lane(f, &w, i, &f->configs[i < f->n ? f->ln.config[i] : 0]->veh);
+void shoal_fleet_lane_flags(struct shoal_fleet *f, size_t i0, size_t i1) {
+    for (size_t i = i0; i < i1; i++) {
+        const shoal_vehicle *v = &f->configs[i < f->n ? f->ln.config[i] : 0]->veh.v;
+        f->ln.surface[i] = (uint8_t)(v->surface != 0);
+    }
+}
+
+void shoal_fleet_model_forget(struct shoal_fleet *f) {
+    for (size_t t = 0; t < f->scratch_threads; t++)
+        f->scratch[t * f->scratch_stride + (size_t)SHOAL_FLEET_SCR_model_of * f->block] = 0.0;
 }
 
 /* ---------------------------------------------------------------- configurations */
@@ -218,6 +190,7 @@ static shoal_status config_add(struct shoal_fleet *f, const shoal_vehicle_def *d
     }
     c->def = *def;
     c->entry = entry;
+    shoal_fleet_config_pack(c);
     c->prop_decay = shoal_actuators_decay(&c->veh.v, f->dt_s);
     /* the navigation's sample period: the DVL's rate, else the control rate */
     const shoal_sensor_suite *su = &c->veh.v.sensors;
@@ -424,7 +397,9 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
         if (st) goto fail;
     }
 
-    f->soa_bytes = layout(f, NULL, NULL);
+    for (size_t e = 0; e < def->nentries; e++)
+        if (def->entries[e].navigation != SHOAL_NAV_TRUTH) f->nav_on = 1;
+    f->soa_bytes = layout(f, NULL);
     /* A large fleet's tables in 2 MB pages where the kernel offers them (transparent huge pages
      * on request): 512 times fewer page faults when they are first written, below, and fewer
      * TLB misses in every step. */
@@ -440,7 +415,7 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     if (big) (void)madvise(f->soa_mem, align_up(f->soa_bytes, huge), MADV_HUGEPAGE);
 #endif
-    const model_w mw = model_writable(f);
+    (void)layout(f, f->soa_mem);
     entry_start *es = malloc(def->nentries * sizeof *es);
     size_t *first = malloc((def->nentries + 1) * sizeof *first);
     if (!es || !first) {
@@ -453,12 +428,11 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
     for (size_t e = 0; e < def->nentries; e++) {
         entry_start_of(&f->configs[e]->veh, &def->entries[e], &es[e]);
         first[e + 1] = first[e] + def->entries[e].count;
-        if (def->entries[e].navigation != SHOAL_NAV_TRUTH) f->nav_on = 1;
     }
     /* Block by block, in parallel (each lane's values depend on its entry and index only, so
      * this writes the same bytes for any thread count), the blocks falling to the threads that
      * step them: the tables' first touch is shared out. Padding lanes (n … cap−1) are frozen
-     * copies of lane 0's model: never stepped, finite. */
+     * lanes of configuration 0: never stepped, finite. */
     const unsigned nt = threads_wanted(def->threads) <= 1024 ? threads_wanted(def->threads) : 1;
     const long nblocks = (long)f->nblocks;
     (void)nt;
@@ -476,15 +450,14 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
                 f->ln.nav_mode[lane] = (uint8_t)def->entries[e].navigation;
                 f->ln.nav_aid[lane] = (uint8_t)(def->entries[e].nav_aiding & SHOAL_NAV_AID_ALL);
                 f->ln.nav_seed[lane] = def->entries[e].nav_seed;
-                pack_lane(f, &mw, lane, &f->configs[e]->veh);
                 init_lane(f, lane, &def->entries[e], &es[e], (unsigned)(lane - first[e]));
             } else {
-                pack_lane(f, &mw, lane, &f->configs[0]->veh);
                 f->st.status[lane] = SHOAL_FLEET_FROZEN;
                 for (int k = 0; k < 4; k++)
                     f->st.quat[(size_t)k * f->cap + lane] = k == 0 ? 1.0 : 0.0;
                 memcpy(&f->bl.ctrl[lane], &f->configs[0]->veh.ctrl_reset, sizeof f->bl.ctrl[lane]);
             }
+            shoal_fleet_lane_flags(f, lane, lane + 1);
         }
     }
     free(es);
@@ -630,8 +603,8 @@ shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_ve
     uint32_t idx = 0;
     shoal_status st = config_add(f, def, &f->controls[entry], entry, &idx, err);
     if (st) return st;
-    f->ln.config[lane] = idx;
-    shoal_fleet_pack_lanes(f, lane, lane + 1);
+    f->ln.config[lane] = idx; /* its model: the step gathers the block's anew */
+    shoal_fleet_lane_flags(f, lane, lane + 1);
     /* The PID loops' gains and limits come from the new design; their states, the LQR
      * integrators and the saturation report carry on. */
     shoal_ctrl_pid_loops *P = &f->bl.ctrl[lane].pid;
@@ -686,8 +659,9 @@ uint64_t shoal_fleet_energy_hash(const shoal_fleet *f) {
 void shoal_fleet_get_energy(const shoal_fleet *f, size_t lane, shoal_fleet_energy *out) {
     memset(out, 0, sizeof *out);
     if (lane >= f->n) return;
-    out->capacity_J = f->md.E_cap[lane];
-    out->hotel_W = f->md.P_hotel[lane];
+    const shoal_vehicle *v = &f->configs[f->ln.config[lane]]->veh.v;
+    out->capacity_J = v->energy_J;
+    out->hotel_W = v->hotel_W;
     out->prop_J = f->en.e_prop[lane];
     out->hotel_J = f->en.e_hotel[lane];
     out->extra_J = f->en.e_extra[lane];

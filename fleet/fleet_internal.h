@@ -106,7 +106,8 @@
     X(ctrl, shoal_ctrl_state, "controller: PID/LQR integrators, saturation report") \
     X(guid, shoal_ctrl_guidance, "guidance: leg, mission status, cross-track")
 
-/* Model, read-only in a step: X(name, width, unit, what), all double. The mass properties: */
+/* Model, read-only in a step, one per configuration (shoal_fleet_config.model): X(name, width,
+ * unit, what), all double. The mass properties: */
 #define SHOAL_FLEET_MASS_TABLE(X)                                              \
     X(W, 1, "N", "weight W = m g")                                             \
     X(B, 1, "N", "buoyancy B = rho g V")                                       \
@@ -115,24 +116,33 @@
     X(inertia, 9, "kg m^2", "inertia about the origin (CB), row-major")        \
     X(minv, 36, "SI", "(M_RB + M_A)^-1, row-major, nu order")                  \
     X(env_sin_pitch, 1, "1", "envelope: sin of the largest pitch, sin 80 deg") \
-    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")                  \
-    X(E_cap, 1, "J", "usable battery energy (0: no battery, no energy limit)") \
-    X(P_hotel, 1, "W", "hotel load, every module's power x duty")
+    X(env_speed, 1, "m/s", "envelope: largest speed, 5 U_op")
 /* and the coefficients, each the shoal_coeffs field of the same name: the rows of vehicle/'s
- * SHOAL_COEFF_TABLE (field, unit, what), declared there once. The five added masses the step
- * reads only through (M_RB + M_A)^-1 (minv above: K_pdot, M_qdot, N_rdot, Y_rdot, Z_qdot) get no
- * array (shoal_fleet_coeff_packed 0, their pointers NULL); every other coefficient has one. */
+ * SHOAL_COEFF_TABLE (field, unit, what), declared there once. The kernel reads every one but the
+ * five added masses that enter only through (M_RB + M_A)^-1 (minv above: K_pdot, M_qdot, N_rdot,
+ * Y_rdot, Z_qdot); those have their slots too (five doubles per configuration and block). */
 #define SHOAL_FLEET_COEFF_TABLE(X) SHOAL_COEFF_TABLE(X)
-static inline int shoal_fleet_coeff_packed(int c) {
-    return c != SHOAL_C_Kpdot && c != SHOAL_C_Mqdot && c != SHOAL_C_Nrdot && c != SHOAL_C_Yrdot &&
-           c != SHOAL_C_Zqdot;
-}
+
+/* The model's slots, one double each: component k of mass column `name` is slot
+ * SHOAL_FLEET_MD_name + k, coefficient `name` slot SHOAL_FLEET_MD_name; SHOAL_FLEET_MODEL_SLOTS
+ * in all. A configuration holds them packed (shoal_fleet_config.model); the step gathers the
+ * slots its kernel reads into a block's scratch, B lanes each (SHOAL_FLEET_SCR_model). */
+enum {
+#define SHOAL_X(name, width, unit, what) \
+    SHOAL_FLEET_MD_##name, SHOAL_FLEET_MD_##name##_last = SHOAL_FLEET_MD_##name + (width)-1,
+    SHOAL_FLEET_MASS_TABLE(SHOAL_X)
+#undef SHOAL_X
+#define SHOAL_X(name, unit, what) SHOAL_FLEET_MD_##name,
+        SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
+#undef SHOAL_X
+            SHOAL_FLEET_MODEL_SLOTS
+};
 
 /* Per-lane bookkeeping and the world hooks: X(name, C type, width, reset value).
  *   surface  (cap) 1: the lane's configuration is a surface craft (shoal_vehicle.surface), which
  *            the kernel projects onto its plane after each step (shoal_vehicle_surface_project);
- *            0 a free vehicle. Packed with the model from the configuration (fleet.c), so a
- *            reconfiguration or a restore keeps it. */
+ *            0 a free vehicle. Set from the lane's configuration (fleet.c's
+ *            shoal_fleet_lane_flags) at creation, at a reconfiguration and at a restore. */
 #define SHOAL_FLEET_LANE_TABLE(X)            \
     X(config, uint32_t, 1, 0)                \
     X(entry, uint32_t, 1, 0)                 \
@@ -168,19 +178,6 @@ typedef struct shoal_fleet_blob_soa {
 #undef SHOAL_X
 } shoal_fleet_blob_soa;
 
-/* The model of every lane (CONTRIBUTING.md §2; MuJoCo's const mjModel *): const arrays, so no
- * stepping code, nor any file but fleet.c, can write one. fleet.c packs them from the lanes'
- * configurations — at creation, at a reconfiguration, and at a restore (shoal_fleet_pack_lanes)
- * — through a writable view of the same memory that only it builds. */
-typedef struct shoal_fleet_model {
-#define SHOAL_X(name, width, unit, what) const double *name;
-    SHOAL_FLEET_MASS_TABLE(SHOAL_X)
-#undef SHOAL_X
-#define SHOAL_X(name, unit, what) const double *name;
-    SHOAL_FLEET_COEFF_TABLE(SHOAL_X)
-#undef SHOAL_X
-} shoal_fleet_model;
-
 typedef struct shoal_fleet_lane_soa {
 #define SHOAL_X(name, type, width, reset) type *name;
     SHOAL_FLEET_LANE_TABLE(SHOAL_X)
@@ -203,6 +200,11 @@ typedef struct shoal_fleet_config {
 #define SHOAL_X(name, type, what) type name;
     SHOAL_FLEET_CONFIG_TABLE(SHOAL_X)
 #undef SHOAL_X
+    /* The model (CONTRIBUTING.md §2; MuJoCo's const mjModel *), SHOAL_FLEET_MODEL_SLOTS
+     * doubles packed from veh by shoal_fleet_config_pack (fleet.c) when the configuration is
+     * added or restored; a function of the fields above, so not in a snapshot. Every lane of
+     * the configuration reads this one copy. */
+    double model[SHOAL_FLEET_MODEL_SLOTS];
 } shoal_fleet_config;
 
 /* Scratch of one thread for one block of B lanes, slot by slot: X(name, width, what). Slot k of
@@ -213,7 +215,10 @@ typedef struct shoal_fleet_config {
     X(thr_X, 1, "propeller surge force at the stage input, N")                        \
     X(thr_K, 1, "propeller roll moment at the stage input, N m")                      \
     X(qn, 1, "|q| of the new state's quaternion")                                     \
-    X(why, 1, "containment verdict: 0, or the reason to freeze the lane")
+    X(why, 1, "containment verdict: 0, or the reason to freeze the lane")             \
+    X(model, SHOAL_FLEET_MODEL_SLOTS, "the block's model, slot by slot (run_block)")  \
+    X(model_of, 1, "first double: c + 1 if the model slots hold configuration c's "   \
+                   "values in every lane, else 0")
 
 /* The first slot of each name (SHOAL_FLEET_SCR_y, ...), and SHOAL_FLEET_SCRATCH_ARRAYS slots in
  * all. */
@@ -251,8 +256,9 @@ static inline int shoal_fleet_envelope(double sin_pitch_max, double speed_max,
 struct shoal_fleet;
 /* The dynamics of one block for one step: RK4, renormalisation, containment (fleet_step.c). */
 /* The kernel takes the fleet const: it cannot change the fleet's sizes, counters or table
- * pointers, its model arrays (const double) or its configurations (const); it writes the state
- * arrays of the block and its scratch. */
+ * pointers or its configurations (const, their models included); it writes the state arrays of
+ * the block and its scratch, and reads the block's model from the scratch's model slots, which
+ * run_block has filled before it (its pointers to them are const double). */
 typedef void (*shoal_fleet_rk4_fn)(const struct shoal_fleet *f, double *scratch, size_t b0,
                                    size_t nb, uint64_t step);
 
@@ -267,12 +273,11 @@ struct shoal_fleet {
 
     shoal_fleet_state_soa st;
     shoal_fleet_energy_soa en;
-    shoal_fleet_nav_soa nv;
-    int nav_on;  /* some lane's navigation is not truth */
+    shoal_fleet_nav_soa nv; /* allocated only when nav_on (NULL pointers otherwise) */
+    int nav_on; /* some lane's navigation is not truth (then only is any lane's nav_mode not) */
     size_t nlbl; /* fixed LBL transponders (shoal_fleet_set_transponders) */
     double lbl_m[SHOAL_NAV_MAX_TRANSPONDERS][3]; /* their positions, NED, m */
     shoal_fleet_blob_soa bl;
-    shoal_fleet_model md; /* the model: read-only (const arrays), packed from configs */
     shoal_fleet_lane_soa ln;
     void *soa_mem; /* every array above, one allocation */
     size_t soa_bytes;
@@ -288,9 +293,14 @@ struct shoal_fleet {
     size_t scratch_threads;
 };
 
-/* fleet.c: lanes [i0, i1) of the model arrays from their configurations (lanes past n, the
- * padding, from configuration 0). */
-void shoal_fleet_pack_lanes(struct shoal_fleet *f, size_t i0, size_t i1);
+/* fleet.c: configuration c's model slots from its assembled vehicle (c->veh). */
+void shoal_fleet_config_pack(shoal_fleet_config *c);
+/* fleet.c: lanes [i0, i1)'s flags from their configurations (lanes past n, the padding, from
+ * configuration 0): the surface flag. */
+void shoal_fleet_lane_flags(struct shoal_fleet *f, size_t i0, size_t i1);
+/* fleet.c: every thread's block model forgotten (SHOAL_FLEET_SCR_model_of to 0), so the next
+ * step gathers it again: after the configuration set is replaced (a restore). */
+void shoal_fleet_model_forget(struct shoal_fleet *f);
 static inline double *shoal_fleet_scratch_of(struct shoal_fleet *f, int thread) {
     return f->scratch + (size_t)thread * f->scratch_stride;
 }

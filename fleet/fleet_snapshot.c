@@ -7,15 +7,17 @@
  *   configs    every configuration, SHOAL_FLEET_CONFIG_TABLE field by field: the vehicle
  *              definition (without its unused module slots), the assembled model and controller
  *              design (with the LQR gains), the propeller lag's factor and the navigation
- *              period. A restore assembles nothing and designs nothing; it packs each lane's
- *              model arrays from its configuration.
+ *              period. A restore assembles nothing and designs nothing; it packs each
+ *              configuration's model from its assembled vehicle.
  *   columns    for each lane 0 … n−1: every column of the state, energy, navigation, blob and
  *              lane tables (the lane table holds the world hooks, altitude and body-frame current:
  *              a parked or frozen lane, which the world no longer queries, keeps its last answer)
  *   end mark   the magic again
  * The bytes are this build's in-memory layout of those structs (a snapshot is restored by the
- * binary that took it; the sizes in the header are checked). The model arrays are not in it:
- * they are a function of the configurations.
+ * binary that took it; the sizes in the header are checked). The models are not in it: they
+ * are a function of the configurations. A fleet made without navigation has no navigation
+ * table; its snapshot holds the columns' reset values, and its restore refuses a lane that
+ * navigates.
  *
  * Restore reads the whole snapshot before it changes anything: every count against the fleet
  * and the bytes left, every index (configuration, entry) in range, every enumeration (status,
@@ -162,9 +164,17 @@ shoal_status shoal_fleet_snapshot(const shoal_fleet *f, void **out, size_t *len,
 #define SHOAL_X(name, unit, what, col, reset) p = put(p, f->en.name, sizeof(double) * n);
     SHOAL_FLEET_ENERGY_TABLE(SHOAL_X)
 #undef SHOAL_X
-#define SHOAL_X(name, width, unit, what, cols, reset) \
-    for (size_t k_ = 0; k_ < (size_t)(width); k_++)   \
-        p = put(p, f->nv.name + k_ * cap, sizeof(double) * n);
+    /* a fleet without navigation has no navigation table: its columns' reset values, the same
+     * bytes as a table that was never written */
+#define SHOAL_X(name, width, unit, what, cols, reset)                                      \
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++) {                                      \
+        if (f->nav_on) {                                                                   \
+            p = put(p, f->nv.name + k_ * cap, sizeof(double) * n);                         \
+        } else {                                                                           \
+            const double r_ = (reset);                                                     \
+            for (size_t i_ = 0; i_ < n; i_++) p = put(p, &r_, sizeof r_);                  \
+        }                                                                                  \
+    }
     SHOAL_FLEET_NAV_TABLE(SHOAL_X)
 #undef SHOAL_X
 #define SHOAL_X(name, type, what) p = put(p, f->bl.name, sizeof(type) * n);
@@ -242,7 +252,7 @@ static const char *config_bad(const shoal_fleet_config *c, size_t nentries) {
 
 /* NULL if lane i's columns (read from a snapshot of n lanes) can be used, else what is wrong. */
 static const char *lane_bad(const snap_cols *S, size_t n, size_t i, uint64_t nconfigs,
-                            uint64_t nentries) {
+                            uint64_t nentries, int nav_on) {
     uint8_t status, reason, manual, nav_mode;
     uint32_t config, entry;
     memcpy(&status, S->st_status + i, 1);
@@ -254,6 +264,8 @@ static const char *lane_bad(const snap_cols *S, size_t n, size_t i, uint64_t nco
     if (status > SHOAL_FLEET_FROZEN || reason > SHOAL_FLEET_REASON_BATTERY || manual > 1)
         return "status, reason or manual flag";
     if (nav_mode > SHOAL_NAV_EKF) return "navigation mode";
+    if (nav_mode != SHOAL_NAV_TRUTH && !nav_on)
+        return "navigation mode (this fleet was made without navigation)";
     if (config >= nconfigs) return "configuration";
     if (entry >= nentries) return "entry";
     shoal_ctrl_guidance g;
@@ -357,6 +369,7 @@ shoal_status shoal_fleet_restore(shoal_fleet *f, const void *data, size_t len, s
                      (unsigned long long)nmade);
         const char *what = config_bad(c, f->nentries);
         if (what) SNAP_BAD("configuration %llu: %s", (unsigned long long)nmade, what);
+        shoal_fleet_config_pack(c);
     }
     /* The columns: where each starts (read in place, checked lane by lane). */
     if (f->n > (size_t)(end - p) / lb || (size_t)(end - p) - f->n * lb != sizeof snap_magic)
@@ -384,12 +397,12 @@ shoal_status shoal_fleet_restore(shoal_fleet *f, const void *data, size_t len, s
     if (memcmp(p, snap_magic, sizeof snap_magic) != 0)
         SNAP_BAD("the end mark is not where the columns end");
     for (size_t i = 0; i < n; i++) {
-        const char *what = lane_bad(&S, n, i, h.nconfigs, h.nentries);
+        const char *what = lane_bad(&S, n, i, h.nconfigs, h.nentries, f->nav_on);
         if (what) SNAP_BAD("lane %zu: %s", i, what);
     }
 
-    /* Everything checked: the configuration set is replaced, the columns go in, and every
-     * lane's model is packed from its configuration. */
+    /* Everything checked: the configuration set is replaced (each configuration's model packed
+     * when it was read), the columns go in, and the step's block models are forgotten. */
     for (size_t c = 0; c < f->nconfigs; c++) free((void *)f->configs[c]);
     free(f->configs);
     f->configs = configs;
@@ -407,7 +420,9 @@ shoal_status shoal_fleet_restore(shoal_fleet *f, const void *data, size_t len, s
 #define SHOAL_X(name, width, unit, what, cols, reset) \
     for (size_t k_ = 0; k_ < (size_t)(width); k_++)   \
         memcpy(f->nv.name + k_ * cap, S.nv_##name + k_ * n * sizeof(double), sizeof(double) * n);
-    SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+    if (f->nav_on) {
+        SHOAL_FLEET_NAV_TABLE(SHOAL_X)
+    }
 #undef SHOAL_X
 #define SHOAL_X(name, type, what) memcpy(f->bl.name, S.bl_##name, sizeof(type) * n);
     SHOAL_FLEET_BLOB_TABLE(SHOAL_X)
@@ -417,7 +432,8 @@ shoal_status shoal_fleet_restore(shoal_fleet *f, const void *data, size_t len, s
         memcpy(f->ln.name + k_ * cap, S.ln_##name + k_ * n * sizeof(type), sizeof(type) * n);
     SHOAL_FLEET_LANE_TABLE(SHOAL_X)
 #undef SHOAL_X
-    shoal_fleet_pack_lanes(f, 0, cap);
+    shoal_fleet_lane_flags(f, 0, cap);
+    shoal_fleet_model_forget(f);
     f->step = h.step;
     f->control_every = h.control_every;
 out:

@@ -114,6 +114,10 @@ static SHOAL_ALWAYS_INLINE void lane_added_mass(double Xwq, double Xqq, double X
 /* Slot k of scratch name (fleet_internal.h's SHOAL_FLEET_SCRATCH_TABLE). */
 #define SHOAL_SCR(slot, k) (scr + (size_t)(SHOAL_FLEET_SCR_##slot + (k)) * B)
 #define SHOAL_S(name, slot, k) double *restrict name = SHOAL_SCR(slot, k)
+/* Component k of model column `col` in the block's model (the scratch's model slots, gathered by
+ * run_block: lane i of the block at [i]). */
+#define SHOAL_PM(name, col, k) \
+    const double *restrict name = SHOAL_SCR(model, SHOAL_FLEET_MD_##col + (k))
 
 /* One RK4 stage (1..4) over lanes [b0, b0 + nb): reads the stage input (x for stage 1, the
  * scratch y otherwise), writes k into acc and the next stage input into y; stage 4 writes the
@@ -122,44 +126,43 @@ static SHOAL_ALWAYS_INLINE void stage_derivative(const struct shoal_fleet *f, do
                                                  size_t b0, size_t nb, int stage) {
     const size_t cap = f->cap, B = f->block;
     const double h = f->dt_s, h2 = 0.5 * f->dt_s;
-    const shoal_fleet_model *M = &f->md;
     // clang-format off
-    SHOAL_P(W, M->W, 0); SHOAL_P(Bu, M->B, 0); SHOAL_P(mass, M->mass, 0);
-    SHOAL_P(rg0, M->rg, 0); SHOAL_P(rg1, M->rg, 1); SHOAL_P(rg2, M->rg, 2);
-    SHOAL_P(I0, M->inertia, 0); SHOAL_P(I1, M->inertia, 1); SHOAL_P(I2, M->inertia, 2);
-    SHOAL_P(I3, M->inertia, 3); SHOAL_P(I4, M->inertia, 4); SHOAL_P(I5, M->inertia, 5);
-    SHOAL_P(I6, M->inertia, 6); SHOAL_P(I7, M->inertia, 7); SHOAL_P(I8, M->inertia, 8);
-    SHOAL_P(Mi0, M->minv, 0); SHOAL_P(Mi1, M->minv, 1); SHOAL_P(Mi2, M->minv, 2);
-    SHOAL_P(Mi3, M->minv, 3); SHOAL_P(Mi4, M->minv, 4); SHOAL_P(Mi5, M->minv, 5);
-    SHOAL_P(Mi6, M->minv, 6); SHOAL_P(Mi7, M->minv, 7); SHOAL_P(Mi8, M->minv, 8);
-    SHOAL_P(Mi9, M->minv, 9); SHOAL_P(Mi10, M->minv, 10); SHOAL_P(Mi11, M->minv, 11);
-    SHOAL_P(Mi12, M->minv, 12); SHOAL_P(Mi13, M->minv, 13); SHOAL_P(Mi14, M->minv, 14);
-    SHOAL_P(Mi15, M->minv, 15); SHOAL_P(Mi16, M->minv, 16); SHOAL_P(Mi17, M->minv, 17);
-    SHOAL_P(Mi18, M->minv, 18); SHOAL_P(Mi19, M->minv, 19); SHOAL_P(Mi20, M->minv, 20);
-    SHOAL_P(Mi21, M->minv, 21); SHOAL_P(Mi22, M->minv, 22); SHOAL_P(Mi23, M->minv, 23);
-    SHOAL_P(Mi24, M->minv, 24); SHOAL_P(Mi25, M->minv, 25); SHOAL_P(Mi26, M->minv, 26);
-    SHOAL_P(Mi27, M->minv, 27); SHOAL_P(Mi28, M->minv, 28); SHOAL_P(Mi29, M->minv, 29);
-    SHOAL_P(Mi30, M->minv, 30); SHOAL_P(Mi31, M->minv, 31); SHOAL_P(Mi32, M->minv, 32);
-    SHOAL_P(Mi33, M->minv, 33); SHOAL_P(Mi34, M->minv, 34); SHOAL_P(Mi35, M->minv, 35);
-    SHOAL_P(Xuu, M->Xuu, 0); SHOAL_P(Yvv, M->Yvv, 0); SHOAL_P(Yrr, M->Yrr, 0);
-    SHOAL_P(Zww, M->Zww, 0); SHOAL_P(Zqq, M->Zqq, 0); SHOAL_P(Kpp, M->Kpp, 0);
-    SHOAL_P(Mww, M->Mww, 0); SHOAL_P(Mqq, M->Mqq, 0); SHOAL_P(Nvv, M->Nvv, 0);
+    SHOAL_PM(W, W, 0); SHOAL_PM(Bu, B, 0); SHOAL_PM(mass, mass, 0);
+    SHOAL_PM(rg0, rg, 0); SHOAL_PM(rg1, rg, 1); SHOAL_PM(rg2, rg, 2);
+    SHOAL_PM(I0, inertia, 0); SHOAL_PM(I1, inertia, 1); SHOAL_PM(I2, inertia, 2);
+    SHOAL_PM(I3, inertia, 3); SHOAL_PM(I4, inertia, 4); SHOAL_PM(I5, inertia, 5);
+    SHOAL_PM(I6, inertia, 6); SHOAL_PM(I7, inertia, 7); SHOAL_PM(I8, inertia, 8);
+    SHOAL_PM(Mi0, minv, 0); SHOAL_PM(Mi1, minv, 1); SHOAL_PM(Mi2, minv, 2);
+    SHOAL_PM(Mi3, minv, 3); SHOAL_PM(Mi4, minv, 4); SHOAL_PM(Mi5, minv, 5);
+    SHOAL_PM(Mi6, minv, 6); SHOAL_PM(Mi7, minv, 7); SHOAL_PM(Mi8, minv, 8);
+    SHOAL_PM(Mi9, minv, 9); SHOAL_PM(Mi10, minv, 10); SHOAL_PM(Mi11, minv, 11);
+    SHOAL_PM(Mi12, minv, 12); SHOAL_PM(Mi13, minv, 13); SHOAL_PM(Mi14, minv, 14);
+    SHOAL_PM(Mi15, minv, 15); SHOAL_PM(Mi16, minv, 16); SHOAL_PM(Mi17, minv, 17);
+    SHOAL_PM(Mi18, minv, 18); SHOAL_PM(Mi19, minv, 19); SHOAL_PM(Mi20, minv, 20);
+    SHOAL_PM(Mi21, minv, 21); SHOAL_PM(Mi22, minv, 22); SHOAL_PM(Mi23, minv, 23);
+    SHOAL_PM(Mi24, minv, 24); SHOAL_PM(Mi25, minv, 25); SHOAL_PM(Mi26, minv, 26);
+    SHOAL_PM(Mi27, minv, 27); SHOAL_PM(Mi28, minv, 28); SHOAL_PM(Mi29, minv, 29);
+    SHOAL_PM(Mi30, minv, 30); SHOAL_PM(Mi31, minv, 31); SHOAL_PM(Mi32, minv, 32);
+    SHOAL_PM(Mi33, minv, 33); SHOAL_PM(Mi34, minv, 34); SHOAL_PM(Mi35, minv, 35);
+    SHOAL_PM(Xuu, Xuu, 0); SHOAL_PM(Yvv, Yvv, 0); SHOAL_PM(Yrr, Yrr, 0);
+    SHOAL_PM(Zww, Zww, 0); SHOAL_PM(Zqq, Zqq, 0); SHOAL_PM(Kpp, Kpp, 0);
+    SHOAL_PM(Mww, Mww, 0); SHOAL_PM(Mqq, Mqq, 0); SHOAL_PM(Nvv, Nvv, 0);
     // clang-format on
-    SHOAL_P(Nrr, M->Nrr, 0);
+    SHOAL_PM(Nrr, Nrr, 0);
     // clang-format off
-    SHOAL_P(Yuv, M->Yuv, 0); SHOAL_P(Yur, M->Yur, 0); SHOAL_P(Zuw, M->Zuw, 0);
-    SHOAL_P(Zuq, M->Zuq, 0); SHOAL_P(Muw, M->Muw, 0); SHOAL_P(Muq, M->Muq, 0);
-    SHOAL_P(Nuv, M->Nuv, 0); SHOAL_P(Nur, M->Nur, 0);
-    SHOAL_P(Yuudr, M->Yuudr, 0); SHOAL_P(Zuuds, M->Zuuds, 0); SHOAL_P(Muuds, M->Muuds, 0);
+    SHOAL_PM(Yuv, Yuv, 0); SHOAL_PM(Yur, Yur, 0); SHOAL_PM(Zuw, Zuw, 0);
+    SHOAL_PM(Zuq, Zuq, 0); SHOAL_PM(Muw, Muw, 0); SHOAL_PM(Muq, Muq, 0);
+    SHOAL_PM(Nuv, Nuv, 0); SHOAL_PM(Nur, Nur, 0);
+    SHOAL_PM(Yuudr, Yuudr, 0); SHOAL_PM(Zuuds, Zuuds, 0); SHOAL_PM(Muuds, Muuds, 0);
     // clang-format on
-    SHOAL_P(Nuudr, M->Nuudr, 0);
+    SHOAL_PM(Nuudr, Nuudr, 0);
     // clang-format off
-    SHOAL_P(Xwq, M->Xwq, 0); SHOAL_P(Xqq, M->Xqq, 0); SHOAL_P(Xvr, M->Xvr, 0);
-    SHOAL_P(Xrr, M->Xrr, 0); SHOAL_P(Ywp, M->Ywp, 0); SHOAL_P(Ypq, M->Ypq, 0);
-    SHOAL_P(Zvp, M->Zvp, 0); SHOAL_P(Zrp, M->Zrp, 0); SHOAL_P(Mvp, M->Mvp, 0);
-    SHOAL_P(Mrp, M->Mrp, 0); SHOAL_P(Nwp, M->Nwp, 0); SHOAL_P(Npq, M->Npq, 0);
-    SHOAL_P(Xudot, M->Xudot, 0); SHOAL_P(Yvdot, M->Yvdot, 0); SHOAL_P(Zwdot, M->Zwdot, 0);
-    SHOAL_P(Mwdot, M->Mwdot, 0); SHOAL_P(Nvdot, M->Nvdot, 0);
+    SHOAL_PM(Xwq, Xwq, 0); SHOAL_PM(Xqq, Xqq, 0); SHOAL_PM(Xvr, Xvr, 0);
+    SHOAL_PM(Xrr, Xrr, 0); SHOAL_PM(Ywp, Ywp, 0); SHOAL_PM(Ypq, Ypq, 0);
+    SHOAL_PM(Zvp, Zvp, 0); SHOAL_PM(Zrp, Zrp, 0); SHOAL_PM(Mvp, Mvp, 0);
+    SHOAL_PM(Mrp, Mrp, 0); SHOAL_PM(Nwp, Nwp, 0); SHOAL_PM(Npq, Npq, 0);
+    SHOAL_PM(Xudot, Xudot, 0); SHOAL_PM(Yvdot, Yvdot, 0); SHOAL_PM(Zwdot, Zwdot, 0);
+    SHOAL_PM(Mwdot, Mwdot, 0); SHOAL_PM(Nvdot, Nvdot, 0);
     // clang-format on
     /* state x (the step's start), actuators (held over the step), current */
     // clang-format off
@@ -318,7 +321,7 @@ static SHOAL_ALWAYS_INLINE void finish_body(const struct shoal_fleet *f, double 
     SHOAL_PW(x7, S->nu, 0); SHOAL_PW(x8, S->nu, 1); SHOAL_PW(x9, S->nu, 2);
     SHOAL_PW(x10, S->nu, 3); SHOAL_PW(x11, S->nu, 4); SHOAL_PW(x12, S->nu, 5);
     SHOAL_P(dr, S->fin, 0); SHOAL_P(ds, S->fin, 1); SHOAL_P(np, S->prop, 0);
-    SHOAL_P(sin_max, f->md.env_sin_pitch, 0); SHOAL_P(v_max, f->md.env_speed, 0);
+    SHOAL_PM(sin_max, env_sin_pitch, 0); SHOAL_PM(v_max, env_speed, 0);
     // clang-format on
     const uint8_t *restrict status = S->status + b0;
     SHOAL_FLEET_SIMD
@@ -560,8 +563,8 @@ static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t s
         const double p0 = isnan(E->p_prop[i]) ? p1 : E->p_prop[i];
         E->e_prop[i] += 0.5 * h * (p0 + p1);
         E->p_prop[i] = p1;
-        E->e_hotel[i] += f->md.P_hotel[i] * h;
-        const double cap_J = f->md.E_cap[i];
+        E->e_hotel[i] += v->hotel_W * h;
+        const double cap_J = v->energy_J;
         if (cap_J > 0.0 && E->e_prop[i] + E->e_hotel[i] + E->e_extra[i] >= cap_J) {
             S->status[i] = SHOAL_FLEET_FROZEN;
             S->reason[i] = SHOAL_FLEET_REASON_BATTERY;
@@ -569,6 +572,38 @@ static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t s
             f->bl.guid[i].status = SHOAL_MISSION_FAILED;
         }
     }
+}
+
+/* The block's model, lanes [b0, b0 + nb), into the scratch's model slots (SHOAL_FLEET_SCR_model,
+ * lane i − b0 of slot s at [s·B + i − b0]) from each lane's configuration, once per call: the
+ * RK4 of every step of the call reads it there. A block of one configuration c gets c's values
+ * in all B lanes, and the slots are tagged c + 1 (model_of): a thread's next block of the same
+ * configuration, the usual case (lanes of a group are consecutive), finds them already there
+ * (a configuration never changes once added; a restore, which replaces the set, clears the tags:
+ * shoal_fleet_model_forget). A block of several is gathered lane by lane, untagged. */
+static void block_model(const struct shoal_fleet *f, double *scr, size_t b0, size_t nb) {
+    const size_t B = f->block;
+    const uint32_t *restrict cfg = f->ln.config + b0;
+    double *tag = SHOAL_SCR(model_of, 0), *m = SHOAL_SCR(model, 0);
+    const uint32_t c0 = cfg[0];
+    int one = 1;
+    for (size_t i = 1; i < nb; i++) one &= cfg[i] == c0;
+    if (one) {
+        if (tag[0] == (double)c0 + 1.0) return;
+        const double *v = f->configs[c0]->model;
+        for (size_t s = 0; s < SHOAL_FLEET_MODEL_SLOTS; s++) {
+            const double x = v[s];
+            double *restrict d = m + s * B;
+            for (size_t i = 0; i < B; i++) d[i] = x;
+        }
+        tag[0] = (double)c0 + 1.0;
+        return;
+    }
+    for (size_t i = 0; i < nb; i++) {
+        const double *v = f->configs[cfg[i]]->model;
+        for (size_t s = 0; s < SHOAL_FLEET_MODEL_SLOTS; s++) m[s * B + i] = v[s];
+    }
+    tag[0] = 0.0;
 }
 
 /* Block b, clipped to the step range: lanes [max(b·B, first), min((b+1)·B, end)). A lane's
@@ -585,6 +620,7 @@ static void run_block(struct shoal_fleet *f, double *scr, size_t b, unsigned nst
     if (b1 <= b0) return;
     const size_t nb = b1 - b0;
     if (block_asleep(f, b0, nb)) return;
+    block_model(f, scr, b0, nb);
     for (unsigned s = 0; s < nsteps; s++) {
         const uint64_t step = f->step + s;
         if (hook) hook(ctx, f, b0, nb, step);

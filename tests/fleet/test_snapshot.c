@@ -15,7 +15,17 @@
  *      digit, a fleet of another size;
  *   3. every 8-byte word of the snapshot set to 0xFF (a snapshot made by hand): each restore is
  *      refused with the fleet unchanged, or accepted and then stepped twice (no crash: the ASan
- *      build runs this too); the configuration and lane counts among the words must be refused.
+ *      build runs this too); the configuration and lane counts among the words must be refused;
+ *   4. a fleet that has already stepped restores a snapshot whose configuration 0 is another
+ *      vehicle than its own: the step reads each block's model from its thread's scratch, kept
+ *      there while the thread's blocks have one configuration, so a restore (which replaces the
+ *      configurations) must make the step gather it again. The fleet here is the definition with
+ *      its two vehicles swapped (starfish_long first), on 2 threads and blocks of 8, so thread
+ *      0 stepped block 0 (lanes 0-7, all configuration 0) with starfish_long's model; restored
+ *      from a snapshot of the unreconfigured fleet, whose block 0 is all starfish_ctd, it must
+ *      step on to that fleet's bits;
+ *   5. a fleet made without navigation has no navigation table, so it refuses the snapshot of a
+ *      fleet whose lanes navigate (dead reckoning), naming the lane and why, and is unchanged.
  */
 #include "fleet_fixture.h"
 
@@ -141,6 +151,56 @@ int main(void) {
     CHECK(refused > 0, "hand-made counts and indices are refused");
     CHECK_ABS((double)touched, 0, 0, "a refused snapshot leaves the fleet as it was");
 
+    /* 4. A fleet that has stepped (its threads' block models gathered), restored. */
+    static shoal_fleet_entry e0[2], e4[2];
+    shoal_fleet_def def0, def4;
+    fleet_def(&def0, e0, N_CTD, 1, 8);
+    shoal_fleet *f0 = fx_create(&def0);
+    shoal_fleet_step(f0, 100);
+    bytes s0 = snap(f0);
+    const uint64_t h0_at = shoal_fleet_hash(f0);
+    shoal_fleet_step(f0, 300);
+    const uint64_t h0_end = shoal_fleet_hash(f0), e0_end = shoal_fleet_energy_hash(f0);
+    shoal_fleet_def_default(&def4);
+    def4.threads = 2;
+    def4.block = 8;
+    fx_entry(&e4[0], "vehicle/starfish_long.yaml", N_CTD, SHOAL_CTRL_LQR, 0.0, 0.0);
+    fx_entry(&e4[1], "vehicle/starfish_ctd.yaml", N_LONG, SHOAL_CTRL_PID, 0.5, 100.0);
+    def4.entries = e4;
+    def4.nentries = 2;
+    shoal_fleet *w = fx_create(&def4);
+    shoal_fleet_step(w, 10);
+    CHECK(shoal_fleet_hash(w) != h0_at, "the swapped fleet is another fleet before the restore");
+    CHECK(shoal_fleet_restore(w, s0.p, s0.n, &err) == SHOAL_OK, "it restores the snapshot");
+    CHECK(shoal_fleet_hash(w) == h0_at, "with the snapshot's state hash at once");
+    shoal_fleet_step(w, 300);
+    CHECK(shoal_fleet_hash(w) == h0_end,
+          "300 steps on: the uninterrupted fleet's state hash (block models gathered anew)");
+    CHECK(shoal_fleet_energy_hash(w) == e0_end, "and its energy hash");
+
+    /* 5. No navigation table: a navigating fleet's snapshot is refused. */
+    static shoal_fleet_entry e5[2];
+    shoal_fleet_def def5;
+    fleet_def(&def5, e5, N_CTD, 1, 8);
+    e5[0].navigation = SHOAL_NAV_DEAD_RECKONING;
+    shoal_fleet *nf = fx_create(&def5);
+    shoal_fleet_step(nf, 10);
+    bytes sn = snap(nf);
+    CHECK(shoal_fleet_restore(r, sn.p, sn.n, &err) != SHOAL_OK,
+          "a fleet without navigation refuses a navigating fleet's snapshot");
+    shoal_error_format(&err, msg, sizeof msg);
+    fprintf(stderr, "  navigating lanes: %s\n", msg);
+    CHECK(strstr(msg, "lane 0: navigation mode (this fleet was made without navigation)") != NULL,
+          "naming the lane and why");
+    bytes r2 = snap(r);
+    CHECK(same(r0, r2), "and the fleet is unchanged");
+    free(r2.p);
+
+    free(sn.p);
+    free(s0.p);
+    shoal_fleet_destroy(nf);
+    shoal_fleet_destroy(w);
+    shoal_fleet_destroy(f0);
     free(m);
     free(r0.p);
     free(s.p);
