@@ -109,10 +109,11 @@ void shoal_scn_receive(void *user, uint32_t r, const shoal_scn_msg *m, double t_
     if (md->kind == SHOAL_SCN_FOLLOW) {
         /* a follower that also ranges hears the surface vehicles: only its leader steers it */
         if (m->sender != md->leader_lane) return;
-        if (V->have_leader && m->t_send_s <= V->leader_msg.t_send_s) return; /* older news */
-        V->leader_msg = *m;
+        scn_follow *F = scn_follow_of(s, V);
+        if (V->have_leader && m->t_send_s <= F->leader_msg.t_send_s) return; /* older news */
+        F->leader_msg = *m;
         V->have_leader = 1;
-        V->t_last_rx_s = t_arrive;
+        F->t_last_rx_s = t_arrive;
         if (V->lost) {
             V->lost = 0;
             shoal_scn_event_log(s, r, "leader_regained",
@@ -190,10 +191,11 @@ static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
     const shoal_scn_group *G = &s->def->groups[V->group];
     const shoal_scn_mission_def *m = &G->mission;
     const double lost_after = m->lost_after_s > 0 ? m->lost_after_s : 10.0 * s->def->comms.period_s;
-    const double heard = V->have_leader ? V->t_last_rx_s : 0.0;
+    scn_follow *F = scn_follow_of(s, V);
+    const double heard = V->have_leader ? F->t_last_rx_s : 0.0;
     if (!V->lost && t - heard > lost_after) {
         V->lost = 1;
-        V->lost_count++;
+        F->lost_count++;
         shoal_scn_event_log(s, i, "leader_lost", "no message from %s for %.1f s%s", m->leader,
                             t - heard, V->have_leader ? "" : " (never heard)");
     }
@@ -201,7 +203,7 @@ static void follow(shoal_scn_sim *s, size_t i, double t, const double *x) {
         command(s, i, x, G->speed_m_s, depth_for(s, i, x), G->heading_rad);
         return;
     }
-    const shoal_scn_msg *L = &V->leader_msg;
+    const shoal_scn_msg *L = &F->leader_msg;
     if (L->done) {
         shoal_scn_finish(s, i, SCN_RES_COMPLETE, t);
         return;

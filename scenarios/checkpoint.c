@@ -7,7 +7,7 @@
  * step counter, every column of its state, energy, navigation and lane tables, the controller
  * and guidance states, the world hooks, and its configuration set: each configuration's vehicle
  * definition, model and controller design), the run's plain-data arrays (vehicles, groups,
- * reconfigurations, coverage grids), the acoustic channel (schedule, messages in flight,
+ * reconfigurations, coverage grids; the follow groups' vehicles' follower states), the acoustic channel (schedule, messages in flight,
  * counters; its loss draws are a function of the seed), the routes DDS commands gave, and the
  * byte lengths of the two logs. What is rebuilt: the fleet, world, plan and subscriptions from
  * the scenario; then shoal_fleet_restore puts the snapshot back, configurations included, so
@@ -19,16 +19,17 @@
  * the world again, but only for the lanes the fleet still steps; a parked or frozen lane keeps
  * the answer of its last query, which only the checkpoint still has.
  *
- * Integrity (format 3): the file is built in memory and ends with the XXH64 of every byte before
+ * Integrity (format 4): the file is built in memory and ends with the XXH64 of every byte before
  * it (libxxhash, Debian's libxxhash-dev); a file whose checksum does not match is refused before
  * any of it is used. A file that matches is still read with every count and index checked against
  * the scenario's plan and the buffer's length (a hand-made file must not crash or hang the run):
  * the plan's own fields (groups, routes, grids) must equal the rebuilt plan's, states and results
  * must be known values, lanes must exist, the step must lie in the run; the fleet's snapshot is
  * checked by shoal_fleet_restore, which changes nothing unless all of it holds. A check that
- * fails after the restore puts the fleet's state before it back. Formats 1 (no checksum) and 2
- * (the fleet's columns written here, its reconfigurations replayed) are refused with the
- * version found and the one expected.
+ * fails after the restore puts the fleet's state before it back. Formats 1 (no checksum), 2
+ * (the fleet's columns written here, its reconfigurations replayed) and 3 (a follower's state in
+ * every vehicle's record, where format 4 holds it only for the follow groups' vehicles, after
+ * the records) are refused with the version found and the one expected.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -45,12 +46,12 @@
 #include "scn_internal.h"
 
 /* "SHOALCK" and the format digit. */
-static const char magic[8] = {'S', 'H', 'O', 'A', 'L', 'C', 'K', '3'};
-enum { CK_FORMAT = 3, CK_SUM_BYTES = 8 };
+static const char magic[8] = {'S', 'H', 'O', 'A', 'L', 'C', 'K', '4'};
+enum { CK_FORMAT = 4, CK_SUM_BYTES = 8 };
 
 typedef struct ck_header {
     char magic[8];
-    uint32_t sizes[6]; /* layout check */
+    uint32_t sizes[7]; /* layout check */
     uint64_t source_hash;
     double duration_s;
     uint64_t max_vehicles;
@@ -60,13 +61,14 @@ typedef struct ck_header {
     uint32_t path_len;
 } ck_header;
 
-static void layout_sizes(uint32_t out[6]) {
+static void layout_sizes(uint32_t out[7]) {
     out[0] = (uint32_t)sizeof(scn_vehicle);
     out[1] = (uint32_t)sizeof(scn_group_rt);
     out[2] = (uint32_t)sizeof(scn_reconfig);
     out[3] = (uint32_t)sizeof(shoal_scn_msg);
     out[4] = (uint32_t)sizeof(ck_header);
     out[5] = (uint32_t)sizeof(shoal_ctrl_mission);
+    out[6] = (uint32_t)sizeof(scn_follow);
 }
 
 /* ---------------------------------------------------------------- bytes in memory */
@@ -153,6 +155,7 @@ shoal_status shoal_scn_checkpoint_write(shoal_scn_sim *s, shoal_error *err) {
     shoal_scn_bytes_put(&b, snap, snap_len);
     free(snap);
     shoal_scn_bytes_put(&b, s->veh, s->n * sizeof *s->veh);
+    shoal_scn_bytes_put(&b, s->follow, s->nfollow * sizeof *s->follow);
     shoal_scn_bytes_put(&b, s->grt, d->ngroups * sizeof *s->grt);
     shoal_scn_bytes_put(&b, s->rec, d->nevents * sizeof *s->rec);
     for (size_t g = 0; g < d->ngroups; g++)
@@ -232,13 +235,14 @@ static shoal_status load_file(const char *dir, shoal_scn_bytes *b, ck_header *h,
         goto fail;
     }
     if (b->p[7] != '0' + CK_FORMAT) {
-        st = b->p[7] == '1' || b->p[7] == '2'
+        st = b->p[7] == '1' || b->p[7] == '2' || b->p[7] == '3'
                  ? shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
                                    "checkpoint format %c found, format %d expected: written by an "
                                    "older shoal (%s); run the scenario again to checkpoint it",
                                    b->p[7], CK_FORMAT,
-                                   b->p[7] == '1' ? "without a checksum"
-                                                  : "without the fleet's configurations")
+                                   b->p[7] == '1'   ? "without a checksum"
+                                   : b->p[7] == '2' ? "without the fleet's configurations"
+                                                    : "with a follower's state in every vehicle")
                  : shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
                                    "checkpoint format '%c' found, format %d expected (unknown "
                                    "format)",
@@ -258,7 +262,7 @@ static shoal_status load_file(const char *dir, shoal_scn_bytes *b, ck_header *h,
     }
     b->len = len - CK_SUM_BYTES; /* the reads below stop before the checksum */
     shoal_scn_bytes_get(b, h, sizeof *h);
-    uint32_t sizes[6];
+    uint32_t sizes[7];
     layout_sizes(sizes);
     if (memcmp(h->sizes, sizes, sizeof sizes) != 0) {
         st = shoal_error_set(err, SHOAL_ERR_INVALID, path, 0, 0,
@@ -312,8 +316,10 @@ shoal_status shoal_scn_checkpoint_peek(const char *dir, char *scenario, size_t n
 /* A vehicle record read from the file against the one the plan built (fresh): the plan's fields
  * equal, every index and enumeration in range. NULL if it holds, else what is wrong. */
 static const char *vehicle_bad(const scn_vehicle *V, const scn_vehicle *fresh, size_t n,
-                               size_t nevents, const shoal_ctrl_mission *route) {
+                               size_t nevents, const shoal_ctrl_mission *route,
+                               const scn_follow *follow) {
     if (V->group != fresh->group || V->k != fresh->k) return "group or index in the group";
+    if (V->follow != fresh->follow) return "follower state";
     if (V->wp_first != fresh->wp_first || V->wp_count != fresh->wp_count) return "route";
     if (memcmp(&V->z_hold_m, &fresh->z_hold_m, sizeof V->z_hold_m) ||
         memcmp(&V->depth_m, &fresh->depth_m, sizeof V->depth_m) ||
@@ -325,7 +331,8 @@ static const char *vehicle_bad(const scn_vehicle *V, const scn_vehicle *fresh, s
         return "a flag";
     if (V->frozen_reason > SHOAL_FLEET_REASON_BATTERY) return "frozen reason";
     if (V->reported && V->reported_by >= n) return "reporting vehicle";
-    if (V->have_leader && V->leader_msg.sender >= n) return "leader message";
+    if (V->have_leader && (!V->follow || follow[V->follow - 1].leader_msg.sender >= n))
+        return "leader message";
     if (V->guid.leg > V->wp_count || V->guid.status < SHOAL_MISSION_ACTIVE ||
         V->guid.status > SHOAL_MISSION_DIVERGED)
         return "guidance leg or status";
@@ -443,11 +450,12 @@ static shoal_status read_routes(const shoal_scn_sim *s, shoal_scn_bytes *b, cons
 
 /* Everything checked: the run's own state goes in (the routes taken from route). */
 static shoal_status install(shoal_scn_sim *s, const ck_header *h, const scn_vehicle *veh,
-                            const scn_group_rt *grt, const scn_reconfig *rec, uint8_t *const *grid,
+                            const scn_follow *fol, const scn_group_rt *grt, const scn_reconfig *rec, uint8_t *const *grid,
                             shoal_ctrl_mission **route, uint64_t nroutes, shoal_error *err) {
     const shoal_scn_def *d = s->def;
     shoal_status st;
     memcpy(s->veh, veh, s->n * sizeof *veh);
+    memcpy(s->follow, fol, s->nfollow * sizeof *fol);
     memcpy(s->grt, grt, d->ngroups * sizeof *grt);
     memcpy(s->rec, rec, d->nevents * sizeof *rec);
     for (size_t g = 0; g < d->ngroups; g++)
@@ -486,6 +494,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     snprintf(path, sizeof path, "%s/checkpoint.bin", s->out_dir);
     shoal_fleet *fl = s->fleet;
     scn_vehicle *veh = NULL;
+    scn_follow *fol = NULL;
     scn_group_rt *grt = NULL;
     scn_reconfig *rec = NULL;
     shoal_ctrl_mission **route = NULL;
@@ -504,16 +513,19 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     snap = b.p + b.off;
     b.off += (size_t)snap_len;
     veh = malloc((s->n ? s->n : 1) * sizeof *veh);
+    fol = malloc((s->nfollow ? s->nfollow : 1) * sizeof *fol);
     grt = malloc((d->ngroups ? d->ngroups : 1) * sizeof *grt);
     rec = malloc((d->nevents ? d->nevents : 1) * sizeof *rec);
     grid = calloc(d->ngroups ? d->ngroups : 1, sizeof *grid);
     route = calloc(s->n ? s->n : 1, sizeof *route);
-    if (!veh || !grt || !rec || !grid || !route) {
+    if (!veh || !fol || !grt || !rec || !grid || !route) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory");
         goto out;
     }
     if (!fits(&b, s->n, sizeof *veh)) BAD("cut short in the vehicles");
     shoal_scn_bytes_get(&b, veh, s->n * sizeof *veh);
+    if (!fits(&b, s->nfollow, sizeof *fol)) BAD("cut short in the followers' states");
+    shoal_scn_bytes_get(&b, fol, s->nfollow * sizeof *fol);
     if (!fits(&b, d->ngroups, sizeof *grt)) BAD("cut short in the groups");
     shoal_scn_bytes_get(&b, grt, d->ngroups * sizeof *grt);
     if (!fits(&b, d->nevents, sizeof *rec)) BAD("cut short in the reconfigurations");
@@ -532,7 +544,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
     uint64_t nroutes = 0;
     if ((st = read_routes(s, &b, veh, route, &nroutes, path, err))) goto out;
     for (size_t i = 0; i < s->n; i++) {
-        const char *what = vehicle_bad(&veh[i], &s->veh[i], s->n, d->nevents, route[i]);
+        const char *what = vehicle_bad(&veh[i], &s->veh[i], s->n, d->nevents, route[i], fol);
         if (what) BAD("vehicle %zu: %s", i, what);
     }
     char end[8];
@@ -560,7 +572,7 @@ shoal_status shoal_scn_checkpoint_read(shoal_scn_sim *s, shoal_error *err) {
                 BAD("vehicle %zu: parked or frozen, but its lane is stepped", i);
     }
 
-    if ((st = install(s, &h, veh, grt, rec, grid, route, nroutes, err))) goto out;
+    if ((st = install(s, &h, veh, fol, grt, rec, grid, route, nroutes, err))) goto out;
     restored = 0; /* kept */
 out:
     if (restored) {
@@ -574,6 +586,7 @@ out:
     free(route);
     free(grid);
     free(veh);
+    free(fol);
     free(grt);
     free(rec);
     free(b.p);

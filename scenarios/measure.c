@@ -211,11 +211,12 @@ void shoal_scn_measure(shoal_scn_sim *s, double t) {
             const double xd = v.pos[0][L] + off[0] * cos(psi) - off[1] * sin(psi);
             const double yd = v.pos[1][L] + off[0] * sin(psi) + off[1] * cos(psi);
             const double err = hypot(p[0] - xd, p[1] - yd);
-            V->form_last = err;
+            scn_follow *F = scn_follow_of(s, V);
+            F->form_last = err;
             if (t >= G->mission.settle_s && LV->state == SCN_ACTIVE) {
-                V->form_sum2 += err * err;
-                V->form_n += 1.0;
-                if (err > V->form_max) V->form_max = err;
+                F->form_sum2 += err * err;
+                F->form_n += 1.0;
+                if (err > F->form_max) F->form_max = err;
             }
             if (G->mission.follower_cover && on_lane(s, &v, (size_t)L) &&
                 swath_counts(s, i, d->groups[LV->group].mission.altitude_m))

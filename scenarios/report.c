@@ -59,11 +59,11 @@ static void formation(const shoal_scn_sim *s, size_t g, double *rms, double *mx,
     *mx = 0;
     *lost = 0;
     for (size_t k = 0; k < s->def->groups[g].count; k++) {
-        const scn_vehicle *V = &s->veh[first + k];
-        s2 += V->form_sum2;
-        n += V->form_n;
-        *mx = fmax(*mx, V->form_max);
-        *lost += V->lost_count;
+        const scn_follow *F = scn_follow_of(s, &s->veh[first + k]);
+        s2 += F->form_sum2;
+        n += F->form_n;
+        *mx = fmax(*mx, F->form_max);
+        *lost += F->lost_count;
     }
     *rms = n > 0 ? sqrt(s2 / n) : NAN;
 }
@@ -214,11 +214,12 @@ static void vehicle_mission_json(const shoal_scn_sim *s, size_t i, json_t *o) {
                             jnum(gd->n_xtrack > 0 ? sqrt(gd->sum_xtrack2 / gd->n_xtrack) : NAN));
     }
     if (G->mission.kind == SHOAL_SCN_FOLLOW) {
+        const scn_follow *F = scn_follow_of(s, V);
         json_object_set_new(o, "formation_rms_m",
-                            jnum(V->form_n > 0 ? sqrt(V->form_sum2 / V->form_n) : NAN));
-        json_object_set_new(o, "formation_max_m", json_real(V->form_max));
-        json_object_set_new(o, "formation_last_m", json_real(V->form_last));
-        json_object_set_new(o, "leader_lost_count", json_integer(V->lost_count));
+                            jnum(F->form_n > 0 ? sqrt(F->form_sum2 / F->form_n) : NAN));
+        json_object_set_new(o, "formation_max_m", json_real(F->form_max));
+        json_object_set_new(o, "formation_last_m", json_real(F->form_last));
+        json_object_set_new(o, "leader_lost_count", json_integer(F->lost_count));
         json_object_set_new(o, "leader_lost", json_boolean(V->lost));
         json_object_set_new(o, "leader_heard", json_boolean(V->have_leader));
     }
@@ -511,12 +512,13 @@ static void print_vehicles(shoal_scn_sim *s, FILE *out, size_t show) {
         const shoal_vehicle *vv = &shoal_fleet_lane_vehicle(s->fleet, i)->v;
         char name[SHOAL_SCN_NAME_MAX + 16], notes[200] = "";
         shoal_scn_vehicle_name(d, i, name, sizeof name);
-        if (G->mission.kind == SHOAL_SCN_FOLLOW && V->form_n > 0)
+        const scn_follow *F = G->mission.kind == SHOAL_SCN_FOLLOW ? scn_follow_of(s, V) : NULL;
+        if (F && F->form_n > 0)
             snprintf(notes, sizeof notes, "formation rms %.2f m, max %.2f m%s",
-                     sqrt(V->form_sum2 / V->form_n), V->form_max,
-                     V->lost_count ? ", leader lost" : "");
-        else if (G->mission.kind == SHOAL_SCN_FOLLOW)
-            snprintf(notes, sizeof notes, "%s", V->lost_count ? "leader lost" : "");
+                     sqrt(F->form_sum2 / F->form_n), F->form_max,
+                     F->lost_count ? ", leader lost" : "");
+        else if (F)
+            snprintf(notes, sizeof notes, "%s", F->lost_count ? "leader lost" : "");
         else if (G->mission.kind == SHOAL_SCN_RENDEZVOUS && V->t_arrive_s >= 0)
             snprintf(notes, sizeof notes, "arrived at %.1f s", V->t_arrive_s);
         else if (V->wp_count)

@@ -46,6 +46,16 @@ typedef struct scn_wp {
     uint8_t lane;
 } scn_wp;
 
+/* A follower's state, held only for the vehicles of follow groups (sim's follow pool, in the
+ * vehicles' order; checkpointed as bytes): the last message from the leader and its arrival,
+ * the formation error after settling, m, and how often the leader was lost. */
+typedef struct scn_follow {
+    shoal_scn_msg leader_msg;
+    double t_last_rx_s;
+    double form_sum2, form_n, form_max, form_last;
+    uint32_t lost_count;
+} scn_follow;
+
 /* A vehicle's run state (checkpointed as bytes). Its small fields come first, together, so no
  * padding falls between them and the doubles (flags and counts are declared here, not beside
  * what they qualify; n records of it are most of what this layer holds per vehicle). */
@@ -60,7 +70,8 @@ typedef struct scn_vehicle {
     uint8_t has_last;                /* last_pos, last_power_W hold the previous measure */
     uint8_t commanded, cmd_altitude; /* see the DDS command below */
     uint32_t reported_by;            /* lane that reported the target */
-    uint32_t lost_count;             /* follow: the leader lost this many times */
+    uint32_t follow;                 /* follow missions: its follower state in sim's pool,
+                                        scn_follow_of; 0 for every other vehicle */
     uint32_t nreconfig;              /* reconfigurations applied to it */
     double t_end_s;                  /* when the mission ended or the vehicle was frozen, −1 */
     double contact_m[3];             /* first hull contact, NED */
@@ -71,16 +82,12 @@ typedef struct scn_vehicle {
     double z_ref_m;                  /* depth target last sent (command()); the controller ramps */
     double start_m[2];               /* where it started (relative waypoints), NED x, y */
     shoal_ctrl_guidance guid;        /* route following (vehicle/control's LOS guidance state) */
-    /* follow: the last message from the leader, its arrival */
-    shoal_scn_msg leader_msg;
-    double t_last_rx_s;
     /* rendezvous */
     double t_arrive_s;
     /* measures (truth) */
     double distance_m, energy_J; /* energy_J: the thrust work ∫T·u_r dt (a proxy, not the
                                     battery's; the fleet's energy table holds that) */
     double last_pos[3], last_power_W;
-    double form_sum2, form_n, form_max, form_last; /* follow: error after settling, m */
     double depth_err_max_m; /* largest |z − z_d| after the first 60 s on a depth mission */
     double depth_err_sum2, depth_err_n;
     double alt_min_m;     /* lowest altitude seen (+inf: never above a seabed) */
@@ -173,6 +180,8 @@ typedef struct shoal_scn_sim {
     char warnings[SCN_MAX_WARNINGS][SCN_WARNING_MAX];
     /* state */
     scn_vehicle *veh;  /* n */
+    scn_follow *follow; /* nfollow: the follow groups' vehicles' (scn_vehicle.follow) */
+    size_t nfollow;
     scn_group_rt *grt; /* ngroups */
     scn_reconfig *rec; /* nevents */
     size_t next_event;
@@ -226,6 +235,11 @@ typedef struct shoal_scn_sim {
     void (*event_out)(struct shoal_scn_sim *s, size_t lane, const char *kind, const char *text);
     shoal_status (*draw)(const char *script, shoal_error *err); /* opts.draw */
 } shoal_scn_sim;
+
+/* The follower state of V, a vehicle of a follow group. */
+static inline scn_follow *scn_follow_of(const shoal_scn_sim *s, const scn_vehicle *V) {
+    return &s->follow[V->follow - 1];
+}
 
 /* Copy src into dst (n bytes), cut to fit, always terminated. */
 static inline void shoal_scn_copy(char *dst, size_t n, const char *src) {

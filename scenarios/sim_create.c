@@ -183,7 +183,12 @@ static shoal_status sim_alloc(const shoal_scn_def *d, const shoal_scn_run_opts *
     s->inside = calloc(d->ngroups, sizeof *s->inside);
     s->alt = malloc(n * sizeof *s->alt);
     s->thrust = calloc(n, sizeof *s->thrust);
-    if (!s->veh || !s->grt || !s->rec || !s->grid || !s->inside || !s->alt || !s->thrust)
+    /* a follower's state only for the follow groups' vehicles */
+    for (size_t g = 0; g < d->ngroups; g++)
+        if (d->groups[g].mission.kind == SHOAL_SCN_FOLLOW) s->nfollow += d->groups[g].count;
+    s->follow = calloc(s->nfollow ? s->nfollow : 1, sizeof *s->follow);
+    if (!s->veh || !s->grt || !s->rec || !s->grid || !s->inside || !s->alt || !s->thrust ||
+        !s->follow)
         return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory (%zu vehicles)", n);
     return SHOAL_OK;
 }
@@ -191,6 +196,7 @@ static shoal_status sim_alloc(const shoal_scn_def *d, const shoal_scn_run_opts *
 /* Every group's start positions (start: n), and each vehicle's record as it starts there. */
 static shoal_status place_vehicles(shoal_scn_sim *s, double (*start)[3], shoal_error *err) {
     const shoal_scn_def *d = s->def;
+    size_t nfollow = 0; /* follower states handed out, in the vehicles' order */
     for (size_t g = 0; g < d->ngroups; g++) {
         const size_t first = shoal_scn_group_first(d, g);
         const size_t crowded = shoal_scn_place(&d->groups[g], start + first);
@@ -210,7 +216,10 @@ static shoal_status place_vehicles(shoal_scn_sim *s, double (*start)[3], shoal_e
             V->k = (uint32_t)k;
             V->t_end_s = -1.0;
             V->t_arrive_s = -1.0;
-            V->t_last_rx_s = -1.0;
+            if (d->groups[g].mission.kind == SHOAL_SCN_FOLLOW) {
+                V->follow = (uint32_t)++nfollow;
+                scn_follow_of(s, V)->t_last_rx_s = -1.0;
+            }
             V->alt_min_m = INFINITY;
             for (int c = 0; c < 3; c++) V->contact_m[c] = NAN;
             memcpy(V->last_pos, start[first + k], sizeof V->last_pos);
@@ -473,6 +482,7 @@ void shoal_scn_sim_destroy(shoal_scn_sim *s) {
         for (size_t i = 0; i < s->n; i++) free(s->cmd_route[i]);
     free(s->cmd_route);
     free(s->veh);
+    free(s->follow);
     free(s->grt);
     free(s->rec);
     free(s->alt);

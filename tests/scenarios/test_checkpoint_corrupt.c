@@ -14,7 +14,8 @@
  *      not damaged): each resume must refuse or run to the end — no crash, no hang — and a
  *      refusal leaves the logs untouched;
  *   3. the reproducers: a step of 2^62 and a format-1 file (no checksum) are refused by name, and
- *      so is a format-2 file (no fleet snapshot), with the format this shoal reads.
+ *      so are a format-2 file (no fleet snapshot) and a format-3 file (a follower's state in every
+ *      vehicle's record), with the format this shoal reads.
  */
 #include "scn_fixture.h"
 
@@ -238,7 +239,19 @@ int main(void) {
     CHECK(resume(b, &err) != SHOAL_OK, "a format-2 checkpoint is refused");
     shoal_error_format(&err, msg, sizeof msg);
     fprintf(stderr, "  format 2: %s\n", msg);
-    CHECK(strstr(msg, "checkpoint.bin") && strstr(msg, "format 2 found, format 3 expected"),
+    CHECK(strstr(msg, "checkpoint.bin") && strstr(msg, "format 2 found, format 4 expected"),
+          "and the message names the file, the format found and the one expected");
+    CHECK(logs_equal(&r, b), "and the logs are untouched");
+
+    /* 3b''. A format-3 checkpoint (a follower's state in every vehicle's record): refused the
+     * same way. */
+    memcpy(m, r.ck.p, r.ck.n);
+    m[7] = '3';
+    stage(&r, b, m, r.ck.n);
+    CHECK(resume(b, &err) != SHOAL_OK, "a format-3 checkpoint is refused");
+    shoal_error_format(&err, msg, sizeof msg);
+    fprintf(stderr, "  format 3: %s\n", msg);
+    CHECK(strstr(msg, "checkpoint.bin") && strstr(msg, "format 3 found, format 4 expected"),
           "and the message names the file, the format found and the one expected");
     CHECK(logs_equal(&r, b), "and the logs are untouched");
 
