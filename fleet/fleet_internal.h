@@ -217,8 +217,9 @@ typedef struct shoal_fleet_config {
     X(qn, 1, "|q| of the new state's quaternion")                                     \
     X(why, 1, "containment verdict: 0, or the reason to freeze the lane")             \
     X(model, SHOAL_FLEET_MODEL_SLOTS, "the block's model, slot by slot (run_block)")  \
-    X(model_of, 1, "first double: c + 1 if the model slots hold configuration c's "   \
-                   "values in every lane, else 0")
+    X(model_of, 1,                                                                    \
+      "first double: c + 1 if the model slots hold configuration c's "                \
+      "values in every lane, else 0")
 
 /* The first slot of each name (SHOAL_FLEET_SCR_y, ...), and SHOAL_FLEET_SCRATCH_ARRAYS slots in
  * all. */
@@ -274,7 +275,7 @@ struct shoal_fleet {
     shoal_fleet_state_soa st;
     shoal_fleet_energy_soa en;
     shoal_fleet_nav_soa nv; /* allocated only when nav_on (NULL pointers otherwise) */
-    int nav_on; /* some lane's navigation is not truth (then only is any lane's nav_mode not) */
+    int nav_on;  /* some lane's navigation is not truth (then only is any lane's nav_mode not) */
     size_t nlbl; /* fixed LBL transponders (shoal_fleet_set_transponders) */
     double lbl_m[SHOAL_NAV_MAX_TRANSPONDERS][3]; /* their positions, NED, m */
     shoal_fleet_blob_soa bl;

@@ -166,14 +166,14 @@ shoal_status shoal_fleet_snapshot(const shoal_fleet *f, void **out, size_t *len,
 #undef SHOAL_X
     /* a fleet without navigation has no navigation table: its columns' reset values, the same
      * bytes as a table that was never written */
-#define SHOAL_X(name, width, unit, what, cols, reset)                                      \
-    for (size_t k_ = 0; k_ < (size_t)(width); k_++) {                                      \
-        if (f->nav_on) {                                                                   \
-            p = put(p, f->nv.name + k_ * cap, sizeof(double) * n);                         \
-        } else {                                                                           \
-            const double r_ = (reset);                                                     \
-            for (size_t i_ = 0; i_ < n; i_++) p = put(p, &r_, sizeof r_);                  \
-        }                                                                                  \
+#define SHOAL_X(name, width, unit, what, cols, reset)                     \
+    for (size_t k_ = 0; k_ < (size_t)(width); k_++) {                     \
+        if (f->nav_on) {                                                  \
+            p = put(p, f->nv.name + k_ * cap, sizeof(double) * n);        \
+        } else {                                                          \
+            const double r_ = (reset);                                    \
+            for (size_t i_ = 0; i_ < n; i_++) p = put(p, &r_, sizeof r_); \
+        }                                                                 \
     }
     SHOAL_FLEET_NAV_TABLE(SHOAL_X)
 #undef SHOAL_X

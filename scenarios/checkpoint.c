@@ -450,8 +450,9 @@ static shoal_status read_routes(const shoal_scn_sim *s, shoal_scn_bytes *b, cons
 
 /* Everything checked: the run's own state goes in (the routes taken from route). */
 static shoal_status install(shoal_scn_sim *s, const ck_header *h, const scn_vehicle *veh,
-                            const scn_follow *fol, const scn_group_rt *grt, const scn_reconfig *rec, uint8_t *const *grid,
-                            shoal_ctrl_mission **route, uint64_t nroutes, shoal_error *err) {
+                            const scn_follow *fol, const scn_group_rt *grt, const scn_reconfig *rec,
+                            uint8_t *const *grid, shoal_ctrl_mission **route, uint64_t nroutes,
+                            shoal_error *err) {
     const shoal_scn_def *d = s->def;
     shoal_status st;
     memcpy(s->veh, veh, s->n * sizeof *veh);

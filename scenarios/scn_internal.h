@@ -179,7 +179,7 @@ typedef struct shoal_scn_sim {
     size_t nwarnings;
     char warnings[SCN_MAX_WARNINGS][SCN_WARNING_MAX];
     /* state */
-    scn_vehicle *veh;  /* n */
+    scn_vehicle *veh;   /* n */
     scn_follow *follow; /* nfollow: the follow groups' vehicles' (scn_vehicle.follow) */
     size_t nfollow;
     scn_group_rt *grt; /* ngroups */

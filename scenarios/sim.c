@@ -52,9 +52,8 @@ static size_t proc_status_bytes(const char *key) {
 static size_t scn_bytes(const shoal_scn_sim *s) {
     const shoal_scn_def *d = s->def;
     size_t b = sizeof *s + s->n * (sizeof *s->veh + sizeof *s->alt + sizeof *s->thrust) +
-               s->nfollow * sizeof *s->follow +
-               s->capwp * sizeof *s->wp + d->ngroups * sizeof *s->grt +
-               (d->nevents ? d->nevents : 1) * sizeof *s->rec;
+               s->nfollow * sizeof *s->follow + s->capwp * sizeof *s->wp +
+               d->ngroups * sizeof *s->grt + (d->nevents ? d->nevents : 1) * sizeof *s->rec;
     for (size_t g = 0; g < d->ngroups; g++)
         if (s->grid && s->grid[g])
             b += 2 * (size_t)s->grt[g].gnx * s->grt[g].gny; /* grid and inside, a byte a cell */
