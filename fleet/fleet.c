@@ -164,7 +164,7 @@ void shoal_fleet_lane_flags(struct shoal_fleet *f, size_t i0, size_t i1) {
 
 void shoal_fleet_model_forget(struct shoal_fleet *f) {
     for (size_t t = 0; t < f->scratch_threads; t++)
-        f->scratch[t * f->scratch_stride + (size_t)SHOAL_FLEET_SCR_model_of * f->block] = 0.0;
+        shoal_fleet_scratch_model_of(f->scratch + t * f->scratch_stride, f->block)[0] = 0.0;
 }
 
 /* ---------------------------------------------------------------- configurations */
@@ -463,7 +463,7 @@ shoal_status shoal_fleet_create(const shoal_fleet_def *def, shoal_fleet **out, s
     free(es);
     free(first);
 
-    f->scratch_stride = align_up((size_t)SHOAL_FLEET_SCRATCH_ARRAYS * block, 8);
+    f->scratch_stride = align_up(shoal_fleet_scratch_doubles(block), 8);
     st = shoal_fleet_set_threads(f, def->threads, err);
     if (st) goto fail;
     st = shoal_fleet_set_isa(f, def->isa, err);

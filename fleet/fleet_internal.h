@@ -125,8 +125,8 @@
 
 /* The model's slots, one double each: component k of mass column `name` is slot
  * SHOAL_FLEET_MD_name + k, coefficient `name` slot SHOAL_FLEET_MD_name; SHOAL_FLEET_MODEL_SLOTS
- * in all. A configuration holds them packed (shoal_fleet_config.model); the step gathers the
- * slots its kernel reads into a block's scratch, B lanes each (SHOAL_FLEET_SCR_model). */
+ * in all. A configuration holds them packed (shoal_fleet_config.model); the step gathers them
+ * into a block's scratch, B lanes each (shoal_fleet_scratch_model). */
 enum {
 #define SHOAL_X(name, width, unit, what) \
     SHOAL_FLEET_MD_##name, SHOAL_FLEET_MD_##name##_last = SHOAL_FLEET_MD_##name + (width)-1,
@@ -215,11 +215,7 @@ typedef struct shoal_fleet_config {
     X(thr_X, 1, "propeller surge force at the stage input, N")                        \
     X(thr_K, 1, "propeller roll moment at the stage input, N m")                      \
     X(qn, 1, "|q| of the new state's quaternion")                                     \
-    X(why, 1, "containment verdict: 0, or the reason to freeze the lane")             \
-    X(model, SHOAL_FLEET_MODEL_SLOTS, "the block's model, slot by slot (run_block)")  \
-    X(model_of, 1,                                                                    \
-      "first double: c + 1 if the model slots hold configuration c's "                \
-      "values in every lane, else 0")
+    X(why, 1, "containment verdict: 0, or the reason to freeze the lane")
 
 /* The first slot of each name (SHOAL_FLEET_SCR_y, ...), and SHOAL_FLEET_SCRATCH_ARRAYS slots in
  * all. */
@@ -230,6 +226,26 @@ enum {
 #undef SHOAL_X
         SHOAL_FLEET_SCRATCH_ARRAYS
 };
+
+/* After those slots a thread's scratch holds the block's model (run_block): model slot s
+ * (SHOAL_FLEET_MD_*), lane i − b0 of the block at [i − b0], is the B doubles at
+ * shoal_fleet_scratch_model(scratch, B, s), slots B + SHOAL_FLEET_MODEL_PAD doubles apart: the
+ * kernel reads some 90 model slots together, lane by lane, and at exactly B apart (512 B for
+ * B = 64) every eighth slot would fall in the same set of a 4 kB-way L1 cache. Then one double,
+ * shoal_fleet_scratch_model_of: c + 1 when the slots hold configuration c's values in every
+ * lane, else 0. */
+#define SHOAL_FLEET_MODEL_PAD 8
+static inline double *shoal_fleet_scratch_model(double *scr, size_t B, size_t s) {
+    return scr + (size_t)SHOAL_FLEET_SCRATCH_ARRAYS * B + s * (B + SHOAL_FLEET_MODEL_PAD);
+}
+static inline double *shoal_fleet_scratch_model_of(double *scr, size_t B) {
+    return shoal_fleet_scratch_model(scr, B, SHOAL_FLEET_MODEL_SLOTS);
+}
+/* The doubles of one thread's scratch for blocks of B lanes. */
+static inline size_t shoal_fleet_scratch_doubles(size_t B) {
+    return (size_t)SHOAL_FLEET_SCRATCH_ARRAYS * B +
+           (size_t)SHOAL_FLEET_MODEL_SLOTS * (B + SHOAL_FLEET_MODEL_PAD) + SHOAL_FLEET_MODEL_PAD;
+}
 
 /* The containment rule of shoal_fleet_check on plain doubles, written without short-circuits so
  * the fleet's vector pass and the scalar reference evaluate one function:
@@ -299,7 +315,7 @@ void shoal_fleet_config_pack(shoal_fleet_config *c);
 /* fleet.c: lanes [i0, i1)'s flags from their configurations (lanes past n, the padding, from
  * configuration 0): the surface flag. */
 void shoal_fleet_lane_flags(struct shoal_fleet *f, size_t i0, size_t i1);
-/* fleet.c: every thread's block model forgotten (SHOAL_FLEET_SCR_model_of to 0), so the next
+/* fleet.c: every thread's block model forgotten (shoal_fleet_scratch_model_of to 0), so the next
  * step gathers it again: after the configuration set is replaced (a restore). */
 void shoal_fleet_model_forget(struct shoal_fleet *f);
 static inline double *shoal_fleet_scratch_of(struct shoal_fleet *f, int thread) {

@@ -117,7 +117,7 @@ static SHOAL_ALWAYS_INLINE void lane_added_mass(double Xwq, double Xqq, double X
 /* Component k of model column `col` in the block's model (the scratch's model slots, gathered by
  * run_block: lane i of the block at [i]). */
 #define SHOAL_PM(name, col, k) \
-    const double *restrict name = SHOAL_SCR(model, SHOAL_FLEET_MD_##col + (k))
+    const double *restrict name = shoal_fleet_scratch_model(scr, B, SHOAL_FLEET_MD_##col + (k))
 
 /* One RK4 stage (1..4) over lanes [b0, b0 + nb): reads the stage input (x for stage 1, the
  * scratch y otherwise), writes k into acc and the next stage input into y; stage 4 writes the
@@ -574,8 +574,9 @@ static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t s
     }
 }
 
-/* The block's model, lanes [b0, b0 + nb), into the scratch's model slots (SHOAL_FLEET_SCR_model,
- * lane i − b0 of slot s at [s·B + i − b0]) from each lane's configuration, once per call: the
+/* The block's model, lanes [b0, b0 + nb), into the scratch's model slots
+ * (shoal_fleet_scratch_model, lane i − b0 at [i − b0]) from each lane's configuration, once per
+ * call: the
  * RK4 of every step of the call reads it there. A block of one configuration c gets c's values
  * in all B lanes, and the slots are tagged c + 1 (model_of): a thread's next block of the same
  * configuration, the usual case (lanes of a group are consecutive), finds them already there
@@ -584,7 +585,7 @@ static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t s
 static void block_model(const struct shoal_fleet *f, double *scr, size_t b0, size_t nb) {
     const size_t B = f->block;
     const uint32_t *restrict cfg = f->ln.config + b0;
-    double *tag = SHOAL_SCR(model_of, 0), *m = SHOAL_SCR(model, 0);
+    double *tag = shoal_fleet_scratch_model_of(scr, B);
     const uint32_t c0 = cfg[0];
     int one = 1;
     for (size_t i = 1; i < nb; i++) one &= cfg[i] == c0;
@@ -593,7 +594,7 @@ static void block_model(const struct shoal_fleet *f, double *scr, size_t b0, siz
         const double *v = f->configs[c0]->model;
         for (size_t s = 0; s < SHOAL_FLEET_MODEL_SLOTS; s++) {
             const double x = v[s];
-            double *restrict d = m + s * B;
+            double *restrict d = shoal_fleet_scratch_model(scr, B, s);
             for (size_t i = 0; i < B; i++) d[i] = x;
         }
         tag[0] = (double)c0 + 1.0;
@@ -601,7 +602,8 @@ static void block_model(const struct shoal_fleet *f, double *scr, size_t b0, siz
     }
     for (size_t i = 0; i < nb; i++) {
         const double *v = f->configs[cfg[i]]->model;
-        for (size_t s = 0; s < SHOAL_FLEET_MODEL_SLOTS; s++) m[s * B + i] = v[s];
+        for (size_t s = 0; s < SHOAL_FLEET_MODEL_SLOTS; s++)
+            shoal_fleet_scratch_model(scr, B, s)[i] = v[s];
     }
     tag[0] = 0.0;
 }
