@@ -81,6 +81,20 @@ static inline int scn_wait(pid_t pid) {
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
+/* Wait for pid at most limit_s; kill it past that. Exit status, or -1 if it had to be killed. */
+static inline int scn_wait_bounded(pid_t pid, double limit_s) {
+    for (double t = 0; t < limit_s; t += 0.05) {
+        int st = 0;
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+        struct timespec ts = {0, 50000000L};
+        nanosleep(&ts, NULL);
+    }
+    kill(pid, SIGKILL);
+    scn_wait(pid);
+    return -1;
+}
+
 static inline int scn_run(const char *dir, const char *name, const char *const *args) {
     return scn_wait(scn_spawn(dir, name, args));
 }

@@ -31,20 +31,6 @@
 
 static const char *const SRC = "tests/data/scenarios/formation_shard.yaml";
 
-/* Wait for pid at most limit_s; kill it past that. Exit status, or -1 if it had to be killed. */
-static int wait_bounded(pid_t pid, double limit_s) {
-    for (double t = 0; t < limit_s; t += 0.05) {
-        int st = 0;
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        struct timespec ts = {0, 50000000L};
-        nanosleep(&ts, NULL);
-    }
-    kill(pid, SIGKILL);
-    scn_wait(pid);
-    return -1;
-}
-
 typedef struct {
     int n0, n1, stale1; /* states of vehicle 0, 1; of 1 at its start position after 10 s */
 } shard_seen;
@@ -76,7 +62,7 @@ static int run_shards(const char *dir, const char *scenario, unsigned n, const c
     }
     int ok = 1;
     for (unsigned k = 0; k < n && k < 4; k++) {
-        const int rc = wait_bounded(ps[k], limit_s);
+        const int rc = scn_wait_bounded(ps[k], limit_s);
         if (rc) scn_show(dir, name[k]);
         ok &= rc == 0;
     }
@@ -116,7 +102,7 @@ int main(void) {
                         "163",        "--shard-timeout",
                         "10",         NULL};
     pid_t p1 = scn_spawn(dir, "s1", a1), p0 = scn_spawn(dir, "s0", a0);
-    const int rc0 = wait_bounded(p0, 20.0), rc1 = wait_bounded(p1, 20.0);
+    const int rc0 = scn_wait_bounded(p0, 20.0), rc1 = scn_wait_bounded(p1, 20.0);
     if (rc0 || rc1) {
         scn_show(dir, "s0");
         scn_show(dir, "s1");
@@ -364,7 +350,7 @@ int main(void) {
                         "1",          NULL};
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
-    const int rca = wait_bounded(scn_spawn(dir, "alone", aa), 15.0);
+    const int rca = scn_wait_bounded(scn_spawn(dir, "alone", aa), 15.0);
     clock_gettime(CLOCK_MONOTONIC, &w1);
     const double wall = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
     CHECK(rca > 0 && rca < 128, "shard 1 without shard 0 exits with an error");

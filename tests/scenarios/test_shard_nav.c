@@ -29,20 +29,6 @@
  * Each shard is bounded to 40 s of wall time (killed past it); loopback DDS only. */
 #include "scn_fixture.h"
 
-/* Wait for pid at most limit_s; kill it past that. Exit status, or -1 if it had to be killed. */
-static int wait_bounded(pid_t pid, double limit_s) {
-    for (double t = 0; t < limit_s; t += 0.05) {
-        int st = 0;
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        struct timespec ts = {0, 50000000L};
-        nanosleep(&ts, NULL);
-    }
-    kill(pid, SIGKILL);
-    scn_wait(pid);
-    return -1;
-}
-
 /* `scenario` for `dur` s as n shards (n <= 3) side by side on DDS domain `domain`: shard k into
  * DIR/<tag>k. 1 if every shard exited 0; the failing ones' output is shown. */
 static int run_shards(const char *dir, const char *scenario, const char *dur, unsigned n,
@@ -60,7 +46,7 @@ static int run_shards(const char *dir, const char *scenario, const char *dur, un
     }
     int ok = 1;
     for (unsigned k = 0; k < n && k < 3; k++) {
-        const int rc = wait_bounded(ps[k], 40.0);
+        const int rc = scn_wait_bounded(ps[k], 40.0);
         if (rc) scn_show(dir, name[k]);
         ok &= rc == 0;
     }
