@@ -79,4 +79,37 @@ static inline double fx_lane_diff(const shoal_fleet *f, size_t i, const shoal_fl
     return d;
 }
 
+/* A navigation test's entry: count lanes of starfish_ctd 20 m apart at 5 m depth holding 1.5 m/s,
+ * 5 m and heading psi_d, with the suite su in its navigation module (every other module's
+ * sensors removed), navigation mode and seed. */
+static inline void fx_nav_entry(shoal_fleet_entry *e, unsigned count, const shoal_sensor_suite *su,
+                                shoal_nav_mode mode, double psi_d, uint64_t seed) {
+    fx_entry(e, "vehicle/starfish_ctd.yaml", count, SHOAL_CTRL_LQR, 0.0, 0.0);
+    e->start.origin_m[2] = 5.0;
+    e->start.spacing_m[0] = e->start.spacing_m[1] = 20.0;
+    e->start.columns = 20;
+    e->mission.schedule.n = 1;
+    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, psi_d};
+    for (size_t m = 0; m < e->vehicle.nmod; m++) memset(&e->vehicle.mods[m].sensors, 0, sizeof *su);
+    e->vehicle.mods[1].sensors = *su;
+    e->navigation = mode;
+    e->nav_seed = seed;
+}
+
+/* The fleet of that one entry, blocks of 8 on `threads` threads, every lane 20 m above the
+ * seabed (inside the DVL's bottom lock). */
+static inline shoal_fleet *fx_nav_fleet(shoal_fleet_entry *e, unsigned threads) {
+    shoal_fleet_def def;
+    shoal_error err;
+    shoal_fleet_def_default(&def);
+    def.threads = threads;
+    def.block = 8;
+    REQUIRE(shoal_fleet_def_add(&def, e, &err) == SHOAL_OK, "entry");
+    shoal_fleet *f = fx_create(&def);
+    shoal_fleet_def_free(&def);
+    double *alt = shoal_fleet_altitude(f);
+    for (size_t i = 0; i < shoal_fleet_size(f); i++) alt[i] = 20.0;
+    return f;
+}
+
 #endif

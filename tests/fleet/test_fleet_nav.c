@@ -35,22 +35,6 @@
 
 static const double DEG = 3.14159265358979323846 / 180.0;
 
-/* The entry: count lanes of starfish_ctd with the suite su (in its navigation module, every
- * other module's sensors removed), navigation mode. */
-static void nav_entry(shoal_fleet_entry *e, unsigned count, const shoal_sensor_suite *su,
-                      shoal_nav_mode mode) {
-    fx_entry(e, "vehicle/starfish_ctd.yaml", count, SHOAL_CTRL_LQR, 0.0, 0.0);
-    e->start.origin_m[2] = 5.0;
-    e->start.spacing_m[0] = e->start.spacing_m[1] = 20.0;
-    e->start.columns = 20;
-    e->mission.schedule.n = 1;
-    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, 0.0};
-    for (size_t m = 0; m < e->vehicle.nmod; m++) memset(&e->vehicle.mods[m].sensors, 0, sizeof *su);
-    e->vehicle.mods[1].sensors = *su;
-    e->navigation = mode;
-    e->nav_seed = 12345;
-}
-
 /* A DVL locked between 0.5 and 50 m at 5 Hz, an AHRS, both perfect; a GPS of 2.1 m. */
 static shoal_sensor_suite perfect_suite(void) {
     shoal_sensor_suite s;
@@ -64,20 +48,6 @@ static shoal_sensor_suite perfect_suite(void) {
     s.gps_ttff_s = 26.0;
     s.gps_rate_Hz = 1.0;
     return s;
-}
-
-static shoal_fleet *nav_fleet(shoal_fleet_entry *e, unsigned threads) {
-    shoal_fleet_def def;
-    shoal_error err;
-    shoal_fleet_def_default(&def);
-    def.threads = threads;
-    def.block = 8;
-    REQUIRE(shoal_fleet_def_add(&def, e, &err) == SHOAL_OK, "entry");
-    shoal_fleet *f = fx_create(&def);
-    shoal_fleet_def_free(&def);
-    double *alt = shoal_fleet_altitude(f);
-    for (size_t i = 0; i < shoal_fleet_size(f); i++) alt[i] = 20.0;
-    return f;
 }
 
 /* Step lane 0 until it has travelled L metres over ground (its navigation's distance). */
@@ -107,8 +77,8 @@ static void track_error(const shoal_fleet *f, size_t i, const double s0[2], doub
 static void test_no_noise(void) {
     shoal_fleet_entry e;
     const shoal_sensor_suite su = perfect_suite();
-    nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING);
-    shoal_fleet *f = nav_fleet(&e, 1);
+    fx_nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING, 0.0, 12345);
+    shoal_fleet *f = fx_nav_fleet(&e, 1);
     run_distance(f, 2000.0);
     shoal_fleet_nav nv;
     shoal_fleet_get_nav(f, 0, &nv);
@@ -123,8 +93,8 @@ static void test_heading_bias(void) {
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.heading_bias_rad = 1.0 * DEG;
-    nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING);
-    shoal_fleet *f = nav_fleet(&e, 1);
+    fx_nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING, 0.0, 12345);
+    shoal_fleet *f = fx_nav_fleet(&e, 1);
     const double s0[2] = {0.0, 0.0};
     run_distance(f, 2000.0);
     double along, across, L;
@@ -141,8 +111,8 @@ static void test_scale_factor(void) {
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.dvl_scale = 0.005;
-    nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING);
-    shoal_fleet *f = nav_fleet(&e, 1);
+    fx_nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING, 0.0, 12345);
+    shoal_fleet *f = fx_nav_fleet(&e, 1);
     const double s0[2] = {0.0, 0.0};
     run_distance(f, 2000.0);
     double along, across, L;
@@ -161,8 +131,8 @@ static void test_random_walk(void) {
     shoal_sensor_suite su = perfect_suite();
     su.dvl_sigma_m_s = 0.02;
     const unsigned n = 200;
-    nav_entry(&e, n, &su, SHOAL_NAV_DEAD_RECKONING);
-    shoal_fleet *f = nav_fleet(&e, 2);
+    fx_nav_entry(&e, n, &su, SHOAL_NAV_DEAD_RECKONING, 0.0, 12345);
+    shoal_fleet *f = fx_nav_fleet(&e, 2);
     const double T = 200.0, rate = 5.0;
     shoal_fleet_step(f, (unsigned)llround(T / shoal_fleet_dt(f)));
     /* the mean over lanes removes the (common) integration error; pool both axes */
@@ -197,11 +167,11 @@ static void test_gps_fix(void) {
      * 1 × sqrt(300 / 5) = 7.7 m per axis, well above σ_g = 2.1 m */
     su.dvl_sigma_m_s = 1.0;
     const unsigned n = 100;
-    nav_entry(&e, n, &su, SHOAL_NAV_EKF);
+    fx_nav_entry(&e, n, &su, SHOAL_NAV_EKF, 0.0, 12345);
     e.mission.schedule.n = 2;
     e.mission.schedule.t_s[1] = 300.0;
     e.mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 0.3, 0.0};
-    shoal_fleet *f = nav_fleet(&e, 1);
+    shoal_fleet *f = fx_nav_fleet(&e, 1);
     shoal_fleet_step(f, 30000); /* 300 s submerged */
     double pre = 0.0;
     for (size_t i = 0; i < n; i++) {
@@ -262,8 +232,8 @@ static void test_consistency(void) {
     su.dvl_sigma_m_s = 0.05;
     su.heading_sigma_rad = 2.0 * DEG;
     const unsigned n = 200;
-    nav_entry(&e, n, &su, SHOAL_NAV_EKF);
-    shoal_fleet *f = nav_fleet(&e, 2);
+    fx_nav_entry(&e, n, &su, SHOAL_NAV_EKF, 0.0, 12345);
+    shoal_fleet *f = fx_nav_fleet(&e, 2);
     shoal_fleet_step(f, 30000);
     unsigned inside = 0;
     for (size_t i = 0; i < n; i++) {
@@ -309,8 +279,8 @@ static void test_consistency_bias(void) {
     su.heading_sigma_rad = 2.0 * DEG;
     su.heading_bias_sigma_rad = 1.0 * DEG;
     const unsigned n = 200;
-    nav_entry(&e, n, &su, SHOAL_NAV_EKF);
-    shoal_fleet *f = nav_fleet(&e, 2);
+    fx_nav_entry(&e, n, &su, SHOAL_NAV_EKF, 0.0, 12345);
+    shoal_fleet *f = fx_nav_fleet(&e, 2);
     shoal_fleet_step(f, 30000);
     const double frac = inside_95(f, n);
     double rms = 0.0, sig = 0.0;
@@ -345,7 +315,7 @@ static uint64_t waypoint_hash(unsigned threads, shoal_nav_mode mode2) {
     const shoal_nav_mode modes[3] = {SHOAL_NAV_TRUTH, SHOAL_NAV_DEAD_RECKONING, mode2};
     for (int g = 0; g < 3; g++) {
         shoal_fleet_entry e;
-        nav_entry(&e, 12, &su, modes[g]);
+        fx_nav_entry(&e, 12, &su, modes[g], 0.0, 12345);
         e.start.origin_m[1] = 500.0 * g;
         e.mission.kind = SHOAL_FLEET_WAYPOINTS;
         e.mission.relative = 1;
@@ -382,7 +352,7 @@ static void test_needs_ahrs(void) {
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.has &= ~(unsigned)SHOAL_SENSOR_AHRS;
-    nav_entry(&e, 1, &su, SHOAL_NAV_EKF);
+    fx_nav_entry(&e, 1, &su, SHOAL_NAV_EKF, 0.0, 12345);
     shoal_fleet_def def;
     shoal_error err;
     shoal_fleet_def_default(&def);

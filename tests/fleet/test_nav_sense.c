@@ -28,21 +28,6 @@
 
 static const double DEG = 3.14159265358979323846 / 180.0;
 
-/* count lanes of starfish_ctd with the suite su (every module's sensors replaced), heading ψ_d. */
-static void sense_entry(shoal_fleet_entry *e, unsigned count, const shoal_sensor_suite *su,
-                        shoal_nav_mode mode, double psi_d) {
-    fx_entry(e, "vehicle/starfish_ctd.yaml", count, SHOAL_CTRL_LQR, 0.0, 0.0);
-    e->start.origin_m[2] = 5.0;
-    e->start.spacing_m[0] = e->start.spacing_m[1] = 20.0;
-    e->start.columns = 20;
-    e->mission.schedule.n = 1;
-    e->mission.schedule.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, psi_d};
-    for (size_t m = 0; m < e->vehicle.nmod; m++) memset(&e->vehicle.mods[m].sensors, 0, sizeof *su);
-    e->vehicle.mods[1].sensors = *su;
-    e->navigation = mode;
-    e->nav_seed = 4242;
-}
-
 /* A perfect depth sensor, AHRS and DVL (locked 0.5-50 m, 5 Hz). */
 static shoal_sensor_suite perfect_suite(void) {
     shoal_sensor_suite s;
@@ -55,20 +40,6 @@ static shoal_sensor_suite perfect_suite(void) {
     return s;
 }
 
-static shoal_fleet *sense_fleet(shoal_fleet_entry *e, unsigned threads) {
-    shoal_fleet_def def;
-    shoal_error err;
-    shoal_fleet_def_default(&def);
-    def.threads = threads;
-    def.block = 8;
-    REQUIRE(shoal_fleet_def_add(&def, e, &err) == SHOAL_OK, "entry");
-    shoal_fleet *f = fx_create(&def);
-    shoal_fleet_def_free(&def);
-    double *alt = shoal_fleet_altitude(f);
-    for (size_t i = 0; i < shoal_fleet_size(f); i++) alt[i] = 20.0;
-    return f;
-}
-
 static double wrap(double a) { return atan2(sin(a), cos(a)); }
 
 /* The true heading of lane 0 after 300 s holding ψ_d. */
@@ -76,8 +47,8 @@ static double held_heading(shoal_nav_mode mode, double bias_rad, double psi_d) {
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.heading_bias_rad = bias_rad;
-    sense_entry(&e, 1, &su, mode, psi_d);
-    shoal_fleet *f = sense_fleet(&e, 1);
+    fx_nav_entry(&e, 1, &su, mode, psi_d, 4242);
+    shoal_fleet *f = fx_nav_fleet(&e, 1);
     shoal_fleet_step(f, 30000); /* 300 s at 0.01 s */
     double x[SHOAL_NSTATE], eul[3];
     shoal_fleet_get_lane(f, 0, x, NULL);
@@ -106,8 +77,8 @@ static int depth_hold(double sigma_z, double *z) {
     shoal_fleet_entry e;
     shoal_sensor_suite su = perfect_suite();
     su.depth_sigma_m = sigma_z;
-    sense_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING, 0.0);
-    shoal_fleet *f = sense_fleet(&e, 1);
+    fx_nav_entry(&e, 1, &su, SHOAL_NAV_DEAD_RECKONING, 0.0, 4242);
+    shoal_fleet *f = fx_nav_fleet(&e, 1);
     shoal_fleet_step(f, 10000);
     double x[SHOAL_NSTATE];
     for (int k = 0; k < 6000; k++) {
@@ -155,8 +126,8 @@ static uint64_t sense_hash(unsigned threads, int inner) {
         su.gyro_bias_rad_s = 10.0 * DEG / 3600.0;
         su.alt_sigma_m = 0.05;
     }
-    sense_entry(&e, 12, &su, SHOAL_NAV_DEAD_RECKONING, 0.5);
-    shoal_fleet *f = sense_fleet(&e, threads);
+    fx_nav_entry(&e, 12, &su, SHOAL_NAV_DEAD_RECKONING, 0.5, 4242);
+    shoal_fleet *f = fx_nav_fleet(&e, threads);
     shoal_fleet_step(f, 6000);
     const uint64_t h = shoal_fleet_hash(f);
     shoal_fleet_destroy(f);
