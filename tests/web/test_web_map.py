@@ -137,8 +137,11 @@ def main():
         names = json.loads(got) if got else []
         check(sorted(NAMES) == names and dt <= 5.0,
               f"all five vehicles by name within 5 s of loading ({dt:.1f} s: {names})")
-        # The canvas shows a vehicle's colour at each one's position (not the sea's).
-        px = browser.js("""(() => { const c = document.getElementById('map'), g = c.getContext('2d');
+        # The canvas shows a vehicle's colour at each one's position (not the sea's). The page is
+        # redrawn in the same evaluation as the pixels are read: between a snapshot's arrival and
+        # the next animation frame (late in a loaded headless Chromium) the canvas still shows the
+        # previous one, and the positions would not be the drawn ones.
+        px = browser.js("""(() => { shoalMon.redraw(); const c = document.getElementById('map'), g = c.getContext('2d');
             return shoalMon.keys().map(k => { const v = shoalMon.vehicle(k), d = window.devicePixelRatio || 1;
               const p = g.getImageData(Math.round(v.screen[0] * d), Math.round(v.screen[1] * d), 1, 1).data;
               return [v.name, p[0], p[1], p[2]]; }); })()""")

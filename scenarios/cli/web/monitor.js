@@ -497,6 +497,8 @@
   // What a test (or a curious operator at the console) can read.
   window.shoalMon = {
     state: S, toScreen, toWorld, select, nameOf,
+    // Draw now, from the snapshot held at this instant (the animation frame may be pending).
+    redraw: () => { S.dirty = false; draw(); },
     fps: () => (S.fpsWindow.length > 1 ? (S.fpsWindow.length - 1) * 1000 / (S.fpsWindow[S.fpsWindow.length - 1] - S.fpsWindow[0]) : 0),
     keyOf,
     vehicle: (key) => { const i = S.index.get(key); if (i === undefined) return null; const r = i * REC;
