@@ -975,6 +975,11 @@ static shoal_status plot_areas_data(plot_ctx *P) {
     return plot_close(df, path, P->write_failed, P->err);
 }
 
+/* The gnuplot line type of the k-th vehicle's lines in tracks.png and profiles.png: types 1-7
+ * (purple, green, sky blue, orange, yellow, blue, red), cycling; 8 is black, the mission areas'
+ * colour, so no vehicle is drawn in it. */
+static size_t track_line_type(size_t k) { return 1 + k % 7; }
+
 /* Stage 6: tracks.gp (plan view: the seabed as an image, the mission areas, every track with
  * its start — solid, and for a vehicle that navigates its estimated track dashed in the same
  * colour beside it —, the targets and meeting points), drawn into tracks.png. */
@@ -1019,7 +1024,7 @@ static shoal_status plot_tracks_script(plot_ctx *P) {
     }
     if (P->nareas) {
         fprintf(gp,
-                "%s'areas.dat' using 1:2 with lines dt 2 lw 2 lc rgb '#ff8c00' title 'mission "
+                "%s'areas.dat' using 1:2 with lines dt 2 lw 2 lc rgb '#000000' title 'mission "
                 "areas'",
                 first ? "" : ", \\\n     ");
         first = 0;
@@ -1027,15 +1032,18 @@ static shoal_status plot_tracks_script(plot_ctx *P) {
     for (size_t k = 0; k < P->nt; k++) {
         char name[SHOAL_SCN_NAME_MAX + 16];
         shoal_scn_vehicle_name(d, P->ids[k], name, sizeof name);
+        const size_t lt = track_line_type(k);
         fprintf(gp, "%s'tracks.dat' index %zu using 1:2 with lines lw 2 lt %zu title ",
-                first ? "" : ", \\\n     ", k, k + 1);
+                first ? "" : ", \\\n     ", k, lt);
         if (P->tr[k].nav) { /* the key says which line is which */
             char both[SHOAL_SCN_NAME_MAX + 40];
             snprintf(both, sizeof both, "%s true", name);
             gp_quote(gp, both);
             /* its estimate (columns 6, 7) dashed in the same colour: where it believes it was */
-            fprintf(gp, ", \\\n     'tracks.dat' index %zu using 6:7 with lines lw 1.5 lt %zu dt 2 title ",
-                    k, k + 1);
+            fprintf(gp,
+                    ", \\\n     'tracks.dat' index %zu using 6:7 with lines lw 1.5 lt %zu dt 2 "
+                    "title ",
+                    k, lt);
             snprintf(both, sizeof both, "%s estimated", name);
             gp_quote(gp, both);
         } else {
@@ -1044,7 +1052,7 @@ static shoal_status plot_tracks_script(plot_ctx *P) {
         fprintf(gp,
                 ", \\\n     'tracks.dat' index %zu every ::0::0 using 1:2 with points pt 7 ps 1.2 "
                 "lt %zu notitle",
-                k, k + 1);
+                k, lt);
         first = 0;
     }
     if (P->npts)
@@ -1081,7 +1089,7 @@ static shoal_status plot_profiles_script(plot_ctx *P) {
         char name[SHOAL_SCN_NAME_MAX + 16];
         shoal_scn_vehicle_name(d, P->ids[k], name, sizeof name);
         fprintf(gp, "%s'tracks.dat' index %zu using 5:3 with lines lw 1.5 lt %zu title ",
-                k ? ", \\\n     " : "", k, k + 1);
+                k ? ", \\\n     " : "", k, track_line_type(k));
         gp_quote(gp, name);
     }
     fprintf(gp, "\nset title 'altitude above the seabed'\nset ylabel 'altitude (m)'\n"
@@ -1092,7 +1100,7 @@ static shoal_status plot_profiles_script(plot_ctx *P) {
             char name[SHOAL_SCN_NAME_MAX + 16];
             shoal_scn_vehicle_name(d, P->ids[k], name, sizeof name);
             fprintf(gp, "%s'tracks.dat' index %zu using 5:4 with lines lw 1.5 lt %zu title ",
-                    k ? ", \\\n     " : "", k, k + 1);
+                    k ? ", \\\n     " : "", k, track_line_type(k));
             gp_quote(gp, name);
         }
         fprintf(gp, "\n");
