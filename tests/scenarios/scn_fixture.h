@@ -81,18 +81,33 @@ static inline int scn_wait(pid_t pid) {
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-/* Wait for pid at most limit_s; kill it past that. Exit status, or -1 if it had to be killed. */
-static inline int scn_wait_bounded(pid_t pid, double limit_s) {
-    for (double t = 0; t < limit_s; t += 0.05) {
+/* Seconds of CLOCK_MONOTONIC. */
+static inline double scn_now_s(void) {
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return (double)now.tv_sec + 1e-9 * (double)now.tv_nsec;
+}
+
+/* Wait for pid until the deadline (s of CLOCK_MONOTONIC, scn_now_s: one deadline can bound several
+ * processes); kill it past that. Exit status (128 + signal if killed by one), or -1 if it had to
+ * be killed. */
+static inline int scn_wait_until(pid_t pid, double deadline_s) {
+    for (;;) {
         int st = 0;
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+        if (waitpid(pid, &st, WNOHANG) == pid)
+            return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+        if (scn_now_s() > deadline_s) break;
         struct timespec ts = {0, 50000000L};
         nanosleep(&ts, NULL);
     }
     kill(pid, SIGKILL);
     scn_wait(pid);
     return -1;
+}
+
+/* Wait for pid at most limit_s of wall time; kill it past that. */
+static inline int scn_wait_bounded(pid_t pid, double limit_s) {
+    return scn_wait_until(pid, scn_now_s() + limit_s);
 }
 
 static inline int scn_run(const char *dir, const char *name, const char *const *args) {

@@ -48,23 +48,6 @@ static int run_says(const char *dir, const char *name, const char *const *args, 
     return rc;
 }
 
-static int wait_bounded(pid_t pid, double deadline_s) {
-    for (;;) {
-        int st = 0;
-        if (waitpid(pid, &st, WNOHANG) == pid)
-            return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        struct timespec now;
-        clock_gettime(CLOCK_MONOTONIC, &now);
-        if ((double)now.tv_sec > deadline_s) {
-            kill(pid, SIGKILL);
-            scn_wait(pid);
-            return -1;
-        }
-        struct timespec tick = {0, 100000000};
-        nanosleep(&tick, NULL);
-    }
-}
-
 int main(void) {
     char dir[256], path[1400], cwd[1024], cfg[400], missing[400], empty[400], bogus[400];
     char o1[400], o2[400], ox[400], p[1500];
@@ -199,8 +182,8 @@ int main(void) {
     CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0, "shoal command --dds-config FILE: delivered");
 
     const double deadline = (double)t0.tv_sec + 60.0;
-    CHECK_ABS(wait_bounded(q1, deadline), 0, 0, "the run on the user's file finished on its own");
-    CHECK_ABS(wait_bounded(q2, deadline), 0, 0,
+    CHECK_ABS(scn_wait_until(q1, deadline), 0, 0, "the run on the user's file finished on its own");
+    CHECK_ABS(scn_wait_until(q2, deadline), 0, 0,
               "the run with --accept-commands finished on its own");
     shoal_dds_sub_destroy(sub);
     shoal_dds_ctx_destroy(ctx);

@@ -63,24 +63,6 @@ static void table_rows(const char *t, int rows[3]) {
     }
 }
 
-/* Wait for pid at most until the deadline (s of CLOCK_MONOTONIC), then kill it. */
-static int wait_bounded(pid_t pid, double deadline_s) {
-    for (;;) {
-        int st = 0;
-        if (waitpid(pid, &st, WNOHANG) == pid)
-            return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        struct timespec now;
-        clock_gettime(CLOCK_MONOTONIC, &now);
-        if ((double)now.tv_sec > deadline_s) {
-            kill(pid, SIGKILL);
-            scn_wait(pid);
-            return -1;
-        }
-        struct timespec tick = {0, 100000000};
-        nanosleep(&tick, NULL);
-    }
-}
-
 static int same_file(const char *a, const char *b) {
     char *x = scn_slurp(a), *y = scn_slurp(b);
     const int same = x && y && !strcmp(x, y);
@@ -173,7 +155,7 @@ int main(void) {
               "no fleet charlie: exit 1");
 
     const double deadline = (double)t0.tv_sec + 60.0;
-    const int rca = wait_bounded(ra, deadline), rcb = wait_bounded(rb, deadline);
+    const int rca = scn_wait_until(ra, deadline), rcb = scn_wait_until(rb, deadline);
     CHECK_ABS(rca, 0, 0, "alpha's run finished on its own");
     CHECK_ABS(rcb, 0, 0, "bravo's run finished on its own");
 
