@@ -345,17 +345,17 @@ static shoal_status check_def(const shoal_fleet_def *def, size_t *n_out, shoal_e
             return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
                                    "fleet %s: entry %zu: unknown navigation mode %d", def->name,
                                    e + 1, (int)en->navigation);
-        if (en->navigation != SHOAL_NAV_TRUTH) {
-            unsigned has = 0;
-            for (size_t m2 = 0; m2 < en->vehicle.nmod; m2++)
-                has |= en->vehicle.mods[m2].sensors.has;
-            if (!(has & SHOAL_SENSOR_AHRS))
-                return shoal_error_set(err, SHOAL_ERR_MISSING, src, 0, 0,
-                                       "fleet %s: entry %zu (%s): navigation %s needs a heading: "
-                                       "none of its modules declares an ahrs sensor",
-                                       def->name, e + 1, en->vehicle.name,
-                                       shoal_nav_mode_name(en->navigation));
-        }
+        /* the suite the mode needs, as the file readers check it (shoal_nav_suite_lacks) */
+        unsigned has = 0;
+        for (size_t m2 = 0; m2 < en->vehicle.nmod; m2++) has |= en->vehicle.mods[m2].sensors.has;
+        const unsigned lack = shoal_nav_suite_lacks(en->navigation, has);
+        if (lack)
+            return shoal_error_set(err, SHOAL_ERR_MISSING, src, 0, 0,
+                                   "fleet %s: entry %zu (%s): navigation %s needs %s: none of its "
+                                   "modules declares %s",
+                                   def->name, e + 1, en->vehicle.name,
+                                   shoal_nav_mode_name(en->navigation), shoal_nav_lack_need(lack),
+                                   shoal_nav_lack_sensors(lack));
         n += def->entries[e].count;
         if (n > (size_t)UINT32_MAX)
             return shoal_error_set(err, SHOAL_ERR_RANGE, src, 0, 0,
@@ -599,6 +599,16 @@ shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_ve
     if (lane >= f->n)
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "reconfigure: no vehicle %zu (the fleet has %zu)", lane, f->n);
+    /* A navigating lane keeps a velocity source: without one its estimate would integrate the
+     * model's own speed, the truth. (Its AHRS may go: the heading is then taken as exact.) */
+    unsigned has = 0;
+    for (size_t m = 0; m < def->nmod; m++) has |= def->mods[m].sensors.has;
+    const int mode = f->ln.nav_mode[lane];
+    if (shoal_nav_suite_lacks((shoal_nav_mode)mode, has) & SHOAL_NAV_LACKS_VELOCITY)
+        return shoal_error_set(err, SHOAL_ERR_MISSING, NULL, 0, 0, "reconfigure: vehicle %zu navigates (%s) and would be left without "
+                               "a velocity source: none of the modules of %s declares a dvl or a "
+                               "speed sensor; vehicle unchanged",
+                               lane, shoal_nav_mode_name(mode), def->name);
     const uint32_t entry = f->ln.entry[lane];
     uint32_t idx = 0;
     shoal_status st = config_add(f, def, &f->controls[entry], entry, &idx, err);

@@ -559,20 +559,31 @@ shoal_status shoal_nav_from_node(const shoal_doc *doc, const shoal_node *n, shoa
     return SHOAL_OK;
 }
 
+unsigned shoal_nav_suite_lacks(shoal_nav_mode mode, unsigned has) {
+    if (mode == SHOAL_NAV_TRUTH) return 0;
+    unsigned lack = 0;
+    if (!(has & SHOAL_SENSOR_AHRS)) lack |= SHOAL_NAV_LACKS_HEADING;
+    if (!(has & (SHOAL_SENSOR_DVL | SHOAL_SENSOR_SPEED))) lack |= SHOAL_NAV_LACKS_VELOCITY;
+    return lack;
+}
+
+const char *shoal_nav_lack_need(unsigned lack) {
+    return lack & SHOAL_NAV_LACKS_HEADING ? "a heading" : "a velocity source";
+}
+
+const char *shoal_nav_lack_sensors(unsigned lack) {
+    return lack & SHOAL_NAV_LACKS_HEADING ? "an ahrs sensor" : "a dvl or a speed sensor";
+}
+
 shoal_status shoal_nav_check_suite(const shoal_doc *doc, const shoal_node *n, shoal_nav_mode mode,
                                    unsigned has, const char *vehicle, shoal_error *err) {
-    if (mode == SHOAL_NAV_TRUTH) return SHOAL_OK;
-    if (!(has & SHOAL_SENSOR_AHRS))
-        return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING,
-                               "field 'navigation': %s needs a heading, but vehicle '%s' has no "
-                               "module declaring an ahrs sensor",
-                               shoal_nav_mode_name(mode), vehicle);
-    if (!(has & (SHOAL_SENSOR_DVL | SHOAL_SENSOR_SPEED)))
-        return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING,
-                               "field 'navigation': %s needs a velocity source, but vehicle '%s' "
-                               "has no module declaring a dvl or a speed sensor",
-                               shoal_nav_mode_name(mode), vehicle);
-    return SHOAL_OK;
+    const unsigned lack = shoal_nav_suite_lacks(mode, has);
+    if (!lack) return SHOAL_OK;
+    return shoal_doc_error(doc, n, err, SHOAL_ERR_MISSING,
+                           "field 'navigation': %s needs %s, but vehicle '%s' has no module "
+                           "declaring %s",
+                           shoal_nav_mode_name(mode), shoal_nav_lack_need(lack), vehicle,
+                           shoal_nav_lack_sensors(lack));
 }
 
 int shoal_fleet_nav_on(const shoal_fleet *f) { return f->nav_on; }

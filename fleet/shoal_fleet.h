@@ -104,12 +104,21 @@ const char *shoal_nav_aid_name(unsigned bit);
  * ranging]} (aiding only with ekf). Refusals at the node's file:line:column. */
 shoal_status shoal_nav_from_node(const shoal_doc *doc, const shoal_node *n, shoal_nav_mode *mode,
                                  unsigned *aiding, shoal_error *err);
-/* What a mode read by shoal_nav_from_node needs of a vehicle's suite (has: its modules'
- * SHOAL_SENSOR_* bits), checked by both readers for each vehicle: anything but truth needs a
- * heading (an ahrs) and a velocity to integrate (a dvl, or a speed sensor: the propeller's speed
- * estimate through the water). Refused at n's file:line:column naming the field 'navigation' and
- * the vehicle. (A suite that loses them in flight, a reconfiguration, falls back on the model's
- * own speed through the water: vehicle/MODEL.md §11, fleet_nav.c's shoal_nav_dvl.) */
+/* What a navigation mode needs of a vehicle's suite (has: its modules' SHOAL_SENSOR_* bits) and
+ * the suite lacks, the one checker of every front end (the fleet and scenario files, the C API's
+ * shoal_fleet_create, in-flight reconfiguration): anything but truth needs a heading (an ahrs)
+ * and a velocity to integrate (a dvl, or a speed sensor: the propeller's speed estimate through
+ * the water). 0 when nothing lacks, else SHOAL_NAV_LACKS_* bits. */
+enum { SHOAL_NAV_LACKS_HEADING = 1, SHOAL_NAV_LACKS_VELOCITY = 2 };
+unsigned shoal_nav_suite_lacks(shoal_nav_mode mode, unsigned has);
+/* The first lack of a shoal_nav_suite_lacks answer in words: what is needed ("a heading", "a
+ * velocity source") and the sensors that give it ("an ahrs sensor", "a dvl or a speed sensor"). */
+const char *shoal_nav_lack_need(unsigned lack);
+const char *shoal_nav_lack_sensors(unsigned lack);
+/* shoal_nav_suite_lacks for a mode read by shoal_nav_from_node: refused at n's
+ * file:line:column naming the field 'navigation' and the vehicle. (A reconfiguration in flight
+ * may remove the AHRS, the heading then taken as exact, but never the last velocity source:
+ * shoal_fleet_reconfigure.) */
 shoal_status shoal_nav_check_suite(const shoal_doc *doc, const shoal_node *n, shoal_nav_mode mode,
                                    unsigned has, const char *vehicle, shoal_error *err);
 
@@ -120,8 +129,9 @@ typedef struct shoal_fleet_entry {
     shoal_fleet_start start;
     shoal_ctrl_config control; /* scheme per loop, operating speed, gains and weights */
     shoal_fleet_mission mission;
-    shoal_nav_mode navigation; /* TRUTH by default; anything else needs an AHRS (the
-                                  file reader: and a DVL or speed, shoal_nav_check_suite) */
+    shoal_nav_mode navigation; /* TRUTH by default; anything else needs an AHRS and a DVL or
+                                  a speed sensor (shoal_nav_suite_lacks: the file readers and
+                                  shoal_fleet_create refuse it otherwise) */
     unsigned nav_aiding;       /* SHOAL_NAV_AID_* bits, for EKF lanes; default all */
     uint64_t nav_seed;         /* the entry's sensor noise: lane i draws from (seed, i) */
 } shoal_fleet_entry;
@@ -485,7 +495,10 @@ void shoal_fleet_freeze(shoal_fleet *f, size_t lane);
 /* In-flight reconfiguration, between steps: the lane becomes a vehicle assembled from def
  * (its module list replaced), with its entry's control settings; its controllers are re-designed,
  * its model repacked; its state (position, attitude, velocities, actuators, integrators, mission)
- * carries on. Other lanes are not touched. The lane is untouched on failure. */
+ * carries on. Other lanes are not touched. Refused (SHOAL_ERR_MISSING) when the lane navigates
+ * (dead reckoning or EKF) and def has no velocity source (shoal_nav_suite_lacks: no dvl, no speed
+ * sensor); losing the AHRS is allowed (the heading is then taken as exact). The lane is
+ * untouched on failure. */
 shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_vehicle_def *def,
                                      shoal_error *err);
 
