@@ -605,7 +605,8 @@ shoal_status shoal_fleet_reconfigure(shoal_fleet *f, size_t lane, const shoal_ve
     for (size_t m = 0; m < def->nmod; m++) has |= def->mods[m].sensors.has;
     const int mode = f->ln.nav_mode[lane];
     if (shoal_nav_suite_lacks((shoal_nav_mode)mode, has) & SHOAL_NAV_LACKS_VELOCITY)
-        return shoal_error_set(err, SHOAL_ERR_MISSING, NULL, 0, 0, "reconfigure: vehicle %zu navigates (%s) and would be left without "
+        return shoal_error_set(err, SHOAL_ERR_MISSING, NULL, 0, 0,
+                               "reconfigure: vehicle %zu navigates (%s) and would be left without "
                                "a velocity source: none of the modules of %s declares a dvl or a "
                                "speed sensor; vehicle unchanged",
                                lane, shoal_nav_mode_name(mode), def->name);
