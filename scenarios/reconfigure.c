@@ -19,6 +19,12 @@ static void sensor_kinds(unsigned has, char *buf, size_t n) {
     if (!has) snprintf(buf, n, "none");
 }
 
+/* What a suite's navigation integrates: "dvl" (bottom lock or water track), else "speed" (the
+ * propeller's estimate through the water), else "none". */
+static const char *velocity_source(unsigned has) {
+    return has & SHOAL_SENSOR_DVL ? "dvl" : has & SHOAL_SENSOR_SPEED ? "speed" : "none";
+}
+
 shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int log,
                                    shoal_error *err) {
     const shoal_scn_event *E = &s->def->events[ei];
@@ -75,20 +81,26 @@ shoal_status shoal_scn_apply_event(shoal_scn_sim *s, size_t ei, double t, int lo
                             R->mass_after_kg, R->wb_before_N, R->wb_after_N, R->length_before_m,
                             R->length_after_m, R->energy_before_J / 3600.0,
                             R->energy_after_J / 3600.0, R->hotel_before_W, R->hotel_after_W);
-    /* The suite is the modules': what the vehicle can measure changes at that instant. */
+    /* The suite is the modules': what the vehicle can measure changes at that instant, and with
+     * it the velocity the navigation integrates (the DVL's, else the speed sensor's: one of them
+     * stays, the loader and shoal_fleet_reconfigure refuse the rest). */
     if (log && after->sensors.has != sensors_before) {
-        char was[128], now[128];
+        char was[128], now[128], vel[256] = "";
         sensor_kinds(sensors_before, was, sizeof was);
         sensor_kinds(after->sensors.has, now, sizeof now);
-        const int nav = s->def->groups[s->veh[lane].group].navigation != SHOAL_NAV_TRUTH;
+        const int mode = s->def->groups[s->veh[lane].group].navigation;
+        const int nav = mode != SHOAL_NAV_TRUTH;
         const unsigned has = after->sensors.has;
-        shoal_scn_event_log(s, lane, "sensors_changed", "sensors %s -> %s%s%s", was, now,
-                            nav && !(has & SHOAL_SENSOR_DVL)
-                                ? (has & SHOAL_SENSOR_SPEED
-                                       ? "; dead reckoning on the propeller's speed estimate "
-                                         "through the water"
-                                       : "; dead reckoning on the model's speed through the water")
-                                : "",
+        const char *vs_was = velocity_source(sensors_before), *vs_now = velocity_source(has);
+        if (nav && strcmp(vs_was, vs_now))
+            snprintf(vel, sizeof vel, "; velocity source %s -> %s%s", vs_was, vs_now,
+                     has & SHOAL_SENSOR_DVL ? ""
+                     : mode == SHOAL_NAV_EKF
+                         ? ": the ekf on the propeller's speed estimate through the water plus "
+                           "its estimated current"
+                         : ": dead reckoning on the propeller's speed estimate through the water "
+                           "(no current estimate)");
+        shoal_scn_event_log(s, lane, "sensors_changed", "sensors %s -> %s%s%s", was, now, vel,
                             nav && !(has & SHOAL_SENSOR_AHRS)
                                 ? "; no AHRS left: the heading is then taken as exact"
                                 : "");

@@ -1025,6 +1025,19 @@ static shoal_status check_events(ld *L, const shoal_node *evn, shoal_scn_def *d)
                                 f->vehicle, e2.msg);
                 goto out;
             }
+            /* A navigating vehicle keeps a velocity source (shoal_fleet_reconfigure refuses
+             * it in flight): without one its estimate would integrate the model's own speed. */
+            const shoal_nav_mode nm = (shoal_nav_mode)d->groups[gi].navigation;
+            if (shoal_nav_suite_lacks(nm, probe->sensors.has) & SHOAL_NAV_LACKS_VELOCITY) {
+                const char *key = f->kind == SHOAL_SCN_EVENT_DROP ? "drop" : "swap";
+                st = shoal_doc_error(L->doc, at ? shoal_node_get(at, key) : NULL, L->err,
+                                     SHOAL_ERR_MISSING,
+                                     "field '%s': event at %g s on '%s' would leave it without a "
+                                     "velocity source (navigation %s needs a dvl or a speed "
+                                     "sensor, and no module left declares one)",
+                                     key, f->time_s, f->vehicle, shoal_nav_mode_name(nm));
+                goto out;
+            }
         }
     }
 out:

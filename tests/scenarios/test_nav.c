@@ -199,7 +199,8 @@ static void test_plot_estimate(void) {
             memcpy(last, v, sizeof v);
             rows++;
         }
-        CHECK(rows > 100 && cols_ok, "every row: true east north depth altitude time, est east north");
+        CHECK(rows > 100 && cols_ok,
+              "every row: true east north depth altitude time, est east north");
         CHECK(est_ok, nav ? "a survey vehicle's rows carry its estimate"
                           : "a vehicle on the truth has no estimate (NaN)");
         if (nav) {
@@ -259,17 +260,18 @@ static int survey_line(const char *scn) {
     return line;
 }
 
-/* DIR/novel.yaml: the StarFish catalogue with its DVL taken out of the navigation section and
- * the tail's speed sensor made a depth sensor (a module keeps a sensors: list), and
- * DIR/novel_vehicle.yaml, a CTD vehicle of it: an AHRS, but nothing that measures velocity. */
-static int write_no_velocity(const char *dir, char *veh, size_t n) {
+/* DIR/novel.yaml: the StarFish catalogue with the tail's speed sensor made a depth sensor (a
+ * module keeps a sensors: list) and, with dvl_too, its DVL taken out of the navigation section,
+ * and DIR/novel_vehicle.yaml, a CTD vehicle of it: an AHRS, and nothing that measures velocity
+ * (dvl_too) or only the navigation section's DVL. */
+static int write_catalogue_without(const char *dir, int dvl_too, char *veh, size_t n) {
     char *t = scn_slurp("modules/catalogue/starfish.yaml"), cat[600], cwd[1024];
     if (!t || !getcwd(cwd, sizeof cwd)) return -1;
     snprintf(cat, sizeof cat, "%s/novel.yaml", dir);
     FILE *f = fopen(cat, "w");
     if (!f) return -1;
     for (const char *p = t; *p;) {
-        const int dvl = !strncmp(p, "      - kind: dvl\n", 18),
+        const int dvl = dvl_too && !strncmp(p, "      - kind: dvl\n", 18),
                   speed = !strncmp(p, "      - kind: speed\n", 20);
         if (dvl || speed) { /* the item and its 8-space indented keys */
             p = strchr(p, '\n') + 1;
@@ -329,7 +331,8 @@ static void test_refusals(void) {
     refused(dir, scn, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
     /* an AHRS but no velocity source (no DVL, no speed sensor): dead reckoning has nothing to
      * integrate, so neither mode is accepted (the model's own speed is no sensor) */
-    REQUIRE(write_no_velocity(dir, veh, sizeof veh) == 0, "catalogue and vehicle without velocity");
+    REQUIRE(write_catalogue_without(dir, 1, veh, sizeof veh) == 0,
+            "catalogue and vehicle without velocity");
     for (int m = 0; m < 2; m++) {
         snprintf(line, sizeof line, "    navigation: %s\n    vehicle: %s\n",
                  m ? "dead_reckoning" : "ekf", veh);
@@ -355,50 +358,102 @@ static void test_refusals(void) {
 }
 
 /* Dropping the navigation section in flight: the suite changes at that instant, and the event
- * log says so. */
+ * log says so, with the velocity source the navigation falls back on (the tail's speed estimate:
+ * through the water, plus the estimated current for the EKF). */
 static void test_drop_sensors(void) {
     char dir[256], scn[600], cwd[1024], out[400], p[1400];
     scn_tmpdir(dir, sizeof dir, "navdrop");
     REQUIRE(getcwd(cwd, sizeof cwd), "cwd");
-    snprintf(scn, sizeof scn, "%s/drop.yaml", dir);
-    FILE *f = fopen(scn, "w");
-    REQUIRE(f, "scenario file");
-    fprintf(f,
-            "scenario: navdrop\nseed: 3\nduration_s: 40\ngroups:\n  - name: ctd\n"
-            "    vehicle: %s/vehicle/starfish_ctd.yaml\n    placement: {at: [0, 0, 5]}\n"
-            "    navigation: dead_reckoning\nevents:\n"
-            "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n",
-            cwd);
-    fclose(f);
-    snprintf(out, sizeof out, "%s/out", dir);
-    const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
-    const int rc = scn_run(dir, "run", args);
-    if (rc) scn_show(dir, "run");
-    REQUIRE(rc == 0, "the run");
-    snprintf(p, sizeof p, "%s/events.csv", out);
-    char *ev = scn_slurp(p);
-    REQUIRE(ev, "events.csv");
-    const char *hit = strstr(ev, "sensors_changed");
-    const char *start = hit;
-    while (start && start > ev && start[-1] != '\n') start--;
-    char row[600] = {0};
-    if (start) snprintf(row, sizeof row, "%.*s", (int)strcspn(start, "\n"), start);
-    CHECK(!strncmp(row, "20.00,0,", 8), "at the event's time, vehicle 0");
-    /* the navigation section's kinds go; the tail's speed estimate stays */
-    CHECK(strstr(row, "sensors depth ahrs dvl gps gyro altimeter speed -> speed") != NULL,
-          "the suite before and after");
-    CHECK(strstr(row, "propeller's speed estimate through the water") &&
-              strstr(row, "no AHRS left"),
-          "and what the navigation falls back on");
-    if (!strstr(row, "-> speed")) fprintf(stderr, "  row '%s'\nevents.csv:\n%s\n", row, ev);
-    CHECK(scn_count_lines(ev, "sensors_changed", NULL) == 1, "logged once");
-    free(ev);
+    static const char *const modes[2] = {"dead_reckoning", "ekf"};
+    static const char *const says[2] =
+        {"; velocity source dvl -> speed: dead reckoning on the propeller's speed estimate "
+         "through the water (no current estimate)",
+         "; velocity source dvl -> speed: the ekf on the propeller's speed estimate through the "
+         "water plus its estimated current"};
+    for (int m = 0; m < 2; m++) {
+        snprintf(scn, sizeof scn, "%s/drop_%s.yaml", dir, modes[m]);
+        FILE *f = fopen(scn, "w");
+        REQUIRE(f, "scenario file");
+        fprintf(f,
+                "scenario: navdrop\nseed: 3\nduration_s: 40\ngroups:\n  - name: ctd\n"
+                "    vehicle: %s/vehicle/starfish_ctd.yaml\n    placement: {at: [0, 0, 5]}\n"
+                "    navigation: %s\nevents:\n"
+                "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n",
+                cwd, modes[m]);
+        fclose(f);
+        snprintf(out, sizeof out, "%s/out_%s", dir, modes[m]);
+        const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
+        const int rc = scn_run(dir, "run", args);
+        if (rc) scn_show(dir, "run");
+        REQUIRE(rc == 0, "the run");
+        snprintf(p, sizeof p, "%s/events.csv", out);
+        char *ev = scn_slurp(p);
+        REQUIRE(ev, "events.csv");
+        const char *hit = strstr(ev, "sensors_changed");
+        const char *start = hit;
+        while (start && start > ev && start[-1] != '\n') start--;
+        char row[600] = {0};
+        if (start) snprintf(row, sizeof row, "%.*s", (int)strcspn(start, "\n"), start);
+        CHECK(!strncmp(row, "20.00,0,", 8), "at the event's time, vehicle 0");
+        /* the navigation section's kinds go; the tail's speed estimate stays */
+        CHECK(strstr(row, "sensors depth ahrs dvl gps gyro altimeter speed -> speed") != NULL,
+              "the suite before and after");
+        CHECK(strstr(row, says[m]) && strstr(row, "no AHRS left"),
+              "the velocity source before and after and what the navigation falls back on");
+        if (!strstr(row, says[m]))
+            fprintf(stderr, "  %s: row '%s'\n  want '%s'\nevents.csv:\n%s\n", modes[m], row,
+                    says[m], ev);
+        CHECK(scn_count_lines(ev, "sensors_changed", NULL) == 1, "logged once");
+        free(ev);
+    }
+    scn_rmtree(dir);
+}
+
+/* A scheduled reconfiguration that would leave a navigating vehicle with no velocity source (a
+ * vehicle whose only one is the navigation section's DVL, that section dropped) is refused when
+ * the scenario loads, at the event's `drop` (file:line:column), nothing written; on the truth
+ * the same event runs (nothing is integrated). */
+static void test_drop_velocity(void) {
+    char dir[256], scn[600], veh[1300];
+    scn_tmpdir(dir, sizeof dir, "navdropv");
+    REQUIRE(write_catalogue_without(dir, 0, veh, sizeof veh) == 0, "vehicle with a DVL only");
+    static const char *const modes[3] = {"dead_reckoning", "ekf", "truth"};
+    for (int m = 0; m < 3; m++) {
+        snprintf(scn, sizeof scn, "%s/dropv_%s.yaml", dir, modes[m]);
+        FILE *f = fopen(scn, "w");
+        REQUIRE(f, "scenario file");
+        /* the event on line 10, its drop value at column 38 */
+        fprintf(f,
+                "scenario: navdropv\nseed: 3\nduration_s: 30\ngroups:\n  - name: ctd\n"
+                "    vehicle: %s\n    placement: {at: [0, 0, 5]}\n"
+                "    navigation: %s\nevents:\n"
+                "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n",
+                veh, modes[m]);
+        fclose(f);
+        if (m < 2) {
+            char says[300];
+            snprintf(says, sizeof says,
+                     "field 'drop': event at 20 s on 'ctd' would leave it without a velocity "
+                     "source (navigation %s needs a dvl or a speed sensor, and no module left "
+                     "declares one)",
+                     modes[m]);
+            refused(dir, scn, 10, 38, says);
+        } else {
+            char out[400];
+            snprintf(out, sizeof out, "%s/out_truth", dir);
+            const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
+            const int rc = scn_run(dir, "truth", args);
+            if (rc) scn_show(dir, "truth");
+            CHECK(rc == 0, "on the truth the event runs");
+        }
+    }
     scn_rmtree(dir);
 }
 
 int main(void) {
     test_plot_estimate();
     test_drop_sensors();
+    test_drop_velocity();
     test_refusals();
     test_survey_ekf();
     test_resume();
