@@ -63,16 +63,19 @@ static shoal_status parse_start(const shoal_doc *doc, const shoal_node *n, shoal
     return st;
 }
 
-shoal_status shoal_fleet_kind_from_node(const shoal_doc *doc, const shoal_node *n, int *surface,
-                                        shoal_error *err) {
-    const char *t = shoal_node_text(n);
-    if (!t)
-        return shoal_doc_error(doc, n, err, SHOAL_ERR_INVALID,
-                               "field 'kind': expected a word (auv or surface)");
-    if (strcmp(t, "auv") && strcmp(t, "surface"))
-        return shoal_doc_error(doc, n, err, SHOAL_ERR_UNKNOWN,
-                               "field 'kind': '%s' (auv or surface)", t);
-    *surface = !strcmp(t, "surface");
+shoal_status shoal_fleet_kind_of(const shoal_doc *doc, const shoal_node *n,
+                                 const shoal_vehicle_def *v, int *surface, shoal_error *err) {
+    int k = v->surface;
+    if (n) {
+        shoal_status st = shoal_vehicle_kind_from_node(doc, n, &k, err);
+        if (st) return st;
+        if (!k && v->surface)
+            return shoal_doc_error(doc, n, err, SHOAL_ERR_INVALID,
+                                   "field 'kind': auv, but vehicle '%s' is a surface craft (%s "
+                                   "says kind: surface); leave the key out or say surface",
+                                   v->name, v->source[0] ? v->source : "its definition");
+    }
+    *surface = k;
     return SHOAL_OK;
 }
 
@@ -138,8 +141,7 @@ static shoal_status parse_entry(const shoal_doc *doc, const shoal_node *n, const
             st = shoal_nav_check_suite(doc, nn, e->navigation, has, e->vehicle.name, err);
     }
     int surface = 0;
-    if (!st && shoal_node_get(n, "kind"))
-        st = shoal_fleet_kind_from_node(doc, shoal_node_get(n, "kind"), &surface, err);
+    if (!st) st = shoal_fleet_kind_of(doc, shoal_node_get(n, "kind"), &e->vehicle, &surface, err);
     if (st) return st;
     if (surface) { /* on the surface whatever start.origin_m says; its depth loop off */
         if ((st = shoal_fleet_surface_control_check(doc, shoal_node_get(n, "control"), err)))

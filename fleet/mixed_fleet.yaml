@@ -24,7 +24,8 @@ entries:
   # {mode: ekf, aiding: [gps, lbl, usbl, ranging]} (fleet/fleet_nav.c; default every aiding);
   # anything but truth needs an ahrs and a dvl or speed sensor in the vehicle's modules.
   # `kind:` auv (default) or surface: a surface vehicle, held at z = 0 and level (its start
-  # depth 0 whatever origin_m says), its depth loop off (vehicle/MODEL.md §9).
+  # depth 0 whatever origin_m says), its depth loop off (vehicle/MODEL.md §9). A vehicle file
+  # may say `kind: surface` itself (then so is every entry of it; `kind: auv` here is refused).
   - vehicle: ../vehicle/starfish_ctd.yaml
     count: 40
     start:

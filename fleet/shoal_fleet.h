@@ -173,10 +173,13 @@ shoal_status shoal_fleet_def_add(shoal_fleet_def *def, const shoal_fleet_entry *
                                  shoal_error *err);
 void shoal_fleet_def_free(shoal_fleet_def *def); /* frees the entries; NULL is a no-op */
 
-/* The kind: key of a fleet entry or a scenario group, one reader for both: auv (a free 6-DOF
- * vehicle) or surface (*surface = 1). Anything else is refused at the node's file:line:column. */
-shoal_status shoal_fleet_kind_from_node(const shoal_doc *doc, const shoal_node *n, int *surface,
-                                        shoal_error *err);
+/* The kind of a fleet entry's or a scenario group's vehicle v, one rule for both: its kind: key
+ * n (NULL when not given; vehicle/'s shoal_vehicle_kind_from_node, the vehicle files' reader)
+ * over the vehicle's own (a vehicle file's kind:, v->surface). A vehicle whose file says surface
+ * is a surface craft in every entry; an entry's kind: surface makes any vehicle one; kind: auv
+ * for a vehicle whose file says surface is a contradiction, refused at n's file:line:column. */
+shoal_status shoal_fleet_kind_of(const shoal_doc *doc, const shoal_node *n,
+                                 const shoal_vehicle_def *v, int *surface, shoal_error *err);
 /* Make a vehicle a surface craft (vehicle/MODEL.md §9): held at z = 0 and level by its planar
  * constraint (vehicle->surface = 1, which every configuration assembled from it keeps), its
  * depth loop off (elevators held at 0: there is no depth to hold), its speed and heading loops

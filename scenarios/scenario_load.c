@@ -790,13 +790,29 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
                                "or random)",
                                g->count);
 
-    /* kind: auv (default) | surface (the fleet's reader): a surface vehicle is a planar craft
-     * held at z = 0 and level (vehicle/MODEL.md §9), so within the GPS's 0.5 m, whatever its
-     * placement and mission say, its depth loop off, and it navigates on an EKF with its GPS
-     * unless navigation: says otherwise */
+    /* kind: auv (default) | surface (the fleet's rule, shoal_fleet_kind_of: the group's key over
+     * its vehicle files' own kind:): a surface vehicle is a planar craft held at z = 0 and level
+     * (vehicle/MODEL.md §9), so within the GPS's 0.5 m, whatever its placement and mission say,
+     * its depth loop off, and it navigates on an EKF with its GPS unless navigation: says
+     * otherwise. A group's vehicles are of one kind. */
     const shoal_node *kn = shoal_node_get(gn, "kind");
     g->surface = 0;
-    if (kn && (st = shoal_fleet_kind_from_node(L->doc, kn, &g->surface, L->err))) return st;
+    for (size_t k = 0; k < g->ndefs; k++) {
+        int sk = 0;
+        if ((st = shoal_fleet_kind_of(L->doc, kn, &g->defs[k].def, &sk, L->err))) return st;
+        if (k && sk != g->surface)
+            return shoal_doc_error(L->doc, shoal_node_at(vs, k), L->err, SHOAL_ERR_INVALID,
+                                   "field 'vehicles': '%s' is %s but '%s' is %s (their files' "
+                                   "kind:): a group's vehicles are of one kind (kind: surface "
+                                   "on the group makes them all surface craft)",
+                                   g->defs[0].def.name, g->surface ? "a surface craft" : "an auv",
+                                   g->defs[k].def.name, sk ? "a surface craft" : "an auv");
+        g->surface = sk;
+    }
+    /* where a surface vehicle's needs are reported: its kind: key, else its vehicle's */
+    const shoal_node *kat = kn ? kn : vs ? vs : vn;
+    const char *kfield = kn ? "kind" : vs ? "vehicles" : "vehicle";
+    const char *kwhy = kn ? "" : " (its file says kind: surface)";
 
     /* navigation: truth | dead_reckoning | ekf, or {mode, aiding: [gps, lbl, usbl, ranging]}
      * (fleet/fleet_nav.c's reader); anything but truth needs an AHRS (a heading) and a velocity
@@ -811,14 +827,14 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
         unsigned has = 0;
         for (size_t m2 = 0; m2 < g->defs[k].def.nmod; m2++)
             has |= g->defs[k].def.mods[m2].sensors.has;
-        if ((st = shoal_nav_check_suite(L->doc, nn ? nn : kn, nm, has, g->defs[k].def.name,
+        if ((st = shoal_nav_check_suite(L->doc, nn ? nn : kat, nm, has, g->defs[k].def.name,
                                         L->err)))
             return st;
         if (g->surface && !(has & SHOAL_SENSOR_GPS))
-            return shoal_doc_error(L->doc, kn, L->err, SHOAL_ERR_MISSING,
-                                   "field 'kind': a surface vehicle needs a GPS, but vehicle '%s' "
+            return shoal_doc_error(L->doc, kat, L->err, SHOAL_ERR_MISSING,
+                                   "field '%s': a surface vehicle%s needs a GPS, but vehicle '%s' "
                                    "has no module declaring a gps sensor",
-                                   g->defs[k].def.name);
+                                   kfield, kwhy, g->defs[k].def.name);
     }
     g->nav_seed = seed ^ 0x6E61765F73656564ULL; /* "nav_seed": apart from the placement's */
 
@@ -837,10 +853,10 @@ static shoal_status load_group(ld *L, const shoal_node *gn, shoal_scn_def *d, si
     if (mn && (st = load_mission(L, mn, g))) return st;
     if (g->surface) {
         if (g->mission.altitude_m > 0)
-            return err_at(L, kn, SHOAL_ERR_INVALID,
-                          "field 'kind': a surface vehicle cannot follow the seabed "
-                          "(altitude_m)%s%s",
-                          "", "");
+            return shoal_doc_error(L->doc, kat, L->err, SHOAL_ERR_INVALID,
+                                   "field '%s': a surface vehicle%s cannot follow the seabed "
+                                   "(altitude_m)",
+                                   kfield, kwhy);
         g->placement.origin_m[2] = g->placement.depth_m = 0.0;
         g->mission.depth_m = 0.0;
         for (size_t k = 0; k < g->mission.nwp; k++) g->mission.wp_m[k][2] = NAN;

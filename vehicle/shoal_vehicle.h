@@ -158,8 +158,8 @@ typedef struct shoal_vehicle_def {
     int override_idx[SHOAL_NCOEFF];
     double override_val[SHOAL_NCOEFF];
     int surface; /* 1: a surface craft, held at z = 0 and level (vehicle/MODEL.md §9); 0 (default)
-                    a free 6-DOF vehicle. Set by the front ends' `kind: surface`, kept by every
-                    reconfiguration of the definition. */
+                    a free 6-DOF vehicle. Set by a vehicle file's `kind: surface` or a fleet or
+                    scenario entry's, kept by every reconfiguration of the definition. */
 } shoal_vehicle_def;
 
 void shoal_vehicle_def_default(shoal_vehicle_def *def);
@@ -181,7 +181,12 @@ shoal_status shoal_vehicle_def_remove(shoal_vehicle_def *def, size_t index, shoa
 shoal_status shoal_vehicle_def_check_joints(const shoal_vehicle_def *def, size_t *at,
                                             shoal_error *err);
 
-/* Load a vehicle YAML file: modules by catalogue name or inline, overrides. */
+/* The kind: key of a vehicle file, a fleet entry or a scenario group, one reader for all: auv (a
+ * free 6-DOF vehicle, *surface = 0) or surface (*surface = 1). Anything else is refused at the
+ * node's file:line:column. */
+shoal_status shoal_vehicle_kind_from_node(const shoal_doc *doc, const shoal_node *n, int *surface,
+                                          shoal_error *err);
+/* Load a vehicle YAML file: modules by catalogue name or inline, overrides, its kind. */
 shoal_status shoal_vehicle_def_load(const char *path, shoal_vehicle_def *def, shoal_error *err);
 /* Same from an already parsed map node (scenario files embed vehicles). base_dir resolves
  * relative catalogue paths. */

@@ -15,6 +15,7 @@
  *   body_lift_slope_per_deg: 0.003         # c_yβ
  *   mass_properties: {weight: N, buoyancy: N, cb_station: m, cg: [x,y,z] m, inertia: [..] kg·m²}
  *   coefficients: {Xuu: -1.62, ...}        # SNAME ASCII names, SI per rad
+ *   kind: auv                              # or surface: a surface craft (vehicle/MODEL.md §9)
  */
 #include <libgen.h>
 #include <math.h>
@@ -116,13 +117,26 @@ static shoal_status load_coefficients(const shoal_doc *doc, const shoal_node *cn
     return SHOAL_OK;
 }
 
+shoal_status shoal_vehicle_kind_from_node(const shoal_doc *doc, const shoal_node *n, int *surface,
+                                          shoal_error *err) {
+    const char *t = shoal_node_text(n);
+    if (!t)
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_INVALID,
+                               "field 'kind': expected a word (auv or surface)");
+    if (strcmp(t, "auv") && strcmp(t, "surface"))
+        return shoal_doc_error(doc, n, err, SHOAL_ERR_UNKNOWN,
+                               "field 'kind': '%s' (auv or surface)", t);
+    *surface = !strcmp(t, "surface");
+    return SHOAL_OK;
+}
+
 shoal_status shoal_vehicle_def_from_node(const shoal_doc *doc, const shoal_node *map,
                                          const char *base_dir, shoal_vehicle_def *out,
                                          shoal_error *err) {
     static const char *const keys[] =
         {"vehicle",         "description",  "catalogue", "modules",  "water_density",
          "gravity",         "k_cf",         "c_dc",      "cd_axial", "body_lift_slope_per_deg",
-         "mass_properties", "coefficients", NULL};
+         "mass_properties", "coefficients", "kind",      NULL};
     shoal_vehicle_def *def = malloc(sizeof *def);
     if (!def)
         return shoal_error_set(err, SHOAL_ERR_NOMEM, shoal_doc_name(doc), 0, 0, "out of memory");
@@ -152,6 +166,8 @@ shoal_status shoal_vehicle_def_from_node(const shoal_doc *doc, const shoal_node 
     if (!st)
         st = shoal_doc_num(doc, map, "body_lift_slope_per_deg", 0, 0.003, SHOAL_NONNEG, 0, 0,
                            &def->c_yb_per_deg, NULL, err);
+    if (!st && shoal_node_get(map, "kind"))
+        st = shoal_vehicle_kind_from_node(doc, shoal_node_get(map, "kind"), &def->surface, err);
     if (st) goto fail;
 
     const shoal_node *cn = shoal_node_get(map, "catalogue");

@@ -195,7 +195,8 @@ static void test_bad(void) {
                 cwd);
         fclose(f);
         snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
-        bad(t, SHOAL_ERR_MISSING, 4, "field 'navigation': ekf needs a heading, but vehicle 'blind'");
+        bad(t, SHOAL_ERR_MISSING, 4,
+            "field 'navigation': ekf needs a heading, but vehicle 'blind'");
         REQUIRE(write_no_velocity(cwd, veh, sizeof veh) == 0, "catalogue without velocity");
         snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
         bad(t, SHOAL_ERR_MISSING, 4,
@@ -225,7 +226,8 @@ static void test_bad(void) {
               "navigation: ekf with gps and ranging");
         shoal_fleet_def_free(&def);
     }
-    /* kind: auv | surface (shoal_fleet_kind_from_node, the scenario groups' reader too) */
+    /* kind: auv | surface (shoal_fleet_kind_of over the vehicle files' reader; the scenario
+     * groups' rule too) */
     snprintf(t, sizeof t, HEAD "    kind: boat\n", cwd);
     bad(t, SHOAL_ERR_UNKNOWN, 4, "field 'kind': 'boat' (auv or surface)");
     snprintf(t, sizeof t, HEAD "    kind: [surface]\n", cwd);
@@ -263,11 +265,84 @@ static void test_bad(void) {
     }
 }
 
+/* A vehicle file's own kind: (vehicle/vehicle_io.c, the same reader as an entry's): TMPDIR/boat.yaml
+ * is the modem StarFish declaring kind: surface on its line 4 (column 7 its value). */
+static void write_boat(const char *cwd, const char *kind, char *path, size_t n) {
+    snprintf(path, n, "%s/boat.yaml", tmpdir);
+    FILE *f = fopen(path, "w");
+    REQUIRE(f, "vehicle file");
+    fprintf(f,
+            "vehicle: boat\ncatalogue: %s/modules/catalogue/starfish.yaml\n"
+            "modules: [nose_plain, nav_dvl, acoustic_modem, battery, tail_finned, prop_starfish]\n"
+            "kind: %s\nwater_density: 1030\nk_cf: 10\n",
+            cwd, kind);
+    fclose(f);
+}
+
+static void test_vehicle_kind(void) {
+    char cwd[512], veh[600], t[2048];
+    REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "cwd");
+    shoal_fleet_def def;
+    shoal_error err;
+    shoal_vehicle_def *vd = malloc(sizeof *vd);
+    REQUIRE(vd, "def");
+    /* the file's kind: surface is a surface craft, with no kind: in the entry */
+    write_boat(cwd, "surface", veh, sizeof veh);
+    REQUIRE(shoal_vehicle_def_load(veh, vd, &err) == SHOAL_OK, "kind: surface in a vehicle file");
+    CHECK(vd->surface == 1, "the vehicle file's kind: surface: a surface craft");
+    for (int k = 0; k < 2; k++) {
+        shoal_fleet_def_default(&def);
+        snprintf(t, sizeof t,
+                 "fleet: f\nentries:\n  - vehicle: %s\n    start: {origin_m: [0, 0, 4]}\n%s", veh,
+                 k ? "    kind: surface\n" : "");
+        REQUIRE(load_text(t, &def, &err) == SHOAL_OK, "a surface vehicle file in an entry");
+        const shoal_fleet_entry *e = &def.entries[0];
+        CHECK(e->vehicle.surface == 1 && e->control.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_OFF &&
+                  e->start.origin_m[2] == 0.0,
+              k ? "the entry's kind: surface agrees with the file's"
+                : "no kind: in the entry: the file's, depth loop off, on the surface");
+        shoal_fleet_def_free(&def);
+    }
+    /* the entry's kind: auv contradicts the file: refused at the entry's key (line 4) */
+    snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    kind: auv\n", veh);
+    char says[900];
+    snprintf(says, sizeof says,
+             "field 'kind': auv, but vehicle 'boat' is a surface craft (%s says kind: surface); "
+             "leave the key out or say surface",
+             veh);
+    bad(t, SHOAL_ERR_INVALID, 4, says);
+    /* an AUV's file (kind: auv, as without the key) made a surface craft by its entry */
+    write_boat(cwd, "auv", veh, sizeof veh);
+    REQUIRE(shoal_vehicle_def_load(veh, vd, &err) == SHOAL_OK && vd->surface == 0,
+            "kind: auv in a vehicle file: a free vehicle");
+    shoal_fleet_def_default(&def);
+    snprintf(t, sizeof t, "fleet: f\nentries:\n  - vehicle: %s\n    kind: surface\n", veh);
+    REQUIRE(load_text(t, &def, &err) == SHOAL_OK, "kind: surface over a kind: auv file");
+    CHECK(def.entries[0].vehicle.surface == 1, "the entry's kind: surface makes it one");
+    shoal_fleet_def_free(&def);
+    /* an unknown kind in the vehicle file: at the vehicle file's line 4, column 7 */
+    write_boat(cwd, "boat", veh, sizeof veh);
+    memset(&err, 0, sizeof err);
+    CHECK(shoal_vehicle_def_load(veh, vd, &err) == SHOAL_ERR_UNKNOWN && !strcmp(err.file, veh) &&
+              err.line == 4 && err.column == 7 &&
+              strstr(err.msg, "field 'kind': 'boat' (auv or surface)"),
+          "kind: boat in a vehicle file refused at its file:line:column");
+    if (err.line != 4 || err.column != 7)
+        fprintf(stderr, "  got %s:%d:%d: %s\n", err.file, err.line, err.column, err.msg);
+    write_boat(cwd, "[surface]", veh, sizeof veh);
+    CHECK(shoal_vehicle_def_load(veh, vd, &err) == SHOAL_ERR_INVALID && err.line == 4 &&
+              strstr(err.msg, "field 'kind': expected a word"),
+          "a list for kind: refused");
+    free(vd);
+    unlink(veh);
+}
+
 int main(void) {
     snprintf(tmpdir, sizeof tmpdir, "/tmp/shoal_fleet_io_XXXXXX");
     REQUIRE(mkdtemp(tmpdir) != NULL, "temporary folder");
     test_example();
     test_bad();
+    test_vehicle_kind();
     char path[512];
     snprintf(path, sizeof path, "%s/fleet.yaml", tmpdir);
     unlink(path);
