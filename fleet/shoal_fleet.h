@@ -78,7 +78,7 @@ typedef struct shoal_fleet_start {
 /* How a vehicle knows where it is (fleet_nav.c). TRUTH: guidance reads the true position (and
  * nothing of the navigation runs). DEAD_RECKONING: the estimate integrates the velocity the
  * suite measures (DVL bottom lock, else water track, else the propeller's speed estimate through
- * the water, else the model's), rotated by the AHRS heading. EKF: the same prediction with the
+ * the water; a lane with neither is refused, shoal_nav_suite_lacks), rotated by the AHRS heading. EKF: the same prediction with the
  * heading bias, current and scale-factor states and the covariance, plus the aiding of
  * SHOAL_NAV_AID_* (GPS at the surface, LBL, USBL, cooperative ranges). */
 typedef enum shoal_nav_mode {
