@@ -361,8 +361,13 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
  * t and write them into their replicas. SHOAL_ERR_IO on a timeout or a lost state. */
 shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err);
 /* Publish the shard's own states stamped t and wait until written (sync's first half; also the
- * last word of a shard whose vehicles are all done). */
+ * last word of a shard whose vehicles are all done). A write blocks while a reader is behind,
+ * up to the timeout; SHOAL_ERR_IO if one failed. */
 shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *err);
+/* At the end of a run that ended well: wait (bounded by the timeout) until the shards that read
+ * this one's states have taken every one (a shard far ahead must not leave with states the slow
+ * one still needs in its writer). SHOAL_ERR_IO past the timeout. No-op unsharded. */
+shoal_status shoal_scn_shard_finish(shoal_scn_sim *s, shoal_error *err);
 /* 1 if a remote vehicle this shard needs is still active (its mission not ended here). */
 int shoal_scn_shard_remote_active(const shoal_scn_sim *s);
 void shoal_scn_shard_close(shoal_scn_sim *s);

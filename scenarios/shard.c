@@ -18,8 +18,11 @@
  * The acoustic comms model then broadcasts from the replica as from any lane, so behaviours are
  * unchanged: a follower still steers only by what comms delivers. Lockstep: a shard never runs
  * ahead of a remote state it needs (it takes exactly the state at t); a shard whose lanes nobody
- * needs runs freely and the reliable KEEP_ALL reader buffers its states. A missing state past the
- * timeout ends the run with an error (SHOAL_ERR_IO), never a hang. A remote vehicle whose
+ * needs runs freely and the reliable KEEP_ALL reader buffers its states, as far as it holds
+ * them (64 chunks in batch mode): then the writes block, up to the timeout, until the slow shard
+ * takes them (flow control), and a shard leaves only once its last states are acknowledged
+ * (shoal_scn_shard_finish). A missing state, a failed write or unacknowledged last states past
+ * the timeout end the run with an error (SHOAL_ERR_IO), never a hang or a silent loss. A remote vehicle whose
  * mission ended is no longer waited for (it is parked); a shard whose own vehicles are all done
  * goes on while a remote vehicle it needs is active (shoal_scn_shard_remote_active: it logs
  * its parked vehicles as one process would), then publishes their parked states once more, for
@@ -289,6 +292,10 @@ shoal_status shoal_scn_shard_open(shoal_scn_sim *s, unsigned k, unsigned nshards
     pd.mode = pd.capacity <= 1024 ? SHOAL_DDS_MODE_KEYED : SHOAL_DDS_MODE_BATCH;
     pd.reliable = 1;
     pd.keep_all = 1;
+    /* Flow control: a write waits (up to the timeout) for a reader that is behind, so a shard
+     * far ahead is held back instead of losing a state the slow one needs (a batch reader holds
+     * at most 64 chunks, shoal_dds_qos_state_reader). */
+    pd.block_s = S->timeout_s;
     pd.source = k;
     pd.fleet = s->dds_fleet;
     if ((st = shoal_dds_pub_create(S->ctx, &pd, &S->pub, err))) goto done;
@@ -385,9 +392,34 @@ shoal_status shoal_scn_shard_publish(shoal_scn_sim *s, double t, shoal_error *er
         r[SHOAL_FLEET_NAV_REC] = uc[i];
         buf[i - first].replica = r;
     }
+    shoal_dds_pub_stats before, after;
+    shoal_dds_pub_stats_get(S->pub, &before);
     shoal_status st;
     if ((st = shoal_dds_pub_commit(S->pub, m, t, err))) return st;
-    return shoal_dds_pub_flush(S->pub, S->timeout_s, err);
+    /* the thread's writes block up to the timeout each: a little longer, so a failed write is
+     * reported as such rather than as a flush that ran out of time */
+    if ((st = shoal_dds_pub_flush(S->pub, S->timeout_s + 1.0, err))) return st;
+    shoal_dds_pub_stats_get(S->pub, &after);
+    if (after.write_errors != before.write_errors)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                               "shard %u/%u: writing its states at %.2f s failed (%llu DDS write "
+                               "errors: another shard did not take them within %g s)",
+                               s->sharding.k, s->sharding.n, t,
+                               (unsigned long long)(after.write_errors - before.write_errors),
+                               S->timeout_s);
+    return SHOAL_OK;
+}
+
+shoal_status shoal_scn_shard_finish(shoal_scn_sim *s, shoal_error *err) {
+    scn_shard *S = s->shard;
+    if (!S || !S->readers) return SHOAL_OK;
+    shoal_status st = shoal_dds_pub_wait_acks(S->pub, S->timeout_s, err);
+    if (st)
+        return shoal_error_set(err, st, NULL, 0, 0,
+                               "shard %u/%u: its last states were not taken by the other shards "
+                               "within %g s",
+                               s->sharding.k, s->sharding.n, S->timeout_s);
+    return SHOAL_OK;
 }
 
 shoal_status shoal_scn_shard_sync(shoal_scn_sim *s, double t, shoal_error *err) {

@@ -460,8 +460,8 @@ shoal_status shoal_scn_run(const char *scenario_path, const shoal_scn_run_opts *
     if (res) memset(res, 0, sizeof *res);
     if ((st = open_run(s, &opts, err))) goto out;
     startup_measure(s, t_entry);
-    if (!(st = run_ticks(s, &opts, err)) && !(st = close_run(s, err)) &&
-        !(st = report_run(s, &opts, res, err)))
+    if (!(st = run_ticks(s, &opts, err)) && !(st = shoal_scn_shard_finish(s, err)) &&
+        !(st = close_run(s, err)) && !(st = report_run(s, &opts, res, err)))
         st = plot_run(s, &opts, res, err);
 out:
     if (s && s->shard) shoal_scn_shard_close(s);

@@ -362,12 +362,13 @@ shoal_status shoal_dds_matched_fleets(dds_entity_t e, int is_reader,
 
 /* ---- QoS recipes ---- */
 
-dds_qos_t *shoal_dds_qos_state_writer(int reliable, int keep_all) {
+dds_qos_t *shoal_dds_qos_state_writer(int reliable, int keep_all, double block_s) {
     dds_qos_t *q = dds_create_qos();
-    /* A KEEP_ALL writer blocks while its readers catch up: on the publisher thread, for up to 1 s
-     * per write before it counts a write error. */
+    /* A KEEP_ALL writer blocks while its readers catch up: on the publisher thread, for up to
+     * block_s (1 s when 0) per write before it counts a write error. */
+    const dds_duration_t block = block_s > 0 ? (dds_duration_t)(block_s * 1e9) : DDS_SECS(1);
     if (reliable)
-        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, keep_all ? DDS_SECS(1) : DDS_MSECS(100));
+        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, keep_all ? block : DDS_MSECS(100));
     else
         dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
     if (keep_all)

@@ -23,7 +23,7 @@ struct shoal_dds_ctx {
 shoal_status shoal_dds_fail(shoal_error *err, const char *what, dds_return_t rc);
 
 /* QoS recipes (see the table in shoal_dds.h). Callers dds_delete_qos the result. */
-dds_qos_t *shoal_dds_qos_state_writer(int reliable, int keep_all);
+dds_qos_t *shoal_dds_qos_state_writer(int reliable, int keep_all, double block_s);
 dds_qos_t *shoal_dds_qos_state_reader(int reliable, int batch);
 dds_qos_t *shoal_dds_qos_event_writer(size_t history);
 dds_qos_t *shoal_dds_qos_event_reader(void);

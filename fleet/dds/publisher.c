@@ -206,6 +206,9 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "publisher capacity must be in [1, 2^32-1] vehicles (got %zu)",
                                def->capacity);
+    if (!(def->block_s >= 0) || def->block_s > 1e6)
+        return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
+                               "publisher block_s must be in [0, 1e6] s (got %g)", def->block_s);
     if (def->event_queue < 1 || def->event_history < 1 || def->event_history > INT32_MAX)
         return shoal_error_set(err, SHOAL_ERR_RANGE, NULL, 0, 0,
                                "publisher event_queue and event_history must be >= 1 (got %zu, "
@@ -233,7 +236,7 @@ shoal_status shoal_dds_pub_create(shoal_dds_ctx *ctx, const shoal_dds_pub_def *d
         goto fail_alloc;
     }
 
-    dds_qos_t *qs = shoal_dds_qos_state_writer(def->reliable, def->keep_all);
+    dds_qos_t *qs = shoal_dds_qos_state_writer(def->reliable, def->keep_all, def->block_s);
     shoal_dds_qos_fleet(qs, p->fleet); /* a monitor lists the fleets from discovery */
     if (def->mode == SHOAL_DDS_MODE_KEYED)
         p->w_state = dds_create_writer(ctx->publisher, ctx->t_state, qs, NULL);
@@ -463,3 +466,15 @@ void shoal_dds_pub_stats_get(shoal_dds_pub *pub, shoal_dds_pub_stats *out) {
 }
 
 int shoal_dds_pub_matched(shoal_dds_pub *pub) { return matched_readers(pub); }
+
+shoal_status shoal_dds_pub_wait_acks(shoal_dds_pub *pub, double timeout_s, shoal_error *err) {
+    dds_entity_t w = pub->def.mode == SHOAL_DDS_MODE_KEYED ? pub->w_state : pub->w_batch;
+    const double s = timeout_s > 0 ? (timeout_s < 1e6 ? timeout_s : 1e6) : 0.0;
+    const dds_return_t rc = dds_wait_for_acks(w, (dds_duration_t)(s * 1e9));
+    if (rc == DDS_RETCODE_TIMEOUT)
+        return shoal_error_set(err, SHOAL_ERR_IO, NULL, 0, 0,
+                               "DDS: the state readers did not acknowledge the states written "
+                               "within %g s",
+                               timeout_s);
+    return rc < 0 ? shoal_dds_fail(err, "dds_wait_for_acks (state)", rc) : SHOAL_OK;
+}

@@ -313,6 +313,11 @@ typedef struct shoal_dds_pub_def {
                                   every snapshot reaches reliable readers (loggers); a slow
                                   reader then throttles the publisher thread, never the
                                   stepper (it only sees snapshots replaced). 0 */
+    double block_s;            /* a reliable KEEP_ALL state write blocks at most this long
+                                  while a reader catches up, then fails (counted in
+                                  write_errors); 0: 1 s. The shards block for their timeout:
+                                  a shard far ahead waits for the slow one instead of losing a
+                                  state it needs. 0 */
     int only_when_read;        /* 1: shoal_dds_pub_due says no while no state reader is
                                   matched. The state writers are volatile, so a reader that
                                   joins later gets nothing older than its match anyway: with
@@ -376,6 +381,10 @@ shoal_status shoal_dds_pub_flush(shoal_dds_pub *pub, double timeout_s, shoal_err
 void shoal_dds_pub_stats_get(shoal_dds_pub *pub, shoal_dds_pub_stats *out);
 /* Readers currently matched on the state (or batch) writer. */
 int shoal_dds_pub_matched(shoal_dds_pub *pub);
+/* Wait, at most timeout_s, until every matched reliable state reader has acknowledged every
+ * state written (a reader that goes away is no longer waited for). SHOAL_ERR_IO on timeout. For
+ * the end of a run whose readers must get its last states (the shards). */
+shoal_status shoal_dds_pub_wait_acks(shoal_dds_pub *pub, double timeout_s, shoal_error *err);
 
 /* ---- subscriber: what a monitor reads ---- */
 

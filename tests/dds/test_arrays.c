@@ -159,7 +159,7 @@ static void over_dds(void) {
     REQUIRE(shoal_dds_sub_create(ctx, &sd, &chunked, &err) == SHOAL_OK,
             "chunk subscriber of 3 ids");
     /* a peer's writer on the arrays topic, as any DDS program could make one */
-    dds_qos_t *q = shoal_dds_qos_state_writer(1, 1);
+    dds_qos_t *q = shoal_dds_qos_state_writer(1, 1, 0.0);
     dds_entity_t w = dds_create_writer(ctx->publisher, ctx->t_batch, q, NULL);
     dds_delete_qos(q);
     REQUIRE(w > 0, "raw writer");
