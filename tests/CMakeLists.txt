@@ -129,7 +129,7 @@ add_test(NAME scenarios_test_layers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scena
 # history to schedule by), so two cores are not left waiting on one long test at the end.
 foreach(t scenarios_test_checkpoint_corrupt fleet_test_nav_aiding scenarios_test_dds_route
           web_test_map scenarios_test_dds_answer fleet_test_fleet_nav scenarios_test_resume_library
-          scenarios_test_nav)
+          scenarios_test_nav scenarios_test_shard_batch)
   if(TEST ${t})
     set_tests_properties(${t} PROPERTIES COST 100)
   endif()
