@@ -9,6 +9,7 @@
  */
 #include <math.h>
 
+#include "shoal_arc.h"
 #include "shoal_terms.h"
 #include "shoal_vehicle.h"
 
@@ -105,23 +106,25 @@ void shoal_vehicle_rk4(const shoal_vehicle *v, double x[SHOAL_NSTATE], const sho
 
 /* ZYX Euler angles (φ, θ, ψ) of q: R(q) = R_z(ψ)R_y(θ)R_x(φ) (Fossen (3.12), (3.13)). The
  * pitch and the yaw alone (the control laws' need: one atan2 and an asin fewer than all three)
- * are the same expressions, so the same bits. */
+ * are the same expressions, so the same bits. atan2 and asin are shoal_arc.h's (plain
+ * arithmetic, within 2–3 ulp of libm's), so the fleet can evaluate them over a block of lanes
+ * with the bits the single-vehicle reference gets. */
 double shoal_quat_pitch(const double q[4]) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
     double s = 2.0 * (w * y - x * z);
-    if (s > 1.0) s = 1.0;
-    if (s < -1.0) s = -1.0;
-    return asin(s);
+    s = s > 1.0 ? 1.0 : s;
+    s = s < -1.0 ? -1.0 : s;
+    return shoal_asin(s);
 }
 
 double shoal_quat_yaw(const double q[4]) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    return atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+    return shoal_atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
 }
 
 void shoal_quat_to_euler(const double q[4], double euler[3]) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    euler[0] = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+    euler[0] = shoal_atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
     euler[1] = shoal_quat_pitch(q);
     euler[2] = shoal_quat_yaw(q);
 }

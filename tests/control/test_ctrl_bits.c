@@ -7,7 +7,10 @@
  *    the _at laws, and the plain laws that now call them) give, bit for bit, what the laws gave
  *    with one full shoal_vehicle_deriv per evaluation: five per control step (speed with thrust
  *    off; depth at δs = 0 and 1; heading at δr = 0 and 1). The oracle below is that earlier
- *    form, kept here verbatim.
+ *    form, kept here verbatim but for the angles' sines and cosines, which the laws now take
+ *    from the quaternion's rotation matrix (fl.c's header; trig_of below).
+ *    Those sines and cosines against libm's sin and cos of the angles, and shoal_arc.h's atan2
+ *    and asin against libm's: tests/control/test_arc.c (a tolerance there, not bits).
  * Bit equality, not a tolerance: the
  * fleet and the single-vehicle reference are compared by hash, so the new form must round every
  * operation as the old one did. Random states over the five StarFish configurations, in still
@@ -31,6 +34,21 @@ static void nudot(const shoal_vehicle *v, const double x[SHOAL_NSTATE], const sh
     memcpy(out, xd + 7, 6 * sizeof(double));
 }
 
+/* sθ, cθ, sφ, cφ from the quaternion (fl.c's header), as the laws take them */
+static void trig_of(const double x[SHOAL_NSTATE], double *st, double *ct, double *sp,
+                    double *cp) {
+    const double *q = x + 3;
+    double s = 2.0 * (q[0] * q[2] - q[1] * q[3]);
+    s = s > 1.0 ? 1.0 : s;
+    s = s < -1.0 ? -1.0 : s;
+    *st = s;
+    *ct = sqrt((1.0 - s) * (1.0 + s));
+    const double r32 = 2.0 * (q[0] * q[1] + q[2] * q[3]), r33 = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+    const double h = sqrt(r32 * r32 + r33 * r33);
+    *sp = h > 0.0 ? r32 / h : 0.0;
+    *cp = h > 0.0 ? r33 / h : 1.0;
+}
+
 static double old_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                         const shoal_actuators *act, const double nu_c[6],
                         const shoal_ctrl_fl_gains *g, double u_d, int *no_authority) {
@@ -47,7 +65,9 @@ static double old_speed(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
 static double old_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                         const shoal_actuators *act, const double nu_c[6],
                         const shoal_ctrl_fl_gains *g, double z_d, int *no_authority) {
-    const double th = shoal_quat_pitch(x + 3), u = x[7], q = x[11];
+    const double u = x[7], q = x[11];
+    double sth, cth, sph, cph;
+    trig_of(x, &sth, &cth, &sph, &cph);
     double xd[SHOAL_NSTATE];
     shoal_actuators a0 = *act;
     a0.delta_s_rad = 0.0;
@@ -59,12 +79,12 @@ static double old_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
     double n1[6];
     nudot(v, x, &a1, nu_c, SHOAL_TERM_ALL, n1);
     const double bq = n1[4] - aq;
-    const double uc = u * cos(th);
+    const double uc = u * cth;
     *no_authority = !(fabs(bq) > 1e-9) || !(fabs(uc) > 1e-6);
     if (*no_authority) return 0.0;
     const double zdd = -uc * q;
     const double zddd_d = -g->lambda21 * zdd - g->lambda22 * zdot - g->lambda23 * (x[2] - z_d);
-    const double qdot_d = (u * sin(th) * q * q - zddd_d) / uc;
+    const double qdot_d = (u * sth * q * q - zddd_d) / uc;
     return (qdot_d - aq) / bq;
 }
 
@@ -73,7 +93,9 @@ static double old_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                           const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority) {
     double eul[3];
     shoal_quat_to_euler(x + 3, eul);
-    const double ph = eul[0], th = eul[1], psi = eul[2], q = x[11], r = x[12];
+    const double psi = eul[2], q = x[11], r = x[12];
+    double sth, cth, sph, cph;
+    trig_of(x, &sth, &cth, &sph, &cph);
     shoal_actuators a0 = *act, a1;
     a0.delta_r_rad = 0.0;
     a1 = a0;
@@ -82,10 +104,10 @@ static double old_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
     nudot(v, x, &a0, nu_c, SHOAL_TERM_ALL, n0);
     nudot(v, x, &a1, nu_c, SHOAL_TERM_ALL, n1);
     const double ar = n0[5], br = n1[5] - n0[5];
-    const double k = cos(ph) / cos(th);
+    const double k = cph / cth;
     *no_authority = !(fabs(br * k) > 1e-9);
     if (*no_authority) return 0.0;
-    const double psidot = (q * sin(ph) + r * cos(ph)) / cos(th);
+    const double psidot = (q * sph + r * cph) / cth;
     const double e = shoal_ctrl_wrap_pi(psi - psi_d);
     const double psidd_d = -g->lambda31 * psidot - g->lambda32 * e;
     return (psidd_d / k - ar) / br;
@@ -240,10 +262,10 @@ int main(void) {
                                  old_heading(&v, x, &act, nu_c, &g, psi_d, &na_o[2])};
             shoal_ctrl_fl_eval ev;
             shoal_ctrl_fl_prepare(&v, x, &act, nu_c, &ev);
-            const double th = shoal_quat_pitch(x + 3), psi = shoal_quat_yaw(x + 3);
+            const double psi = shoal_quat_yaw(x + 3);
             const double n[3] = {shoal_ctrl_fl_speed_at(&v, &ev, &act, &g, u_d, &na_n[0]),
-                                 shoal_ctrl_fl_depth_at(&v, &ev, x, th, &act, &g, z_d, &na_n[1]),
-                                 shoal_ctrl_fl_heading_at(&v, &ev, x, th, psi, &act, &g, psi_d,
+                                 shoal_ctrl_fl_depth_at(&v, &ev, x, &act, &g, z_d, &na_n[1]),
+                                 shoal_ctrl_fl_heading_at(&v, &ev, x, psi, &act, &g, psi_d,
                                                           &na_n[2])};
             const double w[3] = {shoal_ctrl_fl_speed(&v, x, &act, nu_c, &g, u_d, &na_w[0]),
                                  shoal_ctrl_fl_depth(&v, x, &act, nu_c, &g, z_d, &na_w[1]),

@@ -276,7 +276,7 @@ void shoal_ctrl_step_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, s
             ds = -(d->lqr.K_depth[0] * q + d->lqr.K_depth[1] * (z - z_d) + d->lqr.K_depth[2] * th);
         break;
     case SHOAL_CTRL_FL:
-        ds = shoal_ctrl_fl_depth_at(v, &fle, x, th, act, &d->cfg.fl, z_d, &noauth);
+        ds = shoal_ctrl_fl_depth_at(v, &fle, x, act, &d->cfg.fl, z_d, &noauth);
         break;
     default: break;
     }
@@ -307,7 +307,7 @@ void shoal_ctrl_step_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, s
             dr = -(d->lqr.K_heading[0] * r + d->lqr.K_heading[1] * shoal_ctrl_wrap_pi(psi - psi_d));
         break;
     case SHOAL_CTRL_FL:
-        dr = shoal_ctrl_fl_heading_at(v, &fle, x, th, psi, act, &d->cfg.fl, psi_d, &noauth);
+        dr = shoal_ctrl_fl_heading_at(v, &fle, x, psi, act, &d->cfg.fl, psi_d, &noauth);
         break;
     default: break;
     }

@@ -12,6 +12,11 @@
  * Kinematic chains (what is neglected, to second order at small angles and small w, v):
  *   ż ≈ −u sθ,  z̈ ≈ −u cθ q,  z⃛ ≈ −u cθ q̇ + u sθ q²  (u̇, w and φ terms dropped);
  *   ψ̇ = (q sφ + r cφ)/cθ (exact),  ψ̈ ≈ ṙ cφ/cθ      (φ̇, θ̇ products and q̇ sφ dropped).
+ * sθ, cθ, sφ, cφ come from the quaternion without a trigonometric call: with R = R(q),
+ *   sθ = −R₃₁ = 2(wy − xz) (clamped to ±1, as shoal_quat_pitch), cθ = √((1 − sθ)(1 + sθ)) ≥ 0,
+ *   (sφ, cφ) = (R₃₂, R₃₃)/√(R₃₂² + R₃₃²),  R₃₂ = 2(wx + yz), R₃₃ = 1 − 2(x² + y²)
+ * (R₃₂ = cθ sφ, R₃₃ = cθ cφ; φ = 0 when both vanish), the sines and cosines of the angles
+ * shoal_quat_pitch and shoal_quat_to_euler take.
  * The laws return unclamped commands; the caller saturates and reports when the limits broke
  * the linearisation.
  */
@@ -90,6 +95,17 @@ void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
     double pos_dot[3], quat_dot[4];
     shoal_term_kinematics(quat, nu, pos_dot, quat_dot);
     e->zdot = pos_dot[2];
+    /* sθ, cθ, sφ, cφ (this file's header) */
+    const double qw = quat[0], qx = quat[1], qy = quat[2], qz = quat[3];
+    double st = 2.0 * (qw * qy - qx * qz);
+    st = st > 1.0 ? 1.0 : st;
+    st = st < -1.0 ? -1.0 : st;
+    e->sin_th = st;
+    e->cos_th = sqrt((1.0 - st) * (1.0 + st));
+    const double r32 = 2.0 * (qw * qx + qy * qz), r33 = 1.0 - 2.0 * (qx * qx + qy * qy);
+    const double h = sqrt(r32 * r32 + r33 * r33);
+    e->sin_ph = h > 0.0 ? r32 / h : 0.0;
+    e->cos_ph = h > 0.0 ? r33 / h : 1.0;
 }
 
 /* Row `row` of ν̇ = (M_RB + M_A)⁻¹ τ with the fins at (dr, ds), thrust on or off. */
@@ -125,39 +141,36 @@ double shoal_ctrl_fl_speed_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *
 }
 
 double shoal_ctrl_fl_depth_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
-                              const double x[SHOAL_NSTATE], double theta_rad,
-                              const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
-                              int *no_authority) {
-    const double th = theta_rad, u = x[7], q = x[11];
+                              const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                              const shoal_ctrl_fl_gains *g, double z_d, int *no_authority) {
+    const double u = x[7], q = x[11];
     /* ż measured: the NED rate from the kinematics. The chain's u is over ground (z is a
      * position); a_q and b_q see ν_r (lift and drag are relative to the water). */
     const double zdot = e->zdot;
     const double aq = accel(v, e, act->delta_r_rad, 0.0, 1, 4);
     const double bq = accel(v, e, act->delta_r_rad, 1.0, 1, 4) - aq; /* exact: δs enters τ
                                                                           linearly (lift.h) */
-    const double uc = u * cos(th);
+    const double uc = u * e->cos_th;
     *no_authority = !(fabs(bq) > SHOAL_CTRL_FL_MIN_AUTHORITY) || !(fabs(uc) > 1e-6);
     if (*no_authority) return 0.0;
     const double zdd = -uc * q;
     const double zddd_d = -g->lambda21 * zdd - g->lambda22 * zdot - g->lambda23 * (x[2] - z_d);
-    const double qdot_d = (u * sin(th) * q * q - zddd_d) / uc;
+    const double qdot_d = (u * e->sin_th * q * q - zddd_d) / uc;
     return (qdot_d - aq) / bq;
 }
 
 double shoal_ctrl_fl_heading_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
-                                const double x[SHOAL_NSTATE], double theta_rad, double psi_rad,
+                                const double x[SHOAL_NSTATE], double psi_rad,
                                 const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
                                 double psi_d, int *no_authority) {
-    const double *qt = x + 3; /* φ as shoal_quat_to_euler's: θ, ψ are the caller's */
-    const double ph = atan2(2.0 * (qt[0] * qt[1] + qt[2] * qt[3]),
-                            1.0 - 2.0 * (qt[1] * qt[1] + qt[2] * qt[2]));
-    const double th = theta_rad, psi = psi_rad, q = x[11], r = x[12];
+    const double psi = psi_rad, q = x[11], r = x[12];
+    const double cth = e->cos_th, sph = e->sin_ph, cph = e->cos_ph;
     const double ar = accel(v, e, 0.0, act->delta_s_rad, 1, 5);
     const double br = accel(v, e, 1.0, act->delta_s_rad, 1, 5) - ar;
-    const double k = cos(ph) / cos(th); /* ψ̈ ≈ k ṙ */
+    const double k = cph / cth; /* ψ̈ ≈ k ṙ */
     *no_authority = !(fabs(br * k) > SHOAL_CTRL_FL_MIN_AUTHORITY);
     if (*no_authority) return 0.0;
-    const double psidot = (q * sin(ph) + r * cos(ph)) / cos(th);
+    const double psidot = (q * sph + r * cph) / cth;
     const double e_psi = shoal_ctrl_wrap_pi(psi - psi_d);
     const double psidd_d = -g->lambda31 * psidot - g->lambda32 * e_psi;
     return (psidd_d / k - ar) / br;
@@ -176,7 +189,7 @@ double shoal_ctrl_fl_depth(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                            const shoal_ctrl_fl_gains *g, double z_d, int *no_authority) {
     shoal_ctrl_fl_eval e;
     shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
-    return shoal_ctrl_fl_depth_at(v, &e, x, shoal_quat_pitch(x + 3), act, g, z_d, no_authority);
+    return shoal_ctrl_fl_depth_at(v, &e, x, act, g, z_d, no_authority);
 }
 
 double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
@@ -184,6 +197,6 @@ double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE
                              const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority) {
     shoal_ctrl_fl_eval e;
     shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
-    return shoal_ctrl_fl_heading_at(v, &e, x, shoal_quat_pitch(x + 3), shoal_quat_yaw(x + 3), act,
-                                    g, psi_d, no_authority);
+    return shoal_ctrl_fl_heading_at(v, &e, x, shoal_quat_yaw(x + 3), act, g, psi_d,
+                                    no_authority);
 }

@@ -7,10 +7,12 @@
  *   s = (x − x₀) cos α + (y − y₀) sin α                 along-track distance
  *   e = −(x − x₀) sin α + (y − y₀) cos α                cross-track error (+ right of track)
  *   ψ_d = α + atan2(−e, Δ)                              steer toward the point Δ ahead on the line
+ * atan2 is shoal_arc.h's (plain arithmetic, within 2 ulp of libm's).
  */
 #include <math.h>
 #include <string.h>
 
+#include "../shoal_arc.h"
 #include "shoal_ctrl.h"
 
 static const char *const status_names[] = {"active", "reached", "failed", "diverged"};
@@ -64,7 +66,7 @@ void shoal_ctrl_guidance_step(const shoal_ctrl_mission *m, shoal_ctrl_guidance *
         const double dx = w->x_m - g->from_m[0], dy = w->y_m - g->from_m[1];
         const double L = hypot(dx, dy);
         const double rx = pos[0] - w->x_m, ry = pos[1] - w->y_m;
-        const double alpha = atan2(dy, dx);
+        const double alpha = shoal_atan2(dy, dx);
         const double s = (pos[0] - g->from_m[0]) * cos(alpha) +
                          (pos[1] - g->from_m[1]) * sin(alpha);
         const int reached = hypot(rx, ry) <= m->accept_m;
@@ -91,7 +93,7 @@ void shoal_ctrl_guidance_step(const shoal_ctrl_mission *m, shoal_ctrl_guidance *
         g->sum_xtrack2 += e * e;
         g->n_xtrack += 1.0;
         if (m->diverge_m > 0.0 && fabs(e) > m->diverge_m) g->status = SHOAL_MISSION_DIVERGED;
-        sp->psi_rad = shoal_ctrl_wrap_pi(alpha + atan2(-e, m->lookahead_m));
+        sp->psi_rad = shoal_ctrl_wrap_pi(alpha + shoal_atan2(-e, m->lookahead_m));
         g->psi_hold_rad = sp->psi_rad;
         sp->u_m_s = w->u_m_s > 0.0 ? w->u_m_s : m->speed_m_s;
         depth_setpoint(w, pos, altitude_m, sp);

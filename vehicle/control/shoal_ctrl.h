@@ -382,19 +382,21 @@ typedef struct shoal_ctrl_fl_eval {
     double nu_r[6], res_drag[6], t_am[6], t_thr[6], t_rb[6];
     double lift_nu[6], lift_fin[6];
     double zdot; /* ż, m/s, NED */
+    /* sin θ, cos θ (θ of shoal_quat_pitch), sin φ, cos φ (φ of shoal_quat_to_euler), from the
+     * quaternion's rotation matrix without a trigonometric call (fl.c) */
+    double sin_th, cos_th, sin_ph, cos_ph;
 } shoal_ctrl_fl_eval;
 void shoal_ctrl_fl_prepare(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
                            const shoal_actuators *act, const double nu_c[6], shoal_ctrl_fl_eval *e);
-/* The laws on a prepared evaluation; theta_rad, psi_rad: shoal_quat_pitch, shoal_quat_yaw of x. */
+/* The laws on a prepared evaluation; psi_rad: shoal_quat_yaw of x. */
 double shoal_ctrl_fl_speed_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
                               const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double u_d,
                               int *no_authority);
 double shoal_ctrl_fl_depth_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
-                              const double x[SHOAL_NSTATE], double theta_rad,
-                              const shoal_actuators *act, const shoal_ctrl_fl_gains *g, double z_d,
-                              int *no_authority);
+                              const double x[SHOAL_NSTATE], const shoal_actuators *act,
+                              const shoal_ctrl_fl_gains *g, double z_d, int *no_authority);
 double shoal_ctrl_fl_heading_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *e,
-                                const double x[SHOAL_NSTATE], double theta_rad, double psi_rad,
+                                const double x[SHOAL_NSTATE], double psi_rad,
                                 const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
                                 double psi_d, int *no_authority);
 
