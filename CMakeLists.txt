@@ -94,6 +94,11 @@ file(GLOB SHOAL_world_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/*.c
 set_source_files_properties(${PROJECT_SOURCE_DIR}/world/surface.c PROPERTIES COMPILE_OPTIONS
   -fno-trapping-math)
 file(GLOB SHOAL_fleet_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/*.c)
+# The stepper's loop over a block's Euler angles (vehicle/shoal_arc.h: selects, a division and a
+# square root) vectorises only when sqrt need not set errno and a select may evaluate both arms
+# (neither option changes a value: sqrt is correctly rounded either way, and nothing reassociates).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/fleet/fleet_step.c PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")
 file(GLOB SHOAL_dds_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/dds/*.c)
 file(GLOB SHOAL_scenarios_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.c)
 foreach(part ${SHOAL_COMPONENTS})

@@ -70,6 +70,23 @@ int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
                                    shoal_ctrl_pending *pend) {
     const unsigned every = control_every ? control_every : 1;
     if (step % every != 0) return 0;
+    return shoal_fleet_lane_control_begin_at(veh, mission, step, dt_s, control_every, x,
+                                             shoal_quat_pitch(x + 3), shoal_quat_yaw(x + 3), act,
+                                             nu_c, altitude_m, origin_m, manual, sp, ctrl, guid,
+                                             cmd, pend);
+}
+
+int shoal_fleet_lane_control_begin_at(const shoal_fleet_vehicle *veh,
+                                      const shoal_fleet_mission *mission, uint64_t step,
+                                      double dt_s, unsigned control_every,
+                                      const double x[SHOAL_NSTATE], double th, double psi,
+                                      const shoal_actuators *act, const double nu_c[6],
+                                      double altitude_m, const double origin_m[2], int manual,
+                                      shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
+                                      shoal_ctrl_guidance *guid, shoal_actuators *cmd,
+                                      shoal_ctrl_pending *pend) {
+    const unsigned every = control_every ? control_every : 1;
+    if (step % every != 0) return 0;
     const double dtc = (double)every * dt_s;
     if (!manual) {
         if (mission->kind == SHOAL_FLEET_WAYPOINTS) {
@@ -85,7 +102,8 @@ int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
             schedule_at(&mission->schedule, (double)step * dt_s, sp);
         }
     }
-    shoal_ctrl_step_begin(&veh->design, &veh->v, ctrl, x, act, nu_c, sp, dtc, cmd, pend);
+    shoal_ctrl_step_begin_at(&veh->design, &veh->v, ctrl, x, th, psi, act, nu_c, sp, dtc, cmd,
+                             pend);
     return 1;
 }
 

@@ -34,6 +34,7 @@
 #include <omp.h>
 #endif
 
+#include "../vehicle/shoal_arc.h"
 #include "../vehicle/shoal_terms.h"
 #include "fleet_internal.h"
 
@@ -434,6 +435,21 @@ static void lane_gather(const struct shoal_fleet *f, size_t i, double x[SHOAL_NS
     for (int k = 0; k < 6; k++) x[7 + k] = f->st.nu[k * cap + i];
 }
 
+/* The pitch and yaw of lanes [c0, c0 + nc) from their quaternions: shoal_quat_pitch's and
+ * shoal_quat_yaw's expressions (vehicle/shoal_arc.h, plain arithmetic), so the same bits, in one
+ * loop over the lanes that vectorises (frozen lanes too: their values are not read). */
+static SHOAL_ALWAYS_INLINE void chunk_angles(const struct shoal_fleet *f, size_t c0, size_t nc,
+                                             double *restrict th, double *restrict psi) {
+    const size_t cap = f->cap;
+    const double *restrict qw = f->st.quat + c0, *restrict qx = f->st.quat + cap + c0;
+    const double *restrict qy = f->st.quat + 2 * cap + c0, *restrict qz = f->st.quat + 3 * cap + c0;
+    SHOAL_FLEET_SIMD
+    for (size_t j = 0; j < nc; j++) {
+        th[j] = shoal_arc_pitch(qw[j], qx[j], qy[j], qz[j]);
+        psi[j] = shoal_arc_yaw(qw[j], qx[j], qy[j], qz[j]);
+    }
+}
+
 /* Guidance and control of lanes [c0, c0 + nc), nc ≤ SHOAL_CTRL_LANES_MAX, on a control step:
  * each lane's guidance and laws (shoal_fleet_lane_control_begin), then the lanes' thrust → rate
  * inversions together (shoal_ctrl_thrust_to_rate_lanes: each lane's own iterations, interleaved),
@@ -446,6 +462,8 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     size_t lane[SHOAL_CTRL_LANES_MAX];
     shoal_ctrl_pending pend[SHOAL_CTRL_LANES_MAX];
     shoal_ctrl_thrust_job job[SHOAL_CTRL_LANES_MAX];
+    double th[SHOAL_CTRL_LANES_MAX], psi[SHOAL_CTRL_LANES_MAX];
+    chunk_angles(f, c0, nc, th, psi);
     size_t m = 0;
     for (size_t i = c0; i < c0 + nc; i++) {
         if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
@@ -462,18 +480,22 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
         /* guidance reads the estimated position; the inner loops the sensed depth, attitude,
          * rates and altitude (shoal_fleet_nav_sense); velocities stay the truth */
         double alt = f->ln.altitude[i];
+        double th_i = th[i - c0], psi_i = psi[i - c0];
         if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH) {
             x[0] = f->nv.est[i];
             x[1] = f->nv.est[cap + i];
             shoal_fleet_nav_sense(f, i, step, x, &alt);
+            th_i = shoal_quat_pitch(x + 3); /* of the sensed attitude */
+            psi_i = shoal_quat_yaw(x + 3);
         }
         shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i], S->setpoint[2 * cap + i]};
         const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
         double nu_c[6];
         for (int k = 0; k < 6; k++) nu_c[k] = f->ln.nuc[(size_t)k * cap + i];
-        shoal_fleet_lane_control_begin(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s, every,
-                                       x, &act, nu_c, alt, origin, S->manual[i], &sp,
-                                       &f->bl.ctrl[i], &f->bl.guid[i], &cmd, &pend[m]);
+        shoal_fleet_lane_control_begin_at(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s,
+                                          every, x, th_i, psi_i, &act, nu_c, alt, origin,
+                                          S->manual[i], &sp, &f->bl.ctrl[i], &f->bl.guid[i], &cmd,
+                                          &pend[m]);
         S->setpoint[i] = sp.u_m_s;
         S->setpoint[cap + i] = sp.z_m;
         S->setpoint[2 * cap + i] = sp.psi_rad;

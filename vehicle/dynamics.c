@@ -107,20 +107,11 @@ void shoal_vehicle_rk4(const shoal_vehicle *v, double x[SHOAL_NSTATE], const sho
 /* ZYX Euler angles (φ, θ, ψ) of q: R(q) = R_z(ψ)R_y(θ)R_x(φ) (Fossen (3.12), (3.13)). The
  * pitch and the yaw alone (the control laws' need: one atan2 and an asin fewer than all three)
  * are the same expressions, so the same bits. atan2 and asin are shoal_arc.h's (plain
- * arithmetic, within 2–3 ulp of libm's), so the fleet can evaluate them over a block of lanes
+ * arithmetic, within 2 ulp of libm's), so the fleet can evaluate them over a block of lanes
  * with the bits the single-vehicle reference gets. */
-double shoal_quat_pitch(const double q[4]) {
-    const double w = q[0], x = q[1], y = q[2], z = q[3];
-    double s = 2.0 * (w * y - x * z);
-    s = s > 1.0 ? 1.0 : s;
-    s = s < -1.0 ? -1.0 : s;
-    return shoal_asin(s);
-}
+double shoal_quat_pitch(const double q[4]) { return shoal_arc_pitch(q[0], q[1], q[2], q[3]); }
 
-double shoal_quat_yaw(const double q[4]) {
-    const double w = q[0], x = q[1], y = q[2], z = q[3];
-    return shoal_atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-}
+double shoal_quat_yaw(const double q[4]) { return shoal_arc_yaw(q[0], q[1], q[2], q[3]); }
 
 void shoal_quat_to_euler(const double q[4], double euler[3]) {
     const double w = q[0], x = q[1], y = q[2], z = q[3];

@@ -2,11 +2,11 @@
  * linearisation's sines and cosines of the Euler angles (fl.c: from the rotation matrix, no
  * trigonometric call) against sin and cos of those angles.
  *
- * Bounds (shoal_arc.h): atan2 within 2 ulp of libm's result, asin within 3 ulp, both within
- * 4.5e-16 rad absolute. glibc's atan2 and asin are within 1 ulp of the true value (its manual's
- * table of known maxima lists 0 or 1 ulp for both on x86_64), so a 2–3 ulp difference means at
- * most 3–4 ulp from the truth. The ulp counted is that of libm's result, measured in doubles
- * between the two results (exact, no subtraction error).
+ * Bounds (shoal_arc.h): atan2 within 2 ulp of libm's result, asin within 1 ulp, both within
+ * 4.5e-16 rad absolute (1 ulp of π; 2.3e-16 measured). libm stands in for the true value (glibc
+ * lists its own maxima in its manual, "Errors in Math Functions"). The ulp counted is that of
+ * libm's result, as the number of doubles between the two results (exact, no subtraction
+ * error).
  * The sweeps: atan2 over 2·10⁶ directions (every octant, the octant boundaries and the tan(π/8)
  * switch densely, radii from 1e-300 to 1e300), asin over a uniform grid of [−1, 1], 1 − 10⁻ᵏ
  * up to |s| = 1, and tiny arguments down to the smallest normal, plus the edge cases: ±0, the
@@ -117,9 +117,9 @@ static void check_asin(void) {
         note(&w, shoal_asin(-s), asin(-s), -s, 0);
     }
     char what[200];
-    snprintf(what, sizeof what, "asin within 3 ulp of libm over %ld arguments (worst %.0f ulp at %.17g)",
+    snprintf(what, sizeof what, "asin within 1 ulp of libm over %ld arguments (worst %.0f ulp at %.17g)",
              w.n, w.ulp, w.at0);
-    CHECK(w.ulp <= 3.0, what);
+    CHECK(w.ulp <= 1.0, what);
     CHECK_ABS(w.abs_rad, 0.0, 4.5e-16, "asin's largest absolute error against libm, rad");
     CHECK(shoal_asin(1.0) == asin(1.0) && shoal_asin(-1.0) == asin(-1.0), "asin(±1) = ±π/2");
     CHECK(shoal_asin(0.0) == 0.0 && !signbit(shoal_asin(0.0)) && signbit(shoal_asin(-0.0)),

@@ -220,7 +220,16 @@ void shoal_ctrl_step_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, s
                            const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
                            shoal_actuators *cmd, shoal_ctrl_pending *pend) {
     /* θ, ψ of shoal_quat_to_euler (the laws use no roll): one atan2 fewer */
-    const double z = x[2], th = shoal_quat_pitch(x + 3), psi = shoal_quat_yaw(x + 3);
+    shoal_ctrl_step_begin_at(d, v, s, x, shoal_quat_pitch(x + 3), shoal_quat_yaw(x + 3), act, nu_c,
+                             sp, dt_s, cmd, pend);
+}
+
+void shoal_ctrl_step_begin_at(const shoal_ctrl_design *d, const shoal_vehicle *v,
+                              shoal_ctrl_state *s, const double x[SHOAL_NSTATE], double th,
+                              double psi, const shoal_actuators *act, const double nu_c[6],
+                              const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd,
+                              shoal_ctrl_pending *pend) {
+    const double z = x[2];
     const double u = nu_c ? x[7] - nu_c[0] : x[7], q = x[11], r = x[12]; /* u: through water */
     const double dmax = d->delta_max_rad;
     const double Xuu = v->c.Xuu;

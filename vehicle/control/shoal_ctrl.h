@@ -531,6 +531,14 @@ void shoal_ctrl_step_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, s
                            const double x[SHOAL_NSTATE], const shoal_actuators *act,
                            const double nu_c[6], const shoal_ctrl_setpoint *sp, double dt_s,
                            shoal_actuators *cmd, shoal_ctrl_pending *pend);
+/* shoal_ctrl_step_begin with x's pitch and yaw given, th = shoal_quat_pitch(x + 3) and
+ * psi = shoal_quat_yaw(x + 3) (the same bits when they are): a caller stepping many vehicles
+ * computes the angles of all of them in one loop, which vectorises (vehicle/shoal_arc.h). */
+void shoal_ctrl_step_begin_at(const shoal_ctrl_design *d, const shoal_vehicle *v,
+                              shoal_ctrl_state *s, const double x[SHOAL_NSTATE], double th,
+                              double psi, const shoal_actuators *act, const double nu_c[6],
+                              const shoal_ctrl_setpoint *sp, double dt_s, shoal_actuators *cmd,
+                              shoal_ctrl_pending *pend);
 void shoal_ctrl_step_end(const shoal_ctrl_design *d, shoal_ctrl_state *s,
                          const shoal_ctrl_setpoint *sp, const shoal_ctrl_pending *pend, int tsat,
                          double n, double dt_s, shoal_actuators *cmd);
