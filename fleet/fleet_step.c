@@ -437,9 +437,11 @@ static void lane_gather(const struct shoal_fleet *f, size_t i, double x[SHOAL_NS
 
 /* The pitch and yaw of lanes [c0, c0 + nc) from their quaternions: shoal_quat_pitch's and
  * shoal_quat_yaw's expressions (vehicle/shoal_arc.h, plain arithmetic), so the same bits, in one
- * loop over the lanes that vectorises (frozen lanes too: their values are not read). */
-static SHOAL_ALWAYS_INLINE void chunk_angles(const struct shoal_fleet *f, size_t c0, size_t nc,
-                                             double *restrict th, double *restrict psi) {
+ * loop over the lanes that vectorises (frozen lanes too: their values are not read). Compiled
+ * for each instruction set as the RK4 is, and picked by the fleet's (-ffp-contract=off: every
+ * width gives the same bits). */
+static SHOAL_ALWAYS_INLINE void angles_body(const struct shoal_fleet *f, size_t c0, size_t nc,
+                                            double *restrict th, double *restrict psi) {
     const size_t cap = f->cap;
     const double *restrict qw = f->st.quat + c0, *restrict qx = f->st.quat + cap + c0;
     const double *restrict qy = f->st.quat + 2 * cap + c0, *restrict qz = f->st.quat + 3 * cap + c0;
@@ -448,6 +450,37 @@ static SHOAL_ALWAYS_INLINE void chunk_angles(const struct shoal_fleet *f, size_t
         th[j] = shoal_arc_pitch(qw[j], qx[j], qy[j], qz[j]);
         psi[j] = shoal_arc_yaw(qw[j], qx[j], qy[j], qz[j]);
     }
+}
+
+static void angles_baseline(const struct shoal_fleet *f, size_t c0, size_t nc, double *th,
+                            double *psi) {
+    angles_body(f, c0, nc, th, psi);
+}
+
+#ifdef SHOAL_FLEET_X86
+__attribute__((target("avx2"), flatten)) static void
+angles_avx2(const struct shoal_fleet *f, size_t c0, size_t nc, double *th, double *psi) {
+    angles_body(f, c0, nc, th, psi);
+}
+__attribute__((target("avx512f"), flatten)) static void
+angles_avx512(const struct shoal_fleet *f, size_t c0, size_t nc, double *th, double *psi) {
+    angles_body(f, c0, nc, th, psi);
+}
+#endif
+
+static void chunk_angles(const struct shoal_fleet *f, size_t c0, size_t nc, double *th,
+                         double *psi) {
+#ifdef SHOAL_FLEET_X86
+    if (f->isa == SHOAL_FLEET_ISA_AVX512) {
+        angles_avx512(f, c0, nc, th, psi);
+        return;
+    }
+    if (f->isa == SHOAL_FLEET_ISA_AVX2) {
+        angles_avx2(f, c0, nc, th, psi);
+        return;
+    }
+#endif
+    angles_baseline(f, c0, nc, th, psi);
 }
 
 /* Guidance and control of lanes [c0, c0 + nc), nc ≤ SHOAL_CTRL_LANES_MAX, on a control step:
