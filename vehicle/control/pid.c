@@ -14,17 +14,6 @@
 #include "shoal_ctrl.h"
 #include "shoal_math.h"
 
-double shoal_ctrl_wrap_pi(double a) {
-    /* [−π, π): fmod keeps it exact for small multiples and bounded for large ones. fmod is
-     * exact, and for |y| < 2π it is y itself (C11 7.12.10.1: the result has y's sign and a
-     * magnitude below 2π, and y − 0·2π is y), so the call is skipped there: the same bits for
-     * the common case, a control step's differences of two wrapped angles. NaN takes fmod. */
-    const double y = a + SHOAL_PI;
-    double w = fabs(y) < 2.0 * SHOAL_PI ? y : fmod(y, 2.0 * SHOAL_PI);
-    if (w < 0.0) w += 2.0 * SHOAL_PI;
-    return w - SHOAL_PI;
-}
-
 double shoal_ctrl_pid_update(const shoal_ctrl_pid *p, shoal_ctrl_pid_state *s, double e,
                              double de_dt, double dt_s) {
     double u_raw = p->kp * e + p->ki * s->integ + p->kd * de_dt;

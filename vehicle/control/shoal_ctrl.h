@@ -31,6 +31,8 @@
 #ifndef SHOAL_CTRL_H
 #define SHOAL_CTRL_H
 
+#include <math.h>
+
 #include "../shoal_vehicle.h"
 
 #ifdef __cplusplus
@@ -310,8 +312,18 @@ double shoal_ctrl_pid_depth(shoal_ctrl_pid_loops *L, double z_m, double theta_ra
 double shoal_ctrl_pid_heading(shoal_ctrl_pid_loops *L, double psi_rad, double r_rad_s,
                               double psi_d_rad, double dt_s);
 
-/* An angle wrapped to [−π, π). */
-double shoal_ctrl_wrap_pi(double a_rad);
+/* An angle wrapped to [−π, π): fmod keeps it exact for small multiples and bounded for large
+ * ones. fmod is exact, and for |y| < 2π it is y itself (C11 7.12.10.1: the result has y's sign
+ * and a magnitude below 2π, and y − 0·2π is y), so the call is skipped there: the same bits for
+ * the common case, a control step's differences of two wrapped angles. NaN takes fmod. Inline:
+ * a control step wraps three or four times. */
+static inline double shoal_ctrl_wrap_pi(double a_rad) {
+    const double pi = 3.14159265358979323846; /* SHOAL_PI */
+    const double y = a_rad + pi;
+    double w = fabs(y) < 2.0 * pi ? y : fmod(y, 2.0 * pi);
+    if (w < 0.0) w += 2.0 * pi;
+    return w - pi;
+}
 
 /* ---- thrust → propeller rate (thrust.c) ---- */
 

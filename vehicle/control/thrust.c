@@ -36,28 +36,39 @@ static double total_thrust(const shoal_vehicle *v, double u, double n) {
     return T;
 }
 
-/* dT/dn at n > 0, N·s: rated 2 X_prop n / n_r²; open water, from T = ρD⁴ K_T(J) n² with
+/* total_thrust and dT/dn at one (u, n) together, the thrust the same bits as total_thrust (the
+ * same expressions: J, the Horner sequence of K_T, D⁴, the sum from 0 in propeller order), with
+ * J and K_T(J) formed once for both: a Newton step needs both.
+ * dT/dn at n > 0, N·s: rated 2 X_prop n / n_r²; open water, from T = ρD⁴ K_T(J) n² with
  * dJ/dn = −J/n, dT/dn = ρD⁴ n (2 K_T(J) − J K_T'(J)). Only the step direction: the root is the
- * one of total_thrust. */
-static double total_slope(const shoal_vehicle *v, double u, double n) {
-    double d = 0.0;
+ * one of total_thrust. The slope is only read at n > 0 (inside the bracket). */
+static inline void thrust_and_slope(const shoal_vehicle *v, double u, double n, double *T_,
+                                    double *d_) {
+    double T = 0.0, d = 0.0;
     for (int i = 0; i < v->nprop && i < 2; i++) {
         const shoal_propeller *p = &v->prop[i];
         if (p->rated) {
+            double t = 0.0, q = 0.0;
+            shoal_term_propeller(p, v->rho_kg_m3, u, n, &t, &q);
+            T += t;
             const double nr = p->rated_rpm / 60.0;
             if (nr > 0.0) d += 2.0 * p->x_prop_N * n / (nr * nr);
             continue;
         }
+        /* terms/thrust.h's open-water branch and the slope, on one J */
         const double D = p->diameter_m, D4 = D * D * D * D;
         const double J = (1.0 - p->wake_fraction) * u / (n * D);
         double kt = 0.0, dkt = 0.0;
         for (int k = p->nkt - 1; k >= 0; k--) {
-            dkt = dkt * J + kt; /* Horner for the value and the derivative together */
+            dkt = dkt * J + kt;
             kt = kt * J + p->kt[k];
         }
+        const double nn = n * fabs(n);
+        T += n == 0.0 ? 0.0 : v->rho_kg_m3 * D4 * kt * nn;
         d += v->rho_kg_m3 * D4 * n * (2.0 * kt - J * dkt);
     }
-    return d;
+    *T_ = T;
+    *d_ = d;
 }
 
 /* The root of the thrust curve's quadratic part, as a start. For n > 0, K_T(J) n² with
@@ -146,13 +157,14 @@ static int root_start(const shoal_vehicle *v, double u_m_s, double T_N, double *
 /* One safeguarded Newton step; 1 when r->n is the root. */
 static int root_step(const shoal_vehicle *v, double u_m_s, double T_N, root_state *r) {
     const double n = r->n;
-    const double f = total_thrust(v, u_m_s, n) - T_N;
+    double t, d;
+    thrust_and_slope(v, u_m_s, n, &t, &d);
+    const double f = t - T_N;
     if (f == 0.0) return 1;
     if (f < 0.0)
         r->lo = n;
     else
         r->hi = n;
-    const double d = total_slope(v, u_m_s, n);
     /* Converged: the Newton step is within a few ulps of n (the thrust's own rounding). */
     if (d > 0.0 && fabs(f) <= 4.0 * DBL_EPSILON * n * d) return 1;
     double next = n - f / d;
@@ -226,7 +238,10 @@ void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count) {
      * the same tests), in three phases: a = f, b = d. */
     for (int k = 0; k < SHOAL_CTRL_ROOT_STEPS && nlive; k++) {
         for (size_t i = 0; i < count; i++)
-            if (live[i]) a[i] = total_thrust(job[i].v, job[i].u_r_m_s, r[i].n) - job[i].T_N;
+            if (live[i]) {
+                thrust_and_slope(job[i].v, job[i].u_r_m_s, r[i].n, &a[i], &b[i]);
+                a[i] -= job[i].T_N;
+            }
         for (size_t i = 0; i < count; i++) {
             if (!live[i]) continue;
             if (a[i] == 0.0) {
@@ -238,7 +253,6 @@ void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count) {
                 r[i].lo = r[i].n;
             else
                 r[i].hi = r[i].n;
-            b[i] = total_slope(job[i].v, job[i].u_r_m_s, r[i].n);
         }
         for (size_t i = 0; i < count; i++) {
             if (!live[i]) continue;
