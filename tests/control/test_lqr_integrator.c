@@ -109,7 +109,13 @@ static void test_default_off(void) {
      * The gains K are still those of 7d5761a. The run's end values were re-recorded once, when
      * thrust → propeller rate went from 60 halvings to safeguarded Newton (vehicle/control/
      * thrust.c): the rate moves by at most ~1 ulp (5.8e-16 relative over 2·10⁵ random demands),
-     * which 60 s of closed loop carries to at most 2e-13 relative here (θ, ψ, u, δs). */
+     * which 60 s of closed loop carries to at most 2e-13 relative here (θ, ψ, u, δs). They were
+ * re-recorded again when the Euler angles' atan2 and asin became vehicle/shoal_arc.h's plain
+ * arithmetic (within 2 ulp of libm's; the laws' θ and ψ move by an ulp or two): at most 1.6e-14
+ * relative here. Before that the end values were, starfish_ctd: −0x1.d502d40c03716p-7 (θ),
+ * 0x1.fd4368744d64dp-1 (ψ), −0x1.e1f49b452d644p-5 (δs), z and u as now; remus100_prestero:
+ * 0x1.43ee91d75af72p+2 (z), −0x1.9443e7d581a07p-5 (θ), 0x1.f7a4b92d0bcfap-1 (ψ),
+ * 0x1.6fec322c10642p+0 (u), −0x1.5d8168df01de1p-3 (δs). */
     static const struct {
         const char *path;
         shoal_vehicle *v;
@@ -120,14 +126,14 @@ static void test_default_off(void) {
          &sf,
          {0x1.c169a1ea4f451p-1, -0x1.1bf81afd9fce1p+1, 0x1.0000000000005p+0, -0x1.60d2393399119p+1,
           -0x1.6d22c7e099985p+0, -0x1.ffffffffffffep-1},
-         {0x1.413e844b91f2cp+2, -0x1.d502d40c03716p-7, 0x1.fd4368744d64dp-1, 0x1.7ce7abd5a4e0dp+0,
-          -0x1.e1f49b452d644p-5}},
+         {0x1.413e844b91f2cp+2, -0x1.d502d40c037p-7, 0x1.fd4368744d64ep-1, 0x1.7ce7abd5a4e0dp+0,
+          -0x1.e1f49b452d63cp-5}},
         {"vehicle/remus100_prestero.yaml",
          &rm,
          {0x1.e061239cdfccp-1, -0x1.b5d2ce8fa6278p+0, 0x1.0000000000004p+0, -0x1.1b7d5be29c78cp+1,
           -0x1.489503575e7c9p+0, -0x1.ffffffffffff8p-1},
-         {0x1.43ee91d75af72p+2, -0x1.9443e7d581a07p-5, 0x1.f7a4b92d0bcfap-1, 0x1.6fec322c10642p+0,
-          -0x1.5d8168df01de1p-3}},
+         {0x1.43ee91d75af71p+2, -0x1.9443e7d581a76p-5, 0x1.f7a4b92d0bcf5p-1, 0x1.6fec322c1063fp+0,
+          -0x1.5d8168df01de3p-3}},
     };
     for (int k = 0; k < 2; k++) {
         const shoal_vehicle *v = before[k].v;

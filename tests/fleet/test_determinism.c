@@ -10,9 +10,8 @@
  * The committed hash changes only in a commit that says why (a change of the model, the
  * controllers, the state table or the initial-state rule). It was computed on the machine of
  * CONTRIBUTING.md §17.5 (Debian 12, gcc 12, glibc 2.36, x86-64 with FMA): the controllers call libm
-  * (atan2,
- * asin, fmod, exp), so a libm that rounds one of them differently in the last bit gives another
- * hash; the thread and ISA comparisons hold everywhere.
+ * (fmod, exp; sin, cos and hypot in guidance), so a libm that rounds one of them differently in
+ * the last bit gives another hash; the thread and ISA comparisons hold everywhere.
  *
  * Guidance and control run every 20 steps (5 Hz) to keep the test short, under ASan too; the
  * hash property does not depend on the rate. The committed hashes were re-recorded when thrust →
@@ -21,13 +20,16 @@
  * 0x43b5caa0918786ee (300 steps) and 0xd3ef07eff54c6f0f (1 000). They were re-recorded again
  * when vehicle/control gained reference shaping, on by default (the 2 → 5 m dive now ramps at
  * 0.4 m/s and the 90° turn at 8°/s, and shoal_ctrl_state, hashed whole, holds the two shaped
- * references): before that 0x8a8c89ccc6ddf953 (300) and 0xc1e2ec9263bf385e (1 000).
+ * references): before that 0x8a8c89ccc6ddf953 (300) and 0xc1e2ec9263bf385e (1 000). Again when
+ * the Euler angles' and guidance's atan2 and asin became vehicle/shoal_arc.h's plain arithmetic
+ * (within 2 ulp of libm's) and feedback linearisation took the angles' sines and cosines from the
+ * rotation matrix: before that 0xcf90091d7bc567b0 (300) and 0xcb7e362921c1a9ae (1 000).
  */
 #include "fleet_fixture.h"
 
 /* After 300 and after 1 000 steps. */
-#define COMMITTED_HASH_300 0xcf90091d7bc567b0ULL
-#define COMMITTED_HASH 0xcb7e362921c1a9aeULL
+#define COMMITTED_HASH_300 0x1393f04b3ef34fc0ULL
+#define COMMITTED_HASH 0x249f6986c51ac8b8ULL
 
 /* Under the sanitizers GCC does not vectorise the kernel and instruments every access (~10×
  * slower): there the comparison stops at 300 steps, checked against the 300-step hash, so the
