@@ -76,15 +76,12 @@ int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
                                              cmd, pend);
 }
 
-int shoal_fleet_lane_control_begin_at(const shoal_fleet_vehicle *veh,
-                                      const shoal_fleet_mission *mission, uint64_t step,
-                                      double dt_s, unsigned control_every,
-                                      const double x[SHOAL_NSTATE], double th, double psi,
-                                      const shoal_actuators *act, const double nu_c[6],
-                                      double altitude_m, const double origin_m[2], int manual,
-                                      shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
-                                      shoal_ctrl_guidance *guid, shoal_actuators *cmd,
-                                      shoal_ctrl_pending *pend) {
+int shoal_fleet_lane_control_begin_at(
+    const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission, uint64_t step, double dt_s,
+    unsigned control_every, const double x[SHOAL_NSTATE], double th, double psi,
+    const shoal_actuators *act, const double nu_c[6], double altitude_m, const double origin_m[2],
+    int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl, shoal_ctrl_guidance *guid,
+    shoal_actuators *cmd, shoal_ctrl_pending *pend) {
     const unsigned every = control_every ? control_every : 1;
     if (step % every != 0) return 0;
     const double dtc = (double)every * dt_s;

@@ -544,15 +544,12 @@ int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
                                    shoal_ctrl_pending *pend);
 /* The same with x's pitch and yaw given (th = shoal_quat_pitch(x + 3), psi =
  * shoal_quat_yaw(x + 3)): the fleet computes a block's angles in one vectorised loop. */
-int shoal_fleet_lane_control_begin_at(const shoal_fleet_vehicle *veh,
-                                      const shoal_fleet_mission *mission, uint64_t step,
-                                      double dt_s, unsigned control_every,
-                                      const double x[SHOAL_NSTATE], double th, double psi,
-                                      const shoal_actuators *act, const double nu_c[6],
-                                      double altitude_m, const double origin_m[2], int manual,
-                                      shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl,
-                                      shoal_ctrl_guidance *guid, shoal_actuators *cmd,
-                                      shoal_ctrl_pending *pend);
+int shoal_fleet_lane_control_begin_at(
+    const shoal_fleet_vehicle *veh, const shoal_fleet_mission *mission, uint64_t step, double dt_s,
+    unsigned control_every, const double x[SHOAL_NSTATE], double th, double psi,
+    const shoal_actuators *act, const double nu_c[6], double altitude_m, const double origin_m[2],
+    int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl, shoal_ctrl_guidance *guid,
+    shoal_actuators *cmd, shoal_ctrl_pending *pend);
 
 /* Containment test of one state after a step (the fleet runs it per lane, so does the
  * reference): SHOAL_FLEET_REASON_NONE or the reason it must be frozen. */

@@ -85,10 +85,10 @@ static void check_atan2(void) {
     CHECK_ABS(w.abs_rad, 0.0, 4.5e-16, "atan2's largest absolute error against libm, rad");
 
     /* the edges, exactly as C's atan2 (C11 F.10.1.4) */
-    static const double e[][2] = {{0.0, 0.0},  {-0.0, 0.0},  {0.0, -0.0}, {-0.0, -0.0},
-                                  {1.0, 0.0},  {-1.0, 0.0},  {1.0, -0.0}, {-1.0, -0.0},
-                                  {0.0, 1.0},  {-0.0, 1.0},  {0.0, -1.0}, {-0.0, -1.0},
-                                  {1.0, 1.0},  {1.0, -1.0},  {-1.0, 1.0}, {-1.0, -1.0},
+    static const double e[][2] = {{0.0, 0.0},    {-0.0, 0.0},   {0.0, -0.0}, {-0.0, -0.0},
+                                  {1.0, 0.0},    {-1.0, 0.0},   {1.0, -0.0}, {-1.0, -0.0},
+                                  {0.0, 1.0},    {-0.0, 1.0},   {0.0, -1.0}, {-0.0, -1.0},
+                                  {1.0, 1.0},    {1.0, -1.0},   {-1.0, 1.0}, {-1.0, -1.0},
                                   {3.0, 1e-300}, {1e-300, -3.0}};
     int bad = 0;
     for (size_t i = 0; i < sizeof e / sizeof e[0]; i++) {
@@ -117,8 +117,9 @@ static void check_asin(void) {
         note(&w, shoal_asin(-s), asin(-s), -s, 0);
     }
     char what[200];
-    snprintf(what, sizeof what, "asin within 1 ulp of libm over %ld arguments (worst %.0f ulp at %.17g)",
-             w.n, w.ulp, w.at0);
+    snprintf(what, sizeof what,
+             "asin within 1 ulp of libm over %ld arguments (worst %.0f ulp at %.17g)", w.n, w.ulp,
+             w.at0);
     CHECK(w.ulp <= 1.0, what);
     CHECK_ABS(w.abs_rad, 0.0, 4.5e-16, "asin's largest absolute error against libm, rad");
     CHECK(shoal_asin(1.0) == asin(1.0) && shoal_asin(-1.0) == asin(-1.0), "asin(±1) = ±π/2");
@@ -149,9 +150,11 @@ static void check_fl_trig(const shoal_vehicle *v) {
         const double *q = x + 3;
         double s = 2.0 * (q[0] * q[2] - q[1] * q[3]);
         s = s > 1.0 ? 1.0 : (s < -1.0 ? -1.0 : s);
-        const double lib[3] = {
-            atan2(2.0 * (q[0] * q[1] + q[2] * q[3]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2])),
-            asin(s), atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]))};
+        const double lib[3] = {atan2(2.0 * (q[0] * q[1] + q[2] * q[3]),
+                                     1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2])),
+                               asin(s),
+                               atan2(2.0 * (q[0] * q[3] + q[1] * q[2]),
+                                     1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]))};
         for (int i = 0; i < 3; i++)
             if (fabs(eul[i] - lib[i]) > worst_ang) worst_ang = fabs(eul[i] - lib[i]);
     }

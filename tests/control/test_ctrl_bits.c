@@ -35,15 +35,15 @@ static void nudot(const shoal_vehicle *v, const double x[SHOAL_NSTATE], const sh
 }
 
 /* sθ, cθ, sφ, cφ from the quaternion (fl.c's header), as the laws take them */
-static void trig_of(const double x[SHOAL_NSTATE], double *st, double *ct, double *sp,
-                    double *cp) {
+static void trig_of(const double x[SHOAL_NSTATE], double *st, double *ct, double *sp, double *cp) {
     const double *q = x + 3;
     double s = 2.0 * (q[0] * q[2] - q[1] * q[3]);
     s = s > 1.0 ? 1.0 : s;
     s = s < -1.0 ? -1.0 : s;
     *st = s;
     *ct = sqrt((1.0 - s) * (1.0 + s));
-    const double r32 = 2.0 * (q[0] * q[1] + q[2] * q[3]), r33 = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+    const double r32 = 2.0 * (q[0] * q[1] + q[2] * q[3]),
+                 r33 = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
     const double h = sqrt(r32 * r32 + r33 * r33);
     *sp = h > 0.0 ? r32 / h : 0.0;
     *cp = h > 0.0 ? r33 / h : 1.0;

@@ -197,6 +197,5 @@ double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE
                              const shoal_ctrl_fl_gains *g, double psi_d, int *no_authority) {
     shoal_ctrl_fl_eval e;
     shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
-    return shoal_ctrl_fl_heading_at(v, &e, x, shoal_quat_yaw(x + 3), act, g, psi_d,
-                                    no_authority);
+    return shoal_ctrl_fl_heading_at(v, &e, x, shoal_quat_yaw(x + 3), act, g, psi_d, no_authority);
 }
