@@ -2,8 +2,11 @@
  * slowdown with world queries on vs off").
  *
  *   build/<dir>/bench/fleet_world_bench [--large] [--side-km S] [--max-n N] [--n N] [--reps R]
- *                                       [--control-every K]
+ *                                       [--control-every K] [--passes K]
  *   (--n N: that one fleet size only, 10⁶ too; bench/all_bench.sh uses it)
+ *   (--passes K: only K steps of the first fleet on one thread with the queries every step
+ *   inside the block loop, no sonar, in calls of 100: what `perf record` of the queries wants,
+ *   without the other modes and the casts)
  *
  * A fleet of N StarFish survey vehicles (vehicle/starfish_ctd.yaml, LQR on every loop, guidance
  * and control every 10th step by default (10 Hz; --control-every 1 for 100 Hz), the fleet_bench
@@ -194,6 +197,7 @@ int main(int argc, char **argv) {
     double side_km = 1.0;
     size_t max_n = 100000, only_n = 0;
     unsigned control_every = 10;
+    long passes = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--large"))
             large = 1;
@@ -207,9 +211,11 @@ int main(int argc, char **argv) {
             reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--control-every") && i + 1 < argc)
             control_every = (unsigned)atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--passes") && i + 1 < argc)
+            passes = atol(argv[++i]);
         else {
             fprintf(stderr, "usage: fleet_world_bench [--large] [--side-km S] [--max-n N] "
-                            "[--n N] [--reps R] [--control-every K]\n");
+                            "[--n N] [--reps R] [--control-every K] [--passes K]\n");
             return 2;
         }
     }
@@ -253,6 +259,23 @@ int main(int argc, char **argv) {
         lane0 *s0 = malloc(n * sizeof *s0);
         if (!s0) return 1;
         for (size_t i = 0; i < n; i++) shoal_fleet_get_lane(f, i, s0[i].x, &s0[i].act);
+        if (passes > 0) {
+            shoal_fleet_world_opts o;
+            shoal_fleet_world_opts_default(&o);
+            o.range_every = 0;
+            o.current = cur;
+            shoal_fleet_world *q = NULL;
+            if (shoal_fleet_world_attach(f, w, &o, &q, &err)) die("attach", &err);
+            const double t0 = now_s();
+            for (long k = 0; k < passes; k += 100)
+                shoal_fleet_world_step(q, passes - k < 100 ? (unsigned)(passes - k) : 100);
+            printf("%7zu %3u  %ld steps, queries every step: %.1f ns/vehicle-step\n", n, 1u,
+                   passes, (now_s() - t0) / ((double)passes * (double)n) * 1e9);
+            shoal_fleet_world_detach(q);
+            shoal_fleet_destroy(f);
+            free(s0);
+            break;
+        }
         /* 2·10⁶ vehicle-steps per run (about a second on one core), at least 50 steps and a
          * multiple of 50, so every mode's rates divide it and each run makes the same passes. */
         unsigned steps = (unsigned)(2e6 / (double)n);

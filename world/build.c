@@ -217,11 +217,11 @@ static shoal_status seabed_extent(const shoal_world_def *def, double res, shoal_
 
 /* Refuse up front a seabed that cannot fit, rather than fill memory until OctoMap's
  * allocation fails: at least nth voxels per column in the tree, the depth and top
- * arrays here, and the derived grids (top depth, flag) afterwards. */
+ * arrays here, and the derived grids (top depth, flag, the collision's column map) afterwards. */
 static shoal_status seabed_fits(const char *src, size_t nx, size_t ny, int nth, shoal_error *err) {
     const double cols = (double)nx * (double)ny;
     const double need = cols * (double)nth * (double)shoal_world_octree_voxel_bytes() +
-                        cols * (double)(sizeof(double) + sizeof(int32_t) + sizeof(double) + 1);
+                        cols * (double)(sizeof(double) + sizeof(int32_t) + sizeof(double) + sizeof(int16_t) + 1);
     const double have = machine_bytes();
     if (have > 0 && need > have)
         return shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0,
@@ -574,7 +574,7 @@ static shoal_status grid_fits(const leaf_ctx *c, const shoal_world *w, size_t nx
                               shoal_error *err) {
     const double need = (double)nx * (double)ny *
                         (double)(sizeof *c->topk + sizeof *c->botk + sizeof *c->cnt +
-                                 sizeof *w->top_m + 1);
+                                 sizeof *w->top_m + sizeof *w->occ_top_k + 1);
     const double have = machine_bytes();
     if (have > 0 && need > have)
         return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
@@ -585,15 +585,18 @@ static shoal_status grid_fits(const leaf_ctx *c, const shoal_world *w, size_t nx
     return SHOAL_OK;
 }
 
-/* Own flags: empty, overhang (the occupied voxels are not one run); each column's top. */
+/* Own flags: empty, overhang (the occupied voxels are not one run); each column's top, as a
+ * depth and as the tree's index (indices lie in [−32768, 32767], octomap_shim.h). */
 static void column_flags(const leaf_ctx *c, shoal_world *w, size_t ncol) {
     const double res = w->res_m;
     for (size_t q = 0; q < ncol; q++) {
         if (c->cnt[q] == 0) {
             w->flag[q] = SHOAL_WORLD_F_EMPTY;
             w->top_m[q] = (float)w->bottom_m;
+            w->occ_top_k[q] = INT16_MIN;
         } else {
             w->top_m[q] = (float)(-(c->topk[q] + 1) * res);
+            w->occ_top_k[q] = (int16_t)c->topk[q];
             if (c->cnt[q] != c->topk[q] - c->botk[q] + 1) {
                 w->flag[q] = SHOAL_WORLD_F_OVERHANG;
                 w->columns_overhang++;
@@ -700,8 +703,9 @@ shoal_status shoal_world_derive_grids(shoal_world *w, shoal_error *err) {
     c.botk = malloc(ncol * sizeof *c.botk);
     c.cnt = calloc(ncol, sizeof *c.cnt);
     w->top_m = malloc(ncol * sizeof *w->top_m);
+    w->occ_top_k = malloc(ncol * sizeof *w->occ_top_k);
     w->flag = calloc(ncol, 1);
-    if (!c.topk || !c.botk || !c.cnt || !w->top_m || !w->flag) {
+    if (!c.topk || !c.botk || !c.cnt || !w->top_m || !w->occ_top_k || !w->flag) {
         st = shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0,
                              "out of memory for the %zu x %zu top-of-seabed grid", nx, ny);
         goto done;
@@ -811,6 +815,7 @@ void shoal_world_destroy(shoal_world *w) {
     if (!w) return;
     shoal_world_octree_destroy(w->tree);
     free(w->top_m);
+    free(w->occ_top_k);
     free(w->flag);
     free(w->block_top_m);
     free(w->sb_top_m);
@@ -904,6 +909,8 @@ void shoal_world_get_info(const shoal_world *w, shoal_world_info *info) {
     info->surface_cell_m[0] = s->node ? s->ch[0] : 0.0;
     info->surface_cell_m[1] = s->node ? s->ch[1] : 0.0;
     info->surface_bound_m = s->node ? s->bound_m : 0.0;
+    info->reject_bytes = w->gnx * w->gny * sizeof *w->occ_top_k;
     info->grid_bytes = w->gnx * w->gny * (sizeof *w->top_m + sizeof *w->flag) +
-                       w->bnx * w->bny * sizeof *w->block_top_m + info->surface_bytes;
+                       w->bnx * w->bny * sizeof *w->block_top_m + info->surface_bytes +
+                       info->reject_bytes;
 }

@@ -203,14 +203,17 @@ void shoal_world_solid(const shoal_world *w, size_t n, const double *restrict x,
 
 /* Is the body point b (body frame) of a vehicle at p with rotation R solid: below the seabed
  * surface of its column (tested when ground is set), or in an occupied voxel (an obstacle, the
- * seabed's fill)? Fills e with its earth position. */
+ * seabed's fill)? The tree is searched only where the column map cannot say the point is free
+ * (shoal_world_clear_at: above its column's highest occupied voxel, exactly). Fills e with its
+ * earth position. */
 static int hull_point(const shoal_world *w, const double p[3], const double R[9], double bx,
                       double by, double bz, int ground, double e[3]) {
     e[0] = p[0] + R[0] * bx + R[1] * by + R[2] * bz;
     e[1] = p[1] + R[3] * bx + R[4] * by + R[5] * bz;
     e[2] = p[2] + R[6] * bx + R[7] * by + R[8] * bz;
     return (ground && below_seabed(w, e)) ||
-           shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]);
+           (!shoal_world_clear_at(w, e[0], e[1], e[2]) &&
+            shoal_world_octree_occupied(w->tree, e[1], e[0], -e[2]));
 }
 
 /* How far the body point b is below its column's seabed surface, m (0 when above it or there is

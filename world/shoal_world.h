@@ -298,6 +298,8 @@ typedef struct shoal_world_info {
     size_t leaves;             /* occupied and free leaves of the tree */
     size_t tree_bytes;         /* OctoMap's memory estimate, bytes */
     size_t grid_bytes;         /* the derived grids, bytes (the surface's grid included) */
+    size_t reject_bytes;       /* of them, the collision's column map (highest occupied voxel
+                                  per column, 2 bytes each), bytes */
     /* A procedural seabed's mounds tabulated for the altitude (shoal_world_surface_depth):
      * cell size north, east (0, 0 when the closed form is evaluated at every point), the
      * proven bound on |surface − closed form|, m, and the grid's bytes. */

@@ -3,6 +3,7 @@
 #ifndef SHOAL_WORLD_INTERNAL_H
 #define SHOAL_WORLD_INTERNAL_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -93,6 +94,12 @@ struct shoal_world {
     // clang-format on
                               an empty column holds bottom_m (never read on the grid path) */
     unsigned char *flag;   /* (gnx·gny) SHOAL_WORLD_F_* */
+    /* (gnx·gny) the tree's Z index k of the column's highest occupied voxel (voxel k holds
+     * Z in [k·res, (k+1)·res), Z = −z), INT16_MIN where the column has none: the collision's
+     * exact reject (shoal_world_clear_at). From the occupied leaves themselves (build.c,
+     * leaf_columns), so it holds for whatever the tree holds: seabed, obstacles, overhangs, a
+     * .bt's content. */
+    int16_t *occ_top_k;
     /* Hull reject: blocks of `block`×`block` columns, one padding block on every side. */
     int block;
     size_t bnx, bny;
@@ -130,6 +137,19 @@ enum {
     SHOAL_WORLD_F_OVERHANG = 2, /* occupied, a gap, occupied again in this column */
     SHOAL_WORLD_F_EMPTY = 4     /* no occupied voxel in this column */
 };
+
+/* 1 when the column map proves that the point (x, y, z), NED m, is in no occupied voxel; 0
+ * when the tree must be asked. The indices are the ones OctoMap's search() takes from the same
+ * doubles the shim passes it (X = y, Y = x, Z = −z; OcTreeBaseImpl::coordToKey:
+ * floor(resolution_factor · coordinate), resolution_factor = 1/res, here w->inv_res, the same
+ * division), so the map speaks of exactly the voxel the search would find: a point above its
+ * column's highest occupied voxel, or in a column with none (off the grid, NaN), is free there,
+ * bit for bit what shoal_world_octree_occupied answers. */
+static inline int shoal_world_clear_at(const shoal_world *w, double x, double y, double z) {
+    const double a = floor(w->inv_res * x) - w->j0, b = floor(w->inv_res * y) - w->i0;
+    if (!(a >= 0 && a < (double)w->gnx && b >= 0 && b < (double)w->gny)) return 1;
+    return floor(w->inv_res * -z) > (double)w->occ_top_k[(size_t)a * w->gny + (size_t)b];
+}
 
 /* Build the derived grids of w from w->tree (finished). */
 shoal_status shoal_world_derive_grids(shoal_world *w, shoal_error *err);

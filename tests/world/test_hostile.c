@@ -183,8 +183,9 @@ int main(void) {
                   strstr(m, "4000 x 4000 columns, 2 voxels thick")))
                 _exit(1);
             /* A 3-node .bt whose two leaves are depth-1 cubes of 32768 cells: its grid of
-             * 32768 x 65536 columns (4 + 4 + 4 + 4 + 1 = 17 bytes each, 36.5 GB) is refused
-             * before it is allocated. */
+             * 32768 x 65536 columns (4 + 4 + 4 + 4 + 2 + 1 = 19 bytes each: the walk's top,
+             * bottom and count, the top as a depth, the collision's column map, the flags;
+             * 40.8 GB) is refused before it is allocated. */
             char h2[128], b2[80], p2[300];
             const size_t h = bt_header(h2, sizeof h2, 3);
             memcpy(b2, h2, h);
@@ -195,7 +196,7 @@ int main(void) {
             remove(p2);
             fprintf(stderr, "%s\n", st ? m : "built");
             _exit(st == SHOAL_ERR_NOMEM && strstr(m, "top-of-seabed grid") &&
-                          strstr(m, "needs about 36.5 GB")
+                          strstr(m, "needs about 40.8 GB")
                       ? 0
                       : 2);
         }
