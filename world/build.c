@@ -645,7 +645,8 @@ static shoal_status hull_blocks(shoal_world *w, size_t nx, size_t ny, shoal_erro
     w->bnx = (nx + (size_t)B - 1) / (size_t)B + 2;
     w->bny = (ny + (size_t)B - 1) / (size_t)B + 2;
     float *raw = malloc(w->bnx * w->bny * sizeof *raw);
-    w->block_top_m = malloc(w->bnx * w->bny * sizeof *w->block_top_m);
+    /* one more: FLT_MAX after the last block, what the vectorised reject reads off them */
+    w->block_top_m = malloc((w->bnx * w->bny + 1) * sizeof *w->block_top_m);
     if (!raw || !w->block_top_m) {
         free(raw);
         return shoal_error_set(err, SHOAL_ERR_NOMEM, NULL, 0, 0, "out of memory for hull blocks");
@@ -670,6 +671,7 @@ static shoal_status hull_blocks(shoal_world *w, size_t nx, size_t ny, shoal_erro
                 }
             w->block_top_m[p * w->bny + r] = m;
         }
+    w->block_top_m[w->bnx * w->bny] = FLT_MAX;
     free(raw);
     return SHOAL_OK;
 }
@@ -845,6 +847,10 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
     shoal_world *w = calloc(1, sizeof *w);
     if (!w) return shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0, "out of memory");
     w->margin_m = def->altitude_margin_m;
+#ifdef SHOAL_WORLD_X86
+    __builtin_cpu_init();
+    w->avx2 = __builtin_cpu_supports("avx2") != 0;
+#endif
     if (from_file) {
         if ((st = shoal_world_octree_read_bt(def->seabed_path, &w->tree, err))) goto fail;
         double r = shoal_world_octree_resolution(w->tree);
@@ -861,6 +867,7 @@ shoal_status shoal_world_create(const shoal_world_def *def, shoal_world **out, s
     w->inv_res = 1.0 / w->res_m;
     if (def->seabed == SHOAL_WORLD_SEABED_PROCEDURAL || def->seabed == SHOAL_WORLD_SEABED_GRID) {
         if ((st = build_seabed(def, w, w->res_m, err))) goto fail;
+        w->surf.avx2 = w->avx2;
     } else if (def->seabed != SHOAL_WORLD_SEABED_NONE && !from_file) {
         st = shoal_error_set(err, SHOAL_ERR_UNKNOWN, src, 0, 0, "unknown seabed kind %d",
                              (int)def->seabed);

@@ -5,6 +5,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "world_internal.h"
 #include "shoal_math.h"
@@ -236,59 +237,147 @@ static double block_top(const shoal_world *w, double x, double y) {
     return w->block_top_m[(size_t)pa * w->bny + (size_t)pb];
 }
 
-void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
-                         const double *restrict x, const double *restrict y,
+double shoal_world_hull_bound(double xn, double xt, double r, double xf, double ft) {
+    const int fins = ft > 0;
+    if (!fins) xf = 0.0, ft = 0.0;
+    /* (finite hull lengths: a comparison serves for fmax, without its call) */
+    double L = fabs(xn) > fabs(xt) ? fabs(xn) : fabs(xt), rr = r > ft ? r : ft;
+    if (fins && fabs(xf) > L) L = fabs(xf);
+    return sqrt(L * L + rr * rr);
+}
+
+/* The cheap reject of lanes [0, m): top[k] the shallowest seabed top within the 3×3 hull blocks
+ * around lane k (m; FLT_MAX when none), need[k] = 0 where the lane's bounding sphere (radius
+ * rb[k] ≤ the blocks' reach) is shallower than it: in open water. Branch-free, so it vectorises
+ * (a gather of the blocks' tops by an int32 index: worlds of fewer than 2³¹ − 1 blocks, the
+ * caller checks). The block is block_top's, floor((x/res − j0)/B) + 1, its argument clamped first
+ * (shoal_world_clamp_index: beyond 2³⁰ it is off the blocks either way). */
+static SHOAL_WORLD_KERNEL void collide_reject(const shoal_world *w, size_t m,
+                                              const double *restrict x, const double *restrict y,
+                                              const double *restrict z, const double *restrict rb,
+                                              double *restrict top, int64_t *restrict need) {
+    const double B = (double)w->block, inv = w->inv_res, j0 = w->j0, i0 = w->i0;
+    const double reach_max = (double)w->block * w->res_m;
+    const double bnx = (double)w->bnx, bny = (double)w->bny;
+    const float *restrict bt = w->block_top_m;
+    const int32_t sentinel = (int32_t)(w->bnx * w->bny);
+    for (size_t k = 0; k < m; k++) {
+        const double ua = shoal_world_clamp_index(x[k] * inv - j0) / B;
+        const double ub = shoal_world_clamp_index(y[k] * inv - i0) / B;
+        const double pa = shoal_world_floor_small(ua) + 1, pb = shoal_world_floor_small(ub) + 1;
+        const int32_t in = (pa >= 0) & (pa < bnx) & (pb >= 0) & (pb < bny);
+        /* the block, clamped onto the blocks; off them the sentinel after the last block,
+         * FLT_MAX (build.c): selects on integers, so GCC vectorises it */
+        double pac = pa > 0.0 ? pa : 0.0, pbc = pb > 0.0 ? pb : 0.0;
+        pac = pac < bnx - 1 ? pac : bnx - 1;
+        pbc = pbc < bny - 1 ? pbc : bny - 1;
+        const int32_t qi = (int32_t)(pac * bny + pbc);
+        const int32_t q = qi + (sentinel - qi) * (1 - in);
+        const double t = (double)bt[q];
+        top[k] = t;
+        const double zr = z[k] + rb[k];
+        need[k] = !((rb[k] <= reach_max) & (zr < t));
+    }
+}
+
+/* Lane i's hull points, nose to fins, against solid ground; its bounding sphere (radius Rb)
+ * reaches the shallowest seabed top nearby, top. */
+static void collide_lane(const shoal_world *w, const shoal_world_hull *hull, size_t i, double Rb,
+                         double top, const double *restrict x, const double *restrict y,
                          const double *restrict z, const double *restrict qw,
                          const double *restrict qx, const double *restrict qy,
                          const double *restrict qz, unsigned char *restrict hit,
                          double *restrict cx, double *restrict cy, double *restrict cz) {
     const int ns = hull->stations > 0 ? hull->stations : 0;
     const double reach_max = (double)w->block * w->res_m;
-    for (size_t i = 0; i < n; i++) {
-        hit[i] = 0;
-        if (cx) cx[i] = NAN;
-        if (cy) cy[i] = NAN;
-        if (cz) cz[i] = NAN;
-        if (w->gnx == 0) continue;
-        const double xn = hull->nose_x_m[i], xt = hull->tail_x_m[i], r = hull->radius_m[i];
-        const int fins = hull->fin_x_m && hull->fin_tip_m && hull->fin_tip_m[i] > 0;
-        const double xf = fins ? hull->fin_x_m[i] : 0.0, ft = fins ? hull->fin_tip_m[i] : 0.0;
-        /* Bounding radius about the origin: every hull point is within it. */
-        /* (finite hull lengths: a comparison serves for fmax, without its call) */
-        double L = fabs(xn) > fabs(xt) ? fabs(xn) : fabs(xt), rr = r > ft ? r : ft;
-        if (fins && fabs(xf) > L) L = fabs(xf);
-        const double Rb = sqrt(L * L + rr * rr);
-        /* Cheap reject: shallower than every seabed top nearby means in open water. */
-        const double top = block_top(w, x[i], y[i]);
-        if (Rb <= reach_max && z[i] + Rb < top) continue;
-        /* Every seabed column is occupied from its surface (at or below top) down fill_m: a
-         * hull point no deeper than top + fill_m is below its column's surface only inside the
-         * fill, where the voxel test finds it. Deeper, the surface is tested too (1 mm covers
-         * the single-precision top). */
-        const int ground = !(Rb <= reach_max && z[i] + Rb + 1e-3 < top + w->fill_m);
-        double R[9], e[3];
-        shoal_quat_rot_normalised(qw[i], qx[i], qy[i], qz[i], R);
-        const double p[3] = {x[i], y[i], z[i]};
-        int found = hull_point(w, p, R, xn, 0, 0, ground, e);
-        for (int k = 1; k <= ns && !found; k++) {
-            double xs = xn + (xt - xn) * (double)k / (double)(ns + 1);
-            found = hull_point(w, p, R, xs, r, 0, ground, e) ||
-                    hull_point(w, p, R, xs, -r, 0, ground, e) ||
-                    hull_point(w, p, R, xs, 0, r, ground, e) ||
-                    hull_point(w, p, R, xs, 0, -r, ground, e);
+    const double xn = hull->nose_x_m[i], xt = hull->tail_x_m[i], r = hull->radius_m[i];
+    const int fins = hull->fin_x_m && hull->fin_tip_m && hull->fin_tip_m[i] > 0;
+    const double xf = fins ? hull->fin_x_m[i] : 0.0, ft = fins ? hull->fin_tip_m[i] : 0.0;
+    /* Every seabed column is occupied from its surface (at or below top) down fill_m: a hull
+     * point no deeper than top + fill_m is below its column's surface only inside the fill,
+     * where the voxel test finds it. Deeper, the surface is tested too (1 mm covers the
+     * single-precision top). */
+    const int ground = !(Rb <= reach_max && z[i] + Rb + 1e-3 < top + w->fill_m);
+    double R[9], e[3];
+    shoal_quat_rot_normalised(qw[i], qx[i], qy[i], qz[i], R);
+    const double p[3] = {x[i], y[i], z[i]};
+    int found = hull_point(w, p, R, xn, 0, 0, ground, e);
+    for (int k = 1; k <= ns && !found; k++) {
+        double xs = xn + (xt - xn) * (double)k / (double)(ns + 1);
+        found = hull_point(w, p, R, xs, r, 0, ground, e) ||
+                hull_point(w, p, R, xs, -r, 0, ground, e) ||
+                hull_point(w, p, R, xs, 0, r, ground, e) ||
+                hull_point(w, p, R, xs, 0, -r, ground, e);
+    }
+    if (!found) found = hull_point(w, p, R, xt, 0, 0, ground, e);
+    if (!found && fins)
+        found = hull_point(w, p, R, xf, ft, 0, ground, e) ||
+                hull_point(w, p, R, xf, -ft, 0, ground, e) ||
+                hull_point(w, p, R, xf, 0, ft, ground, e) ||
+                hull_point(w, p, R, xf, 0, -ft, ground, e);
+    if (found) {
+        hit[i] = 1;
+        if (cx) cx[i] = e[0];
+        if (cy) cy[i] = e[1];
+        if (cz) cz[i] = e[2];
+    }
+}
+
+SHOAL_WORLD_DISPATCH(collide_reject,
+                     (const shoal_world *w, size_t m, const double *restrict x,
+                      const double *restrict y, const double *restrict z,
+                      const double *restrict rb, double *restrict top,
+                      int64_t *restrict need),
+                     (w, m, x, y, z, rb, top, need), w->avx2)
+
+void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
+                         const double *restrict x, const double *restrict y,
+                         const double *restrict z, const double *restrict qw,
+                         const double *restrict qx, const double *restrict qy,
+                         const double *restrict qz, unsigned char *restrict hit,
+                         double *restrict cx, double *restrict cy, double *restrict cz) {
+    for (size_t i = 0; i < n; i++) hit[i] = 0;
+    if (cx)
+        for (size_t i = 0; i < n; i++) cx[i] = NAN;
+    if (cy)
+        for (size_t i = 0; i < n; i++) cy[i] = NAN;
+    if (cz)
+        for (size_t i = 0; i < n; i++) cz[i] = NAN;
+    if (w->gnx == 0) return;
+    /* In chunks: the reject over the chunk (vectorised), then the full test of the few lanes
+     * it leaves. */
+    enum { CHUNK = 64 };
+    double rb[CHUNK], top[CHUNK];
+    int64_t need[CHUNK];
+    const int small = (double)w->bnx * (double)w->bny < 2147483647.0;
+    for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
+        const size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
+        /* The lanes of a chunk mostly share one hull: its bound is computed once per run of
+         * equal numbers. */
+        const int fins = hull->fin_x_m && hull->fin_tip_m;
+        double h[5] = {NAN, NAN, NAN, NAN, NAN}, hb = 0.0;
+        for (size_t k = 0; k < m; k++) {
+            const size_t i = i0 + k;
+            const double hk[5] = {hull->nose_x_m[i], hull->tail_x_m[i], hull->radius_m[i],
+                                  fins ? hull->fin_x_m[i] : 0.0, fins ? hull->fin_tip_m[i] : 0.0};
+            if (!(hk[0] == h[0] && hk[1] == h[1] && hk[2] == h[2] && hk[3] == h[3] &&
+                  hk[4] == h[4])) {
+                memcpy(h, hk, sizeof h);
+                hb = shoal_world_hull_bound(h[0], h[1], h[2], h[3], h[4]);
+            }
+            rb[k] = hb;
         }
-        if (!found) found = hull_point(w, p, R, xt, 0, 0, ground, e);
-        if (!found && fins)
-            found = hull_point(w, p, R, xf, ft, 0, ground, e) ||
-                    hull_point(w, p, R, xf, -ft, 0, ground, e) ||
-                    hull_point(w, p, R, xf, 0, ft, ground, e) ||
-                    hull_point(w, p, R, xf, 0, -ft, ground, e);
-        if (found) {
-            hit[i] = 1;
-            if (cx) cx[i] = e[0];
-            if (cy) cy[i] = e[1];
-            if (cz) cz[i] = e[2];
-        }
+        if (small)
+            collide_reject_any(w, m, x + i0, y + i0, z + i0, rb, top, need);
+        else
+            for (size_t k = 0; k < m; k++) {
+                top[k] = block_top(w, x[i0 + k], y[i0 + k]);
+                need[k] = !(rb[k] <= (double)w->block * w->res_m && z[i0 + k] + rb[k] < top[k]);
+            }
+        for (size_t k = 0; k < m; k++)
+            if (need[k])
+                collide_lane(w, hull, i0 + k, rb[k], top[k], x, y, z, qw, qx, qy, qz, hit, cx,
+                             cy, cz);
     }
 }
 

@@ -389,6 +389,12 @@ typedef struct shoal_world_hull {
     int stations;
 } shoal_world_hull;
 
+/* The radius about the body origin within which every point shoal_world_collide tests lies:
+ * sqrt(L² + ρ²), L the largest |body x| of nose, tail and (with fin_tip_m > 0) fins, ρ the
+ * larger of radius_m and fin_tip_m; m. */
+double shoal_world_hull_bound(double nose_x_m, double tail_x_m, double radius_m, double fin_x_m,
+                              double fin_tip_m);
+
 /* Collision of each hull with solid ground (shoal_world_solid: below the seabed surface, or an
  * occupied voxel): hit[i] = 1 and the first solid hull point
  * (nose tip first, then stations nose to tail, tail tip, fins) in (cx, cy, cz), NED; else hit 0

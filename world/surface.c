@@ -459,40 +459,59 @@ static double procedural_at(const shoal_world_surface *s, double x, double y) {
            bin_sum(s, s->bin_off[q], s->bin_off[q + 1], x, y);
 }
 
-/* The grid's surface at one point (the block "the grid"): the plane, the mounds' bicubic
- * Hermite interpolant in the point's cell, the trenches in closed form; NaN outside the
- * extent. */
-static double grid_at(const shoal_world_surface *s, double x, double y) {
-    if (!in_extent(s, x, y)) return NAN;
-    /* u, v ≥ 0 inside the extent: the integer part is floor's */
-    const double u = (x - s->ext_m[0]) * s->cinv[0], v = (y - s->ext_m[2]) * s->cinv[1];
-    size_t ia = (size_t)u, ib = (size_t)v;
-    ia = ia > s->cnx - 1 ? s->cnx - 1 : ia;
-    ib = ib > s->cny - 1 ? s->cny - 1 : ib;
-    const double a = (double)ia, b = (double)ib;
-    const double fu = u - a, fv = v - b;
-    const double gu = 1.0 - fu, gv = 1.0 - fv;
-    const double A0 = (1.0 + 2.0 * fu) * gu * gu, A1 = fu * fu * (3.0 - 2.0 * fu);
-    const double B0 = fu * gu * gu, B1 = -fu * fu * gu;
-    const double C0 = (1.0 + 2.0 * fv) * gv * gv, C1 = fv * fv * (3.0 - 2.0 * fv);
-    const double D0 = fv * gv * gv, D1 = -fv * fv * gv;
-    const size_t nny = s->cny + 1;
-    const double *n00 = s->node + 4 * (ia * nny + ib), *n01 = n00 + 4;
-    const double *n10 = n00 + 4 * nny, *n11 = n10 + 4;
-    /* along v at the cell's two x edges: the value and hx·∂/∂x, then along u */
-    const double g0 = C0 * n00[0] + D0 * n00[2] + C1 * n01[0] + D1 * n01[2];
-    const double gx0 = C0 * n00[1] + D0 * n00[3] + C1 * n01[1] + D1 * n01[3];
-    const double g1 = C0 * n10[0] + D0 * n10[2] + C1 * n11[0] + D1 * n11[2];
-    const double gx1 = C0 * n10[1] + D0 * n10[3] + C1 * n11[1] + D1 * n11[3];
-    const double m = A0 * g0 + B0 * gx0 + A1 * g1 + B1 * gx1;
-    double tr = 0.0;
-    if (s->nmound < s->nf) { /* a seabed with trenches */
-        const size_t q = bin_of(s, x, y);
-        if (s->bin_tr[q] != s->bin_off[q + 1] - s->bin_off[q])
-            tr = bin_sum(s, s->bin_off[q] + s->bin_tr[q], s->bin_off[q + 1], x, y);
+/* The grid's surface over a batch (the block "the grid"): the plane, the mounds' bicubic
+ * Hermite interpolant in each point's cell, NaN off the extent; the caller adds the trenches in
+ * closed form. Branch-free, so it vectorises (SHOAL_WORLD_DISPATCH):
+ *   d = depth + slope·(x, y) + M(x, y) + 0.0   (+ NaN off the extent instead of + 0.0),
+ * then d + T(x, y) where the seabed has trenches (T summed from 0.0 is never −0, so adding the
+ * 0.0 first changes no bit). The cell (a, b): the integer part of u = (x − x_min)/h_x ≥ 0,
+ * capped at cnx − 1, here the truncation of min(u, cnx − 1) with u clamped at 0 first (nothing
+ * changes inside the extent; a point off it reads a cell of the grid); the node index
+ * 4·(a·(cny + 1) + b) < 2²⁴ is an int32 (at most 2²² nodes). */
+static SHOAL_WORLD_KERNEL void grid_mounds(const shoal_world_surface *s, size_t n,
+                                           const double *restrict x, const double *restrict y,
+                                           double *restrict d) {
+    const double e0 = s->ext_m[0], e1 = s->ext_m[1], e2 = s->ext_m[2], e3 = s->ext_m[3];
+    const double ci0 = s->cinv[0], ci1 = s->cinv[1];
+    const double amax = (double)(s->cnx - 1), bmax = (double)(s->cny - 1);
+    const int32_t nny = (int32_t)(s->cny + 1);
+    const double depth = s->depth_m, s0 = s->slope[0], s1 = s->slope[1];
+    const double *restrict node = s->node;
+    for (size_t i = 0; i < n; i++) {
+        const double xi = x[i], yi = y[i];
+        const int32_t in = (xi >= e0) & (xi <= e1) & (yi >= e2) & (yi <= e3);
+        const double u = (xi - e0) * ci0, v = (yi - e2) * ci1;
+        double uc = u > 0.0 ? u : 0.0, vc = v > 0.0 ? v : 0.0;
+        uc = uc < amax ? uc : amax;
+        vc = vc < bmax ? vc : bmax;
+        const int32_t ia = (int32_t)uc, ib = (int32_t)vc;
+        const double a = (double)ia, b = (double)ib;
+        const double fu = u - a, fv = v - b;
+        const double gu = 1.0 - fu, gv = 1.0 - fv;
+        const double A0 = (1.0 + 2.0 * fu) * gu * gu, A1 = fu * fu * (3.0 - 2.0 * fu);
+        const double B0 = fu * gu * gu, B1 = -fu * fu * gu;
+        const double C0 = (1.0 + 2.0 * fv) * gv * gv, C1 = fv * fv * (3.0 - 2.0 * fv);
+        const double D0 = fv * gv * gv, D1 = -fv * fv * gv;
+        const int32_t q00 = 4 * (ia * nny + ib), q01 = q00 + 4, q10 = q00 + 4 * nny,
+                      q11 = q10 + 4;
+        const double g0 = C0 * node[q00] + D0 * node[q00 + 2] + C1 * node[q01] +
+                          D1 * node[q01 + 2];
+        const double gx0 = C0 * node[q00 + 1] + D0 * node[q00 + 3] + C1 * node[q01 + 1] +
+                           D1 * node[q01 + 3];
+        const double g1 = C0 * node[q10] + D0 * node[q10 + 2] + C1 * node[q11] +
+                          D1 * node[q11 + 2];
+        const double gx1 = C0 * node[q10 + 1] + D0 * node[q10 + 3] + C1 * node[q11 + 1] +
+                           D1 * node[q11 + 3];
+        const double m = A0 * g0 + B0 * gx0 + A1 * g1 + B1 * gx1;
+        const double base = depth + s0 * xi + s1 * yi + m;
+        d[i] = base + (in ? 0.0 : NAN);
     }
-    return s->depth_m + s->slope[0] * x + s->slope[1] * y + m + tr;
 }
+
+SHOAL_WORLD_DISPATCH(grid_mounds,
+                     (const shoal_world_surface *s, size_t n, const double *restrict x,
+                      const double *restrict y, double *restrict d),
+                     (s, n, x, y, d), s->avx2)
 
 /* Bilinear in the nodes (shoal_world_bathy_depth), branch-free over the batch: with every node
  * of the cell finite its sum is, term for term, the one bathy_depth makes (a zero weight adds
@@ -530,9 +549,19 @@ void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const doub
             if (isnan(depth_m[i])) depth_m[i] = shoal_world_bathy_depth(&s->bathy, x[i], y[i]);
         return;
     case SHOAL_WORLD_SURF_PROCEDURAL:
-        if (s->node)
-            for (size_t i = 0; i < n; i++) depth_m[i] = grid_at(s, x[i], y[i]);
-        else
+        if (s->node) {
+            grid_mounds_any(s, n, x, y, depth_m);
+            if (s->nmound < s->nf) /* the trenches, in closed form */
+                for (size_t i = 0; i < n; i++) {
+                    if (isnan(depth_m[i])) continue;
+                    const size_t q = bin_of(s, x[i], y[i]);
+                    double tr = 0.0;
+                    if (s->bin_tr[q] != s->bin_off[q + 1] - s->bin_off[q])
+                        tr = bin_sum(s, s->bin_off[q] + s->bin_tr[q], s->bin_off[q + 1], x[i],
+                                     y[i]);
+                    depth_m[i] += tr;
+                }
+        } else
             for (size_t i = 0; i < n; i++) depth_m[i] = procedural_at(s, x[i], y[i]);
         return;
     default:

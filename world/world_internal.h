@@ -66,6 +66,7 @@ typedef struct shoal_world_surface {
     double *node;       /* ((cnx + 1)·(cny + 1)·4) per node (a, b) at 4·(a·(cny + 1) + b): the
                            mounds' sum M, h_x·∂M/∂x, h_y·∂M/∂y, h_x·h_y·∂²M/∂x∂y (m) */
     double bound_m;     /* proven bound on |grid − closed form| over the extent, m */
+    int avx2;           /* the world's choice of query kernels (SHOAL_WORLD_DISPATCH) */
 } shoal_world_surface;
 
 shoal_status shoal_world_surface_procedural(const shoal_world_procedural *p, shoal_world_surface *s,
@@ -80,6 +81,53 @@ void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const doub
  * another kind of surface. */
 void shoal_world_surface_exact(const shoal_world_surface *s, size_t n, const double *x,
                                const double *y, double *depth_m);
+
+/* The hot query loops are written branch-free over SoA arrays and compiled twice, for the
+ * baseline and for AVX2 (target("avx2"): 4 doubles a vector, floor as one rounding
+ * instruction, gathers), the world choosing at creation (shoal_world.avx2). Nothing is
+ * contracted (-ffp-contract=off; AVX2 alone brings no FMA) or reassociated, so both give the
+ * same bits, as the fleet's RK4 kernels do (tests/world/test_collide_reject.c compares them).
+ * SHOAL_WORLD_DISPATCH(name, (params), (args), avx2) makes name_any(params), which calls the
+ * kernel `static SHOAL_WORLD_KERNEL void name(params)` compiled for AVX2 where the expression
+ * avx2 (of the parameters: the world's choice) holds, else for the baseline. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SHOAL_WORLD_X86 1
+#endif
+#if defined(__GNUC__)
+#define SHOAL_WORLD_KERNEL inline __attribute__((always_inline))
+#else
+#define SHOAL_WORLD_KERNEL inline
+#endif
+#ifdef SHOAL_WORLD_X86
+#define SHOAL_WORLD_DISPATCH(name, params, args, avx2)                                  \
+    static void name##_base params { name args; }                                       \
+    __attribute__((target("avx2"))) static void name##_avx2 params { name args; }        \
+    static void name##_any params {                                                     \
+        if (avx2)                                                                       \
+            name##_avx2 args;                                                           \
+        else                                                                            \
+            name##_base args;                                                           \
+    }
+#else
+#define SHOAL_WORLD_DISPATCH(name, params, args, avx2)                                  \
+    static void name##_any params { name args; }
+#endif
+
+/* floor(a) for |a| ≤ 2³⁰ (callers clamp to that first), in operations that vectorise without
+ * SSE4.1's rounding instruction and under trapping math: the truncation to int32, one down
+ * where it rounded up. Exact for every such a (floor's value; −0 becomes +0, which only ever
+ * serves as an index here). */
+static inline double shoal_world_floor_small(double a) {
+    const int32_t i = (int32_t)a;
+    const int32_t up = ((double)i > a) & 1; /* (an integer step: GCC vectorises it) */
+    return (double)(i - up);
+}
+/* a clamped to [−2³⁰, 2³⁰] (NaN to −2³⁰): an index that far out is off every grid, as the
+ * unclamped one was. */
+static inline double shoal_world_clamp_index(double a) {
+    a = a > -1073741824.0 ? a : -1073741824.0;
+    return a < 1073741824.0 ? a : 1073741824.0;
+}
 
 /* The world. Built once, then const. */
 struct shoal_world {
@@ -106,7 +154,8 @@ struct shoal_world {
     // clang-format off
     float *block_top_m;    /* (bnx·bny) shallowest top over the block and its 8 neighbours, m;
     // clang-format on
-                              FLT_MAX where there is no seabed */
+                              FLT_MAX where there is no seabed; one more, FLT_MAX, after
+                              the last (query.c, collide_reject) */
     double bottom_m;       /* depth of the bottom face of the deepest occupied voxel, m */
     double min_m[3], max_m[3];
     double margin_m;
@@ -130,6 +179,7 @@ struct shoal_world {
     shoal_world_surface surf;
     unsigned char *sb_obst;
     shoal_world_current *current;
+    int avx2; /* the query kernels' AVX2 build runs (the CPU has it; SHOAL_WORLD_DISPATCH) */
 };
 
 enum {
