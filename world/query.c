@@ -63,33 +63,90 @@ static size_t seabed_column(const shoal_world *w, double x, double y) {
     return (size_t)a * w->sb_ny + (size_t)b;
 }
 
+/* Which of points [0, n) the surface alone cannot answer: need[i] = 1 where alt_m[i] = S − z is
+ * NaN (no surface there), or its seabed column is off the grid or has no seabed (sb_top_m NaN);
+ * col[i] the column's index (for the caller's look at sb_obst, which in this loop would keep
+ * GCC from vectorising it). Branch-free: the column is seabed_column's, floor(x/res) − sb_j0,
+ * with x clamped first to ±2²⁰ voxels (beyond OctoMap's ±2¹⁵: off the grid either way, and the
+ * int32 floor holds), clamped onto the grid and read unconditionally. */
+static SHOAL_WORLD_KERNEL void surface_needs(const shoal_world *w, size_t n,
+                                             const double *restrict x, const double *restrict y,
+                                             const double *restrict alt_m,
+                                             int64_t *restrict need, int32_t *restrict col) {
+    const double inv = w->inv_res, L = 1048576.0 * w->res_m, j0 = w->sb_j0, i0 = w->sb_i0;
+    const double nx = (double)w->sb_nx, ny = (double)w->sb_ny;
+    const float *restrict top = w->sb_top_m;
+    for (size_t i = 0; i < n; i++) {
+        double xc = x[i] > -L ? x[i] : -L, yc = y[i] > -L ? y[i] : -L;
+        xc = xc < L ? xc : L;
+        yc = yc < L ? yc : L;
+        const double a = shoal_world_floor_small(xc * inv) - j0;
+        const double b = shoal_world_floor_small(yc * inv) - i0;
+        const int32_t in = (a >= 0) & (a < nx) & (b >= 0) & (b < ny);
+        double ac = a > 0.0 ? a : 0.0, bc = b > 0.0 ? b : 0.0;
+        ac = ac < nx - 1 ? ac : nx - 1;
+        bc = bc < ny - 1 ? bc : ny - 1;
+        const int32_t q = (int32_t)(ac * ny + bc);
+        const float t = top[q];
+        col[i] = q;
+        need[i] = (alt_m[i] != alt_m[i]) | (1 - in) | (t != t);
+    }
+}
+
+SHOAL_WORLD_DISPATCH(surface_needs,
+                     (const shoal_world *w, size_t n, const double *restrict x,
+                      const double *restrict y, const double *restrict alt_m,
+                      int64_t *restrict need, int32_t *restrict col),
+                     (w, n, x, y, alt_m, need, col), w->avx2)
+
 /* Altitude over a world with a continuous surface S: S − z, except
  *  - where the point's column has no seabed or S none (off the extent, no data): the ray, as a
  *    .bt world answers;
  *  - where the column holds an obstacle or overhang: the ray too, and if it stops on an occupied
  *    voxel above the seabed's own top voxel (an obstacle's top, an arch's roof) that distance
  *    when shorter; under an arch the ray reaches the seabed and S answers.
- * Pass 1 writes S − z everywhere (NaN where the ray is needed); pass 2 visits those few. */
+ * Pass 1 writes S − z everywhere (NaN where the ray is needed), pass 2 finds the points S alone
+ * cannot answer (surface_needs), pass 3 visits those few. */
+static void surface_point(const shoal_world *w, size_t i, const double *restrict x,
+                          const double *restrict y, const double *restrict z,
+                          double *restrict alt_m, unsigned char *restrict path) {
+    const size_t q = seabed_column(w, x[i], y[i]);
+    const double top = q == SIZE_MAX ? NAN : (double)w->sb_top_m[q];
+    unsigned char p = SHOAL_WORLD_PATH_SURFACE;
+    if (isnan(alt_m[i]) || isnan(top)) {
+        alt_m[i] = ray_altitude(w, x[i], y[i], z[i]);
+        p = isinf(alt_m[i]) ? SHOAL_WORLD_PATH_OUTSIDE : SHOAL_WORLD_PATH_RAY;
+    } else if (w->sb_obst[q]) {
+        const double d = ray_altitude(w, x[i], y[i], z[i]);
+        if (z[i] + d < top - 0.5 * w->res_m && d < alt_m[i]) {
+            alt_m[i] = d;
+            p = SHOAL_WORLD_PATH_RAY;
+        }
+    }
+    if (path) path[i] = p;
+}
+
 static void surface_altitude(const shoal_world *w, size_t n, const double *restrict x,
                              const double *restrict y, const double *restrict z,
                              double *restrict alt_m, unsigned char *restrict path) {
     shoal_world_surface_eval(&w->surf, n, x, y, alt_m);
     for (size_t i = 0; i < n; i++) alt_m[i] -= z[i];
-    for (size_t i = 0; i < n; i++) {
-        const size_t q = seabed_column(w, x[i], y[i]);
-        const double top = q == SIZE_MAX ? NAN : (double)w->sb_top_m[q];
-        unsigned char p = SHOAL_WORLD_PATH_SURFACE;
-        if (isnan(alt_m[i]) || isnan(top)) {
-            alt_m[i] = ray_altitude(w, x[i], y[i], z[i]);
-            p = isinf(alt_m[i]) ? SHOAL_WORLD_PATH_OUTSIDE : SHOAL_WORLD_PATH_RAY;
-        } else if (w->sb_obst[q]) {
-            const double d = ray_altitude(w, x[i], y[i], z[i]);
-            if (z[i] + d < top - 0.5 * w->res_m && d < alt_m[i]) {
-                alt_m[i] = d;
-                p = SHOAL_WORLD_PATH_RAY;
-            }
-        }
-        if (path) path[i] = p;
+    if (!((double)w->sb_nx * (double)w->sb_ny < 2147483647.0)) { /* int32 column indices */
+        for (size_t i = 0; i < n; i++) surface_point(w, i, x, y, z, alt_m, path);
+        return;
+    }
+    enum { CHUNK = 64 };
+    int64_t need[CHUNK];
+    int32_t col[CHUNK];
+    const unsigned char *obst = w->sb_obst;
+    for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
+        const size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
+        surface_needs_any(w, m, x + i0, y + i0, alt_m + i0, need, col);
+        for (size_t k = 0; k < m; k++)
+            if (need[k] || obst[col[k]]) /* (a column on the grid where need is 0) */
+                surface_point(w, i0 + k, x, y, z, alt_m, path);
+            else if (path)
+                path[i0 + k] = SHOAL_WORLD_PATH_SURFACE;
     }
 }
 
