@@ -37,6 +37,10 @@
 #include "fleet_internal.h"
 #include "shoal_math.h"
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define FW_X86 1 /* current_body has an AVX2 build */
+#endif
+
 /* Lanes per parallel work item: the fleet's default block size is 64, a few blocks per item
  * keep the per-item overhead small and the work balanced at N = 10⁴. */
 #define FW_CHUNK 256
@@ -70,6 +74,7 @@ struct shoal_fleet_world {
     uint8_t *alt_path, *hit, *collided, *surfaced;
     double *contact[3], *t_contact, *t_surfaced;
     void *mem; /* every array above, one allocation */
+    int avx2;  /* current_body's AVX2 build runs (the CPU has it) */
 };
 
 void shoal_fleet_world_opts_default(shoal_fleet_world_opts *o) {
@@ -185,6 +190,10 @@ shoal_status shoal_fleet_world_attach(shoal_fleet *f, const shoal_world *w,
     }
     fw->current = o->still_water ? NULL : o->current ? o->current : shoal_world_current_of(w);
     fw->queried_step = fw->ranged_step = UINT64_MAX;
+#ifdef FW_X86
+    __builtin_cpu_init();
+    fw->avx2 = __builtin_cpu_supports("avx2") != 0;
+#endif
 
     /* One block: 14 double arrays, 1 uint32 array, 4 byte arrays, each padded to 64 bytes. */
     const size_t m = n ? n : 1;
@@ -242,6 +251,51 @@ void shoal_fleet_world_detach(shoal_fleet_world *fw) {
 
 /* ---------------------------------------------------------------- the queries */
 
+/* ν_c,1 = Rᵀ v_c for lanes [0, m) (the file's head): shoal_quat_rot_normalised and
+ * shoal_rot_apply_t written out, operation for operation, with 2/|q|² formed before the select
+ * on |q|² > 0 (a select GCC can vectorise; the quotient is unused where |q|² = 0), so the bits
+ * are theirs. Compiled for the baseline and AVX2 (picked at attachment): nothing is contracted
+ * or reassociated, so both give the same bits, as world/'s query kernels do. */
+static inline __attribute__((always_inline)) void
+current_body(size_t m, const double *restrict qw, const double *restrict qx,
+             const double *restrict qy, const double *restrict qz, const double *restrict vn,
+             const double *restrict ve, const double *restrict vd, double *restrict uc,
+             double *restrict vc, double *restrict wc) {
+    for (size_t k = 0; k < m; k++) {
+        const double w = qw[k], x = qx[k], y = qy[k], z = qz[k];
+        const double nn = w * w + x * x + y * y + z * z;
+        const double q2 = 2.0 / nn;
+        /* s = nn > 0 ? q2 : +0.0, as a mask on the bits (a select GCC will vectorise) */
+        uint64_t sb;
+        memcpy(&sb, &q2, sizeof sb);
+        sb &= (uint64_t)0 - (uint64_t)(nn > 0.0);
+        double s;
+        memcpy(&s, &sb, sizeof s);
+        const double R0 = 1.0 - s * (y * y + z * z), R1 = s * (x * y - w * z),
+                     R2 = s * (x * z + w * y);
+        const double R3 = s * (x * y + w * z), R4 = 1.0 - s * (x * x + z * z),
+                     R5 = s * (y * z - w * x);
+        const double R6 = s * (x * z - w * y), R7 = s * (y * z + w * x),
+                     R8 = 1.0 - s * (x * x + y * y);
+        const double a = vn[k], b = ve[k], c = vd[k];
+        uc[k] = R0 * a + R3 * b + R6 * c;
+        vc[k] = R1 * a + R4 * b + R7 * c;
+        wc[k] = R2 * a + R5 * b + R8 * c;
+    }
+}
+
+#define FW_CURRENT_PARAMS                                                                   \
+    (size_t m, const double *restrict qw, const double *restrict qx, const double *restrict qy, \
+     const double *restrict qz, const double *restrict vn, const double *restrict ve,           \
+     const double *restrict vd, double *restrict uc, double *restrict vc, double *restrict wc)
+#define FW_CURRENT_ARGS (m, qw, qx, qy, qz, vn, ve, vd, uc, vc, wc)
+static void current_body_base FW_CURRENT_PARAMS { current_body FW_CURRENT_ARGS; }
+#ifdef FW_X86
+__attribute__((target("avx2"))) static void current_body_avx2 FW_CURRENT_PARAMS {
+    current_body FW_CURRENT_ARGS;
+}
+#endif
+
 /* Does the sonar segment p + t·d, 0 ≤ t ≤ L, miss the box that holds every occupied voxel?
  * Slab test: on each axis the segment is inside for t in [(lo − p)/d, (hi − p)/d] (ordered);
  * it meets the box iff the latest entry is at most the earliest exit, within [0, L]. A miss
@@ -283,14 +337,13 @@ static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i
             double *restrict uc = shoal_fleet_current_body(fw->f, 0) + i0;
             double *restrict vc = shoal_fleet_current_body(fw->f, 1) + i0;
             double *restrict wc = shoal_fleet_current_body(fw->f, 2) + i0;
-            /* ν_c,1 = Rᵀ v_c (the file's head). */
-            for (size_t k = 0; k < len; k++) {
-                double R[9], o[3];
-                const double vned[3] = {vn[k], ve[k], vd[k]};
-                shoal_quat_rot_normalised(qw[k], qx[k], qy[k], qz[k], R);
-                shoal_rot_apply_t(R, vned, o);
-                uc[k] = o[0], vc[k] = o[1], wc[k] = o[2];
-            }
+            /* ν_c,1 = Rᵀ v_c (the file's head) */
+#ifdef FW_X86
+            if (fw->avx2)
+                current_body_avx2(len, qw, qx, qy, qz, vn, ve, vd, uc, vc, wc);
+            else
+#endif
+                current_body_base(len, qw, qx, qy, qz, vn, ve, vd, uc, vc, wc);
         }
         const shoal_world_hull hull = {fw->nose_x + i0, fw->tail_x + i0,  fw->radius + i0,
                                        fw->fin_x + i0,  fw->fin_tip + i0, fw->stations};
