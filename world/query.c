@@ -5,7 +5,6 @@
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
-#include <string.h>
 
 #include "world_internal.h"
 #include "shoal_math.h"
@@ -309,18 +308,21 @@ double shoal_world_hull_bound(double xn, double xt, double r, double xf, double 
  * (a gather of the blocks' tops by an int32 index: worlds of fewer than 2³¹ − 1 blocks, the
  * caller checks). The block is block_top's, floor((x/res − j0)/B) + 1, its argument clamped first
  * (shoal_world_clamp_index: beyond 2³⁰ it is off the blocks either way). */
-static SHOAL_WORLD_KERNEL void collide_reject(const shoal_world *w, size_t m,
-                                              const double *restrict x, const double *restrict y,
-                                              const double *restrict z, const double *restrict rb,
-                                              double *restrict top, int64_t *restrict need) {
-    const double B = (double)w->block, inv = w->inv_res, j0 = w->j0, i0 = w->i0;
+static SHOAL_WORLD_KERNEL void reject_loop(const shoal_world *w, size_t m,
+                                           const double *restrict x, const double *restrict y,
+                                           const double *restrict z, const double *restrict rb,
+                                           double *restrict top, int64_t *restrict need,
+                                           const int pow2) {
+    const double B = (double)w->block, invB = 1.0 / B, inv = w->inv_res, j0 = w->j0, i0 = w->i0;
     const double reach_max = (double)w->block * w->res_m;
     const double bnx = (double)w->bnx, bny = (double)w->bny;
     const float *restrict bt = w->block_top_m;
     const int32_t sentinel = (int32_t)(w->bnx * w->bny);
     for (size_t k = 0; k < m; k++) {
-        const double ua = shoal_world_clamp_index(x[k] * inv - j0) / B;
-        const double ub = shoal_world_clamp_index(y[k] * inv - i0) / B;
+        const double ca = shoal_world_clamp_index(x[k] * inv - j0);
+        const double cb = shoal_world_clamp_index(y[k] * inv - i0);
+        /* c/B is c·(1/B) exactly when B is a power of two */
+        const double ua = pow2 ? ca * invB : ca / B, ub = pow2 ? cb * invB : cb / B;
         const double pa = shoal_world_floor_small(ua) + 1, pb = shoal_world_floor_small(ub) + 1;
         const int32_t in = (pa >= 0) & (pa < bnx) & (pb >= 0) & (pb < bny);
         /* the block, clamped onto the blocks; off them the sentinel after the last block,
@@ -335,6 +337,16 @@ static SHOAL_WORLD_KERNEL void collide_reject(const shoal_world *w, size_t m,
         const double zr = z[k] + rb[k];
         need[k] = !((rb[k] <= reach_max) & (zr < t));
     }
+}
+
+static SHOAL_WORLD_KERNEL void collide_reject(const shoal_world *w, size_t m,
+                                              const double *restrict x, const double *restrict y,
+                                              const double *restrict z, const double *restrict rb,
+                                              double *restrict top, int64_t *restrict need) {
+    if ((w->block & (w->block - 1)) == 0)
+        reject_loop(w, m, x, y, z, rb, top, need, 1);
+    else
+        reject_loop(w, m, x, y, z, rb, top, need, 0);
 }
 
 /* Lane i's hull points, nose to fins, against solid ground; its bounding sphere (radius Rb)
@@ -387,6 +399,28 @@ SHOAL_WORLD_DISPATCH(collide_reject,
                       int64_t *restrict need),
                      (w, m, x, y, z, rb, top, need), w->avx2)
 
+/* same[k] = 1 where lane i0 + k's hull numbers equal lane i0 + k − 1's (k ≥ 1; same[0] is not
+ * written). Equal numbers give the same bound: it is a function of them (−0 and +0 alike). */
+static SHOAL_WORLD_KERNEL void same_hull(const shoal_world *w, const shoal_world_hull *hull,
+                                         size_t i0, size_t m, int64_t *restrict same) {
+    (void)w;
+    const double *restrict xn = hull->nose_x_m + i0, *restrict xt = hull->tail_x_m + i0,
+                           *restrict r = hull->radius_m + i0;
+    if (hull->fin_x_m && hull->fin_tip_m) {
+        const double *restrict xf = hull->fin_x_m + i0, *restrict ft = hull->fin_tip_m + i0;
+        for (size_t k = 1; k < m; k++)
+            same[k] = (xn[k] == xn[k - 1]) & (xt[k] == xt[k - 1]) & (r[k] == r[k - 1]) &
+                      (xf[k] == xf[k - 1]) & (ft[k] == ft[k - 1]);
+    } else
+        for (size_t k = 1; k < m; k++)
+            same[k] = (xn[k] == xn[k - 1]) & (xt[k] == xt[k - 1]) & (r[k] == r[k - 1]);
+}
+
+SHOAL_WORLD_DISPATCH(same_hull,
+                     (const shoal_world *w, const shoal_world_hull *hull, size_t i0, size_t m,
+                      int64_t *restrict same),
+                     (w, hull, i0, m, same), w->avx2)
+
 void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, size_t n,
                          const double *restrict x, const double *restrict y,
                          const double *restrict z, const double *restrict qw,
@@ -405,22 +439,21 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
      * it leaves. */
     enum { CHUNK = 64 };
     double rb[CHUNK], top[CHUNK];
-    int64_t need[CHUNK];
+    int64_t need[CHUNK], same[CHUNK];
     const int small = (double)w->bnx * (double)w->bny < 2147483647.0;
     for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
         const size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
         /* The lanes of a chunk mostly share one hull: its bound is computed once per run of
-         * equal numbers. */
-        const int fins = hull->fin_x_m && hull->fin_tip_m;
-        double h[5] = {NAN, NAN, NAN, NAN, NAN}, hb = 0.0;
+         * equal numbers (same_hull, vectorised, marks a lane whose hull is the previous one's) */
+        same_hull_any(w, hull, i0, m, same);
+        double hb = 0.0;
         for (size_t k = 0; k < m; k++) {
             const size_t i = i0 + k;
-            const double hk[5] = {hull->nose_x_m[i], hull->tail_x_m[i], hull->radius_m[i],
-                                  fins ? hull->fin_x_m[i] : 0.0, fins ? hull->fin_tip_m[i] : 0.0};
-            if (!(hk[0] == h[0] && hk[1] == h[1] && hk[2] == h[2] && hk[3] == h[3] &&
-                  hk[4] == h[4])) {
-                memcpy(h, hk, sizeof h);
-                hb = shoal_world_hull_bound(h[0], h[1], h[2], h[3], h[4]);
+            if (k == 0 || !same[k]) {
+                const int fins = hull->fin_x_m && hull->fin_tip_m;
+                hb = shoal_world_hull_bound(hull->nose_x_m[i], hull->tail_x_m[i],
+                                            hull->radius_m[i], fins ? hull->fin_x_m[i] : 0.0,
+                                            fins ? hull->fin_tip_m[i] : 0.0);
             }
             rb[k] = hb;
         }
