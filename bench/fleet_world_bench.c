@@ -269,8 +269,8 @@ int main(int argc, char **argv) {
             const double t0 = now_s();
             for (long k = 0; k < passes; k += 100)
                 shoal_fleet_world_step(q, passes - k < 100 ? (unsigned)(passes - k) : 100);
-            printf("%7zu %3u  %ld steps, queries every step: %.1f ns/vehicle-step\n", n, 1u,
-                   passes, (now_s() - t0) / ((double)passes * (double)n) * 1e9);
+            printf("%7zu %3u  %ld steps, queries every step: %.1f ns/vehicle-step\n", n, 1u, passes,
+                   (now_s() - t0) / ((double)passes * (double)n) * 1e9);
             shoal_fleet_world_detach(q);
             shoal_fleet_destroy(f);
             free(s0);

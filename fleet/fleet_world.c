@@ -284,7 +284,7 @@ current_body(size_t m, const double *restrict qw, const double *restrict qx,
     }
 }
 
-#define FW_CURRENT_PARAMS                                                                   \
+#define FW_CURRENT_PARAMS                                                                       \
     (size_t m, const double *restrict qw, const double *restrict qx, const double *restrict qy, \
      const double *restrict qz, const double *restrict vn, const double *restrict ve,           \
      const double *restrict vd, double *restrict uc, double *restrict vc, double *restrict wc)

@@ -221,7 +221,8 @@ static shoal_status seabed_extent(const shoal_world_def *def, double res, shoal_
 static shoal_status seabed_fits(const char *src, size_t nx, size_t ny, int nth, shoal_error *err) {
     const double cols = (double)nx * (double)ny;
     const double need = cols * (double)nth * (double)shoal_world_octree_voxel_bytes() +
-                        cols * (double)(sizeof(double) + sizeof(int32_t) + sizeof(double) + sizeof(int16_t) + 1);
+                        cols * (double)(sizeof(double) + sizeof(int32_t) + sizeof(double) +
+                                        sizeof(int16_t) + 1);
     const double have = machine_bytes();
     if (have > 0 && need > have)
         return shoal_error_set(err, SHOAL_ERR_NOMEM, src, 0, 0,

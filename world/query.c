@@ -70,8 +70,8 @@ static size_t seabed_column(const shoal_world *w, double x, double y) {
  * int32 floor holds), clamped onto the grid and read unconditionally. */
 static SHOAL_WORLD_KERNEL void surface_needs(const shoal_world *w, size_t n,
                                              const double *restrict x, const double *restrict y,
-                                             const double *restrict alt_m,
-                                             int64_t *restrict need, int32_t *restrict col) {
+                                             const double *restrict alt_m, int64_t *restrict need,
+                                             int32_t *restrict col) {
     const double inv = w->inv_res, L = 1048576.0 * w->res_m, j0 = w->sb_j0, i0 = w->sb_i0;
     const double nx = (double)w->sb_nx, ny = (double)w->sb_ny;
     const float *restrict top = w->sb_top_m;
@@ -130,7 +130,8 @@ static void surface_altitude(const shoal_world *w, size_t n, const double *restr
                              double *restrict alt_m, unsigned char *restrict path) {
     shoal_world_surface_eval(&w->surf, n, x, y, alt_m);
     for (size_t i = 0; i < n; i++) alt_m[i] -= z[i];
-    if (!((double)w->sb_nx * (double)w->sb_ny < 2147483647.0)) { /* int32 column indices */
+    /* the kernel's column indices are int32 and it reads a column of the grid for every point */
+    if (!((double)w->sb_nx * (double)w->sb_ny < 2147483647.0) || w->sb_nx == 0 || w->sb_ny == 0) {
         for (size_t i = 0; i < n; i++) surface_point(w, i, x, y, z, alt_m, path);
         return;
     }
@@ -308,11 +309,10 @@ double shoal_world_hull_bound(double xn, double xt, double r, double xf, double 
  * (a gather of the blocks' tops by an int32 index: worlds of fewer than 2³¹ − 1 blocks, the
  * caller checks). The block is block_top's, floor((x/res − j0)/B) + 1, its argument clamped first
  * (shoal_world_clamp_index: beyond 2³⁰ it is off the blocks either way). */
-static SHOAL_WORLD_KERNEL void reject_loop(const shoal_world *w, size_t m,
-                                           const double *restrict x, const double *restrict y,
-                                           const double *restrict z, const double *restrict rb,
-                                           double *restrict top, int64_t *restrict need,
-                                           const int pow2) {
+static SHOAL_WORLD_KERNEL void reject_loop(const shoal_world *w, size_t m, const double *restrict x,
+                                           const double *restrict y, const double *restrict z,
+                                           const double *restrict rb, double *restrict top,
+                                           int64_t *restrict need, const int pow2) {
     const double B = (double)w->block, invB = 1.0 / B, inv = w->inv_res, j0 = w->j0, i0 = w->i0;
     const double reach_max = (double)w->block * w->res_m;
     const double bnx = (double)w->bnx, bny = (double)w->bny;
@@ -394,9 +394,8 @@ static void collide_lane(const shoal_world *w, const shoal_world_hull *hull, siz
 
 SHOAL_WORLD_DISPATCH(collide_reject,
                      (const shoal_world *w, size_t m, const double *restrict x,
-                      const double *restrict y, const double *restrict z,
-                      const double *restrict rb, double *restrict top,
-                      int64_t *restrict need),
+                      const double *restrict y, const double *restrict z, const double *restrict rb,
+                      double *restrict top, int64_t *restrict need),
                      (w, m, x, y, z, rb, top, need), w->avx2)
 
 /* same[k] = 1 where lane i0 + k's hull numbers equal lane i0 + k − 1's (k ≥ 1; same[0] is not
@@ -451,8 +450,8 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
             const size_t i = i0 + k;
             if (k == 0 || !same[k]) {
                 const int fins = hull->fin_x_m && hull->fin_tip_m;
-                hb = shoal_world_hull_bound(hull->nose_x_m[i], hull->tail_x_m[i],
-                                            hull->radius_m[i], fins ? hull->fin_x_m[i] : 0.0,
+                hb = shoal_world_hull_bound(hull->nose_x_m[i], hull->tail_x_m[i], hull->radius_m[i],
+                                            fins ? hull->fin_x_m[i] : 0.0,
                                             fins ? hull->fin_tip_m[i] : 0.0);
             }
             rb[k] = hb;
@@ -466,8 +465,8 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
             }
         for (size_t k = 0; k < m; k++)
             if (need[k])
-                collide_lane(w, hull, i0 + k, rb[k], top[k], x, y, z, qw, qx, qy, qz, hit, cx,
-                             cy, cz);
+                collide_lane(w, hull, i0 + k, rb[k], top[k], x, y, z, qw, qx, qy, qz, hit, cx, cy,
+                             cz);
     }
 }
 

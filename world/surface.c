@@ -492,14 +492,11 @@ static SHOAL_WORLD_KERNEL void grid_mounds(const shoal_world_surface *s, size_t 
         const double B0 = fu * gu * gu, B1 = -fu * fu * gu;
         const double C0 = (1.0 + 2.0 * fv) * gv * gv, C1 = fv * fv * (3.0 - 2.0 * fv);
         const double D0 = fv * gv * gv, D1 = -fv * fv * gv;
-        const int32_t q00 = 4 * (ia * nny + ib), q01 = q00 + 4, q10 = q00 + 4 * nny,
-                      q11 = q10 + 4;
-        const double g0 = C0 * node[q00] + D0 * node[q00 + 2] + C1 * node[q01] +
-                          D1 * node[q01 + 2];
+        const int32_t q00 = 4 * (ia * nny + ib), q01 = q00 + 4, q10 = q00 + 4 * nny, q11 = q10 + 4;
+        const double g0 = C0 * node[q00] + D0 * node[q00 + 2] + C1 * node[q01] + D1 * node[q01 + 2];
         const double gx0 = C0 * node[q00 + 1] + D0 * node[q00 + 3] + C1 * node[q01 + 1] +
                            D1 * node[q01 + 3];
-        const double g1 = C0 * node[q10] + D0 * node[q10 + 2] + C1 * node[q11] +
-                          D1 * node[q11 + 2];
+        const double g1 = C0 * node[q10] + D0 * node[q10 + 2] + C1 * node[q11] + D1 * node[q11 + 2];
         const double gx1 = C0 * node[q10 + 1] + D0 * node[q10 + 3] + C1 * node[q11 + 1] +
                            D1 * node[q11 + 3];
         const double m = A0 * g0 + B0 * gx0 + A1 * g1 + B1 * gx1;

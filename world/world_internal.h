@@ -99,17 +99,17 @@ void shoal_world_surface_exact(const shoal_world_surface *s, size_t n, const dou
 #define SHOAL_WORLD_KERNEL inline
 #endif
 #ifdef SHOAL_WORLD_X86
-#define SHOAL_WORLD_DISPATCH(name, params, args, avx2)                                  \
-    static void name##_base params { name args; }                                       \
-    __attribute__((target("avx2"))) static void name##_avx2 params { name args; }        \
-    static void name##_any params {                                                     \
-        if (avx2)                                                                       \
-            name##_avx2 args;                                                           \
-        else                                                                            \
-            name##_base args;                                                           \
+#define SHOAL_WORLD_DISPATCH(name, params, args, avx2)                            \
+    static void name##_base params { name args; }                                 \
+    __attribute__((target("avx2"))) static void name##_avx2 params { name args; } \
+    static void name##_any params {                                               \
+        if (avx2)                                                                 \
+            name##_avx2 args;                                                     \
+        else                                                                      \
+            name##_base args;                                                     \
     }
 #else
-#define SHOAL_WORLD_DISPATCH(name, params, args, avx2)                                  \
+#define SHOAL_WORLD_DISPATCH(name, params, args, avx2) \
     static void name##_any params { name args; }
 #endif
 

@@ -59,7 +59,9 @@ static void random_points(const shoal_world *w, long n, tally *t) {
             if (k & 1) {
                 const double face = floor(p[a] / r) * r;
                 const int s = (int)uniform(0, 3);
-                p[a] = s == 0 ? face : s == 1 ? nextafter(face, -INFINITY) : nextafter(face, INFINITY);
+                p[a] = s == 0   ? face
+                       : s == 1 ? nextafter(face, -INFINITY)
+                                : nextafter(face, INFINITY);
             }
         }
         const int clear = shoal_world_clear_at(w, p[0], p[1], p[2]);
@@ -81,7 +83,8 @@ static void random_points(const shoal_world *w, long n, tally *t) {
 static void columns(const shoal_world *w, tally *t) {
     const double r = w->res_m;
     /* the tree's Z index k of voxel [k·r, (k+1)·r) holding depth z is floor(−z/r) */
-    const long khi = (long)floor(-w->min_m[2] / r + 0.5) - 1, klo = (long)floor(-w->max_m[2] / r + 0.5);
+    const long khi = (long)floor(-w->min_m[2] / r + 0.5) - 1,
+               klo = (long)floor(-w->max_m[2] / r + 0.5);
     for (size_t a = 0; a < w->gnx; a++)
         for (size_t b = 0; b < w->gny; b++) {
             /* the column's centre, north x and east y */
@@ -171,8 +174,10 @@ int main(void) {
     d->procedural.slope[0] = 0.05;
     d->procedural.slope[1] = -0.03;
     d->nobstacles = 2;
-    d->obstacles[0] = (shoal_world_obstacle){
-        .shape = SHOAL_WORLD_BOX, .center_m = {2, -2, 9}, .size_m = {2, 1.5, 1.2}, .yaw_rad = 0.3};
+    d->obstacles[0] = (shoal_world_obstacle){.shape = SHOAL_WORLD_BOX,
+                                             .center_m = {2, -2, 9},
+                                             .size_m = {2, 1.5, 1.2},
+                                             .yaw_rad = 0.3};
     d->obstacles[1] = (shoal_world_obstacle){.shape = SHOAL_WORLD_ARCH,
                                              .center_m = {-2, 2, 8},
                                              .size_m = {4, 3, 3},

@@ -18,7 +18,9 @@
 enum { N = 20000 };
 
 /* Same bits (NaN = NaN). */
-static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b)); }
+static int same(double a, double b) {
+    return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b));
+}
 
 typedef struct answers {
     double alt[N], depth[N], cx[N], cy[N], cz[N];
@@ -69,10 +71,11 @@ static void check_world(const char *name, shoal_world *w) {
                        same(base.cx[i], wide.cx[i]) && same(base.cy[i], wide.cy[i]) &&
                        same(base.cz[i], wide.cz[i]);
         if (!ok && diff < 3)
-            fprintf(stderr, "  %s point %zu (%.17g, %.17g, %.17g): baseline alt %.17g path %d hit %d, "
-                            "AVX2 alt %.17g path %d hit %d\n",
-                    name, i, x[i], y[i], z[i], base.alt[i], base.path[i], base.hit[i],
-                    wide.alt[i], wide.path[i], wide.hit[i]);
+            fprintf(stderr,
+                    "  %s point %zu (%.17g, %.17g, %.17g): baseline alt %.17g path %d hit %d, "
+                    "AVX2 alt %.17g path %d hit %d\n",
+                    name, i, x[i], y[i], z[i], base.alt[i], base.path[i], base.hit[i], wide.alt[i],
+                    wide.path[i], wide.hit[i]);
         diff += !ok;
         hits += base.hit[i];
         ray += base.path[i] == SHOAL_WORLD_PATH_RAY;
@@ -91,7 +94,8 @@ int main(void) {
 #ifdef SHOAL_WORLD_X86
     __builtin_cpu_init();
     if (!__builtin_cpu_supports("avx2")) {
-        printf("test_kernels: this CPU has no AVX2: one build of the kernels, nothing to compare\n");
+        printf(
+            "test_kernels: this CPU has no AVX2: one build of the kernels, nothing to compare\n");
         return 0;
     }
 #else
