@@ -16,7 +16,7 @@
  * largest |grid − ray| and |dispatched − ray|. */
 static void compare_paths(const shoal_world *w, size_t n, double half, double z0, double z1,
                           double *grid_vs_ray, double *disp_vs_ray, size_t *nray) {
-    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y), *z = malloc(n * sizeof *z);
+    double *x = calloc(n, sizeof *x), *y = calloc(n, sizeof *y), *z = calloc(n, sizeof *z);
     double *ag = malloc(n * sizeof *ag), *ar = malloc(n * sizeof *ar), *ad = malloc(n * sizeof *ad);
     unsigned char *path = malloc(n);
     REQUIRE(x && y && z && ag && ar && ad && path, "memory");
