@@ -3,8 +3,9 @@
  * every lane on the truth, on dead reckoning and on the EKF, control at 10 Hz, dt 0.01 s; the
  * DVL (5 Hz, the catalogue's) bottom-locked (the altitude hook held at 20 m, no world). Prints
  * vehicle-steps/s of each (the three fleets timed in turn, best of five) and the slowdown
- * against the truth.
- *   nav_bench [--n N (100000)] [--threads T (2)] [--steps S (200)]
+ * against the truth, per second of wall time and per second of the process's CPU time.
+ *   nav_bench [--n N (100000)] [--threads T (2)] [--steps S (200)] [--only MODE]
+ * --only truth|dead_reckoning|ekf steps that fleet alone (no comparison), for perf record / stat.
  * Run from the repository root. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
@@ -43,16 +44,21 @@ static shoal_fleet *make(size_t n, unsigned threads, shoal_nav_mode mode) {
     return f;
 }
 
-/* Vehicle-steps/s of steps steps, one repetition. */
-static double rate_once(shoal_fleet *f, unsigned steps) {
-    const double t0 = bench_now_s();
+/* Vehicle-steps/s of steps steps, one repetition: per second of wall time, and per second of
+ * this process's CPU time (*per_cpu; every thread's, so the threads' waits for each other count
+ * too, spinning at the parallel loop's end) */
+static double rate_once(shoal_fleet *f, unsigned steps, double *per_cpu) {
+    const double t0 = bench_now_s(), c0 = bench_cpu_s();
     for (unsigned s = 0; s < steps; s += 10) shoal_fleet_step(f, 10);
-    return (double)shoal_fleet_size(f) * steps / (bench_now_s() - t0);
+    const double vs = (double)shoal_fleet_size(f) * steps;
+    *per_cpu = vs / (bench_cpu_s() - c0);
+    return vs / (bench_now_s() - t0);
 }
 
 int main(int argc, char **argv) {
     size_t n = 100000;
     unsigned threads = 2, steps = 200;
+    int only = -1;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--n") && i + 1 < argc)
             n = (size_t)atof(argv[++i]);
@@ -60,8 +66,16 @@ int main(int argc, char **argv) {
             threads = (unsigned)atoi(argv[++i]);
         else if (!strcmp(argv[i], "--steps") && i + 1 < argc)
             steps = (unsigned)atoi(argv[++i]);
-        else {
-            fprintf(stderr, "usage: nav_bench [--n N] [--threads T] [--steps S]\n");
+        else if (!strcmp(argv[i], "--only") && i + 1 < argc) {
+            const char *w = argv[++i];
+            for (int m = SHOAL_NAV_TRUTH; m <= SHOAL_NAV_EKF; m++)
+                if (!strcmp(w, shoal_nav_mode_name(m))) only = m;
+            if (only < 0) {
+                fprintf(stderr, "nav_bench: --only '%s' (truth, dead_reckoning or ekf)\n", w);
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "usage: nav_bench [--n N] [--threads T] [--steps S] [--only MODE]\n");
             return 2;
         }
     }
@@ -74,26 +88,46 @@ int main(int argc, char **argv) {
     printf("nav_bench: mixed fleet of %zu, control 10 Hz, dt 0.01 s, %u threads, %u steps, "
            "load average %.2f\n",
            n, threads, steps, bench_loadavg());
-    printf("%-16s %14s %10s\n", "navigation", "veh-steps/s", "vs truth");
+    if (only >= 0) {
+        /* one fleet alone, for a profiler: no comparison printed */
+        shoal_fleet *g = make(n, threads, (shoal_nav_mode)only);
+        shoal_fleet_step(g, 100);
+        double best1 = 0.0, cpu1 = 0.0;
+        for (int rep = 0; rep < 5; rep++) {
+            double c;
+            const double r = rate_once(g, steps, &c);
+            if (r > best1) best1 = r;
+            if (c > cpu1) cpu1 = c;
+        }
+        printf("%-16s %14.4g %14.4g (alone)\n", shoal_nav_mode_name(only), best1, cpu1);
+        shoal_fleet_destroy(g);
+        return 0;
+    }
+    printf("%-16s %14s %10s %14s %10s\n", "navigation", "veh-steps/s", "vs truth", "per CPU-s",
+           "vs truth");
     const shoal_nav_mode modes[3] = {SHOAL_NAV_TRUTH, SHOAL_NAV_DEAD_RECKONING, SHOAL_NAV_EKF};
     /* the three fleets side by side, timed in turn, best of five turns: a shared machine's load
      * falls on all three alike */
     shoal_fleet *f[3];
-    double best[3] = {0, 0, 0};
+    double best[3] = {0, 0, 0}, cpu[3] = {0, 0, 0};
     for (int m = 0; m < 3; m++) {
         f[m] = make(n, threads, modes[m]);
         shoal_fleet_step(f[m], 100); /* past the first control step and the first samples */
     }
     for (int rep = 0; rep < 5; rep++)
         for (int m = 0; m < 3; m++) {
-            const double r = rate_once(f[m], steps);
+            double c;
+            const double r = rate_once(f[m], steps, &c);
             if (r > best[m]) best[m] = r;
+            if (c > cpu[m]) cpu[m] = c;
         }
     for (int m = 0; m < 3; m++) {
-        printf("%-16s %14.4g %+9.1f %%\n", shoal_nav_mode_name(modes[m]), best[m],
-               100.0 * (best[0] / best[m] - 1.0));
+        printf("%-16s %14.4g %+9.1f %% %14.4g %+9.1f %%\n", shoal_nav_mode_name(modes[m]), best[m],
+               100.0 * (best[0] / best[m] - 1.0), cpu[m], 100.0 * (cpu[0] / cpu[m] - 1.0));
         shoal_fleet_destroy(f[m]);
     }
-    printf("\nvs truth: the step's extra time, (t_nav - t_truth) / t_truth\n");
+    printf("\nvs truth: the step's extra time, (t_nav - t_truth) / t_truth; per CPU-s: the same "
+           "per second of CPU time (best of five each), steadier than wall time on a loaded "
+           "machine\n");
     return 0;
 }
