@@ -33,13 +33,17 @@
  * (shoal_fleet_nav_sense): depth from the depth sensor, attitude from the AHRS (with the same
  * constant heading bias the filter estimates), body rates from the gyro if there is one,
  * altitude from the altimeter if there is one; each with its own draws (NAV_SENSE_*).
- * Noise: shoal_nav_gauss(seed, lane, sensor, step), counter-based, so a lane's draws depend on
- * nothing but its seed, its index, the sensor and the step: any thread count gives the same bits.
+ * Noise: shoal_nav_normal(shoal_nav_key(seed, lane, step), sensor), counter-based, so a lane's
+ * draws depend on nothing but its seed, its index, the sensor and the step: any thread count
+ * gives the same bits. One key (three splitmix64 rounds) serves every draw of a lane's sample or
+ * sense call, and each draw is a ziggurat (mostly one more round, a table look-up and a compare)
+ * instead of a Box–Muller pair's log, sqrt and cos.
  */
 #include <math.h>
 #include <string.h>
 
 #include "fleet_internal.h"
+#include "nav_ziggurat.h"
 #include "shoal_math.h"
 
 /* sensor indices of the noise draws; ranges to transponder k draw NAV_LBL + k, cooperative
@@ -86,19 +90,50 @@ const char *shoal_nav_aid_name(unsigned bit) {
     return NULL;
 }
 
-/* u1 ∈ (0, 1] (log defined), u2 ∈ [0, 1): 53-bit uniforms; n = sqrt(−2 ln u1) cos 2πu2. */
-double shoal_nav_gauss(uint64_t seed, uint64_t lane, unsigned sensor, uint64_t step) {
+uint64_t shoal_nav_key(uint64_t seed, uint64_t lane, uint64_t step) {
     uint64_t k = seed;
     uint64_t h = shoal_splitmix64(&k);
     k = h ^ lane;
     h = shoal_splitmix64(&k);
-    k = h ^ (uint64_t)sensor;
-    h = shoal_splitmix64(&k);
     k = h ^ step;
-    const uint64_t a = shoal_splitmix64(&k), b = shoal_splitmix64(&k);
-    const double u1 = ((double)(a >> 11) + 1.0) * 0x1.0p-53;
-    const double u2 = (double)(b >> 11) * 0x1.0p-53;
-    return sqrt(-2.0 * log(u1)) * cos(2.0 * SHOAL_PI * u2);
+    return shoal_splitmix64(&k);
+}
+
+/* The ziggurat (Marsaglia & Tsang, J. Stat. Software 5(8), 2000; nav_ziggurat.h's layers) on the
+ * splitmix64 stream that starts at key ^ sensor. Each try takes one 64-bit word b: its low 8 bits
+ * pick layer i, its top 53 an independent u ∈ [−1, 1) (Doornik, "An improved ziggurat method to
+ * generate normal random samples", 2005: layer and value from disjoint bits), x = u x_i.
+ *   |x| < x_{i+1}     inside the layer's box under the curve: x (≈ 98.5 % of tries)
+ *   i = 0, |x| ≥ r    the tail beyond r (Marsaglia 1964): ξ = −ln U₁ / r, η = −ln U₂ until
+ *                     2η ≥ ξ², then ±(r + ξ)
+ *   1 ≤ i             the wedge: x if f_i + U (f_{i+1} − f_i) < exp(−x²/2), else a new try.
+ * Exact up to rounding; the draws a try takes depend only on the key and sensor, so the result
+ * is as counter-based as the key. */
+double shoal_nav_normal(uint64_t key, unsigned sensor) {
+    uint64_t k = key ^ (uint64_t)sensor;
+    for (;;) {
+        const uint64_t b = shoal_splitmix64(&k);
+        const unsigned i = (unsigned)(b & 0xFFu);
+        const double u = (double)(b >> 11) * 0x1.0p-52 - 1.0;
+        const double x = u * shoal_zig_x[i];
+        if (fabs(x) < shoal_zig_x[i + 1]) return x;
+        if (i == 0) {
+            double xi, eta;
+            do {
+                /* 1 − U ∈ (0, 1]: the logarithm is defined */
+                xi = -log(1.0 - shoal_splitmix64_unit(&k)) / SHOAL_ZIG_R;
+                eta = -log(1.0 - shoal_splitmix64_unit(&k));
+            } while (eta + eta < xi * xi);
+            return u < 0.0 ? -(SHOAL_ZIG_R + xi) : SHOAL_ZIG_R + xi;
+        }
+        const double y = shoal_zig_f[i] +
+                         shoal_splitmix64_unit(&k) * (shoal_zig_f[i + 1] - shoal_zig_f[i]);
+        if (y < exp(-0.5 * x * x)) return x;
+    }
+}
+
+double shoal_nav_gauss(uint64_t seed, uint64_t lane, unsigned sensor, uint64_t step) {
+    return shoal_nav_normal(shoal_nav_key(seed, lane, step), sensor);
 }
 
 int shoal_nav_dvl(const shoal_sensor_suite *s, const double nu[3], const double nuc[3],
@@ -228,14 +263,36 @@ double shoal_nav_sense_depth(const shoal_sensor_suite *s, double z_m, double n) 
     return z_m + s->depth_sigma_m * n;
 }
 
+/* Euler angles plus errors, rebuilt, without the round trip's atan2, asin and three sin/cos
+ * pairs of whole angles. With q = q_z(ψ) q_y(θ) q_x(φ) (shoal_euler_to_quat's order) and the
+ * errors (δφ, δθ, δψ), each added angle splits off its axis's factor:
+ *   q' = q_z(ψ + δψ) q_y(θ + δθ) q_x(φ + δφ) = q_z(δψ) q q_x(−φ) q_y(δθ) q_x(φ) q_x(δφ),
+ * and q_x(−φ) q_y(δθ) q_x(φ) is the turn by δθ about R_x(−φ) ŷ = (0, cos φ, −sin φ), so
+ *   q' = q_z(δψ) ⊗ q ⊗ p,  p = (c_θ c_φ, c_θ s_φ, s_θ (cos φ c_φ − sin φ s_φ),
+ *                                −s_θ (sin φ c_φ + cos φ s_φ))
+ * with c_•, s_• the cosine and sine of half of δ•, and cos φ, sin φ from q as
+ * shoal_quat_to_euler's φ = atan2(2(wx + yz), 1 − 2(x² + y²)) (both over |cos θ|; φ = 0 when
+ * that is 0, as atan2(0, 0)). The same rotation as the round trip to rounding (q' may be its
+ * negative: the same attitude). */
 void shoal_nav_sense_attitude(const shoal_sensor_suite *s, const double q[4], double bias_rad,
                               const double n[3], double q_out[4]) {
-    double e[3];
-    shoal_quat_to_euler(q, e);
-    e[0] += s->roll_sigma_rad * n[0];
-    e[1] += s->pitch_sigma_rad * n[1];
-    e[2] += bias_rad + s->heading_sigma_rad * n[2];
-    shoal_euler_to_quat(e, q_out);
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double sa = 2.0 * (w * x + y * z), ca = 1.0 - 2.0 * (x * x + y * y);
+    const double hyp = sqrt(sa * sa + ca * ca);
+    const double cphi = hyp > 0.0 ? ca / hyp : 1.0, sphi = hyp > 0.0 ? sa / hyp : 0.0;
+    const double hr = 0.5 * (s->roll_sigma_rad * n[0]), hp = 0.5 * (s->pitch_sigma_rad * n[1]),
+                 hy = 0.5 * (bias_rad + s->heading_sigma_rad * n[2]);
+    const double cr = cos(hr), sr = sin(hr), cp = cos(hp), sp = sin(hp), cy = cos(hy), sy = sin(hy);
+    const double p0 = cp * cr, p1 = cp * sr, p2 = sp * (cphi * cr - sphi * sr),
+                 p3 = -sp * (sphi * cr + cphi * sr);
+    /* r = q ⊗ p */
+    const double r0 = w * p0 - x * p1 - y * p2 - z * p3, r1 = w * p1 + x * p0 + y * p3 - z * p2,
+                 r2 = w * p2 - x * p3 + y * p0 + z * p1, r3 = w * p3 + x * p2 - y * p1 + z * p0;
+    /* q' = (c_ψ, 0, 0, s_ψ) ⊗ r */
+    q_out[0] = cy * r0 - sy * r3;
+    q_out[1] = cy * r1 - sy * r2;
+    q_out[2] = cy * r2 + sy * r1;
+    q_out[3] = cy * r3 + sy * r0;
 }
 
 /* The lane's own constant heading bias: the declared one plus its spread times one draw. */
@@ -269,33 +326,35 @@ static void nav_store(shoal_fleet_nav_soa *N, size_t cap, size_t i, const double
     for (int k = 0; k < SHOAL_NAV_NP; k++) N->P[(size_t)k * cap + i] = P[k];
 }
 
-/* The sensed depth of lane i at `step`: the truth plus the depth sensor's noise. */
+/* The sensed depth of lane i: the truth plus the depth sensor's noise, drawn under `key` (the
+ * lane's key of that step). */
 static double sensed_depth(const struct shoal_fleet *f, const shoal_sensor_suite *su, size_t i,
-                           uint64_t step) {
+                           uint64_t key) {
     const double z = f->st.pos[2 * f->cap + i];
     if (!(su->depth_sigma_m > 0.0)) return z;
-    return z + su->depth_sigma_m * shoal_nav_gauss(f->ln.nav_seed[i], i, NAV_DEPTH, step);
+    return z + su->depth_sigma_m * shoal_nav_normal(key, NAV_DEPTH);
 }
 
-/* One draw of `sensor` when σ > 0, else 0 (no draw: the others do not depend on it). */
-static double sense_draw(double sigma, uint64_t seed, size_t i, unsigned sensor, uint64_t step) {
-    return sigma > 0.0 ? shoal_nav_gauss(seed, i, sensor, step) : 0.0;
+/* One draw of `sensor` under `key` when σ > 0, else 0 (no draw). */
+static double sense_draw(double sigma, uint64_t key, unsigned sensor) {
+    return sigma > 0.0 ? shoal_nav_normal(key, sensor) : 0.0;
 }
 
 void shoal_fleet_nav_sense(const struct shoal_fleet *f, size_t i, uint64_t step,
                            double x[SHOAL_NSTATE], double *altitude_m) {
     const shoal_sensor_suite *su = &f->configs[f->ln.config[i]]->veh.v.sensors;
     const uint64_t seed = f->ln.nav_seed[i];
+    /* one key for every sensor of this lane and step */
+    const uint64_t key = shoal_nav_key(seed, i, step);
     if ((su->has & SHOAL_SENSOR_DEPTH) && su->depth_sigma_m > 0.0)
-        x[2] = shoal_nav_sense_depth(su, x[2], shoal_nav_gauss(seed, i, NAV_SENSE_DEPTH, step));
+        x[2] = shoal_nav_sense_depth(su, x[2], shoal_nav_normal(key, NAV_SENSE_DEPTH));
     if (su->has & SHOAL_SENSOR_AHRS) {
         const double b = lane_bias(su, seed, i);
         if (b != 0.0 || su->roll_sigma_rad > 0.0 || su->pitch_sigma_rad > 0.0 ||
             su->heading_sigma_rad > 0.0) {
-            const double n[3] = {sense_draw(su->roll_sigma_rad, seed, i, NAV_SENSE_ROLL, step),
-                                 sense_draw(su->pitch_sigma_rad, seed, i, NAV_SENSE_PITCH, step),
-                                 sense_draw(su->heading_sigma_rad, seed, i, NAV_SENSE_HEADING,
-                                            step)};
+            const double n[3] = {sense_draw(su->roll_sigma_rad, key, NAV_SENSE_ROLL),
+                                 sense_draw(su->pitch_sigma_rad, key, NAV_SENSE_PITCH),
+                                 sense_draw(su->heading_sigma_rad, key, NAV_SENSE_HEADING)};
             const double q[4] = {x[3], x[4], x[5], x[6]};
             shoal_nav_sense_attitude(su, q, b, n, x + 3);
         }
@@ -303,12 +362,10 @@ void shoal_fleet_nav_sense(const struct shoal_fleet *f, size_t i, uint64_t step,
     if ((su->has & SHOAL_SENSOR_GYRO) && (su->gyro_sigma_rad_s > 0.0 || su->gyro_bias_rad_s != 0.0))
         for (unsigned k = 0; k < 3; k++)
             x[10 + k] = shoal_nav_gyro(su, x[10 + k],
-                                       sense_draw(su->gyro_sigma_rad_s, seed, i, NAV_SENSE_GYRO + k,
-                                                  step));
+                                       sense_draw(su->gyro_sigma_rad_s, key, NAV_SENSE_GYRO + k));
     if ((su->has & SHOAL_SENSOR_ALTIMETER) && isfinite(*altitude_m))
         *altitude_m = shoal_nav_altimeter(su, *altitude_m,
-                                          sense_draw(su->alt_sigma_m, seed, i, NAV_SENSE_ALT,
-                                                     step));
+                                          sense_draw(su->alt_sigma_m, key, NAV_SENSE_ALT));
 }
 
 void shoal_fleet_nav_block(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
@@ -317,12 +374,23 @@ void shoal_fleet_nav_block(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t
     const double t = (double)done * f->dt_s;
     shoal_fleet_state_soa *S = &f->st;
     shoal_fleet_nav_soa *N = &f->nv;
+    /* whether a configuration samples now, kept across consecutive lanes of one configuration
+     * (a group's lanes are consecutive): this runs every step, the samples every nav_every, and
+     * the division per lane was a quarter of this function's time */
+    uint32_t last_cfg = UINT32_MAX;
+    const shoal_fleet_config *cf = NULL;
+    int due = 0;
     for (size_t i = b0; i < b0 + nb; i++) {
         const int mode = f->ln.nav_mode[i];
         if (mode == SHOAL_NAV_TRUTH || S->status[i] == SHOAL_FLEET_FROZEN) continue;
-        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
+        const uint32_t ci = f->ln.config[i];
+        if (ci != last_cfg) {
+            last_cfg = ci;
+            cf = f->configs[ci];
+            due = done % cf->nav_every == 0;
+        }
+        if (!due || isnan(N->est[i])) continue;
         const unsigned every = cf->nav_every;
-        if (done % every != 0 || isnan(N->est[i])) continue;
         const shoal_sensor_suite *su = &cf->veh.v.sensors;
         const uint64_t seed = f->ln.nav_seed[i];
         const unsigned aid = mode == SHOAL_NAV_EKF ? f->ln.nav_aid[i] : 0u;
@@ -342,14 +410,18 @@ void shoal_fleet_nav_block(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t
         const double nuc[3] = {f->ln.nuc[i], f->ln.nuc[cap + i], f->ln.nuc[2 * cap + i]};
         const double q[4] = {S->quat[i], S->quat[cap + i], S->quat[2 * cap + i],
                              S->quat[3 * cap + i]};
+        /* one key for every draw of this lane and sample */
+        const uint64_t key = shoal_nav_key(seed, i, done);
         double n3[3] = {0, 0, 0}, vb[3];
-        if (su->dvl_sigma_m_s > 0.0 || su->speed_sigma_m_s > 0.0)
-            for (int k = 0; k < 3; k++) n3[k] = shoal_nav_gauss(seed, i, NAV_DVL_U + k, done);
+        /* the DVL's three components; the speed estimate, the only other source, reads n₀ */
+        if (su->dvl_sigma_m_s > 0.0)
+            for (int k = 0; k < 3; k++) n3[k] = shoal_nav_normal(key, NAV_DVL_U + (unsigned)k);
+        else if (su->speed_sigma_m_s > 0.0)
+            n3[0] = shoal_nav_normal(key, NAV_DVL_U);
         const int src = shoal_nav_dvl(su, nu, nuc, f->ln.altitude[i], n3, vb);
         const double dpsi = lane_bias(su, seed, i) +
                             (su->heading_sigma_rad > 0.0
-                                 ? su->heading_sigma_rad *
-                                       shoal_nav_gauss(seed, i, NAV_HEADING, done)
+                                 ? su->heading_sigma_rad * shoal_nav_normal(key, NAV_HEADING)
                                  : 0.0);
         const double sv = src ? su->dvl_sigma_m_s : su->speed_sigma_m_s;
         double x[NAV_NX], P[SHOAL_NAV_NP], d[2];
@@ -384,10 +456,9 @@ void shoal_fleet_nav_block(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t
         if ((aid & SHOAL_NAV_AID_GPS) && (su->has & SHOAL_SENSOR_GPS) && !isnan(N->t_surf[i]) &&
             t - N->t_surf[i] >= su->gps_ttff_s - 1e-9 &&
             t - N->t_fix[i] >= 1.0 / su->gps_rate_Hz - 1e-9) {
-            const double zf[2] = {S->pos[i] +
-                                      su->gps_sigma_m * shoal_nav_gauss(seed, i, NAV_GPS_X, done),
+            const double zf[2] = {S->pos[i] + su->gps_sigma_m * shoal_nav_normal(key, NAV_GPS_X),
                                   S->pos[cap + i] +
-                                      su->gps_sigma_m * shoal_nav_gauss(seed, i, NAV_GPS_Y, done)};
+                                      su->gps_sigma_m * shoal_nav_normal(key, NAV_GPS_Y)};
             shoal_nav_fix_update(x, P, zf, su->gps_sigma_m * su->gps_sigma_m);
             N->t_fix[i] = t;
             N->fixes[i] += 1.0;
@@ -395,15 +466,14 @@ void shoal_fleet_nav_block(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t
         /* LBL: one range to each transponder per interrogation */
         if ((aid & SHOAL_NAV_AID_LBL) && (su->has & SHOAL_SENSOR_MODEM) && f->nlbl &&
             done % cf->lbl_every == 0) {
-            const double zs = sensed_depth(f, su, i, done);
+            const double zs = sensed_depth(f, su, i, key);
             const double sr = su->modem_range_sigma_m;
             for (size_t k = 0; k < f->nlbl; k++) {
                 const double *a = f->lbl_m[k];
                 const double dx = S->pos[i] - a[0], dy = S->pos[cap + i] - a[1], dz = z - a[2];
                 const double r = sqrt(dx * dx + dy * dy + dz * dz) +
-                                 (sr > 0.0
-                                      ? sr * shoal_nav_gauss(seed, i, NAV_LBL + (unsigned)k, done)
-                                      : 0.0);
+                                 (sr > 0.0 ? sr * shoal_nav_normal(key, NAV_LBL + (unsigned)k)
+                                           : 0.0);
                 N->rfixes[i] += shoal_nav_range_update(x, P, a, zs, r, sr * sr);
             }
         }
@@ -447,16 +517,15 @@ int shoal_fleet_nav_range(shoal_fleet *f, size_t lane, const shoal_nav_ping *pin
     const double dx = S->pos[lane] - ping->true_m[0], dy = S->pos[cap + lane] - ping->true_m[1],
                  dz = S->pos[2 * cap + lane] - ping->true_m[2];
     const double sr = su->modem_range_sigma_m;
+    const uint64_t key = shoal_nav_key(f->ln.nav_seed[lane], lane, f->step);
     const double r = sqrt(dx * dx + dy * dy + dz * dz) +
-                     (sr > 0.0
-                          ? sr * shoal_nav_gauss(f->ln.nav_seed[lane], lane,
-                                                 NAV_RANGE + (ping->sender & 0xFFFFFFu), f->step)
-                          : 0.0);
+                     (sr > 0.0 ? sr * shoal_nav_normal(key, NAV_RANGE + (ping->sender & 0xFFFFFFu))
+                               : 0.0);
     double x[NAV_NX], P[SHOAL_NAV_NP];
     nav_load(&f->nv, cap, lane, x, P);
     const double ux = x[0] - ping->est_m[0], uy = x[1] - ping->est_m[1];
     const double uh = sqrt(ux * ux + uy * uy);
-    const double zs = sensed_depth(f, su, lane, f->step);
+    const double zs = sensed_depth(f, su, lane, key);
     const double dzs = zs - ping->est_m[2];
     const double rho = sqrt(uh * uh + dzs * dzs);
     const double u[2] = {rho > 0.0 ? ux / rho : 0.0, rho > 0.0 ? uy / rho : 0.0};
@@ -479,9 +548,9 @@ int shoal_fleet_nav_usbl(const shoal_fleet *f, size_t lane, const shoal_nav_ping
     const double rho = sqrt(rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]);
     if (!(rho <= usbl->usbl_range_max_m)) return 0;
     const double sg = shoal_nav_usbl_sigma(usbl, rho);
-    const uint64_t seed = f->ln.nav_seed[lane];
-    z_m[0] = ship->est_m[0] + rel[0] + sg * shoal_nav_gauss(seed, lane, NAV_USBL_X, f->step);
-    z_m[1] = ship->est_m[1] + rel[1] + sg * shoal_nav_gauss(seed, lane, NAV_USBL_Y, f->step);
+    const uint64_t key = shoal_nav_key(f->ln.nav_seed[lane], lane, f->step);
+    z_m[0] = ship->est_m[0] + rel[0] + sg * shoal_nav_normal(key, NAV_USBL_X);
+    z_m[1] = ship->est_m[1] + rel[1] + sg * shoal_nav_normal(key, NAV_USBL_Y);
     *var_m2 = sg * sg + 0.5 * (ship->P_m2[0] + ship->P_m2[2]);
     return 1;
 }

@@ -399,9 +399,14 @@ int shoal_fleet_nav_fix(shoal_fleet *f, size_t lane, const double z_m[2], double
 #define SHOAL_FLEET_NAV_REC (SHOAL_NAV_NX + SHOAL_NAV_NP + 3)
 void shoal_fleet_get_nav_record(const shoal_fleet *f, size_t lane, double out[SHOAL_FLEET_NAV_REC]);
 void shoal_fleet_set_nav_record(shoal_fleet *f, size_t lane, const double in[SHOAL_FLEET_NAV_REC]);
-/* A standard normal draw for (seed, lane, sensor, step): splitmix64 chained over the four
- * (as scenarios/comms.c draws losses), two uniforms, Box–Muller. The same for any thread count,
- * block split or resume. */
+/* The noise draws, counter-based: a lane's draws depend on nothing but its seed, its index, the
+ * sensor and the step, so they are the same for any thread count, block split or resume.
+ * shoal_nav_key: the key of (seed, lane, step), splitmix64 chained over the three (as
+ * scenarios/comms.c draws losses); one key serves every sensor of that lane and step.
+ * shoal_nav_normal: the standard normal draw of `sensor` under that key (a ziggurat on the
+ * splitmix64 stream from key ^ sensor, fleet_nav.c). shoal_nav_gauss: the two in one. */
+uint64_t shoal_nav_key(uint64_t seed, uint64_t lane, uint64_t step);
+double shoal_nav_normal(uint64_t key, unsigned sensor);
 double shoal_nav_gauss(uint64_t seed, uint64_t lane, unsigned sensor, uint64_t step);
 /* The DVL (or its fallback): body-frame velocity measured, given the true ν (u, v, w), the
  * body-frame current ν_c (u, v, w), the altitude and three standard normal draws.
@@ -454,8 +459,9 @@ double shoal_nav_gyro(const shoal_sensor_suite *s, double rate_rad_s, double n);
 /* The depth (pressure) sensor: z + σ_z n, m. */
 double shoal_nav_sense_depth(const shoal_sensor_suite *s, double z_m, double n);
 /* The AHRS: the attitude q (w x y z, body → NED) as it reads it. Its Euler angles (φ, θ, ψ)
- * (shoal_quat_to_euler) plus (σ_φ n[0], σ_θ n[1], b_ψ + σ_ψ n[2]), rebuilt as a unit quaternion
- * (shoal_euler_to_quat); b_ψ is the lane's constant heading bias. */
+ * (shoal_quat_to_euler) plus (σ_φ n[0], σ_θ n[1], b_ψ + σ_ψ n[2]), rebuilt as a quaternion
+ * (shoal_euler_to_quat's rotation, up to sign: computed as q_z(δψ) ⊗ q ⊗ p without the Euler
+ * round trip, fleet_nav.c); b_ψ is the lane's constant heading bias. */
 void shoal_nav_sense_attitude(const shoal_sensor_suite *s, const double q[4], double bias_rad,
                               const double n[3], double q_out[4]);
 /* The prior of the unknown current, per axis, and its random walk, used without bottom lock. */
