@@ -82,8 +82,14 @@ int main(void) {
 
     /* 4. A follower that ranges (navigation ekf, aiding ranging) also hears the surface vehicle's
      * broadcasts, 400 m away (tests/data/scenarios/shard_nav_follow.yaml): only its leader's
-     * may steer it, so it holds its slot as in case 1 (RMS after settling under 2 m; taking the
-     * boat's messages as the leader's gave 3.9 m). */
+     * may steer it. The leader runs north (ψ = 0, to [400, 0]); the boat's slot lies due east of
+     * the follower's own (the boat 400 m east, moving north), so a follower taking the boat's
+     * messages as the leader's turns towards 90°, one steering by its leader holds the
+     * leader's course: after settling its heading setpoint stays within 45° (half way) of 0°
+     * (taking the boat's messages: 88.9°). Its formation RMS measured on the truth is printed,
+     * not bounded: it holds both vehicles' navigation errors, which the noise draws set (1.0 to
+     * 4.6 m over seeds 1-10, the heading within 6.4-9.2° for seeds 1-10 and 15), so it cannot
+     * tell this fault. */
     REQUIRE(!scn_variant("tests/data/scenarios/shard_nav_follow.yaml", dir, "ranging.yaml",
                          "starfish_long.yaml\n",
                          "starfish_modem.yaml\n    navigation: {mode: ekf, aiding: [ranging]}\n",
@@ -94,8 +100,35 @@ int main(void) {
     m = scn_find(j, "missions", "group", "wing");
     REQUIRE(m, "follow mission in the summary");
     const double rmsr = scn_num(m, "formation_rms_m");
-    fprintf(stderr, "  formation RMS, ranging follower beside a surface vehicle: %.3f m\n", rmsr);
-    CHECK(rmsr < 2.0, "ranging follower: formation RMS after settling < 2 m");
+    char st[1500], line[1024];
+    snprintf(st, sizeof st, "%s/out/state.csv", dir);
+    FILE *sf = fopen(st, "r");
+    REQUIRE(sf, "state.csv of the ranging follower run");
+    double hd_max = 0.0;
+    int rows = 0;
+    if (!fgets(line, sizeof line, sf)) line[0] = 0; /* header */
+    while (fgets(line, sizeof line, sf)) {
+        double col[21];
+        char *q = line;
+        int k = 0;
+        for (; k < 21 && q; k++) {
+            col[k] = strtod(q, NULL);
+            q = strchr(q, ',');
+            if (q) q++;
+        }
+        /* t_s (0), id (1: the wing), heading_d_deg (20) */
+        if (k < 21 || (int)col[1] != 1 || col[0] < 60.0) continue;
+        const double hd = fabs(remainder(col[20], 360.0));
+        if (hd > hd_max) hd_max = hd;
+        rows++;
+    }
+    fclose(sf);
+    CHECK(rows > 0, "the wing's rows after settling");
+    CHECK(hd_max < 45.0, "ranging follower: heading setpoint within 45 deg of the leader's course");
+    fprintf(stderr,
+            "  formation RMS, ranging follower beside a surface vehicle: %.3f m; its heading "
+            "setpoint at most %.1f deg off the leader's course\n",
+            rmsr, hd_max);
     json_decref(j);
     scn_rmtree(dir);
     return shoal_test_finish("scenarios_test_formation");
