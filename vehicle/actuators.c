@@ -10,7 +10,13 @@
 #include "shoal_terms.h"
 #include "shoal_vehicle.h"
 
-static double clampd(double x, double lim) { return x > lim ? lim : (x < -lim ? -lim : x); }
+/* x clamped to [−lim, lim] (lim > 0), NaN kept, as x > lim ? lim : (x < −lim ? −lim : x); written
+ * as a minimum then a maximum so the compiler emits minsd/maxsd, not two branches that mispredict
+ * on noisy fin commands (the same bits). */
+static double clampd(double x, double lim) {
+    const double hi = lim < x ? lim : x;
+    return -lim > hi ? -lim : hi;
+}
 
 /* One fin pair: saturate the command, then move at most rate·dt toward it. */
 static double fin_step(double cur, double cmd, double dmax, double rate, double dt) {
