@@ -350,11 +350,18 @@ static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i
         uint8_t *hit = fw->hit + i0;
         shoal_world_collide(w, &hull, len, x, y, z, qw, qx, qy, qz, hit, fw->contact[0] + i0,
                             fw->contact[1] + i0, fw->contact[2] + i0);
+        /* surfaced for every lane (vectorised), then the lanes that surfaced or hit, if any
+         * (a lane's lift below touches its own z only, after its surfaced was taken) */
+        uint8_t *restrict surf = fw->surfaced + i0;
+        unsigned any = 0;
         for (size_t k = 0; k < len; k++) {
-            const size_t i = i0 + k;
             const uint8_t up = z[k] < 0.0;
-            fw->surfaced[i] = up;
-            if (up && isnan(fw->t_surfaced[i])) fw->t_surfaced[i] = t_s;
+            surf[k] = up;
+            any |= (unsigned)up | hit[k];
+        }
+        for (size_t k = 0; any && k < len; k++) {
+            const size_t i = i0 + k;
+            if (surf[k] && isnan(fw->t_surfaced[i])) fw->t_surfaced[i] = t_s;
             if (hit[k]) {
                 /* A contact under the seabed's fill (solid only because it is below the
                  * surface) means the hull went through the fill since the last query, up to

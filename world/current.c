@@ -23,6 +23,7 @@ struct shoal_world_current {
     size_t nx, ny;   /* grid nodes north, east */
     double x0, y0, dx, dy;
     double *gn, *ge; /* (nx·ny) northward, eastward, m/s; node (a, b) at a·ny + b */
+    int avx2;        /* layered_small's AVX2 build runs (the CPU has it) */
 };
 
 static shoal_status alloc_current(shoal_world_current **out, shoal_error *err) {
@@ -70,6 +71,10 @@ shoal_status shoal_world_current_layered(size_t n, const double *depth_m, const 
     if (st) return st;
     c->kind = CUR_LAYERED;
     c->n = n;
+#ifdef SHOAL_WORLD_X86
+    __builtin_cpu_init();
+    c->avx2 = __builtin_cpu_supports("avx2") != 0;
+#endif
     c->depth_m = malloc(n * sizeof *c->depth_m);
     c->lv = malloc(3 * n * sizeof *c->lv);
     if (!c->depth_m || !c->lv) {
@@ -130,6 +135,50 @@ static inline double clampd(double v, double lo, double hi) {
     return v < lo ? lo : v > hi ? hi : v;
 }
 
+/* The layered current of two to four layers, branch-free (so it vectorises): the interval k is
+ * the number of inner layers i (1 ≤ i ≤ nl − 2) with z > z_i, which is the scan's k below (the
+ * depths increase; NaN compares false in both), and its constants are selected, not loaded by
+ * index. The differences z_{k+1} − z_k and v_{k+1} − v_k are the scan's own operations, made
+ * before the loop, so the bits are the scan's. Compiled for the baseline and AVX2 (nothing
+ * contracted or reassociated: the same bits). */
+static SHOAL_WORLD_KERNEL void layered_small(const shoal_world_current *c, size_t n,
+                                             const double *restrict z, double *restrict vn,
+                                             double *restrict ve, double *restrict vd) {
+    const size_t nl = c->n;
+    const double *zd = c->depth_m, *lv = c->lv;
+    double zk[3], dz[3], b0[3], b1[3], b2[3], d0[3], d1[3], d2[3];
+    for (size_t k = 0; k < 3; k++) {
+        const size_t j = k + 2 < nl ? k : nl - 2; /* (unused beyond nl − 2) */
+        zk[k] = zd[j];
+        dz[k] = zd[j + 1] - zd[j];
+        b0[k] = lv[3 * j], b1[k] = lv[3 * j + 1], b2[k] = lv[3 * j + 2];
+        d0[k] = lv[3 * j + 3] - lv[3 * j];
+        d1[k] = lv[3 * j + 4] - lv[3 * j + 1];
+        d2[k] = lv[3 * j + 5] - lv[3 * j + 2];
+    }
+    const double z1 = nl > 2 ? zd[1] : INFINITY, z2 = nl > 3 ? zd[2] : INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        const double zi = z[i];
+        const int64_t u1 = zi > z1, u2 = zi > z2; /* u2 implies u1 */
+        const double zz = u2 ? zk[2] : u1 ? zk[1] : zk[0];
+        const double den = u2 ? dz[2] : u1 ? dz[1] : dz[0];
+        double f = (zi - zz) / den;
+        f = f < 0.0 ? 0.0 : f;
+        f = f > 1.0 ? 1.0 : f;
+        const double c0 = u2 ? b0[2] : u1 ? b0[1] : b0[0], e0 = u2 ? d0[2] : u1 ? d0[1] : d0[0];
+        const double c1 = u2 ? b1[2] : u1 ? b1[1] : b1[0], e1 = u2 ? d1[2] : u1 ? d1[1] : d1[0];
+        const double c2 = u2 ? b2[2] : u1 ? b2[1] : b2[0], e2 = u2 ? d2[2] : u1 ? d2[1] : d2[0];
+        vn[i] = c0 + f * e0;
+        ve[i] = c1 + f * e1;
+        vd[i] = c2 + f * e2;
+    }
+}
+
+SHOAL_WORLD_DISPATCH(layered_small,
+                     (const shoal_world_current *c, size_t n, const double *restrict z,
+                      double *restrict vn, double *restrict ve, double *restrict vd),
+                     (c, n, z, vn, ve, vd), c->avx2)
+
 void shoal_world_current_at(const shoal_world_current *c, size_t n, const double *restrict x,
                             const double *restrict y, const double *restrict z, double *restrict vn,
                             double *restrict ve, double *restrict vd) {
@@ -149,6 +198,10 @@ void shoal_world_current_at(const shoal_world_current *c, size_t n, const double
     }
     case CUR_LAYERED: {
         const size_t nl = c->n;
+        if (nl >= 2 && nl <= 4) {
+            layered_small_any(c, n, z, vn, ve, vd);
+            return;
+        }
         const double *restrict zd = c->depth_m, *restrict lv = c->lv;
         for (size_t i = 0; i < n; i++) {
             /* Layers are few: a linear scan for the interval, then the interpolation. */

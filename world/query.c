@@ -128,8 +128,10 @@ static void surface_point(const shoal_world *w, size_t i, const double *restrict
 static void surface_altitude(const shoal_world *w, size_t n, const double *restrict x,
                              const double *restrict y, const double *restrict z,
                              double *restrict alt_m, unsigned char *restrict path) {
-    shoal_world_surface_eval(&w->surf, n, x, y, alt_m);
-    for (size_t i = 0; i < n; i++) alt_m[i] -= z[i];
+    if (!shoal_world_surface_alt(&w->surf, n, x, y, z, alt_m)) {
+        shoal_world_surface_eval(&w->surf, n, x, y, alt_m);
+        for (size_t i = 0; i < n; i++) alt_m[i] -= z[i];
+    }
     /* the kernel's column indices are int32 and it reads a column of the grid for every point */
     if (!((double)w->sb_nx * (double)w->sb_ny < 2147483647.0) || w->sb_nx == 0 || w->sb_ny == 0) {
         for (size_t i = 0; i < n; i++) surface_point(w, i, x, y, z, alt_m, path);
@@ -445,7 +447,16 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
         /* The lanes of a chunk mostly share one hull: its bound is computed once per run of
          * equal numbers (same_hull, vectorised, marks a lane whose hull is the previous one's) */
         same_hull_any(w, hull, i0, m, same);
+        int64_t all = 1;
+        for (size_t k = 1; k < m; k++) all &= same[k];
         double hb = 0.0;
+        if (all) { /* one hull over the chunk (the usual case): one bound */
+            const int fins = hull->fin_x_m && hull->fin_tip_m;
+            hb = shoal_world_hull_bound(hull->nose_x_m[i0], hull->tail_x_m[i0], hull->radius_m[i0],
+                                        fins ? hull->fin_x_m[i0] : 0.0,
+                                        fins ? hull->fin_tip_m[i0] : 0.0);
+            for (size_t k = 0; k < m; k++) rb[k] = hb;
+        } else
         for (size_t k = 0; k < m; k++) {
             const size_t i = i0 + k;
             if (k == 0 || !same[k]) {

@@ -468,9 +468,9 @@ static double procedural_at(const shoal_world_surface *s, double x, double y) {
  * capped at cnx − 1, here the truncation of min(u, cnx − 1) with u clamped at 0 first (nothing
  * changes inside the extent; a point off it reads a cell of the grid); the node index
  * 4·(a·(cny + 1) + b) < 2²⁴ is an int32 (at most 2²² nodes). */
-static SHOAL_WORLD_KERNEL void grid_mounds(const shoal_world_surface *s, size_t n,
-                                           const double *restrict x, const double *restrict y,
-                                           double *restrict d) {
+static SHOAL_WORLD_KERNEL void grid_mounds_z(const shoal_world_surface *s, size_t n,
+                                             const double *restrict x, const double *restrict y,
+                                             const double *restrict z, double *restrict d) {
     const double e0 = s->ext_m[0], e1 = s->ext_m[1], e2 = s->ext_m[2], e3 = s->ext_m[3];
     const double ci0 = s->cinv[0], ci1 = s->cinv[1];
     const double amax = (double)(s->cnx - 1), bmax = (double)(s->cny - 1);
@@ -501,14 +501,33 @@ static SHOAL_WORLD_KERNEL void grid_mounds(const shoal_world_surface *s, size_t 
                            D1 * node[q11 + 3];
         const double m = A0 * g0 + B0 * gx0 + A1 * g1 + B1 * gx1;
         const double base = depth + s0 * xi + s1 * yi + m;
-        d[i] = base + (in ? 0.0 : NAN);
+        const double di = base + (in ? 0.0 : NAN);
+        d[i] = z ? di - z[i] : di;
     }
+}
+
+/* The grid's depth (z NULL), or the depth minus z in the same pass. */
+static SHOAL_WORLD_KERNEL void grid_mounds(const shoal_world_surface *s, size_t n,
+                                           const double *restrict x, const double *restrict y,
+                                           const double *restrict z, double *restrict d) {
+    if (z)
+        grid_mounds_z(s, n, x, y, z, d);
+    else
+        grid_mounds_z(s, n, x, y, NULL, d);
 }
 
 SHOAL_WORLD_DISPATCH(grid_mounds,
                      (const shoal_world_surface *s, size_t n, const double *restrict x,
-                      const double *restrict y, double *restrict d),
-                     (s, n, x, y, d), s->avx2)
+                      const double *restrict y, const double *restrict z, double *restrict d),
+                     (s, n, x, y, z, d), s->avx2)
+
+int shoal_world_surface_alt(const shoal_world_surface *s, size_t n, const double *restrict x,
+                            const double *restrict y, const double *restrict z,
+                            double *restrict alt_m) {
+    if (s->kind != SHOAL_WORLD_SURF_PROCEDURAL || !s->node || s->nmound < s->nf) return 0;
+    grid_mounds_any(s, n, x, y, z, alt_m);
+    return 1;
+}
 
 /* Bilinear in the nodes (shoal_world_bathy_depth), branch-free over the batch: with every node
  * of the cell finite its sum is, term for term, the one bathy_depth makes (a zero weight adds
@@ -547,7 +566,7 @@ void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const doub
         return;
     case SHOAL_WORLD_SURF_PROCEDURAL:
         if (s->node) {
-            grid_mounds_any(s, n, x, y, depth_m);
+            grid_mounds_any(s, n, x, y, NULL, depth_m);
             if (s->nmound < s->nf) /* the trenches, in closed form */
                 for (size_t i = 0; i < n; i++) {
                     if (isnan(depth_m[i])) continue;

@@ -79,6 +79,11 @@ void shoal_world_surface_eval(const shoal_world_surface *s, size_t n, const doub
                               const double *y, double *depth_m);
 /* The procedural closed form itself at n points (no grid), m; NaN off the extent or for
  * another kind of surface. */
+/* S − z at n points where S is the grid of mounds and the plane alone (a procedural seabed
+ * tabulated, without trenches), in one pass: the bits of surface_eval's depth minus z. Returns 0
+ * (nothing written) for any other surface. */
+int shoal_world_surface_alt(const shoal_world_surface *s, size_t n, const double *x,
+                            const double *y, const double *z, double *alt_m);
 void shoal_world_surface_exact(const shoal_world_surface *s, size_t n, const double *x,
                                const double *y, double *depth_m);
 
