@@ -2,11 +2,35 @@
  * linear in depth, constant beyond the end layers) and a 2-D grid from a file
  * (tests/data/world/current.txt), with the values worked by hand; bad definitions refused. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "shoal_test.h"
 #include "world/shoal_world.h"
+
+/* The layered profile as a scan for the interval, then the interpolation (current.c's way for
+ * any number of layers, the file's head): the reference the faster path for few layers must
+ * match bit for bit. */
+static void layered_scan(size_t nl, const double *zd, const double *lv, double z, double o[3]) {
+    size_t k = 0;
+    while (k + 2 < nl && z > zd[k + 1]) k++;
+    double f = 0.0;
+    size_t k1 = k;
+    if (nl > 1) {
+        k1 = k + 1;
+        f = (z - zd[k]) / (zd[k1] - zd[k]);
+        f = f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
+    }
+    for (int c = 0; c < 3; c++) o[c] = lv[3 * k + c] + f * (lv[3 * k1 + c] - lv[3 * k + c]);
+}
+
+static double unit(uint64_t *s) { /* splitmix64 in [0, 1) */
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
 
 int main(void) {
     shoal_error err;
@@ -72,6 +96,59 @@ int main(void) {
               "layer depths that do not increase: refused");
         const double bad_v[3] = {NAN, 0, 0};
         CHECK(shoal_world_current_uniform(bad_v, &c, &err) == SHOAL_ERR_RANGE, "NaN: refused");
+    }
+
+    /* One to six layers, random depths and velocities (some ±0, some equal), at random depths,
+     * on each layer, one ulp either side, ±0, ±inf and NaN: the same bits as the scan. */
+    {
+        enum { NZ = 4096 };
+        static double x[NZ], y[NZ], z[NZ], on[NZ], oe[NZ], od[NZ];
+        uint64_t seed = 7;
+        long bad = 0, total = 0;
+        for (size_t nl = 1; nl <= 6; nl++)
+            for (int trial = 0; trial < 20; trial++) {
+                double zd[6], lv[18];
+                double at = trial % 5 == 1 ? 0.0 : -5.0 + 10.0 * unit(&seed);
+                for (size_t i = 0; i < nl; i++) {
+                    zd[i] = at;
+                    at += trial % 4 == 0 ? 1e-3 : 0.5 + 40.0 * unit(&seed);
+                }
+                for (size_t i = 0; i < 3 * nl; i++) {
+                    const double r = unit(&seed);
+                    lv[i] = r < 0.1 ? -0.0 : r < 0.2 ? 0.0 : r < 0.3 && i >= 3 ? lv[i - 3]
+                                                                          : 2.0 * unit(&seed) - 1.0;
+                }
+                REQUIRE(shoal_world_current_layered(nl, zd, lv, &c, &err) == SHOAL_OK,
+                        "random layers");
+                for (size_t i = 0; i < NZ; i++) {
+                    const double r = unit(&seed);
+                    const double d = zd[(size_t)(unit(&seed) * (double)nl)];
+                    x[i] = y[i] = 0.0;
+                    z[i] = r < 0.4   ? zd[0] - 10.0 + (at - zd[0] + 20.0) * unit(&seed)
+                           : r < 0.55 ? d
+                           : r < 0.7  ? nextafter(d, INFINITY)
+                           : r < 0.85 ? nextafter(d, -INFINITY)
+                           : r < 0.9  ? (unit(&seed) < 0.5 ? 0.0 : -0.0)
+                           : r < 0.95 ? (unit(&seed) < 0.5 ? INFINITY : -INFINITY)
+                                      : NAN;
+                }
+                shoal_world_current_at(c, NZ, x, y, z, on, oe, od);
+                for (size_t i = 0; i < NZ; i++) {
+                    double want[3];
+                    layered_scan(nl, zd, lv, z[i], want);
+                    const double got[3] = {on[i], oe[i], od[i]};
+                    total++;
+                    if (memcmp(want, got, sizeof want) != 0) {
+                        if (bad < 5)
+                            printf("  %zu layers, z %a: got (%a, %a, %a), the scan (%a, %a, %a)\n",
+                                   nl, z[i], got[0], got[1], got[2], want[0], want[1], want[2]);
+                        bad++;
+                    }
+                }
+                shoal_world_current_free(c);
+            }
+        printf("  layered, random: %ld of %ld points differ from the scan\n", bad, total);
+        CHECK(bad == 0, "layered current: the scan's bits at every point");
     }
 
     // clang-format off
