@@ -284,6 +284,31 @@ current_body(size_t m, const double *restrict qw, const double *restrict qx,
     }
 }
 
+/* surf[k] = z[k] < 0 for lanes [0, m); nonzero when some lane surfaced or hit. */
+static inline __attribute__((always_inline)) unsigned
+surfaced_of(size_t m, const double *restrict z, const uint8_t *restrict hit,
+            uint8_t *restrict surf) {
+    unsigned any = 0;
+    for (size_t k = 0; k < m; k++) {
+        const uint8_t up = z[k] < 0.0;
+        surf[k] = up;
+        any |= (unsigned)up | hit[k];
+    }
+    return any;
+}
+
+static unsigned surfaced_base(size_t m, const double *restrict z, const uint8_t *restrict hit,
+                              uint8_t *restrict surf) {
+    return surfaced_of(m, z, hit, surf);
+}
+#ifdef FW_X86
+__attribute__((target("avx2"))) static unsigned
+surfaced_avx2(size_t m, const double *restrict z, const uint8_t *restrict hit,
+              uint8_t *restrict surf) {
+    return surfaced_of(m, z, hit, surf);
+}
+#endif
+
 #define FW_CURRENT_PARAMS                                                                       \
     (size_t m, const double *restrict qw, const double *restrict qx, const double *restrict qy, \
      const double *restrict qz, const double *restrict vn, const double *restrict ve,           \
@@ -352,13 +377,14 @@ static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i
                             fw->contact[1] + i0, fw->contact[2] + i0);
         /* surfaced for every lane (vectorised), then the lanes that surfaced or hit, if any
          * (a lane's lift below touches its own z only, after its surfaced was taken) */
-        uint8_t *restrict surf = fw->surfaced + i0;
-        unsigned any = 0;
-        for (size_t k = 0; k < len; k++) {
-            const uint8_t up = z[k] < 0.0;
-            surf[k] = up;
-            any |= (unsigned)up | hit[k];
-        }
+        uint8_t *surf = fw->surfaced + i0;
+        unsigned any;
+#ifdef FW_X86
+        if (fw->avx2)
+            any = surfaced_avx2(len, z, hit, surf);
+        else
+#endif
+            any = surfaced_base(len, z, hit, surf);
         for (size_t k = 0; any && k < len; k++) {
             const size_t i = i0 + k;
             if (surf[k] && isnan(fw->t_surfaced[i])) fw->t_surfaced[i] = t_s;

@@ -784,6 +784,7 @@ static shoal_status obstacle_columns(shoal_world *w, shoal_error *err) {
             const size_t g = (size_t)ga * w->gny + (size_t)gb;
             w->sb_obst[q] = (unsigned char)((w->flag[g] & SHOAL_WORLD_F_OVERHANG) ||
                                             (double)w->top_m[g] < top - 0.5 * w->res_m);
+            w->sb_any_obst |= w->sb_obst[q];
         }
     return SHOAL_OK;
 }

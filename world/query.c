@@ -71,10 +71,11 @@ static size_t seabed_column(const shoal_world *w, double x, double y) {
 static SHOAL_WORLD_KERNEL void surface_needs(const shoal_world *w, size_t n,
                                              const double *restrict x, const double *restrict y,
                                              const double *restrict alt_m, int64_t *restrict need,
-                                             int32_t *restrict col) {
+                                             int32_t *restrict col, int64_t *restrict any_need) {
     const double inv = w->inv_res, L = 1048576.0 * w->res_m, j0 = w->sb_j0, i0 = w->sb_i0;
     const double nx = (double)w->sb_nx, ny = (double)w->sb_ny;
     const float *restrict top = w->sb_top_m;
+    int64_t any = 0;
     for (size_t i = 0; i < n; i++) {
         double xc = x[i] > -L ? x[i] : -L, yc = y[i] > -L ? y[i] : -L;
         xc = xc < L ? xc : L;
@@ -88,15 +89,18 @@ static SHOAL_WORLD_KERNEL void surface_needs(const shoal_world *w, size_t n,
         const int32_t q = (int32_t)(ac * ny + bc);
         const float t = top[q];
         col[i] = q;
-        need[i] = (alt_m[i] != alt_m[i]) | (1 - in) | (t != t);
+        const int64_t ni = (alt_m[i] != alt_m[i]) | (1 - in) | (t != t);
+        need[i] = ni;
+        any |= ni;
     }
+    *any_need = any;
 }
 
 SHOAL_WORLD_DISPATCH(surface_needs,
                      (const shoal_world *w, size_t n, const double *restrict x,
                       const double *restrict y, const double *restrict alt_m,
-                      int64_t *restrict need, int32_t *restrict col),
-                     (w, n, x, y, alt_m, need, col), w->avx2)
+                      int64_t *restrict need, int32_t *restrict col, int64_t *restrict any_need),
+                     (w, n, x, y, alt_m, need, col, any_need), w->avx2)
 
 /* Altitude over a world with a continuous surface S: S − z, except
  *  - where the point's column has no seabed or S none (off the extent, no data): the ray, as a
@@ -143,7 +147,13 @@ static void surface_altitude(const shoal_world *w, size_t n, const double *restr
     const unsigned char *obst = w->sb_obst;
     for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
         const size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
-        surface_needs_any(w, m, x + i0, y + i0, alt_m + i0, need, col);
+        int64_t any = 0;
+        surface_needs_any(w, m, x + i0, y + i0, alt_m + i0, need, col, &any);
+        if (!any && !w->sb_any_obst) { /* (the usual case: the surface answers every point) */
+            if (path)
+                for (size_t k = 0; k < m; k++) path[i0 + k] = SHOAL_WORLD_PATH_SURFACE;
+            continue;
+        }
         for (size_t k = 0; k < m; k++)
             if (need[k] || obst[col[k]]) /* (a column on the grid where need is 0) */
                 surface_point(w, i0 + k, x, y, z, alt_m, path);
@@ -314,12 +324,14 @@ double shoal_world_hull_bound(double xn, double xt, double r, double xf, double 
 static SHOAL_WORLD_KERNEL void reject_loop(const shoal_world *w, size_t m, const double *restrict x,
                                            const double *restrict y, const double *restrict z,
                                            const double *restrict rb, double *restrict top,
-                                           int64_t *restrict need, const int pow2) {
+                                           int64_t *restrict need, int64_t *restrict any_need,
+                                           const int pow2) {
     const double B = (double)w->block, invB = 1.0 / B, inv = w->inv_res, j0 = w->j0, i0 = w->i0;
     const double reach_max = (double)w->block * w->res_m;
     const double bnx = (double)w->bnx, bny = (double)w->bny;
     const float *restrict bt = w->block_top_m;
     const int32_t sentinel = (int32_t)(w->bnx * w->bny);
+    int64_t any = 0;
     for (size_t k = 0; k < m; k++) {
         const double ca = shoal_world_clamp_index(x[k] * inv - j0);
         const double cb = shoal_world_clamp_index(y[k] * inv - i0);
@@ -337,18 +349,22 @@ static SHOAL_WORLD_KERNEL void reject_loop(const shoal_world *w, size_t m, const
         const double t = (double)bt[q];
         top[k] = t;
         const double zr = z[k] + rb[k];
-        need[k] = !((rb[k] <= reach_max) & (zr < t));
+        const int64_t nk = !((rb[k] <= reach_max) & (zr < t));
+        need[k] = nk;
+        any |= nk;
     }
+    *any_need = any;
 }
 
 static SHOAL_WORLD_KERNEL void collide_reject(const shoal_world *w, size_t m,
                                               const double *restrict x, const double *restrict y,
                                               const double *restrict z, const double *restrict rb,
-                                              double *restrict top, int64_t *restrict need) {
+                                              double *restrict top, int64_t *restrict need,
+                                              int64_t *restrict any_need) {
     if ((w->block & (w->block - 1)) == 0)
-        reject_loop(w, m, x, y, z, rb, top, need, 1);
+        reject_loop(w, m, x, y, z, rb, top, need, any_need, 1);
     else
-        reject_loop(w, m, x, y, z, rb, top, need, 0);
+        reject_loop(w, m, x, y, z, rb, top, need, any_need, 0);
 }
 
 /* Lane i's hull points, nose to fins, against solid ground; its bounding sphere (radius Rb)
@@ -397,8 +413,8 @@ static void collide_lane(const shoal_world *w, const shoal_world_hull *hull, siz
 SHOAL_WORLD_DISPATCH(collide_reject,
                      (const shoal_world *w, size_t m, const double *restrict x,
                       const double *restrict y, const double *restrict z, const double *restrict rb,
-                      double *restrict top, int64_t *restrict need),
-                     (w, m, x, y, z, rb, top, need), w->avx2)
+                      double *restrict top, int64_t *restrict need, int64_t *restrict any_need),
+                     (w, m, x, y, z, rb, top, need, any_need), w->avx2)
 
 /* same[k] = 1 where lane i0 + k's hull numbers equal lane i0 + k − 1's (k ≥ 1; same[0] is not
  * written). Equal numbers give the same bound: it is a function of them (−0 and +0 alike). */
@@ -467,14 +483,15 @@ void shoal_world_collide(const shoal_world *w, const shoal_world_hull *hull, siz
             }
             rb[k] = hb;
         }
+        int64_t any = 1;
         if (small)
-            collide_reject_any(w, m, x + i0, y + i0, z + i0, rb, top, need);
+            collide_reject_any(w, m, x + i0, y + i0, z + i0, rb, top, need, &any);
         else
             for (size_t k = 0; k < m; k++) {
                 top[k] = block_top(w, x[i0 + k], y[i0 + k]);
                 need[k] = !(rb[k] <= (double)w->block * w->res_m && z[i0 + k] + rb[k] < top[k]);
             }
-        for (size_t k = 0; k < m; k++)
+        for (size_t k = 0; any && k < m; k++) /* (none: every lane in open water) */
             if (need[k])
                 collide_lane(w, hull, i0 + k, rb[k], top[k], x, y, z, qw, qx, qy, qz, hit, cx, cy,
                              cz);

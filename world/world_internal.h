@@ -183,6 +183,7 @@ struct shoal_world {
      * top voxel, so the ray is cast there too (NULL when surf.kind is NONE). */
     shoal_world_surface surf;
     unsigned char *sb_obst;
+    int sb_any_obst; /* some column of sb_obst is 1 */
     shoal_world_current *current;
     int avx2; /* the query kernels' AVX2 build runs (the CPU has it; SHOAL_WORLD_DISPATCH) */
 };
