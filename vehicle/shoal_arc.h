@@ -25,13 +25,7 @@
 
 #include <math.h>
 
-#ifndef SHOAL_ALWAYS_INLINE
-#if defined(__GNUC__)
-#define SHOAL_ALWAYS_INLINE __attribute__((always_inline)) inline
-#else
-#define SHOAL_ALWAYS_INLINE inline
-#endif
-#endif
+#include "shoal_math.h" /* SHOAL_ALWAYS_INLINE */
 
 /* π/4 as the nearest double and the rest (π/4 − PIO4_HI, to double precision). */
 #define SHOAL_ARC_PIO4_HI 7.85398163397448278999e-01

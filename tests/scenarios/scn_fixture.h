@@ -341,4 +341,26 @@ static inline void scn_dds_line_run(const char *dir, const char *name, const cha
 }
 #endif
 
+/* The run of scn is refused with exit 1, its message starting `shoal: FILE:LINE:COLUMN: ` (file
+ * = at, the scenario unless the error is in another file) and holding says; nothing written. */
+static inline void scn_refused(const char *dir, const char *scn, const char *at, int line,
+                               int column, const char *says) {
+    char out[400], errf[1400], want[1600];
+    snprintf(out, sizeof out, "%s/out_bad", dir);
+    const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
+    CHECK_ABS(scn_run(dir, "bad", args), 1, 0, "refused with exit 1");
+    snprintf(errf, sizeof errf, "%s/bad.err", dir);
+    char *e = scn_slurp(errf);
+    snprintf(want, sizeof want, "shoal: %s:%d:%d: ", at ? at : scn, line, column);
+    const int where = e && strstr(e, want) == e, ok = e && strstr(e, says);
+    CHECK(where, "error starts with file:line:column");
+    CHECK(ok, "error names the field");
+    if (!where || !ok) fprintf(stderr, "  want '%s...%s', got '%s'\n", want, says, e ? e : "");
+    free(e);
+    struct stat st;
+    char sj[1400];
+    snprintf(sj, sizeof sj, "%s/summary.json", out);
+    CHECK(stat(sj, &st) != 0, "nothing written");
+}
+
 #endif

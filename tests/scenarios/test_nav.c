@@ -230,27 +230,6 @@ static void test_plot_estimate(void) {
     scn_rmtree(dir);
 }
 
-/* A refusal: the scenario `scn` exits 1 and its error starts with file:line:column and says
- * `says`. */
-static void refused(const char *dir, const char *scn, int line, int column, const char *says) {
-    char out[400], errf[1400], want[1600];
-    snprintf(out, sizeof out, "%s/out", dir);
-    const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
-    CHECK_ABS(scn_run(dir, "bad", args), 1, 0, "refused with exit 1");
-    snprintf(errf, sizeof errf, "%s/bad.err", dir);
-    char *e = scn_slurp(errf);
-    snprintf(want, sizeof want, "shoal: %s:%d:%d: ", scn, line, column);
-    const int at = e && strstr(e, want) == e, ok = e && strstr(e, says);
-    CHECK(at, "error starts with file:line:column");
-    CHECK(ok, "error names the field");
-    if (!at || !ok) fprintf(stderr, "  want '%s...%s', got '%s'\n", want, says, e ? e : "");
-    free(e);
-    struct stat st;
-    char sj[1400];
-    snprintf(sj, sizeof sj, "%s/summary.json", out);
-    CHECK(stat(sj, &st) != 0, "nothing written");
-}
-
 /* The survey group's `navigation:` sits on the line after "  - name: survey" and two more. */
 static int survey_line(const char *scn) {
     char *t = scn_slurp(scn);
@@ -302,7 +281,7 @@ static void test_refusals(void) {
     scn_tmpdir(dir, sizeof dir, "navbad");
     REQUIRE(survey_with(dir, "gps.yaml", "    navigation: gps_only\n", scn, sizeof scn) == 0,
             "variant");
-    refused(dir, scn, survey_line(scn), 17, "field 'navigation': 'gps_only'");
+    scn_refused(dir, scn, NULL, survey_line(scn), 17, "field 'navigation': 'gps_only'");
     /* a CTD vehicle without its navigation section: no module declares an AHRS */
     REQUIRE(getcwd(cwd, sizeof cwd), "cwd");
     snprintf(veh, sizeof veh, "%s/blind_vehicle.yaml", dir);
@@ -328,7 +307,7 @@ static void test_refusals(void) {
     fputs(t, f);
     fclose(f);
     free(t);
-    refused(dir, scn, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
+    scn_refused(dir, scn, NULL, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
     /* an AHRS but no velocity source (no DVL, no speed sensor): dead reckoning has nothing to
      * integrate, so neither mode is accepted (the model's own speed is no sensor) */
     REQUIRE(write_catalogue_without(dir, 1, veh, sizeof veh) == 0,
@@ -352,7 +331,7 @@ static void test_refusals(void) {
                  "field 'navigation': %s needs a velocity source, but vehicle 'novel' has no "
                  "module declaring a dvl or a speed sensor",
                  m ? "dead_reckoning" : "ekf");
-        refused(dir, scn, survey_line(scn), 17, says);
+        scn_refused(dir, scn, NULL, survey_line(scn), 17, says);
     }
     scn_rmtree(dir);
 }
@@ -437,7 +416,7 @@ static void test_drop_velocity(void) {
                      "source (navigation %s needs a dvl or a speed sensor, and no module left "
                      "declares one)",
                      modes[m]);
-            refused(dir, scn, 10, 38, says);
+            scn_refused(dir, scn, NULL, 10, 38, says);
         } else {
             char out[400];
             snprintf(out, sizeof out, "%s/out_truth", dir);

@@ -45,28 +45,6 @@ static void write_scenario(const char *dir, const char *name, const char *group,
     fclose(f);
 }
 
-/* The run of scn is refused with exit 1, its message starting `shoal: FILE:LINE:COLUMN: ` (file
- * = at, the scenario unless the error is in another file) and holding says; nothing written. */
-static void refused(const char *dir, const char *scn, const char *at, int line, int column,
-                    const char *says) {
-    char out[400], errf[1400], want[1600];
-    snprintf(out, sizeof out, "%s/out_bad", dir);
-    const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
-    CHECK_ABS(scn_run(dir, "bad", args), 1, 0, "refused with exit 1");
-    snprintf(errf, sizeof errf, "%s/bad.err", dir);
-    char *e = scn_slurp(errf);
-    snprintf(want, sizeof want, "shoal: %s:%d:%d: ", at ? at : scn, line, column);
-    const int where = e && strstr(e, want) == e, ok = e && strstr(e, says);
-    CHECK(where, "error starts with file:line:column");
-    CHECK(ok, "error names the field");
-    if (!where || !ok) fprintf(stderr, "  want '%s...%s', got '%s'\n", want, says, e ? e : "");
-    free(e);
-    struct stat st;
-    char sj[1400];
-    snprintf(sj, sizeof sj, "%s/summary.json", out);
-    CHECK(stat(sj, &st) != 0, "nothing written");
-}
-
 static void test_runs(const char *dir, const char *boat) {
     char scn[1400], line[1600], out[400];
     for (int k = 0; k < 2; k++) {
@@ -116,19 +94,20 @@ static void test_refusals(const char *dir, const char *boat) {
              "field 'kind': auv, but vehicle 'boat' is a surface craft (%s says kind: surface); "
              "leave the key out or say surface",
              boat);
-    refused(dir, scn, NULL, 7, 11, says);
+    scn_refused(dir, scn, NULL, 7, 11, says);
     /* a group of one kind: the second member an AUV's file (line 6, column 28 + the path) */
     write_vehicle(dir, "sub", BOAT, "auv", auv, sizeof auv);
     snprintf(line, sizeof line, "    vehicles: [%s, %s]\n", boat, auv);
     write_scenario(dir, "mixed.yaml", line, scn, sizeof scn);
-    refused(dir, scn, NULL, 6, (int)(strlen("    vehicles: [") + strlen(boat) + 3),
-            "field 'vehicles': 'boat' is a surface craft but 'sub' is an auv (their files' kind:)");
+    scn_refused(dir, scn, NULL, 6, (int)(strlen("    vehicles: [") + strlen(boat) + 3),
+                "field 'vehicles': 'boat' is a surface craft but 'sub' is an auv (their files' "
+                "kind:)");
     /* an unknown kind in the vehicle file: at its own line 4, column 7 */
     char odd[600];
     write_vehicle(dir, "odd", BOAT, "boat", odd, sizeof odd);
     snprintf(line, sizeof line, "    vehicle: %s\n", odd);
     write_scenario(dir, "odd_scn.yaml", line, scn, sizeof scn);
-    refused(dir, scn, odd, 4, 7, "field 'kind': 'boat' (auv or surface)");
+    scn_refused(dir, scn, odd, 4, 7, "field 'kind': 'boat' (auv or surface)");
     /* a surface craft cannot follow the seabed: at the group's vehicle key (line 6, column 14),
      * the message saying where the kind came from */
     snprintf(line, sizeof line,
@@ -140,9 +119,10 @@ static void test_refusals(const char *dir, const char *boat) {
     REQUIRE(f, "scenario file");
     fprintf(f, "scenario: vkind\nseed: 1\nduration_s: 20\ngroups:\n  - name: boat\n%s", line);
     fclose(f);
-    refused(dir, scn, NULL, 6, 14,
-            "field 'vehicle': a surface vehicle (its file says kind: surface) cannot follow the "
-            "seabed (altitude_m)");
+    scn_refused(dir, scn, NULL, 6, 14,
+                "field 'vehicle': a surface vehicle (its file says kind: surface) cannot follow "
+                "the "
+                "seabed (altitude_m)");
 }
 
 int main(void) {
