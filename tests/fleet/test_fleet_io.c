@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "fleet_fixture.h"
+#include "catalogue_fixture.h"
 
 static char tmpdir[256];
 
@@ -81,48 +82,6 @@ static void bad(const char *text, shoal_status want, int line, const char *needl
 
 #define HEAD "fleet: bad\nentries:\n  - vehicle: %s/vehicle/starfish_ctd.yaml\n"
 
-/* TMPDIR/novel.yaml: the StarFish catalogue (from the repository at root) with its DVL taken out
- * of the navigation section and the tail's speed sensor made a depth sensor, and
- * TMPDIR/novel_vehicle.yaml, a CTD vehicle of it: an AHRS, nothing that measures velocity. */
-static int write_no_velocity(const char *root, char *veh, size_t n) {
-    char src[1024], cat[600];
-    snprintf(src, sizeof src, "%s/modules/catalogue/starfish.yaml", root);
-    FILE *in = fopen(src, "r");
-    snprintf(cat, sizeof cat, "%s/novel.yaml", tmpdir);
-    FILE *f = in ? fopen(cat, "w") : NULL;
-    if (!f) {
-        if (in) fclose(in);
-        return -1;
-    }
-    char line[1024];
-    int skip = 0;
-    while (fgets(line, sizeof line, in)) {
-        if (skip && !strncmp(line, "        ", 8)) continue; /* the removed item's keys */
-        skip = 0;
-        if (!strcmp(line, "      - kind: dvl\n")) {
-            skip = 1;
-            continue;
-        }
-        if (!strcmp(line, "      - kind: speed\n")) {
-            skip = 1;
-            fputs("      - kind: depth\n        sigma_m: 0.05\n", f);
-            continue;
-        }
-        fputs(line, f);
-    }
-    fclose(in);
-    fclose(f);
-    snprintf(veh, n, "%s/novel_vehicle.yaml", tmpdir);
-    f = fopen(veh, "w");
-    if (!f) return -1;
-    fprintf(f,
-            "vehicle: novel\ncatalogue: %s\n"
-            "modules: [nose_plain, nav_dvl, battery, ctd_payload, tail_finned, prop_starfish]\n"
-            "water_density: 1030\nk_cf: 10\n",
-            cat);
-    return fclose(f);
-}
-
 static void test_bad(void) {
     char cwd[512], t[2048];
     REQUIRE(getcwd(cwd, sizeof cwd) != NULL, "cwd");
@@ -197,7 +156,8 @@ static void test_bad(void) {
         snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
         bad(t, SHOAL_ERR_MISSING, 4,
             "field 'navigation': ekf needs a heading, but vehicle 'blind'");
-        REQUIRE(write_no_velocity(cwd, veh, sizeof veh) == 0, "catalogue without velocity");
+        REQUIRE(shoal_test_catalogue_without(cwd, tmpdir, 1, veh, sizeof veh) == 0,
+                "catalogue without velocity");
         snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
         bad(t, SHOAL_ERR_MISSING, 4,
             "field 'navigation': ekf needs a velocity source, but vehicle 'novel' has no module "

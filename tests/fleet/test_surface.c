@@ -118,15 +118,20 @@ static void surface_entry(shoal_fleet_entry *e, shoal_ctrl_scheme scheme) {
     e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.2, 5.0, 0.5 * FX_PI};
 }
 
-static void test_projection(void) {
-    static shoal_fleet_entry e;
-    surface_entry(&e, SHOAL_CTRL_LQR);
+/* The fleet of the one entry e, on one thread. */
+static shoal_fleet *fleet_of(shoal_fleet_entry *e) {
     shoal_fleet_def def;
     shoal_fleet_def_default(&def);
     def.threads = 1;
-    def.entries = &e;
+    def.entries = e;
     def.nentries = 1;
-    shoal_fleet *f = fx_create(&def);
+    return fx_create(&def);
+}
+
+static void test_projection(void) {
+    static shoal_fleet_entry e;
+    surface_entry(&e, SHOAL_CTRL_LQR);
+    shoal_fleet *f = fleet_of(&e);
     /* roll 10°, pitch 5°, heading 30°, 3 m deep, heaving and rolling */
     const double eul[3] = {10.0 * FX_PI / 180.0, 5.0 * FX_PI / 180.0, 30.0 * FX_PI / 180.0};
     double x[SHOAL_NSTATE] = {0, 0, 3.0, 0, 0, 0, 0, 1.0, 0.0, 0.2, 0.1, 0.05, 0.0};
@@ -152,12 +157,7 @@ static void test_projection(void) {
 static void test_fleet_lane(shoal_ctrl_scheme scheme) {
     static shoal_fleet_entry e;
     surface_entry(&e, scheme);
-    shoal_fleet_def def;
-    shoal_fleet_def_default(&def);
-    def.threads = 1;
-    def.entries = &e;
-    def.nentries = 1;
-    shoal_fleet *f = fx_create(&def);
+    shoal_fleet *f = fleet_of(&e);
     int off = 0, fins = 0;
     for (int s = 0; s < 12000; s++) {
         shoal_fleet_step(f, 1);
@@ -194,14 +194,7 @@ static void test_snapshot(void) {
     plain = e; /* the same lanes, mission and control, but not a surface craft */
     plain.vehicle.surface = 0;
     plain.start.origin_m[2] = 2.0;
-    shoal_fleet_def da, db;
-    shoal_fleet_def_default(&da);
-    shoal_fleet_def_default(&db);
-    da.threads = db.threads = 1;
-    da.entries = &e;
-    db.entries = &plain;
-    da.nentries = db.nentries = 1;
-    shoal_fleet *a = fx_create(&da), *b = fx_create(&db);
+    shoal_fleet *a = fleet_of(&e), *b = fleet_of(&plain);
     shoal_fleet_step(a, 500);
     void *snap = NULL;
     size_t len = 0;

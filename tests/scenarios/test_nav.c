@@ -14,6 +14,7 @@
  *     refused with file:line:column naming the field, exit 1, nothing written.
  */
 #include "scn_fixture.h"
+#include "catalogue_fixture.h"
 
 static const char *const SURVEY = "scenarios/starfish_survey.yaml";
 static const char *const AT = "    control: {scheme: lqr}\n    mission:\n      type: survey\n"
@@ -239,43 +240,6 @@ static int survey_line(const char *scn) {
     return line;
 }
 
-/* DIR/novel.yaml: the StarFish catalogue with the tail's speed sensor made a depth sensor (a
- * module keeps a sensors: list) and, with dvl_too, its DVL taken out of the navigation section,
- * and DIR/novel_vehicle.yaml, a CTD vehicle of it: an AHRS, and nothing that measures velocity
- * (dvl_too) or only the navigation section's DVL. */
-static int write_catalogue_without(const char *dir, int dvl_too, char *veh, size_t n) {
-    char *t = scn_slurp("modules/catalogue/starfish.yaml"), cat[600], cwd[1024];
-    if (!t || !getcwd(cwd, sizeof cwd)) return -1;
-    snprintf(cat, sizeof cat, "%s/novel.yaml", dir);
-    FILE *f = fopen(cat, "w");
-    if (!f) return -1;
-    for (const char *p = t; *p;) {
-        const int dvl = dvl_too && !strncmp(p, "      - kind: dvl\n", 18),
-                  speed = !strncmp(p, "      - kind: speed\n", 20);
-        if (dvl || speed) { /* the item and its 8-space indented keys */
-            p = strchr(p, '\n') + 1;
-            while (!strncmp(p, "        ", 8)) p = strchr(p, '\n') + 1;
-            if (speed) fputs("      - kind: depth\n        sigma_m: 0.05\n", f);
-            continue;
-        }
-        const char *e = strchr(p, '\n');
-        const size_t len = e ? (size_t)(e - p) + 1 : strlen(p);
-        fwrite(p, 1, len, f);
-        p += len;
-    }
-    fclose(f);
-    free(t);
-    snprintf(veh, n, "%s/novel_vehicle.yaml", dir);
-    f = fopen(veh, "w");
-    if (!f) return -1;
-    fprintf(f,
-            "vehicle: novel\ncatalogue: %s\n"
-            "modules: [nose_plain, nav_dvl, battery, ctd_payload, tail_finned, prop_starfish]\n"
-            "water_density: 1030\nk_cf: 10\n",
-            cat);
-    return fclose(f);
-}
-
 static void test_refusals(void) {
     char dir[256], scn[1300], veh[1300], cwd[1024];
     scn_tmpdir(dir, sizeof dir, "navbad");
@@ -310,7 +274,7 @@ static void test_refusals(void) {
     scn_refused(dir, scn, NULL, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
     /* an AHRS but no velocity source (no DVL, no speed sensor): dead reckoning has nothing to
      * integrate, so neither mode is accepted (the model's own speed is no sensor) */
-    REQUIRE(write_catalogue_without(dir, 1, veh, sizeof veh) == 0,
+    REQUIRE(shoal_test_catalogue_without(".", dir, 1, veh, sizeof veh) == 0,
             "catalogue and vehicle without velocity");
     for (int m = 0; m < 2; m++) {
         snprintf(line, sizeof line, "    navigation: %s\n    vehicle: %s\n",
@@ -336,6 +300,22 @@ static void test_refusals(void) {
     scn_rmtree(dir);
 }
 
+/* The scenario file scn: one vehicle `ctd` of vehicle file veh at 5 m, on navigation mode, for
+ * duration_s, its navigation section dropped at 20 s (the event on line 10, its drop value at
+ * column 38). */
+static void write_drop_scenario(const char *scn, const char *name, int duration_s, const char *veh,
+                                const char *mode) {
+    FILE *f = fopen(scn, "w");
+    REQUIRE(f, "scenario file");
+    fprintf(f,
+            "scenario: %s\nseed: 3\nduration_s: %d\ngroups:\n  - name: ctd\n"
+            "    vehicle: %s\n    placement: {at: [0, 0, 5]}\n"
+            "    navigation: %s\nevents:\n"
+            "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n",
+            name, duration_s, veh, mode);
+    REQUIRE(fclose(f) == 0, "scenario file written");
+}
+
 /* Dropping the navigation section in flight: the suite changes at that instant, and the event
  * log says so, with the velocity source the navigation falls back on (the tail's speed estimate:
  * through the water, plus the estimated current for the EKF). */
@@ -350,16 +330,10 @@ static void test_drop_sensors(void) {
          "; velocity source dvl -> speed: the ekf on the propeller's speed estimate through the "
          "water plus its estimated current"};
     for (int m = 0; m < 2; m++) {
+        char veh[1200];
         snprintf(scn, sizeof scn, "%s/drop_%s.yaml", dir, modes[m]);
-        FILE *f = fopen(scn, "w");
-        REQUIRE(f, "scenario file");
-        fprintf(f,
-                "scenario: navdrop\nseed: 3\nduration_s: 40\ngroups:\n  - name: ctd\n"
-                "    vehicle: %s/vehicle/starfish_ctd.yaml\n    placement: {at: [0, 0, 5]}\n"
-                "    navigation: %s\nevents:\n"
-                "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n",
-                cwd, modes[m]);
-        fclose(f);
+        snprintf(veh, sizeof veh, "%s/vehicle/starfish_ctd.yaml", cwd);
+        write_drop_scenario(scn, "navdrop", 40, veh, modes[m]);
         snprintf(out, sizeof out, "%s/out_%s", dir, modes[m]);
         const char *args[] = {"run", scn, "-o", out, "--no-plots", NULL};
         const int rc = scn_run(dir, "run", args);
@@ -395,20 +369,12 @@ static void test_drop_sensors(void) {
 static void test_drop_velocity(void) {
     char dir[256], scn[600], veh[1300];
     scn_tmpdir(dir, sizeof dir, "navdropv");
-    REQUIRE(write_catalogue_without(dir, 0, veh, sizeof veh) == 0, "vehicle with a DVL only");
+    REQUIRE(shoal_test_catalogue_without(".", dir, 0, veh, sizeof veh) == 0,
+            "vehicle with a DVL only");
     static const char *const modes[3] = {"dead_reckoning", "ekf", "truth"};
     for (int m = 0; m < 3; m++) {
         snprintf(scn, sizeof scn, "%s/dropv_%s.yaml", dir, modes[m]);
-        FILE *f = fopen(scn, "w");
-        REQUIRE(f, "scenario file");
-        /* the event on line 10, its drop value at column 38 */
-        fprintf(f,
-                "scenario: navdropv\nseed: 3\nduration_s: 30\ngroups:\n  - name: ctd\n"
-                "    vehicle: %s\n    placement: {at: [0, 0, 5]}\n"
-                "    navigation: %s\nevents:\n"
-                "  - {time_s: 20, vehicle: ctd, drop: nav_dvl}\n",
-                veh, modes[m]);
-        fclose(f);
+        write_drop_scenario(scn, "navdropv", 30, veh, modes[m]);
         if (m < 2) {
             char says[300];
             snprintf(says, sizeof says,
