@@ -1,5 +1,6 @@
-/* catalogue_fixture.h — a StarFish catalogue with velocity sensors taken out, for the tests of
- * what a navigating vehicle needs (tests/fleet and tests/scenarios). */
+/* catalogue_fixture.h — StarFish vehicles short of sensors (no navigation section; a catalogue
+ * with its velocity sensors taken out), for the tests of what a navigating vehicle needs
+ * (tests/fleet and tests/scenarios). */
 #ifndef SHOAL_CATALOGUE_FIXTURE_H
 #define SHOAL_CATALOGUE_FIXTURE_H
 
@@ -47,6 +48,19 @@ static inline int shoal_test_catalogue_without(const char *root, const char *dir
             "modules: [nose_plain, nav_dvl, battery, ctd_payload, tail_finned, prop_starfish]\n"
             "water_density: 1030\nk_cf: 10\n",
             cat);
+    return fclose(f);
+}
+
+/* The vehicle file path: a CTD vehicle of ROOT's StarFish catalogue without its navigation
+ * section, so no module declares an AHRS. 0, or -1 if it could not be written. */
+static inline int shoal_test_blind_vehicle(const char *root, const char *path) {
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fprintf(f,
+            "vehicle: blind\ncatalogue: %s/modules/catalogue/starfish.yaml\n"
+            "modules: [nose_plain, battery, ctd_payload, tail_finned, prop_starfish]\n"
+            "water_density: 1030\nk_cf: 10\n",
+            root);
     return fclose(f);
 }
 

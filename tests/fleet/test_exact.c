@@ -98,6 +98,23 @@ static void test_one_vehicle(const char *path, shoal_ctrl_scheme scheme) {
     shoal_fleet_destroy(f);
 }
 
+/* 64 lanes of the five StarFish configurations (13, 13, 13, 13, 12; LQR, PID, feedback
+ * linearisation, LQR, PID, on the dive-and-turn schedule) in e, their fleet in def: 2 threads,
+ * blocks of 16 so several blocks and both threads are used, kernel isa. */
+static void sixty_four(shoal_fleet_entry e[5], shoal_fleet_def *def, shoal_fleet_isa isa) {
+    shoal_fleet_def_default(def);
+    def->threads = 2;
+    def->block = 16;
+    def->isa = isa;
+    const unsigned counts[5] = {13, 13, 13, 13, 12};
+    const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
+                                          SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
+    for (int k = 0; k < 5; k++)
+        fx_entry(&e[k], fx_files[k], counts[k], schemes[k], 0.3 * k, 100.0 * k);
+    def->entries = e;
+    def->nentries = 5;
+}
+
 /* Test 2: 64 vehicles of the five StarFish configurations, every control scheme (LQR, PID,
  * feedback linearisation) and both kinds of guidance (the dive-and-turn schedule; a 30 m square
  * of waypoints relative to each start, as in tests/control/test_guidance.c); every lane equals its
@@ -106,28 +123,17 @@ static void test_one_vehicle(const char *path, shoal_ctrl_scheme scheme) {
 static void test_mixed(unsigned control_every, shoal_fleet_isa isa) {
     static shoal_fleet_entry e[5];
     shoal_fleet_def def;
-    shoal_fleet_def_default(&def);
-    def.threads = 2;
-    def.block = 16;
+    sixty_four(e, &def, isa);
     def.control_every = control_every;
-    def.isa = isa;
-    const unsigned counts[5] = {13, 13, 13, 13, 12};
-    const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
-                                          SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
-    for (int k = 0; k < 5; k++) {
-        fx_entry(&e[k], fx_files[k], counts[k], schemes[k], 0.3 * k, 100.0 * k);
-        if (k >= 3) { /* waypoints: a 30 m square at 5 m depth */
-            shoal_ctrl_mission *m = &e[k].mission.waypoints;
-            e[k].mission.kind = SHOAL_FLEET_WAYPOINTS;
-            e[k].mission.relative = 1;
-            m->n = 4;
-            const double sq[4][2] = {{30, 0}, {30, 30}, {0, 30}, {0, 0}};
-            for (int w = 0; w < 4; w++)
-                m->wp[w] = (shoal_ctrl_waypoint){sq[w][0], sq[w][1], 5.0, 0, 0.0};
-        }
+    for (int k = 3; k < 5; k++) { /* waypoints: a 30 m square at 5 m depth */
+        shoal_ctrl_mission *m = &e[k].mission.waypoints;
+        e[k].mission.kind = SHOAL_FLEET_WAYPOINTS;
+        e[k].mission.relative = 1;
+        m->n = 4;
+        const double sq[4][2] = {{30, 0}, {30, 30}, {0, 30}, {0, 0}};
+        for (int w = 0; w < 4; w++)
+            m->wp[w] = (shoal_ctrl_waypoint){sq[w][0], sq[w][1], 5.0, 0, 0.0};
     }
-    def.entries = e;
-    def.nentries = 5;
     char what[128];
     snprintf(what, sizeof what, "mixed fleet of 64 == each vehicle alone (control every %u, %s)",
              control_every, shoal_fleet_isa_name(isa));
@@ -144,19 +150,9 @@ static void test_mixed(unsigned control_every, shoal_fleet_isa isa) {
 static void test_surface(shoal_fleet_isa isa) {
     static shoal_fleet_entry e[5];
     shoal_fleet_def def;
-    shoal_fleet_def_default(&def);
-    def.threads = 2;
-    def.block = 16;
-    def.isa = isa;
-    const unsigned counts[5] = {13, 13, 13, 13, 12};
-    const shoal_ctrl_scheme schemes[5] = {SHOAL_CTRL_LQR, SHOAL_CTRL_PID, SHOAL_CTRL_FL,
-                                          SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
-    for (int k = 0; k < 5; k++) {
-        fx_entry(&e[k], fx_files[k], counts[k], schemes[k], 0.3 * k, 100.0 * k);
-        if (k == 1 || k == 3) shoal_fleet_make_surface(&e[k].vehicle, &e[k].control);
-    }
-    def.entries = e;
-    def.nentries = 5;
+    sixty_four(e, &def, isa);
+    shoal_fleet_make_surface(&e[1].vehicle, &e[1].control);
+    shoal_fleet_make_surface(&e[3].vehicle, &e[3].control);
     char what[128];
     snprintf(what, sizeof what, "surface and free lanes, 64 == each vehicle alone (%s)",
              shoal_fleet_isa_name(isa));

@@ -145,14 +145,7 @@ static void test_bad(void) {
     {
         char veh[1024];
         snprintf(veh, sizeof veh, "%s/blind.yaml", tmpdir);
-        FILE *f = fopen(veh, "w");
-        REQUIRE(f, "vehicle file");
-        fprintf(f,
-                "vehicle: blind\ncatalogue: %s/modules/catalogue/starfish.yaml\n"
-                "modules: [nose_plain, battery, ctd_payload, tail_finned, prop_starfish]\n"
-                "water_density: 1030\nk_cf: 10\n",
-                cwd);
-        fclose(f);
+        REQUIRE(shoal_test_blind_vehicle(cwd, veh) == 0, "vehicle file");
         snprintf(t, sizeof t, "fleet: bad\nentries:\n  - vehicle: %s\n    navigation: ekf\n", veh);
         bad(t, SHOAL_ERR_MISSING, 4,
             "field 'navigation': ekf needs a heading, but vehicle 'blind'");

@@ -249,14 +249,7 @@ static void test_refusals(void) {
     /* a CTD vehicle without its navigation section: no module declares an AHRS */
     REQUIRE(getcwd(cwd, sizeof cwd), "cwd");
     snprintf(veh, sizeof veh, "%s/blind_vehicle.yaml", dir);
-    FILE *f = fopen(veh, "w");
-    REQUIRE(f, "vehicle file");
-    fprintf(f,
-            "vehicle: blind\ncatalogue: %s/modules/catalogue/starfish.yaml\n"
-            "modules: [nose_plain, battery, ctd_payload, tail_finned, prop_starfish]\n"
-            "water_density: 1030\nk_cf: 10\n",
-            cwd);
-    fclose(f);
+    REQUIRE(shoal_test_blind_vehicle(cwd, veh) == 0, "vehicle file");
     char line[1500];
     snprintf(line, sizeof line, "    navigation: ekf\n    vehicle: %s\n", veh);
     REQUIRE(survey_with(dir, "blind.yaml", line, scn, sizeof scn) == 0, "variant");
@@ -267,9 +260,10 @@ static void test_refusals(void) {
     REQUIRE(vs, "the survey group's vehicles");
     char *end = strchr(vs, '\n');
     memset(vs, ' ', (size_t)(end - vs)); /* blank the line: the group keeps `vehicle:` */
-    f = fopen(scn, "w");
+    FILE *f = fopen(scn, "w");
+    REQUIRE(f, "scenario file");
     fputs(t, f);
-    fclose(f);
+    REQUIRE(fclose(f) == 0, "scenario file written");
     free(t);
     scn_refused(dir, scn, NULL, survey_line(scn), 17, "ekf needs a heading, but vehicle 'blind'");
     /* an AHRS but no velocity source (no DVL, no speed sensor): dead reckoning has nothing to
