@@ -60,6 +60,26 @@ static void schedule_at(const shoal_ctrl_schedule *s, double t, shoal_ctrl_setpo
     *sp = s->sp[k];
 }
 
+void shoal_fleet_lane_guidance(const shoal_fleet_mission *mission, uint64_t step, double dt_s,
+                               unsigned control_every, const double pos_m[3], double altitude_m,
+                               const double origin_m[2], shoal_ctrl_setpoint *sp,
+                               shoal_ctrl_guidance *guid) {
+    const unsigned every = control_every ? control_every : 1;
+    if (mission->kind == SHOAL_FLEET_WAYPOINTS) {
+        double pos[3] = {pos_m[0], pos_m[1], pos_m[2]};
+        if (mission->relative) {
+            pos[0] -= origin_m[0];
+            pos[1] -= origin_m[1];
+        }
+        const double alt = isfinite(altitude_m) ? altitude_m : -1.0;
+        /* As run.c: the guidance clock starts at the first step. */
+        shoal_ctrl_guidance_step(&mission->waypoints, guid, pos, alt, 1,
+                                 step ? (double)every * dt_s : 0.0, sp);
+    } else {
+        schedule_at(&mission->schedule, (double)step * dt_s, sp);
+    }
+}
+
 int shoal_fleet_lane_control_begin(const shoal_fleet_vehicle *veh,
                                    const shoal_fleet_mission *mission, uint64_t step, double dt_s,
                                    unsigned control_every, const double x[SHOAL_NSTATE],
@@ -85,20 +105,8 @@ int shoal_fleet_lane_control_begin_at(
     const unsigned every = control_every ? control_every : 1;
     if (step % every != 0) return 0;
     const double dtc = (double)every * dt_s;
-    if (!manual) {
-        if (mission->kind == SHOAL_FLEET_WAYPOINTS) {
-            double pos[3] = {x[0], x[1], x[2]};
-            if (mission->relative) {
-                pos[0] -= origin_m[0];
-                pos[1] -= origin_m[1];
-            }
-            const double alt = isfinite(altitude_m) ? altitude_m : -1.0;
-            /* As run.c: the guidance clock starts at the first step. */
-            shoal_ctrl_guidance_step(&mission->waypoints, guid, pos, alt, 1, step ? dtc : 0.0, sp);
-        } else {
-            schedule_at(&mission->schedule, (double)step * dt_s, sp);
-        }
-    }
+    if (!manual)
+        shoal_fleet_lane_guidance(mission, step, dt_s, every, x, altitude_m, origin_m, sp, guid);
     shoal_ctrl_step_begin_at(&veh->design, &veh->v, ctrl, x, th, psi, act, nu_c, sp, dtc, cmd,
                              pend);
     return 1;

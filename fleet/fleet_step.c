@@ -428,23 +428,13 @@ shoal_fleet_rk4_fn shoal_fleet_rk4_kernel(shoal_fleet_isa isa) {
 
 /* ---------------------------------------------------------------- the scalar parts */
 
-static void lane_gather(const struct shoal_fleet *f, size_t i, double x[SHOAL_NSTATE]) {
-    const size_t cap = f->cap;
-    for (int k = 0; k < 3; k++) x[k] = f->st.pos[k * cap + i];
-    for (int k = 0; k < 4; k++) x[3 + k] = f->st.quat[k * cap + i];
-    for (int k = 0; k < 6; k++) x[7 + k] = f->st.nu[k * cap + i];
-}
-
-/* The pitch and yaw of lanes [c0, c0 + nc) from their quaternions: shoal_quat_pitch's and
+/* The pitch and yaw of nc lanes from their quaternions' rows: shoal_quat_pitch's and
  * shoal_quat_yaw's expressions (vehicle/shoal_arc.h, plain arithmetic), so the same bits, in one
- * loop over the lanes that vectorises (frozen lanes too: their values are not read). Compiled
- * for each instruction set as the RK4 is, and picked by the fleet's (-ffp-contract=off: every
- * width gives the same bits). */
-static SHOAL_ALWAYS_INLINE void angles_body(const struct shoal_fleet *f, size_t c0, size_t nc,
-                                            double *restrict th, double *restrict psi) {
-    const size_t cap = f->cap;
-    const double *restrict qw = f->st.quat + c0, *restrict qx = f->st.quat + cap + c0;
-    const double *restrict qy = f->st.quat + 2 * cap + c0, *restrict qz = f->st.quat + 3 * cap + c0;
+ * loop over the lanes that vectorises. Compiled for each instruction set as the RK4 is, and
+ * picked by the fleet's (-ffp-contract=off: every width gives the same bits). */
+static SHOAL_ALWAYS_INLINE void angles_body(const double *restrict qw, const double *restrict qx,
+                                            const double *restrict qy, const double *restrict qz,
+                                            size_t nc, double *restrict th, double *restrict psi) {
     SHOAL_FLEET_SIMD
     for (size_t j = 0; j < nc; j++) {
         th[j] = shoal_arc_pitch(qw[j], qx[j], qy[j], qz[j]);
@@ -452,106 +442,187 @@ static SHOAL_ALWAYS_INLINE void angles_body(const struct shoal_fleet *f, size_t 
     }
 }
 
-static void angles_baseline(const struct shoal_fleet *f, size_t c0, size_t nc, double *th,
-                            double *psi) {
-    angles_body(f, c0, nc, th, psi);
-}
-
+#define ANGLES_ARGS                                                                  \
+    const double *restrict qw, const double *restrict qx, const double *restrict qy, \
+        const double *restrict qz, size_t nc, double *restrict th, double *restrict psi
+static void angles_baseline(ANGLES_ARGS) { angles_body(qw, qx, qy, qz, nc, th, psi); }
 #ifdef SHOAL_FLEET_X86
-__attribute__((target("avx2"), flatten)) static void
-angles_avx2(const struct shoal_fleet *f, size_t c0, size_t nc, double *th, double *psi) {
-    angles_body(f, c0, nc, th, psi);
+__attribute__((target("avx2"), flatten)) static void angles_avx2(ANGLES_ARGS) {
+    angles_body(qw, qx, qy, qz, nc, th, psi);
 }
-__attribute__((target("avx512f"), flatten)) static void
-angles_avx512(const struct shoal_fleet *f, size_t c0, size_t nc, double *th, double *psi) {
-    angles_body(f, c0, nc, th, psi);
+__attribute__((target("avx512f"), flatten)) static void angles_avx512(ANGLES_ARGS) {
+    angles_body(qw, qx, qy, qz, nc, th, psi);
 }
 #endif
 
-static void chunk_angles(const struct shoal_fleet *f, size_t c0, size_t nc, double *th,
-                         double *psi) {
+/* The angles of nc lanes whose quaternion rows are q[0..3]. */
+static void chunk_angles(const struct shoal_fleet *f, double (*q)[SHOAL_CTRL_LANES_MAX], size_t nc,
+                         double *th, double *psi) {
 #ifdef SHOAL_FLEET_X86
     if (f->isa == SHOAL_FLEET_ISA_AVX512) {
-        angles_avx512(f, c0, nc, th, psi);
+        angles_avx512(q[0], q[1], q[2], q[3], nc, th, psi);
         return;
     }
     if (f->isa == SHOAL_FLEET_ISA_AVX2) {
-        angles_avx2(f, c0, nc, th, psi);
+        angles_avx2(q[0], q[1], q[2], q[3], nc, th, psi);
         return;
     }
 #endif
-    angles_baseline(f, c0, nc, th, psi);
+    angles_baseline(q[0], q[1], q[2], q[3], nc, th, psi);
 }
 
-/* Guidance and control of lanes [c0, c0 + nc), nc ≤ SHOAL_CTRL_LANES_MAX, on a control step:
- * each lane's guidance and laws (shoal_fleet_lane_control_begin), then the lanes' thrust → rate
- * inversions together (shoal_ctrl_thrust_to_rate_lanes: each lane's own iterations, interleaved),
- * then each lane's speed report (shoal_ctrl_step_end). Per lane, the calls and their arguments
- * are shoal_fleet_lane_control's: the reference's bits. */
+/* dst[j] = row[lane[j]] for the m active lanes of a chunk starting at lane c0 (dense: they
+ * are c0, c0 + 1, …, a copy). */
+static inline void row_gather(double *restrict dst, const double *restrict row, const size_t *lane,
+                              size_t c0, size_t m, int dense) {
+    if (dense) {
+        memcpy(dst, row + c0, m * sizeof *dst);
+        return;
+    }
+    for (size_t j = 0; j < m; j++) dst[j] = row[lane[j]];
+}
+
+static inline void row_scatter(double *restrict row, const double *restrict src, const size_t *lane,
+                               size_t c0, size_t m, int dense) {
+    if (dense) {
+        memcpy(row + c0, src, m * sizeof *src);
+        return;
+    }
+    for (size_t j = 0; j < m; j++) row[lane[j]] = src[j];
+}
+
+/* Guidance and control of lanes [c0, c0 + nc) on a control step, nc ≤ SHOAL_CTRL_LANES_MAX, all
+ * of one configuration (so of one vehicle and one controller design). The lanes' inputs are
+ * gathered into rows, then each phase runs over all of them: the navigation's sensed values
+ * (per lane), the angles (one vectorised loop), guidance (per lane; a schedule's setpoint once
+ * per mission), then vehicle/control's phases for lanes of one design (shoal_ctrl_lanes_shape,
+ * the feedback-linearisation laws, shoal_ctrl_lanes_begin, the thrust inversions together,
+ * shoal_ctrl_lanes_end). Per lane, the calls' arithmetic and arguments are
+ * shoal_fleet_lane_control's: the reference's bits. */
 static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t step,
                           unsigned every) {
+    enum { LM = SHOAL_CTRL_LANES_MAX };
     const size_t cap = f->cap;
     shoal_fleet_state_soa *S = &f->st;
-    size_t lane[SHOAL_CTRL_LANES_MAX];
-    shoal_ctrl_pending pend[SHOAL_CTRL_LANES_MAX];
-    shoal_ctrl_thrust_job job[SHOAL_CTRL_LANES_MAX];
-    double th[SHOAL_CTRL_LANES_MAX], psi[SHOAL_CTRL_LANES_MAX];
-    chunk_angles(f, c0, nc, th, psi);
+    size_t lane[LM];
     size_t m = 0;
-    for (size_t i = c0; i < c0 + nc; i++) {
-        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
-        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
-        const shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
-        shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
-        if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH && isnan(f->nv.est[i])) {
-            /* the estimate starts at the true position at the lane's first step */
-            f->nv.est[i] = S->pos[i];
-            f->nv.est[cap + i] = S->pos[cap + i];
-        }
-        double x[SHOAL_NSTATE];
-        lane_gather(f, i, x);
-        /* guidance reads the estimated position; the inner loops the sensed depth, attitude,
-         * rates and altitude (shoal_fleet_nav_sense); velocities stay the truth */
-        double alt = f->ln.altitude[i];
-        double th_i = th[i - c0], psi_i = psi[i - c0];
-        if (f->nav_on && f->ln.nav_mode[i] != SHOAL_NAV_TRUTH) {
-            x[0] = f->nv.est[i];
-            x[1] = f->nv.est[cap + i];
-            shoal_fleet_nav_sense(f, i, step, x, &alt);
-            th_i = shoal_quat_pitch(x + 3); /* of the sensed attitude */
-            psi_i = shoal_quat_yaw(x + 3);
-        }
-        shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i], S->setpoint[2 * cap + i]};
-        const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
-        double nu_c[6];
-        for (int k = 0; k < 6; k++) nu_c[k] = f->ln.nuc[(size_t)k * cap + i];
-        shoal_fleet_lane_control_begin_at(&cf->veh, &f->missions[f->ln.entry[i]], step, f->dt_s,
-                                          every, x, th_i, psi_i, &act, nu_c, alt, origin,
-                                          S->manual[i], &sp, &f->bl.ctrl[i], &f->bl.guid[i], &cmd,
-                                          &pend[m]);
-        S->setpoint[i] = sp.u_m_s;
-        S->setpoint[cap + i] = sp.z_m;
-        S->setpoint[2 * cap + i] = sp.psi_rad;
-        S->cmd[i] = cmd.delta_r_rad;
-        S->cmd[cap + i] = cmd.delta_s_rad;
-        lane[m] = i;
-        job[m].v = &cf->veh.v;
-        job[m].T_N = pend[m].T_N;
-        job[m].u_r_m_s = pend[m].u_r_m_s;
-        m++;
-    }
-    shoal_ctrl_thrust_to_rate_lanes(job, m);
+    for (size_t i = c0; i < c0 + nc; i++)
+        if (S->status[i] != SHOAL_FLEET_FROZEN) lane[m++] = i;
+    if (!m) return;
+    const int dense = m == nc;
+    const shoal_fleet_config *cf = f->configs[f->ln.config[c0]];
+    const shoal_vehicle *v = &cf->veh.v;
+    const shoal_ctrl_design *d = &cf->veh.design;
     const double dtc = (double)every * f->dt_s;
+
+    /* the lanes' state (x's order: pos, quat, ν), actuators, current, altitude and setpoints */
+    double x[SHOAL_NSTATE][LM], act[3][LM], nuc[6][LM], alt[LM], sp[3][LM];
+    for (int k = 0; k < 3; k++) row_gather(x[k], S->pos + k * cap, lane, c0, m, dense);
+    for (int k = 0; k < 4; k++) row_gather(x[3 + k], S->quat + k * cap, lane, c0, m, dense);
+    for (int k = 0; k < 6; k++) row_gather(x[7 + k], S->nu + k * cap, lane, c0, m, dense);
+    row_gather(act[0], S->fin, lane, c0, m, dense);
+    row_gather(act[1], S->fin + cap, lane, c0, m, dense);
+    row_gather(act[2], S->prop, lane, c0, m, dense);
+    for (int k = 0; k < 6; k++) row_gather(nuc[k], f->ln.nuc + k * cap, lane, c0, m, dense);
+    row_gather(alt, f->ln.altitude, lane, c0, m, dense);
+    for (int k = 0; k < 3; k++) row_gather(sp[k], S->setpoint + k * cap, lane, c0, m, dense);
+
+    /* guidance reads the estimated position; the inner loops the sensed depth, attitude, rates
+     * and altitude (shoal_fleet_nav_sense); velocities stay the truth */
+    if (f->nav_on)
+        for (size_t j = 0; j < m; j++) {
+            const size_t i = lane[j];
+            if (f->ln.nav_mode[i] == SHOAL_NAV_TRUTH) continue;
+            if (isnan(f->nv.est[i])) {
+                /* the estimate starts at the true position at the lane's first step */
+                f->nv.est[i] = S->pos[i];
+                f->nv.est[cap + i] = S->pos[cap + i];
+            }
+            double xi[SHOAL_NSTATE];
+            for (int k = 0; k < SHOAL_NSTATE; k++) xi[k] = x[k][j];
+            xi[0] = f->nv.est[i];
+            xi[1] = f->nv.est[cap + i];
+            shoal_fleet_nav_sense(f, i, step, xi, &alt[j]);
+            for (int k = 0; k < SHOAL_NSTATE; k++) x[k][j] = xi[k];
+        }
+
+    shoal_ctrl_lanes L;
+    L.count = m;
+    chunk_angles(f, x + 3, m, L.th_rad, L.psi_rad); /* of the sensed attitude */
+
+    /* the setpoints: a schedule's depends on its mission and the step only */
+    const shoal_fleet_mission *sched = NULL;
+    shoal_ctrl_setpoint sched_sp = {0, 0, 0};
     for (size_t j = 0; j < m; j++) {
         const size_t i = lane[j];
-        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
-        const shoal_ctrl_setpoint sp = {S->setpoint[i], S->setpoint[cap + i],
-                                        S->setpoint[2 * cap + i]};
-        shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
-        shoal_ctrl_step_end(&cf->veh.design, &f->bl.ctrl[i], &sp, &pend[j], job[j].ret,
-                            job[j].n_rps, dtc, &cmd);
-        S->cmd[2 * cap + i] = cmd.n_rps;
+        if (S->manual[i]) continue;
+        const shoal_fleet_mission *ms = &f->missions[f->ln.entry[i]];
+        shoal_ctrl_setpoint s = {sp[0][j], sp[1][j], sp[2][j]};
+        if (ms == sched) {
+            s = sched_sp;
+        } else {
+            const double pos[3] = {x[0][j], x[1][j], x[2][j]};
+            const double origin[2] = {f->ln.origin[i], f->ln.origin[cap + i]};
+            shoal_fleet_lane_guidance(ms, step, f->dt_s, every, pos, alt[j], origin, &s,
+                                      &f->bl.guid[i]);
+            if (ms->kind != SHOAL_FLEET_WAYPOINTS && ms->schedule.n > 0) {
+                sched = ms;
+                sched_sp = s;
+            }
+        }
+        sp[0][j] = s.u_m_s;
+        sp[1][j] = s.z_m;
+        sp[2][j] = s.psi_rad;
     }
+
+    for (size_t j = 0; j < m; j++) L.s[j] = &f->bl.ctrl[lane[j]];
+    memcpy(L.z_m, x[2], m * sizeof(double));
+    for (size_t j = 0; j < m; j++) L.u_r_m_s[j] = x[7][j] - nuc[0][j];
+    memcpy(L.q_rad_s, x[11], m * sizeof(double));
+    memcpy(L.r_rad_s, x[12], m * sizeof(double));
+    memcpy(L.sp_u_m_s, sp[0], m * sizeof(double));
+    memcpy(L.sp_z_m, sp[1], m * sizeof(double));
+    memcpy(L.sp_psi_rad, sp[2], m * sizeof(double));
+    shoal_ctrl_lanes_shape(d, &L, dtc);
+    const int fl_u = d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_FL;
+    const int fl_z = d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_FL;
+    const int fl_psi = d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_FL;
+    if (fl_u || fl_z || fl_psi)
+        for (size_t j = 0; j < m; j++) {
+            double xj[SHOAL_NSTATE], cj[6];
+            for (int k = 0; k < SHOAL_NSTATE; k++) xj[k] = x[k][j];
+            for (int k = 0; k < 6; k++) cj[k] = nuc[k][j];
+            const shoal_actuators aj = {act[0][j], act[1][j], act[2][j]};
+            shoal_ctrl_fl_eval e;
+            int na;
+            shoal_ctrl_fl_prepare(v, xj, &aj, cj, &e);
+            if (fl_u) L.fl_T_N[j] = shoal_ctrl_fl_speed_at(v, &e, &aj, &d->cfg.fl, sp[0][j], &na);
+            if (fl_z)
+                L.fl_ds_rad[j] = shoal_ctrl_fl_depth_at(v, &e, xj, &aj, &d->cfg.fl, L.z_d_m[j],
+                                                        &na);
+            if (fl_psi)
+                L.fl_dr_rad[j] = shoal_ctrl_fl_heading_at(v, &e, xj, L.psi_rad[j], &aj, &d->cfg.fl,
+                                                          L.psi_d_rad[j], &na);
+        }
+    shoal_ctrl_lanes_begin(d, v, &L, dtc);
+    shoal_ctrl_thrust_job job[LM];
+    int tsat[LM];
+    double n[LM];
+    for (size_t j = 0; j < m; j++) {
+        job[j].v = v;
+        job[j].T_N = L.T_N[j];
+        job[j].u_r_m_s = L.u_r_m_s[j];
+    }
+    shoal_ctrl_thrust_to_rate_lanes(job, m);
+    for (size_t j = 0; j < m; j++) {
+        tsat[j] = job[j].ret;
+        n[j] = job[j].n_rps;
+    }
+    shoal_ctrl_lanes_end(d, &L, tsat, n, dtc);
+    for (int k = 0; k < 3; k++) row_scatter(S->setpoint + k * cap, sp[k], lane, c0, m, dense);
+    row_scatter(S->cmd, L.dr_rad, lane, c0, m, dense);
+    row_scatter(S->cmd + cap, L.ds_rad, lane, c0, m, dense);
+    row_scatter(S->cmd + 2 * cap, n, lane, c0, m, dense);
 }
 
 /* Guidance, control and actuators of lanes [b0, b0 + nb) at step `step`. */
@@ -560,10 +631,14 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
     const unsigned every = f->control_every ? f->control_every : 1;
     shoal_fleet_state_soa *S = &f->st;
     if (step % every == 0) {
-        for (size_t c0 = b0; c0 < b0 + nb; c0 += SHOAL_CTRL_LANES_MAX) {
-            const size_t left = b0 + nb - c0;
-            chunk_control(f, c0, left < SHOAL_CTRL_LANES_MAX ? left : SHOAL_CTRL_LANES_MAX, step,
-                          every);
+        /* chunks of at most SHOAL_CTRL_LANES_MAX lanes of one configuration */
+        for (size_t c0 = b0; c0 < b0 + nb;) {
+            const size_t end = b0 + nb - c0 < SHOAL_CTRL_LANES_MAX ? b0 + nb
+                                                                   : c0 + SHOAL_CTRL_LANES_MAX;
+            size_t c1 = c0 + 1;
+            while (c1 < end && f->ln.config[c1] == f->ln.config[c0]) c1++;
+            chunk_control(f, c0, c1 - c0, step, every);
+            c0 = c1;
         }
     } else if (f->nav_on) {
         for (size_t i = b0; i < b0 + nb; i++)

@@ -556,6 +556,15 @@ int shoal_fleet_lane_control_begin_at(
     const shoal_actuators *act, const double nu_c[6], double altitude_m, const double origin_m[2],
     int manual, shoal_ctrl_setpoint *sp, shoal_ctrl_state *ctrl, shoal_ctrl_guidance *guid,
     shoal_actuators *cmd, shoal_ctrl_pending *pend);
+/* The guidance part of a control step (what shoal_fleet_lane_control_begin_at does first unless
+ * the lane is under manual command): the mission's setpoint into *sp, from the waypoint
+ * guidance at position pos_m (NED; relative to origin_m for a relative mission) and altitude
+ * (NaN: none), or from the schedule at step·dt. A schedule's setpoint depends on the mission
+ * and the step alone. */
+void shoal_fleet_lane_guidance(const shoal_fleet_mission *mission, uint64_t step, double dt_s,
+                               unsigned control_every, const double pos_m[3], double altitude_m,
+                               const double origin_m[2], shoal_ctrl_setpoint *sp,
+                               shoal_ctrl_guidance *guid);
 
 /* Containment test of one state after a step (the fleet runs it per lane, so does the
  * reference): SHOAL_FLEET_REASON_NONE or the reason it must be frozen. */

@@ -10,9 +10,14 @@
 #include "fleet_fixture.h"
 
 /* Step a fleet and, beside it, one reference per lane built from an independently assembled
- * vehicle; compare every lane after every chunk of `chunk` steps. */
-static void compare(shoal_fleet_def *def, unsigned steps, unsigned chunk, const char *what) {
+ * vehicle; compare every lane after every chunk of `chunk` steps. prep (NULL: none) acts on the
+ * new fleet before the references are taken from it and freezes `frozen` lanes; post (NULL:
+ * none) checks the fleet at the end. */
+static void compare_prep(shoal_fleet_def *def, unsigned steps, unsigned chunk, const char *what,
+                         void (*prep)(shoal_fleet *f), size_t frozen,
+                         void (*post)(const shoal_fleet *f)) {
     shoal_fleet *f = fx_create(def);
+    if (prep) prep(f);
     printf("%s: %s kernel\n", what, shoal_fleet_isa_name(shoal_fleet_isa_used(f)));
     const size_t n = shoal_fleet_size(f);
     shoal_fleet_vehicle *own = calloc(def->nentries, sizeof *own);
@@ -54,11 +59,16 @@ static void compare(shoal_fleet_def *def, unsigned steps, unsigned chunk, const 
                 "largest state difference %.3g\n",
                 what, bad, first_bad, bad_step, worst);
     CHECK(bad == 0, what);
-    /* Not trivially equal: every lane moved and nobody was frozen. */
-    CHECK(shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN) == 0, "no lane frozen");
+    /* Not trivially equal: every lane moved and nobody was frozen but prep's. */
+    CHECK(shoal_fleet_count_status(f, SHOAL_FLEET_FROZEN) == frozen, "no lane frozen");
+    if (post) post(f);
     free(ref);
     free(own);
     shoal_fleet_destroy(f);
+}
+
+static void compare(shoal_fleet_def *def, unsigned steps, unsigned chunk, const char *what) {
+    compare_prep(def, steps, chunk, what, NULL, 0, NULL);
 }
 
 /* Test 1: one vehicle, 60 s dive-and-turn with controllers on, step by step. */
@@ -178,11 +188,67 @@ static void test_surface(shoal_fleet_isa isa) {
     shoal_fleet_destroy(f);
 }
 
+/* Lanes 5 and 40 frozen from the start, lanes 9 and 47 under a setpoint command (manual). */
+static void freeze_and_command(shoal_fleet *f) {
+    shoal_fleet_freeze(f, 5);
+    shoal_fleet_freeze(f, 40);
+    shoal_error err;
+    REQUIRE(shoal_fleet_command(f, 9, SHOAL_FLEET_SET_DEPTH | SHOAL_FLEET_SET_HEADING, 0.0, 8.0,
+                                -2.5, &err) == SHOAL_OK,
+            "command lane 9");
+    REQUIRE(shoal_fleet_command(f, 47, SHOAL_FLEET_SET_SPEED, 1.0, 0.0, 0.0, &err) == SHOAL_OK,
+            "command lane 47");
+}
+
+/* The last entry's lanes (52–63) saturated their speed loop and froze its ξ, so the test went
+ * through those branches. */
+static void speed_saturated(const shoal_fleet *f) {
+    shoal_fleet_view view;
+    shoal_fleet_get_view(f, &view);
+    size_t sat = 0;
+    for (size_t i = 52; i < 64; i++)
+        sat += view.ctrl[i].sat_steps[SHOAL_CTRL_SPEED] > 0 &&
+               view.ctrl[i].int_frozen[SHOAL_CTRL_SPEED] > 0;
+    CHECK(sat == 12, "every lane of the 4 m/s entry saturated its speed loop and froze its xi");
+}
+
+/* Test 4: a scheme per loop. The fleet runs control over the lanes of one configuration at a
+ * time, a phase per loop for all of them (shoal_ctrl_lanes_*); these entries give every scheme
+ * on every loop, next to every other, with LQR integrators, reference shaping off on one entry,
+ * frozen lanes inside a control chunk (so the chunk's active lanes are not contiguous) and
+ * lanes under manual command: each lane equals its vehicle stepped alone, bit for bit. The
+ * entries (speed, depth, heading): (LQR+ξ, PID, FL), (FL, LQR+ξ, PID), (PID, FL, LQR+ξ),
+ * (off, off, off), (LQR+ξ, LQR+ξ, LQR+ξ, shaping off, 4 m/s from 20 s: beyond its propeller). */
+static void test_schemes(unsigned control_every) {
+    static shoal_fleet_entry e[5];
+    shoal_fleet_def def;
+    sixty_four(e, &def, SHOAL_FLEET_ISA_AUTO);
+    def.control_every = control_every;
+    def.block = 32;
+    const shoal_ctrl_scheme P = SHOAL_CTRL_PID, Q = SHOAL_CTRL_LQR, F = SHOAL_CTRL_FL,
+                            O = SHOAL_CTRL_OFF;
+    const shoal_ctrl_scheme loops[5][3] = {{Q, P, F}, {F, Q, P}, {P, F, Q}, {O, O, O}, {Q, Q, Q}};
+    for (int k = 0; k < 5; k++)
+        for (int l = 0; l < SHOAL_CTRL_NLOOP; l++) {
+            e[k].control.scheme[l] = loops[k][l];
+            e[k].control.lqr.integrator[l] = loops[k][l] == Q;
+        }
+    e[4].control.shaping.enabled = 0;
+    /* and past what its propeller gives from 20 s on, so the speed loop saturates (ξ frozen) */
+    e[4].mission.schedule.sp[1].u_m_s = 4.0;
+    char what[128];
+    snprintf(what, sizeof what, "a scheme per loop, 64 == each vehicle alone (control every %u)",
+             control_every);
+    compare_prep(&def, 3000, 100, what, freeze_and_command, 2, speed_saturated);
+}
+
 int main(void) {
     test_one_vehicle("vehicle/starfish_ctd.yaml", SHOAL_CTRL_LQR);
     test_one_vehicle("vehicle/starfish_sonar.yaml", SHOAL_CTRL_PID);
     test_one_vehicle("vehicle/remus100.yaml", SHOAL_CTRL_LQR); /* rated-form propeller */
     test_mixed(1, SHOAL_FLEET_ISA_AUTO);
+    test_schemes(1);
+    test_schemes(3);
     /* Every kernel this CPU has: the same bits as the scalar reference, lane by lane. */
     const shoal_fleet_isa isas[3] = {SHOAL_FLEET_ISA_SSE2, SHOAL_FLEET_ISA_AVX2,
                                      SHOAL_FLEET_ISA_AVX512};

@@ -357,3 +357,158 @@ void shoal_ctrl_step(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_c
     const int tsat = shoal_ctrl_thrust_to_rate(v, p.u_r_m_s, p.T_N, &n);
     shoal_ctrl_step_end(d, s, sp, &p, tsat, n, dt_s, cmd);
 }
+
+/* ---- many vehicles of one design: shoal_ctrl_step_begin_at / _end in phases over lanes ---- */
+
+void shoal_ctrl_lanes_shape(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, double dt_s) {
+    for (size_t j = 0; j < L->count; j++) {
+        const shoal_ctrl_setpoint sp = {L->sp_u_m_s[j], L->sp_z_m[j], L->sp_psi_rad[j]};
+        shape(d, L->s[j], L->z_m[j], L->psi_rad[j], &sp, dt_s, &L->z_d_m[j], &L->psi_d_rad[j]);
+    }
+}
+
+/* The speed law's thrust demand of every lane (shoal_ctrl_step_begin_at's speed switch). */
+static void lanes_speed(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_lanes *L,
+                        double dt_s) {
+    const size_t n = L->count;
+    const double Xuu = v->c.Xuu;
+    const double *u = L->u_r_m_s, *ud = L->sp_u_m_s;
+    double *T = L->T_N;
+    switch (d->cfg.scheme[SHOAL_CTRL_SPEED]) {
+    case SHOAL_CTRL_PID:
+        for (size_t j = 0; j < n; j++)
+            T[j] = shoal_ctrl_pid_speed(&L->s[j]->pid, u[j], ud[j], dt_s);
+        break;
+    case SHOAL_CTRL_LQR:
+        if (d->lqr.integrator[SHOAL_CTRL_SPEED]) {
+            const double k0 = d->lqr.K_speed_aug[0], k1 = d->lqr.K_speed_aug[1];
+            for (size_t j = 0; j < n; j++)
+                T[j] = -Xuu * ud[j] * fabs(ud[j]) -
+                       (k0 * (u[j] - ud[j]) + k1 * L->s[j]->lqr_int[SHOAL_CTRL_SPEED]);
+        } else {
+            const double k = d->lqr.K_speed;
+            for (size_t j = 0; j < n; j++) T[j] = -Xuu * ud[j] * fabs(ud[j]) - k * (u[j] - ud[j]);
+        }
+        break;
+    case SHOAL_CTRL_FL: memcpy(T, L->fl_T_N, n * sizeof *T); break;
+    default:
+        for (size_t j = 0; j < n; j++) T[j] = -Xuu * ud[j] * fabs(ud[j]);
+        break;
+    }
+}
+
+/* The depth law's raw δs of every lane (shoal_ctrl_step_begin_at's depth switch). */
+static void lanes_depth_law(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, double dt_s,
+                            double *ds) {
+    const size_t n = L->count;
+    const double *z = L->z_m, *zd = L->z_d_m, *th = L->th_rad, *q = L->q_rad_s;
+    switch (d->cfg.scheme[SHOAL_CTRL_DEPTH]) {
+    case SHOAL_CTRL_PID:
+        for (size_t j = 0; j < n; j++)
+            ds[j] = shoal_ctrl_pid_depth(&L->s[j]->pid, z[j], th[j], q[j], zd[j], dt_s);
+        break;
+    case SHOAL_CTRL_LQR:
+        if (d->lqr.integrator[SHOAL_CTRL_DEPTH]) {
+            const double *k = d->lqr.K_depth_aug;
+            for (size_t j = 0; j < n; j++)
+                ds[j] = -(k[0] * q[j] + k[1] * (z[j] - zd[j]) + k[2] * th[j] +
+                          k[3] * L->s[j]->lqr_int[SHOAL_CTRL_DEPTH]);
+        } else {
+            const double *k = d->lqr.K_depth;
+            for (size_t j = 0; j < n; j++)
+                ds[j] = -(k[0] * q[j] + k[1] * (z[j] - zd[j]) + k[2] * th[j]);
+        }
+        break;
+    case SHOAL_CTRL_FL: memcpy(ds, L->fl_ds_rad, n * sizeof *ds); break;
+    default:
+        for (size_t j = 0; j < n; j++) ds[j] = 0.0;
+        break;
+    }
+}
+
+/* The heading law's raw δr of every lane (shoal_ctrl_step_begin_at's heading switch). */
+static void lanes_heading_law(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, double dt_s,
+                              double *dr) {
+    const size_t n = L->count;
+    const double *psi = L->psi_rad, *psid = L->psi_d_rad, *r = L->r_rad_s;
+    switch (d->cfg.scheme[SHOAL_CTRL_HEADING]) {
+    case SHOAL_CTRL_PID:
+        for (size_t j = 0; j < n; j++)
+            dr[j] = shoal_ctrl_pid_heading(&L->s[j]->pid, psi[j], r[j], psid[j], dt_s);
+        break;
+    case SHOAL_CTRL_LQR:
+        if (d->lqr.integrator[SHOAL_CTRL_HEADING]) {
+            const double *k = d->lqr.K_heading_aug;
+            for (size_t j = 0; j < n; j++)
+                dr[j] = -(k[0] * r[j] + k[1] * shoal_ctrl_wrap_pi(psi[j] - psid[j]) +
+                          k[2] * L->s[j]->lqr_int[SHOAL_CTRL_HEADING]);
+        } else {
+            const double *k = d->lqr.K_heading;
+            for (size_t j = 0; j < n; j++)
+                dr[j] = -(k[0] * r[j] + k[1] * shoal_ctrl_wrap_pi(psi[j] - psid[j]));
+        }
+        break;
+    case SHOAL_CTRL_FL: memcpy(dr, L->fl_dr_rad, n * sizeof *dr); break;
+    default:
+        for (size_t j = 0; j < n; j++) dr[j] = 0.0;
+        break;
+    }
+}
+
+void shoal_ctrl_lanes_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_lanes *L,
+                            double dt_s) {
+    const size_t n = L->count;
+    const double dmax = d->delta_max_rad;
+    double raw[SHOAL_CTRL_LANES_MAX];
+    lanes_speed(d, v, L, dt_s);
+
+    /* depth: the report, the clamp and ξ as shoal_ctrl_step_begin_at */
+    lanes_depth_law(d, L, dt_s, raw);
+    const int depth_pid = d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_PID;
+    const int depth_xi = d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_LQR &&
+                         d->lqr.integrator[SHOAL_CTRL_DEPTH];
+    for (size_t j = 0; j < n; j++) {
+        shoal_ctrl_state *s = L->s[j];
+        int sat = 0;
+        const double ds = raw[j], ds_c = clamp_fin(ds, dmax, &sat);
+        note(s, SHOAL_CTRL_DEPTH, ds, sat || (depth_pid && s->pid.s_depth.saturated));
+        L->ds_rad[j] = ds_c;
+        const double z = L->z_m[j], z_d = L->z_d_m[j];
+        const int depth_moving = d->cfg.shaping.enabled &&
+                                 (s->ref_z_m != L->sp_z_m[j] || z_d != s->ref_z_m);
+        if (depth_xi && !depth_moving)
+            integrate(s, SHOAL_CTRL_DEPTH, d->lqr.K_depth_aug[3], z - z_d, ds - ds_c, dt_s);
+    }
+
+    /* heading */
+    lanes_heading_law(d, L, dt_s, raw);
+    const int heading_pid = d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_PID;
+    const int heading_xi = d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_LQR &&
+                           d->lqr.integrator[SHOAL_CTRL_HEADING];
+    for (size_t j = 0; j < n; j++) {
+        shoal_ctrl_state *s = L->s[j];
+        int sat = 0;
+        const double dr = raw[j], dr_c = clamp_fin(dr, dmax, &sat);
+        note(s, SHOAL_CTRL_HEADING, dr, sat || (heading_pid && s->pid.s_heading.saturated));
+        L->dr_rad[j] = dr_c;
+        if (heading_xi && !(d->cfg.shaping.enabled && s->ref_psi_rad != L->sp_psi_rad[j]))
+            integrate(s, SHOAL_CTRL_HEADING, d->lqr.K_heading_aug[2],
+                      shoal_ctrl_wrap_pi(L->psi_rad[j] - L->psi_d_rad[j]), dr - dr_c, dt_s);
+    }
+}
+
+void shoal_ctrl_lanes_end(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, const int *tsat,
+                          const double *n_rps, double dt_s) {
+    const int pid = d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_PID;
+    const int xi = d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_LQR &&
+                   d->lqr.integrator[SHOAL_CTRL_SPEED];
+    for (size_t j = 0; j < L->count; j++) {
+        shoal_ctrl_state *s = L->s[j];
+        note(s, SHOAL_CTRL_SPEED, L->T_N[j], tsat[j] == 1 || (pid && s->pid.s_speed.saturated));
+        if (xi)
+            integrate(s, SHOAL_CTRL_SPEED, d->lqr.K_speed_aug[1], L->u_r_m_s[j] - L->sp_u_m_s[j],
+                      tsat[j] == 1 ? (n_rps[j] > 0.0 ? 1.0 : -1.0) : 0.0, dt_s);
+        s->t_s += dt_s;
+        s->steps++;
+    }
+}

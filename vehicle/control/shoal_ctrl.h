@@ -555,6 +555,47 @@ void shoal_ctrl_step_end(const shoal_ctrl_design *d, shoal_ctrl_state *s,
                          const shoal_ctrl_setpoint *sp, const shoal_ctrl_pending *pend, int tsat,
                          double n, double dt_s, shoal_actuators *cmd);
 
+/* shoal_ctrl_step_begin_at and shoal_ctrl_step_end for up to SHOAL_CTRL_LANES_MAX vehicles of
+ * ONE design and vehicle, in phases over the lanes (ctrl.c), which a fleet runs for the lanes of
+ * one configuration: the design's schemes are the same on every lane, so each phase is one loop
+ * with no scheme dispatch inside it, and the feedback-linearisation laws and the thrust
+ * inversion can be evaluated over all the lanes together in between. Per lane, every operation,
+ * its order and its tests are the single-vehicle functions' (the same static helpers): lane j
+ * ends with the bits shoal_ctrl_step_begin_at (with the same th, psi, and nu_c non-NULL) then
+ * shoal_ctrl_step_end give its controller state s[j] and commands. The phases, in order:
+ *   the caller fills count, s and the inputs;
+ *   shoal_ctrl_lanes_shape    the shaped references z_d, psi_d (as shoal_ctrl_step_begin_at);
+ *   the caller fills fl_T / fl_ds / fl_dr for the loops whose scheme is SHOAL_CTRL_FL, with
+ *                             what shoal_ctrl_fl_{speed,depth,heading}_at give at z_d, psi_d;
+ *   shoal_ctrl_lanes_begin    the laws, the fin commands (clamped) and their reports, the thrust
+ *                             demand T (to invert at u_r);
+ *   the caller inverts T at u_r (shoal_ctrl_thrust_to_rate's bits);
+ *   shoal_ctrl_lanes_end      the speed loop's report and the clocks. */
+typedef struct shoal_ctrl_lanes {
+    size_t count; /* ≤ SHOAL_CTRL_LANES_MAX */
+    shoal_ctrl_state *s[SHOAL_CTRL_LANES_MAX];
+    /* in: per lane, what shoal_ctrl_step_begin_at reads of x, th, psi, nu_c and the setpoint */
+    double z_m[SHOAL_CTRL_LANES_MAX];     /* depth x[2] */
+    double u_r_m_s[SHOAL_CTRL_LANES_MAX]; /* surge through the water x[7] − nu_c[0] */
+    double q_rad_s[SHOAL_CTRL_LANES_MAX], r_rad_s[SHOAL_CTRL_LANES_MAX]; /* x[11], x[12] */
+    double th_rad[SHOAL_CTRL_LANES_MAX], psi_rad[SHOAL_CTRL_LANES_MAX];
+    double sp_u_m_s[SHOAL_CTRL_LANES_MAX], sp_z_m[SHOAL_CTRL_LANES_MAX];
+    double sp_psi_rad[SHOAL_CTRL_LANES_MAX];
+    /* shoal_ctrl_lanes_shape's out: the depth and heading the laws track */
+    double z_d_m[SHOAL_CTRL_LANES_MAX], psi_d_rad[SHOAL_CTRL_LANES_MAX];
+    /* the caller's, for the feedback-linearisation loops: the laws' values (N, rad, rad) */
+    double fl_T_N[SHOAL_CTRL_LANES_MAX], fl_ds_rad[SHOAL_CTRL_LANES_MAX];
+    double fl_dr_rad[SHOAL_CTRL_LANES_MAX];
+    /* shoal_ctrl_lanes_begin's out: the thrust demand and the clamped fin commands */
+    double T_N[SHOAL_CTRL_LANES_MAX], ds_rad[SHOAL_CTRL_LANES_MAX], dr_rad[SHOAL_CTRL_LANES_MAX];
+} shoal_ctrl_lanes;
+void shoal_ctrl_lanes_shape(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, double dt_s);
+void shoal_ctrl_lanes_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_lanes *L,
+                            double dt_s);
+/* tsat[j], n_rps[j]: the inversion's return value and rate for lane j. */
+void shoal_ctrl_lanes_end(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, const int *tsat,
+                          const double *n_rps, double dt_s);
+
 /* ---- closed-loop runs and metrics (run.c) ---- */
 
 #define SHOAL_CTRL_MAX_SEGMENTS 32
