@@ -625,6 +625,158 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     row_scatter(S->cmd + 2 * cap, n, lane, c0, m, dense);
 }
 
+/* The end of the run of lanes of lane i's configuration, at most `end`. */
+static inline size_t config_run_end(const struct shoal_fleet *f, size_t i, size_t end) {
+    const uint32_t c = f->ln.config[i];
+    size_t k = i + 1;
+    while (k < end && f->ln.config[k] == c) k++;
+    return k;
+}
+
+/* x clamped to [−lim, lim], NaN kept: vehicle/actuators.c's clampd (a minimum then a maximum). */
+static SHOAL_ALWAYS_INLINE double act_clamp(double x, double lim) {
+    const double hi = lim < x ? lim : x;
+    return -lim > hi ? -lim : hi;
+}
+
+/* shoal_actuators_step_with(v, …, dt, decay) on lanes [c0, c0 + nc), all of vehicle v, in one
+ * loop over the lanes: its expressions, with its tests on v's limits (the same for every lane)
+ * taken out of the loop; a frozen lane's values are written back unchanged. */
+static SHOAL_ALWAYS_INLINE void actuators_body(struct shoal_fleet *f, const shoal_vehicle *v,
+                                               double decay, size_t c0, size_t nc) {
+    const size_t cap = f->cap;
+    const uint8_t *restrict status = f->st.status + c0;
+    double *restrict dr = f->st.fin + c0, *restrict ds = f->st.fin + cap + c0;
+    double *restrict n = f->st.prop + c0;
+    const double *restrict cr = f->st.cmd + c0, *restrict cs = f->st.cmd + cap + c0;
+    const double *restrict cn = f->st.cmd + 2 * cap + c0;
+    const double dmax = v->delta_max_rad, step = v->rate_max_rad_s * f->dt_s;
+    const int fin_sat = dmax > 0.0, fin_rate = !(v->rate_max_rad_s <= 0.0);
+    const int prop = v->nprop >= 1;
+    const double nmax = prop ? v->prop[0].max_rpm / 60.0 : 0.0;
+    const int prop_sat = prop && nmax > 0.0, prop_lag = prop && v->prop[0].tau_s > 0.0;
+    SHOAL_FLEET_SIMD
+    for (size_t j = 0; j < nc; j++) {
+        const int live = status[j] != SHOAL_FLEET_FROZEN;
+        const double tr = fin_sat ? act_clamp(cr[j], dmax) : cr[j];
+        const double ts = fin_sat ? act_clamp(cs[j], dmax) : cs[j];
+        const double r1 = fin_rate ? dr[j] + act_clamp(tr - dr[j], step) : tr;
+        const double s1 = fin_rate ? ds[j] + act_clamp(ts - ds[j], step) : ts;
+        const double tn = prop_sat ? act_clamp(cn[j], nmax) : cn[j];
+        const double n1 = prop_lag ? tn + (n[j] - tn) * decay : tn;
+        dr[j] = live ? r1 : dr[j];
+        ds[j] = live ? s1 : ds[j];
+        n[j] = live ? n1 : n[j];
+    }
+}
+
+/* The battery's integration over the step just taken for lanes [c0, c0 + nc), all of vehicle
+ * v: shoal_vehicle_prop_power (vehicle/terms/power.h: each propeller's shaft power over its
+ * drive efficiency, summed from 0 in propeller order) at u_r = u − u_c and the shaft rate, by
+ * its expressions with its per-propeller tests out of the loop, then the trapezoid from the
+ * last step's power; a frozen lane's values are written back unchanged. */
+static SHOAL_ALWAYS_INLINE void energy_body(struct shoal_fleet *f, const shoal_vehicle *v,
+                                            size_t c0, size_t nc) {
+    const double h = f->dt_s, hotel = v->hotel_W * h;
+    const uint8_t *restrict status = f->st.status + c0;
+    const double *restrict u = f->st.nu + c0, *restrict uc = f->ln.nuc + c0;
+    const double *restrict n = f->st.prop + c0;
+    double *restrict p_prop = f->en.p_prop + c0, *restrict e_prop = f->en.e_prop + c0;
+    double *restrict e_hotel = f->en.e_hotel + c0;
+    double P[SHOAL_CTRL_LANES_MAX];
+    for (size_t j0 = 0; j0 < nc; j0 += SHOAL_CTRL_LANES_MAX) {
+        const size_t m = nc - j0 < SHOAL_CTRL_LANES_MAX ? nc - j0 : SHOAL_CTRL_LANES_MAX;
+        for (size_t j = 0; j < m; j++) P[j] = 0.0;
+        for (int k = 0; k < v->nprop && k < 2; k++) {
+            const shoal_propeller *p = &v->prop[k];
+            const double eta = shoal_term_drive_efficiency(p);
+            if (p->rated) {
+                const double nr = p->rated_rpm / 60.0, c = SHOAL_TWO_PI * fabs(p->k_prop_Nm);
+                SHOAL_FLEET_SIMD
+                for (size_t j = 0; j < m; j++) {
+                    const double nj = n[j0 + j], x = nr > 0.0 ? nj / nr : 0.0;
+                    double Ps = c * nj * (x * fabs(x));
+                    Ps = Ps > 0.0 ? Ps : 0.0;
+                    P[j] += (nj == 0.0 ? 0.0 : Ps) / eta;
+                }
+            } else {
+                const double D = p->diameter_m, w1 = 1.0 - p->wake_fraction;
+                const double c = SHOAL_TWO_PI * v->rho_kg_m3 * D * D * D * D * D;
+                const int nkq = p->nkq;
+                SHOAL_FLEET_SIMD
+                for (size_t j = 0; j < m; j++) {
+                    const double nj = n[j0 + j];
+                    const double J = w1 * (u[j0 + j] - uc[j0 + j]) / (nj * D);
+                    double kq = 0.0;
+                    for (int i = nkq - 1; i >= 0; i--) kq = kq * J + p->kq[i];
+                    const double an = fabs(nj);
+                    double Ps = c * kq * an * an * an;
+                    Ps = Ps > 0.0 ? Ps : 0.0;
+                    P[j] += (nj == 0.0 ? 0.0 : Ps) / eta;
+                }
+            }
+        }
+        SHOAL_FLEET_SIMD
+        for (size_t j = 0; j < m; j++) {
+            const size_t i = j0 + j;
+            const int live = status[i] != SHOAL_FLEET_FROZEN;
+            const double p1 = P[j], p0 = isnan(p_prop[i]) ? p1 : p_prop[i];
+            const double e1 = e_prop[i] + 0.5 * h * (p0 + p1), eh = e_hotel[i] + hotel;
+            e_prop[i] = live ? e1 : e_prop[i];
+            p_prop[i] = live ? p1 : p_prop[i];
+            e_hotel[i] = live ? eh : e_hotel[i];
+        }
+    }
+}
+
+#define RUN_ACT_ARGS \
+    struct shoal_fleet *f, const shoal_vehicle *v, double decay, size_t c0, size_t nc
+#define RUN_EN_ARGS struct shoal_fleet *f, const shoal_vehicle *v, size_t c0, size_t nc
+static void actuators_baseline(RUN_ACT_ARGS) { actuators_body(f, v, decay, c0, nc); }
+static void energy_baseline(RUN_EN_ARGS) { energy_body(f, v, c0, nc); }
+#ifdef SHOAL_FLEET_X86
+__attribute__((target("avx2"), flatten)) static void actuators_avx2(RUN_ACT_ARGS) {
+    actuators_body(f, v, decay, c0, nc);
+}
+__attribute__((target("avx512f"), flatten)) static void actuators_avx512(RUN_ACT_ARGS) {
+    actuators_body(f, v, decay, c0, nc);
+}
+__attribute__((target("avx2"), flatten)) static void energy_avx2(RUN_EN_ARGS) {
+    energy_body(f, v, c0, nc);
+}
+__attribute__((target("avx512f"), flatten)) static void energy_avx512(RUN_EN_ARGS) {
+    energy_body(f, v, c0, nc);
+}
+#endif
+
+static void run_actuators(RUN_ACT_ARGS) {
+#ifdef SHOAL_FLEET_X86
+    if (f->isa == SHOAL_FLEET_ISA_AVX512) {
+        actuators_avx512(f, v, decay, c0, nc);
+        return;
+    }
+    if (f->isa == SHOAL_FLEET_ISA_AVX2) {
+        actuators_avx2(f, v, decay, c0, nc);
+        return;
+    }
+#endif
+    actuators_baseline(f, v, decay, c0, nc);
+}
+
+static void run_energy(RUN_EN_ARGS) {
+#ifdef SHOAL_FLEET_X86
+    if (f->isa == SHOAL_FLEET_ISA_AVX512) {
+        energy_avx512(f, v, c0, nc);
+        return;
+    }
+    if (f->isa == SHOAL_FLEET_ISA_AVX2) {
+        energy_avx2(f, v, c0, nc);
+        return;
+    }
+#endif
+    energy_baseline(f, v, c0, nc);
+}
+
 /* Guidance, control and actuators of lanes [b0, b0 + nb) at step `step`. */
 static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
     const size_t cap = f->cap;
@@ -649,15 +801,11 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
                 f->nv.est[cap + i] = S->pos[cap + i];
             }
     }
-    for (size_t i = b0; i < b0 + nb; i++) {
-        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
-        const shoal_fleet_config *cf = f->configs[f->ln.config[i]];
-        shoal_actuators act = {S->fin[i], S->fin[cap + i], S->prop[i]};
-        const shoal_actuators cmd = {S->cmd[i], S->cmd[cap + i], S->cmd[2 * cap + i]};
-        shoal_actuators_step_with(&cf->veh.v, &act, &cmd, f->dt_s, cf->prop_decay);
-        S->fin[i] = act.delta_r_rad;
-        S->fin[cap + i] = act.delta_s_rad;
-        S->prop[i] = act.n_rps;
+    for (size_t c0 = b0; c0 < b0 + nb;) {
+        const size_t c1 = config_run_end(f, c0, b0 + nb);
+        const shoal_fleet_config *cf = f->configs[f->ln.config[c0]];
+        run_actuators(f, &cf->veh.v, cf->prop_decay, c0, c1 - c0);
+        c0 = c1;
     }
 }
 
@@ -683,24 +831,24 @@ static int block_asleep(const struct shoal_fleet *f, size_t b0, size_t nb) {
  * (reason battery) at the end of this step. Lanes frozen before or during this step draw
  * nothing. */
 static void block_energy(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t step) {
-    const double h = f->dt_s;
     shoal_fleet_state_soa *S = &f->st;
     shoal_fleet_energy_soa *E = &f->en;
-    for (size_t i = b0; i < b0 + nb; i++) {
-        if (S->status[i] == SHOAL_FLEET_FROZEN) continue;
-        const shoal_vehicle *v = &f->configs[f->ln.config[i]]->veh.v;
-        const double p1 = shoal_vehicle_prop_power(v, S->nu[i] - f->ln.nuc[i], S->prop[i]);
-        const double p0 = isnan(E->p_prop[i]) ? p1 : E->p_prop[i];
-        E->e_prop[i] += 0.5 * h * (p0 + p1);
-        E->p_prop[i] = p1;
-        E->e_hotel[i] += v->hotel_W * h;
+    for (size_t c0 = b0; c0 < b0 + nb;) {
+        const size_t c1 = config_run_end(f, c0, b0 + nb);
+        const shoal_vehicle *v = &f->configs[f->ln.config[c0]]->veh.v;
+        run_energy(f, v, c0, c1 - c0);
+        /* the lanes whose battery this step emptied (those frozen before are not counted) */
         const double cap_J = v->energy_J;
-        if (cap_J > 0.0 && E->e_prop[i] + E->e_hotel[i] + E->e_extra[i] >= cap_J) {
-            S->status[i] = SHOAL_FLEET_FROZEN;
-            S->reason[i] = SHOAL_FLEET_REASON_BATTERY;
-            S->t_frozen[i] = (double)(step + 1) * f->dt_s;
-            f->bl.guid[i].status = SHOAL_MISSION_FAILED;
-        }
+        if (cap_J > 0.0)
+            for (size_t i = c0; i < c1; i++)
+                if (S->status[i] != SHOAL_FLEET_FROZEN &&
+                    E->e_prop[i] + E->e_hotel[i] + E->e_extra[i] >= cap_J) {
+                    S->status[i] = SHOAL_FLEET_FROZEN;
+                    S->reason[i] = SHOAL_FLEET_REASON_BATTERY;
+                    S->t_frozen[i] = (double)(step + 1) * f->dt_s;
+                    f->bl.guid[i].status = SHOAL_MISSION_FAILED;
+                }
+        c0 = c1;
     }
 }
 

@@ -188,8 +188,10 @@ static void test_surface(shoal_fleet_isa isa) {
     shoal_fleet_destroy(f);
 }
 
-/* Lanes 5 and 40 frozen from the start, lanes 9 and 47 under a setpoint command (manual). */
+/* After 137 steps (mid-manoeuvre: commands and actuators apart), lanes 5 and 40 frozen, lanes
+ * 9 and 47 under a setpoint command (manual). */
 static void freeze_and_command(shoal_fleet *f) {
+    shoal_fleet_step(f, 137);
     shoal_fleet_freeze(f, 5);
     shoal_fleet_freeze(f, 40);
     shoal_error err;

@@ -7,12 +7,16 @@
  *   - the hotel load alone: a battery of E runs out after E / P_hotel, to the step, and the lane
  *     is frozen with reason battery;
  *   - reconfiguration changes capacity and hotel load at that instant, the energy used carries on;
- *   - the energy columns are the same for 1 and 2 threads and for every kernel.
+ *   - the energy columns are the same for 1 and 2 threads and for every kernel;
+ *   - every lane's energy, step by step, is the scalar sum formed here from its state after each
+ *     step with shoal_vehicle_prop_power (the function the range curves use), bit for bit:
+ *     the fleet evaluates it over the lanes of a configuration together.
  * Vehicle values: starfish_ctd from modules/catalogue/starfish.yaml, P_hotel = 18.5 W,
  * E = 800 Wh, η = 0.8 × 0.95, K_T = 0.4 − 0.3 J − 0.1 J², K_Q = 0.06 − 0.04 J − 0.01 J²,
  * D = 0.15 m, ρ = 1030 kg/m³. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "fleet_fixture.h"
 
@@ -183,8 +187,74 @@ static void test_determinism(void) {
     }
 }
 
+/* The five StarFish configurations and REMUS in Prestero's rated form (a propeller of the other
+ * form), 11 lanes each in blocks of 16 (so blocks hold two configurations), LQR, 400 steps on 2
+ * threads; lane 20 is frozen at step 150 and draws nothing after. After every step each lane's
+ * propulsion and hotel energy equal the trapezoid and sum formed here with
+ * shoal_vehicle_prop_power at u − u_c (still water: u) and the shaft rate, bit for bit. */
+static void test_scalar_sum(void) {
+    static const char *const files[6] = {"vehicle/starfish_ctd.yaml",
+                                         "vehicle/starfish_sidescan.yaml",
+                                         "vehicle/starfish_sonar.yaml",
+                                         "vehicle/starfish_long.yaml",
+                                         "vehicle/starfish_modem.yaml",
+                                         "vehicle/remus100_prestero.yaml"};
+    enum { PER = 11, N = 6 * PER };
+    shoal_fleet_def def;
+    shoal_fleet_def_default(&def);
+    def.threads = 2;
+    def.block = 16;
+    shoal_error err;
+    static shoal_vehicle veh[6];
+    for (int c = 0; c < 6; c++) {
+        shoal_fleet_entry e;
+        fx_entry(&e, files[c], PER, SHOAL_CTRL_LQR, 0.3 * c, 50.0 * c);
+        REQUIRE(shoal_vehicle_assemble(&e.vehicle, &veh[c], &err) == SHOAL_OK, "assemble");
+        REQUIRE(shoal_fleet_def_add(&def, &e, &err) == SHOAL_OK, "entry");
+    }
+    shoal_fleet *f = fx_create(&def);
+    const double h = 0.01; /* the fleet's dt */
+    double e_prop[N] = {0}, e_hotel[N] = {0}, p_last[N];
+    size_t bad = 0, frozen_moved = 0;
+    for (unsigned s = 0; s < 400; s++) {
+        if (s == 150) shoal_fleet_freeze(f, 20);
+        shoal_fleet_step(f, 1);
+        for (size_t i = 0; i < N; i++) {
+            shoal_fleet_energy en;
+            shoal_fleet_get_energy(f, i, &en);
+            if (!(i == 20 && s >= 150)) {
+                const shoal_vehicle *v = &veh[i / PER];
+                double x[SHOAL_NSTATE];
+                shoal_actuators act;
+                shoal_fleet_get_lane(f, i, x, &act);
+                const double p1 = shoal_vehicle_prop_power(v, x[7] - 0.0, act.n_rps);
+                const double p0 = s == 0 ? p1 : p_last[i];
+                e_prop[i] += 0.5 * h * (p0 + p1);
+                e_hotel[i] += v->hotel_W * h;
+                p_last[i] = p1;
+            } else if (en.prop_J != e_prop[i] || en.hotel_J != e_hotel[i]) {
+                frozen_moved++;
+            }
+            if (memcmp(&en.prop_J, &e_prop[i], sizeof(double)) ||
+                memcmp(&en.hotel_J, &e_hotel[i], sizeof(double))) {
+                if (!bad)
+                    fprintf(stderr, "lane %zu step %u: prop %.17g J, scalar %.17g J\n", i, s,
+                            en.prop_J, e_prop[i]);
+                bad++;
+            }
+        }
+    }
+    CHECK(bad == 0, "every lane's energy is the scalar sum of shoal_vehicle_prop_power, bit for "
+                    "bit, after every step");
+    CHECK(frozen_moved == 0, "the frozen lane draws nothing more");
+    CHECK(e_prop[0] > 0.0 && e_prop[5 * PER] > 0.0, "both propeller forms drew power");
+    shoal_fleet_destroy(f);
+    shoal_fleet_def_free(&def);
+}
+
 int main(void) {
     test_constant_rpm();
+    test_scalar_sum();
     test_battery_runs_out();
     test_reconfigure();
     test_determinism();
