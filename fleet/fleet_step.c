@@ -455,39 +455,36 @@ __attribute__((target("avx512f"), flatten)) static void angles_avx512(ANGLES_ARG
 }
 #endif
 
-/* The angles of nc lanes whose quaternion rows are q[0..3]. */
-static void chunk_angles(const struct shoal_fleet *f, double (*q)[SHOAL_CTRL_LANES_MAX], size_t nc,
-                         double *th, double *psi) {
+/* The angles of nc lanes from their quaternions' rows. */
+static void chunk_angles(const struct shoal_fleet *f, const double *qw, const double *qx,
+                         const double *qy, const double *qz, size_t nc, double *th, double *psi) {
 #ifdef SHOAL_FLEET_X86
     if (f->isa == SHOAL_FLEET_ISA_AVX512) {
-        angles_avx512(q[0], q[1], q[2], q[3], nc, th, psi);
+        angles_avx512(qw, qx, qy, qz, nc, th, psi);
         return;
     }
     if (f->isa == SHOAL_FLEET_ISA_AVX2) {
-        angles_avx2(q[0], q[1], q[2], q[3], nc, th, psi);
+        angles_avx2(qw, qx, qy, qz, nc, th, psi);
         return;
     }
 #endif
-    angles_baseline(q[0], q[1], q[2], q[3], nc, th, psi);
+    angles_baseline(qw, qx, qy, qz, nc, th, psi);
 }
 
 /* dst[j] = row[lane[j]] for the m active lanes of a chunk starting at lane c0 (dense: they
- * are c0, c0 + 1, …, a copy). */
-static inline void row_gather(double *restrict dst, const double *restrict row, const size_t *lane,
-                              size_t c0, size_t m, int dense) {
+ * are c0, c0 + 1, …, a copy); returns dst. */
+static inline double *row_gather(double *restrict dst, const double *restrict row,
+                                 const size_t *lane, size_t c0, size_t m, int dense) {
     if (dense) {
         memcpy(dst, row + c0, m * sizeof *dst);
-        return;
+        return dst;
     }
     for (size_t j = 0; j < m; j++) dst[j] = row[lane[j]];
+    return dst;
 }
 
 static inline void row_scatter(double *restrict row, const double *restrict src, const size_t *lane,
-                               size_t c0, size_t m, int dense) {
-    if (dense) {
-        memcpy(row + c0, src, m * sizeof *src);
-        return;
-    }
+                               size_t m) {
     for (size_t j = 0; j < m; j++) row[lane[j]] = src[j];
 }
 
@@ -515,21 +512,38 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     const shoal_ctrl_design *d = &cf->veh.design;
     const double dtc = (double)every * f->dt_s;
 
-    /* the lanes' state (x's order: pos, quat, ν), actuators, current, altitude and setpoints */
-    double x[SHOAL_NSTATE][LM], act[3][LM], nuc[6][LM], alt[LM], sp[3][LM];
-    for (int k = 0; k < 3; k++) row_gather(x[k], S->pos + k * cap, lane, c0, m, dense);
-    for (int k = 0; k < 4; k++) row_gather(x[3 + k], S->quat + k * cap, lane, c0, m, dense);
-    for (int k = 0; k < 6; k++) row_gather(x[7 + k], S->nu + k * cap, lane, c0, m, dense);
-    row_gather(act[0], S->fin, lane, c0, m, dense);
-    row_gather(act[1], S->fin + cap, lane, c0, m, dense);
-    row_gather(act[2], S->prop, lane, c0, m, dense);
-    for (int k = 0; k < 6; k++) row_gather(nuc[k], f->ln.nuc + k * cap, lane, c0, m, dense);
-    row_gather(alt, f->ln.altitude, lane, c0, m, dense);
-    for (int k = 0; k < 3; k++) row_gather(sp[k], S->setpoint + k * cap, lane, c0, m, dense);
+    /* the lanes' state (x's order: pos, quat, ν), actuators, current, altitude and setpoints:
+     * rows of the m lanes, the fleet's own when the chunk has no frozen lane and nothing is
+     * sensed, else copies */
+    int nav = 0;
+    if (f->nav_on)
+        for (size_t j = 0; j < m; j++) nav |= f->ln.nav_mode[lane[j]] != SHOAL_NAV_TRUTH;
+    double xb[SHOAL_NSTATE][LM], ab[3][LM], cb[6][LM], altb[LM], spb[3][LM], cmdb[3][LM];
+    const double *x[SHOAL_NSTATE], *act[3], *nuc[6];
+    double *alt, *sp[3], *cmd[3];
+    for (int k = 0; k < SHOAL_NSTATE; k++) {
+        const double *row = k < 3   ? S->pos + k * cap
+                            : k < 7 ? S->quat + (k - 3) * cap
+                                    : S->nu + (k - 7) * cap;
+        x[k] = dense && !nav ? row + c0 : row_gather(xb[k], row, lane, c0, m, dense);
+    }
+    const double *arow[3] = {S->fin, S->fin + cap, S->prop};
+    for (int k = 0; k < 3; k++)
+        act[k] = dense ? arow[k] + c0 : row_gather(ab[k], arow[k], lane, c0, m, dense);
+    for (int k = 0; k < 6; k++)
+        nuc[k] = dense ? f->ln.nuc + k * cap + c0
+                       : row_gather(cb[k], f->ln.nuc + k * cap, lane, c0, m, dense);
+    alt = dense && !nav ? f->ln.altitude + c0
+                        : row_gather(altb, f->ln.altitude, lane, c0, m, dense);
+    for (int k = 0; k < 3; k++) {
+        sp[k] = dense ? S->setpoint + k * cap + c0
+                      : row_gather(spb[k], S->setpoint + k * cap, lane, c0, m, dense);
+        cmd[k] = dense ? S->cmd + k * cap + c0 : cmdb[k];
+    }
 
     /* guidance reads the estimated position; the inner loops the sensed depth, attitude, rates
      * and altitude (shoal_fleet_nav_sense); velocities stay the truth */
-    if (f->nav_on)
+    if (nav)
         for (size_t j = 0; j < m; j++) {
             const size_t i = lane[j];
             if (f->ln.nav_mode[i] == SHOAL_NAV_TRUTH) continue;
@@ -539,16 +553,16 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
                 f->nv.est[cap + i] = S->pos[cap + i];
             }
             double xi[SHOAL_NSTATE];
-            for (int k = 0; k < SHOAL_NSTATE; k++) xi[k] = x[k][j];
+            for (int k = 0; k < SHOAL_NSTATE; k++) xi[k] = xb[k][j];
             xi[0] = f->nv.est[i];
             xi[1] = f->nv.est[cap + i];
             shoal_fleet_nav_sense(f, i, step, xi, &alt[j]);
-            for (int k = 0; k < SHOAL_NSTATE; k++) x[k][j] = xi[k];
+            for (int k = 0; k < SHOAL_NSTATE; k++) xb[k][j] = xi[k];
         }
 
     shoal_ctrl_lanes L;
     L.count = m;
-    chunk_angles(f, x + 3, m, L.th_rad, L.psi_rad); /* of the sensed attitude */
+    chunk_angles(f, x[3], x[4], x[5], x[6], m, L.th_rad, L.psi_rad); /* of the sensed attitude */
 
     /* the setpoints: a schedule's depends on its mission and the step only */
     const shoal_fleet_mission *sched = NULL;
@@ -576,13 +590,15 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     }
 
     for (size_t j = 0; j < m; j++) L.s[j] = &f->bl.ctrl[lane[j]];
-    memcpy(L.z_m, x[2], m * sizeof(double));
+    L.z_m = x[2];
     for (size_t j = 0; j < m; j++) L.u_r_m_s[j] = x[7][j] - nuc[0][j];
-    memcpy(L.q_rad_s, x[11], m * sizeof(double));
-    memcpy(L.r_rad_s, x[12], m * sizeof(double));
-    memcpy(L.sp_u_m_s, sp[0], m * sizeof(double));
-    memcpy(L.sp_z_m, sp[1], m * sizeof(double));
-    memcpy(L.sp_psi_rad, sp[2], m * sizeof(double));
+    L.q_rad_s = x[11];
+    L.r_rad_s = x[12];
+    L.sp_u_m_s = sp[0];
+    L.sp_z_m = sp[1];
+    L.sp_psi_rad = sp[2];
+    L.dr_rad = cmd[0];
+    L.ds_rad = cmd[1];
     shoal_ctrl_lanes_shape(d, &L, dtc);
     const int fl_u = d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_FL;
     const int fl_z = d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_FL;
@@ -607,7 +623,6 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     shoal_ctrl_lanes_begin(d, v, &L, dtc);
     shoal_ctrl_thrust_job job[LM];
     int tsat[LM];
-    double n[LM];
     for (size_t j = 0; j < m; j++) {
         job[j].v = v;
         job[j].T_N = L.T_N[j];
@@ -616,13 +631,14 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     shoal_ctrl_thrust_to_rate_lanes(job, m);
     for (size_t j = 0; j < m; j++) {
         tsat[j] = job[j].ret;
-        n[j] = job[j].n_rps;
+        cmd[2][j] = job[j].n_rps;
     }
-    shoal_ctrl_lanes_end(d, &L, tsat, n, dtc);
-    for (int k = 0; k < 3; k++) row_scatter(S->setpoint + k * cap, sp[k], lane, c0, m, dense);
-    row_scatter(S->cmd, L.dr_rad, lane, c0, m, dense);
-    row_scatter(S->cmd + cap, L.ds_rad, lane, c0, m, dense);
-    row_scatter(S->cmd + 2 * cap, n, lane, c0, m, dense);
+    shoal_ctrl_lanes_end(d, &L, tsat, cmd[2], dtc);
+    if (!dense)
+        for (int k = 0; k < 3; k++) {
+            row_scatter(S->setpoint + k * cap, sp[k], lane, m);
+            row_scatter(S->cmd + k * cap, cmd[k], lane, m);
+        }
 }
 
 /* The end of the run of lanes of lane i's configuration, at most `end`. */

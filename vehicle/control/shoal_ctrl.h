@@ -574,20 +574,22 @@ void shoal_ctrl_step_end(const shoal_ctrl_design *d, shoal_ctrl_state *s,
 typedef struct shoal_ctrl_lanes {
     size_t count; /* ≤ SHOAL_CTRL_LANES_MAX */
     shoal_ctrl_state *s[SHOAL_CTRL_LANES_MAX];
-    /* in: per lane, what shoal_ctrl_step_begin_at reads of x, th, psi, nu_c and the setpoint */
-    double z_m[SHOAL_CTRL_LANES_MAX];     /* depth x[2] */
+    /* in: per lane, what shoal_ctrl_step_begin_at reads of x, th, psi, nu_c and the setpoint;
+     * the caller's rows (count values each), read only */
+    const double *z_m;               /* depth x[2] */
+    const double *q_rad_s, *r_rad_s; /* x[11], x[12] */
+    const double *sp_u_m_s, *sp_z_m, *sp_psi_rad;
     double u_r_m_s[SHOAL_CTRL_LANES_MAX]; /* surge through the water x[7] − nu_c[0] */
-    double q_rad_s[SHOAL_CTRL_LANES_MAX], r_rad_s[SHOAL_CTRL_LANES_MAX]; /* x[11], x[12] */
     double th_rad[SHOAL_CTRL_LANES_MAX], psi_rad[SHOAL_CTRL_LANES_MAX];
-    double sp_u_m_s[SHOAL_CTRL_LANES_MAX], sp_z_m[SHOAL_CTRL_LANES_MAX];
-    double sp_psi_rad[SHOAL_CTRL_LANES_MAX];
     /* shoal_ctrl_lanes_shape's out: the depth and heading the laws track */
     double z_d_m[SHOAL_CTRL_LANES_MAX], psi_d_rad[SHOAL_CTRL_LANES_MAX];
     /* the caller's, for the feedback-linearisation loops: the laws' values (N, rad, rad) */
     double fl_T_N[SHOAL_CTRL_LANES_MAX], fl_ds_rad[SHOAL_CTRL_LANES_MAX];
     double fl_dr_rad[SHOAL_CTRL_LANES_MAX];
-    /* shoal_ctrl_lanes_begin's out: the thrust demand and the clamped fin commands */
-    double T_N[SHOAL_CTRL_LANES_MAX], ds_rad[SHOAL_CTRL_LANES_MAX], dr_rad[SHOAL_CTRL_LANES_MAX];
+    /* shoal_ctrl_lanes_begin's out: the thrust demand, and the clamped fin commands into the
+     * caller's rows ds_rad and dr_rad */
+    double T_N[SHOAL_CTRL_LANES_MAX];
+    double *ds_rad, *dr_rad;
 } shoal_ctrl_lanes;
 void shoal_ctrl_lanes_shape(const shoal_ctrl_design *d, shoal_ctrl_lanes *L, double dt_s);
 void shoal_ctrl_lanes_begin(const shoal_ctrl_design *d, const shoal_vehicle *v, shoal_ctrl_lanes *L,
