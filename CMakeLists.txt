@@ -87,6 +87,11 @@ set(SHOAL_COMPONENTS vehicle world fleet dds scenarios)
 file(GLOB SHOAL_vehicle_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/modules/base/*.c
   ${PROJECT_SOURCE_DIR}/modules/*.c
   ${PROJECT_SOURCE_DIR}/vehicle/*.c ${PROJECT_SOURCE_DIR}/vehicle/control/*.c)
+# thrust.c's loops over lanes of one vehicle (vehicle/control/thrust_lanes.h: selects, divisions,
+# a square root) vectorise only when sqrt need not set errno and a select may evaluate both arms;
+# neither option changes a value (sqrt is correctly rounded either way; nothing reassociates).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/vehicle/control/thrust.c PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 file(GLOB SHOAL_world_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/*.c
   ${PROJECT_SOURCE_DIR}/world/*.cpp)
 # The procedural surface's per-bin sum vectorises only when a comparison may be evaluated

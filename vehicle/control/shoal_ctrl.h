@@ -350,6 +350,12 @@ typedef struct shoal_ctrl_thrust_job {
     int ret;             /* out: shoal_ctrl_thrust_to_rate's return value */
 } shoal_ctrl_thrust_job;
 void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count);
+/* The same for `count` lanes of ONE vehicle v: ret[j] = shoal_ctrl_thrust_to_rate(v, u_r_m_s[j],
+ * T_N[j], &n_rps[j]) for every j < count, bit for bit, in loops over the lanes that vectorise
+ * (vehicle/control/thrust_lanes.h, whose body a caller may also compile per instruction set).
+ * Any count; the arrays must not overlap. */
+void shoal_ctrl_thrust_to_rate_same(const shoal_vehicle *v, size_t count, const double *u_r_m_s,
+                                    const double *T_N, double *n_rps, int *ret);
 
 /* ---- feedback linearisation (fl.c) ---- */
 

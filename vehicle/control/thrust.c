@@ -18,10 +18,7 @@
 
 #include "../terms/thrust.h"
 #include "shoal_ctrl.h"
-
-/* n_max when a propeller gives no max rpm: 6000 rpm, far above any small AUV's motor. */
-#define SHOAL_CTRL_NMAX_DEFAULT_RPS 100.0
-#define SHOAL_CTRL_ROOT_STEPS 80 /* bound; 60 halvings alone reach 2⁻⁶⁰ n_max */
+#include "thrust_lanes.h" /* SHOAL_CTRL_ROOT_STEPS, shoal_ctrl_rate_max, the lanes' body */
 
 /* The propellers' thrust: shoal_propeller_force's own term (terms/thrust.h), inlined here so
  * the torque it also computes, unused, is dropped by the compiler: the same bits, without a
@@ -111,16 +108,6 @@ static double quadratic_guess(const shoal_vehicle *v, double u, double T) {
     return guess_root(A, B, C);
 }
 
-static double rate_max(const shoal_vehicle *v) {
-    double n_max = HUGE_VAL;
-    for (int i = 0; i < v->nprop && i < 2; i++) {
-        double m = v->prop[i].max_rpm > 0.0 ? v->prop[i].max_rpm / 60.0
-                                            : SHOAL_CTRL_NMAX_DEFAULT_RPS;
-        if (m < n_max) n_max = m;
-    }
-    return n_max;
-}
-
 /* One inversion in progress: the bracket lo < n < hi and the demand. */
 typedef struct root_state {
     double lo, hi, n;
@@ -134,7 +121,7 @@ static int root_start(const shoal_vehicle *v, double u_m_s, double T_N, double *
         *n_rps = 0.0;
         return -1;
     }
-    const double n_max = rate_max(v);
+    const double n_max = shoal_ctrl_rate_max(v);
     /* T(u, 0) is ±0 for either form (terms/thrust.h: n = 0 gives 0 in the open-water form, and
      * s = 0 in the rated one), whatever u: no evaluation needed. */
     const double t_lo = 0.0, t_hi = total_thrust(v, u_m_s, n_max);
@@ -203,7 +190,7 @@ void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count) {
             job[i].ret = -1;
             continue;
         }
-        a[i] = rate_max(v);
+        a[i] = shoal_ctrl_rate_max(v);
         b[i] = total_thrust(v, job[i].u_r_m_s, a[i]);
     }
     for (size_t i = 0; i < count; i++) {
@@ -273,4 +260,14 @@ void shoal_ctrl_thrust_to_rate_lanes(shoal_ctrl_thrust_job *job, size_t count) {
     }
     for (size_t i = 0; i < count; i++)
         if (iter[i]) job[i].n_rps = r[i].n;
+}
+
+/* thrust_lanes.h's body, compiled for the baseline instruction set, SHOAL_CTRL_LANES_MAX lanes at
+ * a time. */
+void shoal_ctrl_thrust_to_rate_same(const shoal_vehicle *v, size_t count, const double *u_r_m_s,
+                                    const double *T_N, double *n_rps, int *ret) {
+    for (size_t j0 = 0; j0 < count; j0 += SHOAL_CTRL_LANES_MAX) {
+        const size_t m = count - j0 < SHOAL_CTRL_LANES_MAX ? count - j0 : SHOAL_CTRL_LANES_MAX;
+        shoal_ctrl_thrust_to_rate_same_body(v, m, u_r_m_s + j0, T_N + j0, n_rps + j0, ret + j0);
+    }
 }
