@@ -24,6 +24,10 @@ foreach(part modules vehicle control fleet world dds scenarios cli)
     set_tests_properties(${exe} PROPERTIES ENVIRONMENT "SHOAL_CLI=$<TARGET_FILE:shoal_cli>;SHOAL_TEST_LIGHT=${shoal_test_light}" TIMEOUT 300)
   endforeach()
 endforeach()
+# test_thrust_lanes compiles vehicle/control/thrust_lanes.h's body itself (baseline and AVX2), with
+# the options under which its loops vectorise, as fleet/fleet_step.c and thrust.c compile it.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control/test_thrust_lanes.c PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 # test_checkpoint_corrupt resumes once per byte of a checkpoint and once per 8-byte word of it;
 # since the checkpoint holds the fleet's configurations (48.7 kB, was 6.8 kB) that is ~30 s of
 # CPU, which on the shared 2-core machine went past 300 s of wall time.
