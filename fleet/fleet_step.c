@@ -34,6 +34,7 @@
 #include <omp.h>
 #endif
 
+#include "../vehicle/control/thrust_lanes.h"
 #include "../vehicle/shoal_arc.h"
 #include "../vehicle/shoal_terms.h"
 #include "fleet_internal.h"
@@ -471,6 +472,38 @@ static void chunk_angles(const struct shoal_fleet *f, const double *qw, const do
     angles_baseline(qw, qx, qy, qz, nc, th, psi);
 }
 
+/* The thrust → rate inversions of a chunk of one vehicle's lanes (vehicle/control/thrust_lanes.h:
+ * each lane shoal_ctrl_thrust_to_rate's bits), compiled for each instruction set as the RK4 is.
+ * n is also the body's scratch: it must not overlap u or T. */
+#define THRUST_ARGS                                                                        \
+    const shoal_vehicle *v, size_t nc, const double *restrict u, const double *restrict T, \
+        double *restrict n, int *restrict ret
+static void thrust_baseline(THRUST_ARGS) {
+    shoal_ctrl_thrust_to_rate_same_body(v, nc, u, T, n, ret);
+}
+#ifdef SHOAL_FLEET_X86
+__attribute__((target("avx2"), flatten)) static void thrust_avx2(THRUST_ARGS) {
+    shoal_ctrl_thrust_to_rate_same_body(v, nc, u, T, n, ret);
+}
+__attribute__((target("avx512f"), flatten)) static void thrust_avx512(THRUST_ARGS) {
+    shoal_ctrl_thrust_to_rate_same_body(v, nc, u, T, n, ret);
+}
+#endif
+
+static void chunk_thrust(const struct shoal_fleet *f, THRUST_ARGS) {
+#ifdef SHOAL_FLEET_X86
+    if (f->isa == SHOAL_FLEET_ISA_AVX512) {
+        thrust_avx512(v, nc, u, T, n, ret);
+        return;
+    }
+    if (f->isa == SHOAL_FLEET_ISA_AVX2) {
+        thrust_avx2(v, nc, u, T, n, ret);
+        return;
+    }
+#endif
+    thrust_baseline(v, nc, u, T, n, ret);
+}
+
 /* dst[j] = row[lane[j]] for the m active lanes of a chunk starting at lane c0 (dense: they
  * are c0, c0 + 1, …, a copy); returns dst. */
 static inline double *row_gather(double *restrict dst, const double *restrict row,
@@ -493,8 +526,8 @@ static inline void row_scatter(double *restrict row, const double *restrict src,
  * gathered into rows, then each phase runs over all of them: the navigation's sensed values
  * (per lane), the angles (one vectorised loop), guidance (per lane; a schedule's setpoint once
  * per mission), then vehicle/control's phases for lanes of one design (shoal_ctrl_lanes_shape,
- * the feedback-linearisation laws, shoal_ctrl_lanes_begin, the thrust inversions together,
- * shoal_ctrl_lanes_end). Per lane, the calls' arithmetic and arguments are
+ * the feedback-linearisation laws, shoal_ctrl_lanes_begin, the thrust inversions vectorised over
+ * the lanes, shoal_ctrl_lanes_end). Per lane, the calls' arithmetic and arguments are
  * shoal_fleet_lane_control's: the reference's bits. */
 static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t step,
                           unsigned every) {
@@ -621,18 +654,8 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
                                                           L.psi_d_rad[j], &na);
         }
     shoal_ctrl_lanes_begin(d, v, &L, dtc);
-    shoal_ctrl_thrust_job job[LM];
     int tsat[LM];
-    for (size_t j = 0; j < m; j++) {
-        job[j].v = v;
-        job[j].T_N = L.T_N[j];
-        job[j].u_r_m_s = L.u_r_m_s[j];
-    }
-    shoal_ctrl_thrust_to_rate_lanes(job, m);
-    for (size_t j = 0; j < m; j++) {
-        tsat[j] = job[j].ret;
-        cmd[2][j] = job[j].n_rps;
-    }
+    chunk_thrust(f, v, m, L.u_r_m_s, L.T_N, cmd[2], tsat);
     shoal_ctrl_lanes_end(d, &L, tsat, cmd[2], dtc);
     if (!dense)
         for (int k = 0; k < 3; k++) {
