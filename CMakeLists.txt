@@ -92,6 +92,10 @@ file(GLOB SHOAL_vehicle_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/modules/
 # neither option changes a value (sqrt is correctly rounded either way; nothing reassociates).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/vehicle/control/thrust.c PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The same for fl.c's baseline copy of the feedback-linearisation laws over lanes
+# (vehicle/control/fl_lanes.h: selects, divisions, square roots).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/vehicle/control/fl.c PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 file(GLOB SHOAL_world_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/world/*.c
   ${PROJECT_SOURCE_DIR}/world/*.cpp)
 # The procedural surface's per-bin sum vectorises only when a comparison may be evaluated

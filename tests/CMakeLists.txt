@@ -28,6 +28,9 @@ endforeach()
 # the options under which its loops vectorise, as fleet/fleet_step.c and thrust.c compile it.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control/test_thrust_lanes.c PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# test_fl_lanes likewise for vehicle/control/fl_lanes.h's body (as fleet_step.c and fl.c compile it).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control/test_fl_lanes.c PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 # test_checkpoint_corrupt resumes once per byte of a checkpoint and once per 8-byte word of it;
 # since the checkpoint holds the fleet's configurations (48.7 kB, was 6.8 kB) that is ~30 s of
 # CPU, which on the shared 2-core machine went past 300 s of wall time.

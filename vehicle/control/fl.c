@@ -24,10 +24,8 @@
 #include <string.h>
 
 #include "../shoal_terms.h"
+#include "fl_lanes.h" /* SHOAL_CTRL_FL_MIN_AUTHORITY, SHOAL_CTRL_FL_MIN_UCOS; the lanes' laws */
 #include "shoal_ctrl.h"
-
-/* |b| below this (per unit input) means the input has no authority: the fins at u ≈ 0. */
-#define SHOAL_CTRL_FL_MIN_AUTHORITY 1e-9
 
 void shoal_ctrl_fl_gains_default(shoal_ctrl_fl_gains *g) {
     /* Published λ's (vehicle/MODEL.md §10). */
@@ -151,7 +149,8 @@ double shoal_ctrl_fl_depth_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval *
     const double bq = accel(v, e, act->delta_r_rad, 1.0, 1, 4) - aq; /* exact: δs enters τ
                                                                           linearly (lift.h) */
     const double uc = u * e->cos_th;
-    *no_authority = !(fabs(bq) > SHOAL_CTRL_FL_MIN_AUTHORITY) || !(fabs(uc) > 1e-6);
+    *no_authority = !(fabs(bq) > SHOAL_CTRL_FL_MIN_AUTHORITY) ||
+                    !(fabs(uc) > SHOAL_CTRL_FL_MIN_UCOS);
     if (*no_authority) return 0.0;
     const double zdd = -uc * q;
     const double zddd_d = -g->lambda21 * zdd - g->lambda22 * zdot - g->lambda23 * (x[2] - z_d);
@@ -198,4 +197,12 @@ double shoal_ctrl_fl_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE
     shoal_ctrl_fl_eval e;
     shoal_ctrl_fl_prepare(v, x, act, nu_c, &e);
     return shoal_ctrl_fl_heading_at(v, &e, x, shoal_quat_yaw(x + 3), act, g, psi_d, no_authority);
+}
+
+/* The lanes' laws compiled once, for the baseline instruction set (fl_lanes.h). */
+void shoal_ctrl_fl_lanes(const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, int on_speed,
+                         int on_depth, int on_heading, size_t count,
+                         const shoal_ctrl_fl_lanes_in *in, double *T_N, double *ds_rad,
+                         double *dr_rad) {
+    shoal_ctrl_fl_lanes_body(v, g, on_speed, on_depth, on_heading, count, in, T_N, ds_rad, dr_rad);
 }

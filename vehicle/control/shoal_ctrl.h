@@ -417,6 +417,16 @@ double shoal_ctrl_fl_heading_at(const shoal_vehicle *v, const shoal_ctrl_fl_eval
                                 const double x[SHOAL_NSTATE], double psi_rad,
                                 const shoal_actuators *act, const shoal_ctrl_fl_gains *g,
                                 double psi_d, int *no_authority);
+/* The laws over `count` lanes of ONE vehicle (≤ SHOAL_CTRL_LANES_MAX), inputs as rows of the
+ * lanes (shoal_ctrl_fl_lanes_in, vehicle/control/fl_lanes.h): for each loop that is on, lane j's
+ * output is what prepare + the _at law give lane j, bit for bit (0.0 without authority); the
+ * outputs of loops that are off are not written. The baseline build of fl_lanes.h's
+ * shoal_ctrl_fl_lanes_body, which a caller may compile for its own instruction sets. */
+typedef struct shoal_ctrl_fl_lanes_in shoal_ctrl_fl_lanes_in;
+void shoal_ctrl_fl_lanes(const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, int on_speed,
+                         int on_depth, int on_heading, size_t count,
+                         const shoal_ctrl_fl_lanes_in *in, double *T_N, double *ds_rad,
+                         double *dr_rad);
 
 /* ---- one controller (ctrl.c) ---- */
 
