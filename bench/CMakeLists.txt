@@ -10,3 +10,7 @@ endforeach()
 # options under which its loops vectorise, as fleet/fleet_step.c and thrust.c compile it.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control_bench.c PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# fl_bench compiles vehicle/control/fl_lanes.h's body itself (baseline and AVX2) with the options
+# under which its loops vectorise, as fleet/fleet_step.c and fl.c compile it.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/fl_bench.c PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
