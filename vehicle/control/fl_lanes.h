@@ -72,7 +72,10 @@ typedef struct shoal_ctrl_fl_lanes_in {
 /* Σ_k of the propellers' thrust T and roll reaction Q at surge u_r (m/s) and rate n (rev/s) of
  * every lane: terms/thrust.h's shoal_term_propeller per lane, summed from 0.0 as fl.c's prepare
  * sums shoal_term_thrust (τ_X += T, τ_K += Q). The propeller's form and its polynomials' lengths
- * are the vehicle's, so uniform: those branches and the Horner loops run outside the lanes. */
+ * are the vehicle's, so uniform: those branches and the Horner loops run outside the lanes.
+ * The sums' 0.0 and Horner's start 0.0 are operands of the first propeller's and the first
+ * coefficient's pass (0.0 + T, 0.0·J + c, the scalar code's operations), not stores of their
+ * own: GCC makes a zeroing loop a `rep stos` over all 64 slots. */
 static SHOAL_ALWAYS_INLINE void shoal_ctrl_fl_lanes_thrust(const shoal_vehicle *v, size_t count,
                                                            const double *restrict u_r,
                                                            const double *restrict n_rps,
@@ -80,10 +83,15 @@ static SHOAL_ALWAYS_INLINE void shoal_ctrl_fl_lanes_thrust(const shoal_vehicle *
                                                            double *restrict thr_K) {
     double J[SHOAL_CTRL_LANES_MAX], kt[SHOAL_CTRL_LANES_MAX], kq[SHOAL_CTRL_LANES_MAX];
     const double rho = v->rho_kg_m3;
-    SHOAL_CTRL_FL_SIMD
-    for (size_t j = 0; j < count; j++) thr_X[j] = thr_K[j] = 0.0;
-    for (int k = 0; k < v->nprop && k < 2; k++) {
+    const int nprop = v->nprop < 2 ? v->nprop : 2;
+    if (nprop <= 0) {
+        SHOAL_CTRL_FL_SIMD
+        for (size_t j = 0; j < count; j++) thr_X[j] = thr_K[j] = 0.0;
+        return;
+    }
+    for (int k = 0; k < nprop; k++) {
         const shoal_propeller *p = &v->prop[k];
+        const int first = k == 0; /* the first propeller adds to 0.0 */
         if (p->rated) {
             const double nr = p->rated_rpm / 60.0; /* rev/s */
             const double xp = p->x_prop_N, kp = p->k_prop_Nm;
@@ -92,33 +100,40 @@ static SHOAL_ALWAYS_INLINE void shoal_ctrl_fl_lanes_thrust(const shoal_vehicle *
                 for (size_t j = 0; j < count; j++) {
                     const double x = n_rps[j] / nr;
                     const double s = x * fabs(x);
-                    thr_X[j] += xp * s;
-                    thr_K[j] += kp * s;
+                    const double X0 = first ? 0.0 : thr_X[j], K0 = first ? 0.0 : thr_K[j];
+                    thr_X[j] = X0 + xp * s;
+                    thr_K[j] = K0 + kp * s;
                 }
             } else {
                 const double x = 0.0, s = x * fabs(x);
                 const double T = xp * s, Q = kp * s;
                 SHOAL_CTRL_FL_SIMD
                 for (size_t j = 0; j < count; j++) {
-                    thr_X[j] += T;
-                    thr_K[j] += Q;
+                    const double X0 = first ? 0.0 : thr_X[j], K0 = first ? 0.0 : thr_K[j];
+                    thr_X[j] = X0 + T;
+                    thr_K[j] = K0 + Q;
                 }
             }
             continue;
         }
         const double D = p->diameter_m, aw = 1.0 - p->wake_fraction;
+        /* Horner, coefficient by coefficient, the first pass on kt = kq = 0.0 */
+        const int nkt = p->nkt, nkq = p->nkq;
+        const double kt_top = nkt > 0 ? p->kt[nkt - 1] : 0.0,
+                     kq_top = nkq > 0 ? p->kq[nkq - 1] : 0.0;
         SHOAL_CTRL_FL_SIMD
         for (size_t j = 0; j < count; j++) {
-            J[j] = aw * u_r[j] / (n_rps[j] * D);
-            kt[j] = 0.0;
-            kq[j] = 0.0;
+            const double Jj = aw * u_r[j] / (n_rps[j] * D);
+            J[j] = Jj;
+            kt[j] = nkt > 0 ? 0.0 * Jj + kt_top : 0.0;
+            kq[j] = nkq > 0 ? 0.0 * Jj + kq_top : 0.0;
         }
-        for (int i = p->nkt - 1; i >= 0; i--) { /* Horner, coefficient by coefficient */
+        for (int i = nkt - 2; i >= 0; i--) {
             const double c = p->kt[i];
             SHOAL_CTRL_FL_SIMD
             for (size_t j = 0; j < count; j++) kt[j] = kt[j] * J[j] + c;
         }
-        for (int i = p->nkq - 1; i >= 0; i--) {
+        for (int i = nkq - 2; i >= 0; i--) {
             const double c = p->kq[i];
             SHOAL_CTRL_FL_SIMD
             for (size_t j = 0; j < count; j++) kq[j] = kq[j] * J[j] + c;
@@ -132,8 +147,9 @@ static SHOAL_ALWAYS_INLINE void shoal_ctrl_fl_lanes_thrust(const shoal_vehicle *
             const double n = n_rps[j];
             const double nn = n * fabs(n);
             const double T = cT * kt[j] * nn, Q = cQ * kq[j] * nn;
-            thr_X[j] += n == 0.0 ? 0.0 : T;
-            thr_K[j] += n == 0.0 ? 0.0 : Q;
+            const double X0 = first ? 0.0 : thr_X[j], K0 = first ? 0.0 : thr_K[j];
+            thr_X[j] = X0 + (n == 0.0 ? 0.0 : T);
+            thr_K[j] = K0 + (n == 0.0 ? 0.0 : Q);
         }
     }
 }
@@ -180,7 +196,8 @@ shoal_ctrl_fl_lanes_body(const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, i
     if (count == 0 || !(on_speed || on_depth || on_heading)) return;
     if (count > SHOAL_CTRL_LANES_MAX) count = SHOAL_CTRL_LANES_MAX; /* never past the scratch */
     const shoal_coeffs *c = &v->c;
-    /* the vehicle's numbers as locals, so the lane loop reads nothing through v */
+    /* the vehicle's numbers as locals (read through v, the inertia and M⁻¹ keep GCC 12 from
+     * vectorising the lane loop) */
     const double W = v->weight_N, Bu = v->buoyancy_N, mass = v->mass_kg;
     const double rG[3] = {v->rg_m[0], v->rg_m[1], v->rg_m[2]};
     double In[9], Mi[36];
@@ -223,7 +240,12 @@ shoal_ctrl_fl_lanes_body(const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, i
     shoal_ctrl_fl_lanes_thrust(v, count, u_r, in->act[2], thr_X, thr_K);
     shoal_ctrl_fl_lanes_wrap(count, in->psi, in->psi_d, e_psi);
 
-    double oT[SHOAL_CTRL_LANES_MAX], oS[SHOAL_CTRL_LANES_MAX], oR[SHOAL_CTRL_LANES_MAX];
+    /* each law writes its output row when its loop is on, else a row of scratch (no copies:
+     * GCC makes a copy loop a `rep movs`) */
+    double dummy[3][SHOAL_CTRL_LANES_MAX];
+    double *restrict oT = on_speed ? T_N : dummy[0];
+    double *restrict oS = on_depth ? ds_rad : dummy[1];
+    double *restrict oR = on_heading ? dr_rad : dummy[2];
     SHOAL_CTRL_FL_SIMD
     for (size_t j = 0; j < count; j++) {
         /* ---- fl.c's shoal_ctrl_fl_prepare ---- */
@@ -320,12 +342,6 @@ shoal_ctrl_fl_lanes_body(const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, i
         const double drv = (psidd_d / k - ar) / br;
         oR[j] = na_heading ? 0.0 : drv;
     }
-    if (on_speed)
-        for (size_t j = 0; j < count; j++) T_N[j] = oT[j];
-    if (on_depth)
-        for (size_t j = 0; j < count; j++) ds_rad[j] = oS[j];
-    if (on_heading)
-        for (size_t j = 0; j < count; j++) dr_rad[j] = oR[j];
 }
 
 #endif
