@@ -6,11 +6,8 @@ foreach(src ${benches})
   target_compile_options(${name} PRIVATE ${SHOAL_C_FLAGS})
   target_link_libraries(${name} PRIVATE shoal)
 endforeach()
-# control_bench compiles vehicle/control/thrust_lanes.h's body itself (baseline and AVX2) with the
-# options under which its loops vectorise, as fleet/fleet_step.c and thrust.c compile it.
+# control_bench compiles vehicle/control/thrust_lanes.h's and fl_lanes.h's bodies itself (baseline
+# and AVX2) with the options under which their loops vectorise, as fleet/fleet_step.c, thrust.c and
+# fl.c compile them.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control_bench.c PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
-# fl_bench compiles vehicle/control/fl_lanes.h's body itself (baseline and AVX2) with the options
-# under which its loops vectorise, as fleet/fleet_step.c and fl.c compile it.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/fl_bench.c PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -6,6 +6,11 @@
  *                   through thrust.c's shoal_ctrl_thrust_to_rate_same and as this file's own
  *                   baseline and AVX2 copies (compiled as fleet/fleet_step.c compiles its
  *                   per-instruction-set bodies)
+ *   FL laws         for starfish_sonar (the mixed fleet's feedback-linearisation vehicle), on
+ *                   4096 states of a closed-loop FL run of the dive-and-turn in still water:
+ *                   shoal_ctrl_fl_prepare + the speed, depth and heading _at laws one lane at a
+ *                   time; fl_lanes.h's body 64 lanes at a time through fl.c's shoal_ctrl_fl_lanes
+ *                   and as this file's own baseline and AVX2 copies
  * One table, one row per function: ns per lane (the median of the rounds, the rows interleaved
  * within each round so that a shared machine's load falls on all of them alike) and the ratio to
  * the first row of its group (the scalar reference). Asserts nothing; it does say whether every
@@ -20,6 +25,7 @@
 #include <string.h>
 
 #include "bench_common.h"
+#include "vehicle/control/fl_lanes.h"
 #include "vehicle/control/shoal_ctrl.h"
 #include "vehicle/control/thrust_lanes.h"
 
@@ -172,8 +178,161 @@ static void thrust_rows(const char *vname, const shoal_vehicle *v) {
 
 /* ---------------------------------------------------------------- feedback-linearisation rows */
 
-/* (FL rows: add them in a function of their own here, fl_rows(vname, v), with add_row, and call it
- * from main after thrust_rows.) */
+/* NDEM states of one vehicle, as lanes (AoS, for the scalar laws) and as rows of LANES (SoA,
+ * for the lanes' body), and the rows' outputs. */
+typedef struct fl_case {
+    const shoal_vehicle *v;
+    shoal_ctrl_fl_gains g;
+    double x[NDEM][SHOAL_NSTATE];
+    shoal_actuators act[NDEM];
+    double psi[NDEM], u_d[NDEM], z_d[NDEM], psi_d[NDEM];
+    /* SoA: block b's row k at rx[k][b * LANES] */
+    double rx[SHOAL_NSTATE][NDEM], ract[3][NDEM], zero[NDEM];
+    shoal_ctrl_fl_lanes_in in[NDEM / LANES];
+    double out[3][NDEM], ref[3][NDEM];
+} fl_case;
+
+static void fl_scalar(void *arg) {
+    fl_case *c = arg;
+    for (size_t j = 0; j < NDEM; j++) {
+        shoal_ctrl_fl_eval e;
+        int na;
+        shoal_ctrl_fl_prepare(c->v, c->x[j], &c->act[j], NULL, &e);
+        c->out[0][j] = shoal_ctrl_fl_speed_at(c->v, &e, &c->act[j], &c->g, c->u_d[j], &na);
+        c->out[1][j] = shoal_ctrl_fl_depth_at(c->v, &e, c->x[j], &c->act[j], &c->g, c->z_d[j], &na);
+        c->out[2][j] = shoal_ctrl_fl_heading_at(c->v, &e, c->x[j], c->psi[j], &c->act[j], &c->g,
+                                                c->psi_d[j], &na);
+    }
+}
+
+static void fl_library(void *arg) {
+    fl_case *c = arg;
+    for (size_t b = 0; b < NDEM / LANES; b++)
+        shoal_ctrl_fl_lanes(c->v, &c->g, 1, 1, 1, LANES, &c->in[b], c->out[0] + b * LANES,
+                            c->out[1] + b * LANES, c->out[2] + b * LANES);
+}
+
+static void fl_body_baseline(void *arg) {
+    fl_case *c = arg;
+    for (size_t b = 0; b < NDEM / LANES; b++)
+        shoal_ctrl_fl_lanes_body(c->v, &c->g, 1, 1, 1, LANES, &c->in[b], c->out[0] + b * LANES,
+                                 c->out[1] + b * LANES, c->out[2] + b * LANES);
+}
+
+#ifdef BENCH_X86
+__attribute__((target("avx2"), flatten)) static void fl_body_avx2(void *arg) {
+    fl_case *c = arg;
+    for (size_t b = 0; b < NDEM / LANES; b++)
+        shoal_ctrl_fl_lanes_body(c->v, &c->g, 1, 1, 1, LANES, &c->in[b], c->out[0] + b * LANES,
+                                 c->out[1] + b * LANES, c->out[2] + b * LANES);
+}
+#endif
+
+static size_t fl_check(void *arg) {
+    fl_case *c = arg;
+    size_t bad = 0;
+    for (size_t j = 0; j < NDEM; j++)
+        bad += memcmp(&c->out[0][j], &c->ref[0][j], sizeof(double)) != 0 ||
+               memcmp(&c->out[1][j], &c->ref[1][j], sizeof(double)) != 0 ||
+               memcmp(&c->out[2][j], &c->ref[2][j], sizeof(double)) != 0;
+    return bad;
+}
+
+/* The states: a closed-loop run of v under FL on every loop, the dive-and-turn's schedule,
+ * sampled every control step from 1 s on (the run's first NDEM steps past it); the setpoints
+ * the laws are given are the schedule's. */
+static void fl_rows(const char *vname, const shoal_vehicle *v) {
+    fl_case *c = malloc(sizeof *c);
+    shoal_ctrl_config cfg;
+    shoal_ctrl_config_default(&cfg);
+    for (int l = 0; l < SHOAL_CTRL_NLOOP; l++) cfg.scheme[l] = SHOAL_CTRL_FL;
+    static shoal_ctrl_design d;
+    shoal_ctrl_run_def run;
+    shoal_ctrl_run_def_default(&run);
+    run.duration_s = 1.0 + NDEM * run.dt_s + 1.0;
+    run.x0[2] = 2.0;
+    run.x0[7] = 1.5;
+    run.act0.n_rps = 10.0;
+    shoal_ctrl_schedule sched = {0};
+    sched.n = 2;
+    sched.sp[0] = (shoal_ctrl_setpoint){1.5, 5.0, 0.0};
+    sched.t_s[1] = 20.0;
+    sched.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, 1.5707963267948966};
+    const size_t cap = (size_t)(run.duration_s / run.dt_s) + 8;
+    shoal_ctrl_sample *log = malloc(cap * sizeof *log);
+    shoal_ctrl_run_result res;
+    shoal_error err = {0};
+    char buf[1024];
+    if (!c || !log || shoal_ctrl_design_make(v, &cfg, &d, &err) ||
+        shoal_ctrl_run(v, &d, &run, &sched, log, cap, &res, &err)) {
+        fprintf(stderr, "control_bench: %s\n",
+                c && log ? shoal_error_format(&err, buf, sizeof buf) : "out of memory");
+        exit(1);
+    }
+    const size_t first = (size_t)(1.0 / run.dt_s);
+    if (res.diverged || res.nlog < first + NDEM) {
+        fprintf(stderr, "control_bench: the run %s after %zu samples, %zu wanted\n",
+                res.diverged ? "diverged" : "stopped", res.nlog, first + (size_t)NDEM);
+        exit(1);
+    }
+    c->v = v;
+    c->g = cfg.fl;
+    for (size_t j = 0; j < NDEM; j++) {
+        const shoal_ctrl_sample *s = &log[first + j];
+        double *x = c->x[j];
+        memcpy(x, s->pos_m, 3 * sizeof(double));
+        shoal_euler_to_quat(s->euler_rad, x + 3);
+        memcpy(x + 7, s->nu, 6 * sizeof(double));
+        c->act[j] = s->act;
+        c->psi[j] = shoal_quat_yaw(x + 3);
+        c->u_d[j] = s->sp.u_m_s, c->z_d[j] = s->sp.z_m, c->psi_d[j] = s->sp.psi_rad;
+        for (int k = 0; k < SHOAL_NSTATE; k++) c->rx[k][j] = x[k];
+        c->ract[0][j] = s->act.delta_r_rad;
+        c->ract[1][j] = s->act.delta_s_rad;
+        c->ract[2][j] = s->act.n_rps;
+        c->zero[j] = 0.0;
+    }
+    double u_lo = 1e300, u_hi = -1e300, z_lo = 1e300, z_hi = -1e300, th_max = 0.0;
+    for (size_t j = 0; j < NDEM; j++) {
+        const shoal_ctrl_sample *s = &log[first + j];
+        u_lo = s->nu[0] < u_lo ? s->nu[0] : u_lo, u_hi = s->nu[0] > u_hi ? s->nu[0] : u_hi;
+        z_lo = s->pos_m[2] < z_lo ? s->pos_m[2] : z_lo;
+        z_hi = s->pos_m[2] > z_hi ? s->pos_m[2] : z_hi;
+        th_max = fabs(s->euler_rad[1]) > th_max ? fabs(s->euler_rad[1]) : th_max;
+    }
+    printf("%s: %d states from %.2f s to %.2f s of the run: surge %.2f..%.2f m/s, depth "
+           "%.2f..%.2f m, |pitch| up to %.1f deg\n",
+           vname, NDEM, log[first].t_s, log[first + NDEM - 1].t_s, u_lo, u_hi, z_lo, z_hi,
+           th_max * SHOAL_RAD_TO_DEG);
+    free(log);
+    for (size_t b = 0; b < NDEM / LANES; b++) {
+        shoal_ctrl_fl_lanes_in *in = &c->in[b];
+        for (int k = 0; k < SHOAL_NSTATE; k++) in->x[k] = c->rx[k] + b * LANES;
+        for (int k = 0; k < 3; k++) in->act[k] = c->ract[k] + b * LANES;
+        for (int k = 0; k < 6; k++) in->nu_c[k] = c->zero + b * LANES; /* still water */
+        in->psi = c->psi + b * LANES;
+        in->u_d = c->u_d + b * LANES, in->z_d = c->z_d + b * LANES;
+        in->psi_d = c->psi_d + b * LANES;
+    }
+    fl_scalar(c);
+    memcpy(c->ref, c->out, sizeof c->ref);
+    static char group[64];
+    snprintf(group, sizeof group, "%s fl", vname);
+    char name[64];
+    snprintf(name, sizeof name, "%s fl prepare+3 laws", vname);
+    add_row(group, name, fl_scalar, fl_check, c, NDEM);
+    snprintf(name, sizeof name, "%s fl_lanes (fl.c)", vname);
+    add_row(group, name, fl_library, fl_check, c, NDEM);
+    snprintf(name, sizeof name, "%s fl body baseline", vname);
+    add_row(group, name, fl_body_baseline, fl_check, c, NDEM);
+#ifdef BENCH_X86
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2")) {
+        snprintf(name, sizeof name, "%s fl body avx2", vname);
+        add_row(group, name, fl_body_avx2, fl_check, c, NDEM);
+    }
+#endif
+}
 
 /* ---------------------------------------------------------------- main */
 
@@ -214,6 +373,7 @@ int main(int argc, char **argv) {
     shoal_vehicle *remus = load("vehicle/remus100.yaml");
     thrust_rows("starfish_ctd", ctd);
     thrust_rows("remus100", remus);
+    fl_rows("starfish_sonar", load("vehicle/starfish_sonar.yaml"));
 
     /* calibrate: passes per sample so that one takes about `ms` */
     long reps[MAX_ROWS];
@@ -256,6 +416,7 @@ int main(int argc, char **argv) {
                               : "same");
     }
     printf("\nvs first: the group's first row's time over this row's (> 1: faster); bits: every "
-           "lane's result against shoal_ctrl_thrust_to_rate's\n");
+           "lane's result against the group's scalar reference (shoal_ctrl_thrust_to_rate's; "
+           "the FL prepare + laws' three commands)\n");
     return 0;
 }
