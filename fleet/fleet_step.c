@@ -34,6 +34,7 @@
 #include <omp.h>
 #endif
 
+#include "../vehicle/control/fl_lanes.h"
 #include "../vehicle/control/thrust_lanes.h"
 #include "../vehicle/shoal_arc.h"
 #include "../vehicle/shoal_terms.h"
@@ -504,6 +505,38 @@ static void chunk_thrust(const struct shoal_fleet *f, THRUST_ARGS) {
     thrust_baseline(v, nc, u, T, n, ret);
 }
 
+/* The feedback-linearisation laws of a chunk of one vehicle's lanes (vehicle/control/fl_lanes.h:
+ * each lane shoal_ctrl_fl_prepare's and the _at laws' bits), compiled for each instruction set. */
+#define FL_ARGS                                                                               \
+    const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, int on_u, int on_z, int on_psi,     \
+        size_t nc, const shoal_ctrl_fl_lanes_in *in, double *restrict T, double *restrict ds, \
+        double *restrict dr
+static void fl_baseline(FL_ARGS) {
+    shoal_ctrl_fl_lanes_body(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);
+}
+#ifdef SHOAL_FLEET_X86
+__attribute__((target("avx2"), flatten)) static void fl_avx2(FL_ARGS) {
+    shoal_ctrl_fl_lanes_body(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);
+}
+__attribute__((target("avx512f"), flatten)) static void fl_avx512(FL_ARGS) {
+    shoal_ctrl_fl_lanes_body(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);
+}
+#endif
+
+static void chunk_fl(const struct shoal_fleet *f, FL_ARGS) {
+#ifdef SHOAL_FLEET_X86
+    if (f->isa == SHOAL_FLEET_ISA_AVX512) {
+        fl_avx512(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);
+        return;
+    }
+    if (f->isa == SHOAL_FLEET_ISA_AVX2) {
+        fl_avx2(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);
+        return;
+    }
+#endif
+    fl_baseline(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);
+}
+
 /* dst[j] = row[lane[j]] for the m active lanes of a chunk starting at lane c0 (dense: they
  * are c0, c0 + 1, …, a copy); returns dst. */
 static inline double *row_gather(double *restrict dst, const double *restrict row,
@@ -636,23 +669,17 @@ static void chunk_control(struct shoal_fleet *f, size_t c0, size_t nc, uint64_t 
     const int fl_u = d->cfg.scheme[SHOAL_CTRL_SPEED] == SHOAL_CTRL_FL;
     const int fl_z = d->cfg.scheme[SHOAL_CTRL_DEPTH] == SHOAL_CTRL_FL;
     const int fl_psi = d->cfg.scheme[SHOAL_CTRL_HEADING] == SHOAL_CTRL_FL;
-    if (fl_u || fl_z || fl_psi)
-        for (size_t j = 0; j < m; j++) {
-            double xj[SHOAL_NSTATE], cj[6];
-            for (int k = 0; k < SHOAL_NSTATE; k++) xj[k] = x[k][j];
-            for (int k = 0; k < 6; k++) cj[k] = nuc[k][j];
-            const shoal_actuators aj = {act[0][j], act[1][j], act[2][j]};
-            shoal_ctrl_fl_eval e;
-            int na;
-            shoal_ctrl_fl_prepare(v, xj, &aj, cj, &e);
-            if (fl_u) L.fl_T_N[j] = shoal_ctrl_fl_speed_at(v, &e, &aj, &d->cfg.fl, sp[0][j], &na);
-            if (fl_z)
-                L.fl_ds_rad[j] = shoal_ctrl_fl_depth_at(v, &e, xj, &aj, &d->cfg.fl, L.z_d_m[j],
-                                                        &na);
-            if (fl_psi)
-                L.fl_dr_rad[j] = shoal_ctrl_fl_heading_at(v, &e, xj, L.psi_rad[j], &aj, &d->cfg.fl,
-                                                          L.psi_d_rad[j], &na);
-        }
+    if (fl_u || fl_z || fl_psi) {
+        shoal_ctrl_fl_lanes_in in;
+        for (int k = 0; k < SHOAL_NSTATE; k++) in.x[k] = x[k];
+        for (int k = 0; k < 3; k++) in.act[k] = act[k];
+        for (int k = 0; k < 6; k++) in.nu_c[k] = nuc[k];
+        in.psi = L.psi_rad;
+        in.u_d = sp[0];
+        in.z_d = L.z_d_m;
+        in.psi_d = L.psi_d_rad;
+        chunk_fl(f, v, &d->cfg.fl, fl_u, fl_z, fl_psi, m, &in, L.fl_T_N, L.fl_ds_rad, L.fl_dr_rad);
+    }
     shoal_ctrl_lanes_begin(d, v, &L, dtc);
     int tsat[LM];
     chunk_thrust(f, v, m, L.u_r_m_s, L.T_N, cmd[2], tsat);
