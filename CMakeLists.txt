@@ -108,6 +108,9 @@ file(GLOB SHOAL_fleet_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/*.c)
 # (neither option changes a value: sqrt is correctly rounded either way, and nothing reassociates).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/fleet/fleet_step.c PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-fno-trapping-math")
+# The same for fleet_world.c's sonar reject over a chunk's lanes (selects around divisions).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/fleet/fleet_world.c PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")
 file(GLOB SHOAL_dds_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fleet/dds/*.c)
 file(GLOB SHOAL_scenarios_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.c)
 foreach(part ${SHOAL_COMPONENTS})

@@ -323,28 +323,51 @@ __attribute__((target("avx2"))) static void current_body_avx2 FW_CURRENT_PARAMS 
 
 /* Does the sonar segment p + t·d, 0 ≤ t ≤ L, miss the box that holds every occupied voxel?
  * Slab test: on each axis the segment is inside for t in [(lo − p)/d, (hi − p)/d] (ordered);
- * it meets the box iff the latest entry is at most the earliest exit, within [0, L]. A miss
- * means nothing is within range (+inf) without casting the ray; a hit means cast it. The box is
- * grown by 1 mm, far above the single-precision rounding of OctoMap's cast (4e-6 m at 60 m). */
-static int sonar_misses(const shoal_fleet_world *fw, const double p[3], const double d[3],
-                        double L) {
-    double t0 = 0.0, t1 = L;
-    for (int k = 0; k < 3; k++) {
-        if (d[k] == 0.0) {
-            if (p[k] < fw->box_min[k] || p[k] > fw->box_max[k]) return 1;
-            continue;
+ * it meets the box iff the latest entry is at most the earliest exit, within [0, L]; on an axis
+ * with d = 0 it misses when p is outside the slab. A miss means nothing is within range (+inf)
+ * without casting the ray; a hit means cast it. The box is grown by 1 mm, far above the
+ * single-precision rounding of OctoMap's cast (4e-6 m at 60 m). d is body x in NED, R's first
+ * column (the file's head). miss[k] for lanes [0, m), in one branch-free loop (an axis with
+ * d = 0 leaves t0, t1 as they are and only its slab test counts), compiled for the baseline and
+ * AVX2 as current_body is. */
+static inline __attribute__((always_inline)) void
+sonar_reject(size_t m, const double *restrict x, const double *restrict y, const double *restrict z,
+             const double *restrict qw, const double *restrict qx, const double *restrict qy,
+             const double *restrict qz, const double *restrict lo, const double *restrict hi,
+             double L, uint8_t *restrict miss) {
+    const double lo0 = lo[0], lo1 = lo[1], lo2 = lo[2], hi0 = hi[0], hi1 = hi[1], hi2 = hi[2];
+    for (size_t k = 0; k < m; k++) {
+        const double a = qw[k], b = qx[k], c = qy[k], d = qz[k];
+        const double nn = a * a + b * b + c * c + d * d;
+        const double s = nn > 0.0 ? 2.0 / nn : 0.0;
+        const double dir[3] = {1.0 - s * (c * c + d * d), s * (b * c + a * d), s * (b * d - a * c)};
+        const double p[3] = {x[k], y[k], z[k]}, bl[3] = {lo0, lo1, lo2}, bh[3] = {hi0, hi1, hi2};
+        double t0 = 0.0, t1 = L;
+        int out = 0;
+        for (int j = 0; j < 3; j++) {
+            const int zero = dir[j] == 0.0;
+            out |= zero & ((p[j] < bl[j]) | (p[j] > bh[j]));
+            const double e0 = (bl[j] - p[j]) / dir[j], e1 = (bh[j] - p[j]) / dir[j];
+            const double en = e0 > e1 ? e1 : e0, ex = e0 > e1 ? e0 : e1;
+            t0 = zero ? t0 : (en > t0 ? en : t0);
+            t1 = zero ? t1 : (ex < t1 ? ex : t1);
         }
-        double a = (fw->box_min[k] - p[k]) / d[k], b = (fw->box_max[k] - p[k]) / d[k];
-        if (a > b) {
-            const double c = a;
-            a = b;
-            b = c;
-        }
-        if (a > t0) t0 = a;
-        if (b < t1) t1 = b;
+        miss[k] = (uint8_t)(out | !(t0 <= t1));
     }
-    return !(t0 <= t1);
 }
+
+#define FW_SONAR_PARAMS                                                                         \
+    (size_t m, const double *restrict x, const double *restrict y, const double *restrict z,    \
+     const double *restrict qw, const double *restrict qx, const double *restrict qy,           \
+     const double *restrict qz, const double *restrict lo, const double *restrict hi, double L, \
+     uint8_t *restrict miss)
+#define FW_SONAR_ARGS (m, x, y, z, qw, qx, qy, qz, lo, hi, L, miss)
+static void sonar_reject_base FW_SONAR_PARAMS { sonar_reject FW_SONAR_ARGS; }
+#ifdef FW_X86
+__attribute__((target("avx2"))) static void sonar_reject_avx2 FW_SONAR_PARAMS {
+    sonar_reject FW_SONAR_ARGS;
+}
+#endif
 
 /* Lanes [i0, i0 + len), none of them frozen, at time t_s. */
 static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i0, size_t len,
@@ -421,20 +444,27 @@ static void run_lanes(shoal_fleet_world *fw, const shoal_fleet_view *v, size_t i
         }
     }
     if (range_due) {
-        /* Body x in NED, R's first column (the file's head), then the cheap reject. */
+        /* the cheap reject for 64 lanes at a time, then a cast for each lane it cannot clear */
         const double L = fw->o.range_max_m;
-        for (size_t k = 0; k < len; k++) {
-            const double a = qw[k], b = qx[k], c = qy[k], d = qz[k];
-            const double nn = a * a + b * b + c * c + d * d;
-            const double s = nn > 0.0 ? 2.0 / nn : 0.0;
-            const double dir[3] = {1.0 - s * (c * c + d * d), s * (b * c + a * d),
-                                   s * (b * d - a * c)};
-            const double pk[3] = {x[k], y[k], z[k]};
-            if (sonar_misses(fw, pk, dir, L))
-                fw->range[i0 + k] = INFINITY;
+        uint8_t miss[64];
+        for (size_t k0 = 0; k0 < len; k0 += 64) {
+            const size_t mk = len - k0 < 64 ? len - k0 : 64;
+#ifdef FW_X86
+            if (fw->avx2)
+                sonar_reject_avx2(mk, x + k0, y + k0, z + k0, qw + k0, qx + k0, qy + k0, qz + k0,
+                                  fw->box_min, fw->box_max, L, miss);
             else
-                shoal_world_range(w, 1, x + k, y + k, z + k, qw + k, qx + k, qy + k, qz + k, L,
-                                  fw->range + i0 + k);
+#endif
+                sonar_reject_base(mk, x + k0, y + k0, z + k0, qw + k0, qx + k0, qy + k0, qz + k0,
+                                  fw->box_min, fw->box_max, L, miss);
+            for (size_t j = 0; j < mk; j++) {
+                const size_t k = k0 + j;
+                if (miss[j])
+                    fw->range[i0 + k] = INFINITY;
+                else
+                    shoal_world_range(w, 1, x + k, y + k, z + k, qw + k, qx + k, qy + k, qz + k, L,
+                                      fw->range + i0 + k);
+            }
         }
     }
 }
