@@ -9,9 +9,29 @@
 #ifndef CTRL_VEHICLES_H
 #define CTRL_VEHICLES_H
 
+#include <stdint.h>
 #include <string.h>
 
 #include "vehicle/shoal_vehicle.h"
+
+/* A test's uniform draw in [lo, hi) from its own state *rng (xorshift64*, 53 bits). */
+static inline double ctrl_uni(uint64_t *rng, double lo, double hi) {
+    *rng ^= *rng >> 12;
+    *rng ^= *rng << 25;
+    *rng ^= *rng >> 27;
+    const uint64_t r = *rng * 0x2545f4914f6cdd1dULL;
+    return lo + (hi - lo) * (double)(r >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* The shipped vehicles the lane-wise control tests run over: the five StarFish configurations,
+ * REMUS with its open-water curves and in Prestero's rated form (run from the repository root). */
+static const char *const ctrl_vehicle_files[7] = {"vehicle/starfish_ctd.yaml",
+                                                  "vehicle/starfish_sidescan.yaml",
+                                                  "vehicle/starfish_sonar.yaml",
+                                                  "vehicle/starfish_long.yaml",
+                                                  "vehicle/starfish_modem.yaml",
+                                                  "vehicle/remus100.yaml",
+                                                  "vehicle/remus100_prestero.yaml"};
 
 static inline void ctrl_remus(shoal_vehicle *v) {
     memset(v, 0, sizeof *v);

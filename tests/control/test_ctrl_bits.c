@@ -115,14 +115,8 @@ static double old_heading(const shoal_vehicle *v, const double x[SHOAL_NSTATE],
 
 /* ---- random states ---- */
 
-static uint64_t rng = 0x9e3779b97f4a7c15ULL;
-static double uni(double lo, double hi) { /* xorshift64*, 53 bits */
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    const uint64_t r = rng * 0x2545f4914f6cdd1dULL;
-    return lo + (hi - lo) * (double)(r >> 11) * (1.0 / 9007199254740992.0);
-}
+static uint64_t rng = 0x9e3779b97f4a7c15ULL; /* this test's seed */
+static double uni(double lo, double hi) { return ctrl_uni(&rng, lo, hi); }
 
 static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 

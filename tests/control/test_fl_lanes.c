@@ -27,6 +27,7 @@
 
 #include "shoal_test.h"
 
+#include "ctrl_vehicles.h"
 #include "shoal_math.h"
 #include "vehicle/control/fl_lanes.h"
 #include "vehicle/control/shoal_ctrl.h"
@@ -57,13 +58,7 @@ lanes_avx2(const shoal_vehicle *v, const shoal_ctrl_fl_gains *g, int on_speed, i
 /* ---- random states ---- */
 
 static uint64_t rng = 0x2207f1a9e5c3b1d7ULL; /* this test's seed */
-static double uni(double lo, double hi) {    /* xorshift64*, 53 bits */
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    const uint64_t r = rng * 0x2545f4914f6cdd1dULL;
-    return lo + (hi - lo) * (double)(r >> 11) * (1.0 / 9007199254740992.0);
-}
+static double uni(double lo, double hi) { return ctrl_uni(&rng, lo, hi); }
 static int pick(int n) { return (int)uni(0.0, (double)n) % n; }
 
 static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
@@ -260,14 +255,8 @@ int main(void) {
 #else
     printf("test_fl_lanes: not x86-64 with GCC: the baseline builds only\n");
 #endif
-    static const char *const files[] = {"vehicle/starfish_ctd.yaml",
-                                        "vehicle/starfish_sidescan.yaml",
-                                        "vehicle/starfish_sonar.yaml",
-                                        "vehicle/starfish_long.yaml",
-                                        "vehicle/starfish_modem.yaml",
-                                        "vehicle/remus100.yaml",
-                                        "vehicle/remus100_prestero.yaml"};
-    const int nfile = (int)(sizeof files / sizeof files[0]);
+    const char *const *files = ctrl_vehicle_files;
+    const int nfile = (int)(sizeof ctrl_vehicle_files / sizeof ctrl_vehicle_files[0]);
     int rated = 0, open_water = 0;
     for (int f = 0; f <= nfile + 1; f++) {
         static shoal_vehicle v;

@@ -179,15 +179,9 @@ int main(void) {
         printf("test_thrust_lanes: no AVX2 on this CPU (or not x86-64 with GCC): the baseline "
                "copies only\n");
 
-    static const char *const files[] = {"vehicle/starfish_ctd.yaml",
-                                        "vehicle/starfish_sidescan.yaml",
-                                        "vehicle/starfish_sonar.yaml",
-                                        "vehicle/starfish_long.yaml",
-                                        "vehicle/starfish_modem.yaml",
-                                        "vehicle/remus100.yaml",
-                                        "vehicle/remus100_prestero.yaml"};
+    const char *const *files = ctrl_vehicle_files;
     static shoal_vehicle v;
-    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+    for (size_t f = 0; f < sizeof ctrl_vehicle_files / sizeof ctrl_vehicle_files[0]; f++) {
         load(files[f], &v);
         REQUIRE(v.nprop >= 1, "the vehicle files have a propeller");
         check_vehicle(files[f], &v, avx2);
