@@ -460,6 +460,7 @@ __attribute__((target("avx512f"), flatten)) static void angles_avx512(ANGLES_ARG
 /* The angles of nc lanes from their quaternions' rows. */
 static void chunk_angles(const struct shoal_fleet *f, const double *qw, const double *qx,
                          const double *qy, const double *qz, size_t nc, double *th, double *psi) {
+    (void)f; /* its kernel choice, on x86 with GCC */
 #ifdef SHOAL_FLEET_X86
     if (f->isa == SHOAL_FLEET_ISA_AVX512) {
         angles_avx512(qw, qx, qy, qz, nc, th, psi);
@@ -492,6 +493,7 @@ __attribute__((target("avx512f"), flatten)) static void thrust_avx512(THRUST_ARG
 #endif
 
 static void chunk_thrust(const struct shoal_fleet *f, THRUST_ARGS) {
+    (void)f; /* its kernel choice, on x86 with GCC */
 #ifdef SHOAL_FLEET_X86
     if (f->isa == SHOAL_FLEET_ISA_AVX512) {
         thrust_avx512(v, nc, u, T, n, ret);
@@ -524,6 +526,7 @@ __attribute__((target("avx512f"), flatten)) static void fl_avx512(FL_ARGS) {
 #endif
 
 static void chunk_fl(const struct shoal_fleet *f, FL_ARGS) {
+    (void)f; /* its kernel choice, on x86 with GCC */
 #ifdef SHOAL_FLEET_X86
     if (f->isa == SHOAL_FLEET_ISA_AVX512) {
         fl_avx512(v, g, on_u, on_z, on_psi, nc, in, T, ds, dr);

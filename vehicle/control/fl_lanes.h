@@ -48,11 +48,11 @@
 #define SHOAL_CTRL_FL_MIN_UCOS 1e-6
 
 /* The loops over lanes assert that lanes are independent after inlining (fleet/fleet_step.c's
- * SHOAL_FLEET_SIMD says why not `omp simd`). */
+ * SHOAL_FLEET_SIMD says why not `omp simd`). GCC only: clang warns of every loop it was told to
+ * vectorise and could not (the fuzz build), so it is left to its own analysis of the restrict
+ * pointers, as thrust_lanes.h does. */
 #if defined(__GNUC__) && !defined(__clang__)
 #define SHOAL_CTRL_FL_SIMD _Pragma("GCC ivdep")
-#elif defined(__clang__)
-#define SHOAL_CTRL_FL_SIMD _Pragma("clang loop vectorize(assume_safety)")
 #else
 #define SHOAL_CTRL_FL_SIMD
 #endif
