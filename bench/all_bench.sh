@@ -2,7 +2,8 @@
 # all_bench.sh — the "what is on" table in one run: each feature's cost against the stepper alone.
 #
 #   bench/all_bench.sh [BUILD_DIR] [--million] [--n N]   (from the repository root; BUILD_DIR
-#                                   defaults to build/release; ~15 min for N = 10⁴, 10⁵; --n: one N)
+#                                   defaults to build/release; ~15 min for N = 10⁴, 10⁵, ~10 more
+#                                   for 10⁶; --n: one N)
 #
 # For N = 10⁴ and 10⁵ (--million adds 10⁶: about 2.5 GB per fleet and long runs) and 1 and 2
 # threads it runs the existing benches and collates one row per feature:
@@ -66,13 +67,18 @@ run() {
 l0=$(load)
 start=$(date -u +%Y-%m-%dT%H:%MZ)
 for n in $ns; do
-    run "fleet_$n" "$b/fleet_bench" --n "$n"
+    # 3·10⁷ vehicle-steps per fleet_bench point (30 steps a call at 10⁶, where its default of
+    # ~10⁶ would be one step a call: a sweep of every lane through memory per step, not what a
+    # run of many steps sees) and nav_bench's 2·10⁷ per fleet (200 steps at 10⁵, 20 at 10⁶)
+    run "fleet_$n" "$b/fleet_bench" --n "$n" --work 3e7
     run "world_$n" "$b/fleet_world_bench" --n "$n" --reps 2
     for t in 1 2; do
         run "dds_${n}_$t" "$b/dds_fleet_bench" --n "$n" --threads "$t" --seconds 2 --pairs 2 \
             --no-one-thread --rows N
         run "sleep_${n}_$t" "$b/sleep_bench" --n "$n" --threads "$t"
-        run "nav_${n}_$t" "$b/nav_bench" --n "$n" --threads "$t"
+        nsteps=$((20000000 / n))
+        [ $nsteps -lt 20 ] && nsteps=20
+        run "nav_${n}_$t" "$b/nav_bench" --n "$n" --threads "$t" --steps "$nsteps"
     done
 done
 l1=$(load)
