@@ -856,8 +856,7 @@ static void block_control(struct shoal_fleet *f, size_t b0, size_t nb, uint64_t 
         for (size_t c0 = b0; c0 < b0 + nb;) {
             const size_t end = b0 + nb - c0 < SHOAL_CTRL_LANES_MAX ? b0 + nb
                                                                    : c0 + SHOAL_CTRL_LANES_MAX;
-            size_t c1 = c0 + 1;
-            while (c1 < end && f->ln.config[c1] == f->ln.config[c0]) c1++;
+            const size_t c1 = config_run_end(f, c0, end);
             chunk_control(f, c0, c1 - c0, step, every);
             c0 = c1;
         }

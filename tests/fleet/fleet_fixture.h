@@ -45,6 +45,17 @@ static inline void fx_entry(shoal_fleet_entry *e, const char *path, unsigned cou
     e->mission.schedule.sp[1] = (shoal_ctrl_setpoint){1.5, 5.0, h0_rad + 0.5 * FX_PI};
 }
 
+/* The entry's mission becomes a 30 m square of waypoints at 5 m depth, relative to each start
+ * (as in tests/control/test_guidance.c). */
+static inline void fx_square_mission(shoal_fleet_entry *e) {
+    shoal_ctrl_mission *m = &e->mission.waypoints;
+    e->mission.kind = SHOAL_FLEET_WAYPOINTS;
+    e->mission.relative = 1;
+    m->n = 4;
+    const double sq[4][2] = {{30, 0}, {30, 30}, {0, 30}, {0, 0}};
+    for (int w = 0; w < 4; w++) m->wp[w] = (shoal_ctrl_waypoint){sq[w][0], sq[w][1], 5.0, 0, 0.0};
+}
+
 static inline shoal_fleet *fx_create(shoal_fleet_def *def) {
     shoal_error err;
     char buf[1024];

@@ -47,15 +47,7 @@ static void build(shoal_fleet_def *def, shoal_fleet_entry *e) {
                                           SHOAL_CTRL_LQR, SHOAL_CTRL_PID};
     for (int k = 0; k < 5; k++) {
         fx_entry(&e[k], fx_files[k], 200, schemes[k], 0.3 * k, 200.0 * k);
-        if (k >= 3) {
-            shoal_ctrl_mission *m = &e[k].mission.waypoints;
-            e[k].mission.kind = SHOAL_FLEET_WAYPOINTS;
-            e[k].mission.relative = 1;
-            m->n = 4;
-            const double sq[4][2] = {{30, 0}, {30, 30}, {0, 30}, {0, 0}};
-            for (int w = 0; w < 4; w++)
-                m->wp[w] = (shoal_ctrl_waypoint){sq[w][0], sq[w][1], 5.0, 0, 0.0};
-        }
+        if (k >= 3) fx_square_mission(&e[k]);
     }
     def->entries = e;
     def->nentries = 5;

@@ -135,15 +135,7 @@ static void test_mixed(unsigned control_every, shoal_fleet_isa isa) {
     shoal_fleet_def def;
     sixty_four(e, &def, isa);
     def.control_every = control_every;
-    for (int k = 3; k < 5; k++) { /* waypoints: a 30 m square at 5 m depth */
-        shoal_ctrl_mission *m = &e[k].mission.waypoints;
-        e[k].mission.kind = SHOAL_FLEET_WAYPOINTS;
-        e[k].mission.relative = 1;
-        m->n = 4;
-        const double sq[4][2] = {{30, 0}, {30, 30}, {0, 30}, {0, 0}};
-        for (int w = 0; w < 4; w++)
-            m->wp[w] = (shoal_ctrl_waypoint){sq[w][0], sq[w][1], 5.0, 0, 0.0};
-    }
+    for (int k = 3; k < 5; k++) fx_square_mission(&e[k]); /* waypoints: a 30 m square */
     char what[128];
     snprintf(what, sizeof what, "mixed fleet of 64 == each vehicle alone (control every %u, %s)",
              control_every, shoal_fleet_isa_name(isa));
